@@ -1,0 +1,268 @@
+// walker: the command-line front end over the model, controller and verification
+// libraries.  Thin: parse arguments, call the libraries, print.
+//
+//   walker simulate   [--morphology P] [--law ID] [--duration T] [--out run.csv] ...
+//   walker morphology show|write|validate|export-urdf ...
+//   walker laws
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "controller/laws.hpp"
+#include "model/morphology.hpp"
+#include "model/urdf.hpp"
+#include "verification/simulation.hpp"
+
+namespace {
+
+using namespace walker;
+
+struct SimulateArgs {
+  std::string morphology = "arachnid";
+  std::string law = "pd";
+  std::string mode = "continuous";
+  double rate = 4000;
+  std::string pss = "regularized";
+  double eps = 1e-2;
+  double pss_budget = 0;
+  double duration = 2.0;
+  double dt_out = 0.01;
+  double accuracy = 1e-6;
+  std::string integrator = "cpodes";
+  std::string out;
+  unsigned long long seed = 0;
+  double perturb = 0;
+  double drop = 0;
+  bool torque_limits = false;
+};
+
+// Perturbs the standing start reproducibly: joint angles by ±perturb rad, joint rates
+// by ±10·perturb rad/s; lifted by `drop` metres.
+void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
+  if (a.perturb == 0 && a.drop == 0) return;
+  std::mt19937_64 rng(a.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> q = sim.model().posture();
+  const auto& joints = sim.model().joints();
+  for (size_t k = 0; k < q.size(); ++k)
+    q[k] = std::clamp(q[k] + a.perturb * u(rng), joints[k].lower, joints[k].upper);
+  SimTK::State& s = sim.initialState();
+  sim.model().setPose(s, q, 0, 0, 0, a.drop, a.drop > 0 ? 0 : sim.model().staticPenetration());
+  for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * u(rng);
+}
+
+int runSimulate(const SimulateArgs& a) {
+  const model::Morphology morph = model::loadMorphology(a.morphology);
+  host::HostOptions ho;
+  ho.law.id = control::parseLawId(a.law);
+  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  ho.law.pss.form = control::parsePssForm(a.pss);
+  ho.law.pss.eps = a.eps;
+  ho.law.pss.budget = a.pss_budget;
+  ho.mode = host::parseMode(a.mode);
+  ho.rate_hz = a.rate;
+  ho.torque_limits = a.torque_limits;
+  sim::SimOptions so;
+  so.duration = a.duration;
+  so.output_interval = a.dt_out;
+  so.accuracy = a.accuracy;
+  so.integrator = sim::parseIntegrator(a.integrator);
+  sim::Simulation simulation(morph, ho, so);
+  perturbStart(simulation, a);
+
+  std::ofstream csv_file;
+  std::unique_ptr<sim::CsvWriter> csv;
+  if (!a.out.empty()) {
+    csv_file.open(a.out);
+    if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
+    csv = std::make_unique<sim::CsvWriter>(csv_file, simulation.model());
+  }
+  sim::Sample first, last;
+  bool have_first = false;
+  double worst_residual = 0, energy_scale = 1.0, z_min = 1e9, z_max = -1e9;
+  const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
+    if (csv) csv->write(s);
+    if (!have_first) first = s, have_first = true;
+    last = s;
+    worst_residual = std::max(worst_residual, std::abs(s.physicsEnergy() - first.physicsEnergy()));
+    energy_scale = std::max(energy_scale, std::abs(s.physicsEnergy()));
+    if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
+  });
+
+  const double mg = simulation.model().totalMass() * model::kGravity;
+  double fz = 0;
+  std::cout << std::fixed << std::setprecision(4);
+  std::cout << "walker simulate: " << morph.name << ", law " << a.law << ", " << a.mode
+            << ", integrator " << a.integrator << ", accuracy " << std::scientific
+            << std::setprecision(1) << a.accuracy << std::fixed << std::setprecision(4) << "\n";
+  std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
+            << std::setprecision(2) << r.realTimeFactor() << "x real time, " << r.steps
+            << " steps)" << std::setprecision(4) << "\n";
+  if (!r.finished) std::cout << "  STOPPED: " << r.stop_reason << "\n";
+  std::cout << "  trunk height: start " << first.trunk_pos[2] << " m, end " << last.trunk_pos[2]
+            << " m (second half range " << (z_max - z_min) * 1000 << " mm)\n";
+  std::cout << "  trunk roll/pitch at end: " << last.trunk_rpy[0] * 180 / M_PI << " / "
+            << last.trunk_rpy[1] * 180 / M_PI << " deg\n";
+  std::cout << "  vertical foot forces at end [N]:";
+  const auto& feet = simulation.model().feet();
+  for (size_t i = 0; i < feet.size(); ++i) {
+    std::cout << " " << feet[i].leg << "=" << last.foot_force[3 * i + 2];
+    fz += last.foot_force[3 * i + 2];
+  }
+  std::cout << "\n  total " << fz << " N vs m g = " << mg << " N ("
+            << std::setprecision(2) << 100 * (fz - mg) / mg << "%), feet in contact "
+            << last.feet_in_contact << "/" << feet.size() << std::setprecision(4) << "\n";
+  const double tol = 10 * a.accuracy * energy_scale;
+  std::cout << std::scientific << std::setprecision(2);
+  std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << worst_residual
+            << " J (tolerance 10*accuracy*max(|E|,1 J) = " << tol << " J) "
+            << (worst_residual <= tol ? "ok" : "EXCEEDED") << "\n";
+  const double contact_books = (last.ledger.W_c - first.ledger.W_c) +
+                               (last.potential_contact - first.potential_contact) +
+                               (last.dissipated_contact - first.dissipated_contact);
+  std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
+            << contact_books << " J (not gated: SPEC.md section 5, check 1)\n";
+  if (csv) std::cout << "  wrote " << a.out << "\n";
+  return r.finished ? 0 : 1;
+}
+
+void printMorphology(const model::Morphology& m, bool as_json) {
+  if (as_json) {
+    std::cout << model::toJson(m) << "\n";
+    return;
+  }
+  std::cout << "morphology " << m.name << ": " << m.legs.size() << " legs, " << m.jointCount()
+            << " joints, total mass " << m.totalMass() << " kg\n";
+  std::cout << "  " << m.description << "\n  bodies:\n";
+  for (const auto& s : m.segments)
+    std::cout << "    trunk_" << s.name << "  mass " << s.body.mass << " kg, size "
+              << s.size[0] << " x " << s.size[1] << " x " << s.size[2] << " m\n";
+  static const char* kLinks[3] = {"coxa", "femur", "tibia"};
+  for (const auto& l : m.legs)
+    for (int j = 0; j < 3; ++j)
+      std::cout << "    " << l.name << "_" << kLinks[j] << "  mass " << l.links[j].body.mass
+                << " kg, length " << l.links[j].length << " m\n";
+  std::cout << "  joints (paper order): number name [lower, upper] rad, torque limit N m, "
+               "speed limit rad/s, posture rad\n";
+  const auto joints = m.joints();
+  for (size_t k = 0; k < joints.size(); ++k)
+    std::cout << "    " << std::setw(2) << k + 1 << " " << std::left << std::setw(16)
+              << joints[k]->name << std::right << " [" << joints[k]->lower << ", "
+              << joints[k]->upper << "]  " << joints[k]->torque_limit << "  "
+              << joints[k]->speed_limit << "  " << m.posture[k] << "\n";
+  std::cout << "  foot radius " << m.foot_radius << " m; contact: stiffness "
+            << m.contact.stiffness << " Pa, dissipation " << m.contact.dissipation
+            << " s/m, friction " << m.contact.static_friction << "/"
+            << m.contact.dynamic_friction << "/" << m.contact.viscous_friction
+            << ", transition velocity " << m.contact.transition_velocity << " m/s\n";
+}
+
+void printLaws() {
+  std::cout << "id    eq  kind                          claim (literal) | closure (accounted)\n";
+  for (control::LawId id : control::allLaws()) {
+    const control::LawInfo& L = control::lawInfo(id);
+    std::cout << std::left << std::setw(6) << control::toString(id) << std::setw(4)
+              << (L.equation ? std::to_string(L.equation) : "-") << std::setw(30) << L.kind
+              << L.claim.literal << " | " << L.claim.accounted << "\n"
+              << "            tau = K_P e - K_D qdot " << L.terms << (L.has_pss ? " + v sigma, sigma = " : "")
+              << (L.has_pss ? L.sigma : "") << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
+               "verification"};
+  app.require_subcommand(1);
+
+  SimulateArgs sa;
+  auto* sim = app.add_subcommand("simulate", "Simulate the walker under a control law");
+  sim->add_option("--morphology", sa.morphology, "preset name (mammal, arachnid) or JSON file")
+      ->capture_default_str();
+  sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
+                                   "eq25, eq27, eq36")->capture_default_str();
+  sim->add_option("--mode", sa.mode, "continuous or sampled")->capture_default_str();
+  sim->add_option("--rate", sa.rate, "sampled mode control rate [Hz]")->capture_default_str();
+  sim->add_option("--pss", sa.pss, "PSS form: regularized, min-norm, paper")->capture_default_str();
+  sim->add_option("--eps", sa.eps, "PSS threshold epsilon [rad/s]")->capture_default_str();
+  sim->add_option("--pss-budget", sa.pss_budget, "per-joint PSS torque budget [N m], 0 = off")
+      ->capture_default_str();
+  sim->add_option("--duration", sa.duration, "simulated time [s]")->capture_default_str();
+  sim->add_option("--output-interval", sa.dt_out, "CSV row spacing [s]")->capture_default_str();
+  sim->add_option("--accuracy", sa.accuracy, "integrator accuracy")->capture_default_str();
+  sim->add_option("--integrator", sa.integrator, "cpodes, rk-merson, rk3, semi-explicit-euler2")
+      ->capture_default_str();
+  sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
+  sim->add_option("--seed", sa.seed, "seed of the start perturbation")->capture_default_str();
+  sim->add_option("--perturb", sa.perturb, "start perturbation: joint angles +-P rad, rates "
+                                           "+-10P rad/s")->capture_default_str();
+  sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
+      ->capture_default_str();
+  sim->add_flag("--torque-limits", sa.torque_limits, "clamp torques to the joints' limits");
+
+  auto* morph = app.add_subcommand("morphology", "Show, write, validate or export morphologies");
+  morph->require_subcommand(1);
+  std::string m_src, m_out;
+  bool m_json = false;
+  auto* show = morph->add_subcommand("show", "Print bodies, joints, limits and total mass");
+  show->add_option("morphology", m_src, "preset name or JSON file")->required();
+  show->add_flag("--json", m_json, "print the morphology as JSON");
+  auto* write = morph->add_subcommand("write", "Write a preset to a file for editing");
+  write->add_option("preset", m_src, "preset name")->required();
+  write->add_option("file", m_out, "output JSON file")->required();
+  auto* validate = morph->add_subcommand("validate", "Validate a morphology file");
+  validate->add_option("file", m_src, "JSON file or preset")->required();
+  auto* urdf = morph->add_subcommand("export-urdf", "Write the morphology as URDF");
+  urdf->add_option("morphology", m_src, "preset name or JSON file")->required();
+  urdf->add_option("out", m_out, "output .urdf file")->required();
+
+  auto* laws = app.add_subcommand("laws", "List the control laws with equation, kind and claim");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*sim) return runSimulate(sa);
+    if (*laws) return printLaws(), 0;
+    if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
+    if (*write) {
+      std::ofstream f(m_out);
+      f << model::presetJson(m_src);
+      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      std::cout << "wrote preset " << m_src << " to " << m_out << "\n";
+      return 0;
+    }
+    if (*validate) {
+      const model::Morphology m = model::loadMorphology(m_src);
+      std::cout << m_src << ": valid (" << m.legs.size() << " legs, " << m.jointCount()
+                << " joints, " << m.totalMass() << " kg)\n";
+      return 0;
+    }
+    if (*urdf) {
+      std::ofstream f(m_out);
+      f << model::toUrdf(model::loadMorphology(m_src));
+      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      std::cout << "wrote " << m_out << "\n";
+      return 0;
+    }
+  } catch (const model::MorphologyError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

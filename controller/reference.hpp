@@ -1,0 +1,47 @@
+// Desired joint trajectories q_d(t), q̇_d(t) for the control laws.  Pure (no Simbody),
+// allocation-free evaluation into caller-sized vectors.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+namespace walker::control {
+
+class Reference {
+ public:
+  virtual ~Reference() = default;
+  virtual int jointCount() const = 0;
+  /// q_d(t) and q̇_d(t), each of size jointCount().
+  virtual void evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
+                        Eigen::Ref<Eigen::VectorXd> qdot_d) const = 0;
+};
+
+/// A constant set point (regulation): q_d = q0, q̇_d = 0.
+class SetPoint final : public Reference {
+ public:
+  explicit SetPoint(Eigen::VectorXd q0) : q0_(std::move(q0)) {}
+  int jointCount() const override { return static_cast<int>(q0_.size()); }
+  void evaluate(double, Eigen::Ref<Eigen::VectorXd> q_d,
+                Eigen::Ref<Eigen::VectorXd> qdot_d) const override {
+    q_d = q0_;
+    qdot_d.setZero();
+  }
+
+ private:
+  Eigen::VectorXd q0_;
+};
+
+/// q_d = q0 + a ∘ sin(2π f t + φ), q̇_d = 2π f ∘ a ∘ cos(2π f t + φ), per joint.
+class Sinusoids final : public Reference {
+ public:
+  Sinusoids(Eigen::VectorXd q0, Eigen::VectorXd amplitude, Eigen::VectorXd frequency_hz,
+            Eigen::VectorXd phase);
+  int jointCount() const override { return static_cast<int>(q0_.size()); }
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
+                Eigen::Ref<Eigen::VectorXd> qdot_d) const override;
+
+ private:
+  Eigen::VectorXd q0_, a_, w_, phi_;
+};
+
+}  // namespace walker::control

@@ -1,0 +1,362 @@
+#include "controller/simbody/host.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace walker::host {
+
+using SimTK::SpatialVec;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Vec3;
+
+const char* toString(Mode m) { return m == Mode::continuous ? "continuous" : "sampled"; }
+
+Mode parseMode(const std::string& s) {
+  if (s == "continuous") return Mode::continuous;
+  if (s == "sampled") return Mode::sampled;
+  throw std::invalid_argument("mode '" + s + "': expected continuous or sampled");
+}
+
+namespace {
+
+// Everything computed from a State at Velocity stage, cached lazily in the State.
+struct HostCache {
+  HostCache() = default;
+  HostCache(int n, int n_feet, int n_bodies)
+      : m(n, n_feet), eval(n),
+        F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
+  control::Measurement m;
+  control::Evaluation eval;
+  Powers contact_powers;  // P_c, P_rel, P_rot (the actuator terms depend on the held torque)
+  // Scratch for the O(n) operators (sized on first use, once per State).
+  SimTK::Vector_<SpatialVec> F_bodies;
+  SimTK::Vector gen, Ms;
+};
+
+enum LedgerSlot { kW_act, kW_c, kW_rel, kW_rot, kD_j, kPi, kA_f, kA_j, kA_c, kU, kU_plus,
+                  kKappa, kSlots };
+static_assert(kKappa == Ledger::kSize, "ledger layout");
+
+}  // namespace
+
+class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
+ public:
+  Impl(const model::WalkerModel& model, HostOptions opts, SimTK::SubsystemIndex sub)
+      : model_(model), opts_(std::move(opts)), sub_(sub) {}
+
+  const HostOptions& options() const { return opts_; }
+
+  void realizeTopology(State& s) const override {
+    const int n = model_.jointCount();
+    z0_ = s.allocateZ(sub_, SimTK::Vector(kSlots, 0.0));
+    // The held torque is read where it is applied (calcForce, the ledger), never cached:
+    // changing it invalidates Dynamics only.
+    held_ = s.allocateDiscreteVariable(sub_, Stage::Dynamics,
+                                       new SimTK::Value<Eigen::VectorXd>(Eigen::VectorXd::Zero(n)));
+    cache_ = s.allocateLazyCacheEntry(
+        sub_, Stage::Velocity,
+        new SimTK::Value<HostCache>(
+            HostCache(n, model_.footCount(), model_.matter().getNumBodies())));
+  }
+
+  void calcForce(const State& s, SimTK::Vector_<SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobility_forces) const override {
+    const HostCache& c = ensureCache(s);
+    const auto& joints = model_.joints();
+    for (int k = 0; k < model_.jointCount(); ++k)
+      mobility_forces[joints[k].u] += appliedTorque(s, c, k);
+  }
+
+  // τ_applied,k: the law's torque (continuous) or the held one (sampled), clamped to
+  // the joint's torque limit when limits are on.
+  double appliedTorque(const State& s, const HostCache& c, int k) const {
+    double tau = opts_.mode == Mode::continuous
+                     ? c.eval.tau[k]
+                     : SimTK::Value<Eigen::VectorXd>::downcast(s.getDiscreteVariable(sub_, held_)).get()[k];
+    if (opts_.torque_limits) {
+      const double lim = model_.joints()[k].torque_limit;
+      tau = std::clamp(tau, -lim, lim);
+    }
+    return tau;
+  }
+
+  // All powers at the State: the contact ones from the cache, the actuator power and
+  // Π = q̇ᵀτ_applied - (q̇ᵀτ_rest + σ) from the torque applied now.
+  Powers powers(const State& s, const HostCache& c) const {
+    Powers p = c.contact_powers;
+    p.P_act = 0;
+    for (int k = 0; k < model_.jointCount(); ++k) p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
+    p.P_pi = p.P_act - (c.m.qdot.dot(c.eval.tau_rest) + c.eval.sigma);
+    return p;
+  }
+
+  SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  // The ledger's integrands: zdot may be written once Velocity is realized.
+  void realizeDynamics(const State& s) const override {
+    const HostCache& c = ensureCache(s);
+    const control::Evaluation& e = c.eval;
+    const Powers p = powers(s, c);
+    SimTK::Vector& zdot = s.updZDot(sub_);
+    zdot[z0_ + kW_act] = p.P_act;
+    zdot[z0_ + kW_c] = p.P_c;
+    zdot[z0_ + kW_rel] = p.P_rel;
+    zdot[z0_ + kW_rot] = p.P_rot;
+    zdot[z0_ + kD_j] = e.D_rate;
+    zdot[z0_ + kPi] = p.P_pi;
+    zdot[z0_ + kA_f] = e.a_f;
+    zdot[z0_ + kA_j] = e.a_j;
+    zdot[z0_ + kA_c] = e.a_c;
+    zdot[z0_ + kU] = e.U_rate;
+    zdot[z0_ + kU_plus] = std::max(0.0, e.U_rate);
+    zdot[z0_ + kKappa] = e.kappa_dot;
+  }
+
+  const HostCache& ensureCache(const State& s) const {
+    if (s.isCacheValueRealized(sub_, cache_))
+      return SimTK::Value<HostCache>::downcast(s.getCacheEntry(sub_, cache_));
+    HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, cache_));
+    fill(s, c);
+    control::LawState ls;
+    ls.kappa = s.getZ(sub_)[z0_ + kKappa];
+    control::evaluate(opts_.law, c.m, ls, c.eval);
+    // Contact powers: P_c = Σ F_i·v_i, P_rel = Σ F_i·(v_i - v_c), P_rot = ω_b·Σ r_i × F_i.
+    const control::Measurement& m = c.m;
+    Powers& p = c.contact_powers;
+    p.P_rel = 0;
+    Vec3 moment(0);
+    Eigen::Vector3d F_total = Eigen::Vector3d::Zero();
+    for (int i = 0; i < m.footCount(); ++i) {
+      const Eigen::Vector3d F = m.foot_force.col(i);
+      p.P_rel += F.dot(m.foot_v_rel.col(i));
+      F_total += F;
+      const Eigen::Vector3d r = m.foot_p_rel.col(i);
+      const Eigen::Vector3d rxF = r.cross(F);
+      moment += Vec3(rxF.x(), rxF.y(), rxF.z());
+    }
+    p.P_c = p.P_rel + F_total.dot(m.v_c);
+    p.P_rot = m.u_b[0] * moment[0] + m.u_b[1] * moment[1] + m.u_b[2] * moment[2];
+    s.markCacheValueRealized(sub_, cache_);
+    return c;
+  }
+
+  // The measurement of SPEC.md section 2, exactly, with O(n) operators.
+  void fill(const State& s, HostCache& c) const { fillInto(s, c.m, c.F_bodies, c.gen, c.Ms); }
+
+  void fillInto(const State& s, control::Measurement& m, SimTK::Vector_<SpatialVec>& F_bodies,
+                SimTK::Vector& gen, SimTK::Vector& Ms) const {
+    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+    const auto& joints = model_.joints();
+    const int n = model_.jointCount();
+    const SimTK::Vector& u = s.getU();
+    m.t = s.getTime();
+    for (int k = 0; k < n; ++k) {
+      m.q[k] = s.getQ()[joints[k].q];
+      m.qdot[k] = u[joints[k].u];
+    }
+    if (opts_.reference)
+      opts_.reference->evaluate(m.t, m.q_des, m.qdot_des);
+    else
+      for (int k = 0; k < n; ++k) m.q_des[k] = model_.posture()[k], m.qdot_des[k] = 0;
+    m.mass = model_.totalMass();
+    m.g = model::kGravity;
+    const Vec3 p_c = matter.calcSystemMassCenterLocationInGround(s);
+    const Vec3 v_c = matter.calcSystemMassCenterVelocityInGround(s);
+    m.v_c = Eigen::Vector3d(v_c[0], v_c[1], v_c[2]);
+    const int b0 = model_.baseU();
+    for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
+
+    // G = g M s_z: gravity acts like a uniform upward acceleration g.
+    matter.multiplyByM(s, model_.s_z(), Ms);
+    for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * Ms[b0 + i];
+    for (int k = 0; k < n; ++k) m.G_j[k] = m.g * Ms[joints[k].u];
+
+    // Contacts: per foot point p_i, material velocity v_i, force F_i on the robot.
+    const SimTK::CompliantContactSubsystem& contact = model_.contact();
+    const auto& feet = model_.feet();
+    m.foot_force.setZero();
+    m.foot_in_contact.setZero();
+    const int nf = model_.footCount();
+    // foot_p_rel holds the absolute foot point p_i until p_c is subtracted below; with
+    // no contact it is the sphere's lowest point.
+    auto p_foot = [&](int i) {
+      return Vec3(m.foot_p_rel(0, i), m.foot_p_rel(1, i), m.foot_p_rel(2, i));
+    };
+    for (int i = 0; i < nf; ++i) {
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+      const Vec3 p = b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
+      m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    const SimTK::ContactTrackerSubsystem& tracker = model_.tracker();
+    const int nc = contact.getNumContactForces(s);
+    for (int k = 0; k < nc; ++k) {
+      const SimTK::ContactForce& cf = contact.getContactForce(s, k);
+      const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
+      // The force is reported on surface 2; the ground half-space is normally surface 1.
+      double sign = 1;
+      SimTK::MobilizedBodyIndex foot_body =
+          tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
+      if (foot_body == SimTK::GroundIndex) {
+        sign = -1;
+        foot_body = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+      }
+      int i = 0;
+      while (i < nf && feet[i].body != foot_body) ++i;
+      if (i == nf) continue;  // feet are the only moving contact surfaces
+      const Vec3 F = sign * cf.getForceOnSurface2()[1];
+      m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
+      m.foot_in_contact[i] = 1;
+      const Vec3& p = cf.getContactPoint();
+      m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+
+    // h = Σ J_iᵀ F_i: the contact forces as spatial forces at the body origins.
+    F_bodies.setToZero();
+    Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < nf; ++i) {
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+      const Vec3 p_i = p_foot(i);
+      const Vec3 v_i = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p_i));
+      const Vec3 F(m.foot_force(0, i), m.foot_force(1, i), m.foot_force(2, i));
+      F_bodies[feet[i].body] += SpatialVec((p_i - b.getBodyOriginLocation(s)) % F, F);
+      F_sum += m.foot_force.col(i);
+      const Vec3 r = p_i - p_c;
+      m.foot_p_rel.col(i) = Eigen::Vector3d(r[0], r[1], r[2]);
+      m.foot_v_rel.col(i) = Eigen::Vector3d(v_i[0] - v_c[0], v_i[1] - v_c[1], v_i[2] - v_c[2]);
+    }
+    m.f_g = -F_sum;
+
+    matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
+    for (int i = 0; i < 6; ++i) m.h_b[i] = gen[b0 + i];
+    for (int k = 0; k < n; ++k) m.h_j[k] = gen[joints[k].u];
+
+    // J_cᵀ f_g = -Σ (J_i - J_com)ᵀ F_i, joint columns: subtract ΣF spread over the
+    // bodies' mass centres in proportion to their mass (J_comᵀ ΣF), then apply Jᵀ.
+    const Vec3 Fs(F_sum.x(), F_sum.y(), F_sum.z());
+    for (SimTK::MobilizedBodyIndex bi(1); bi < matter.getNumBodies(); ++bi) {
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(bi);
+      const Vec3 Fb = (b.getBodyMass(s) / m.mass) * Fs;
+      const Vec3 r = b.findMassCenterLocationInGround(s) - b.getBodyOriginLocation(s);
+      F_bodies[bi] -= SpatialVec(r % Fb, Fb);
+    }
+    matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
+    for (int k = 0; k < n; ++k) m.JcT_fg[k] = -gen[joints[k].u];
+  }
+
+  void sample(State& s) const {
+    const HostCache& c = ensureCache(s);
+    Eigen::VectorXd tau = c.eval.tau;  // copy before the discrete variable's update
+    SimTK::Value<Eigen::VectorXd>::updDowncast(s.updDiscreteVariable(sub_, held_)) = tau;
+  }
+
+  void initialize(State& s) const {
+    SimTK::Vector& z = s.updZ(sub_);
+    for (int i = 0; i < kSlots; ++i) z[z0_ + i] = 0;
+    z[z0_ + kKappa] = 1.0;
+    model_.system().realize(s, Stage::Velocity);
+    if (opts_.mode == Mode::sampled) sample(s);
+  }
+
+  Ledger ledger(const State& s) const {
+    const SimTK::Vector& z = s.getZ(sub_);
+    Ledger l;
+    l.W_act = z[z0_ + kW_act];
+    l.W_c = z[z0_ + kW_c];
+    l.W_rel = z[z0_ + kW_rel];
+    l.W_rot = z[z0_ + kW_rot];
+    l.D_j = z[z0_ + kD_j];
+    l.Pi = z[z0_ + kPi];
+    l.A_f = z[z0_ + kA_f];
+    l.A_j = z[z0_ + kA_j];
+    l.A_c = z[z0_ + kA_c];
+    l.U = z[z0_ + kU];
+    l.U_plus = z[z0_ + kU_plus];
+    return l;
+  }
+  double kappa(const State& s) const { return s.getZ(sub_)[z0_ + kKappa]; }
+
+ private:
+  const model::WalkerModel& model_;
+  HostOptions opts_;
+  SimTK::SubsystemIndex sub_;
+  // State indices, written once in realizeTopology.
+  mutable SimTK::ZIndex z0_;
+  mutable SimTK::DiscreteVariableIndex held_;
+  mutable SimTK::CacheEntryIndex cache_;
+};
+
+namespace {
+
+// Sampled mode: the law is evaluated at t_k = k / rate and its torque held.
+class SampleHandler : public SimTK::PeriodicEventHandler {
+ public:
+  SampleHandler(const ControllerHost::Impl* impl, double interval)
+      : SimTK::PeriodicEventHandler(interval), impl_(impl) {}
+  void handleEvent(State& s, SimTK::Real, bool&) const override { impl_->sample(s); }
+
+ private:
+  const ControllerHost::Impl* impl_;
+};
+
+}  // namespace
+
+ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
+    : model_(model) {
+  if (model.finalized())
+    throw std::logic_error("ControllerHost: the model's topology is already realized");
+  const int n = model.jointCount();
+  control::validate(options.law, n);
+  if (options.reference && options.reference->jointCount() != n)
+    throw std::invalid_argument("reference: " + std::to_string(options.reference->jointCount()) +
+                                " joints, the model has " + std::to_string(n));
+  if (options.mode == Mode::continuous && control::hasDeadBand(options.law.pss.form) &&
+      control::lawInfo(options.law.id).has_pss)
+    throw std::invalid_argument(
+        std::string("pss form '") + control::toString(options.law.pss.form) +
+        "' in continuous mode: its dead band switches the torque discontinuously and "
+        "stalls every integrator (SPEC.md section 3); use --pss regularized, or --mode sampled");
+  if (options.mode == Mode::sampled && !(options.rate_hz > 0 && std::isfinite(options.rate_hz)))
+    throw std::invalid_argument("rate " + std::to_string(options.rate_hz) +
+                                " Hz: expected a finite control rate > 0");
+  const bool sampled = options.mode == Mode::sampled;
+  const double interval = 1.0 / options.rate_hz;
+  impl_ = new Impl(model, std::move(options), model.forces().getMySubsystemIndex());
+  SimTK::Force::Custom(model.forces(), impl_);  // the force subsystem owns impl_
+  if (sampled) model.system().addEventHandler(new SampleHandler(impl_, interval));
+}
+
+ControllerHost::~ControllerHost() = default;
+
+const HostOptions& ControllerHost::options() const { return impl_->options(); }
+const model::WalkerModel& ControllerHost::model() const { return model_; }
+void ControllerHost::initialize(State& s) const { impl_->initialize(s); }
+const control::Measurement& ControllerHost::measurement(const State& s) const {
+  return impl_->ensureCache(s).m;
+}
+const control::Evaluation& ControllerHost::evaluation(const State& s) const {
+  return impl_->ensureCache(s).eval;
+}
+Eigen::VectorXd ControllerHost::appliedTorque(const State& s) const {
+  Eigen::VectorXd tau(model_.jointCount());
+  const auto& c = impl_->ensureCache(s);
+  for (int k = 0; k < model_.jointCount(); ++k) tau[k] = impl_->appliedTorque(s, c, k);
+  return tau;
+}
+Powers ControllerHost::powers(const State& s) const {
+  return impl_->powers(s, impl_->ensureCache(s));
+}
+Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
+double ControllerHost::kappa(const State& s) const { return impl_->kappa(s); }
+void ControllerHost::sample(State& s) const { impl_->sample(s); }
+
+void ControllerHost::fillMeasurement(const State& s, control::Measurement& m) const {
+  SimTK::Vector_<SpatialVec> F(model_.matter().getNumBodies());
+  SimTK::Vector gen(model_.nu()), Ms(model_.nu());
+  impl_->fillInto(s, m, F, gen, Ms);
+}
+
+}  // namespace walker::host

@@ -1,0 +1,112 @@
+// The Simbody host of a control law: a Force::Custom that fills the Measurement from
+// the State (SPEC.md section 2), calls the pure law, applies the joint torques and
+// integrates the energy ledger (SPEC.md section 5) in the State.
+//
+// Measurement, exactly and with O(n) operators (no calcM, no dense Jacobian):
+//  - G = g M s_z with one multiplyByM;
+//  - h = Σ J_iᵀ F_i with one multiplyBySystemJacobianTranspose of the contact forces
+//    applied at the contact points;
+//  - J_cᵀ f_g = -Σ J_ciᵀ F_i, J_ci = ∂(p_i - p_c)/∂q_j at fixed base: one more
+//    Jacobian-transpose product of the contact forces at the contact points minus the
+//    total force distributed over the bodies' mass centres by mass (that is J_comᵀ ΣF);
+//  - m, v_c from Simbody; contact forces from the CompliantContactSubsystem.
+//
+// Modes (SPEC.md section 5):
+//  - continuous: the law's torque is applied at every integrator stage;
+//  - sampled: the torque is evaluated at the sample instants t_k = k / rate and held
+//    (zero-order hold) in a discrete State variable updated by a periodic event
+//    handler.  The ledger still evaluates τ_rest and σ at every stage, so Π carries
+//    the whole cost of holding.
+//
+// Everything that changes lives in the State: the ledger integrals and κ (law 36) are
+// z variables, the held torque a discrete variable (invalidating Dynamics), the
+// measurement and evaluation a lazily realized cache entry (depending on Velocity).  One System serves many States; the only mutable
+// members are the State indices, written once in realizeTopology.
+#pragma once
+
+#include <Simbody.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "controller/laws.hpp"
+#include "controller/measurement.hpp"
+#include "controller/reference.hpp"
+#include "model/walker_model.hpp"
+
+namespace walker::host {
+
+enum class Mode { continuous, sampled };
+const char* toString(Mode m);
+Mode parseMode(const std::string& s);
+
+struct HostOptions {
+  control::LawParams law;
+  std::shared_ptr<const control::Reference> reference;  ///< null: the posture
+  Mode mode = Mode::continuous;
+  double rate_hz = 4000;          ///< sampled mode's control rate [Hz]
+  bool torque_limits = false;     ///< clamp τ_applied to each joint's torque limit
+};
+
+/// The energy ledger: integrals carried in the State (SPEC.md section 5).
+struct Ledger {
+  double W_act = 0;   ///< ∫ q̇_jᵀτ_applied
+  double W_c = 0;     ///< ∫ Σ F_i·v_i (+ contact moments · ω)
+  double W_rel = 0;   ///< ∫ Σ F_i·(v_i - v_c)
+  double W_rot = 0;   ///< ∫ ω_b · Σ (p_i - p_c) × F_i
+  double D_j = 0;     ///< ∫ q̇ᵀK_D q̇
+  double Pi = 0;      ///< ∫ q̇ᵀτ_applied - (q̇ᵀτ_rest + σ)
+  double A_f = 0, A_j = 0, A_c = 0;  ///< ∫ a_f, a_j, a_c
+  double U = 0;       ///< ∫ ½κ̇ eᵀK_P,nom e - p_s
+  double U_plus = 0;  ///< ∫ max(0, ½κ̇ eᵀK_P,nom e - p_s)
+  static constexpr int kSize = 11;
+};
+
+/// Instantaneous powers at a State [W].
+struct Powers {
+  double P_act = 0, P_c = 0, P_rel = 0, P_rot = 0, P_pi = 0;
+};
+
+class ControllerHost {
+ public:
+  /// Adds the host Force to the model's force subsystem (and, in sampled mode, the
+  /// sampling event handler to its System).  Must be called before model.finalize().
+  /// Throws std::invalid_argument for impossible options (sizes, a dead-band PSS in
+  /// continuous mode, a non-positive rate).
+  ControllerHost(model::WalkerModel& model, HostOptions options);
+  ~ControllerHost();
+  ControllerHost(const ControllerHost&) = delete;
+  ControllerHost& operator=(const ControllerHost&) = delete;
+
+  const HostOptions& options() const;
+  const model::WalkerModel& model() const;
+
+  /// Resets the ledger to zero, κ to 1 and (sampled) the held torque to the law's value
+  /// at the State's time.  Call on the initial State (topology realized).
+  void initialize(SimTK::State& s) const;
+
+  /// The measurement, the law's evaluation, and the applied torque at the State
+  /// (realized to Velocity at least; computed lazily and cached in the State).
+  const control::Measurement& measurement(const SimTK::State& s) const;
+  const control::Evaluation& evaluation(const SimTK::State& s) const;
+  Eigen::VectorXd appliedTorque(const SimTK::State& s) const;
+  Powers powers(const SimTK::State& s) const;
+  Ledger ledger(const SimTK::State& s) const;
+  double kappa(const SimTK::State& s) const;
+
+  /// Fills a measurement exactly from a State realized to Velocity (q_d, q̇_d from the
+  /// reference).  Also used by tests and benchmarks.
+  void fillMeasurement(const SimTK::State& s, control::Measurement& m) const;
+
+  /// Sampled mode: evaluates the law now and stores the torque to hold.
+  void sample(SimTK::State& s) const;
+
+  class Impl;
+
+ private:
+  model::WalkerModel& model_;
+  Impl* impl_;  // owned by the Force::Custom in the System
+};
+
+}  // namespace walker::host

@@ -1,0 +1,178 @@
+// Morphology of a reconfigurable legged walker, as data.
+//
+// A morphology describes a three-segment trunk (rear, middle, front joined by two
+// trunk joints), any number (>= 2) of three-joint legs (hip yaw, hip pitch, knee),
+// sphere feet, a standing posture, the foot-ground contact material and the ground.
+// It is loaded from JSON (schema_version 1), validated completely (every problem is
+// reported with its JSON path, the value found and what was expected), and turned
+// into a Simbody System by model/walker_model.hpp.  This header has no Simbody
+// dependency.
+//
+// Frames and conventions (SPEC.md section 1):
+//  - Every body frame has x forward, y left, z up when the walker stands with all
+//    joint angles zero and the trunk level.  Quantities are in SI units.
+//  - The middle trunk segment is the floating base.  The rear and front segments hang
+//    off it through the trunk joints: a trunk joint is located at `parent_point` in the
+//    middle segment frame and at `child_point` in the child segment frame; at q = 0 the
+//    child frame has the middle frame's orientation.
+//  - A leg is mounted on a trunk segment at `mount.position`, its mount frame rotated
+//    by `mount.yaw` about the segment's z axis.  At zero joint angles the leg's links
+//    all lie along the mount frame's +x axis (outward).  Link frames have their origin
+//    at the link's proximal joint and the mount frame's orientation at q = 0; the
+//    coxa ends at the hip-pitch joint, the femur at the knee and the tibia at the foot
+//    sphere's centre.
+//  - Joint axes are unit vectors (normalised on load) in the parent link frame; a
+//    positive angle rotates the child about the axis by the right-hand rule.  With
+//    the default pitch axis +y, a positive hip pitch or knee angle moves the distal
+//    link downward.
+//  - Joint numbering (the paper's): legs in file order, three joints each (hip yaw,
+//    hip pitch, knee), then the two trunk joints (rear, front).  Leg joint names are
+//    `<leg>_hip_yaw`, `<leg>_hip_pitch`, `<leg>_knee`.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace walker::model {
+
+using Vec3 = std::array<double, 3>;
+
+/// Inertia about the body's centre of mass, in the body frame [kg m^2].
+struct Inertia {
+  double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
+};
+
+/// A revolute joint's axis, limits and actuator limits.
+struct JointSpec {
+  std::string name;          ///< unique over the whole morphology
+  Vec3 axis{0, 0, 1};        ///< unit axis in the parent frame
+  double lower = 0;          ///< lower angle limit [rad]
+  double upper = 0;          ///< upper angle limit [rad]
+  double torque_limit = 0;   ///< actuator stall torque [N m], > 0
+  double speed_limit = 0;    ///< actuator no-load speed [rad/s], > 0
+};
+
+/// A rigid body with box-like size (used for display and URDF geometry).
+struct BodySpec {
+  double mass = 0;           ///< [kg], > 0
+  Vec3 com{0, 0, 0};         ///< centre of mass in the body frame [m]
+  Inertia inertia;           ///< about the centre of mass [kg m^2]
+};
+
+struct TrunkSegment {
+  std::string name;          ///< "rear", "middle" or "front"
+  Vec3 size{0, 0, 0};        ///< box extents along x, y, z [m], > 0
+  BodySpec body;
+};
+
+struct TrunkJoint {
+  JointSpec joint;
+  std::string child;         ///< "rear" or "front"
+  Vec3 parent_point{0, 0, 0};///< joint location in the middle segment frame [m]
+  Vec3 child_point{0, 0, 0}; ///< joint location in the child segment frame [m]
+};
+
+struct Link {
+  double length = 0;         ///< proximal joint to distal joint (or foot centre) [m], > 0
+  double radius = 0;         ///< display / URDF cylinder radius [m], > 0
+  BodySpec body;
+};
+
+struct Leg {
+  std::string name;          ///< e.g. "RR"; joint names are derived from it
+  std::string segment;       ///< trunk segment it is mounted on
+  Vec3 mount_position{0, 0, 0};  ///< in the segment frame [m]
+  double mount_yaw = 0;      ///< rotation of the mount frame about segment z [rad]
+  std::array<JointSpec, 3> joints;  ///< hip_yaw, hip_pitch, knee
+  std::array<Link, 3> links;        ///< coxa, femur, tibia
+};
+
+/// Foot-ground contact: Hertz stiffness with Hunt-Crossley dissipation and Stribeck
+/// friction, as Simbody's CompliantContactSubsystem models it.  These are the
+/// effective parameters of the foot/ground pair (the builder gives both surfaces
+/// materials whose combination equals them).
+struct Contact {
+  double stiffness = 0;            ///< effective Hertz modulus E* [Pa], > 0
+  double dissipation = 0;          ///< Hunt-Crossley c [s/m], >= 0
+  double static_friction = 0;      ///< >= dynamic_friction >= 0
+  double dynamic_friction = 0;
+  double viscous_friction = 0;     ///< [s/m], >= 0
+  double transition_velocity = 0;  ///< Stribeck transition velocity [m/s], > 0
+};
+
+struct Ground {
+  double height = 0;               ///< z of the ground plane [m]
+};
+
+struct Morphology {
+  int schema_version = 1;
+  std::string name;
+  std::string description;
+  std::array<TrunkSegment, 3> segments;   ///< rear, middle, front (in that order)
+  std::array<TrunkJoint, 2> trunk_joints; ///< rear (joint n-1), front (joint n)
+  std::vector<Leg> legs;                  ///< paper order: RR, FR, FL, RL for four legs
+  double foot_radius = 0;                 ///< [m], > 0
+  std::vector<double> posture;            ///< standing angles, paper order [rad]
+  Contact contact;
+  Ground ground;
+
+  /// Number of actuated joints: 3 per leg plus the two trunk joints.
+  int jointCount() const { return static_cast<int>(3 * legs.size() + 2); }
+  /// The joint specifications in paper order.
+  std::vector<const JointSpec*> joints() const;
+  /// Joint names in paper order.
+  std::vector<std::string> jointNames() const;
+  /// Sum of every body's mass [kg].
+  double totalMass() const;
+  /// Index of a joint by name, or -1.
+  int jointIndex(const std::string& name) const;
+};
+
+/// One problem found while loading a morphology.
+struct MorphologyIssue {
+  std::string path;      ///< JSON pointer-like path, e.g. "/legs/2/femur/mass"
+  std::string value;     ///< the value found, as JSON text ("<missing>" if absent)
+  std::string expected;  ///< what was expected
+  std::string str() const;
+};
+
+/// Thrown when a morphology is invalid; carries every problem found.
+class MorphologyError : public std::runtime_error {
+ public:
+  MorphologyError(std::string source, std::vector<MorphologyIssue> issues);
+  const std::vector<MorphologyIssue>& issues() const { return issues_; }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<MorphologyIssue> issues_;
+};
+
+/// Parse and validate morphology JSON text.  `source` names it in messages.
+/// Throws MorphologyError listing every problem (JSON syntax errors included).
+Morphology parseMorphology(const std::string& json_text, const std::string& source = "<text>");
+
+/// Load a morphology from a file path.  Throws MorphologyError (unreadable file too).
+Morphology loadMorphologyFile(const std::string& path);
+
+/// Check a Morphology built in code with the same rules as the loader; returns the
+/// problems (empty when valid).
+std::vector<MorphologyIssue> validateMorphology(const Morphology& m);
+
+/// Serialise to JSON text (schema_version 1, pretty-printed).  parseMorphology of the
+/// result gives back an identical Morphology.
+std::string toJson(const Morphology& m);
+
+/// Names of the compiled-in presets ("mammal", "arachnid").
+std::vector<std::string> presetNames();
+/// A compiled-in preset; throws std::invalid_argument for an unknown name, naming it
+/// and the known presets.
+Morphology preset(const std::string& name);
+/// The preset's JSON text as shipped in model/presets/<name>.json.
+std::string presetJson(const std::string& name);
+/// A preset name or a file path: presets first, then files.
+Morphology loadMorphology(const std::string& preset_or_path);
+
+}  // namespace walker::model

@@ -1,0 +1,122 @@
+// The Simbody model of a walker, built from its Morphology.
+//
+// Bodies: the middle trunk segment on a Free mobilizer from Ground (u_b = [ω; v] in G),
+// the rear and front segments on Pin trunk joints, every leg a chain of three Pin
+// joints (hip yaw, hip pitch, knee).  Each tibia carries a sphere foot that touches a
+// ground half-space through a CompliantContactSubsystem (Hertz stiffness with
+// Hunt-Crossley dissipation and Stribeck friction; not HuntCrossleyForce, which drops
+// contacts: SIMBODY-NOTES.md), with the dissipated energy tracked in the State.
+// Gravity is g = 9.81 m/s^2 along -z.
+//
+// One WalkerModel owns one MultibodySystem.  A System is not thread safe: build one per
+// thread (the constructor is cheap and shares nothing global).  Forces (a controller
+// host) may be added through forces() before finalize(); after finalize() the topology
+// is realized and the index accessors are valid.
+#pragma once
+
+#include <Simbody.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/morphology.hpp"
+
+namespace walker::model {
+
+constexpr double kGravity = 9.81;
+
+/// An actuated joint, in the paper's numbering.
+struct JointInfo {
+  std::string name;
+  SimTK::MobilizedBodyIndex body;  ///< the Pin mobilizer's body
+  SimTK::UIndex u;                 ///< its generalized speed (valid after finalize)
+  SimTK::QIndex q;                 ///< its generalized coordinate (valid after finalize)
+  double lower, upper, torque_limit, speed_limit;
+};
+
+/// A sphere foot: the tibia body and the sphere centre on it.
+struct FootInfo {
+  std::string leg;
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 centre_B;            ///< sphere centre in the tibia frame [m]
+  double radius;
+};
+
+class WalkerModel {
+ public:
+  /// Builds the System.  Throws MorphologyError if `m` is invalid.
+  explicit WalkerModel(const Morphology& m);
+  WalkerModel(const WalkerModel&) = delete;
+  WalkerModel& operator=(const WalkerModel&) = delete;
+
+  const Morphology& morphology() const { return morph_; }
+
+  SimTK::MultibodySystem& system() { return system_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  SimTK::GeneralForceSubsystem& forces() { return forces_; }
+  const SimTK::CompliantContactSubsystem& contact() const { return *contact_; }
+  const SimTK::ContactTrackerSubsystem& tracker() const { return *tracker_; }
+  const SimTK::MobilizedBody::Free& base() const { return base_; }
+
+  /// Realizes the topology (once) and resolves indices; returns the default State.
+  const SimTK::State& finalize();
+  bool finalized() const { return finalized_; }
+
+  int jointCount() const { return static_cast<int>(joints_.size()); }
+  const std::vector<JointInfo>& joints() const { return joints_; }
+  const std::vector<FootInfo>& feet() const { return feet_; }
+  int footCount() const { return static_cast<int>(feet_.size()); }
+  double totalMass() const { return mass_; }
+  /// Index of the base's first u (ω_x); u_b occupies [baseU, baseU + 6).
+  int baseU() const { return base_u_; }
+  /// s_z: the generalized speed that translates the whole robot up at 1 m/s (size nu).
+  const SimTK::Vector& s_z() const { return s_z_; }
+  int nu() const { return nu_; }
+  /// The standing posture, paper order.
+  const std::vector<double>& posture() const { return morph_.posture; }
+
+  /// Sets joint angles (paper order) and zero speeds, places the base with the given
+  /// roll/pitch/yaw (R = Rz Ry Rx) at horizontal position (x, y), and lifts it so that
+  /// the lowest foot sphere touches the ground (minus `penetration`, plus `clearance`).
+  void setPose(SimTK::State& s, const std::vector<double>& q_joints, double roll = 0,
+               double pitch = 0, double yaw = 0, double clearance = 0,
+               double penetration = 0) const;
+  /// The standing State: posture, level trunk, feet pressed into the ground by the
+  /// static Hertz penetration of m g shared equally by the feet.
+  SimTK::State standingState() const;
+  /// Static penetration of one foot carrying m g / (number of feet) [m].
+  double staticPenetration() const;
+
+  // Read-outs used by controllers, checks and output.
+  double jointAngle(const SimTK::State& s, int k) const { return s.getQ()[joints_[k].q]; }
+  double jointRate(const SimTK::State& s, int k) const { return s.getU()[joints_[k].u]; }
+  /// Gravity potential m g z_c (zero at the ground plane's height) [J].
+  double gravityPotential(const SimTK::State& s) const;
+  /// Potential energy stored in the contacts (Hertz) [J].
+  double contactPotential(const SimTK::State& s) const;
+  /// Dissipated contact energy tracked by the contact subsystem [J].
+  double contactDissipated(const SimTK::State& s) const;
+
+ private:
+  Morphology morph_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  SimTK::Force::Gravity gravity_;
+  std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;
+  std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;
+  SimTK::MobilizedBody::Free base_;
+  std::vector<JointInfo> joints_;
+  std::vector<FootInfo> feet_;
+  std::vector<SimTK::MobilizedBodyIndex> segment_bodies_;  // rear, middle, front
+  double mass_ = 0;
+  int base_u_ = -1;
+  int nu_ = 0;
+  SimTK::Vector s_z_;
+  bool finalized_ = false;
+  SimTK::State default_state_;
+};
+
+}  // namespace walker::model

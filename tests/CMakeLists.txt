@@ -1,0 +1,24 @@
+# One Boost.Test executable per source file it tests, run by CTest.
+function(walker_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
+  target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
+    WALKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALKER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_test(NAME ${name} COMMAND ${name} --log_level=warning)
+endfunction()
+
+# model/
+walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
+find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back
+walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
+
+# Simbody model, host and simulation (share the Simbody precompiled header)
+walker_test(test_walker_model LIBS walker_verification)
+target_precompile_headers(test_walker_model REUSE_FROM walker_model)
+
+# controller/
+walker_test(test_pss LIBS walker_controller)
+walker_test(test_laws LIBS walker_controller)
+walker_test(test_host LIBS walker_verification)
+target_precompile_headers(test_host REUSE_FROM walker_model)

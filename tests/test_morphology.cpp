@@ -1,0 +1,747 @@
+// Tests of model/morphology: the presets, every validation rule and its message, the
+// JSON round trip and file loading.  Expected values are written out by hand or
+// computed here independently (forward kinematics, box / cylinder inertias).
+#define BOOST_TEST_MODULE morphology
+#include <boost/test/unit_test.hpp>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "model/morphology.hpp"
+
+using namespace walker::model;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+const std::vector<std::string> kPresets{"mammal", "arachnid"};
+
+const std::vector<std::string> kPaperJointNames{
+    "RR_hip_yaw",   "RR_hip_pitch", "RR_knee",      "FR_hip_yaw", "FR_hip_pitch",
+    "FR_knee",      "FL_hip_yaw",   "FL_hip_pitch", "FL_knee",    "RL_hip_yaw",
+    "RL_hip_pitch", "RL_knee",      "trunk_rear",   "trunk_front"};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  BOOST_REQUIRE_MESSAGE(in, "cannot open " << path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string shippedPresetPath(const std::string& name) {
+  return std::string(WALKER_SOURCE_DIR) + "/model/presets/" + name + ".json";
+}
+
+// ---- bitwise comparison of two morphologies, field by field --------------------
+
+bool sameBits(double a, double b) {
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+#define CHECK_BITS(a, b) BOOST_TEST(sameBits(a, b), #a " = " << (a) << " vs " << (b))
+
+void checkSame(const Vec3& a, const Vec3& b) {
+  for (int i = 0; i < 3; ++i) CHECK_BITS(a[i], b[i]);
+}
+void checkSame(const BodySpec& a, const BodySpec& b) {
+  CHECK_BITS(a.mass, b.mass);
+  checkSame(a.com, b.com);
+  CHECK_BITS(a.inertia.ixx, b.inertia.ixx);
+  CHECK_BITS(a.inertia.iyy, b.inertia.iyy);
+  CHECK_BITS(a.inertia.izz, b.inertia.izz);
+  CHECK_BITS(a.inertia.ixy, b.inertia.ixy);
+  CHECK_BITS(a.inertia.ixz, b.inertia.ixz);
+  CHECK_BITS(a.inertia.iyz, b.inertia.iyz);
+}
+void checkSame(const JointSpec& a, const JointSpec& b) {
+  BOOST_TEST(a.name == b.name);
+  checkSame(a.axis, b.axis);
+  CHECK_BITS(a.lower, b.lower);
+  CHECK_BITS(a.upper, b.upper);
+  CHECK_BITS(a.torque_limit, b.torque_limit);
+  CHECK_BITS(a.speed_limit, b.speed_limit);
+}
+
+/// Everything but name, description and posture.
+void checkSameBody(const Morphology& a, const Morphology& b) {
+  BOOST_TEST(a.schema_version == b.schema_version);
+  for (int s = 0; s < 3; ++s) {
+    BOOST_TEST_CONTEXT("segment " << s) {
+      BOOST_TEST(a.segments[s].name == b.segments[s].name);
+      checkSame(a.segments[s].size, b.segments[s].size);
+      checkSame(a.segments[s].body, b.segments[s].body);
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    BOOST_TEST_CONTEXT("trunk joint " << k) {
+      checkSame(a.trunk_joints[k].joint, b.trunk_joints[k].joint);
+      BOOST_TEST(a.trunk_joints[k].child == b.trunk_joints[k].child);
+      checkSame(a.trunk_joints[k].parent_point, b.trunk_joints[k].parent_point);
+      checkSame(a.trunk_joints[k].child_point, b.trunk_joints[k].child_point);
+    }
+  }
+  BOOST_REQUIRE_EQUAL(a.legs.size(), b.legs.size());
+  for (std::size_t i = 0; i < a.legs.size(); ++i) {
+    BOOST_TEST_CONTEXT("leg " << i) {
+      const Leg &x = a.legs[i], &y = b.legs[i];
+      BOOST_TEST(x.name == y.name);
+      BOOST_TEST(x.segment == y.segment);
+      checkSame(x.mount_position, y.mount_position);
+      CHECK_BITS(x.mount_yaw, y.mount_yaw);
+      for (int k = 0; k < 3; ++k) {
+        checkSame(x.joints[k], y.joints[k]);
+        CHECK_BITS(x.links[k].length, y.links[k].length);
+        CHECK_BITS(x.links[k].radius, y.links[k].radius);
+        checkSame(x.links[k].body, y.links[k].body);
+      }
+    }
+  }
+  CHECK_BITS(a.foot_radius, b.foot_radius);
+  CHECK_BITS(a.contact.stiffness, b.contact.stiffness);
+  CHECK_BITS(a.contact.dissipation, b.contact.dissipation);
+  CHECK_BITS(a.contact.static_friction, b.contact.static_friction);
+  CHECK_BITS(a.contact.dynamic_friction, b.contact.dynamic_friction);
+  CHECK_BITS(a.contact.viscous_friction, b.contact.viscous_friction);
+  CHECK_BITS(a.contact.transition_velocity, b.contact.transition_velocity);
+  CHECK_BITS(a.ground.height, b.ground.height);
+}
+
+void checkSame(const Morphology& a, const Morphology& b) {
+  BOOST_TEST(a.name == b.name);
+  BOOST_TEST(a.description == b.description);
+  checkSameBody(a, b);
+  BOOST_REQUIRE_EQUAL(a.posture.size(), b.posture.size());
+  for (std::size_t i = 0; i < a.posture.size(); ++i) CHECK_BITS(a.posture[i], b.posture[i]);
+}
+
+// ---- malformed variants of a preset ---------------------------------------------
+
+Json presetDocument(const std::string& name = "arachnid") { return Json::parse(presetJson(name)); }
+
+/// The issues parseMorphology reports for `text` (fails the test if it parses).
+std::vector<MorphologyIssue> issuesOf(const std::string& text, std::string* what = nullptr) {
+  try {
+    parseMorphology(text, "test.json");
+  } catch (const MorphologyError& e) {
+    BOOST_TEST(e.source() == "test.json");
+    if (what) *what = e.what();
+    return e.issues();
+  }
+  BOOST_FAIL("parseMorphology accepted the malformed document");
+  return {};
+}
+
+/// Applies `edit` to the arachnid preset and returns the problems reported.
+std::vector<MorphologyIssue> issuesAfter(const std::function<void(Json&)>& edit,
+                                         std::string* what = nullptr) {
+  Json j = presetDocument();
+  edit(j);
+  return issuesOf(j.dump(2), what);
+}
+
+std::string describe(const std::vector<MorphologyIssue>& issues) {
+  std::string s;
+  for (const auto& i : issues) s += "\n  " + i.str();
+  return s;
+}
+
+/// One malformed document and the single problem it must produce.
+struct Case {
+  const char* what;
+  std::function<void(Json&)> edit;
+  std::string path, value, expected;
+};
+
+/// Stands for a number a double cannot hold: replaced by 1e999 in the text.
+constexpr double kMarker = 123456.25;
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------
+// Presets
+
+BOOST_AUTO_TEST_CASE(preset_names) {
+  BOOST_TEST(presetNames() == kPresets, boost::test_tools::per_element());
+}
+
+BOOST_AUTO_TEST_CASE(presets_mass_joints_order_posture) {
+  for (const std::string& name : kPresets) {
+    BOOST_TEST_CONTEXT("preset " << name) {
+      const Morphology m = preset(name);
+      BOOST_TEST(m.name == name);
+      BOOST_TEST(m.description.find("not known") != std::string::npos);
+      BOOST_TEST(std::abs(m.totalMass() - 1.2) < 1e-12);
+      // The same sum written out: 3 segments + 3 links per leg.
+      double mass = m.segments[0].body.mass + m.segments[1].body.mass + m.segments[2].body.mass;
+      for (const Leg& leg : m.legs)
+        mass += leg.links[0].body.mass + leg.links[1].body.mass + leg.links[2].body.mass;
+      BOOST_TEST(std::abs(mass - 1.2) < 1e-12);
+
+      BOOST_TEST(m.jointCount() == 14);
+      BOOST_TEST(m.joints().size() == 14u);
+      BOOST_TEST(m.jointNames() == kPaperJointNames, boost::test_tools::per_element());
+      BOOST_TEST(m.jointIndex("RR_hip_yaw") == 0);
+      BOOST_TEST(m.jointIndex("FL_knee") == 8);
+      BOOST_TEST(m.jointIndex("trunk_front") == 13);
+      BOOST_TEST(m.jointIndex("nope") == -1);
+
+      BOOST_REQUIRE_EQUAL(m.legs.size(), 4u);
+      const char* legNames[] = {"RR", "FR", "FL", "RL"};
+      const char* segments[] = {"rear", "front", "front", "rear"};
+      for (int i = 0; i < 4; ++i) {
+        BOOST_TEST(m.legs[i].name == legNames[i]);
+        BOOST_TEST(m.legs[i].segment == segments[i]);
+      }
+      BOOST_TEST(m.trunk_joints[0].child == "rear");
+      BOOST_TEST(m.trunk_joints[1].child == "front");
+
+      BOOST_REQUIRE_EQUAL(m.posture.size(), 14u);
+      const auto joints = m.joints();
+      for (int i = 0; i < 14; ++i) {
+        BOOST_TEST_CONTEXT("joint " << joints[i]->name) {
+          BOOST_TEST(joints[i]->lower <= m.posture[i]);
+          BOOST_TEST(m.posture[i] <= joints[i]->upper);
+          BOOST_TEST(joints[i]->torque_limit == 1.5);
+        }
+      }
+      BOOST_TEST(validateMorphology(m).empty(), describe(validateMorphology(m)));
+    }
+  }
+}
+
+// Both presets are one robot in two postures, so a run can reconfigure between them.
+BOOST_AUTO_TEST_CASE(presets_differ_only_in_posture) {
+  const Morphology mammal = preset("mammal"), arachnid = preset("arachnid");
+  checkSameBody(mammal, arachnid);
+  const auto joints = mammal.joints();
+  for (int i = 0; i < 14; ++i) {
+    BOOST_TEST(joints[i]->lower <= arachnid.posture[i]);
+    BOOST_TEST(arachnid.posture[i] <= joints[i]->upper);
+  }
+}
+
+// The inertias are those of solid boxes (segments) and cylinders along x (links),
+// about the centre of mass, to the 10 significant digits the files carry.
+BOOST_AUTO_TEST_CASE(preset_inertias_are_boxes_and_cylinders) {
+  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(b); };
+  for (const std::string& name : kPresets) {
+    const Morphology m = preset(name);
+    for (const TrunkSegment& s : m.segments) {
+      const double k = s.body.mass / 12, x = s.size[0], y = s.size[1], z = s.size[2];
+      const Inertia& i = s.body.inertia;
+      BOOST_TEST(close(i.ixx, k * (y * y + z * z)));
+      BOOST_TEST(close(i.iyy, k * (x * x + z * z)));
+      BOOST_TEST(close(i.izz, k * (x * x + y * y)));
+      BOOST_TEST((i.ixy == 0 && i.ixz == 0 && i.iyz == 0));
+      BOOST_TEST(s.body.com == (Vec3{0, 0, 0}));
+    }
+    for (const Leg& leg : m.legs)
+      for (const Link& l : leg.links) {
+        const double mass = l.body.mass, r = l.radius, len = l.length;
+        const Inertia& i = l.body.inertia;
+        BOOST_TEST(close(i.ixx, mass * r * r / 2));
+        BOOST_TEST(close(i.iyy, mass * (3 * r * r + len * len) / 12));
+        BOOST_TEST(close(i.izz, mass * (3 * r * r + len * len) / 12));
+        BOOST_TEST(l.body.com == (Vec3{len / 2, 0, 0}));
+      }
+  }
+}
+
+// Forward kinematics written here from the frame conventions of morphology.hpp: in
+// both standing postures the four feet are level, below the trunk, and the trunk
+// clears the ground.
+BOOST_AUTO_TEST_CASE(preset_postures_stand) {
+  using Eigen::AngleAxisd;
+  using Eigen::Matrix3d;
+  using Eigen::Vector3d;
+  auto v = [](const Vec3& a) { return Vector3d(a[0], a[1], a[2]); };
+  for (const std::string& name : kPresets) {
+    BOOST_TEST_CONTEXT("preset " << name) {
+      const Morphology m = preset(name);
+      // Segment frame origins in the middle frame, trunk joints at their posture angles.
+      std::map<std::string, Eigen::Isometry3d> segment;
+      segment["middle"] = Eigen::Isometry3d::Identity();
+      for (int k = 0; k < 2; ++k) {
+        const TrunkJoint& tj = m.trunk_joints[k];
+        const double q = m.posture[m.jointIndex(tj.joint.name)];
+        Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+        x.translate(v(tj.parent_point))
+            .rotate(AngleAxisd(q, v(tj.joint.axis)))
+            .translate(-v(tj.child_point));
+        segment[tj.child] = x;
+      }
+      std::vector<Vector3d> feet, hips;
+      for (const Leg& leg : m.legs) {
+        Eigen::Isometry3d x = segment.at(leg.segment);
+        x.translate(v(leg.mount_position)).rotate(AngleAxisd(leg.mount_yaw, Vector3d::UnitZ()));
+        hips.push_back(x.translation());
+        for (int k = 0; k < 3; ++k) {
+          const double q = m.posture[m.jointIndex(leg.joints[k].name)];
+          x.rotate(AngleAxisd(q, v(leg.joints[k].axis)))
+              .translate(Vector3d(leg.links[k].length, 0, 0));
+        }
+        feet.push_back(x.translation());
+      }
+      const double footZ = feet[0].z();
+      for (const Vector3d& f : feet) BOOST_TEST(std::abs(f.z() - footZ) < 1e-12);
+      BOOST_TEST(footZ < -0.05);  // well below the trunk centre
+      // The ground touches the foot spheres; every segment's bottom is 3 cm above it.
+      const double groundZ = footZ - m.foot_radius;
+      for (int s = 0; s < 3; ++s) {
+        const double bottom =
+            segment.at(m.segments[s].name).translation().z() - m.segments[s].size[2] / 2;
+        BOOST_TEST(bottom - groundZ >= 0.03);
+      }
+      // Lateral reach of each foot beyond its hip.
+      for (std::size_t i = 0; i < feet.size(); ++i) {
+        const double reach = std::abs(feet[i].y()) - std::abs(hips[i].y());
+        if (name == "mammal")
+          BOOST_TEST(reach < 0.06);  // under the body
+        else
+          BOOST_TEST(reach > 0.09);  // sprawled
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------
+// Validation: one problem at a time, each with its path, value and message
+
+BOOST_AUTO_TEST_CASE(each_problem_reported_with_path_value_expected) {
+  const std::vector<Case> cases{
+      {"missing key", [](Json& j) { j["legs"][2]["femur"].erase("mass"); }, "/legs/2/femur/mass",
+       "<missing>", "a number"},
+      {"missing object", [](Json& j) { j.erase("contact"); }, "/contact", "<missing>", "an object"},
+      {"unknown key", [](Json& j) { j["legs"][0]["colour"] = "red"; }, "/legs/0/colour", "\"red\"",
+       "no such key (known here: coxa, femur, hip_pitch, hip_yaw, knee, mount, name, segment, "
+       "tibia)"},
+      {"unknown segment", [](Json& j) { j["trunk"]["segments"]["tail"] = Json::object(); },
+       "/trunk/segments/tail", "{}", "no such key (known here: front, middle, rear)"},
+      {"wrong type: number", [](Json& j) { j["legs"][1]["coxa"]["length"] = "long"; },
+       "/legs/1/coxa/length", "\"long\"", "a number"},
+      {"wrong type: string", [](Json& j) { j["name"] = 3; }, "/name", "3", "a string"},
+      {"wrong type: object", [](Json& j) { j["foot"] = 0.01; }, "/foot", "0.01", "an object"},
+      {"wrong type: array", [](Json& j) { j["legs"] = Json::object(); }, "/legs", "{}",
+       "an array of legs"},
+      {"wrong length vec3",
+       [](Json& j) {
+         j["trunk"]["segments"]["rear"]["size"] = {0.1, 0.2};
+       },
+       "/trunk/segments/rear/size", "[0.1,0.2]", "an array of 3 numbers"},
+      {"vec3 element type", [](Json& j) { j["legs"][0]["tibia"]["com"][1] = "x"; },
+       "/legs/0/tibia/com/1", "\"x\"", "a number"},
+      {"limits length", [](Json& j) { j["legs"][0]["knee"]["limits"] = {1.0}; },
+       "/legs/0/knee/limits", "[1.0]", "an array of 2 numbers [lower, upper]"},
+      // nlohmann refuses numbers that overflow a double; the reader says where.
+      {"overflowing number", [](Json& j) { j["legs"][3]["femur"]["length"] = kMarker; },
+       "/legs/3/femur/length", "1e999", "a finite number (this one overflows a double)"},
+      {"overflowing negative number", [](Json& j) { j["ground"]["height"] = -kMarker; },
+       "/ground/height", "-1e999", "a finite number (this one overflows a double)"},
+      {"overflowing array element", [](Json& j) { j["legs"][1]["tibia"]["com"][2] = kMarker; },
+       "/legs/1/tibia/com/2", "1e999", "a finite number (this one overflows a double)"},
+      {"overflowing posture angle", [](Json& j) { j["posture"]["RL_knee"] = kMarker; },
+       "/posture/RL_knee", "1e999", "a finite number (this one overflows a double)"},
+      {"zero mass", [](Json& j) { j["legs"][2]["femur"]["mass"] = 0; }, "/legs/2/femur/mass", "0.0",
+       "a number > 0"},
+      {"negative length", [](Json& j) { j["legs"][1]["tibia"]["length"] = -0.09; },
+       "/legs/1/tibia/length", "-0.09", "a number > 0"},
+      {"zero radius", [](Json& j) { j["legs"][0]["coxa"]["radius"] = 0.0; }, "/legs/0/coxa/radius",
+       "0.0", "a number > 0"},
+      {"zero size", [](Json& j) { j["trunk"]["segments"]["middle"]["size"][2] = 0.0; },
+       "/trunk/segments/middle/size/2", "0.0", "a number > 0"},
+      {"negative segment mass", [](Json& j) { j["trunk"]["segments"]["front"]["mass"] = -0.12; },
+       "/trunk/segments/front/mass", "-0.12", "a number > 0"},
+      {"zero foot radius", [](Json& j) { j["foot"]["radius"] = 0.0; }, "/foot/radius", "0.0",
+       "a number > 0"},
+      {"zero stiffness", [](Json& j) { j["contact"]["stiffness"] = 0.0; }, "/contact/stiffness",
+       "0.0", "a number > 0"},
+      {"negative torque limit", [](Json& j) { j["legs"][1]["hip_pitch"]["torque_limit"] = -1.5; },
+       "/legs/1/hip_pitch/torque_limit", "-1.5", "a number > 0"},
+      {"zero speed limit", [](Json& j) { j["trunk"]["joints"][1]["speed_limit"] = 0.0; },
+       "/trunk/joints/1/speed_limit", "0.0", "a number > 0"},
+      {"zero transition velocity", [](Json& j) { j["contact"]["transition_velocity"] = 0.0; },
+       "/contact/transition_velocity", "0.0", "a number > 0"},
+      {"negative dissipation", [](Json& j) { j["contact"]["dissipation"] = -0.5; },
+       "/contact/dissipation", "-0.5", "a number >= 0"},
+      {"negative viscous friction", [](Json& j) { j["contact"]["viscous_friction"] = -0.1; },
+       "/contact/viscous_friction", "-0.1", "a number >= 0"},
+      {"negative dynamic friction", [](Json& j) { j["contact"]["dynamic_friction"] = -0.1; },
+       "/contact/dynamic_friction", "-0.1", "a number >= 0"},
+      {"negative static friction", [](Json& j) { j["contact"]["static_friction"] = -0.5; },
+       "/contact/static_friction", "-0.5", "a number >= 0"},
+      {"static < dynamic friction", [](Json& j) { j["contact"]["static_friction"] = 0.5; },
+       "/contact/static_friction", "0.5", "a number >= dynamic_friction (0.7)"},
+      {"inertia not positive definite",
+       [](Json& j) {
+         // ixx = iyy = 1e-5 with ixy = 2e-5: principal moments -1e-5, 1e-5 (and izz).
+         Json& i = j["legs"][0]["femur"]["inertia"];
+         i = {{"ixx", 1e-5}, {"iyy", 1e-5}, {"izz", 1e-5},
+              {"ixy", 2e-5}, {"ixz", 0.0},  {"iyz", 0.0}};
+       },
+       "/legs/0/femur/inertia",
+       "{\"ixx\":1e-05,\"iyy\":1e-05,\"izz\":1e-05,\"ixy\":2e-05,\"ixz\":0.0,\"iyz\":0.0}",
+       "a positive-definite inertia matrix (principal moments found: "},
+      {"inertia violates the triangle inequality",
+       [](Json& j) {
+         Json& i = j["trunk"]["segments"]["front"]["inertia"];
+         i = {{"ixx", 1.0}, {"iyy", 2.0}, {"izz", 3.5}, {"ixy", 0.0}, {"ixz", 0.0}, {"iyz", 0.0}};
+       },
+       "/trunk/segments/front/inertia",
+       "{\"ixx\":1.0,\"iyy\":2.0,\"izz\":3.5,\"ixy\":0.0,\"ixz\":0.0,\"iyz\":0.0}",
+       "principal moments obeying the triangle inequality I1 + I2 >= I3 (found: 1.0, 2.0, 3.5)"},
+      {"inertia component mistyped", [](Json& j) { j["legs"][2]["coxa"]["inertia"]["ixy"] = true; },
+       "/legs/2/coxa/inertia/ixy", "true", "a number"},
+      {"inverted limits",
+       [](Json& j) {
+         j["legs"][3]["knee"]["limits"] = {2.3, -2.3};
+       },
+       "/legs/3/knee/limits", "[2.3,-2.3]", "limits [lower, upper] with lower < upper"},
+      {"empty limits",
+       [](Json& j) {
+         j["trunk"]["joints"][0]["limits"] = {0.0, 0.0};
+       },
+       "/trunk/joints/0/limits", "[0.0,0.0]", "limits [lower, upper] with lower < upper"},
+      {"zero axis",
+       [](Json& j) {
+         j["legs"][0]["hip_pitch"]["axis"] = {0, 0, 0};
+       },
+       "/legs/0/hip_pitch/axis", "[0.0,0.0,0.0]", "a non-zero axis (norm >= 1e-12)"},
+      {"tiny axis",
+       [](Json& j) {
+         j["trunk"]["joints"][1]["axis"] = {0.0, 0.0, 1e-13};
+       },
+       "/trunk/joints/1/axis", "[0.0,0.0,1e-13]", "a non-zero axis (norm >= 1e-12)"},
+      {"posture above limit", [](Json& j) { j["posture"]["RR_knee"] = 2.5; }, "/posture/RR_knee",
+       "2.5", "an angle within the joint limits [-2.3, 2.3]"},
+      {"posture below limit", [](Json& j) { j["posture"]["trunk_front"] = -0.7; },
+       "/posture/trunk_front", "-0.7", "an angle within the joint limits [-0.6, 0.6]"},
+      {"posture missing a joint", [](Json& j) { j["posture"].erase("FL_knee"); },
+       "/posture/FL_knee", "<missing>", "a number"},
+      {"posture names an unknown joint", [](Json& j) { j["posture"]["XX_knee"] = 0.1; },
+       "/posture/XX_knee", "0.1",
+       "no such key (the posture names every joint: \"RR_hip_yaw\", \"RR_hip_pitch\", \"RR_knee\", "
+       "\"FR_hip_yaw\", \"FR_hip_pitch\", \"FR_knee\", \"FL_hip_yaw\", \"FL_hip_pitch\", "
+       "\"FL_knee\", "
+       "\"RL_hip_yaw\", \"RL_hip_pitch\", \"RL_knee\", \"trunk_rear\", \"trunk_front\")"},
+      {"posture angle mistyped", [](Json& j) { j["posture"]["RL_hip_pitch"] = "up"; },
+       "/posture/RL_hip_pitch", "\"up\"", "a number"},
+      {"fewer than two legs",
+       [](Json& j) {
+         j["legs"] = Json::array({j["legs"][0]});
+         for (const char* l : {"FR", "FL", "RL"})
+           for (const char* s : {"_hip_yaw", "_hip_pitch", "_knee"})
+             j["posture"].erase(std::string(l) + s);
+       },
+       "/legs", "<1 legs>", "at least 2 legs"},
+      {"duplicate leg name",
+       [](Json& j) {
+         j["legs"][1]["name"] = "RR";
+         for (const char* s : {"_hip_yaw", "_hip_pitch", "_knee"})
+           j["posture"].erase(std::string("FR") + s);
+       },
+       "/legs/1/name", "\"RR\"", "a unique leg name (/legs/0/name has it too)"},
+      {"duplicate joint name",
+       [](Json& j) {
+         j["trunk"]["joints"][1]["name"] = "trunk_rear";
+         j["posture"].erase("trunk_front");
+       },
+       "/trunk/joints/1/name", "\"trunk_rear\"",
+       "a unique joint name (the joint named by /trunk/joints/0/name has it too)"},
+      {"trunk joint named like a leg joint",
+       [](Json& j) {
+         j["trunk"]["joints"][0]["name"] = "FL_knee";
+         j["posture"].erase("trunk_rear");
+         j["posture"]["FL_knee"] = 0.5;  // inside both joints' limits
+       },
+       "/trunk/joints/0/name", "\"FL_knee\"",
+       "a unique joint name (the joint named by /legs/2/name has it too)"},
+      {"empty leg name", [](Json& j) { j["legs"][0]["name"] = ""; }, "/legs/0/name", "\"\"",
+       "a non-empty string"},
+      {"empty morphology name", [](Json& j) { j["name"] = ""; }, "/name", "\"\"",
+       "a non-empty string"},
+      {"leg on an unknown segment", [](Json& j) { j["legs"][0]["segment"] = "tail"; },
+       "/legs/0/segment", "\"tail\"", "one of \"rear\", \"middle\", \"front\""},
+      {"trunk joint 0 child", [](Json& j) { j["trunk"]["joints"][0]["child"] = "front"; },
+       "/trunk/joints/0/child", "\"front\"",
+       "\"rear\" (trunk joint 0 carries the rear segment, joint 1 the front)"},
+      {"one trunk joint",
+       [](Json& j) {
+         j["trunk"]["joints"].erase(1);
+         j["posture"].erase("trunk_front");
+       },
+       "/trunk/joints", "", "an array of 2 trunk joints (rear, front)"},
+      {"schema_version 2", [](Json& j) { j["schema_version"] = 2; }, "/schema_version", "2", "1"},
+      {"schema_version as text", [](Json& j) { j["schema_version"] = "1"; }, "/schema_version",
+       "\"1\"", "an integer"},
+      {"schema_version fractional", [](Json& j) { j["schema_version"] = 1.5; }, "/schema_version",
+       "1.5", "an integer"},
+      {"root not an object",
+       [](Json& j) {
+         j = Json::array({1, 2});
+       },
+       "", "[1,2]", "an object"},
+  };
+
+  for (const Case& c : cases) {
+    BOOST_TEST_CONTEXT(c.what) {
+      Json j = presetDocument();
+      c.edit(j);
+      std::string text = j.dump(2);
+      const std::string marker = Json(kMarker).dump();
+      for (auto at = text.find(marker); at != std::string::npos; at = text.find(marker))
+        text.replace(at, marker.size(), "1e999");  // parses as infinity
+      std::string what;
+      const auto issues = issuesOf(text, &what);
+      BOOST_TEST_REQUIRE(issues.size() == 1u, describe(issues));
+      const MorphologyIssue& issue = issues[0];
+      BOOST_TEST(issue.path == c.path);
+      if (!c.value.empty()) BOOST_TEST(issue.value == c.value);
+      // Messages with computed numbers are compared up to the numbers.
+      if (c.expected.back() == ' ')
+        BOOST_TEST(issue.expected.rfind(c.expected, 0) == 0, issue.expected);
+      else
+        BOOST_TEST(issue.expected == c.expected);
+      const std::string line = (c.path.empty() ? "<document>" : c.path) + ": found " + issue.value +
+                               ", expected " + issue.expected;
+      BOOST_TEST(issue.str() == line);
+      BOOST_TEST(what == "test.json: 1 problem(s):\n  " + line);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(renamed_key_is_missing_plus_unknown) {
+  const auto issues = issuesAfter([](Json& j) {
+    Json& c = j["contact"];
+    c["stifness"] = c["stiffness"];
+    c.erase("stiffness");
+  });
+  BOOST_TEST_REQUIRE(issues.size() == 2u, describe(issues));
+  BOOST_TEST(issues[0].path == "/contact/stiffness");
+  BOOST_TEST(issues[0].value == "<missing>");
+  BOOST_TEST(issues[1].path == "/contact/stifness");
+  BOOST_TEST(issues[1].value == "1000000.0");
+  BOOST_TEST(issues[1].expected.rfind("no such key", 0) == 0);
+}
+
+BOOST_AUTO_TEST_CASE(every_problem_of_a_document_is_reported) {
+  std::string what;
+  const auto issues = issuesAfter(
+      [](Json& j) {
+        j["legs"][0]["femur"].erase("mass");                       // missing
+        j["legs"][1]["tibia"]["radius"] = "thin";                  // wrong type
+        j["legs"][2]["coxa"]["length"] = -1.0;                     // not positive
+        j["legs"][3]["colour"] = "red";                            // unknown key
+        j["trunk"]["joints"][1]["limits"] = {0.6, -0.6};           // inverted
+        j["contact"]["static_friction"] = 0.1;                     // below dynamic friction
+        j["posture"]["RR_knee"] = 3.0;                             // outside the limits
+        j["posture"].erase("RL_hip_yaw");                          // missing posture
+        j["trunk"]["segments"]["middle"]["inertia"]["izz"] = 1.0;  // triangle inequality
+        j["schema_version"] = 7;
+      },
+      &what);
+  const std::set<std::string> expected{
+      "/legs/0/femur/mass", "/legs/1/tibia/radius",   "/legs/2/coxa/length",
+      "/legs/3/colour",     "/trunk/joints/1/limits", "/contact/static_friction",
+      "/posture/RR_knee",   "/posture/RL_hip_yaw",    "/trunk/segments/middle/inertia",
+      "/schema_version"};
+  std::set<std::string> found;
+  for (const auto& i : issues) found.insert(i.path);
+  BOOST_TEST(issues.size() == expected.size(), describe(issues));
+  BOOST_TEST(found == expected, boost::test_tools::per_element());
+  BOOST_TEST(what.rfind("test.json: 10 problem(s):\n  ", 0) == 0, what);
+  for (const auto& i : issues) BOOST_TEST(what.find("\n  " + i.str()) != std::string::npos);
+}
+
+// A missing object is one problem, not one per key inside it.
+BOOST_AUTO_TEST_CASE(missing_parent_is_reported_once) {
+  const auto issues = issuesAfter([](Json& j) {
+    j["legs"][1].erase("femur");
+    j.erase("posture");
+    j["trunk"].erase("segments");
+  });
+  BOOST_TEST_REQUIRE(issues.size() == 3u, describe(issues));
+  BOOST_TEST(issues[0].path == "/trunk/segments");
+  BOOST_TEST(issues[1].path == "/legs/1/femur");
+  BOOST_TEST(issues[2].path == "/posture");
+}
+
+BOOST_AUTO_TEST_CASE(syntax_error) {
+  std::string what;
+  // The '}' where a value belongs is the 10th byte.
+  const auto issues = issuesOf("{\"name\": }", &what);
+  BOOST_TEST_REQUIRE(issues.size() == 1u);
+  BOOST_TEST(issues[0].path == "");
+  BOOST_TEST(issues[0].value == "<syntax error at byte 10>");
+  BOOST_TEST(issues[0].expected.rfind("valid JSON (parse error at line 1, column 10: ", 0) == 0,
+             issues[0].expected);
+  BOOST_TEST(what.rfind("test.json: 1 problem(s):\n  <document>: found <syntax error at byte 10>",
+                        0) == 0);
+}
+
+BOOST_AUTO_TEST_CASE(empty_text_is_a_syntax_error) {
+  const auto issues = issuesOf("");
+  BOOST_TEST_REQUIRE(issues.size() == 1u);
+  BOOST_TEST(issues[0].value == "<syntax error at byte 1>");
+}
+
+BOOST_AUTO_TEST_CASE(unreadable_files) {
+  for (const std::string& path :
+       {std::string("/nonexistent/walker.json"), std::string(WALKER_SOURCE_DIR)}) {
+    BOOST_TEST_CONTEXT(path) {
+      try {
+        loadMorphologyFile(path);
+        BOOST_FAIL("loaded an unreadable file");
+      } catch (const MorphologyError& e) {
+        BOOST_TEST(e.source() == path);
+        BOOST_TEST_REQUIRE(e.issues().size() == 1u);
+        BOOST_TEST(e.issues()[0].path == "");
+        BOOST_TEST(e.issues()[0].value.rfind("<cannot read the file: ", 0) == 0,
+                   e.issues()[0].value);
+        BOOST_TEST(e.issues()[0].expected == "a readable morphology JSON file");
+        BOOST_TEST(std::string(e.what()).rfind(
+                       path + ": 1 problem(s):\n  <document>: found <cannot read", 0) == 0,
+                   e.what());
+      }
+    }
+  }
+}
+
+// Non-unit axes are normalised on load; unit axes are kept bit for bit.
+BOOST_AUTO_TEST_CASE(axes_are_normalised) {
+  Json j = presetDocument();
+  j["legs"][0]["hip_pitch"]["axis"] = {0.0, 3.0, 4.0};
+  j["trunk"]["joints"][0]["axis"] = {0.0, 0.0, 2.0};
+  const Morphology m = parseMorphology(j.dump());
+  BOOST_TEST(m.legs[0].joints[1].axis == (Vec3{0.0, 0.6, 0.8}));
+  BOOST_TEST(m.trunk_joints[0].joint.axis == (Vec3{0.0, 0.0, 1.0}));
+  checkSame(parseMorphology(toJson(m)), m);
+}
+
+// ---------------------------------------------------------------------------------
+// validateMorphology on structs built in code: the same rules, the same paths
+
+BOOST_AUTO_TEST_CASE(validate_struct_built_in_code) {
+  const Morphology good = preset("mammal");
+  BOOST_TEST(validateMorphology(good).empty());
+
+  struct StructCase {
+    const char* what;
+    std::function<void(Morphology&)> edit;
+    std::string path, value, expected;
+  };
+  const std::vector<StructCase> cases{
+      {"negative mass", [](Morphology& m) { m.legs[2].links[1].body.mass = -1; },
+       "/legs/2/femur/mass", "-1.0", "a number > 0"},
+      {"NaN com", [](Morphology& m) { m.segments[1].body.com[2] = std::nan(""); },
+       "/trunk/segments/middle/com/2", "nan", "a finite number"},
+      {"non-unit axis",
+       [](Morphology& m) {
+         m.legs[1].joints[0].axis = {0, 0, 2};
+       },
+       "/legs/1/hip_yaw/axis", "[0.0,0.0,2.0]", "a unit axis"},
+      {"posture size", [](Morphology& m) { m.posture.pop_back(); }, "/posture", "<13 angles>",
+       "14 angles, one per joint"},
+      {"posture outside limits", [](Morphology& m) { m.posture[13] = 1.0; }, "/posture/trunk_front",
+       "1.0", "an angle within the joint limits [-0.6, 0.6]"},
+      {"leg joint name not derived", [](Morphology& m) { m.legs[3].joints[2].name = "RL_elbow"; },
+       "/legs/3/knee/name", "\"RL_elbow\"",
+       "\"RL_knee\" (leg joint names are derived from the leg name)"},
+      {"segment order", [](Morphology& m) { std::swap(m.segments[0].name, m.segments[2].name); },
+       "/trunk/segments/rear/name", "\"front\"",
+       "\"rear\" (the segments are rear, middle, front in that order)"},
+      {"schema version", [](Morphology& m) { m.schema_version = 0; }, "/schema_version", "0", "1"},
+      {"no legs",
+       [](Morphology& m) {
+         m.legs.clear();
+         m.posture = {0.0, 0.0};
+       },
+       "/legs", "<0 legs>", "at least 2 legs"},
+  };
+  for (const StructCase& c : cases) {
+    BOOST_TEST_CONTEXT(c.what) {
+      Morphology m = good;
+      c.edit(m);
+      const auto issues = validateMorphology(m);
+      // Swapping two segment names breaks two of them.
+      BOOST_TEST_REQUIRE(issues.size() >= 1u);
+      BOOST_TEST(issues[0].path == c.path, describe(issues));
+      BOOST_TEST(issues[0].value == c.value);
+      BOOST_TEST(issues[0].expected == c.expected);
+      if (std::string(c.what) != "segment order") BOOST_TEST(issues.size() == 1u, describe(issues));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------
+// Round trip and loading
+
+BOOST_AUTO_TEST_CASE(round_trip_presets) {
+  for (const std::string& name : kPresets) {
+    BOOST_TEST_CONTEXT("preset " << name) {
+      const Morphology m = preset(name);
+      const std::string json = toJson(m);
+      checkSame(parseMorphology(json), m);
+      BOOST_TEST(toJson(parseMorphology(json)) == json);  // a fixed point
+    }
+  }
+}
+
+// Doubles that do not print short, signed zeros and extremes survive the trip exactly.
+BOOST_AUTO_TEST_CASE(round_trip_awkward_numbers) {
+  Morphology m = preset("arachnid");
+  m.name = "awkward \"quoted\" / name";
+  m.description = "unicode: \xce\xbc, newline:\n, tab:\t";
+  m.legs[0].links[0].body.mass = 0.1 + 0.2;
+  m.legs[1].links[2].length = 1.0 / 3.0;
+  m.legs[2].mount_position = {-0.0, 1e-300, 4.9406564584124654e-324};  // denormal
+  m.segments[1].body.inertia.ixy = -1e-9 / 7;
+  m.contact.stiffness = 1.7976931348623157e308;
+  m.ground.height = -0.0;
+  m.posture[3] = std::nextafter(0.3, 1.0);
+  m.legs[3].joints[1].axis = {std::sqrt(0.5), std::sqrt(0.5), 0.0};
+  BOOST_TEST_REQUIRE(validateMorphology(m).empty(), describe(validateMorphology(m)));
+  checkSame(parseMorphology(toJson(m)), m);
+}
+
+BOOST_AUTO_TEST_CASE(shipped_files_are_the_presets) {
+  for (const std::string& name : kPresets) {
+    BOOST_TEST_CONTEXT("preset " << name) {
+      const std::string path = shippedPresetPath(name);
+      BOOST_TEST(presetJson(name) == readFile(path));
+      checkSame(loadMorphologyFile(path), preset(name));
+      checkSame(loadMorphology(path), preset(name));
+      checkSame(loadMorphology(name), preset(name));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(unknown_preset) {
+  try {
+    preset("insect");
+    BOOST_FAIL("accepted an unknown preset");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()) ==
+               "unknown morphology preset \"insect\" (known: \"mammal\", \"arachnid\")");
+  }
+  BOOST_CHECK_THROW(presetJson("insect"), std::invalid_argument);
+  try {
+    loadMorphology("insect");
+    BOOST_FAIL("accepted neither a preset nor a file");
+  } catch (const MorphologyError& e) {
+    BOOST_TEST_REQUIRE(e.issues().size() == 1u);
+    BOOST_TEST(e.issues()[0].expected.find("\"mammal\", \"arachnid\"") != std::string::npos);
+  }
+}

@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -17,6 +20,9 @@
 #include "controller/laws.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
+#include "verification/controller_file.hpp"
+#include "verification/report.hpp"
+#include "verification/runner.hpp"
 #include "verification/simulation.hpp"
 
 namespace {
@@ -40,6 +46,7 @@ struct SimulateArgs {
   double perturb = 0;
   double drop = 0;
   bool torque_limits = false;
+  std::string controller;
 };
 
 // Perturbs the standing start reproducibly: joint angles by ±perturb rad, joint rates
@@ -62,6 +69,11 @@ int runSimulate(const SimulateArgs& a) {
   host::HostOptions ho;
   ho.law.id = control::parseLawId(a.law);
   ho.law.gains = control::Gains::defaults(morph.jointCount());
+  if (!a.controller.empty()) {
+    const verify::ControllerFile cf = verify::loadControllerFile(a.controller, morph.jointCount());
+    ho.law.gains = cf.gains;
+    ho.law.law36 = cf.law36;
+  }
   ho.law.pss.form = control::parsePssForm(a.pss);
   ho.law.pss.eps = a.eps;
   ho.law.pss.budget = a.pss_budget;
@@ -206,6 +218,8 @@ int main(int argc, char** argv) {
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
       ->capture_default_str();
   sim->add_flag("--torque-limits", sa.torque_limits, "clamp torques to the joints' limits");
+  sim->add_option("--controller", sa.controller,
+                  "controller JSON file: gains and law (36) parameters (README.md)");
 
   auto* morph = app.add_subcommand("morphology", "Show, write, validate or export morphologies");
   morph->require_subcommand(1);
@@ -225,6 +239,27 @@ int main(int argc, char** argv) {
 
   auto* laws = app.add_subcommand("laws", "List the control laws with equation, kind and claim");
 
+  verify::VerifyOptions vo;
+  vo.progress = isatty(fileno(stderr));
+  std::string v_laws, v_shard;
+  unsigned long long v_seed = 0;
+  auto* ver = app.add_subcommand(
+      "verify", "Run the verification suite: checks of the paper's claims over seeded random trials");
+  ver->add_option("--suite", vo.suite, "ci, full, or a suite JSON file")->capture_default_str();
+  ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
+  ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
+  auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
+  ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
+  ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
+  ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
+  bool no_convergence = false;
+  ver->add_flag("--no-convergence", no_convergence, "skip the suite's convergence studies");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses duplicates and gaps)");
+  merge->add_option("dirs", merge_dirs, "shard output directories")->required();
+  merge->add_option("--out", merge_out, "output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -232,6 +267,32 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return runSimulate(sa);
+    if (*merge) {
+      std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
+      const auto r = report::mergeShards(dirs, merge_out);
+      for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+      std::cout << "merged " << r.rows << " rows into " << merge_out << "\n";
+      return r.summary.value("gating_passed", false) ? 0 : 1;
+    }
+    if (*ver) {
+      if (!v_laws.empty()) {
+        std::stringstream ss(v_laws);
+        for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
+      }
+      if (*seed_opt) vo.seed = v_seed;
+      vo.convergence = !no_convergence;
+      if (!v_shard.empty()) {
+        const auto slash = v_shard.find('/');
+        try {
+          if (slash == std::string::npos) throw std::invalid_argument("no slash");
+          vo.shard = std::stoi(v_shard.substr(0, slash));
+          vo.shards = std::stoi(v_shard.substr(slash + 1));
+        } catch (const std::exception&) {
+          throw std::invalid_argument("--shard '" + v_shard + "': expected i/K, e.g. 0/4");
+        }
+      }
+      return verify::runVerify(vo, std::cout);
+    }
     if (*laws) return printLaws(), 0;
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
@@ -254,6 +315,9 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << m_out << "\n";
       return 0;
     }
+  } catch (const report::ReportError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
   } catch (const model::MorphologyError& e) {
     std::cerr << e.what() << "\n";
     return 2;

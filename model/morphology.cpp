@@ -52,6 +52,8 @@
 //     mistyped value is reported once, not again as, say, "mass 0 is not > 0".
 #include "model/morphology.hpp"
 
+#include "model/json_reader.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
@@ -63,6 +65,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -77,7 +80,12 @@ const std::vector<std::pair<std::string, std::string>>& embeddedPresets();
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using json::Json;
+using json::ObjectReader;
+using json::ReadLog;
+using json::childPath;
+using json::isAtOrBelow;
+using json::text;
 
 constexpr std::array<const char*, 3> kSegmentNames{"rear", "middle", "front"};
 constexpr std::array<const char*, 2> kTrunkChildren{"rear", "front"};
@@ -87,52 +95,11 @@ constexpr std::array<const char*, 3> kLinkKeys{"coxa", "femur", "tibia"};
 constexpr double kMinAxisNorm = 1e-12;        ///< shorter axes are "zero"
 constexpr double kUnitAxisTolerance = 1e-12;  ///< | |axis| - 1 | allowed for a unit axis
 constexpr double kInertiaTolerance = 1e-9;    ///< relative, for the triangle inequality
-constexpr std::size_t kMaxValueText = 80;     ///< longer JSON values are abbreviated
 
 std::string legJointName(const std::string& leg, std::size_t k) {
   return leg + "_" + kLegJointKeys[k];
 }
 
-// ---------------------------------------------------------------------------------
-// Paths and value text
-
-/// `parent` + "/" + `key`, with the key escaped as in a JSON pointer (RFC 6901).
-std::string childPath(const std::string& parent, const std::string& key) {
-  std::string escaped;
-  for (char c : key) {
-    if (c == '~')
-      escaped += "~0";
-    else if (c == '/')
-      escaped += "~1";
-    else
-      escaped += c;
-  }
-  return parent + "/" + escaped;
-}
-std::string childPath(const std::string& parent, std::size_t index) {
-  return parent + "/" + std::to_string(index);
-}
-
-/// True when `ancestor` is `path` or one of its parents ("" is everyone's parent).
-bool isAtOrBelow(const std::string& path, const std::string& ancestor) {
-  return path.compare(0, ancestor.size(), ancestor) == 0 &&
-         (path.size() == ancestor.size() || path[ancestor.size()] == '/');
-}
-
-/// A JSON value as text for a message, abbreviated when long.
-std::string text(const Json& j) {
-  std::string s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
-  if (s.size() > kMaxValueText) s = s.substr(0, kMaxValueText - 3) + "...";
-  return s;
-}
-/// A number as JSON text; JSON has no NaN or infinity, so those are spelt out.
-std::string text(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  return Json(x).dump();
-}
-std::string text(const std::string& s) { return Json(s).dump(); }
-std::string text(const char* s) { return text(std::string(s)); }
 std::string text(const Vec3& v) {
   return "[" + text(v[0]) + "," + text(v[1]) + "," + text(v[2]) + "]";
 }
@@ -159,155 +126,6 @@ std::array<std::pair<const char*, double Inertia::*>, 6> inertiaFields() {
 
 // ---------------------------------------------------------------------------------
 // Stage 1: reading JSON into a Morphology
-
-/// The issues found while reading, and the paths they taint.
-class ReadLog {
- public:
-  void report(std::string path, std::string value, std::string expected) {
-    taint(path);
-    issues_.push_back({std::move(path), std::move(value), std::move(expected)});
-  }
-  /// Marks a path as unusable without reporting (its problem is reported elsewhere).
-  void taint(const std::string& path) { tainted_.insert(path); }
-  /// True when `path` is at or below a tainted path.
-  bool isTainted(const std::string& path) const {
-    return std::any_of(tainted_.begin(), tainted_.end(),
-                       [&](const std::string& t) { return isAtOrBelow(path, t); });
-  }
-  std::size_t count() const { return issues_.size(); }
-  std::vector<MorphologyIssue>& issues() { return issues_; }
-
- private:
-  std::vector<MorphologyIssue> issues_;
-  std::set<std::string> tainted_;
-};
-
-/// Reads a number; reports a wrong type.  Range checks are semantic (stage 2).
-void readNumber(const Json& j, const std::string& path, ReadLog& log, double& out) {
-  if (j.is_number())
-    out = j.get<double>();
-  else
-    log.report(path, text(j), "a number");
-}
-
-/// Reads an array of `N` numbers; any problem inside taints the whole array.
-template <std::size_t N>
-void readNumbers(const Json& j, const std::string& path, ReadLog& log, const char* expected,
-                 std::array<double*, N> out) {
-  if (!j.is_array() || j.size() != N) {
-    log.report(path, text(j), expected);
-    return;
-  }
-  const std::size_t before = log.count();
-  for (std::size_t i = 0; i < N; ++i) readNumber(j[i], childPath(path, i), log, *out[i]);
-  if (log.count() != before) log.taint(path);
-}
-
-/// Reads one JSON object: reports missing and mistyped keys as they are asked for, and
-/// (in finish(), at the latest on destruction) every key that was never asked for.  A
-/// reader for a missing or non-object value reads nothing and reports nothing more.
-class ObjectReader {
- public:
-  /// `j` is null when the object is absent (already reported by the caller).
-  ObjectReader(const Json* j, std::string path, ReadLog& log)
-      : j_(j), path_(std::move(path)), log_(log) {
-    if (j_ && !j_->is_object()) {
-      log_.report(path_, text(*j_), "an object");
-      j_ = nullptr;
-    }
-  }
-  ObjectReader(ObjectReader&& o) noexcept
-      : j_(o.j_), path_(std::move(o.path_)), log_(o.log_), seen_(std::move(o.seen_)) {
-    o.j_ = nullptr;
-  }
-  ObjectReader(const ObjectReader&) = delete;
-  ObjectReader& operator=(const ObjectReader&) = delete;
-  ObjectReader& operator=(ObjectReader&&) = delete;
-  ~ObjectReader() { finish(); }
-
-  const std::string& path() const { return path_; }
-  std::string path(const std::string& key) const { return childPath(path_, key); }
-  ReadLog& log() const { return log_; }
-
-  /// The value of `key`, or null (reported as missing, described by `expected`).
-  const Json* get(const std::string& key, const char* expected) {
-    if (!j_) return nullptr;
-    seen_.insert(key);
-    auto it = j_->find(key);
-    if (it == j_->end()) {
-      log_.report(path(key), "<missing>", expected);
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  void number(const std::string& key, double& out) {
-    if (const Json* v = get(key, "a number")) readNumber(*v, path(key), log_, out);
-  }
-  void integer(const std::string& key, int& out) {
-    const Json* v = get(key, "an integer");
-    if (!v) return;
-    bool fits = false;  // nlohmann holds non-negative integers as unsigned
-    if (v->is_number_unsigned())
-      fits = v->get<unsigned long long>() <= INT_MAX;
-    else if (v->is_number_integer())
-      fits = v->get<long long>() >= INT_MIN;
-    if (fits)
-      out = v->get<int>();
-    else
-      log_.report(path(key), text(*v), "an integer");
-  }
-  void string(const std::string& key, std::string& out) {
-    const Json* v = get(key, "a string");
-    if (!v) return;
-    if (v->is_string())
-      out = v->get<std::string>();
-    else
-      log_.report(path(key), text(*v), "a string");
-  }
-  void vec3(const std::string& key, Vec3& out) {
-    constexpr const char* expected = "an array of 3 numbers";
-    if (const Json* v = get(key, expected))
-      readNumbers<3>(*v, path(key), log_, expected, {&out[0], &out[1], &out[2]});
-  }
-  void limits(const std::string& key, double& lower, double& upper) {
-    constexpr const char* expected = "an array of 2 numbers [lower, upper]";
-    if (const Json* v = get(key, expected))
-      readNumbers<2>(*v, path(key), log_, expected, {&lower, &upper});
-  }
-  /// A reader for the sub-object at `key` (a dead one when missing).
-  ObjectReader object(const std::string& key) {
-    return ObjectReader(get(key, "an object"), path(key), log_);
-  }
-
-  /// An array value, or null (missing or not an array: reported).
-  const Json* array(const std::string& key, const char* expected) {
-    const Json* v = get(key, expected);
-    if (v && !v->is_array()) {
-      log_.report(path(key), text(*v), expected);
-      return nullptr;
-    }
-    return v;
-  }
-
-  /// Reports the keys never asked for.  Idempotent.
-  void finish() {
-    if (!j_) return;
-    std::string known;
-    for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
-    for (const auto& item : j_->items())
-      if (!seen_.count(item.key()))
-        log_.report(path(item.key()), text(item.value()),
-                    "no such key (known here: " + known + ")");
-    j_ = nullptr;
-  }
-
- private:
-  const Json* j_;
-  std::string path_;
-  ReadLog& log_;
-  std::set<std::string> seen_;
-};
 
 void readInertia(ObjectReader& parent, const std::string& key, Inertia& out) {
   const std::size_t before = parent.log().count();
@@ -735,91 +553,6 @@ void writeJointSpec(Json& j, const JointSpec& js) {
 // ---------------------------------------------------------------------------------
 // JSON text
 
-/// Follows the JSON path of the value being parsed, for a problem that stops the
-/// parser: nlohmann refuses a number that overflows a double ("1e999") without saying
-/// where it is.
-class PathTracker : public nlohmann::json_sax<Json> {
- public:
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override {
-    value();
-    frames_.push_back({false, 0, ""});
-    return true;
-  }
-  bool key(string_t& k) override {
-    frames_.back().key = k;
-    return true;
-  }
-  bool end_object() override { return end(); }
-  bool start_array(std::size_t) override {
-    value();
-    frames_.push_back({true, 0, ""});
-    return true;
-  }
-  bool end_array() override { return end(); }
-  bool parse_error(std::size_t, const std::string& token, const Json::exception&) override {
-    // The value being parsed when the parser stopped: the next element of an array,
-    // or the value of the last key of an object.
-    token_ = token;
-    path_.clear();
-    for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const Frame& f = frames_[i];
-      // An enclosing array's current element is the container being parsed (already
-      // counted); the innermost array's is the next one (not yet counted).
-      const bool innermost = i + 1 == frames_.size();
-      path_ =
-          f.array ? childPath(path_, innermost ? f.count : f.count - 1) : childPath(path_, f.key);
-    }
-    return false;
-  }
-  const std::string& errorPath() const { return path_; }
-  const std::string& errorToken() const { return token_; }
-
- private:
-  struct Frame {
-    bool array;
-    std::size_t count;  ///< array elements started so far
-    std::string key;    ///< last object key
-  };
-  bool value() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
-    return true;
-  }
-  bool end() {
-    frames_.pop_back();
-    return true;
-  }
-  std::vector<Frame> frames_;
-  std::string path_, token_;
-};
-
-/// Parses JSON text into `out`; a problem that stops the parser is returned.
-std::optional<MorphologyIssue> parseJson(const std::string& text, Json& out) {
-  try {
-    out = Json::parse(text);
-    return std::nullopt;
-  } catch (const Json::parse_error& e) {
-    std::string message = e.what();  // "[json.exception.parse_error.101] parse error at ..."
-    if (auto end = message.find("] ");
-        message.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
-      message.erase(0, end + 2);
-    return MorphologyIssue{"", "<syntax error at byte " + std::to_string(e.byte) + ">",
-                           "valid JSON (" + message + ")"};
-  } catch (const Json::out_of_range&) {
-    // A number too large for a double.  Parse again, following the path, to say where.
-    PathTracker tracker;
-    Json::sax_parse(text, &tracker);
-    return MorphologyIssue{tracker.errorPath(), tracker.errorToken(),
-                           "a finite number (this one overflows a double)"};
-  }
-}
-
 const std::string* findPreset(const std::string& name) {
   for (const auto& [n, json] : detail::embeddedPresets())
     if (n == name) return &json;
@@ -871,10 +604,6 @@ int Morphology::jointIndex(const std::string& name) const {
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
-std::string MorphologyIssue::str() const {
-  return (path.empty() ? "<document>" : path) + ": found " + value + ", expected " + expected;
-}
-
 MorphologyError::MorphologyError(std::string source, std::vector<MorphologyIssue> issues)
     : std::runtime_error(errorMessage(source, issues)),
       source_(std::move(source)),
@@ -882,7 +611,7 @@ MorphologyError::MorphologyError(std::string source, std::vector<MorphologyIssue
 
 Morphology parseMorphology(const std::string& json_text, const std::string& source) {
   Json json;
-  if (auto problem = parseJson(json_text, json)) throw MorphologyError(source, {*problem});
+  if (auto problem = json::parse(json_text, json)) throw MorphologyError(source, {*problem});
   ReadLog log;
   Morphology m = readMorphology(json, log);
   normaliseAxes(m);
@@ -991,6 +720,131 @@ Morphology loadMorphology(const std::string& preset_or_path) {
                                             "a preset name (" + joinQuoted(presetNames()) +
                                                 ") or a morphology JSON file"}});
   return loadMorphologyFile(preset_or_path);
+}
+
+// ---------------------------------------------------------------------------------
+// Generated morphologies
+
+Morphology withLegCount(const Morphology& base, int legs) {
+  if (legs < 2 || legs % 2 != 0)
+    throw std::invalid_argument("withLegCount: legs = " + std::to_string(legs) +
+                                ": expected an even number >= 2");
+  if (std::vector<MorphologyIssue> issues = validateMorphology(base); !issues.empty())
+    throw MorphologyError("withLegCount base " + text(base.name), std::move(issues));
+  const int pairs = legs / 2;
+
+  // Segment origins in the middle frame at q = 0 (all segments share its orientation).
+  std::array<Vec3, 3> origin{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const TrunkJoint& tj = base.trunk_joints[k];
+    Vec3& o = origin[k == 0 ? 0 : 2];
+    for (int a = 0; a < 3; ++a) o[a] = tj.parent_point[a] - tj.child_point[a];
+  }
+  auto segmentIndex = [](const std::string& name) {
+    return static_cast<std::size_t>(
+        std::find(kSegmentNames.begin(), kSegmentNames.end(), name) - kSegmentNames.begin());
+  };
+  auto mountInMiddle = [&](const Leg& leg) {
+    const Vec3& o = origin[segmentIndex(leg.segment)];
+    return Vec3{leg.mount_position[0] + o[0], leg.mount_position[1] + o[1],
+                leg.mount_position[2] + o[2]};
+  };
+
+  // The base's legs by side, with their x and standing angles.
+  struct SideLeg {
+    double x;
+    std::array<double, 3> posture;
+  };
+  std::array<const Leg*, 2> templ{nullptr, nullptr};  // right, left
+  std::array<std::vector<SideLeg>, 2> side;
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  for (std::size_t i = 0; i < base.legs.size(); ++i) {
+    const Vec3 p = mountInMiddle(base.legs[i]);
+    x_lo = std::min(x_lo, p[0]);
+    x_hi = std::max(x_hi, p[0]);
+    if (p[1] == 0) continue;
+    const int s = p[1] < 0 ? 0 : 1;
+    if (!templ[s]) templ[s] = &base.legs[i];
+    side[s].push_back({p[0], {base.posture[3 * i], base.posture[3 * i + 1], base.posture[3 * i + 2]}});
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (!templ[s])
+      throw std::invalid_argument("withLegCount: base " + text(base.name) + " has no " +
+                                  (s == 0 ? "right leg (mount y < 0" : "left leg (mount y > 0") +
+                                  " in the middle segment frame)");
+    std::stable_sort(side[s].begin(), side[s].end(),
+                     [](const SideLeg& a, const SideLeg& b) { return a.x < b.x; });
+  }
+  if (!(x_hi > x_lo)) x_lo = origin[0][0], x_hi = origin[2][0];
+
+  // Piecewise-linear interpolation of a side's standing angles in x, clamped at the ends.
+  auto postureAt = [](const std::vector<SideLeg>& legs_of_side, double x) {
+    if (x <= legs_of_side.front().x) return legs_of_side.front().posture;
+    if (x >= legs_of_side.back().x) return legs_of_side.back().posture;
+    std::size_t i = 0;
+    while (legs_of_side[i + 1].x < x) ++i;
+    const SideLeg &a = legs_of_side[i], &b = legs_of_side[i + 1];
+    if (!(b.x > a.x)) return a.posture;
+    const double w = (x - a.x) / (b.x - a.x);
+    std::array<double, 3> q;
+    for (int k = 0; k < 3; ++k) q[k] = (1 - w) * a.posture[k] + w * b.posture[k];
+    return q;
+  };
+  // The segment whose box (centred on its origin) contains x, else the nearest one.
+  auto segmentAt = [&](double x) {
+    std::size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double half = 0.5 * base.segments[k].size[0];
+      const double d = std::max(0.0, std::abs(x - origin[k][0]) - half);
+      if (d < best_d) best = k, best_d = d;
+    }
+    return best;
+  };
+  auto stationName = [pairs](int k) -> std::string {
+    if (pairs == 1) return "M";
+    if (pairs == 2) return k == 0 ? "R" : "F";
+    if (pairs == 3) return std::string(1, "RMF"[k]);
+    return "P" + std::to_string(k + 1);
+  };
+
+  Morphology m = base;
+  m.name = base.name + "-" + std::to_string(legs) + "legs";
+  m.legs.clear();
+  std::vector<std::array<double, 3>> leg_posture;
+  // Right legs rear to front, then left legs front to rear.
+  for (int slot = 0; slot < legs; ++slot) {
+    const int s = slot < pairs ? 0 : 1;
+    const int k = s == 0 ? slot : legs - 1 - slot;  // station, 0 = rear
+    const double x = pairs == 1 ? 0.5 * (x_lo + x_hi) : x_lo + (x_hi - x_lo) * k / (pairs - 1);
+    Leg leg = *templ[s];
+    leg.name = stationName(k) + (s == 0 ? "R" : "L");
+    for (std::size_t j = 0; j < 3; ++j) leg.joints[j].name = legJointName(leg.name, j);
+    const Vec3 p = mountInMiddle(*templ[s]);
+    const std::size_t seg = segmentAt(x);
+    leg.segment = kSegmentNames[seg];
+    leg.mount_position = {x - origin[seg][0], p[1] - origin[seg][1], p[2] - origin[seg][2]};
+    std::array<double, 3> q = postureAt(side[s], x);
+    for (std::size_t j = 0; j < 3; ++j)
+      q[j] = std::clamp(q[j], leg.joints[j].lower, leg.joints[j].upper);
+    leg_posture.push_back(q);
+    m.legs.push_back(std::move(leg));
+  }
+  m.posture.clear();
+  for (const auto& q : leg_posture) m.posture.insert(m.posture.end(), q.begin(), q.end());
+  const std::size_t trunk0 = 3 * base.legs.size();
+  m.posture.insert(m.posture.end(), base.posture.begin() + trunk0, base.posture.end());
+
+  std::ostringstream d;
+  d << "Generated by withLegCount from " << text(base.name) << ": " << legs << " legs in "
+    << pairs << " pairs spread along the trunk, copies of its first right and left legs; "
+    << "total mass " << m.totalMass() << " kg (the base's " << base.totalMass()
+    << " kg: nothing is rescaled). " << base.description;
+  m.description = d.str();
+  if (std::vector<MorphologyIssue> issues = validateMorphology(m); !issues.empty())
+    throw std::logic_error("withLegCount produced an invalid morphology: " +
+                           errorMessage(m.name, issues));
+  return m;
 }
 
 }  // namespace walker::model

@@ -130,13 +130,14 @@ struct Morphology {
   int jointIndex(const std::string& name) const;
 };
 
-/// One problem found while loading a morphology.
-struct MorphologyIssue {
+/// One problem found while loading a JSON file (a morphology, a suite).
+struct JsonIssue {
   std::string path;      ///< JSON pointer-like path, e.g. "/legs/2/femur/mass"
   std::string value;     ///< the value found, as JSON text ("<missing>" if absent)
   std::string expected;  ///< what was expected
   std::string str() const;
 };
+using MorphologyIssue = JsonIssue;
 
 /// Thrown when a morphology is invalid; carries every problem found.
 class MorphologyError : public std::runtime_error {
@@ -174,5 +175,33 @@ Morphology preset(const std::string& name);
 std::string presetJson(const std::string& name);
 /// A preset name or a file path: presets first, then files.
 Morphology loadMorphology(const std::string& preset_or_path);
+
+/// A morphology like `base` with `legs` legs, for benchmarks and scaling studies (the
+/// growth of the controller's cost with n = 3 legs + 2).  `legs` must be an even number
+/// >= 2 (std::invalid_argument naming the value otherwise); `base` must be valid
+/// (MorphologyError otherwise) and have at least one right leg (mount at y < 0 in the
+/// middle segment frame) and one left leg (y > 0).
+///
+/// The legs come in legs/2 pairs, one right and one left leg at the same station along
+/// the trunk.  The stations are spread evenly, in the middle segment frame at q = 0,
+/// from the base's rear-most to its front-most leg mount (from the rear to the front
+/// segment's origin if the base's mounts share one x), and each is mounted on the trunk
+/// segment whose box contains it (the nearest one when it falls into a gap).  Each right
+/// leg copies the base's first right leg (joints, links, mount yaw, mount y and z); each
+/// left leg the base's first left leg.  A leg's standing angles are interpolated linearly
+/// in x between the base's legs of the same side (so the arachnid's fore/aft splay turns
+/// from rearward to forward along the trunk), clamped to the joint limits; the trunk
+/// joints and their posture are the base's.
+///
+/// Order (the paper's convention generalised: once round the body, counter-clockwise seen
+/// from above, starting at the rear right): the right legs from rear to front, then the
+/// left legs from front to rear.  Names: 1 pair "MR", "ML"; 2 pairs "RR", "FR", "FL",
+/// "RL" (so withLegCount(preset, 4) has the preset's legs, order and posture); 3 pairs
+/// "RR", "MR", "FR", "FL", "ML", "RL"; k > 3 pairs "P1R" (rear) .. "PkR", "PkL" .. "P1L".
+///
+/// Nothing is rescaled: the total mass grows with the legs (trunk plus legs x one leg's
+/// mass), and so does the load the trunk joints carry.  Legs of close stations may overlap
+/// in space; feet never collide with each other in the model, so that is harmless.
+Morphology withLegCount(const Morphology& base, int legs);
 
 }  // namespace walker::model

@@ -22,3 +22,10 @@ walker_test(test_pss LIBS walker_controller)
 walker_test(test_laws LIBS walker_controller)
 walker_test(test_host LIBS walker_verification)
 target_precompile_headers(test_host REUSE_FROM walker_model)
+
+# verification/
+walker_test(test_checks LIBS walker_verification)
+target_precompile_headers(test_checks REUSE_FROM walker_model)
+walker_test(test_report LIBS walker_verification)
+walker_test(test_runner LIBS walker_verification)
+target_precompile_headers(test_runner REUSE_FROM walker_model)

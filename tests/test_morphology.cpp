@@ -745,3 +745,152 @@ BOOST_AUTO_TEST_CASE(unknown_preset) {
     BOOST_TEST(e.issues()[0].expected.find("\"mammal\", \"arachnid\"") != std::string::npos);
   }
 }
+
+// ---------------------------------------------------------------------------------
+// Generated morphologies: withLegCount
+
+namespace {
+
+/// A leg's mount position in the middle segment frame at q = 0.
+Vec3 mountInMiddleFrame(const Morphology& m, const Leg& leg) {
+  Vec3 o{0, 0, 0};
+  const TrunkJoint* tj = leg.segment == "rear" ? &m.trunk_joints[0]
+                         : leg.segment == "front" ? &m.trunk_joints[1] : nullptr;
+  if (tj)
+    for (int a = 0; a < 3; ++a) o[a] = tj->parent_point[a] - tj->child_point[a];
+  return {leg.mount_position[0] + o[0], leg.mount_position[1] + o[1], leg.mount_position[2] + o[2]};
+}
+
+double legMass(const Leg& leg) {
+  return leg.links[0].body.mass + leg.links[1].body.mass + leg.links[2].body.mass;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(with_leg_count_is_valid_for_any_even_count) {
+  for (const std::string& name : kPresets) {
+    const Morphology base = preset(name);
+    for (int legs : {2, 4, 6, 8, 10, 12, 20}) {
+      BOOST_TEST_CONTEXT(name << ", " << legs << " legs") {
+        const Morphology m = withLegCount(base, legs);
+        const std::vector<MorphologyIssue> issues = validateMorphology(m);
+        BOOST_TEST(issues.empty(), describe(issues));
+        BOOST_TEST(m.legs.size() == static_cast<std::size_t>(legs));
+        BOOST_TEST(m.jointCount() == 3 * legs + 2);
+        const std::vector<std::string> names = m.jointNames();
+        BOOST_TEST(names.size() == static_cast<std::size_t>(3 * legs + 2));
+        BOOST_TEST(std::set<std::string>(names.begin(), names.end()).size() == names.size());
+        std::set<std::string> leg_names;
+        for (const Leg& leg : m.legs) leg_names.insert(leg.name);
+        BOOST_TEST(leg_names.size() == m.legs.size());
+        BOOST_TEST(names[3 * legs] == base.trunk_joints[0].joint.name);
+        BOOST_TEST(names[3 * legs + 1] == base.trunk_joints[1].joint.name);
+        // The mass grows with the legs: trunk + legs x the copied leg's mass.
+        const double trunk = base.segments[0].body.mass + base.segments[1].body.mass +
+                             base.segments[2].body.mass;
+        BOOST_TEST(m.totalMass() == trunk + legs * legMass(base.legs[0]),
+                   boost::test_tools::tolerance(1e-12));
+        // It survives the JSON round trip (parseMorphology validates it again).
+        const Morphology back = parseMorphology(toJson(m), m.name);
+        checkSame(back, m);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(with_leg_count_order_and_placement) {
+  const Morphology base = preset("arachnid");
+  for (int legs : {2, 4, 6, 8, 12}) {
+    BOOST_TEST_CONTEXT(legs << " legs") {
+      const Morphology m = withLegCount(base, legs);
+      const int pairs = legs / 2;
+      // Once round the body from the rear right: right legs rear to front, left legs
+      // front to rear; leg i and leg legs-1-i form a pair at one station.
+      for (int k = 0; k < pairs; ++k) {
+        const Vec3 r = mountInMiddleFrame(m, m.legs[k]);
+        const Vec3 l = mountInMiddleFrame(m, m.legs[legs - 1 - k]);
+        BOOST_TEST(r[1] < 0);
+        BOOST_TEST(l[1] > 0);
+        BOOST_TEST(r[0] == l[0], boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(m.legs[k].name.back() == 'R');
+        BOOST_TEST(m.legs[legs - 1 - k].name.back() == 'L');
+        BOOST_TEST(m.legs[k].name.substr(0, m.legs[k].name.size() - 1) ==
+                   m.legs[legs - 1 - k].name.substr(0, m.legs[legs - 1 - k].name.size() - 1));
+        if (k > 0) BOOST_TEST(r[0] > mountInMiddleFrame(m, m.legs[k - 1])[0]);
+        // Mounted on the segment whose box contains the station, when one does.
+        const Leg& leg = m.legs[k];
+        const int seg = leg.segment == "rear" ? 0 : leg.segment == "middle" ? 1 : 2;
+        BOOST_TEST(std::abs(leg.mount_position[0]) <= 0.5 * m.segments[seg].size[0] + 1e-12);
+      }
+      // The stations span the base's rear-most to front-most mounts.
+      if (pairs > 1) {
+        BOOST_TEST(mountInMiddleFrame(m, m.legs[0])[0] ==
+                   mountInMiddleFrame(base, base.legs[0])[0], boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(mountInMiddleFrame(m, m.legs[pairs - 1])[0] ==
+                   mountInMiddleFrame(base, base.legs[1])[0], boost::test_tools::tolerance(1e-12));
+      }
+      if (legs >= 6) {
+        std::set<std::string> segs;
+        for (const Leg& leg : m.legs) segs.insert(leg.segment);
+        BOOST_TEST(segs.size() == 3u);
+      }
+    }
+  }
+  // Names.
+  auto legNames = [&](int legs) {
+    std::vector<std::string> n;
+    for (const Leg& leg : withLegCount(base, legs).legs) n.push_back(leg.name);
+    return n;
+  };
+  BOOST_TEST(legNames(2) == (std::vector<std::string>{"MR", "ML"}), boost::test_tools::per_element());
+  BOOST_TEST(legNames(6) == (std::vector<std::string>{"RR", "MR", "FR", "FL", "ML", "RL"}),
+             boost::test_tools::per_element());
+  BOOST_TEST(legNames(8) == (std::vector<std::string>{"P1R", "P2R", "P3R", "P4R", "P4L", "P3L",
+                                                      "P2L", "P1L"}),
+             boost::test_tools::per_element());
+  // The arachnid's fore/aft splay is interpolated along the trunk: the middle pair of
+  // six legs points straight out.
+  const Morphology six = withLegCount(base, 6);
+  BOOST_TEST(six.posture[six.jointIndex("MR_hip_yaw")] == 0.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(six.posture[six.jointIndex("ML_hip_yaw")] == 0.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(six.posture[six.jointIndex("RR_hip_yaw")] == base.posture[base.jointIndex("RR_hip_yaw")]);
+  BOOST_TEST(six.posture[six.jointIndex("FL_hip_yaw")] == base.posture[base.jointIndex("FL_hip_yaw")]);
+}
+
+BOOST_AUTO_TEST_CASE(with_leg_count_four_reproduces_the_presets) {
+  for (const std::string& name : kPresets) {
+    BOOST_TEST_CONTEXT(name) {
+      const Morphology base = preset(name);
+      const Morphology m = withLegCount(base, 4);
+      BOOST_TEST(m.jointNames() == kPaperJointNames, boost::test_tools::per_element());
+      BOOST_REQUIRE_EQUAL(m.posture.size(), base.posture.size());
+      for (std::size_t i = 0; i < m.posture.size(); ++i) CHECK_BITS(m.posture[i], base.posture[i]);
+      for (std::size_t i = 0; i < 4; ++i) {
+        BOOST_TEST(m.legs[i].segment == base.legs[i].segment);
+        for (int a = 0; a < 3; ++a)
+          BOOST_TEST(m.legs[i].mount_position[a] == base.legs[i].mount_position[a],
+                     boost::test_tools::tolerance(1e-12));
+        CHECK_BITS(m.legs[i].mount_yaw, base.legs[i].mount_yaw);
+      }
+      CHECK_BITS(m.totalMass(), base.totalMass());
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(with_leg_count_rejects_odd_and_small_counts) {
+  const Morphology base = preset("mammal");
+  for (int legs : {-2, 0, 1, 3, 7}) {
+    BOOST_TEST_CONTEXT(legs) {
+      try {
+        withLegCount(base, legs);
+        BOOST_FAIL("accepted " << legs << " legs");
+      } catch (const std::invalid_argument& e) {
+        BOOST_TEST(std::string(e.what()).find("legs = " + std::to_string(legs) + ":") !=
+                   std::string::npos, e.what());
+      }
+    }
+  }
+  Morphology broken = base;
+  broken.legs[0].links[1].body.mass = -1;
+  BOOST_CHECK_THROW(withLegCount(broken, 6), MorphologyError);
+}

@@ -274,3 +274,31 @@ BOOST_AUTO_TEST_CASE(two_threads_bit_identical_to_one) {
   BOOST_TEST(thread_a == serial_a);
   BOOST_TEST(thread_b == serial_b);
 }
+
+BOOST_AUTO_TEST_CASE(generated_eight_and_twelve_legs_build_and_stand) {
+  for (int legs : {8, 12}) {
+    BOOST_TEST_CONTEXT(legs << " legs") {
+      const model::Morphology morph = model::withLegCount(model::preset("arachnid"), legs);
+      model::WalkerModel wm(morph);
+      wm.finalize();
+      BOOST_TEST(wm.jointCount() == 3 * legs + 2);
+      BOOST_TEST(wm.footCount() == legs);
+      BOOST_TEST(wm.nu() == 3 * legs + 2 + 6);
+      BOOST_TEST(wm.totalMass() == morph.totalMass(), boost::test_tools::tolerance(1e-12));
+      const RunStats st = run(morph, 0.5, 1e-6);
+      BOOST_TEST_REQUIRE(st.result.finished, st.result.stop_reason);
+      const sim::Sample& last = st.samples.back();
+      BOOST_TEST(last.feet_in_contact == legs);
+      double fz = 0;
+      for (int i = 0; i < legs; ++i) fz += last.foot_force[3 * i + 2];
+      const double mg = morph.totalMass() * model::kGravity;
+      BOOST_TEST_MESSAGE(legs << " legs: sum F_z " << fz << " N vs m g " << mg << " N, trunk "
+                              << st.samples.front().trunk_pos[2] << " -> " << last.trunk_pos[2]
+                              << " m, " << st.result.realTimeFactor() << "x real time");
+      BOOST_TEST(std::abs(fz - mg) < 0.02 * mg);
+      BOOST_TEST(last.trunk_pos[2] > 0.6 * st.samples.front().trunk_pos[2]);
+      BOOST_TEST(std::abs(last.trunk_rpy[0]) < 0.05);
+      BOOST_TEST(std::abs(last.trunk_rpy[1]) < 0.05);
+    }
+  }
+}

@@ -1,6 +1,14 @@
-# Running hosted walkers (trajectory + ledger); checks, trials and reports build on it.
-add_library(walker_verification STATIC simulation.cpp)
+# Running hosted walkers (trajectory + ledger), the checks of SPEC.md section 5, suites,
+# the trial runner and the reports.  The suites under suites/ are compiled in.
+include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
+set(_suites ${CMAKE_CURRENT_BINARY_DIR}/suites_embedded.cpp)
+walker_embed_json(${_suites} walker::verify::detail embeddedSuites
+                  ${CMAKE_CURRENT_SOURCE_DIR}/suites ci full)
+
+add_library(walker_verification STATIC simulation.cpp checks.cpp suite.cpp runner.cpp
+            controller_file.cpp ${_suites})
 target_include_directories(walker_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walker_verification PUBLIC walker_host Threads::Threads)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
+target_sources(walker_verification PRIVATE report.cpp)

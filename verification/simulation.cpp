@@ -134,6 +134,8 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   out.p_s = e.p_s;
   out.spring_energy = e.spring_energy;
   out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
+  out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();
+  out.u_norm = s.getU().norm();
   return out;
 }
 
@@ -196,7 +198,7 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
        << ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
        << ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
        << ",actuator_work,contact_work,energy_residual"
-       << ",W_rel,W_rot,D_j,Pi,A_f,A_j,A_c,U,U_plus"
+       << ",W_rel,W_rot,D_j,Pi,A_f,A_j,A_c,U,U_plus,Pi_eps,Pi_budget,Pi_hold,Pi_flight"
        << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact\n";
 }
 
@@ -213,7 +215,8 @@ void CsvWriter::write(const Sample& s) {
        << ',' << s.dissipated_contact << ',' << l.W_act << ',' << l.W_c << ','
        << s.physicsEnergy() - e0_ << ',' << l.W_rel << ',' << l.W_rot << ',' << l.D_j << ','
        << l.Pi << ',' << l.A_f << ',' << l.A_j << ',' << l.A_c << ',' << l.U << ','
-       << l.U_plus << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
+       << l.U_plus << ',' << l.Pi_eps << ',' << l.Pi_budget << ',' << l.Pi_hold << ','
+       << l.Pi_flight << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
        << (s.pss_active ? 1 : 0) << ',' << s.f_v << ',' << s.p_s << ',' << s.spring_energy
        << ',' << s.feet_in_contact << '\n';
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "controller/simbody/host.hpp"
+#include "verification/sample.hpp"
 #include "model/walker_model.hpp"
 
 namespace walker::sim {
@@ -28,32 +29,6 @@ struct SimOptions {
   double fixed_step = 2.5e-4;     ///< step of the fixed-step integrator [s]
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   long max_steps = std::numeric_limits<long>::max();
-};
-
-/// One output sample: everything a check or a CSV row needs, at time t.
-struct Sample {
-  double t = 0;
-  std::vector<double> q, qdot, tau;             ///< joints, paper order
-  std::vector<double> foot_force;               ///< 3 per foot, force on the robot [N]
-  double com[3] = {0, 0, 0}, com_vel[3] = {0, 0, 0};
-  double trunk_pos[3] = {0, 0, 0}, trunk_rpy[3] = {0, 0, 0};
-  double trunk_vel[3] = {0, 0, 0}, trunk_omega[3] = {0, 0, 0};
-  double kinetic_energy = 0, potential_gravity = 0, potential_contact = 0;
-  double dissipated_contact = 0;
-  host::Ledger ledger;
-  double kappa = 1;
-  double sigma = 0, pss_power = 0, f_v = 0, p_s = 0;
-  double spring_energy = 0;  ///< ½eᵀK_P e with the current K_P
-  double max_abs_tau_pss = 0;
-  bool pss_active = false;
-  int feet_in_contact = 0;
-
-  /// Physics balance E = KE + PE_gravity - W_act - W_c (constant in exact arithmetic).
-  double physicsEnergy() const {
-    return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c;
-  }
-  /// Storage Q = KE + ½eᵀK_P e.
-  double storage() const { return kinetic_energy + spring_energy; }
 };
 
 struct RunResult {

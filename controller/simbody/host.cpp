@@ -38,7 +38,7 @@ struct HostCache {
 };
 
 enum LedgerSlot { kW_act, kW_c, kW_rel, kW_rot, kD_j, kPi, kA_f, kA_j, kA_c, kU, kU_plus,
-                  kKappa, kSlots };
+                  kPi_eps, kPi_budget, kPi_hold, kPi_flight, kKappa, kSlots };
 static_assert(kKappa == Ledger::kSize, "ledger layout");
 
 }  // namespace
@@ -87,10 +87,16 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   // All powers at the State: the contact ones from the cache, the actuator power and
   // Π = q̇ᵀτ_applied - (q̇ᵀτ_rest + σ) from the torque applied now.
   Powers powers(const State& s, const HostCache& c) const {
+    const control::Evaluation& e = c.eval;
     Powers p = c.contact_powers;
     p.P_act = 0;
     for (int k = 0; k < model_.jointCount(); ++k) p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
-    p.P_pi = p.P_act - (c.m.qdot.dot(c.eval.tau_rest) + c.eval.sigma);
+    p.P_pi = p.P_act - (c.m.qdot.dot(e.tau_rest) + e.sigma);
+    // Π = σ(q̇ᵀv - 1) + (σ_applied - σ) q̇ᵀv + q̇ᵀ(τ_applied - τ), since τ = τ_rest + v σ_applied.
+    const double qv = c.m.qdot.dot(e.v);
+    p.P_pi_eps = e.sigma * (qv - 1.0);
+    p.P_pi_budget = (e.sigma_applied - e.sigma) * qv;
+    p.P_pi_hold = p.P_act - c.m.qdot.dot(e.tau);
     return p;
   }
 
@@ -113,6 +119,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     zdot[z0_ + kA_c] = e.a_c;
     zdot[z0_ + kU] = e.U_rate;
     zdot[z0_ + kU_plus] = std::max(0.0, e.U_rate);
+    zdot[z0_ + kPi_eps] = p.P_pi_eps;
+    zdot[z0_ + kPi_budget] = p.P_pi_budget;
+    zdot[z0_ + kPi_hold] = p.P_pi_hold;
+    zdot[z0_ + kPi_flight] = c.m.foot_in_contact.sum() == 0 ? p.P_pi : 0.0;
     zdot[z0_ + kKappa] = e.kappa_dot;
   }
 
@@ -123,7 +133,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     fill(s, c);
     control::LawState ls;
     ls.kappa = s.getZ(sub_)[z0_ + kKappa];
-    control::evaluate(opts_.law, c.m, ls, c.eval);
+    if (opts_.evaluate_override)
+      opts_.evaluate_override(opts_.law, c.m, ls, c.eval);
+    else
+      control::evaluate(opts_.law, c.m, ls, c.eval);
     // Contact powers: P_c = Σ F_i·v_i, P_rel = Σ F_i·(v_i - v_c), P_rot = ω_b·Σ r_i × F_i.
     const control::Measurement& m = c.m;
     Powers& p = c.contact_powers;
@@ -275,6 +288,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     l.A_c = z[z0_ + kA_c];
     l.U = z[z0_ + kU];
     l.U_plus = z[z0_ + kU_plus];
+    l.Pi_eps = z[z0_ + kPi_eps];
+    l.Pi_budget = z[z0_ + kPi_budget];
+    l.Pi_hold = z[z0_ + kPi_hold];
+    l.Pi_flight = z[z0_ + kPi_flight];
     return l;
   }
   double kappa(const State& s) const { return s.getZ(sub_)[z0_ + kKappa]; }

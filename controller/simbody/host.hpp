@@ -27,10 +27,12 @@
 #include <Simbody.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "controller/laws.hpp"
+#include "controller/ledger.hpp"
 #include "controller/measurement.hpp"
 #include "controller/reference.hpp"
 #include "model/walker_model.hpp"
@@ -47,25 +49,12 @@ struct HostOptions {
   Mode mode = Mode::continuous;
   double rate_hz = 4000;          ///< sampled mode's control rate [Hz]
   bool torque_limits = false;     ///< clamp τ_applied to each joint's torque limit
-};
-
-/// The energy ledger: integrals carried in the State (SPEC.md section 5).
-struct Ledger {
-  double W_act = 0;   ///< ∫ q̇_jᵀτ_applied
-  double W_c = 0;     ///< ∫ Σ F_i·v_i (+ contact moments · ω)
-  double W_rel = 0;   ///< ∫ Σ F_i·(v_i - v_c)
-  double W_rot = 0;   ///< ∫ ω_b · Σ (p_i - p_c) × F_i
-  double D_j = 0;     ///< ∫ q̇ᵀK_D q̇
-  double Pi = 0;      ///< ∫ q̇ᵀτ_applied - (q̇ᵀτ_rest + σ)
-  double A_f = 0, A_j = 0, A_c = 0;  ///< ∫ a_f, a_j, a_c
-  double U = 0;       ///< ∫ ½κ̇ eᵀK_P,nom e - p_s
-  double U_plus = 0;  ///< ∫ max(0, ½κ̇ eᵀK_P,nom e - p_s)
-  static constexpr int kSize = 11;
-};
-
-/// Instantaneous powers at a State [W].
-struct Powers {
-  double P_act = 0, P_c = 0, P_rel = 0, P_rot = 0, P_pi = 0;
+  /// A seam for tests only (not reachable from the command line): evaluates a variant
+  /// of the law instead of control::evaluate, e.g. a deliberately wrong one, to show
+  /// that the checks catch it.
+  std::function<void(const control::LawParams&, const control::Measurement&,
+                     const control::LawState&, control::Evaluation&)>
+      evaluate_override;
 };
 
 class ControllerHost {

@@ -1,0 +1,226 @@
+// A strict JSON reader shared by the morphology and suite loaders: every problem is
+// collected (not just the first) with its JSON-pointer path, the value found and what
+// was expected; unknown keys are errors; a path with a problem taints its children so
+// that a missing value is reported once.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <climits>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "model/morphology.hpp"
+
+namespace walker::json {
+
+using Json = nlohmann::ordered_json;
+using model::JsonIssue;
+using model::Vec3;
+
+constexpr std::size_t kMaxValueText = 80;  ///< longer JSON values are abbreviated
+
+/// `parent` + "/" + `key`, with the key escaped as in a JSON pointer (RFC 6901).
+inline std::string childPath(const std::string& parent, const std::string& key) {
+  std::string escaped;
+  for (char c : key) {
+    if (c == '~')
+      escaped += "~0";
+    else if (c == '/')
+      escaped += "~1";
+    else
+      escaped += c;
+  }
+  return parent + "/" + escaped;
+}
+inline std::string childPath(const std::string& parent, std::size_t index) {
+  return parent + "/" + std::to_string(index);
+}
+
+/// True when `ancestor` is `path` or one of its parents ("" is everyone's parent).
+inline bool isAtOrBelow(const std::string& path, const std::string& ancestor) {
+  return path.compare(0, ancestor.size(), ancestor) == 0 &&
+         (path.size() == ancestor.size() || path[ancestor.size()] == '/');
+}
+
+/// A JSON value as text for a message, abbreviated when long.
+inline std::string text(const Json& j) {
+  std::string s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
+  if (s.size() > kMaxValueText) s = s.substr(0, kMaxValueText - 3) + "...";
+  return s;
+}
+/// A number as JSON text; JSON has no NaN or infinity, so those are spelt out.
+inline std::string text(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return Json(x).dump();
+}
+inline std::string text(const std::string& s) { return Json(s).dump(); }
+inline std::string text(const char* s) { return text(std::string(s)); }
+
+/// The issues found while reading, and the paths they taint.
+class ReadLog {
+ public:
+  void report(std::string path, std::string value, std::string expected) {
+    taint(path);
+    issues_.push_back({std::move(path), std::move(value), std::move(expected)});
+  }
+  /// Marks a path as unusable without reporting (its problem is reported elsewhere).
+  void taint(const std::string& path) { tainted_.insert(path); }
+  /// True when `path` is at or below a tainted path.
+  bool isTainted(const std::string& path) const {
+    return std::any_of(tainted_.begin(), tainted_.end(),
+                       [&](const std::string& t) { return isAtOrBelow(path, t); });
+  }
+  std::size_t count() const { return issues_.size(); }
+  std::vector<JsonIssue>& issues() { return issues_; }
+
+ private:
+  std::vector<JsonIssue> issues_;
+  std::set<std::string> tainted_;
+};
+
+/// Reads a number; reports a wrong type.  Range checks are semantic (stage 2).
+inline void readNumber(const Json& j, const std::string& path, ReadLog& log, double& out) {
+  if (j.is_number())
+    out = j.get<double>();
+  else
+    log.report(path, text(j), "a number");
+}
+
+/// Reads an array of `N` numbers; any problem inside taints the whole array.
+template <std::size_t N>
+void readNumbers(const Json& j, const std::string& path, ReadLog& log, const char* expected,
+                 std::array<double*, N> out) {
+  if (!j.is_array() || j.size() != N) {
+    log.report(path, text(j), expected);
+    return;
+  }
+  const std::size_t before = log.count();
+  for (std::size_t i = 0; i < N; ++i) readNumber(j[i], childPath(path, i), log, *out[i]);
+  if (log.count() != before) log.taint(path);
+}
+
+/// Reads one JSON object: reports missing and mistyped keys as they are asked for, and
+/// (in finish(), at the latest on destruction) every key that was never asked for.  A
+/// reader for a missing or non-object value reads nothing and reports nothing more.
+class ObjectReader {
+ public:
+  /// `j` is null when the object is absent (already reported by the caller).
+  ObjectReader(const Json* j, std::string path, ReadLog& log)
+      : j_(j), path_(std::move(path)), log_(log) {
+    if (j_ && !j_->is_object()) {
+      log_.report(path_, text(*j_), "an object");
+      j_ = nullptr;
+    }
+  }
+  ObjectReader(ObjectReader&& o) noexcept
+      : j_(o.j_), path_(std::move(o.path_)), log_(o.log_), seen_(std::move(o.seen_)) {
+    o.j_ = nullptr;
+  }
+  ObjectReader(const ObjectReader&) = delete;
+  ObjectReader& operator=(const ObjectReader&) = delete;
+  ObjectReader& operator=(ObjectReader&&) = delete;
+  ~ObjectReader() { finish(); }
+
+  const std::string& path() const { return path_; }
+  std::string path(const std::string& key) const { return childPath(path_, key); }
+  ReadLog& log() const { return log_; }
+
+  /// Whether `key` is present (for optional keys; marks it as known).
+  bool has(const std::string& key) {
+    if (!j_) return false;
+    seen_.insert(key);
+    return j_->contains(key);
+  }
+
+  /// The value of `key`, or null (reported as missing, described by `expected`).
+  const Json* get(const std::string& key, const char* expected) {
+    if (!j_) return nullptr;
+    seen_.insert(key);
+    auto it = j_->find(key);
+    if (it == j_->end()) {
+      log_.report(path(key), "<missing>", expected);
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  void number(const std::string& key, double& out) {
+    if (const Json* v = get(key, "a number")) readNumber(*v, path(key), log_, out);
+  }
+  void integer(const std::string& key, int& out) {
+    const Json* v = get(key, "an integer");
+    if (!v) return;
+    bool fits = false;  // nlohmann holds non-negative integers as unsigned
+    if (v->is_number_unsigned())
+      fits = v->get<unsigned long long>() <= INT_MAX;
+    else if (v->is_number_integer())
+      fits = v->get<long long>() >= INT_MIN;
+    if (fits)
+      out = v->get<int>();
+    else
+      log_.report(path(key), text(*v), "an integer");
+  }
+  void string(const std::string& key, std::string& out) {
+    const Json* v = get(key, "a string");
+    if (!v) return;
+    if (v->is_string())
+      out = v->get<std::string>();
+    else
+      log_.report(path(key), text(*v), "a string");
+  }
+  void vec3(const std::string& key, Vec3& out) {
+    constexpr const char* expected = "an array of 3 numbers";
+    if (const Json* v = get(key, expected))
+      readNumbers<3>(*v, path(key), log_, expected, {&out[0], &out[1], &out[2]});
+  }
+  void limits(const std::string& key, double& lower, double& upper) {
+    constexpr const char* expected = "an array of 2 numbers [lower, upper]";
+    if (const Json* v = get(key, expected))
+      readNumbers<2>(*v, path(key), log_, expected, {&lower, &upper});
+  }
+  /// A reader for the sub-object at `key` (a dead one when missing).
+  ObjectReader object(const std::string& key) {
+    return ObjectReader(get(key, "an object"), path(key), log_);
+  }
+
+  /// An array value, or null (missing or not an array: reported).
+  const Json* array(const std::string& key, const char* expected) {
+    const Json* v = get(key, expected);
+    if (v && !v->is_array()) {
+      log_.report(path(key), text(*v), expected);
+      return nullptr;
+    }
+    return v;
+  }
+
+  /// Reports the keys never asked for.  Idempotent.
+  void finish() {
+    if (!j_) return;
+    std::string known;
+    for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
+    for (const auto& item : j_->items())
+      if (!seen_.count(item.key()))
+        log_.report(path(item.key()), text(item.value()),
+                    "no such key (known here: " + known + ")");
+    j_ = nullptr;
+  }
+
+ private:
+  const Json* j_;
+  std::string path_;
+  ReadLog& log_;
+  std::set<std::string> seen_;
+};
+
+
+/// Parses JSON text into `out`; a problem that stops the parser is returned (a syntax
+/// error with its byte, or a number overflowing a double with its path).
+std::optional<JsonIssue> parse(const std::string& text, Json& out);
+
+}  // namespace walker::json

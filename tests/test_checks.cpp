@@ -1,0 +1,165 @@
+// Tests of verification/checks.cpp: the checks pass on the laws as built and catch
+// deliberately wrong variants run through the same checks (a flipped sign in σ, a
+// dropped -h_j, the wrong supply, a ledger term left out).  The variants exist only
+// here, through HostOptions::evaluate_override; the command line cannot reach them.
+#define BOOST_TEST_MODULE checks
+#include <boost/test/unit_test.hpp>
+
+#include "verification/checks.hpp"
+#include "verification/runner.hpp"
+#include "verification/simulation.hpp"
+
+using namespace walker;
+
+namespace {
+
+constexpr double kAccuracy = 1e-6;
+
+struct Trial {
+  control::LawId law;
+  std::function<void(const control::LawParams&, const control::Measurement&,
+                     const control::LawState&, control::Evaluation&)>
+      variant;
+  double duration = 0.3;
+};
+
+// A short stance trial from the ci suite's stance family, sampled at 4 kHz (RK-Merson).
+std::vector<sim::Sample> run(const Trial& t, std::uint64_t seed) {
+  const model::Morphology morph = model::preset("arachnid");
+  const verify::Suite suite = verify::loadSuite("ci");
+  host::HostOptions ho;
+  ho.law.id = t.law;
+  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  if (t.law == control::LawId::eq36) ho.law.pss.budget = 1.5;
+  ho.mode = host::Mode::sampled;
+  ho.rate_hz = 4000;
+  ho.evaluate_override = t.variant;
+  sim::SimOptions so;
+  so.duration = t.duration;
+  so.integrator = sim::IntegratorKind::rk_merson;
+  so.accuracy = kAccuracy;
+  sim::Simulation simulation(morph, ho, so);
+  verify::SplitMix64 rng(seed);
+  const verify::InitialState x = verify::drawInitialState(suite.families[0], morph, rng);
+  model::WalkerModel& m = simulation.model();
+  SimTK::State& s = simulation.initialState();
+  m.setPose(s, x.q, x.rpy[0], x.rpy[1], x.rpy[2], 0, 0);
+  for (int k = 0; k < m.jointCount(); ++k) s.updU()[m.joints()[k].u] = x.qdot[k];
+  std::vector<sim::Sample> samples;
+  const sim::RunResult r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
+  BOOST_TEST_REQUIRE(r.finished, "seed " << seed << ": " << r.stop_reason);
+  return samples;
+}
+
+verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::Sample>& s) {
+  verify::CheckOptions o;
+  o.accuracy = kAccuracy;
+  return verify::runChecks(info, s, o, false, false);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
+  for (control::LawId id : control::paperLaws()) {
+    const auto samples = run({id, nullptr}, 11);
+    const verify::TrialChecks c = check(control::lawInfo(id), samples);
+    BOOST_TEST_INFO(control::toString(id) << " seed 11: physics margin " << c.physics.margin
+                    << ", closure margin " << c.closure.margin << " (worst " << c.closure.worst
+                    << " J, tol " << c.closure.tol << " J)");
+    BOOST_TEST(c.physics.pass);
+    BOOST_TEST(c.closure.ran);
+    BOOST_TEST(c.closure.pass);
+    BOOST_TEST(c.gatingPassed());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(flipped_sigma_sign_is_caught) {
+  // The PSS torque and the declared σ both flipped: the law is self-consistent, but its
+  // σ is no longer u_bᵀG_b, so the closure of (2) cannot hold.
+  auto flipped = [](const control::LawParams& p, const control::Measurement& m,
+                    const control::LawState& s, control::Evaluation& e) {
+    control::evaluate(p, m, s, e);
+    e.tau -= 2 * e.tau_pss;
+    e.tau_pss = -e.tau_pss;
+    e.sigma = -e.sigma;
+    e.sigma_applied = -e.sigma_applied;
+  };
+  const auto samples = run({control::LawId::eq2, flipped}, 12);
+  const verify::TrialChecks c = check(control::lawInfo(control::LawId::eq2), samples);
+  BOOST_TEST(c.physics.pass);  // physics is still right: only the law is wrong
+  BOOST_TEST(!c.closure.pass, "closure margin " << c.closure.margin);
+  BOOST_TEST(!c.gatingPassed());
+}
+
+BOOST_AUTO_TEST_CASE(dropped_contact_cancellation_is_caught) {
+  // (8) without its -h_j term (τ and τ_rest both): the closure ΔQ + D_j - Π = 0 fails by
+  // the contact work the joints no longer cancel.
+  auto dropped = [](const control::LawParams& p, const control::Measurement& m,
+                    const control::LawState& s, control::Evaluation& e) {
+    control::evaluate(p, m, s, e);
+    e.tau += m.h_j;
+    e.tau_rest += m.h_j;
+  };
+  const auto samples = run({control::LawId::eq8, dropped}, 13);
+  const verify::TrialChecks c = check(control::lawInfo(control::LawId::eq8), samples);
+  BOOST_TEST(c.physics.pass);
+  BOOST_TEST(!c.closure.pass, "closure margin " << c.closure.margin);
+}
+
+BOOST_AUTO_TEST_CASE(wrong_supply_is_caught) {
+  // (25)'s balance is supplied by W_rel; declaring W_c is wrong by ∫ v_c·ΣF.
+  const auto samples = run({control::LawId::eq25, nullptr}, 14);
+  control::LawInfo wrong = control::lawInfo(control::LawId::eq25);
+  BOOST_TEST(check(wrong, samples).closure.pass);
+  wrong.claim.closure_supply = control::Supply::W_c;
+  const verify::TrialChecks c = check(wrong, samples);
+  BOOST_TEST(!c.closure.pass, "closure margin " << c.closure.margin);
+}
+
+BOOST_AUTO_TEST_CASE(ledger_term_left_out_is_caught) {
+  // (27) without W_rot in its balance, and without Π: each omission is caught.
+  const auto samples = run({control::LawId::eq27, nullptr}, 15);
+  control::LawInfo info = control::lawInfo(control::LawId::eq27);
+  BOOST_TEST(check(info, samples).closure.pass);
+  control::LawInfo no_rot = info;
+  no_rot.claim.W_rot = false;
+  BOOST_TEST(!check(no_rot, samples).closure.pass);
+  // Π left out: rebuild the samples' ledger without it.
+  std::vector<sim::Sample> no_pi = samples;
+  for (auto& s : no_pi) s.ledger.Pi = 0;
+  BOOST_TEST(std::abs(samples.back().ledger.Pi) > 0);  // there was a Π to leave out
+  BOOST_TEST(!check(info, no_pi).closure.pass);
+}
+
+BOOST_AUTO_TEST_CASE(physics_check_catches_a_missing_work_term) {
+  const auto samples = run({control::LawId::eq22, nullptr}, 16);
+  std::vector<sim::Sample> broken = samples;
+  for (auto& s : broken) s.ledger.W_c = 0;  // contact work left out of the balance
+  BOOST_TEST(check(control::lawInfo(control::LawId::eq22), samples).physics.pass);
+  BOOST_TEST(!check(control::lawInfo(control::LawId::eq22), broken).physics.pass);
+}
+
+BOOST_AUTO_TEST_CASE(lyapunov_and_passivity_forms) {
+  // A synthetic trajectory whose storage rises by 1 J while Π supplies exactly that
+  // (through the actuators, so that physics balances): the literal claim fails, the
+  // accounted one holds.
+  std::vector<sim::Sample> s(11);
+  for (int i = 0; i <= 10; ++i) {
+    s[i].t = 0.1 * i;
+    s[i].kinetic_energy = 2.0 + 0.1 * i;
+    s[i].ledger.Pi = 0.1 * i;
+    s[i].ledger.W_act = 0.1 * i;
+  }
+  verify::CheckOptions o;
+  o.accuracy = 1e-6;
+  const verify::TrialChecks c = verify::runChecks(control::lawInfo(control::LawId::eq8), s, o,
+                                                  false, false);
+  BOOST_TEST(!c.lyapunov_literal.pass);
+  BOOST_TEST(c.lyapunov_accounted.pass);
+  BOOST_TEST(c.closure.pass);
+  BOOST_TEST(std::abs(c.literal_deficit - 1.0) < 1e-12);
+  // The literal form gates only when asked to.
+  BOOST_TEST(c.gatingPassed());
+  BOOST_TEST(!verify::runChecks(control::lawInfo(control::LawId::eq8), s, o, true, false)
+                  .gatingPassed());
+}

@@ -1,0 +1,716 @@
+// Tests of the summariser, report and merge (verification/report.hpp) on synthetic rows
+// built here, whose counts, worst margins and seeds are known by construction.
+#define BOOST_TEST_MODULE test_report
+#include <unistd.h>
+
+#include <algorithm>
+#include <boost/test/unit_test.hpp>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "verification/report.hpp"
+
+namespace fs = std::filesystem;
+using walker::report::Json;
+using walker::report::ReportError;
+namespace rep = walker::report;
+
+namespace {
+
+// -----------------------------------------------------------------------------------------
+// Synthetic rows
+
+/// A check as the runner writes it.
+Json check(double margin, bool gating) {
+  return Json{{"pass", margin >= 0}, {"margin", margin}, {"worst", 1e-9 * (1 - margin)},
+              {"tol", 1e-9},         {"t_worst", 0.5},   {"gating", gating}};
+}
+
+Json gas(bool converged, double time) {
+  return Json{{"pass", converged},
+              {"converged", converged},
+              {"time", converged ? Json(time) : Json(nullptr)},
+              {"margin", converged ? 1.0 : -1.0},
+              {"gating", false}};
+}
+
+/// What one synthetic trial looks like; defaults: everything passes.
+struct Spec {
+  long job = 0;
+  std::string study = "main", law = "eq22", mode = "continuous", pss = "regularized";
+  double eps = 0.01;
+  double rate_hz = 0;  ///< 0: null (continuous)
+  std::string family = "stance";
+  long trial = 0;
+  std::uint64_t seed = 0;
+  std::string error;  ///< non-empty: an error row
+  double physics = 0.9, closure = 0.8, accounted = 0.7, literal = 0.5;
+  double deficit = 0;
+  double Pi = 0.01, Pi_flight = 0, Pi_budget = 0, W_rot = 0, U_plus = 0;
+  bool converged = true;
+  double convergence_time = 1.0, V_ratio = 0.1;
+  double wall_seconds = 3.0;
+};
+
+bool isLyapunov(const std::string& law) {
+  return law == "eq8" || law == "eq10" || law == "eq15" || law == "eq27" || law == "eq36";
+}
+
+struct Run {
+  std::string suite = "ci";
+  std::uint64_t master_seed = 1;
+  std::string version = "v0.1-test";
+  long jobs_total = 0;
+};
+
+Json makeRow(const Spec& s, const Run& run) {
+  const std::string kind = isLyapunov(s.law) ? "lyapunov" : "passivity";
+  Json r{{"job", s.job},
+         {"jobs_total", run.jobs_total},
+         {"suite", run.suite},
+         {"master_seed", run.master_seed},
+         {"version", run.version},
+         {"study", s.study},
+         {"law", s.law},
+         {"mode", s.mode},
+         {"pss", s.pss},
+         {"eps", s.eps},
+         {"rate_hz", s.rate_hz > 0 ? Json(s.rate_hz) : Json(nullptr)},
+         {"integrator", "cpodes"},
+         {"accuracy", 1e-8},
+         {"family", s.family},
+         {"trial", s.trial},
+         {"seed", s.seed},
+         {"initial", {{"q", {0.1, -0.2}}, {"u", {0.0, 0.3}}}},
+         {"status", s.error.empty() ? "ok" : "error"}};
+  if (!s.error.empty()) r["error"] = s.error;
+  r["t_end"] = s.error.empty() ? 2.0 : 0.37;
+  r["steps"] = 12345;
+  r["wall_seconds"] = s.wall_seconds;
+  if (!s.error.empty()) return r;
+  Json checks{{"physics", check(s.physics, true)}, {"closure", check(s.closure, true)}};
+  checks[kind + "_literal"] = check(s.literal, false);
+  checks[kind + "_accounted"] = check(s.accounted, true);
+  checks["gas"] = gas(s.converged, s.convergence_time);
+  r["checks"] = checks;
+  r["literal_deficit"] = s.deficit;
+  r["explain"] = {{"Pi", s.Pi},       {"Pi_flight", s.Pi_flight}, {"Pi_budget", s.Pi_budget},
+                  {"W_rot", s.W_rot}, {"U_plus", s.U_plus},       {"flight", s.Pi_flight > 0}};
+  r["final"] = {{"e_inf", 1e-3},
+                {"u_norm", 1e-2},
+                {"V0", 1.0},
+                {"VT", s.V_ratio},
+                {"V_ratio", s.V_ratio},
+                {"convergence_time", s.converged ? Json(s.convergence_time) : Json(nullptr)}};
+  r["ledger"] = {{"W_act", 1.0}, {"W_c", 0.5}, {"W_rel", 0.2},      {"W_rot", s.W_rot},
+                 {"D_j", 0.3},   {"Pi", s.Pi}, {"A_f", 0},          {"A_j", 0},
+                 {"A_c", 0},     {"U", 0},     {"U_plus", s.U_plus}};
+  r["peak_tau_pss"] = 12.5;
+  return r;
+}
+
+/// Seeds that need all 64 bits, distinct per job.
+std::uint64_t seedOf(long job) {
+  return 0xF000000000000000ull + 977ull * static_cast<std::uint64_t>(job);
+}
+
+/// The reference set:
+///   jobs 0-2  eq22 stance: 0 passes, 1 fails closure (margin -0.5, gating), 2 errors;
+///   jobs 3-5  eq27 stance: literal (30) fails in all three, worst deficit 1.2 J (job 4),
+///             explained by W_rot = 1.1 J; GAS converges in 2 of 3 (times 0.5, 1.5 s);
+///   jobs 6-13 eq22 ε study, 4 settings × 2 trials: deficit 1, 0.4, 0.1, 0.05 (tends to 0);
+///   jobs 14-21 eq27 ε study: deficit 1, 0.9, 0.95, 0.92, W_rot 0.9 at the finest;
+///   jobs 22-27 eq22 rate study, 1/4/16 kHz: deficit 3.9, 0.3, 0.12 (tends to 0).
+std::vector<Spec> referenceSpecs() {
+  std::vector<Spec> v;
+  auto add = [&](Spec s) {
+    s.job = static_cast<long>(v.size());
+    s.seed = seedOf(s.job);
+    v.push_back(s);
+  };
+  for (int k = 0; k < 3; ++k) {
+    Spec s;
+    s.trial = k;
+    s.physics = 0.9 - 0.1 * k;
+    if (k == 1) s.closure = -0.5;
+    if (k == 2) s.error = "integrator failed at t = 0.37 s: step size 6e-13";
+    add(s);
+  }
+  const double deficits[] = {0.8, 1.2, 0.5};
+  const double wrots[] = {0.7, 1.1, 0.45};
+  for (int k = 0; k < 3; ++k) {
+    Spec s;
+    s.law = "eq27";
+    s.trial = k;
+    s.literal = -3.0 - k;
+    s.deficit = deficits[k];
+    s.W_rot = wrots[k];
+    s.Pi = 0.1;
+    s.converged = k != 2;
+    s.convergence_time = k == 0 ? 0.5 : 1.5;
+    s.V_ratio = 0.2 + 0.3 * k;  // worst (largest): trial 2, 0.8
+    add(s);
+  }
+  const double eps[] = {0.1, 0.03, 0.01, 0.003};
+  const double d22[] = {1.0, 0.4, 0.1, 0.05};
+  const double d27[] = {1.0, 0.9, 0.95, 0.92};
+  for (int law = 0; law < 2; ++law)
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2; ++k) {
+        Spec s;
+        s.study = "eps";
+        s.law = law == 0 ? "eq22" : "eq27";
+        s.eps = eps[i];
+        s.trial = k;
+        // Two trials per setting around the intended mean.
+        const double d = (law == 0 ? d22 : d27)[i] * (k == 0 ? 0.9 : 1.1);
+        s.deficit = d;
+        s.literal = d > 0 ? -1 : 1;
+        s.Pi = law == 0 ? d : 0.02;
+        s.W_rot = law == 0 ? 0.0 : 0.9 * (k == 0 ? 0.9 : 1.1);
+        add(s);
+      }
+  const double rates[] = {1000, 4000, 16000};
+  const double drate[] = {3.9, 0.3, 0.12};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 2; ++k) {
+      Spec s;
+      s.study = "rate";
+      s.mode = "sampled";
+      s.pss = "paper";
+      s.rate_hz = rates[i];
+      s.trial = k;
+      s.deficit = drate[i];
+      s.literal = -1;
+      s.Pi = drate[i];
+      add(s);
+    }
+  return v;
+}
+
+std::vector<Json> makeRows(const std::vector<Spec>& specs, Run run) {
+  run.jobs_total = static_cast<long>(specs.size());
+  std::vector<Json> rows;
+  for (const auto& s : specs) rows.push_back(makeRow(s, run));
+  return rows;
+}
+
+// -----------------------------------------------------------------------------------------
+// Files
+
+/// A fresh directory under the system temp dir, removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() /
+           ("walker_test_report_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  fs::path operator/(const std::string& s) const { return path / s; }
+};
+
+void writeRows(const fs::path& dir, const std::vector<Json>& rows) {
+  fs::create_directories(dir);
+  std::ofstream out(dir / "trials.jsonl");
+  for (const auto& r : rows) out << r.dump() << "\n";
+}
+
+std::string readFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<rep::TrialRow> parseAll(const std::vector<Json>& rows) {
+  std::vector<rep::TrialRow> out;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out.push_back(rep::parseRow(rows[i].dump(), "mem:" + std::to_string(i + 1)));
+  return out;
+}
+
+rep::ReportOptions noPlots() {
+  rep::ReportOptions o;
+  o.plots = false;
+  return o;
+}
+
+/// The main group of `law`.
+const Json& group(const Json& summary, const std::string& law) {
+  for (const auto& g : summary["groups"])
+    if (g["law"] == law) return g;
+  BOOST_FAIL("no group for " << law);
+  static Json none;
+  return none;
+}
+
+const Json& study(const Json& summary, const std::string& law, const std::string& kind) {
+  for (const auto& s : summary["studies"])
+    if (s["law"] == law && s["study"] == kind) return s;
+  BOOST_FAIL("no " << kind << " study for " << law);
+  static Json none;
+  return none;
+}
+
+/// The message of the ReportError f throws (fails if it throws none).
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const ReportError& e) {
+    return e.what();
+  }
+  BOOST_FAIL("no ReportError thrown");
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+// =========================================================================================
+// Summary
+
+BOOST_AUTO_TEST_CASE(summary_counts_worst_margins_and_seeds) {
+  const Json s = rep::summarise(parseAll(makeRows(referenceSpecs(), Run{})));
+  BOOST_TEST(s["suite"] == "ci");
+  BOOST_TEST(s["master_seed"].get<std::uint64_t>() == 1u);
+  BOOST_TEST(s["version"] == "v0.1-test");
+  BOOST_TEST(s["integrator"] == "cpodes");
+  BOOST_TEST(s["accuracy"].get<double>() == 1e-8);
+  BOOST_TEST(s["complete"].get<bool>());
+  BOOST_TEST(s["groups"].size() == 2u);
+
+  const Json& g22 = group(s, "eq22");
+  BOOST_TEST(g22["trials"].get<int>() == 3);
+  BOOST_TEST(g22["ok"].get<int>() == 2);
+  BOOST_REQUIRE_EQUAL(g22["errors"].size(), 1u);
+  BOOST_TEST(g22["errors"][0]["seed"].get<std::uint64_t>() == seedOf(2));
+  BOOST_TEST(g22["errors"][0]["trial"].get<int>() == 2);
+  BOOST_TEST(contains(g22["errors"][0]["reason"].get<std::string>(), "integrator failed"));
+  const Json& closure = g22["checks"]["closure"];
+  BOOST_TEST(closure["run"].get<int>() == 2);
+  BOOST_TEST(closure["passed"].get<int>() == 1);
+  BOOST_TEST(closure["worst_margin"].get<double>() == -0.5);
+  BOOST_TEST(closure["worst"]["seed"].get<std::uint64_t>() == seedOf(1));
+  BOOST_TEST(closure["worst"]["trial"].get<int>() == 1);
+  BOOST_TEST(closure["gating"].get<bool>());
+  const Json& physics = g22["checks"]["physics"];
+  BOOST_TEST(physics["passed"].get<int>() == 2);
+  BOOST_TEST(physics["worst_margin"].get<double>() == 0.8, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(physics["worst"]["seed"].get<std::uint64_t>() == seedOf(1));
+  BOOST_TEST(!g22["checks"]["passivity_literal"]["gating"].get<bool>());
+  BOOST_TEST(g22["literal"]["held_fraction"].get<double>() == 1.0);
+  BOOST_TEST(g22["literal"]["equation"].get<int>() == 24);
+
+  const Json& g27 = group(s, "eq27");
+  BOOST_TEST(g27["trials"].get<int>() == 3);
+  BOOST_TEST(g27["errors"].empty());
+  const Json& lit = g27["literal"];
+  BOOST_TEST(lit["check"] == "lyapunov_literal");
+  BOOST_TEST(lit["equation"].get<int>() == 30);
+  BOOST_TEST(lit["held"].get<int>() == 0);
+  BOOST_TEST(lit["held_fraction"].get<double>() == 0.0);
+  BOOST_TEST(lit["worst"]["seed"].get<std::uint64_t>() == seedOf(4));
+  BOOST_TEST(lit["worst"]["deficit"].get<double>() == 1.2);
+  BOOST_TEST(lit["worst"]["explained_by"] == "W_rot");
+  BOOST_TEST(g27["checks"]["lyapunov_literal"]["worst_margin"].get<double>() == -5.0);
+  BOOST_TEST(g27["checks"]["lyapunov_literal"]["worst"]["trial"].get<int>() == 2);
+  BOOST_TEST(g27["gas"]["run"].get<int>() == 3);
+  BOOST_TEST(g27["gas"]["converged"].get<int>() == 2);
+  BOOST_TEST(g27["gas"]["converged_fraction"].get<double>() == 2.0 / 3.0,
+             boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(g27["gas"]["median_time"].get<double>() == 1.0);
+  BOOST_TEST(g27["worst_V_ratio"]["value"].get<double>() == 0.8,
+             boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(g27["worst_V_ratio"]["seed"].get<std::uint64_t>() == seedOf(5));
+}
+
+BOOST_AUTO_TEST_CASE(summary_does_not_depend_on_row_order) {
+  auto rows = makeRows(referenceSpecs(), Run{});
+  const Json a = rep::summarise(parseAll(rows));
+  std::mt19937 rng(7);
+  std::shuffle(rows.begin(), rows.end(), rng);
+  BOOST_TEST(rep::summarise(parseAll(rows)).dump() == a.dump());
+}
+
+BOOST_AUTO_TEST_CASE(gating_fails_on_a_gating_check_and_on_an_error_row) {
+  // Reference: job 1's closure fails (gating), job 2 errored.
+  const Json s = rep::summarise(parseAll(makeRows(referenceSpecs(), Run{})));
+  BOOST_TEST(!s["gating_passed"].get<bool>());
+  BOOST_TEST(s["errors"].get<int>() == 1);
+  BOOST_REQUIRE_EQUAL(s["gating_failures"].size(), 2u);
+  BOOST_TEST(s["gating_failures"][0]["job"].get<int>() == 1);
+  BOOST_TEST(s["gating_failures"][0]["check"] == "closure");
+  BOOST_TEST(s["gating_failures"][0]["margin"].get<double>() == -0.5);
+  BOOST_TEST(s["gating_failures"][1]["job"].get<int>() == 2);
+  BOOST_TEST(s["gating_failures"][1]["check"].is_null());
+  BOOST_TEST(contains(s["gating_failures"][1]["error"].get<std::string>(), "integrator failed"));
+  // The literal failures of eq27 do not gate (gating false in their rows).
+
+  // Without the failing check and the error row: passed, so the verdict can pass.
+  auto specs = referenceSpecs();
+  specs[1].closure = 0.1;
+  specs[2].error.clear();
+  const Json clean = rep::summarise(parseAll(makeRows(specs, Run{})));
+  BOOST_TEST(clean["gating_passed"].get<bool>());
+  BOOST_TEST(clean["gating_failures"].empty());
+
+  // An error row alone fails it.
+  specs[2].error = "non-finite state";
+  const Json only_error = rep::summarise(parseAll(makeRows(specs, Run{})));
+  BOOST_TEST(!only_error["gating_passed"].get<bool>());
+  BOOST_TEST(only_error["gating_failures"].size() == 1u);
+
+  // No rows: nothing was verified, so nothing passed.
+  BOOST_TEST(!rep::summarise({})["gating_passed"].get<bool>());
+
+  // A gating literal check (where the suite expects it) that fails does gate.
+  specs[2].error.clear();
+  auto rows = makeRows(specs, Run{});
+  rows[3]["checks"]["lyapunov_literal"]["gating"] = true;
+  const Json gated = rep::summarise(parseAll(rows));
+  BOOST_TEST(!gated["gating_passed"].get<bool>());
+  BOOST_TEST(gated["gating_failures"][0]["check"] == "lyapunov_literal");
+}
+
+// =========================================================================================
+// Convergence trends
+
+BOOST_AUTO_TEST_CASE(trend_words) {
+  using K = rep::Trend::Kind;
+  const auto falling = rep::classifyTrend({1.0, 0.4, 0.1, 0.05}, 0.05, 0.0, true);
+  BOOST_TEST(falling.words == "tends to zero");
+  BOOST_TEST((falling.kind == K::tends_to_zero));
+  // Monotone but not below 10 %.
+  const auto slow = rep::classifyTrend({1.0, 0.5, 0.2}, 0.2, 0.01, true);
+  BOOST_TEST((slow.kind == K::does_not_tend_to_zero));
+  BOOST_TEST(contains(slow.words, "does not tend to zero: dominated by \xCE\xA0"), slow.words);
+  // Small at the end but rising on the way.
+  const auto bumpy = rep::classifyTrend({1.0, 0.01, 0.05}, 0.01, 0.04, true);
+  BOOST_TEST((bumpy.kind == K::does_not_tend_to_zero));
+  BOOST_TEST(bumpy.dominant == "W_rot");
+  BOOST_TEST(contains(bumpy.words, "does not tend to zero: dominated by W_rot"), bumpy.words);
+  // W_rot is not named for a law whose literal claim does not involve it.
+  const auto no_rot = rep::classifyTrend({1.0, 0.9}, 0.01, 5.0, false);
+  BOOST_TEST(no_rot.dominant == "Pi");
+  BOOST_TEST((rep::classifyTrend({0, 0, 0}, 0, 0, true).kind == K::zero));
+  BOOST_TEST((rep::classifyTrend({0.3}, 0, 0, true).kind == K::undetermined));
+}
+
+BOOST_AUTO_TEST_CASE(studies_in_the_summary) {
+  const Json s = rep::summarise(parseAll(makeRows(referenceSpecs(), Run{})));
+  BOOST_TEST(s["studies"].size() == 3u);
+  const Json& e22 = study(s, "eq22", "eps");
+  BOOST_REQUIRE_EQUAL(e22["points"].size(), 4u);
+  // Coarse to fine: ε falling.
+  BOOST_TEST(e22["points"][0]["eps"].get<double>() == 0.1);
+  BOOST_TEST(e22["points"][3]["eps"].get<double>() == 0.003);
+  BOOST_TEST(e22["points"][1]["trials"].get<int>() == 2);
+  BOOST_TEST(e22["points"][1]["mean_literal_deficit"].get<double>() == 0.4,
+             boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(e22["trend"]["kind"] == "tends_to_zero");
+  BOOST_TEST(e22["trend"]["words"] == "tends to zero");
+
+  const Json& e27 = study(s, "eq27", "eps");
+  BOOST_TEST(e27["trend"]["kind"] == "does_not_tend_to_zero");
+  BOOST_TEST(e27["trend"]["dominant"] == "W_rot");
+  BOOST_TEST(e27["points"][3]["mean_W_rot"].get<double>() == 0.9,
+             boost::test_tools::tolerance(1e-12));
+
+  const Json& r22 = study(s, "eq22", "rate");
+  // Coarse to fine: rate rising.
+  BOOST_TEST(r22["points"][0]["rate_hz"].get<double>() == 1000);
+  BOOST_TEST(r22["points"][2]["rate_hz"].get<double>() == 16000);
+  BOOST_TEST(r22["trend"]["words"] == "tends to zero");
+}
+
+// =========================================================================================
+// Reading
+
+BOOST_AUTO_TEST_CASE(malformed_rows_name_file_line_and_key) {
+  TempDir tmp;
+  auto rows = makeRows(referenceSpecs(), Run{});
+  {
+    fs::create_directories(tmp / "bad");
+    std::ofstream out(tmp / "bad" / "trials.jsonl");
+    out << rows[0].dump() << "\n\n"
+        << rows[1].dump() << "\n{\"job\": 2, \"law\": \n"
+        << rows[3].dump() << "\n";
+  }
+  const std::string msg = errorOf([&] { rep::readTrials(tmp / "bad"); });
+  BOOST_TEST(contains(msg, (tmp / "bad" / "trials.jsonl").string() + ":4: malformed JSON"), msg);
+
+  rows[1]["checks"]["closure"]["margin"] = "large";
+  writeRows(tmp / "key", rows);
+  const std::string key_msg = errorOf([&] { rep::readTrials(tmp / "key"); });
+  BOOST_TEST(contains(key_msg, "trials.jsonl:2: key \"checks.closure.margin\": expected a number"),
+             key_msg);
+
+  rows = makeRows(referenceSpecs(), Run{});
+  rows[0].erase("suite");
+  writeRows(tmp / "missing", rows);
+  BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "missing"); }),
+                      "trials.jsonl:1: missing key \"suite\""));
+
+  // The runner's contract pass iff margin >= 0.
+  rows = makeRows(referenceSpecs(), Run{});
+  rows[0]["checks"]["physics"]["pass"] = false;
+  writeRows(tmp / "contract", rows);
+  BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "contract"); }), "pass iff margin >= 0"));
+
+  BOOST_TEST(
+      contains(errorOf([&] { rep::readTrials(tmp / "nowhere"); }), "no readable trials.jsonl"));
+
+  // Seeds use all 64 bits.
+  const auto parsed = rep::parseRow(makeRows(referenceSpecs(), Run{})[5].dump(), "x:1");
+  BOOST_TEST(parsed.seed == seedOf(5));
+}
+
+// =========================================================================================
+// Merge
+
+BOOST_AUTO_TEST_CASE(merge_refuses_a_duplicate_job) {
+  TempDir tmp;
+  const auto rows = makeRows(referenceSpecs(), Run{});
+  writeRows(tmp / "a", rows);
+  writeRows(tmp / "b", {rows[3]});
+  const std::string msg = errorOf([&] {
+    rep::mergeShards({tmp / "a", tmp / "b"}, tmp / "out", {}, noPlots());
+  });
+  BOOST_TEST(contains(msg, "job 3 in "), msg);
+  BOOST_TEST(contains(msg, (tmp / "a" / "trials.jsonl").string() + ":4"), msg);
+  BOOST_TEST(contains(msg, (tmp / "b" / "trials.jsonl").string() + ":1"), msg);
+  BOOST_TEST(contains(msg, "agree apart from timing"), msg);
+  BOOST_TEST(!fs::exists(tmp / "out" / "trials.jsonl"));
+}
+
+BOOST_AUTO_TEST_CASE(merge_refuses_gaps) {
+  TempDir tmp;
+  auto rows = makeRows(referenceSpecs(), Run{});
+  const std::size_t total = rows.size();
+  rows.erase(rows.begin() + 7);
+  rows.erase(rows.begin() + 4);
+  writeRows(tmp / "a", rows);
+  const std::string msg =
+      errorOf([&] { rep::mergeShards({tmp / "a"}, tmp / "out", {}, noPlots()); });
+  BOOST_TEST(contains(msg, "2 of " + std::to_string(total) + " jobs missing (job 4, 7)"), msg);
+}
+
+BOOST_AUTO_TEST_CASE(merge_refuses_mixed_runs_and_by_default_mixed_versions) {
+  TempDir tmp;
+  const auto specs = referenceSpecs();
+  std::vector<Spec> even, odd;
+  for (const auto& s : specs) (s.job % 2 ? odd : even).push_back(s);
+  Run other_suite;
+  other_suite.suite = "full";
+  Run other_seed;
+  other_seed.master_seed = 2;
+  Run other_version;
+  other_version.version = "v0.2-test";
+  auto shard = [&](const std::vector<Spec>& part, Run run) {
+    run.jobs_total = static_cast<long>(specs.size());
+    std::vector<Json> rows;
+    for (const auto& s : part) rows.push_back(makeRow(s, run));
+    return rows;
+  };
+  writeRows(tmp / "even", shard(even, Run{}));
+  writeRows(tmp / "odd_suite", shard(odd, other_suite));
+  writeRows(tmp / "odd_seed", shard(odd, other_seed));
+  writeRows(tmp / "odd_version", shard(odd, other_version));
+  const std::string suite_msg = errorOf([&] {
+    rep::mergeShards({tmp / "even", tmp / "odd_suite"}, tmp / "out", {}, noPlots());
+  });
+  BOOST_TEST(contains(suite_msg, "suite \"ci\""), suite_msg);
+  BOOST_TEST(contains(suite_msg, "\"full\""), suite_msg);
+  BOOST_TEST(
+      contains(errorOf([&] {
+                 rep::mergeShards({tmp / "even", tmp / "odd_seed"}, tmp / "out", {}, noPlots());
+               }),
+               "master seed 1"));
+  const std::string version_msg = errorOf([&] {
+    rep::mergeShards({tmp / "even", tmp / "odd_version"}, tmp / "out", {}, noPlots());
+  });
+  BOOST_TEST(contains(version_msg, "--allow-version-mismatch"), version_msg);
+
+  rep::MergeOptions allow;
+  allow.allow_version_mismatch = true;
+  const auto r =
+      rep::mergeShards({tmp / "even", tmp / "odd_version"}, tmp / "out", allow, noPlots());
+  BOOST_TEST(r.warnings.size() == 1u);
+  BOOST_TEST(r.summary["version"] == "mixed");
+  BOOST_TEST(r.summary["versions"].size() == 2u);
+  BOOST_TEST(contains(readFile(tmp / "out" / "report.md"), "versions differ"));
+
+  BOOST_TEST(contains(errorOf([&] {
+                        rep::mergeShards({tmp / "even", tmp / "even"}, tmp / "out", {}, noPlots());
+                      }),
+                      "is given twice"));
+  // OUT may not be a shard directory.
+  BOOST_TEST(
+      contains(errorOf([&] { rep::mergeShards({tmp / "even"}, tmp / "even", {}, noPlots()); }),
+               "is one of the shard directories"));
+}
+
+BOOST_AUTO_TEST_CASE(merging_even_and_odd_shards_equals_the_unsharded_set) {
+  TempDir tmp;
+  auto rows = makeRows(referenceSpecs(), Run{});
+  // Rows appear in completion order, not job order.
+  std::mt19937 rng(11);
+  std::shuffle(rows.begin(), rows.end(), rng);
+  std::vector<Json> even, odd;
+  for (const auto& r : rows) (r["job"].get<long>() % 2 ? odd : even).push_back(r);
+  writeRows(tmp / "all", rows);
+  writeRows(tmp / "even", even);
+  writeRows(tmp / "odd", odd);
+  const auto whole = rep::mergeShards({tmp / "all"}, tmp / "out_all", {}, noPlots());
+  const auto parts =
+      rep::mergeShards({tmp / "odd", tmp / "even"}, tmp / "out_parts", {}, noPlots());
+  BOOST_TEST(whole.rows == rows.size());
+  BOOST_TEST(parts.rows == rows.size());
+  const std::string jsonl = readFile(tmp / "out_all" / "trials.jsonl");
+  BOOST_TEST(jsonl == readFile(tmp / "out_parts" / "trials.jsonl"));
+  BOOST_TEST(readFile(tmp / "out_all" / "summary.json") ==
+             readFile(tmp / "out_parts" / "summary.json"));
+  // Sorted by job, and each line is the row as written.
+  std::istringstream lines(jsonl);
+  long expect = 0;
+  for (std::string line; std::getline(lines, line); ++expect) {
+    const Json j = Json::parse(line);
+    BOOST_TEST(j["job"].get<long>() == expect);
+  }
+  BOOST_TEST(expect == static_cast<long>(rows.size()));
+  // A shard on its own may be summarised; it says so.
+  const Json shard = rep::writeReport(rep::readTrials(tmp / "even"), tmp / "even", noPlots());
+  BOOST_TEST(!shard["complete"].get<bool>());
+  BOOST_TEST(contains(readFile(tmp / "even" / "report.md"), "**PARTIAL**"));
+  // A duplicate within one directory is refused there too.
+  writeRows(tmp / "dup", {rows[0], rows[1], rows[0]});
+  BOOST_TEST(contains(
+      errorOf([&] { rep::writeReport(rep::readTrials(tmp / "dup"), tmp / "dup", noPlots()); }),
+      "duplicate job"));
+}
+
+// =========================================================================================
+// report.md and plots
+
+BOOST_AUTO_TEST_CASE(report_explains_the_literal_failure_by_W_rot) {
+  TempDir tmp;
+  writeRows(tmp / "run", makeRows(referenceSpecs(), Run{}));
+  rep::writeReport(rep::readTrials(tmp / "run"), tmp / "run", noPlots());
+  const std::string md = readFile(tmp / "run" / "report.md");
+  BOOST_TEST_MESSAGE(md);
+  BOOST_TEST(contains(md, "**Gating: FAILED**"));
+  BOOST_TEST(contains(md, "counts as a gating failure"));
+  // The explanation line of eq27.
+  const std::string line_start =
+      "- **eq27** (continuous, regularized, \xCE\xB5 = 0.01; stance): literal claim (30)";
+  const auto at = md.find(line_start);
+  BOOST_REQUIRE(at != std::string::npos);
+  const std::string line = md.substr(at, md.find('\n', at) - at);
+  BOOST_TEST(contains(line, "failed in 3/3 trials"), line);
+  BOOST_TEST(contains(line, "seed " + std::to_string(seedOf(4))), line);
+  BOOST_TEST(contains(line, "deficit 1.2 J, explained by W_rot = 1.1 J (base-rotation residual)"),
+             line);
+  BOOST_TEST(contains(line, "\xCE\xA0 = 0.1 J"), line);
+  // eq22's literal claim held: no explanation line for it.
+  BOOST_TEST(!contains(md, "- **eq22**"));
+  // Trend words and the error row.
+  BOOST_TEST(contains(md, "the literal deficit tends to zero."));
+  BOOST_TEST(contains(md, "the literal deficit does not tend to zero: dominated by W_rot"));
+  BOOST_TEST(contains(md, "integrator failed at t = 0.37 s"));
+  BOOST_TEST(contains(md, std::to_string(seedOf(2))));
+  BOOST_TEST(contains(md, "Plots were not requested."));
+}
+
+BOOST_AUTO_TEST_CASE(report_names_the_pi_part_that_dominates) {
+  auto specs = referenceSpecs();
+  // eq22 trial 0 fails its literal claim by a fall: Π while airborne dominates.
+  specs[0].literal = -2;
+  specs[0].deficit = 0.5;
+  specs[0].Pi = 0.55;
+  specs[0].Pi_flight = 0.45;
+  const Json s = rep::summarise(parseAll(makeRows(specs, Run{})));
+  const Json& w = group(s, "eq22")["literal"]["worst"];
+  BOOST_TEST(w["explained_by"] == "Pi_flight");
+  // (24), evaluated in the full floating base, subtracts W_rot: it is a candidate; U⁺ is not.
+  BOOST_TEST(w["terms"].dump() == R"(["Pi_flight","Pi_budget","Pi_rest","W_rot"])");
+  const std::string md = rep::renderReport(s, {}, rep::PlotOutcome{}, {});
+  BOOST_TEST(contains(md, "explained by \xCE\xA0 while the walker fell/was airborne = 0.45 J"), md);
+
+  // Grounded, with Π split by cause (Pi_eps, Pi_hold): the hold dominates.
+  specs[0].Pi_flight = 0;
+  auto rows = makeRows(specs, Run{});
+  rows[0]["explain"]["Pi_eps"] = 0.01;
+  rows[0]["explain"]["Pi_hold"] = 0.54;
+  const Json held = rep::summarise(parseAll(rows));
+  BOOST_TEST(group(held, "eq22")["literal"]["worst"]["explained_by"] == "Pi_rest");
+  const std::string md2 = rep::renderReport(held, {}, rep::PlotOutcome{}, {});
+  BOOST_TEST(contains(md2,
+                      "explained by \xCE\xA0 from \xCE\xB5 / sampling = 0.55 J (mostly sampling: "
+                      "the zero-order hold)"),
+             md2);
+  BOOST_TEST(contains(md2, "by cause: \xCE\xB5 0.01 J, budget 0 J, hold 0.54 J"), md2);
+}
+
+BOOST_AUTO_TEST_CASE(plots_with_gnuplot_and_without) {
+  TempDir tmp;
+  writeRows(tmp / "run", makeRows(referenceSpecs(), Run{}));
+  // No gnuplot: said in the report, never fatal; the scripts are still written.
+  rep::ReportOptions missing;
+  missing.gnuplot = "walker-no-such-gnuplot";
+  rep::writeReport(rep::readTrials(tmp / "run"), tmp / "run", missing);
+  BOOST_TEST(contains(readFile(tmp / "run" / "report.md"), "not found: plots skipped"));
+  BOOST_TEST(fs::exists(tmp / "run" / "plots" / "eq22.gp"));
+  BOOST_TEST(fs::exists(tmp / "run" / "plots" / "eq22.dat"));
+  BOOST_TEST(!fs::exists(tmp / "run" / "plots" / "eq22.png"));
+
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    BOOST_TEST_MESSAGE("gnuplot not installed: the PNG part is skipped");
+    return;
+  }
+  rep::writeReport(rep::readTrials(tmp / "run"), tmp / "run", rep::ReportOptions{});
+  const std::string md = readFile(tmp / "run" / "report.md");
+  BOOST_TEST(contains(md, "![eq22](plots/eq22.png)"), md);
+  BOOST_TEST(contains(md, "![eq27](plots/eq27.png)"), md);
+  BOOST_TEST(!contains(md, "gnuplot failed"), md);
+  for (const char* law : {"eq22", "eq27"}) {
+    const fs::path png = tmp / "run" / "plots" / (std::string(law) + ".png");
+    BOOST_REQUIRE(fs::exists(png));
+    const std::string bytes = readFile(png);
+    BOOST_TEST(bytes.substr(1, 3) == "PNG");
+  }
+}
+
+BOOST_AUTO_TEST_CASE(report_tables_escape_cells_and_name_mixed_integrators) {
+  auto rows = makeRows(referenceSpecs(), Run{});
+  rows[2]["error"] = "stopped | non-finite\nstate";
+  for (auto& r : rows)
+    if (r["study"] == "rate") {
+      r["integrator"] = "rk-merson";
+      r["accuracy"] = 1e-6;
+    }
+  const Json s = rep::summarise(parseAll(rows));
+  BOOST_TEST(s["integrator"] == "mixed");
+  BOOST_TEST(s["integrators"].dump() == R"(["cpodes","rk-merson"])");
+  const std::string md = rep::renderReport(s, {}, rep::PlotOutcome{}, {});
+  BOOST_TEST(contains(md, "stopped \\| non-finite state"), md);
+  BOOST_TEST(contains(md, "integrator cpodes, rk-merson, accuracy 1e-08, 1e-06"), md);
+  BOOST_TEST(
+      contains(md, "| eq22 | continuous, regularized, \xCE\xB5 = 0.01, cpodes 1e-08 | stance |"),
+      md);
+}

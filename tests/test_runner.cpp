@@ -1,0 +1,172 @@
+// Tests of verification/runner.cpp and suite.cpp: seeding, determinism across thread
+// counts and shards, suite-file errors, and the ci suite's gating checks on a few trials.
+#define BOOST_TEST_MODULE runner
+#include <boost/test/unit_test.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "verification/report.hpp"
+#include "verification/runner.hpp"
+
+using namespace walker;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("walker_test_runner_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+// A small suite: two laws, short trials, a tiny convergence study.
+std::string smallSuite() {
+  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
+  j["name"] = "small";
+  j["laws"] = {"eq22", "eq36"};
+  j["run"]["duration"] = 0.2;
+  j["families"][0]["trials"] = 2;
+  j["families"][1]["trials"] = 1;
+  j["convergence"]["laws"] = {"eq22"};
+  j["convergence"]["duration"] = 0.2;
+  j["convergence"]["eps"] = {0.1, 0.01};
+  j["convergence"]["rates"] = {1000, 4000};
+  const fs::path file = scratch("suite.json");
+  std::ofstream(file) << j.dump(2);
+  return file.string();
+}
+
+// trials.jsonl rows without their timing fields.
+std::vector<nlohmann::json> rowsWithoutTiming(const fs::path& dir) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream f(dir / "trials.jsonl");
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty()) continue;
+    nlohmann::json r = nlohmann::json::parse(line);
+    r.erase("wall_seconds");
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+int runInto(verify::VerifyOptions o, const fs::path& dir) {
+  o.out_dir = dir.string();
+  std::ostringstream out;
+  return verify::runVerify(o, out);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(trial_seeds_are_splitmix64_outputs) {
+  // SplitMix64 seeded with 1: its first outputs, from the reference algorithm.
+  verify::SplitMix64 g(1);
+  const std::uint64_t first = g.next(), second = g.next();
+  BOOST_TEST(first == 0x910a2dec89025cc1ull);
+  BOOST_TEST(second == 0xbeeb8da1658eec67ull);
+  BOOST_TEST(verify::trialSeed(1, 0) == first);
+  BOOST_TEST(verify::trialSeed(1, 1) == second);
+  double lo = 1, hi = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = g.uniform(-2, 3);
+    lo = std::min(lo, u), hi = std::max(hi, u);
+  }
+  BOOST_TEST(lo >= -2);
+  BOOST_TEST(hi < 3);
+  BOOST_TEST(lo < -1.99);
+  BOOST_TEST(hi > 2.99);
+}
+
+BOOST_AUTO_TEST_CASE(initial_states_follow_the_family) {
+  const verify::Suite s = verify::loadSuite("ci");
+  const model::Morphology m = model::preset("arachnid");
+  for (const verify::Family& f : s.families) {
+    for (int k = 0; k < 50; ++k) {
+      verify::SplitMix64 rng(verify::trialSeed(7, k));
+      const verify::InitialState x = verify::drawInitialState(f, m, rng);
+      const auto joints = m.joints();
+      for (size_t j = 0; j < joints.size(); ++j) {
+        BOOST_TEST(std::abs(x.q[j] - m.posture[j]) <= f.joint_range + 1e-15);
+        BOOST_TEST(x.q[j] >= joints[j]->lower);
+        BOOST_TEST(x.q[j] <= joints[j]->upper);
+        BOOST_TEST(std::abs(x.qdot[j]) <= f.joint_rate);
+      }
+      BOOST_TEST(std::abs(x.rpy[0]) <= f.tilt_deg * M_PI / 180);
+      BOOST_TEST(std::abs(x.rpy[1]) <= f.tilt_deg * M_PI / 180);
+      for (int a = 0; a < 3; ++a) {
+        BOOST_TEST(std::abs(x.v[a]) <= f.base_speed);
+        BOOST_TEST(std::abs(x.w[a]) <= f.base_rate);
+      }
+      BOOST_TEST(x.lift >= f.lift_min);
+      BOOST_TEST(x.lift <= f.lift_max);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(results_do_not_depend_on_threads_or_shards) {
+  verify::VerifyOptions o;
+  o.suite = smallSuite();
+  o.threads = 1;
+  const fs::path one = scratch("one"), two = scratch("two"), s0 = scratch("s0"),
+                 s1 = scratch("s1"), merged = scratch("merged");
+  runInto(o, one);
+  o.threads = 2;
+  runInto(o, two);
+  o.shards = 2;
+  o.shard = 0;
+  runInto(o, s0);
+  o.shard = 1;
+  runInto(o, s1);
+  report::mergeShards({s0, s1}, merged);
+  const auto a = rowsWithoutTiming(one), b = rowsWithoutTiming(two), c = rowsWithoutTiming(merged);
+  BOOST_TEST_REQUIRE(a.size() == 10u);  // 2 laws x 3 trials + eq22 x (2 eps + 2 rates)
+  BOOST_TEST_REQUIRE(b.size() == a.size());
+  BOOST_TEST_REQUIRE(c.size() == a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    BOOST_TEST_INFO("job " << i);
+    BOOST_TEST(a[i] == b[i]);
+    BOOST_TEST(a[i] == c[i]);
+  }
+  // A shard alone is not the whole suite: merging it alone is refused (a gap).
+  BOOST_CHECK_THROW(report::mergeShards({s0}, scratch("gap")), report::ReportError);
+}
+
+BOOST_AUTO_TEST_CASE(suite_file_errors_name_the_field) {
+  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
+  j["run"]["accuracy"] = -1;
+  j["laws"][0] = "eq99";
+  j["families"][0]["trails"] = 3;
+  try {
+    verify::parseSuite(j.dump(), "bad.json");
+    BOOST_FAIL("accepted a bad suite");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    BOOST_TEST(msg.find("/run/accuracy: found -1") != std::string::npos, msg);
+    BOOST_TEST(msg.find("/laws/0: found \"eq99\"") != std::string::npos, msg);
+    BOOST_TEST(msg.find("/families/0/trails") != std::string::npos, msg);
+  }
+  verify::VerifyOptions o;
+  o.shards = 2;
+  o.shard = 2;
+  std::ostringstream out;
+  BOOST_CHECK_THROW(verify::runVerify(o, out), std::invalid_argument);
+}
+
+// The ci suite, one stance and one drop trial per law, no convergence study: every
+// gating check passes for all nine laws.
+BOOST_AUTO_TEST_CASE(ci_suite_gating_checks_pass_on_a_few_trials) {
+  verify::VerifyOptions o;
+  o.suite = "ci";
+  o.trials = 1;
+  o.convergence = false;
+  o.threads = 2;
+  const fs::path dir = scratch("ci");
+  const int status = runInto(o, dir);
+  std::ifstream f(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(f);
+  BOOST_TEST(summary["rows"].get<int>() == 18);
+  BOOST_TEST(summary["complete"].get<bool>());
+  BOOST_TEST(status == 0, "gating failures: " << summary["gating_failures"].dump(1));
+}

@@ -1,0 +1,28 @@
+// Controller files: gains and law (36)'s variable-impedance parameters, as JSON.
+//
+//   {"gains": {"K_P": 2.0, "K_D": 0.05, "K_j": 1e-3,       // a number for every joint,
+//              "K_F": 1e-3, "K_c": 1e-3},                   // or an array (n, n, n, 6, 3)
+//    "law36": {"kappa_min": 0.2, "kappa_rate_max": 50, "kappa_rise_max": 1}}
+//
+// Both objects and every key in them are optional (missing keys keep the defaults of
+// control::Gains::defaults and control::Law36Params); unknown keys are errors.  Units:
+// K_P [N m/rad], K_D [N m s/rad], K_j [W/rad^2], K_F on u_b = [ω; v], K_c [W s^2/m^2].
+#pragma once
+
+#include <string>
+
+#include "controller/laws.hpp"
+
+namespace walker::verify {
+
+struct ControllerFile {
+  control::Gains gains;
+  control::Law36Params law36;
+};
+
+/// Parses controller JSON for n joints; throws std::invalid_argument listing every
+/// problem with its JSON path (then control::validate checks the values).
+ControllerFile parseControllerFile(const std::string& json_text, int n, const std::string& source);
+ControllerFile loadControllerFile(const std::string& path, int n);
+
+}  // namespace walker::verify

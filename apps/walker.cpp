@@ -14,12 +14,16 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 
+#include "apps/plot.hpp"
+#include "controller/gait.hpp"
 #include "controller/laws.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
+#include "verification/checks.hpp"
 #include "verification/controller_file.hpp"
 #include "verification/report.hpp"
 #include "verification/runner.hpp"
@@ -47,7 +51,51 @@ struct SimulateArgs {
   double drop = 0;
   bool torque_limits = false;
   std::string controller;
+  std::string tier = "ideal";
+  std::string gaf = "encoder";
+  std::string gait;             // "" (hold the posture) or "crawl"
+  control::GaitParams gait_params;
+  std::string reconfigure;      // FROM:TO@Ts
+  double reconfigure_duration = 2.0;
+  std::string plot_dir;
 };
+
+// --reconfigure FROM:TO@Ts: the walker is built as FROM; over [T, T + duration] its
+// reference blends into TO's (TO must be the same robot: same joints).
+struct Reconfigure {
+  std::string from, to;
+  double t0 = 0;
+};
+
+Reconfigure parseReconfigure(const std::string& s) {
+  const auto colon = s.find(':'), at = s.find('@');
+  Reconfigure r;
+  try {
+    if (colon == std::string::npos || at == std::string::npos || at < colon)
+      throw std::invalid_argument("shape");
+    r.from = s.substr(0, colon);
+    r.to = s.substr(colon + 1, at - colon - 1);
+    std::string t = s.substr(at + 1);
+    if (!t.empty() && t.back() == 's') t.pop_back();
+    std::size_t used = 0;
+    r.t0 = std::stod(t, &used);
+    if (used != t.size() || r.from.empty() || r.to.empty() || !(r.t0 >= 0))
+      throw std::invalid_argument("shape");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--reconfigure '" + s +
+                                "': expected FROM:TO@Ts, e.g. mammal:arachnid@5s");
+  }
+  return r;
+}
+
+// The desired trajectory of a morphology: its posture, or a crawl gait on it.
+std::shared_ptr<const control::Reference> referenceFor(const model::Morphology& m,
+                                                       const SimulateArgs& a) {
+  if (a.gait == "crawl") return std::make_shared<control::CrawlGait>(m, a.gait_params);
+  if (!a.gait.empty()) throw std::invalid_argument("gait '" + a.gait + "': expected crawl");
+  return std::make_shared<control::SetPoint>(
+      Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount()));
+}
 
 // Perturbs the standing start reproducibly: joint angles by ±perturb rad, joint rates
 // by ±10·perturb rad/s; lifted by `drop` metres.
@@ -65,8 +113,19 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
 }
 
 int runSimulate(const SimulateArgs& a) {
-  const model::Morphology morph = model::loadMorphology(a.morphology);
+  std::optional<Reconfigure> reconf;
+  if (!a.reconfigure.empty()) reconf = parseReconfigure(a.reconfigure);
+  const model::Morphology morph = model::loadMorphology(reconf ? reconf->from : a.morphology);
   host::HostOptions ho;
+  ho.reference = referenceFor(morph, a);
+  if (reconf) {
+    const model::Morphology target = model::loadMorphology(reconf->to);
+    if (target.jointNames() != morph.jointNames())
+      throw std::invalid_argument("--reconfigure: " + reconf->to + " and " + reconf->from +
+                                  " are not the same robot (their joints differ)");
+    ho.reference = std::make_shared<control::Blend>(ho.reference, referenceFor(target, a),
+                                                    reconf->t0, a.reconfigure_duration);
+  }
   ho.law.id = control::parseLawId(a.law);
   ho.law.gains = control::Gains::defaults(morph.jointCount());
   if (!a.controller.empty()) {
@@ -80,6 +139,16 @@ int runSimulate(const SimulateArgs& a) {
   ho.mode = host::parseMode(a.mode);
   ho.rate_hz = a.rate;
   ho.torque_limits = a.torque_limits;
+  if (a.tier == "realistic") {
+    // SPEC.md section 5, tiers: sampled, torque and speed limits, 12-bit encoders with
+    // differentiated rates, an estimated or pressure-pad GAF.
+    ho.mode = host::Mode::sampled;
+    ho.torque_limits = true;
+    ho.sensing = true;
+    ho.sensors.gaf = control::parseGafSource(a.gaf);
+  } else if (a.tier != "ideal") {
+    throw std::invalid_argument("tier '" + a.tier + "': expected ideal or realistic");
+  }
   sim::SimOptions so;
   so.duration = a.duration;
   so.output_interval = a.dt_out;
@@ -95,22 +164,22 @@ int runSimulate(const SimulateArgs& a) {
     if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
     csv = std::make_unique<sim::CsvWriter>(csv_file, simulation.model());
   }
-  sim::Sample first, last;
-  bool have_first = false;
-  double worst_residual = 0, energy_scale = 1.0, z_min = 1e9, z_max = -1e9;
+  std::vector<sim::Sample> samples;
+  double z_min = 1e9, z_max = -1e9;
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
     if (csv) csv->write(s);
-    if (!have_first) first = s, have_first = true;
-    last = s;
-    worst_residual = std::max(worst_residual, std::abs(s.physicsEnergy() - first.physicsEnergy()));
-    energy_scale = std::max(energy_scale, std::abs(s.physicsEnergy()));
+    samples.push_back(s);
     if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
   });
+  const sim::Sample& first = samples.front();
+  const sim::Sample& last = samples.back();
 
   const double mg = simulation.model().totalMass() * model::kGravity;
   double fz = 0;
   std::cout << std::fixed << std::setprecision(4);
-  std::cout << "walker simulate: " << morph.name << ", law " << a.law << ", " << a.mode
+  std::cout << "walker simulate: " << morph.name << ", law " << a.law << ", "
+            << host::toString(ho.mode) << (ho.mode == host::Mode::sampled ? " at " + std::to_string(int(ho.rate_hz)) + " Hz" : "")
+            << ", " << a.tier << " tier"
             << ", integrator " << a.integrator << ", accuracy " << std::scientific
             << std::setprecision(1) << a.accuracy << std::fixed << std::setprecision(4) << "\n";
   std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
@@ -130,17 +199,73 @@ int runSimulate(const SimulateArgs& a) {
   std::cout << "\n  total " << fz << " N vs m g = " << mg << " N ("
             << std::setprecision(2) << 100 * (fz - mg) / mg << "%), feet in contact "
             << last.feet_in_contact << "/" << feet.size() << std::setprecision(4) << "\n";
-  const double tol = 10 * a.accuracy * energy_scale;
+  // The suite's checks (verification/checks.hpp): physics always, the law's own closure.
+  verify::CheckOptions co;
+  co.accuracy = a.accuracy;
+  const verify::TrialChecks checks =
+      samples.size() >= 2 ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
+                          : verify::TrialChecks{};
   std::cout << std::scientific << std::setprecision(2);
-  std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << worst_residual
-            << " J (tolerance 10*accuracy*max(|E|,1 J) = " << tol << " J) "
-            << (worst_residual <= tol ? "ok" : "EXCEEDED") << "\n";
+  std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << checks.physics.worst
+            << " J, tolerance " << checks.physics.tol << " J there (margin "
+            << std::setprecision(3) << std::fixed << checks.physics.margin << ") "
+            << (checks.physics.pass ? "ok" : "EXCEEDED") << "\n";
+  if (checks.closure.ran)
+    std::cout << std::scientific << std::setprecision(2) << "  closure of the law's balance: worst "
+              << checks.closure.worst << " J, tolerance " << checks.closure.tol << " J (margin "
+              << std::fixed << std::setprecision(3) << checks.closure.margin << ") "
+              << (checks.closure.pass ? "ok" : "EXCEEDED") << "; Pi = " << std::scientific
+              << std::setprecision(3) << last.ledger.Pi << " J, W_rot = " << last.ledger.W_rot
+              << " J\n";
+  std::cout << std::scientific << std::setprecision(2);
   const double contact_books = (last.ledger.W_c - first.ledger.W_c) +
                                (last.potential_contact - first.potential_contact) +
                                (last.dissipated_contact - first.dissipated_contact);
   std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
             << contact_books << " J (not gated: SPEC.md section 5, check 1)\n";
+  if (a.gait == "crawl") {
+    // Tracking per leg (RMS of q_d - q over its three joints, after the fade-in) and peaks.
+    const auto& joints = simulation.model().joints();
+    std::cout << std::fixed << std::setprecision(3) << "  tracking RMS error per leg [rad]:";
+    for (size_t leg = 0; leg < feet.size(); ++leg) {
+      double sum = 0;
+      int count = 0;
+      for (const auto& s : samples)
+        if (s.t >= a.gait_params.ramp)
+          for (int j = 0; j < 3; ++j, ++count)
+            sum += std::pow(s.q_des[3 * leg + j] - s.q[3 * leg + j], 2);
+      std::cout << " " << feet[leg].leg << "=" << std::sqrt(sum / std::max(count, 1));
+    }
+    double peak_tau = 0, peak_pss = 0;
+    std::string peak_joint;
+    for (const auto& s : samples)
+      for (size_t k = 0; k < s.tau.size(); ++k) {
+        if (std::abs(s.tau[k]) > peak_tau) peak_tau = std::abs(s.tau[k]), peak_joint = joints[k].name;
+        peak_pss = std::max(peak_pss, std::abs(s.tau_pss[k]));
+      }
+    double max_tilt = 0, min_z = 1e9;
+    for (const auto& s : samples) {
+      max_tilt = std::max({max_tilt, std::abs(s.trunk_rpy[0]), std::abs(s.trunk_rpy[1])});
+      min_z = std::min(min_z, s.trunk_pos[2]);
+    }
+    std::cout << "\n  peak |tau| " << peak_tau << " N m (" << peak_joint << "), peak |tau_pss| "
+              << peak_pss << " N m; max |roll|,|pitch| " << max_tilt * 180 / M_PI
+              << " deg; lowest trunk " << min_z / first.trunk_pos[2] * 100 << "% of start\n";
+    const double dx = last.com[0] - first.com[0], dy = last.com[1] - first.com[1];
+    std::cout << std::fixed << std::setprecision(3) << "  walked " << dx << " m along x ("
+              << dy << " m along y) in " << r.t_end << " s: " << dx / std::max(r.t_end, 1e-9)
+              << " m/s\n";
+  }
   if (csv) std::cout << "  wrote " << a.out << "\n";
+  if (!a.plot_dir.empty()) {
+    if (!csv) throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
+    csv_file.close();
+    apps::PlotOptions po;
+    po.pss_budget = a.pss_budget;
+    po.kp_nominal = ho.law.gains.K_P.size() ? ho.law.gains.K_P[0] : 0;
+    const int status = apps::plotRun(a.out, a.plot_dir, std::cout, po);
+    if (status != 0) return status;
+  }
   return r.finished ? 0 : 1;
 }
 
@@ -201,7 +326,12 @@ int main(int argc, char** argv) {
   sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
                                    "eq25, eq27, eq36")->capture_default_str();
   sim->add_option("--mode", sa.mode, "continuous or sampled")->capture_default_str();
-  sim->add_option("--rate", sa.rate, "sampled mode control rate [Hz]")->capture_default_str();
+  auto* rate_opt = sim->add_option("--rate", sa.rate, "sampled mode control rate [Hz] (default 4000; 1000 in the realistic tier)");
+  sim->add_option("--tier", sa.tier, "ideal (exact measurement) or realistic (sampled, "
+                                     "torque/speed limits, encoders, estimated GAF)")
+      ->capture_default_str();
+  sim->add_option("--gaf", sa.gaf, "realistic tier's GAF source: exact, pads, encoder")
+      ->capture_default_str();
   sim->add_option("--pss", sa.pss, "PSS form: regularized, min-norm, paper")->capture_default_str();
   sim->add_option("--eps", sa.eps, "PSS threshold epsilon [rad/s]")->capture_default_str();
   sim->add_option("--pss-budget", sa.pss_budget, "per-joint PSS torque budget [N m], 0 = off")
@@ -218,6 +348,20 @@ int main(int argc, char** argv) {
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
       ->capture_default_str();
   sim->add_flag("--torque-limits", sa.torque_limits, "clamp torques to the joints' limits");
+  sim->add_option("--gait", sa.gait, "crawl: the crawl gait (one leg in swing at a time); "
+                                     "default: hold the posture");
+  sim->add_option("--step-length", sa.gait_params.step_length, "crawl stride of a foot [m]")
+      ->capture_default_str();
+  sim->add_option("--step-height", sa.gait_params.step_height, "crawl foot lift [m]")
+      ->capture_default_str();
+  sim->add_option("--period", sa.gait_params.period, "crawl cycle period [s]")->capture_default_str();
+  sim->add_option("--duty", sa.gait_params.duty_factor, "crawl duty factor")->capture_default_str();
+  sim->add_option("--reconfigure", sa.reconfigure,
+                  "FROM:TO@Ts: start as morphology FROM, blend the posture (and gait) into TO's "
+                  "from time T, e.g. mammal:arachnid@5s");
+  sim->add_option("--reconfigure-duration", sa.reconfigure_duration, "blend duration [s]")
+      ->capture_default_str();
+  sim->add_option("--plot", sa.plot_dir, "also draw the paper's figures from --out into DIR");
   sim->add_option("--controller", sa.controller,
                   "controller JSON file: gains and law (36) parameters (README.md)");
 
@@ -238,6 +382,14 @@ int main(int argc, char** argv) {
   urdf->add_option("out", m_out, "output .urdf file")->required();
 
   auto* laws = app.add_subcommand("laws", "List the control laws with equation, kind and claim");
+
+  std::string plot_csv, plot_out;
+  apps::PlotOptions plot_opts;
+  auto* plot = app.add_subcommand("plot", "Draw the paper's figures (Figs. 3-11) from a simulate CSV");
+  plot->add_option("csv", plot_csv, "CSV written by walker simulate --out")->required();
+  plot->add_option("--out", plot_out, "output directory for the PNGs")->required();
+  plot->add_option("--pss-budget", plot_opts.pss_budget, "draw the PSS budget in Fig. 9 [N m]");
+  plot->add_option("--kp", plot_opts.kp_nominal, "K_P,nom for Fig. 11's effective gain [N m/rad]");
 
   verify::VerifyOptions vo;
   vo.progress = isatty(fileno(stderr));
@@ -266,7 +418,10 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*sim) return runSimulate(sa);
+    if (*sim) {
+      if (sa.tier == "realistic" && !*rate_opt) sa.rate = 1000;
+      return runSimulate(sa);
+    }
     if (*merge) {
       std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
       const auto r = report::mergeShards(dirs, merge_out);
@@ -294,6 +449,7 @@ int main(int argc, char** argv) {
       return verify::runVerify(vo, std::cout);
     }
     if (*laws) return printLaws(), 0;
+    if (*plot) return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
       std::ofstream f(m_out);

@@ -44,4 +44,22 @@ class Sinusoids final : public Reference {
   Eigen::VectorXd q0_, a_, w_, phi_;
 };
 
+/// From reference A to reference B over [t0, t0 + duration]: q_d = (1 - s) q_A + s q_B
+/// with s a C1 smoothstep of time, q̇_d its exact derivative.  A run-time
+/// reconfiguration of the walker is such a blend between the gaits (or set points) of
+/// two postures of the same robot.
+class Blend final : public Reference {
+ public:
+  Blend(std::shared_ptr<const Reference> a, std::shared_ptr<const Reference> b, double t0,
+        double duration);
+  int jointCount() const override { return a_->jointCount(); }
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
+                Eigen::Ref<Eigen::VectorXd> qdot_d) const override;
+
+ private:
+  std::shared_ptr<const Reference> a_, b_;
+  double t0_, T_;
+  mutable Eigen::VectorXd qb_, qdb_;  // scratch, sized once (evaluate runs on one thread per System)
+};
+
 }  // namespace walker::control

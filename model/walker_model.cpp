@@ -54,6 +54,10 @@ WalkerModel::WalkerModel(const Morphology& m)
                                      SimTK::Transform());
   std::vector<SimTK::MobilizedBody> segment(3);
   segment[1] = base_;
+  auto record = [&](const SimTK::MobilizedBody& mb, const BodySpec& b) {
+    body_masses_.push_back({mb.getMobilizedBodyIndex(), b.mass, toVec3(b.com)});
+  };
+  record(base_, segs[1].body);
   std::vector<JointInfo> trunk_info;
   for (const TrunkJoint& tj : m.trunk_joints) {
     const int k = tj.child == "rear" ? 0 : 2;
@@ -62,6 +66,7 @@ WalkerModel::WalkerModel(const Morphology& m)
     SimTK::MobilizedBody::Pin pin(base_, SimTK::Transform(R, toVec3(tj.parent_point)), body,
                                   SimTK::Transform(R, toVec3(tj.child_point)));
     segment[k] = pin;
+    record(pin, segs[k].body);
     trunk_info.push_back({tj.joint.name, pin.getMobilizedBodyIndex(), SimTK::UIndex(),
                           SimTK::QIndex(), tj.joint.lower, tj.joint.upper,
                           tj.joint.torque_limit, tj.joint.speed_limit});
@@ -87,6 +92,7 @@ WalkerModel::WalkerModel(const Morphology& m)
       joints_.push_back({js.name, pin.getMobilizedBodyIndex(), SimTK::UIndex(),
                          SimTK::QIndex(), js.lower, js.upper, js.torque_limit,
                          js.speed_limit});
+      record(pin, link.body);
       parent = pin;
       X_parent_joint = SimTK::Transform(SimTK::Vec3(link.length, 0, 0));
     }

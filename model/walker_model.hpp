@@ -69,6 +69,14 @@ class WalkerModel {
   const std::vector<FootInfo>& feet() const { return feet_; }
   int footCount() const { return static_cast<int>(feet_.size()); }
   double totalMass() const { return mass_; }
+  /// The moving bodies with their mass and mass-centre station (body frame), from the
+  /// morphology: no State needed, so controllers need not query Simbody per call.
+  struct BodyMass {
+    SimTK::MobilizedBodyIndex body;
+    double mass;
+    SimTK::Vec3 com_B;
+  };
+  const std::vector<BodyMass>& bodyMasses() const { return body_masses_; }
   /// Index of the base's first u (ω_x); u_b occupies [baseU, baseU + 6).
   int baseU() const { return base_u_; }
   /// s_z: the generalized speed that translates the whole robot up at 1 m/s (size nu).
@@ -111,6 +119,7 @@ class WalkerModel {
   std::vector<JointInfo> joints_;
   std::vector<FootInfo> feet_;
   std::vector<SimTK::MobilizedBodyIndex> segment_bodies_;  // rear, middle, front
+  std::vector<BodyMass> body_masses_;
   double mass_ = 0;
   int base_u_ = -1;
   int nu_ = 0;

@@ -10,7 +10,9 @@ namespace walker::sim {
 /// One output sample: everything a check or a CSV row needs, at time t.
 struct Sample {
   double t = 0;
-  std::vector<double> q, qdot, tau;             ///< joints, paper order
+  std::vector<double> q, qdot, tau;             ///< joints, paper order (tau: applied)
+  std::vector<double> q_des, qdot_des;          ///< q_d, q̇_d
+  std::vector<double> tau_pss;                  ///< the PSS torque v σ_applied
   std::vector<double> foot_force;               ///< 3 per foot, force on the robot [N]
   double com[3] = {0, 0, 0}, com_vel[3] = {0, 0, 0};
   double trunk_pos[3] = {0, 0, 0}, trunk_rpy[3] = {0, 0, 0};

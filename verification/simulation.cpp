@@ -94,14 +94,13 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   const Eigen::VectorXd tau = host_->appliedTorque(s);
   const control::Measurement& meas = host_->measurement(s);
   const control::Evaluation& e = host_->evaluation(s);
-  out.q.resize(n);
-  out.qdot.resize(n);
-  out.tau.resize(n);
-  for (int k = 0; k < n; ++k) {
-    out.q[k] = meas.q[k];
-    out.qdot[k] = meas.qdot[k];
-    out.tau[k] = tau[k];
-  }
+  auto copy = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  out.q = copy(meas.q);
+  out.qdot = copy(meas.qdot);
+  out.q_des = copy(meas.q_des);
+  out.qdot_des = copy(meas.qdot_des);
+  out.tau = copy(tau);
+  out.tau_pss = copy(e.tau_pss);
   out.foot_force.resize(3 * m.footCount());
   for (int i = 0; i < m.footCount(); ++i)
     for (int a = 0; a < 3; ++a) out.foot_force[3 * i + a] = meas.foot_force(a, i);
@@ -189,7 +188,7 @@ RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
 CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(out) {
   out_ << std::setprecision(10);
   out_ << "t";
-  for (const char* prefix : {"q_", "qd_", "tau_"})
+  for (const char* prefix : {"q_", "qd_", "tau_", "qdes_", "qddes_", "taupss_"})
     for (const auto& j : model.joints()) out_ << ',' << prefix << j.name;
   for (const auto& f : model.feet())
     for (const char* a : {"x", "y", "z"}) out_ << ",F_" << f.leg << '_' << a;
@@ -205,7 +204,7 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
 void CsvWriter::write(const Sample& s) {
   if (!started_) e0_ = s.physicsEnergy(), started_ = true;
   out_ << s.t;
-  for (const auto* v : {&s.q, &s.qdot, &s.tau})
+  for (const auto* v : {&s.q, &s.qdot, &s.tau, &s.q_des, &s.qdot_des, &s.tau_pss})
     for (double x : *v) out_ << ',' << x;
   for (double x : s.foot_force) out_ << ',' << x;
   for (const double* a : {s.com, s.com_vel, s.trunk_pos, s.trunk_rpy, s.trunk_vel, s.trunk_omega})

@@ -27,11 +27,14 @@ namespace {
 struct HostCache {
   HostCache() = default;
   HostCache(int n, int n_feet, int n_bodies)
-      : m(n, n_feet), eval(n),
+      : m(n, n_feet), eval(n), sensed(n, n_feet), sensed_eval(n),
         F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
   control::Measurement m;
   control::Evaluation eval;
-  Powers contact_powers;  // P_c, P_rel, P_rot (the actuator terms depend on the held torque)
+  Powers contact_powers;
+  // Scratch of sample(): the sensed measurement and the law's evaluation of it.
+  control::Measurement sensed;
+  control::Evaluation sensed_eval;  // P_c, P_rel, P_rot (the actuator terms depend on the held torque)
   // Scratch for the O(n) operators (sized on first use, once per State).
   SimTK::Vector_<SpatialVec> F_bodies;
   SimTK::Vector gen, Ms;
@@ -57,6 +60,11 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     // changing it invalidates Dynamics only.
     held_ = s.allocateDiscreteVariable(sub_, Stage::Dynamics,
                                        new SimTK::Value<Eigen::VectorXd>(Eigen::VectorXd::Zero(n)));
+    const int nf = model_.footCount();
+    sensor_ = s.allocateDiscreteVariable(
+        sub_, Stage::Dynamics, new SimTK::Value<control::SensorState>(control::SensorState(n)));
+    seen_ = s.allocateDiscreteVariable(
+        sub_, Stage::Report, new SimTK::Value<control::Measurement>(control::Measurement(n, nf)));
     cache_ = s.allocateLazyCacheEntry(
         sub_, Stage::Velocity,
         new SimTK::Value<HostCache>(
@@ -78,8 +86,11 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
                      ? c.eval.tau[k]
                      : SimTK::Value<Eigen::VectorXd>::downcast(s.getDiscreteVariable(sub_, held_)).get()[k];
     if (opts_.torque_limits) {
-      const double lim = model_.joints()[k].torque_limit;
-      tau = std::clamp(tau, -lim, lim);
+      const model::JointInfo& j = model_.joints()[k];
+      tau = std::clamp(tau, -j.torque_limit, j.torque_limit);
+      const double qdot = c.m.qdot[k];
+      if (tau * qdot > 0)  // motoring: the torque-speed line
+        tau *= std::max(0.0, 1.0 - std::abs(qdot) / j.speed_limit);
     }
     return tau;
   }
@@ -133,10 +144,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     fill(s, c);
     control::LawState ls;
     ls.kappa = s.getZ(sub_)[z0_ + kKappa];
-    if (opts_.evaluate_override)
-      opts_.evaluate_override(opts_.law, c.m, ls, c.eval);
-    else
-      control::evaluate(opts_.law, c.m, ls, c.eval);
+    evaluateLaw(c.m, ls, c.eval);
     // Contact powers: P_c = Σ F_i·v_i, P_rel = Σ F_i·(v_i - v_c), P_rot = ω_b·Σ r_i × F_i.
     const control::Measurement& m = c.m;
     Powers& p = c.contact_powers;
@@ -206,9 +214,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     }
     const SimTK::ContactTrackerSubsystem& tracker = model_.tracker();
     const int nc = contact.getNumContactForces(s);
+    const SimTK::ContactSnapshot& active = tracker.getActiveContacts(s);
     for (int k = 0; k < nc; ++k) {
       const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-      const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
+      const SimTK::Contact& ct = active.getContactById(cf.getContactId());
       // The force is reported on surface 2; the ground half-space is normally surface 1.
       double sign = 1;
       SimTK::MobilizedBodyIndex foot_body =
@@ -227,46 +236,92 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
     }
 
-    // h = Σ J_iᵀ F_i: the contact forces as spatial forces at the body origins.
-    F_bodies.setToZero();
-    Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
+    // Per foot: material velocity at the contact point, and positions relative to the CoM.
     for (int i = 0; i < nf; ++i) {
       const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
       const Vec3 p_i = p_foot(i);
       const Vec3 v_i = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p_i));
-      const Vec3 F(m.foot_force(0, i), m.foot_force(1, i), m.foot_force(2, i));
-      F_bodies[feet[i].body] += SpatialVec((p_i - b.getBodyOriginLocation(s)) % F, F);
-      F_sum += m.foot_force.col(i);
       const Vec3 r = p_i - p_c;
       m.foot_p_rel.col(i) = Eigen::Vector3d(r[0], r[1], r[2]);
       m.foot_v_rel.col(i) = Eigen::Vector3d(v_i[0] - v_c[0], v_i[1] - v_c[1], v_i[2] - v_c[2]);
     }
-    m.f_g = -F_sum;
+    m.f_g = -m.foot_force.rowwise().sum();
+    contactTerms(s, p_c, m, F_bodies, gen);
+  }
 
+  // h = Σ J_iᵀ F_i and J_cᵀ f_g = -Σ J_ciᵀ F_i from the per-foot forces and points of
+  // `m` (the exact ones, or a GAF estimate's), with two Jacobian-transpose products.
+  void contactTerms(const State& s, const Vec3& p_c, control::Measurement& m,
+                    SimTK::Vector_<SpatialVec>& F_bodies, SimTK::Vector& gen) const {
+    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+    const auto& joints = model_.joints();
+    const auto& feet = model_.feet();
+    const int n = model_.jointCount(), nf = model_.footCount(), b0 = model_.baseU();
+    // The contact forces as spatial forces at the body origins.
+    F_bodies.setToZero();
+    Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < nf; ++i) {
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+      const Vec3 p_i = p_c + Vec3(m.foot_p_rel(0, i), m.foot_p_rel(1, i), m.foot_p_rel(2, i));
+      const Vec3 F(m.foot_force(0, i), m.foot_force(1, i), m.foot_force(2, i));
+      F_bodies[feet[i].body] += SpatialVec((p_i - b.getBodyOriginLocation(s)) % F, F);
+      F_sum += m.foot_force.col(i);
+    }
     matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
     for (int i = 0; i < 6; ++i) m.h_b[i] = gen[b0 + i];
     for (int k = 0; k < n; ++k) m.h_j[k] = gen[joints[k].u];
-
     // J_cᵀ f_g = -Σ (J_i - J_com)ᵀ F_i, joint columns: subtract ΣF spread over the
     // bodies' mass centres in proportion to their mass (J_comᵀ ΣF), then apply Jᵀ.
     const Vec3 Fs(F_sum.x(), F_sum.y(), F_sum.z());
-    for (SimTK::MobilizedBodyIndex bi(1); bi < matter.getNumBodies(); ++bi) {
-      const SimTK::MobilizedBody& b = matter.getMobilizedBody(bi);
-      const Vec3 Fb = (b.getBodyMass(s) / m.mass) * Fs;
-      const Vec3 r = b.findMassCenterLocationInGround(s) - b.getBodyOriginLocation(s);
-      F_bodies[bi] -= SpatialVec(r % Fb, Fb);
+    for (const model::WalkerModel::BodyMass& bm : model_.bodyMasses()) {
+      const Vec3 Fb = (bm.mass / m.mass) * Fs;
+      // The mass centre's offset from the body origin, in Ground.
+      const Vec3 r = matter.getMobilizedBody(bm.body).getBodyRotation(s) * bm.com_B;
+      F_bodies[bm.body] -= SpatialVec(r % Fb, Fb);
     }
     matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
     for (int k = 0; k < n; ++k) m.JcT_fg[k] = -gen[joints[k].u];
   }
 
   void sample(State& s) const {
-    const HostCache& c = ensureCache(s);
-    Eigen::VectorXd tau = c.eval.tau;  // copy before the discrete variable's update
+    const HostCache& cc = ensureCache(s);
+    HostCache& c = const_cast<HostCache&>(cc);  // the cache entry's scratch, this State's own
+    Eigen::VectorXd tau;
+    if (opts_.sensing) {
+      control::SensorState st =
+          SimTK::Value<control::SensorState>::downcast(s.getDiscreteVariable(sub_, sensor_));
+      control::sense(opts_.sensors, 1.0 / opts_.rate_hz, c.m, st, c.sensed);
+      if (opts_.sensors.gaf != control::GafSource::exact)
+        contactTerms(s, model_.matter().calcSystemMassCenterLocationInGround(s), c.sensed,
+                     c.F_bodies, c.gen);
+      control::LawState ls;
+      ls.kappa = s.getZ(sub_)[z0_ + kKappa];
+      evaluateLaw(c.sensed, ls, c.sensed_eval);
+      tau = c.sensed_eval.tau;
+      SimTK::Value<control::Measurement>::updDowncast(s.updDiscreteVariable(sub_, seen_)) = c.sensed;
+      SimTK::Value<control::SensorState>::updDowncast(s.updDiscreteVariable(sub_, sensor_)) = st;
+    } else {
+      tau = c.eval.tau;  // copied before the discrete variables' update invalidates the cache
+      SimTK::Value<control::Measurement>::updDowncast(s.updDiscreteVariable(sub_, seen_)) = c.m;
+    }
     SimTK::Value<Eigen::VectorXd>::updDowncast(s.updDiscreteVariable(sub_, held_)) = tau;
   }
 
+  void evaluateLaw(const control::Measurement& m, const control::LawState& ls,
+                   control::Evaluation& e) const {
+    if (opts_.evaluate_override)
+      opts_.evaluate_override(opts_.law, m, ls, e);
+    else
+      control::evaluate(opts_.law, m, ls, e);
+  }
+
+  const control::Measurement& seen(const State& s) const {
+    return SimTK::Value<control::Measurement>::downcast(s.getDiscreteVariable(sub_, seen_));
+  }
+
   void initialize(State& s) const {
+    SimTK::Value<control::SensorState>::updDowncast(s.updDiscreteVariable(sub_, sensor_)) =
+        control::SensorState(model_.jointCount());
     SimTK::Vector& z = s.updZ(sub_);
     for (int i = 0; i < kSlots; ++i) z[z0_ + i] = 0;
     z[z0_ + kKappa] = 1.0;
@@ -302,7 +357,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   SimTK::SubsystemIndex sub_;
   // State indices, written once in realizeTopology.
   mutable SimTK::ZIndex z0_;
-  mutable SimTK::DiscreteVariableIndex held_;
+  mutable SimTK::DiscreteVariableIndex held_, sensor_, seen_;
   mutable SimTK::CacheEntryIndex cache_;
 };
 
@@ -336,6 +391,11 @@ ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
         std::string("pss form '") + control::toString(options.law.pss.form) +
         "' in continuous mode: its dead band switches the torque discontinuously and "
         "stalls every integrator (SPEC.md section 3); use --pss regularized, or --mode sampled");
+  if (options.sensing && options.mode != Mode::sampled)
+    throw std::invalid_argument(
+        "sensing (the realistic tier) needs sampled mode: the sensor filters run at the "
+        "control rate");
+  if (options.sensing) control::validate(options.sensors);
   if (options.mode == Mode::sampled && !(options.rate_hz > 0 && std::isfinite(options.rate_hz)))
     throw std::invalid_argument("rate " + std::to_string(options.rate_hz) +
                                 " Hz: expected a finite control rate > 0");
@@ -369,6 +429,9 @@ Powers ControllerHost::powers(const State& s) const {
 Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
 double ControllerHost::kappa(const State& s) const { return impl_->kappa(s); }
 void ControllerHost::sample(State& s) const { impl_->sample(s); }
+const control::Measurement& ControllerHost::sampledMeasurement(const State& s) const {
+  return impl_->seen(s);
+}
 
 void ControllerHost::fillMeasurement(const State& s, control::Measurement& m) const {
   SimTK::Vector_<SpatialVec> F(model_.matter().getNumBodies());

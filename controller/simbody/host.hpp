@@ -34,6 +34,7 @@
 #include "controller/laws.hpp"
 #include "controller/ledger.hpp"
 #include "controller/measurement.hpp"
+#include "controller/sensors.hpp"
 #include "controller/reference.hpp"
 #include "model/walker_model.hpp"
 
@@ -48,7 +49,14 @@ struct HostOptions {
   std::shared_ptr<const control::Reference> reference;  ///< null: the posture
   Mode mode = Mode::continuous;
   double rate_hz = 4000;          ///< sampled mode's control rate [Hz]
-  bool torque_limits = false;     ///< clamp τ_applied to each joint's torque limit
+  /// Actuator limits: |τ| ≤ torque limit, and the DC-motor torque-speed line: torque in
+  /// the direction of motion falls linearly to zero at the joint's speed limit.
+  bool torque_limits = false;
+  /// Realistic tier (sampled mode only): the law sees the measurement through the sensor
+  /// and estimator models of controller/sensors.hpp, evaluated at each sample, with
+  /// their filter state in the Simbody State.
+  bool sensing = false;
+  control::SensorParams sensors;
   /// A seam for tests only (not reachable from the command line): evaluates a variant
   /// of the law instead of control::evaluate, e.g. a deliberately wrong one, to show
   /// that the checks catch it.
@@ -87,6 +95,9 @@ class ControllerHost {
   /// Fills a measurement exactly from a State realized to Velocity (q_d, q̇_d from the
   /// reference).  Also used by tests and benchmarks.
   void fillMeasurement(const SimTK::State& s, control::Measurement& m) const;
+
+  /// What the law saw at the last sample (realistic tier: sensed; else exact).
+  const control::Measurement& sampledMeasurement(const SimTK::State& s) const;
 
   /// Sampled mode: evaluates the law now and stores the torque to hold.
   void sample(SimTK::State& s) const;

@@ -1,0 +1,48 @@
+// `walker plot run.csv --out DIR`: the paper's walking figures (Figs. 3-11, section IV) as
+// PNGs, from a trajectory CSV written by `walker simulate --out` (columns: README.md).
+//
+// For every figure DIR gets <name>.dat (the plotted columns, whitespace separated, a
+// comment header naming them), <name>.gp (the gnuplot script) and, when gnuplot runs,
+// <name>.png (pngcairo, 1000x600) and <name>.log (gnuplot's output):
+//
+//   fig03_tracking_rear_right       q and q_d of the rear right leg's three joints (3 panels)
+//   fig04_tracking_front_right      the same for the front right leg
+//   fig05_grf_right                 F_z of the right legs
+//   fig06_joint_velocities_right    q̇ of the right legs' joints (one panel per leg)
+//   fig07_com_velocity              com_vx, com_vy, com_vz
+//   fig08_torques_right             τ of the right legs' joints (one panel per leg)
+//   fig09_pss_torque_right          Σ taupss over each right leg's joints, one curve per
+//                                   leg; with a PSS budget τ_pss,max also ±(joints per
+//                                   leg)·τ_pss,max, the bound of such a sum
+//   fig10_fv_minus_ps               f_v - p_s (the applied σ of law (36): column sigma),
+//                                   f_v and p_s
+//   fig11_kappa                     κ; with a nominal K_P also κ·K_P,nom (right axis)
+//
+// Legs are the F_<leg>_z columns in CSV order, which is the paper's order: once round the
+// body counter-clockwise from the rear right, so the right legs are the first half (RR,
+// FR for four legs; RR, MR, FR for six), the rear right leg is the first and the front
+// right leg the last of them.  A leg's joints are <leg>_hip_yaw, <leg>_hip_pitch,
+// <leg>_knee; joint numbers in the titles are the paper's (the order of the q_ columns).
+#pragma once
+
+#include <ostream>
+#include <string>
+
+namespace walker::apps {
+
+struct PlotOptions {
+  double pss_budget = 0;  ///< per-joint PSS torque bound [N m]; > 0 adds fig09's bound lines
+  double kp_nominal = 0;  ///< nominal proportional gain K_P,nom [N m/rad]; > 0 adds κ·K_P,nom
+  std::string gnuplot = "gnuplot";  ///< the gnuplot command
+};
+
+/// Writes the figures of the run in `csv_path` into `out_dir` (created if missing),
+/// reporting to `log`.  Returns 0 when every PNG was written; 2 for an unreadable or
+/// malformed CSV (the message names the file and every missing column, or the line and
+/// column of a bad value) or an output directory that cannot be created; 1 when gnuplot is
+/// missing (the .dat and .gp files are written all the same) or fails on a script.
+int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostream& log);
+int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostream& log,
+            const PlotOptions& options);
+
+}  // namespace walker::apps

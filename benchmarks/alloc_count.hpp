@@ -1,0 +1,27 @@
+// Allocation counting for walker-bench: the global operator new/delete (every variant)
+// are replaced, and on glibc malloc, calloc, realloc, memalign, aligned_alloc and
+// posix_memalign are interposed too (Eigen's dynamic storage comes from malloc, not from
+// operator new), as in tests/test_laws.cpp.  Counting is off unless a Scope is alive;
+// off, the cost is one relaxed atomic load per allocation.  Single-threaded use.
+#pragma once
+
+namespace walker::bench::alloc_count {
+
+/// Allocations counted so far (only while counting is on).
+long count();
+/// True when malloc itself is interposed (glibc), so that a count of 0 means something.
+bool mallocInterposed();
+
+/// Counts while alive.
+class Scope {
+ public:
+  Scope();
+  ~Scope();
+  /// Allocations since this scope began.
+  long allocations() const;
+
+ private:
+  long start_;
+};
+
+}  // namespace walker::bench::alloc_count

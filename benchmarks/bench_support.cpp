@@ -1,0 +1,256 @@
+#include "benchmarks/bench_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+namespace walker::bench {
+
+using SimTK::MobilizedBodyIndex;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Vec3;
+
+model::Morphology morphologyWithLegs(int legs) {
+  const model::Morphology base = model::preset("arachnid");
+  return legs == 4 ? base : model::withLegCount(base, legs);
+}
+
+control::LawParams lawParams(control::LawId id, int n) {
+  control::LawParams p;
+  p.id = id;
+  p.gains = control::Gains::defaults(n);
+  p.pss.form = control::PssForm::regularized;
+  p.pss.eps = 1e-2;
+  if (id == control::LawId::eq36) p.pss.budget = 1.5;
+  return p;
+}
+
+std::shared_ptr<const control::Reference> sinusoids(const model::Morphology& m) {
+  const int n = m.jointCount();
+  Eigen::VectorXd q0(n), a(n), f(n), phi(n);
+  for (int k = 0; k < n; ++k) {
+    q0[k] = m.posture[k];
+    a[k] = 0.05;
+    f[k] = n > 1 ? 0.5 + static_cast<double>(k) / (n - 1) : 1.0;
+    phi[k] = 2 * M_PI * k / n;
+  }
+  return std::make_shared<control::Sinusoids>(q0, a, f, phi);
+}
+
+void perturbStance(const model::WalkerModel& wm, State& s, std::uint64_t seed, double dq,
+                   double dqdot) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> q = wm.posture();
+  const auto& joints = wm.joints();
+  for (size_t k = 0; k < q.size(); ++k)
+    q[k] = std::clamp(q[k] + dq * u(rng), joints[k].lower, joints[k].upper);
+  wm.setPose(s, q, 0, 0, 0, 0, wm.staticPenetration());
+  for (const auto& j : joints) s.updU()[j.u] = dqdot * u(rng);
+}
+
+SimTK::State restore(const SimTK::System& sys, const State& snapshot) {
+  State s = snapshot;
+  s.invalidateAllCacheAtOrAbove(Stage::Instance);
+  sys.realize(s, Stage::Acceleration);
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<Walker> buildWalker(int legs) {
+  auto w = std::make_unique<Walker>();
+  w->legs = legs;
+  w->morph = morphologyWithLegs(legs);
+  w->n = w->morph.jointCount();
+  w->model = std::make_unique<model::WalkerModel>(w->morph);
+  host::HostOptions ho;
+  ho.law = lawParams(control::LawId::eq22, w->n);
+  w->host = std::make_unique<host::ControllerHost>(*w->model, ho);
+  w->model->finalize();
+  State s = w->model->standingState();
+  perturbStance(*w->model, s, 7, 0.05, 0.5);
+  w->host->initialize(s);
+  SimTK::CPodesIntegrator integ(w->model->system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  integ.setAccuracy(1e-6);
+  SimTK::TimeStepper ts(w->model->system(), integ);
+  ts.initialize(s);
+  for (int k = 1; k <= 20; ++k)  // output intervals of 10 ms, as sim::Simulation steps
+    while (integ.getTime() < 0.01 * k) ts.stepTo(0.01 * k);
+  w->warm = restore(w->model->system(), integ.getState());
+  w->feet_in_contact =
+      static_cast<int>(w->host->measurement(w->warm).foot_in_contact.sum());
+
+  w->bare = std::make_unique<model::WalkerModel>(w->morph);
+  w->bare->finalize();
+  w->warm_bare = w->bare->standingState();
+  if (w->warm_bare.getNQ() != w->warm.getNQ() || w->warm_bare.getNU() != w->warm.getNU())
+    throw std::logic_error("bare and hosted walkers differ in q or u");
+  w->warm_bare.setTime(w->warm.getTime());
+  w->warm_bare.updQ() = w->warm.getQ();
+  w->warm_bare.updU() = w->warm.getU();
+  w->warm_bare = restore(w->bare->system(), w->warm_bare);
+  return w;
+}
+
+}  // namespace
+
+const Walker& walker(int legs) {
+  static std::map<int, std::unique_ptr<Walker>> cache;
+  auto& slot = cache[legs];
+  if (!slot) slot = buildWalker(legs);
+  return *slot;
+}
+
+void naiveMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+                      const State& s, control::Measurement& m, NaiveScratch& w) {
+  const SimTK::SimbodyMatterSubsystem& matter = wm.matter();
+  const auto& joints = wm.joints();
+  const int n = wm.jointCount();
+  const int nu = wm.nu();
+  const SimTK::Vector& u = s.getU();
+  m.t = s.getTime();
+  for (int k = 0; k < n; ++k) {
+    m.q[k] = s.getQ()[joints[k].q];
+    m.qdot[k] = u[joints[k].u];
+  }
+  if (reference)
+    reference->evaluate(m.t, m.q_des, m.qdot_des);
+  else
+    for (int k = 0; k < n; ++k) m.q_des[k] = wm.posture()[k], m.qdot_des[k] = 0;
+  m.mass = wm.totalMass();
+  m.g = model::kGravity;
+  const Vec3 p_c = matter.calcSystemMassCenterLocationInGround(s);
+  const Vec3 v_c = matter.calcSystemMassCenterVelocityInGround(s);
+  m.v_c = Eigen::Vector3d(v_c[0], v_c[1], v_c[2]);
+  const int b0 = wm.baseU();
+  for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
+
+  // G = g M s_z with the dense mass matrix.
+  matter.calcM(s, w.M);
+  w.Msz = w.M * wm.s_z();
+  for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * w.Msz[b0 + i];
+  for (int k = 0; k < n; ++k) m.G_j[k] = m.g * w.Msz[joints[k].u];
+
+  // Contact forces, read as the host reads them.
+  const SimTK::CompliantContactSubsystem& contact = wm.contact();
+  const SimTK::ContactTrackerSubsystem& tracker = wm.tracker();
+  const auto& feet = wm.feet();
+  const int nf = wm.footCount();
+  m.foot_force.setZero();
+  m.foot_in_contact.setZero();
+  std::vector<Vec3> p(nf);
+  for (int i = 0; i < nf; ++i)
+    p[i] = matter.getMobilizedBody(feet[i].body).findStationLocationInGround(s, feet[i].centre_B) -
+           Vec3(0, 0, feet[i].radius);
+  for (int k = 0; k < contact.getNumContactForces(s); ++k) {
+    const SimTK::ContactForce& cf = contact.getContactForce(s, k);
+    const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
+    double sign = 1;
+    MobilizedBodyIndex body = tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
+    if (body == SimTK::GroundIndex) {
+      sign = -1;
+      body = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+    }
+    int i = 0;
+    while (i < nf && feet[i].body != body) ++i;
+    if (i == nf) continue;
+    const Vec3 F = sign * cf.getForceOnSurface2()[1];
+    m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
+    m.foot_in_contact[i] = 1;
+    p[i] = cf.getContactPoint();
+  }
+
+  // Dense CoM Jacobian: the mass-weighted station Jacobians of the bodies' mass centres.
+  const int nb = matter.getNumBodies();
+  if (static_cast<int>(w.com_bodies.size()) != nb - 1) {
+    w.com_bodies.clear();
+    w.com_stations.clear();
+    for (MobilizedBodyIndex b(1); b < nb; ++b) w.com_bodies.push_back(b);
+    w.com_stations.resize(nb - 1);
+  }
+  for (int k = 0; k < nb - 1; ++k)
+    w.com_stations[k] = matter.getMobilizedBody(w.com_bodies[k]).getBodyMassCenterStation(s);
+  matter.calcStationJacobian(s, w.com_bodies, w.com_stations, w.Jcom);  // 3(nb-1) x nu
+  SimTK::Matrix Jc(3, nu);
+  Jc = 0;
+  for (int k = 0; k < nb - 1; ++k) {
+    const double wk = matter.getMobilizedBody(w.com_bodies[k]).getBodyMass(s) / m.mass;
+    Jc += wk * w.Jcom(3 * k, 0, 3, nu);
+  }
+
+  // h, J_cᵀf_g and the foot velocities with one dense station Jacobian per foot.
+  w.h.resize(nu);
+  w.h = 0;
+  SimTK::Vector JcT(nu, 0.0);
+  Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nf; ++i) {
+    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    matter.calcStationJacobian(s, feet[i].body, b.findStationAtGroundPoint(s, p[i]), w.J);
+    SimTK::Vector F(3);
+    for (int a = 0; a < 3; ++a) F[a] = m.foot_force(a, i);
+    w.h += ~w.J * F;
+    JcT -= ~(w.J - Jc) * F;
+    w.v = w.J * u;
+    const Vec3 r = p[i] - p_c;
+    m.foot_p_rel.col(i) = Eigen::Vector3d(r[0], r[1], r[2]);
+    m.foot_v_rel.col(i) = Eigen::Vector3d(w.v[0] - v_c[0], w.v[1] - v_c[1], w.v[2] - v_c[2]);
+    F_sum += m.foot_force.col(i);
+  }
+  m.f_g = -F_sum;
+  for (int i = 0; i < 6; ++i) m.h_b[i] = w.h[b0 + i];
+  for (int k = 0; k < n; ++k) {
+    m.h_j[k] = w.h[joints[k].u];
+    m.JcT_fg[k] = JcT[joints[k].u];
+  }
+}
+
+double maxDifference(const control::Measurement& a, const control::Measurement& b) {
+  double d = 0;
+  auto upd = [&d](const auto& x, const auto& y) { d = std::max(d, (x - y).cwiseAbs().maxCoeff()); };
+  upd(a.G_b, b.G_b);
+  upd(a.G_j, b.G_j);
+  upd(a.h_b, b.h_b);
+  upd(a.h_j, b.h_j);
+  upd(a.JcT_fg, b.JcT_fg);
+  upd(a.f_g, b.f_g);
+  upd(a.v_c, b.v_c);
+  upd(a.foot_p_rel, b.foot_p_rel);
+  upd(a.foot_v_rel, b.foot_v_rel);
+  upd(a.foot_force, b.foot_force);
+  return d;
+}
+
+double closureResidual(control::LawId id, const sim::Sample& s0, const sim::Sample& s) {
+  const control::Claim& c = control::lawInfo(id).claim;
+  if (c.kind == control::Claim::Kind::none) return std::numeric_limits<double>::quiet_NaN();
+  const host::Ledger& l = s.ledger;
+  const host::Ledger& l0 = s0.ledger;
+  double r = s.storage() - s0.storage() + (l.D_j - l0.D_j) - (l.Pi - l0.Pi);
+  if (c.A_f) r += l.A_f - l0.A_f;
+  if (c.A_j) r += l.A_j - l0.A_j;
+  if (c.A_c) r += l.A_c - l0.A_c;
+  if (c.W_rot) r -= l.W_rot - l0.W_rot;
+  if (c.U) r -= l.U - l0.U;
+  if (c.closure_supply == control::Supply::W_c) r -= l.W_c - l0.W_c;
+  if (c.closure_supply == control::Supply::W_rel) r -= l.W_rel - l0.W_rel;
+  return r;
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+}  // namespace walker::bench

@@ -53,6 +53,7 @@ struct SimulateArgs {
   std::string controller;
   std::string tier = "ideal";
   std::string gaf = "encoder";
+  control::SensorParams sensors;
   std::string gait;             // "" (hold the posture) or "crawl"
   control::GaitParams gait_params;
   std::string reconfigure;      // FROM:TO@Ts
@@ -145,6 +146,7 @@ int runSimulate(const SimulateArgs& a) {
     ho.mode = host::Mode::sampled;
     ho.torque_limits = true;
     ho.sensing = true;
+    ho.sensors = a.sensors;
     ho.sensors.gaf = control::parseGafSource(a.gaf);
   } else if (a.tier != "ideal") {
     throw std::invalid_argument("tier '" + a.tier + "': expected ideal or realistic");
@@ -348,6 +350,12 @@ int main(int argc, char** argv) {
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
       ->capture_default_str();
   sim->add_flag("--torque-limits", sa.torque_limits, "clamp torques to the joints' limits");
+  sim->add_option("--velocity-cutoff", sa.sensors.velocity_cutoff_hz,
+                  "realistic tier: cut-off of the encoder rate filter [Hz]")->capture_default_str();
+  sim->add_option("--accel-cutoff", sa.sensors.accel_cutoff_hz,
+                  "realistic tier: cut-off of the CoM acceleration filter [Hz]")->capture_default_str();
+  sim->add_option("--encoder-bits", sa.sensors.encoder_bits, "realistic tier: encoder bits per turn")
+      ->capture_default_str();
   sim->add_option("--gait", sa.gait, "crawl: the crawl gait (one leg in swing at a time); "
                                      "default: hold the posture");
   sim->add_option("--step-length", sa.gait_params.step_length, "crawl stride of a foot [m]")

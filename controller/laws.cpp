@@ -273,6 +273,12 @@ void validate(const LawParams& p, int n_joints) {
     reject("law36.kappa_rate_max", k.kappa_rate_max, "> 0");
   if (!(std::isfinite(k.kappa_rise_max) && k.kappa_rise_max > 0))
     reject("law36.kappa_rise_max", k.kappa_rise_max, "> 0");
+  if (k.torque_limits.size() != 0 && k.torque_limits.size() != n_joints)
+    reject("law36.torque_limits size", static_cast<double>(k.torque_limits.size()),
+           "0 or the joint count " + std::to_string(n_joints));
+  for (Eigen::Index i = 0; i < k.torque_limits.size(); ++i)
+    if (!(k.torque_limits[i] > 0))
+      reject("law36.torque_limits[" + std::to_string(i) + "]", k.torque_limits[i], "> 0");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -436,7 +442,11 @@ void law_eq36(const LawParams& p, const Measurement& m, const LawState& s, Evalu
   out.f_v = vcfg_mgzdot(m) - qdotdKe(p.gains, m, kappa, out) - out.a_c - out.a_j;
 
   pssTerm(p.pss, m, out);
-  const double S = pssSigmaBound(p.pss.budget, out.v);  // +inf when v = 0
+  double S = pssSigmaBound(p.pss.budget, out.v);  // +inf when v = 0
+  for (Eigen::Index i = 0; i < k.torque_limits.size(); ++i)
+    if (out.v[i] != 0)
+      S = std::min(S, std::max(0.0, k.torque_limits[i] - std::abs(out.tau_rest[i])) /
+                          std::abs(out.v[i]));
   const double sigma = std::clamp(out.f_v, -S, S);
   out.p_s = out.f_v - sigma;  // exactly 0 when the clamp does not bind
   out.sigma = out.sigma_applied = sigma;

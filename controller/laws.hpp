@@ -102,6 +102,11 @@ struct Law36Params {
   double kappa_min = 0.2;
   double kappa_rate_max = 50.0;  ///< [1/s], bound on the fall rate
   double kappa_rise_max = 1.0;   ///< [1/s], bound on the rise rate
+  /// The actuators' torque limits (n) or empty.  When set, the PSS budget of joint i is
+  /// also the headroom its actuator has left, max(0, limit_i - |τ_rest,i|): S becomes
+  /// min(budget / max|v_i|, min_i headroom_i / |v_i|), so that τ = τ_rest + v σ is a
+  /// feasible input (the paper's s_c, (38)).  The host sets it on real actuators.
+  Eigen::VectorXd torque_limits;
 };
 
 struct LawParams {

@@ -14,7 +14,7 @@ find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 
 # Simbody model, host and simulation (share the Simbody precompiled header)
-walker_test(test_walker_model LIBS walker_verification)
+walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
 
 # controller/

@@ -988,3 +988,42 @@ BOOST_AUTO_TEST_CASE(defaults_and_validate) {
   BOOST_CHECK_THROW(validate(p, 20), std::invalid_argument);
   BOOST_CHECK_THROW(validate(p, 0), std::invalid_argument);
 }
+
+// Law (36) on real actuators: the PSS budget includes each actuator's headroom, so the
+// commanded torque stays within the limits wherever τ_rest itself does.
+BOOST_AUTO_TEST_CASE(law36_torque_headroom_keeps_the_input_feasible) {
+  const int n = 14;
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-1, 1);
+  LawParams p;
+  p.id = LawId::eq36;
+  p.gains = Gains::defaults(n);
+  p.pss.budget = 10.0;  // loose: the headroom is what binds
+  p.law36.torque_limits = Eigen::VectorXd::Constant(n, 1.5);
+  validate(p, n);
+  Measurement m(n, 4);
+  Evaluation e(n);
+  int bound = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    m.mass = 1.2;
+    for (int k = 0; k < n; ++k) {
+      m.q[k] = 0.3 * u(rng);
+      m.qdot[k] = 0.5 * u(rng);
+      m.q_des[k] = 0.3 * u(rng);
+      m.qdot_des[k] = u(rng);
+      m.JcT_fg[k] = 0.5 * u(rng);
+    }
+    m.v_c = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.2;
+    m.f_g = Eigen::Vector3d(u(rng), u(rng), -11.8 + u(rng)) * 1.0;
+    LawState s;
+    evaluate(p, m, s, e);
+    bool rest_ok = true;
+    for (int k = 0; k < n; ++k) rest_ok = rest_ok && std::abs(e.tau_rest[k]) <= 1.5;
+    if (!rest_ok) continue;
+    for (int k = 0; k < n; ++k) BOOST_TEST(std::abs(e.tau[k]) <= 1.5 * (1 + 1e-12), "trial " << trial);
+    bound += e.p_s != 0;
+  }
+  BOOST_TEST(bound > 10);  // the headroom did bind, so the test means something
+  p.law36.torque_limits = Eigen::VectorXd::Constant(n - 1, 1.5);
+  BOOST_CHECK_THROW(validate(p, n), std::invalid_argument);
+}

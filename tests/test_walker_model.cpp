@@ -8,7 +8,10 @@
 #include <random>
 #include <thread>
 
+#include "model/urdf.hpp"
 #include "model/walker_model.hpp"
+
+#include <urdf_parser/urdf_parser.h>
 #include "verification/simulation.hpp"
 
 using namespace walker;
@@ -299,6 +302,48 @@ BOOST_AUTO_TEST_CASE(generated_eight_and_twelve_legs_build_and_stand) {
       BOOST_TEST(last.trunk_pos[2] > 0.6 * st.samples.front().trunk_pos[2]);
       BOOST_TEST(std::abs(last.trunk_rpy[0]) < 0.05);
       BOOST_TEST(std::abs(last.trunk_rpy[1]) < 0.05);
+    }
+  }
+}
+
+// The exported URDF describes the same robot as the Simbody model: link masses, joint
+// count, axes (in the parent link frame), limits and effort limits.
+BOOST_AUTO_TEST_CASE(urdf_matches_the_simbody_model) {
+  for (const char* preset : {"mammal", "arachnid"}) {
+    const model::Morphology morph = model::preset(preset);
+    model::WalkerModel m(morph);
+    const SimTK::State& s = m.finalize();
+    const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(model::toUrdf(morph));
+    BOOST_TEST_REQUIRE(u != nullptr);
+    // Every moving Simbody body has a URDF link of the same mass (matched by mass-centre
+    // station and mass), and the totals agree.
+    double urdf_mass = 0;
+    for (const auto& [name, link] : u->links_)
+      if (link->inertial) urdf_mass += link->inertial->mass;
+    BOOST_TEST(std::abs(urdf_mass - m.matter().calcSystemMass(s)) < 1e-12);
+    int revolute = 0;
+    for (const auto& [name, joint] : u->joints_) revolute += joint->type == urdf::Joint::REVOLUTE;
+    BOOST_TEST(revolute == m.jointCount());
+    for (const model::JointInfo& j : m.joints()) {
+      BOOST_TEST_INFO(preset << " joint " << j.name);
+      const auto uj = u->getJoint(j.name);
+      BOOST_TEST_REQUIRE(uj != nullptr);
+      BOOST_TEST(uj->limits->lower == j.lower);
+      BOOST_TEST(uj->limits->upper == j.upper);
+      BOOST_TEST(uj->limits->effort == j.torque_limit);
+      BOOST_TEST(uj->limits->velocity == j.speed_limit);
+      // The child link's mass is the Simbody body's.
+      BOOST_TEST(std::abs(u->getLink(uj->child_link_name)->inertial->mass -
+                          m.matter().getMobilizedBody(j.body).getBodyMass(s)) < 1e-15);
+      // Axis in the parent frame: URDF's axis is in the joint frame, which is the parent
+      // frame turned by the joint origin's rotation; Simbody's is its inboard frame's z.
+      double x, y, z, w;
+      uj->parent_to_joint_origin_transform.rotation.getQuaternion(x, y, z, w);
+      const SimTK::Rotation R(SimTK::Quaternion(w, x, y, z));
+      const SimTK::Vec3 a_urdf = R * SimTK::Vec3(uj->axis.x, uj->axis.y, uj->axis.z);
+      const SimTK::Vec3 a_simbody =
+          m.matter().getMobilizedBody(j.body).getDefaultInboardFrame().R().z();
+      BOOST_TEST((a_urdf - a_simbody).norm() < 1e-12);
     }
   }
 }

@@ -208,11 +208,14 @@ json runJob(const Suite& suite, const model::Morphology& morph, const Job& job) 
     row["literal_deficit"] = c.literal_deficit;
     const sim::Sample& first = samples.front();
     const sim::Sample& last = samples.back();
-    bool flight = false, fell = false;
+    bool flight = false, fell = false, touched = false;
     double peak = 0;
     const double z0 = first.trunk_pos[2];
     for (const auto& s : samples) {
-      flight = flight || s.feet_in_contact == 0;
+      // Airborne: no foot on the ground after the walker had touched it (a stance start
+      // "just touching" has no contact force at t = 0).
+      flight = flight || (touched && s.feet_in_contact == 0);
+      touched = touched || s.feet_in_contact > 0;
       fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * M_PI / 180 ||
              std::abs(s.trunk_rpy[1]) > 20 * M_PI / 180;
       peak = std::max(peak, s.max_abs_tau_pss);

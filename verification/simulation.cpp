@@ -90,7 +90,6 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   m.system().realize(s, SimTK::Stage::Acceleration);
   Sample out;
   out.t = s.getTime();
-  const int n = m.jointCount();
   const Eigen::VectorXd tau = host_->appliedTorque(s);
   const control::Measurement& meas = host_->measurement(s);
   const control::Evaluation& e = host_->evaluation(s);

@@ -381,6 +381,12 @@ ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
   if (model.finalized())
     throw std::logic_error("ControllerHost: the model's topology is already realized");
   const int n = model.jointCount();
+  if (options.torque_limits && options.law.id == control::LawId::eq36 &&
+      options.law.law36.torque_limits.size() == 0) {
+    // Law (36) on real actuators: its PSS budget includes the torque headroom left.
+    options.law.law36.torque_limits.resize(n);
+    for (int k = 0; k < n; ++k) options.law.law36.torque_limits[k] = model.joints()[k].torque_limit;
+  }
   control::validate(options.law, n);
   if (options.reference && options.reference->jointCount() != n)
     throw std::invalid_argument("reference: " + std::to_string(options.reference->jointCount()) +

@@ -405,7 +405,12 @@ int main(int argc, char** argv) {
   unsigned long long v_seed = 0;
   auto* ver = app.add_subcommand(
       "verify", "Run the verification suite: checks of the paper's claims over seeded random trials");
-  ver->add_option("--suite", vo.suite, "ci, full, or a suite JSON file")->capture_default_str();
+  auto* suite_opt = ver->add_option("--suite", vo.suite, "ci, full, realistic, or a suite JSON file")
+                        ->capture_default_str();
+  std::string v_tier;
+  ver->add_option("--tier", v_tier, "realistic: the realistic robot's suite (sampled, sensors, "
+                                    "actuator limits; a rate, GAF and torque-limit sweep; "
+                                    "its claims do not gate)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
   ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
@@ -443,6 +448,9 @@ int main(int argc, char** argv) {
         for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
       }
       if (*seed_opt) vo.seed = v_seed;
+      if (v_tier == "realistic" && !*suite_opt) vo.suite = "realistic";
+      else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
+        throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");
       vo.convergence = !no_convergence;
       if (!v_shard.empty()) {
         const auto slash = v_shard.find('/');

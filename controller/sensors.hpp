@@ -38,7 +38,7 @@ double quantize(double x, double resolution);
 struct SensorParams {
   bool encoders = true;            ///< quantise q and differentiate it for q̇
   int encoder_bits = 12;           ///< per turn
-  double velocity_cutoff_hz = 20;  ///< f_v of the rate filter
+  double velocity_cutoff_hz = 40;  ///< f_v of the rate filter
   GafSource gaf = GafSource::encoder;
   double pad_resolution = 0.7 * 9.81;  ///< [N]
   double accel_cutoff_hz = 5;      ///< cut-off of the CoM acceleration filter

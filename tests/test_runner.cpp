@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "verification/report.hpp"
@@ -131,6 +132,29 @@ BOOST_AUTO_TEST_CASE(results_do_not_depend_on_threads_or_shards) {
   }
   // A shard alone is not the whole suite: merging it alone is refused (a gap).
   BOOST_CHECK_THROW(report::mergeShards({s0}, scratch("gap")), report::ReportError);
+}
+
+BOOST_AUTO_TEST_CASE(realistic_suite_sweeps_rate_gaf_and_torque_limit) {
+  const verify::Suite s = verify::loadSuite("realistic");
+  BOOST_TEST(s.run.tier == "realistic");
+  BOOST_TEST(s.sweep.size() == 6u);
+  const auto jobs = verify::planJobs(s);
+  std::set<std::string> configs;
+  for (const auto& j : jobs)
+    configs.insert(std::to_string(j.config.rate_hz) + control::toString(j.config.gaf) +
+                   std::to_string(j.config.torque_scale));
+  BOOST_TEST(configs.size() == 7u);  // the base configuration and six changes of it
+  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("realistic"));
+  j["sweep"][1]["rate"] = 10;  // a typo of rate_hz
+  j["sweep"][2]["gaf"] = "sonar";
+  try {
+    verify::parseSuite(j.dump(), "sweep.json");
+    BOOST_FAIL("accepted a bad sweep");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    BOOST_TEST(msg.find("/sweep/1/rate") != std::string::npos, msg);
+    BOOST_TEST(msg.find("/sweep/2/gaf: found \"sonar\"") != std::string::npos, msg);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(suite_file_errors_name_the_field) {

@@ -3,7 +3,7 @@
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
 set(_suites ${CMAKE_CURRENT_BINARY_DIR}/suites_embedded.cpp)
 walker_embed_json(${_suites} walker::verify::detail embeddedSuites
-                  ${CMAKE_CURRENT_SOURCE_DIR}/suites ci full)
+                  ${CMAKE_CURRENT_SOURCE_DIR}/suites ci full realistic)
 
 add_library(walker_verification STATIC simulation.cpp checks.cpp suite.cpp runner.cpp
             controller_file.cpp ${_suites})

@@ -466,6 +466,9 @@ Json configuration(const TrialRow& r) {
               {"rate_hz", number(r.rate_hz)},
               {"integrator", r.integrator},
               {"accuracy", number(r.accuracy)},
+              {"tier", r.raw.value("tier", std::string("ideal"))},
+              {"gaf", r.raw.value("gaf", std::string("exact"))},
+              {"torque_scale", r.raw.value("torque_scale", 1.0)},
               {"family", r.family}};
 }
 
@@ -675,9 +678,15 @@ std::vector<Rows> groupBy(const std::vector<TrialRow>& rows,
   return groups;
 }
 
+/// The realistic tier's settings (absent in ideal rows): tier, GAF source, torque scale.
+std::string tierKey(const TrialRow& r) {
+  return r.raw.value("tier", std::string("ideal")) + "|" + r.raw.value("gaf", std::string("exact")) +
+         "|" + keyText(r.raw.value("torque_scale", 1.0));
+}
+
 std::string mainKey(const TrialRow& r) {
   return r.law + "|" + r.mode + "|" + r.pss + "|" + keyText(r.eps) + "|" + keyText(r.rate_hz) +
-         "|" + r.integrator + "|" + keyText(r.accuracy) + "|" + r.family;
+         "|" + r.integrator + "|" + keyText(r.accuracy) + "|" + tierKey(r) + "|" + r.family;
 }
 
 /// A study's key leaves out the setting it varies.
@@ -930,6 +939,9 @@ std::string configurationText(const Json& g, bool with_integrator = false) {
   if (g.contains("eps") && g["eps"].is_number())
     s += ", " + std::string(kEps) + " = " + fmt(g["eps"]);
   if (with_integrator) s += ", " + g["integrator"].get<std::string>() + " " + fmt(g["accuracy"]);
+  if (g.value("tier", std::string("ideal")) == "realistic")
+    s += ", realistic: GAF " + g.value("gaf", std::string("?")) + ", torque limits x" +
+         fmt(g.value("torque_scale", 1.0));
   return s;
 }
 

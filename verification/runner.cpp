@@ -42,6 +42,12 @@ host::HostOptions hostOptions(const Suite& suite, const model::Morphology& m, co
                                                        : job.config.pss_budget;
   ho.mode = job.config.mode;
   ho.rate_hz = job.config.rate_hz;
+  if (job.config.tier == "realistic") {
+    ho.sensing = true;
+    ho.sensors.gaf = job.config.gaf;
+    ho.torque_limits = true;
+    ho.torque_scale = job.config.torque_scale;
+  }
   if (control::lawInfo(job.law).tracking) {
     // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
     Eigen::VectorXd q0(n), a(n), f(n), phi(n);
@@ -98,8 +104,8 @@ void sanitize(json& j) {
 // The summary table on the terminal: one line per law, configuration and family.
 void printSummary(const report::Json& summary, std::ostream& out) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-5s %-10s %-11s %-7s %6s %6s %8s %8s %9s %9s %7s\n", "law",
-                "mode", "pss", "family", "trials", "errors", "physics", "closure", "accounted",
+  std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6s %6s %8s %8s %9s %9s %7s\n", "law",
+                "configuration", "family", "trials", "errors", "physics", "closure", "accounted",
                 "literal", "GAS");
   out << line;
   for (const auto& g : summary.value("groups", report::Json::array())) {
@@ -109,8 +115,18 @@ void printSummary(const report::Json& summary, std::ostream& out) {
       return std::to_string(c[check].value("passed", 0)) + "/" + std::to_string(c[check].value("run", 0));
     };
     auto either = [&](const char* a, const char* b) { return frac(a) != "-" ? frac(a) : frac(b); };
-    std::snprintf(line, sizeof line, "%-5s %-10s %-11s %-7s %6d %6zu %8s %8s %9s %9s %7s\n",
-                  g.value("law", "").c_str(), g.value("mode", "").c_str(), g.value("pss", "").c_str(),
+    // A short label: mode and rate, PSS form; realistic: GAF source and torque scale.
+    std::string config = g.value("mode", "") == "sampled"
+                             ? std::to_string(static_cast<int>(g.value("rate_hz", 0.0))) + " Hz"
+                             : "continuous";
+    config += " " + g.value("pss", "").substr(0, 3);
+    if (g.value("tier", "ideal") == "realistic") {
+      char t[64];
+      std::snprintf(t, sizeof t, " %s x%g", g.value("gaf", "").c_str(), g.value("torque_scale", 1.0));
+      config += t;
+    }
+    std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6d %6zu %8s %8s %9s %9s %7s\n",
+                  g.value("law", "").c_str(), config.c_str(),
                   g.value("family", "").c_str(), g.value("trials", 0),
                   g.value("errors", report::Json::array()).size(), frac("physics").c_str(),
                   frac("closure").c_str(),
@@ -155,6 +171,9 @@ json runJob(const Suite& suite, const model::Morphology& morph, const Job& job) 
               {"rate_hz", job.config.mode == host::Mode::sampled ? json(job.config.rate_hz) : json()},
               {"integrator", sim::toString(job.config.integrator)},
               {"accuracy", job.config.accuracy},
+              {"tier", job.config.tier},
+              {"gaf", job.config.tier == "realistic" ? control::toString(job.config.gaf) : "exact"},
+              {"torque_scale", job.config.torque_scale},
               {"family", job.family},
               {"trial", job.trial},
               {"seed", job.seed}};
@@ -192,8 +211,17 @@ json runJob(const Suite& suite, const model::Morphology& morph, const Job& job) 
     co.accuracy = job.config.accuracy;
     co.e_tol = suite.e_tol;
     co.u_tol = suite.u_tol;
-    const TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
-                                    suite.expect_gas.count(job.law) > 0);
+    TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
+                              suite.expect_gas.count(job.law) > 0);
+    if (job.config.tier == "realistic") {
+      // SPEC.md section 5, tiers: the realistic robot's claims are margins and violation
+      // counts, not gates.  Physics and closure still gate: they test the set-up and the
+      // ledger, which must hold whatever the sensors do.
+      for (CheckResult* k : {&c.passivity_literal, &c.passivity_accounted, &c.lyapunov_literal,
+                             &c.lyapunov_accounted})
+        k->gating = false;
+      c.gas.gating = false;
+    }
     json checks = {{"physics", checkJson(c.physics)}};
     if (c.closure.ran) checks["closure"] = checkJson(c.closure);
     if (c.passivity_literal.ran) checks["passivity_literal"] = checkJson(c.passivity_literal);

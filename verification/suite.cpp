@@ -7,7 +7,10 @@
 //            "accuracy": 1e-8, "mode": "continuous"|"sampled", "rate_hz": Hz,
 //            "pss": "regularized"|"min-norm"|"paper", "eps": rad/s,
 //            "pss_budget": N m (0 = none), "law36_budget": N m,
-//            "max_steps": n, "max_wall_seconds": s},
+//            "max_steps": n, "max_wall_seconds": s,
+//            optional: "tier": "ideal"|"realistic", "gaf": "exact"|"pads"|"encoder",
+//                      "torque_scale": x},
+//    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"torque_scale": 0.5}, ...],
 //    "families": [{"name": "stance", "trials": 8, "joint_range": rad, "tilt_deg": deg,
 //                  "base_speed": m/s, "base_rate": rad/s, "joint_rate": rad/s,
 //                  "lift": [min, max] m}, ...],
@@ -127,6 +130,36 @@ control::PssForm pssForm(ObjectReader& r, const std::string& key) {
                   control::PssForm::regularized);
 }
 
+// The optional keys of a run configuration (also what a sweep entry may change).
+void readRunOptional(ObjectReader& r, RunConfig& c) {
+  if (r.has("tier")) {
+    r.string("tier", c.tier);
+    if (c.tier != "ideal" && c.tier != "realistic")
+      r.log().report(r.path("tier"), json::text(c.tier), "ideal or realistic");
+  }
+  if (r.has("gaf"))
+    c.gaf = readEnum(r, "gaf", "exact, pads or encoder", control::parseGafSource,
+                     control::GafSource::encoder);
+  if (r.has("torque_scale")) positive(r, "torque_scale", c.torque_scale);
+  if (r.has("rate_hz")) positive(r, "rate_hz", c.rate_hz);
+  if (r.has("pss")) c.pss = pssForm(r, "pss");
+  if (r.has("eps")) positive(r, "eps", c.eps);
+  if (c.tier == "realistic" && c.mode != host::Mode::sampled)
+    r.log().report(r.path("tier"), json::text(c.tier), "sampled mode for the realistic tier");
+}
+
+void readSweep(ObjectReader& root, Suite& s) {
+  if (!root.has("sweep")) return;
+  const Json* a = root.array("sweep", "an array of run changes");
+  if (!a) return;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    ObjectReader r(&(*a)[i], json::childPath(root.path("sweep"), i), root.log());
+    RunConfig c = s.run;
+    readRunOptional(r, c);
+    s.sweep.push_back(c);
+  }
+}
+
 void readRun(ObjectReader r, Suite& s) {
   RunConfig& c = s.run;
   positive(r, "duration", c.duration);
@@ -139,6 +172,7 @@ void readRun(ObjectReader r, Suite& s) {
   positive(r, "eps", c.eps);
   positive(r, "pss_budget", c.pss_budget, true);
   positive(r, "law36_budget", c.law36_budget);
+  readRunOptional(r, c);
   double steps = 0;
   positive(r, "max_steps", steps);
   s.max_steps = static_cast<long>(steps);
@@ -198,6 +232,7 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     root.string("morphology", s.morphology);
     s.laws = lawList(root, "laws");
     readRun(root.object("run"), s);
+    readSweep(root, s);
     readFamilies(root, s);
     {
       ObjectReader t = root.object("tracking");
@@ -244,7 +279,7 @@ Suite loadSuite(const std::string& name_or_path) {
   std::ifstream f(name_or_path);
   if (!f)
     throw std::invalid_argument("suite '" + name_or_path +
-                                "': neither a compiled-in suite (ci, full) nor a readable file");
+                                "': neither a compiled-in suite (ci, full, realistic) nor a readable file");
   std::stringstream ss;
   ss << f.rdbuf();
   return parseSuite(ss.str(), name_or_path);
@@ -264,9 +299,12 @@ std::vector<Job> planJobs(const Suite& suite) {
     j.seed = trialSeed(suite.master_seed, static_cast<std::uint64_t>(k));
     jobs.push_back(j);
   };
-  for (control::LawId law : suite.laws)
-    for (const Family& f : suite.families)
-      for (int k = 0; k < f.trials; ++k) add("main", law, suite.run, f.name, k);
+  std::vector<RunConfig> configs = {suite.run};
+  configs.insert(configs.end(), suite.sweep.begin(), suite.sweep.end());
+  for (const RunConfig& cfg : configs)
+    for (control::LawId law : suite.laws)
+      for (const Family& f : suite.families)
+        for (int k = 0; k < f.trials; ++k) add("main", law, cfg, f.name, k);
   const Convergence& c = suite.convergence;
   for (control::LawId law : c.laws) {
     for (double eps : c.eps)

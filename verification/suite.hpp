@@ -57,6 +57,11 @@ struct RunConfig {
   double eps = 1e-2;
   double pss_budget = 0;      ///< for every law but eq36 (0 = none)
   double law36_budget = 1.5;  ///< eq36's PSS budget [N m]
+  /// "ideal" (exact measurement, no actuator limits) or "realistic" (sensors, the GAF
+  /// source below, torque and speed limits scaled by torque_scale; sampled mode only).
+  std::string tier = "ideal";
+  control::GafSource gaf = control::GafSource::encoder;
+  double torque_scale = 1.0;
 };
 
 struct Convergence {
@@ -78,6 +83,9 @@ struct Suite {
   std::string morphology = "arachnid";
   std::vector<control::LawId> laws;
   RunConfig run;
+  /// More configurations of the main trials, each `run` with some keys changed (rate_hz,
+  /// gaf, torque_scale, pss, eps): a sweep, reported as one group per configuration.
+  std::vector<RunConfig> sweep;
   std::vector<Family> families;
   double track_amplitude = 0.05;            ///< tracking laws: q_d = posture + a sin(2π f t + φ) [rad]
   double track_freq_min = 0.5, track_freq_max = 1.5;  ///< [Hz]

@@ -87,7 +87,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
                      : SimTK::Value<Eigen::VectorXd>::downcast(s.getDiscreteVariable(sub_, held_)).get()[k];
     if (opts_.torque_limits) {
       const model::JointInfo& j = model_.joints()[k];
-      tau = std::clamp(tau, -j.torque_limit, j.torque_limit);
+      const double lim = opts_.torque_scale * j.torque_limit;
+      tau = std::clamp(tau, -lim, lim);
       const double qdot = c.m.qdot[k];
       if (tau * qdot > 0)  // motoring: the torque-speed line
         tau *= std::max(0.0, 1.0 - std::abs(qdot) / j.speed_limit);
@@ -385,7 +386,8 @@ ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
       options.law.law36.torque_limits.size() == 0) {
     // Law (36) on real actuators: its PSS budget includes the torque headroom left.
     options.law.law36.torque_limits.resize(n);
-    for (int k = 0; k < n; ++k) options.law.law36.torque_limits[k] = model.joints()[k].torque_limit;
+    for (int k = 0; k < n; ++k)
+      options.law.law36.torque_limits[k] = options.torque_scale * model.joints()[k].torque_limit;
   }
   control::validate(options.law, n);
   if (options.reference && options.reference->jointCount() != n)

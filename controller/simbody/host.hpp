@@ -52,6 +52,7 @@ struct HostOptions {
   /// Actuator limits: |τ| ≤ torque limit, and the DC-motor torque-speed line: torque in
   /// the direction of motion falls linearly to zero at the joint's speed limit.
   bool torque_limits = false;
+  double torque_scale = 1.0;      ///< multiplies every joint's torque limit
   /// Realistic tier (sampled mode only): the law sees the measurement through the sensor
   /// and estimator models of controller/sensors.hpp, evaluated at each sample, with
   /// their filter state in the Simbody State.

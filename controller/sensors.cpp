@@ -1,5 +1,7 @@
 #include "controller/sensors.hpp"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -58,6 +60,39 @@ void requireFinite(const Measurement& m) {
   check(m.foot_v_rel, "foot_v_rel");
 }
 
+// The encoder estimate's per-foot forces: f_g shared by the stance feet S (those below
+// `stance_top` relative to the CoM) so that the contact forces have no moment about the
+// CoM, the statics of a walker that is not tumbling.  The vertical parts are the
+// minimum-norm solution of Σ F_z,i = -f_g,z, Σ x_i F_z,i = 0, Σ y_i F_z,i = 0 (x, y of
+// p_i - p_c); with fewer than three feet, or collinear ones, they are shared equally.  The
+// horizontal parts are shared equally.  Allocation-free (fixed-size 3x3 algebra).
+void distributeByStatics(const Measurement& exact, double stance_top, const Eigen::Vector3d& f_g,
+                         Measurement& out) {
+  const int nf = exact.footCount();
+  out.foot_force.setZero();
+  out.foot_in_contact.setZero();
+  int stance = 0;
+  Eigen::Matrix3d AAt = Eigen::Matrix3d::Zero();  // A = [1; x; y] over stance feet
+  for (int i = 0; i < nf; ++i) {
+    if (exact.foot_p_rel(2, i) > stance_top) continue;
+    const Eigen::Vector3d a(1.0, exact.foot_p_rel(0, i), exact.foot_p_rel(1, i));
+    AAt += a * a.transpose();
+    out.foot_in_contact[i] = 1;
+    ++stance;
+  }
+  if (stance == 0) return;
+  const Eigen::Vector3d b(-f_g.z(), 0.0, 0.0);
+  const bool solvable = stance >= 3 && std::abs(AAt.determinant()) > 1e-12 * AAt.squaredNorm();
+  const Eigen::Vector3d lambda = solvable ? Eigen::Vector3d(AAt.ldlt().solve(b)) : Eigen::Vector3d::Zero();
+  for (int i = 0; i < nf; ++i) {
+    if (out.foot_in_contact[i] == 0) continue;
+    const Eigen::Vector3d a(1.0, exact.foot_p_rel(0, i), exact.foot_p_rel(1, i));
+    out.foot_force(0, i) = -f_g.x() / stance;
+    out.foot_force(1, i) = -f_g.y() / stance;
+    out.foot_force(2, i) = solvable ? a.dot(lambda) : -f_g.z() / stance;
+  }
+}
+
 }  // namespace
 
 void sense(const SensorParams& p, double dt, const Measurement& exact, SensorState& st,
@@ -105,8 +140,11 @@ void sense(const SensorParams& p, double dt, const Measurement& exact, SensorSta
   out.foot_force.setZero();
   out.foot_in_contact.setZero();
   double pad_total = 0;
+  if (p.gaf == GafSource::encoder) {
+    distributeByStatics(exact, lowest + p.stance_band, f_g, out);
+    return;
+  }
   for (int i = 0; i < nf; ++i) {
-    if (exact.foot_p_rel(2, i) > lowest + p.stance_band && p.gaf == GafSource::encoder) continue;
     if (p.gaf == GafSource::pads) {
       // A pad reads the vertical force, quantised; it also tells contact.
       const double fz = std::max(0.0, quantize(exact.foot_force(2, i), p.pad_resolution));

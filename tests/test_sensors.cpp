@@ -111,7 +111,7 @@ BOOST_AUTO_TEST_CASE(encoder_gaf_estimate_of_a_standing_walker_is_minus_m_g) {
   for (int k = 0; k < 100; ++k) sense(p, 1e-3, exact, st, seen);
   BOOST_TEST(std::abs(seen.f_g.z() + exact.mass * exact.g) < 1e-12);
   BOOST_TEST(seen.f_g.head<2>().norm() < 1e-12);
-  // Shared equally by the four stance feet.
+  // A symmetric stance: statics shares the weight equally.
   for (int i = 0; i < 4; ++i) BOOST_TEST(std::abs(seen.foot_force(2, i) - exact.mass * exact.g / 4) < 1e-12);
   // A CoM accelerating at 1 m/s² along x (feet moving back relative to it): f_g,x → -m.
   for (int k = 0; k < 2000; ++k) {
@@ -132,7 +132,21 @@ BOOST_AUTO_TEST_CASE(swing_feet_are_not_stance_feet) {
   sense(p, 1e-3, exact, st, seen);
   BOOST_TEST(seen.v_c.norm() < 1e-12);
   BOOST_TEST(seen.foot_force(2, 1) == 0.0);
-  BOOST_TEST(std::abs(seen.foot_force(2, 0) - exact.mass * exact.g / 3) < 1e-12);
+  // The three stance feet carry m g with no moment about the CoM; here the CoM lies on
+  // the RR-FL diagonal, so statics puts the weight on those two feet, half each.
+  double fz = 0, mx = 0, my = 0;
+  for (int i = 0; i < 4; ++i) {
+    fz += seen.foot_force(2, i);
+    mx += exact.foot_p_rel(1, i) * seen.foot_force(2, i);
+    my += exact.foot_p_rel(0, i) * seen.foot_force(2, i);
+  }
+  const double W = exact.mass * exact.g;
+  BOOST_TEST(std::abs(fz - W) < 1e-12);
+  BOOST_TEST(std::abs(mx) < 1e-12);
+  BOOST_TEST(std::abs(my) < 1e-12);
+  BOOST_TEST(std::abs(seen.foot_force(2, 0) - W / 2) < 1e-12);  // RR
+  BOOST_TEST(std::abs(seen.foot_force(2, 2) - W / 2) < 1e-12);  // FL
+  BOOST_TEST(std::abs(seen.foot_force(2, 3)) < 1e-12);          // RL
 }
 
 BOOST_AUTO_TEST_CASE(non_finite_measurement_is_named) {

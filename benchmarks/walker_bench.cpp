@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -24,6 +25,9 @@
 #include <vector>
 
 #include "benchmarks/alloc_count.hpp"
+#include "controller/gait.hpp"
+#include "verification/checks.hpp"
+#include "verification/runner.hpp"
 #include "benchmarks/bench_support.hpp"
 
 using namespace walker;
@@ -342,6 +346,63 @@ void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
   st.SetLabel(label);
 }
 
+// Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
+// encoder-only GAF, actuator limits, the walking gains; 1 s from the posture.
+void walkCase(benchmark::State& st) {
+  const model::Morphology morph = model::preset("arachnid");
+  const int n = morph.jointCount();
+  host::HostOptions ho;
+  ho.law = bench::lawParams(control::LawId::eq36, n);
+  ho.law.gains.K_P.setConstant(8.0);
+  ho.law.gains.K_D.setConstant(0.1);
+  ho.reference = std::make_shared<control::CrawlGait>(morph);
+  ho.mode = host::Mode::sampled;
+  ho.rate_hz = 1000;
+  ho.torque_limits = true;
+  ho.sensing = true;
+  sim::SimOptions so;
+  so.duration = 1.5;  // past the gait's 1 s fade-in
+  so.integrator = sim::IntegratorKind::rk_merson;
+  so.max_wall_seconds = kSimWallCap;
+  sim::RunResult r;
+  double closure = 0;
+  for (auto _ : st) {
+    sim::Simulation simulation(morph, ho, so);
+    std::vector<sim::Sample> samples;
+    r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
+    verify::CheckOptions co;
+    co.accuracy = so.accuracy;
+    const auto c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
+    closure = c.closure.worst / c.closure.tol;
+    st.SetIterationTime(r.wall_seconds);
+  }
+  st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
+  st.counters["steps"] = static_cast<double>(r.steps);
+  st.counters["closure_over_tol"] = closure;
+  st.SetLabel("crawl, sampled 1 kHz, encoder GAF, torque limits");
+}
+
+// Verification throughput: the ci suite, one stance and one drop trial per law (18 trials,
+// no convergence study), on T threads; counter trials_per_s.
+void verifyCase(benchmark::State& st, int threads) {
+  verify::VerifyOptions o;
+  o.suite = "ci";
+  o.trials = 1;
+  o.convergence = false;
+  o.threads = threads;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("walker-bench-verify-" + std::to_string(threads))).string();
+  double wall = 0;
+  for (auto _ : st) {
+    std::ostringstream sink;
+    const auto t0 = std::chrono::steady_clock::now();
+    verify::runVerify(o, sink);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st.SetIterationTime(wall);
+  }
+  st.counters["trials_per_s"] = 18 / wall;
+  st.SetLabel("ci suite, 1 trial per family, no convergence study");
+}
+
 void registerAll() {
   using benchmark::RegisterBenchmark;
   for (control::LawId id : control::allLaws())
@@ -390,6 +451,12 @@ void registerAll() {
             ->Iterations(1)
             ->Repetitions(1);
       }
+  benchmark::RegisterBenchmark("sim/eq36/realistic-walk/rk-merson", walkCase)
+      ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
+  for (int threads : {1, 2})
+    benchmark::RegisterBenchmark(("verify/ci-subset/threads:" + std::to_string(threads)).c_str(),
+                                 [threads](benchmark::State& st) { verifyCase(st, threads); })
+        ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   // The suggestion of the profile (README): ε = 0.1 instead of 1e-2, same Π on stance.
   for (control::LawId id : {control::LawId::eq22, control::LawId::eq27})
     RegisterBenchmark((std::string("sim/") + control::toString(id) + "/ideal-eps0.1/cpodes").c_str(),

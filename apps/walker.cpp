@@ -44,7 +44,7 @@ struct SimulateArgs {
   double duration = 2.0;
   double dt_out = 0.01;
   double accuracy = 1e-6;
-  std::string integrator = "cpodes";
+  std::string integrator;  // "": CPodes in continuous mode, RK-Merson in sampled mode
   std::string out;
   unsigned long long seed = 0;
   double perturb = 0;
@@ -155,7 +155,11 @@ int runSimulate(const SimulateArgs& a) {
   so.duration = a.duration;
   so.output_interval = a.dt_out;
   so.accuracy = a.accuracy;
-  so.integrator = sim::parseIntegrator(a.integrator);
+  // Measured (benchmarks/README.md): CPodes finishes continuous PSS runs where RK-Merson
+  // stalls; in sampled mode every sample restarts CPodes and RK-Merson is 3-4x faster.
+  so.integrator = !a.integrator.empty()          ? sim::parseIntegrator(a.integrator)
+                  : ho.mode == host::Mode::sampled ? sim::IntegratorKind::rk_merson
+                                                   : sim::IntegratorKind::cpodes;
   sim::Simulation simulation(morph, ho, so);
   perturbStart(simulation, a);
 
@@ -182,7 +186,7 @@ int runSimulate(const SimulateArgs& a) {
   std::cout << "walker simulate: " << morph.name << ", law " << a.law << ", "
             << host::toString(ho.mode) << (ho.mode == host::Mode::sampled ? " at " + std::to_string(int(ho.rate_hz)) + " Hz" : "")
             << ", " << a.tier << " tier"
-            << ", integrator " << a.integrator << ", accuracy " << std::scientific
+            << ", integrator " << sim::toString(so.integrator) << ", accuracy " << std::scientific
             << std::setprecision(1) << a.accuracy << std::fixed << std::setprecision(4) << "\n";
   std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
             << std::setprecision(2) << r.realTimeFactor() << "x real time, " << r.steps
@@ -341,8 +345,9 @@ int main(int argc, char** argv) {
   sim->add_option("--duration", sa.duration, "simulated time [s]")->capture_default_str();
   sim->add_option("--output-interval", sa.dt_out, "CSV row spacing [s]")->capture_default_str();
   sim->add_option("--accuracy", sa.accuracy, "integrator accuracy")->capture_default_str();
-  sim->add_option("--integrator", sa.integrator, "cpodes, rk-merson, rk3, semi-explicit-euler2")
-      ->capture_default_str();
+  sim->add_option("--integrator", sa.integrator,
+                  "cpodes, rk-merson, rk3, semi-explicit-euler2 (default: cpodes in continuous "
+                  "mode, rk-merson in sampled mode)");
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
   sim->add_option("--seed", sa.seed, "seed of the start perturbation")->capture_default_str();
   sim->add_option("--perturb", sa.perturb, "start perturbation: joint angles +-P rad, rates "
@@ -356,6 +361,9 @@ int main(int argc, char** argv) {
                   "realistic tier: cut-off of the CoM acceleration filter [Hz]")->capture_default_str();
   sim->add_option("--encoder-bits", sa.sensors.encoder_bits, "realistic tier: encoder bits per turn")
       ->capture_default_str();
+  sim->add_option("--stance-band", sa.sensors.stance_band,
+                  "realistic tier, encoder GAF: feet within this height of the lowest are "
+                  "stance feet [m]")->capture_default_str();
   sim->add_option("--gait", sa.gait, "crawl: the crawl gait (one leg in swing at a time); "
                                      "default: hold the posture");
   sim->add_option("--step-length", sa.gait_params.step_length, "crawl stride of a foot [m]")

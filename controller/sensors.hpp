@@ -42,7 +42,7 @@ struct SensorParams {
   GafSource gaf = GafSource::encoder;
   double pad_resolution = 0.7 * 9.81;  ///< [N]
   double accel_cutoff_hz = 5;      ///< cut-off of the CoM acceleration filter
-  double stance_band = 0.005;      ///< [m]
+  double stance_band = 0.001;      ///< [m]: about the static Hertz penetration
 };
 
 /// The filters' memory: previous quantised angles, filtered rates, previous v̂_c and

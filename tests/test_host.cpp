@@ -316,3 +316,41 @@ BOOST_AUTO_TEST_CASE(continuous_mode_refuses_dead_band_pss) {
     }
   }
 }
+
+// The realistic tier's encoder-only GAF estimate on a standing walker: what the law sees
+// at the samples against the exact contact forces.
+BOOST_AUTO_TEST_CASE(encoder_gaf_estimate_matches_the_exact_gaf_standing) {
+  host::HostOptions ho;
+  ho.law.id = control::LawId::pd;
+  ho.law.gains = control::Gains::defaults(14);
+  ho.mode = host::Mode::sampled;
+  ho.rate_hz = 1000;
+  ho.sensing = true;
+  ho.sensors.gaf = control::GafSource::encoder;
+  sim::SimOptions so;
+  so.duration = 0.5;
+  so.integrator = sim::IntegratorKind::rk_merson;
+  // Stand 0.5 s, then compare what the law saw at the last sample with the exact record.
+  sim::Simulation again(model::preset("arachnid"), ho, so);
+  SimTK::State last;  // the final State of the run
+  {
+    auto integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(again.model().system());
+    SimTK::State s0 = again.initialState();
+    again.host().initialize(s0);
+    SimTK::TimeStepper ts(again.model().system(), *integ);
+    ts.initialize(s0);
+    ts.stepTo(0.5);
+    last = integ->getState();
+  }
+  again.model().system().realize(last, SimTK::Stage::Acceleration);
+  const control::Measurement& seen = again.host().sampledMeasurement(last);
+  const control::Measurement& exact = again.host().measurement(last);
+  const double mg = exact.mass * exact.g;
+  BOOST_TEST(std::abs(seen.f_g.z() - exact.f_g.z()) < 0.05 * mg);
+  BOOST_TEST(std::abs(seen.f_g.z() + mg) < 0.05 * mg);
+  BOOST_TEST(seen.f_g.head<2>().norm() < 0.05 * mg);
+  BOOST_TEST((seen.v_c - exact.v_c).norm() < 0.01);  // m/s, standing: both near zero
+  // The law's joint view: 12-bit angles, filtered rates.
+  for (int k = 0; k < 14; ++k)
+    BOOST_TEST(std::abs(seen.q[k] - exact.q[k]) <= M_PI / 4096 + 0.01);
+}

@@ -285,8 +285,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   }
 
   void sample(State& s) const {
-    const HostCache& cc = ensureCache(s);
-    HostCache& c = const_cast<HostCache&>(cc);  // the cache entry's scratch, this State's own
+    ensureCache(s);
+    // The cache entry is this State's own: its scratch (sensed record, Jacobian buffers)
+    // is written through updCacheEntry, which leaves the entry realized.
+    HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, cache_));
     Eigen::VectorXd tau;
     if (opts_.sensing) {
       control::SensorState st =

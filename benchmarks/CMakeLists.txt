@@ -4,11 +4,11 @@ add_library(walker_bench_support STATIC bench_support.cpp)
 target_link_libraries(walker_bench_support PUBLIC walker_verification)
 target_precompile_headers(walker_bench_support REUSE_FROM walker_model)
 
-# walker-bench replaces operator new/delete and interposes malloc (alloc_count.cpp) to
-# count allocations; ${CMAKE_DL_LIBS} for dlsym.
-add_executable(walker-bench walker_bench.cpp alloc_count.cpp)
+# walker-bench counts allocations with the tests' walker_alloc_count (replaced operator
+# new/delete, interposed malloc).
+add_executable(walker-bench walker_bench.cpp)
 target_link_libraries(walker-bench PRIVATE walker_bench_support walker_verification
-                      benchmark::benchmark ${CMAKE_DL_LIBS})
+                      walker_alloc_count benchmark::benchmark)
 target_precompile_headers(walker-bench REUSE_FROM walker_model)
 
 # walker-profile: one hosted run with integrator statistics (force evaluations per step),

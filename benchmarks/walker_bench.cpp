@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "benchmarks/alloc_count.hpp"
+#include "tests/support/alloc_count.hpp"
 #include "controller/gait.hpp"
 #include "verification/checks.hpp"
 #include "verification/runner.hpp"
@@ -69,7 +69,7 @@ void lawCase(benchmark::State& st, control::LawId id, int legs) {
   control::evaluate(p, m, ls, out);
   long allocs = 0;
   {
-    bench::alloc_count::Scope scope;
+    testing::alloc_count::Scope scope;
     for (auto _ : st) {
       control::evaluate(p, m, ls, out);
       benchmark::DoNotOptimize(out.tau.data());
@@ -91,7 +91,7 @@ void hostMeasureCase(benchmark::State& st, int legs) {
   w.host->fillMeasurement(s, m);
   long allocs = 0;
   {
-    bench::alloc_count::Scope scope;
+    testing::alloc_count::Scope scope;
     for (auto _ : st) {
       w.host->fillMeasurement(s, m);
       benchmark::DoNotOptimize(m.JcT_fg.data());
@@ -236,7 +236,7 @@ void partCase(benchmark::State& st, Part part, int legs) {
   once();
   long allocs = 0;
   {
-    bench::alloc_count::Scope scope;
+    testing::alloc_count::Scope scope;
     for (auto _ : st) {
       once();
       benchmark::ClobberMemory();
@@ -262,7 +262,7 @@ void stepCase(benchmark::State& st, int legs, bool hosted, Stage invalidate, Sta
   sys.realize(s, target);
   long allocs = 0;
   {
-    bench::alloc_count::Scope scope;
+    testing::alloc_count::Scope scope;
     for (auto _ : st) {
       s.invalidateAllCacheAtOrAbove(invalidate);
       sys.realize(s, target);
@@ -678,13 +678,13 @@ void summary(const Collector& c, std::ostream& out) {
 bool allocCounterWorks() {
   long eigen = 0, cxx = 0;
   {
-    bench::alloc_count::Scope s;
+    testing::alloc_count::Scope s;
     Eigen::VectorXd v(64);
     benchmark::DoNotOptimize(v.data());
     eigen = s.allocations();
   }
   {
-    bench::alloc_count::Scope s;
+    testing::alloc_count::Scope s;
     auto* p = new std::vector<int>(16);
     benchmark::DoNotOptimize(p->data());
     delete p;
@@ -702,7 +702,7 @@ int main(int argc, char** argv) {
   }
   benchmark::AddCustomContext("cpu_model", bench::cpuModel());
   benchmark::AddCustomContext("simbody", "Debian libsimbody3.7 (3.7+dfsg)");
-  benchmark::AddCustomContext("malloc_interposed", bench::alloc_count::mallocInterposed() ? "yes" : "no");
+  benchmark::AddCustomContext("malloc_interposed", testing::alloc_count::mallocInterposed() ? "yes" : "no");
   registerAll();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

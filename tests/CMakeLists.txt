@@ -17,9 +17,15 @@ walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
 
+# Allocation counting (replaces operator new, interposes malloc): linked as objects into
+# the executables that count, test_laws and walker-bench.
+add_library(walker_alloc_count OBJECT support/alloc_count.cpp)
+target_include_directories(walker_alloc_count PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(walker_alloc_count PUBLIC ${CMAKE_DL_LIBS})
+
 # controller/
 walker_test(test_pss LIBS walker_controller)
-walker_test(test_laws LIBS walker_controller)
+walker_test(test_laws LIBS walker_controller walker_alloc_count)
 walker_test(test_host LIBS walker_verification)
 target_precompile_headers(test_host REUSE_FROM walker_model)
 

@@ -9,13 +9,11 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,179 +21,25 @@
 #include "controller/laws.hpp"
 #include "controller/measurement.hpp"
 #include "controller/pss.hpp"
-
-#if defined(__GLIBC__)
-#include <dlfcn.h>
-#endif
+#include "tests/support/alloc_count.hpp"
 
 using namespace walker::control;
 
 // =========================================================================================
-// Allocation counting.
-//
-// Global operator new/delete (all variants, aligned included) are replaced by counting
-// versions.  That alone would miss Eigen: its dynamic storage comes from std::malloc, not
-// operator new.  So on glibc malloc & co. are interposed too (forwarding to the next
-// definition via dlsym, with a small static arena for what dlsym itself allocates while
-// the real functions are being looked up).  The self-tests below check that both an
-// Eigen temporary and an allocation inside walker_controller are counted, so a count of
-// 0 means something.
+// Allocation counting (tests/support/alloc_count.hpp): operator new and, on glibc, malloc
+// & co. are counted, so that Eigen's storage is seen too.  The self-tests below check that
+// both an Eigen temporary and an allocation inside walker_controller are counted, so a
+// count of 0 means something.
 
 namespace alloc_count {
-std::atomic<long> count{0};
-std::atomic<bool> on{false};
-inline void note() {
-  if (on.load(std::memory_order_relaxed)) count.fetch_add(1, std::memory_order_relaxed);
-}
 /// Counts the allocations made while f runs.
 template <class F>
 long during(F&& f) {
-  const long before = count.load();
-  on.store(true);
+  walker::testing::alloc_count::Scope scope;
   f();
-  on.store(false);
-  return count.load() - before;
+  return scope.allocations();
 }
 }  // namespace alloc_count
-
-#if defined(__GLIBC__)
-namespace alloc_count {
-alignas(std::max_align_t) char boot[1 << 14];
-std::size_t boot_used = 0;
-bool isBoot(const void* p) {
-  return static_cast<const char*>(p) >= boot && static_cast<const char*>(p) < boot + sizeof boot;
-}
-void* bootAlloc(std::size_t n) {
-  n = (n + 15) & ~std::size_t(15);
-  if (boot_used + n > sizeof boot) return nullptr;
-  void* p = boot + boot_used;
-  boot_used += n;
-  return p;  // static storage: already zero
-}
-using Malloc = void* (*)(std::size_t);
-using Calloc = void* (*)(std::size_t, std::size_t);
-using Realloc = void* (*)(void*, std::size_t);
-using Free = void (*)(void*);
-using Memalign = void* (*)(std::size_t, std::size_t);
-using PosixMemalign = int (*)(void**, std::size_t, std::size_t);
-Malloc real_malloc = nullptr;
-Calloc real_calloc = nullptr;
-Realloc real_realloc = nullptr;
-Free real_free = nullptr;
-Memalign real_memalign = nullptr, real_aligned_alloc = nullptr;
-PosixMemalign real_posix_memalign = nullptr;
-bool resolving = false;
-void resolve() {
-  if (resolving || real_free) return;
-  resolving = true;
-  real_malloc = reinterpret_cast<Malloc>(dlsym(RTLD_NEXT, "malloc"));
-  real_calloc = reinterpret_cast<Calloc>(dlsym(RTLD_NEXT, "calloc"));
-  real_realloc = reinterpret_cast<Realloc>(dlsym(RTLD_NEXT, "realloc"));
-  real_memalign = reinterpret_cast<Memalign>(dlsym(RTLD_NEXT, "memalign"));
-  real_aligned_alloc = reinterpret_cast<Memalign>(dlsym(RTLD_NEXT, "aligned_alloc"));
-  real_posix_memalign = reinterpret_cast<PosixMemalign>(dlsym(RTLD_NEXT, "posix_memalign"));
-  real_free = reinterpret_cast<Free>(dlsym(RTLD_NEXT, "free"));
-  resolving = false;
-}
-}  // namespace alloc_count
-
-extern "C" {
-void* malloc(std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (!real_malloc) resolve();
-  if (!real_malloc) return bootAlloc(n);
-  note();
-  return real_malloc(n);
-}
-void* calloc(std::size_t k, std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (!real_calloc) resolve();
-  if (!real_calloc) return bootAlloc(k * n);
-  note();
-  return real_calloc(k, n);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (p && isBoot(p)) {  // never freed; copy what fits
-    void* q = malloc(n);
-    if (q) std::memcpy(q, p, std::min<std::size_t>(n, boot + sizeof boot - static_cast<char*>(p)));
-    return q;
-  }
-  if (!real_realloc) resolve();
-  if (!real_realloc) return bootAlloc(n);
-  note();
-  return real_realloc(p, n);
-}
-void free(void* p) noexcept {
-  using namespace alloc_count;
-  if (!p || isBoot(p)) return;
-  if (!real_free) resolve();
-  if (real_free) real_free(p);
-}
-void* memalign(std::size_t a, std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (!real_memalign) resolve();
-  note();
-  return real_memalign(a, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (!real_aligned_alloc) resolve();
-  note();
-  return real_aligned_alloc(a, n);
-}
-int posix_memalign(void** p, std::size_t a, std::size_t n) noexcept {
-  using namespace alloc_count;
-  if (!real_posix_memalign) resolve();
-  note();
-  return real_posix_memalign(p, a, n);
-}
-}  // extern "C"
-#endif  // __GLIBC__
-
-namespace {
-void* countedNew(std::size_t n) {
-  alloc_count::note();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* countedAlignedNew(std::size_t n, std::align_val_t al) {
-  alloc_count::note();
-  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
-  void* p = nullptr;
-  if (posix_memalign(&p, a, n ? n : 1) != 0) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return countedNew(n); }
-void* operator new[](std::size_t n) { return countedNew(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return countedNew(n); } catch (...) { return nullptr; }
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return countedNew(n); } catch (...) { return nullptr; }
-}
-void* operator new(std::size_t n, std::align_val_t a) { return countedAlignedNew(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return countedAlignedNew(n, a); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try { return countedAlignedNew(n, a); } catch (...) { return nullptr; }
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try { return countedAlignedNew(n, a); } catch (...) { return nullptr; }
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 // =========================================================================================
 // Random inputs and the reference laws.
@@ -763,7 +607,10 @@ BOOST_AUTO_TEST_CASE(evaluation_allocates_nothing) {
   // Self-tests: the counters see operator new, an Eigen temporary, and an allocation made
   // inside walker_controller.
   volatile double sink = 0;
-  BOOST_TEST(alloc_count::during([&] { delete new int(3); }) > 0);
+  BOOST_TEST(alloc_count::during([&] {
+               int* volatile p = new int(3);  // volatile: the pair may not be elided
+               delete p;
+             }) > 0);
 #if defined(__GLIBC__)
   const Eigen::VectorXd a = Eigen::VectorXd::Ones(20), b = Eigen::VectorXd::Ones(20);
   BOOST_TEST(alloc_count::during([&] {

@@ -1,7 +1,7 @@
 // See alloc_count.hpp.  The malloc interposition follows tests/test_laws.cpp: the real
 // functions are looked up with dlsym(RTLD_NEXT), and what dlsym itself allocates while
 // they are being looked up comes from a small static arena that is never freed.
-#include "benchmarks/alloc_count.hpp"
+#include "tests/support/alloc_count.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -14,7 +14,7 @@
 #include <dlfcn.h>
 #endif
 
-namespace walker::bench::alloc_count {
+namespace walker::testing::alloc_count {
 namespace {
 std::atomic<long> g_count{0};
 std::atomic<int> g_on{0};
@@ -26,11 +26,11 @@ long count() { return g_count.load(); }
 Scope::Scope() : start_(g_count.load()) { g_on.fetch_add(1); }
 Scope::~Scope() { g_on.fetch_sub(1); }
 long Scope::allocations() const { return g_count.load() - start_; }
-}  // namespace walker::bench::alloc_count
+}  // namespace walker::testing::alloc_count
 
 #if defined(__GLIBC__)
 namespace {
-namespace ac = walker::bench::alloc_count;
+namespace ac = walker::testing::alloc_count;
 alignas(std::max_align_t) char boot[1 << 14];
 std::size_t boot_used = 0;
 bool isBoot(const void* p) {
@@ -70,9 +70,9 @@ void resolve() {
 }
 }  // namespace
 
-namespace walker::bench::alloc_count {
+namespace walker::testing::alloc_count {
 bool mallocInterposed() { return true; }
-}  // namespace walker::bench::alloc_count
+}  // namespace walker::testing::alloc_count
 
 extern "C" {
 void* malloc(std::size_t n) noexcept {
@@ -120,22 +120,22 @@ int posix_memalign(void** p, std::size_t a, std::size_t n) noexcept {
 }
 }  // extern "C"
 #else
-namespace walker::bench::alloc_count {
+namespace walker::testing::alloc_count {
 bool mallocInterposed() { return false; }
-}  // namespace walker::bench::alloc_count
+}  // namespace walker::testing::alloc_count
 #endif  // __GLIBC__
 
 namespace {
 void* countedNew(std::size_t n) {
 #if !defined(__GLIBC__)
-  walker::bench::alloc_count::note();  // malloc is not interposed: count here
+  walker::testing::alloc_count::note();  // malloc is not interposed: count here
 #endif
   if (void* p = std::malloc(n ? n : 1)) return p;  // counted by the interposed malloc
   throw std::bad_alloc();
 }
 void* countedAlignedNew(std::size_t n, std::align_val_t al) {
 #if !defined(__GLIBC__)
-  walker::bench::alloc_count::note();
+  walker::testing::alloc_count::note();
 #endif
   const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
   void* p = nullptr;

@@ -1,5 +1,7 @@
 #include "model/json_reader.hpp"
 
+#include <stdexcept>
+
 namespace walker::json {
 namespace {
 
@@ -88,6 +90,13 @@ std::optional<JsonIssue> parse(const std::string& text, Json& out) {
     return JsonIssue{tracker.errorPath(), tracker.errorToken(),
                            "a finite number (this one overflows a double)"};
   }
+}
+
+void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what) {
+  if (log.count() == 0) return;
+  std::string msg = source + ": " + std::to_string(log.count()) + " problem(s) in the " + what + ":";
+  for (const auto& i : log.issues()) msg += "\n  " + i.str();
+  throw std::invalid_argument(msg);
 }
 
 }  // namespace walker::json

@@ -78,6 +78,7 @@ class ReadLog {
   }
   std::size_t count() const { return issues_.size(); }
   std::vector<JsonIssue>& issues() { return issues_; }
+  const std::vector<JsonIssue>& issues() const { return issues_; }
 
  private:
   std::vector<JsonIssue> issues_;
@@ -222,5 +223,9 @@ class ObjectReader {
 /// Parses JSON text into `out`; a problem that stops the parser is returned (a syntax
 /// error with its byte, or a number overflowing a double with its path).
 std::optional<JsonIssue> parse(const std::string& text, Json& out);
+
+/// Throws std::invalid_argument listing every issue of `log`, as
+/// "<source>: N problem(s) in the <what>:" and one line per issue; returns when none.
+void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what);
 
 }  // namespace walker::json

@@ -64,12 +64,7 @@ ControllerFile parseControllerFile(const std::string& text, int n, const std::st
     }
     root.finish();
   }
-  if (log.count() > 0) {
-    std::ostringstream os;
-    os << source << ": " << log.count() << " problem(s) in the controller file:";
-    for (const auto& i : log.issues()) os << "\n  " << i.str();
-    throw std::invalid_argument(os.str());
-  }
+  json::throwIfIssues(log, source, "controller file");
   return cf;
 }
 

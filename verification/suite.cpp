@@ -252,12 +252,7 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     readConvergence(root.object("convergence"), s);
     root.finish();
   }
-  if (log.count() > 0) {
-    std::ostringstream os;
-    os << source << ": " << log.count() << " problem(s) in the suite file:";
-    for (const auto& i : log.issues()) os << "\n  " << i.str();
-    throw std::invalid_argument(os.str());
-  }
+  json::throwIfIssues(log, source, "suite file");
   return s;
 }
 

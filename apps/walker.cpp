@@ -208,6 +208,10 @@ int runSimulate(const SimulateArgs& a) {
   // The suite's checks (verification/checks.hpp): physics always, the law's own closure.
   verify::CheckOptions co;
   co.accuracy = a.accuracy;
+  co.law = simulation.host().options().law;
+  co.mode = ho.mode;
+  co.torque_limits = ho.torque_limits;
+  co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
   const verify::TrialChecks checks =
       samples.size() >= 2 ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
                           : verify::TrialChecks{};
@@ -408,7 +412,8 @@ int main(int argc, char** argv) {
   plot->add_option("--kp", plot_opts.kp_nominal, "K_P,nom for Fig. 11's effective gain [N m/rad]");
 
   verify::VerifyOptions vo;
-  vo.progress = isatty(fileno(stderr));
+  bool v_quiet = false;
+  long v_job = -1;
   std::string v_laws, v_shard;
   unsigned long long v_seed = 0;
   auto* ver = app.add_subcommand(
@@ -427,6 +432,17 @@ int main(int argc, char** argv) {
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
   bool no_convergence = false;
   ver->add_flag("--no-convergence", no_convergence, "skip the suite's convergence studies");
+  ver->add_option("--morphology", vo.morphology,
+                  "the robot: a preset or a model file (default: the suite's)");
+  auto* job_opt = ver->add_option("--job", v_job,
+                                  "rerun job N of the suite alone and write its trajectory "
+                                  "(OUT/job-N.csv) and row (OUT/job-N.jsonl)");
+  ver->add_flag("--resume", vo.resume,
+                "run only the jobs missing from an interrupted run in OUT (same suite, seed "
+                "and version)");
+  ver->add_flag("--quiet", v_quiet, "no progress lines");
+  ver->add_flag("--verbose", vo.verbose, "show the integrators' own messages as they come");
+  ver->add_option("--junit", vo.junit, "also write JUnit XML (a test case per trial and check)");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses duplicates and gaps)");
@@ -460,6 +476,8 @@ int main(int argc, char** argv) {
       else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
         throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");
       vo.convergence = !no_convergence;
+      vo.progress = !v_quiet;
+      if (*job_opt) vo.job = v_job;
       if (!v_shard.empty()) {
         const auto slash = v_shard.find('/');
         try {

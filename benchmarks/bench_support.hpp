@@ -17,6 +17,7 @@
 #include "controller/simbody/host.hpp"
 #include "model/morphology.hpp"
 #include "model/walker_model.hpp"
+#include "verification/reference.hpp"
 #include "verification/simulation.hpp"
 
 namespace walker::bench {
@@ -60,22 +61,13 @@ SimTK::State restore(const SimTK::System& sys, const SimTK::State& snapshot);
 /// Built on first use and kept (one per leg count; single-threaded use only).
 const Walker& walker(int legs);
 
-/// Scratch of the naive measurement (sized on first use).
-struct NaiveScratch {
-  SimTK::Matrix M, J, Jcom;
-  SimTK::Vector Msz, h, JcomF, v;
-  SimTK::Array_<SimTK::MobilizedBodyIndex> com_bodies;
-  SimTK::Array_<SimTK::Vec3> com_stations;
-};
-
-/// The measurement of SPEC.md section 2 the naive way: the dense mass matrix (calcM),
-/// one dense station Jacobian per foot (calcStationJacobian), a dense CoM Jacobian from
-/// the bodies' mass-centre station Jacobians, and dense products for G = g M s_z,
-/// h = Σ J_iᵀF_i, J_cᵀf_g = -Σ (J_i - J_com)ᵀF_i and v_i = J_i u.  The rest (q, q̇, the
-/// reference, v_c, contact forces) is read as the host reads it.  State realized to
-/// Velocity (contact forces available).
-void naiveMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
-                      const SimTK::State& s, control::Measurement& m, NaiveScratch& w);
+/// The naive measurement the host is compared with: the verification's dense one
+/// (verification/reference.hpp: calcM, dense station and CoM Jacobians).
+using NaiveScratch = verify::DenseScratch;
+inline void naiveMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+                             const SimTK::State& s, control::Measurement& m, NaiveScratch& w) {
+  verify::denseMeasurement(wm, reference, s, m, w);
+}
 
 /// Largest absolute difference over the model-based fields (G, h, J_cᵀf_g, f_g, v_c,
 /// foot points and velocities), for checking the naive measurement against the host's.

@@ -112,6 +112,11 @@ Claim lyapunov(int eq, bool A_f, bool A_j, bool A_c, bool W_rot, bool U,
   return c;
 }
 
+// What the laws read beyond the always-measured fields (Inputs).
+constexpr Inputs kReadsG{true, false, false};
+constexpr Inputs kReadsGh{true, true, false};
+constexpr Inputs kReadsJ{false, false, true};
+
 std::array<LawInfo, 10> makeLawInfo() {
   std::array<LawInfo, 10> t{};
 
@@ -122,34 +127,34 @@ std::array<LawInfo, 10> makeLawInfo() {
     c.literal = "(none)";
     c.accounted = "(none)";
     t[0] = {LawId::pd, 0, false, false, false, "model-based, regulation (joint PD + gravity)",
-            "(no PSS)", "+G_j", c};
+            "(no PSS)", "+G_j", c, kReadsG};
   }
 
   // (2): t = G_j, σ = u_bᵀG_b.  q̇ᵀG_j + u_bᵀG_b - m g ż_c = 0 by (G), q̇_d = 0, K̇_P = 0:
   //      Q' = -q̇ᵀK_D q̇ + P_c + Π  =>  ΔQ + D_j - W_c - Π = 0.
   //      Literal (7): q̇_fbᵀ[J_cbᵀ; J_cjᵀ]f_p = uᵀh = P_c (H), so ΔQ <= W_c.
   t[1] = {LawId::eq2, 2, false, false, true, "model-based, regulation", "u_b^T G_b", "+G_j",
-          passivity(7, Supply::W_c, Supply::W_c, false, "dQ <= W_c", "dQ <= W_c + Pi")};
+          passivity(7, Supply::W_c, Supply::W_c, false, "dQ <= W_c", "dQ <= W_c + Pi"), kReadsG};
 
   // (8): t = G_j - h_j, σ = u_bᵀG_b - u_bᵀh_b.  (G) cancels gravity, (H) cancels P_c:
   //      Q' = -q̇ᵀK_D q̇ + Π  =>  ΔQ + D_j - Π = 0; literal (9): V' = -q̇ᵀK_D q̇ <= 0.
   t[2] = {LawId::eq8, 8, false, false, true, "model-based, regulation",
           "u_b^T G_b - u_b^T h_b", "+G_j - h_j",
           lyapunov(9, false, false, false, false, false, "V non-increasing (9)",
-                   "V - Pi non-increasing")};
+                   "V - Pi non-increasing"), kReadsGh};
 
   // (10): as (8) with σ -= a_f + a_j:
   //      Q' = -q̇ᵀK_D q̇ - a_f - a_j + Π  =>  ΔQ + D_j + A_f + A_j - Π = 0; literal (11).
   t[3] = {LawId::eq10, 10, false, false, true, "model-based, regulation",
           "u_b^T G_b - u_b^T h_b - a_f - a_j", "+G_j - h_j",
           lyapunov(11, true, true, false, false, false, "V non-increasing (11)",
-                   "V - Pi non-increasing")};
+                   "V - Pi non-increasing"), kReadsGh};
 
   // (12): t = G_j, σ = u_bᵀG_b - q̇_dᵀK_P e.  (G) cancels gravity, -q̇_dᵀK_P e cancels
   //      (S)'s q̇_dᵀK_P e:  Q' = -q̇ᵀK_D q̇ + P_c + Π  =>  ΔQ + D_j - W_c - Π = 0; (7).
   t[4] = {LawId::eq12, 12, false, true, true, "model-based, tracking",
           "u_b^T G_b - qdot_d^T K_P e", "+G_j",
-          passivity(7, Supply::W_c, Supply::W_c, false, "dQ <= W_c", "dQ <= W_c + Pi")};
+          passivity(7, Supply::W_c, Supply::W_c, false, "dQ <= W_c", "dQ <= W_c + Pi"), kReadsG};
 
   // (15): t = G_j - h_j, σ = u_bᵀG_b - u_bᵀh_b - q̇_dᵀK_P e - a_f - a_j.  (G), (H) and the
   //      q̇_d term cancel:  Q' = -q̇ᵀK_D q̇ - a_f - a_j + Π
@@ -157,14 +162,14 @@ std::array<LawInfo, 10> makeLawInfo() {
   t[5] = {LawId::eq15, 15, false, true, true, "model-based, tracking",
           "u_b^T G_b - u_b^T h_b - qdot_d^T K_P e - a_f - a_j", "+G_j - h_j",
           lyapunov(11, true, true, false, false, false, "V non-increasing (11)",
-                   "V - Pi non-increasing")};
+                   "V - Pi non-increasing"), kReadsGh};
 
   // (22): t = 0, σ = m g ż_c cancels gravity directly; q̇_d = 0:
   //      Q' = -q̇ᵀK_D q̇ + P_c + Π  =>  ΔQ + D_j - W_c - Π = 0.
   //      Literal (24): -q̇_fdᵀ[I; J_cᵀ]f_g = -v_c·f_g - q̇ᵀJ_cᵀf_g = (P_c - P_rel) - (P_rot - P_rel)
   //      = P_c - P_rot by (F), (J): ΔQ <= W_c - W_rot.
   t[6] = {LawId::eq22, 22, true, false, true, "model-free, regulation", "m g zdot_c", "(none)",
-          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi")};
+          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi"), Inputs{}};
 
   // (25): t = 0, σ = v_c·f_g + m g ż_c.  Gravity cancels, v_c·f_g = P_rel - P_c (F):
   //      Q' = -q̇ᵀK_D q̇ + P_rel + Π  =>  ΔQ + D_j - W_rel - Π = 0.
@@ -172,7 +177,7 @@ std::array<LawInfo, 10> makeLawInfo() {
   t[7] = {LawId::eq25, 25, true, false, true, "model-free, regulation",
           "v_c . f_g + m g zdot_c", "(none)",
           passivity(26, Supply::W_rel, Supply::W_rel, true, "dQ <= W_rel - W_rot",
-                    "dQ <= W_rel + Pi")};
+                    "dQ <= W_rel + Pi"), Inputs{}};
 
   // (27): t = J_cᵀf_g, σ = v_c·f_g + m g ż_c - q̇_dᵀK_P e - a_c.  Gravity and q̇_d cancel;
   //      q̇ᵀJ_cᵀf_g + v_c·f_g + P_c = (P_rot - P_rel) + (P_rel - P_c) + P_c = P_rot (J), (F):
@@ -180,7 +185,7 @@ std::array<LawInfo, 10> makeLawInfo() {
   t[8] = {LawId::eq27, 27, true, true, true, "model-free, tracking",
           "v_c . f_g + m g zdot_c - qdot_d^T K_P e - a_c", "+J_c^T f_g",
           lyapunov(30, false, false, true, true, false, "V non-increasing (30)",
-                   "V - W_rot - Pi non-increasing")};
+                   "V - W_rot - Pi non-increasing"), kReadsJ};
 
   // (36): as (27) with σ = f_v - p_s, f_v = (27)'s σ - a_j, K_P = κK_P,nom (K̇_P = κ̇K_P,nom):
   //      Q' = -q̇ᵀK_D q̇ - a_c - a_j + P_rot + Π + (½κ̇ eᵀK_P,nom e - p_s)
@@ -191,7 +196,7 @@ std::array<LawInfo, 10> makeLawInfo() {
     c.storage = "V = KE + 1/2 e^T K_P e, K_P = kappa K_P,nom";
     t[9] = {LawId::eq36, 36, true, true, true, "model-free, tracking, feasible",
             "f_v - p_s, f_v = v_c . f_g + m g zdot_c - qdot_d^T K_P e - a_c - a_j",
-            "+J_c^T f_g", c};
+            "+J_c^T f_g", c, kReadsJ};
   }
   return t;
 }

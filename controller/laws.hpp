@@ -67,6 +67,16 @@ struct Claim {
   const char* accounted = "";    ///< the claim with Pi, W_rot, U joining the supply
 };
 
+/// The model-based fields of the Measurement a law reads.  The host computes only these
+/// (and leaves the others NaN, so that a law reading an undeclared field shows NaN);
+/// q, q̇, q_d, q̇_d, m, g, v_c, u_b, f_g and the per-foot data are always measured (the
+/// ledger needs them).
+struct Inputs {
+  bool G = false;        ///< G_b, G_j: one multiplyByM
+  bool h = false;        ///< h_b, h_j: one Jacobian-transpose product
+  bool JcT_fg = false;   ///< J_cᵀf_g: one Jacobian-transpose product and the CoM spread
+};
+
 struct LawInfo {
   LawId id;
   int equation;          ///< paper equation number (0 for pd)
@@ -77,6 +87,7 @@ struct LawInfo {
   const char* sigma;     ///< σ as text
   const char* terms;     ///< extra joint terms as text
   Claim claim;
+  Inputs inputs;
 };
 const LawInfo& lawInfo(LawId id);
 

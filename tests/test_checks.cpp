@@ -1,7 +1,8 @@
 // Tests of verification/checks.cpp: the checks pass on the laws as built and catch
 // deliberately wrong variants run through the same checks (a flipped sign in σ, a
 // dropped -h_j, the wrong supply, a ledger term left out).  The variants exist only
-// here, through HostOptions::evaluate_override; the command line cannot reach them.
+// here, through HostOptions::evaluate_override and a mutated LawInfo; the command line
+// cannot reach them.  (verify-level mutants, through the runner: test_mutants.cpp.)
 #define BOOST_TEST_MODULE checks
 #include <boost/test/unit_test.hpp>
 
@@ -24,16 +25,21 @@ struct Trial {
 };
 
 // A short stance trial from the ci suite's stance family, sampled at 4 kHz (RK-Merson).
-std::vector<sim::Sample> run(const Trial& t, std::uint64_t seed) {
-  const model::Morphology morph = model::preset("arachnid");
-  const verify::Suite suite = verify::loadSuite("ci");
+host::HostOptions hostOptions(const Trial& t) {
   host::HostOptions ho;
   ho.law.id = t.law;
-  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  ho.law.gains = control::Gains::defaults(14);
   if (t.law == control::LawId::eq36) ho.law.pss.budget = 1.5;
   ho.mode = host::Mode::sampled;
   ho.rate_hz = 4000;
   ho.evaluate_override = t.variant;
+  return ho;
+}
+
+std::vector<sim::Sample> run(const Trial& t, std::uint64_t seed) {
+  const model::Morphology morph = model::preset("arachnid");
+  const verify::Suite suite = verify::loadSuite("ci");
+  const host::HostOptions ho = hostOptions(t);
   sim::SimOptions so;
   so.duration = t.duration;
   so.integrator = sim::IntegratorKind::rk_merson;
@@ -51,10 +57,16 @@ std::vector<sim::Sample> run(const Trial& t, std::uint64_t seed) {
   return samples;
 }
 
-verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::Sample>& s) {
+verify::CheckOptions options(control::LawId id) {
   verify::CheckOptions o;
   o.accuracy = kAccuracy;
-  return verify::runChecks(info, s, o, false, false);
+  o.law = hostOptions({id, nullptr}).law;
+  o.mode = host::Mode::sampled;
+  return o;
+}
+
+verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::Sample>& s) {
+  return verify::runChecks(info, s, options(info.id), false, false);
 }
 
 }  // namespace
@@ -69,6 +81,8 @@ BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
     BOOST_TEST(c.physics.pass);
     BOOST_TEST(c.closure.ran);
     BOOST_TEST(c.closure.pass);
+    for (const verify::CheckInfo& k : verify::kChecks)
+      BOOST_TEST(((c.*k.member).pass || !(c.*k.member).gating), k.name << ": " << (c.*k.member).detail);
     BOOST_TEST(c.gatingPassed());
   }
 }
@@ -107,13 +121,21 @@ BOOST_AUTO_TEST_CASE(dropped_contact_cancellation_is_caught) {
 }
 
 BOOST_AUTO_TEST_CASE(wrong_supply_is_caught) {
-  // (25)'s balance is supplied by W_rel; declaring W_c is wrong by ∫ v_c·ΣF.
+  // (25)'s balance is supplied by W_rel; a law declaring W_c is caught by the claims check,
+  // and the closure, judged by the paper's table, is not misled by the declaration.
   const auto samples = run({control::LawId::eq25, nullptr}, 14);
   control::LawInfo wrong = control::lawInfo(control::LawId::eq25);
-  BOOST_TEST(check(wrong, samples).closure.pass);
+  BOOST_TEST(check(wrong, samples).claims.pass);
   wrong.claim.closure_supply = control::Supply::W_c;
   const verify::TrialChecks c = check(wrong, samples);
-  BOOST_TEST(!c.closure.pass, "closure margin " << c.closure.margin);
+  BOOST_TEST(!c.claims.pass);
+  BOOST_TEST(c.claims.detail.find("closure_supply: declared W_c, paper W_rel") != std::string::npos,
+             c.claims.detail);
+  BOOST_TEST(c.closure.pass);
+  BOOST_TEST(!c.gatingPassed());
+  // The same balance with W_c as its supply does not close: what the claims check protects.
+  BOOST_TEST(std::abs(verify::closureResidual(wrong.claim, samples.front(), samples.back())) >
+             1e3 * c.closure.tol);
 }
 
 BOOST_AUTO_TEST_CASE(ledger_term_left_out_is_caught) {
@@ -123,7 +145,9 @@ BOOST_AUTO_TEST_CASE(ledger_term_left_out_is_caught) {
   BOOST_TEST(check(info, samples).closure.pass);
   control::LawInfo no_rot = info;
   no_rot.claim.W_rot = false;
-  BOOST_TEST(!check(no_rot, samples).closure.pass);
+  BOOST_TEST(!check(no_rot, samples).claims.pass);
+  BOOST_TEST(std::abs(verify::closureResidual(no_rot.claim, samples.front(), samples.back())) >
+             1e-3);
   // Π left out: rebuild the samples' ledger without it.
   std::vector<sim::Sample> no_pi = samples;
   for (auto& s : no_pi) s.ledger.Pi = 0;
@@ -148,10 +172,12 @@ BOOST_AUTO_TEST_CASE(lyapunov_and_passivity_forms) {
     s[i].t = 0.1 * i;
     s[i].kinetic_energy = 2.0 + 0.1 * i;
     s[i].ledger.Pi = 0.1 * i;
+    s[i].ledger.Pi_eps = 0.1 * i;  // Π from the ε regularisation, the PSS inactive
     s[i].ledger.W_act = 0.1 * i;
+    s[i].q = s[i].qdot = s[i].q_des = s[i].tau_pss = std::vector<double>(14, 0.0);
   }
-  verify::CheckOptions o;
-  o.accuracy = 1e-6;
+  verify::CheckOptions o = options(control::LawId::eq8);
+  o.mode = host::Mode::continuous;
   const verify::TrialChecks c = verify::runChecks(control::lawInfo(control::LawId::eq8), s, o,
                                                   false, false);
   BOOST_TEST(!c.lyapunov_literal.pass);

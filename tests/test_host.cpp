@@ -125,7 +125,11 @@ double relErr(const VectorXd& a, const VectorXd& b) {
 
 BOOST_AUTO_TEST_CASE(measurement_identities_and_dense_reference) {
   for (const char* preset : {"mammal", "arachnid"}) {
-    Fixture f(preset);
+    host::HostOptions all;
+    all.law.id = control::LawId::pd;
+    all.law.gains = control::Gains::defaults(model::preset(preset).jointCount());
+    all.measure_everything = true;
+    Fixture f(preset, all);
     const int n = f.model.jointCount(), b0 = f.model.baseU();
     const auto& joints = f.model.joints();
     const std::uint64_t seed = 2024;
@@ -255,6 +259,27 @@ BOOST_AUTO_TEST_CASE(law_torques_match_paper_matrix_form) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(the_host_measures_only_what_the_law_reads) {
+  // Each law's declared inputs (control::Inputs) are measured; the rest is NaN, so that a
+  // law reading an undeclared field would show NaN in its torque.
+  std::mt19937_64 rng(5);
+  for (control::LawId id : control::allLaws()) {
+    host::HostOptions ho;
+    ho.law.id = id;
+    ho.law.gains = control::Gains::defaults(14);
+    if (id == control::LawId::eq36) ho.law.pss.budget = 1.5;
+    Fixture f("arachnid", ho);
+    const SimTK::State s = f.randomState(rng);
+    const control::Measurement& m = f.host->measurement(s);
+    const control::Inputs& in = control::lawInfo(id).inputs;
+    BOOST_TEST_INFO(control::toString(id));
+    BOOST_TEST(m.G_j.allFinite() == in.G);
+    BOOST_TEST(m.h_j.allFinite() == in.h);
+    BOOST_TEST(m.JcT_fg.allFinite() == in.JcT_fg);
+    BOOST_TEST(f.host->evaluation(s).tau.allFinite());
+  }
+}
+
 BOOST_AUTO_TEST_CASE(sampled_mode_holds_the_torque) {
   host::HostOptions ho;
   ho.law.id = control::LawId::eq22;
@@ -283,9 +308,9 @@ BOOST_AUTO_TEST_CASE(sampled_mode_holds_the_torque) {
   sim::Simulation simulation(model::preset("arachnid"), ho, so);
   std::vector<sim::Sample> rows;
   simulation.run([&](const sim::Sample& r) { rows.push_back(r); });
-  // A row at t belongs to the period (t_k, t_k+1] whose torque was sampled at t_k: a
-  // row exactly at t_k+1 is reported before the sample there is taken.
-  auto period = [](double t) { return static_cast<int>(std::ceil(t * 100 - 1e-9)) - 1; };
+  // A row at t belongs to the period [t_k, t_k+1) whose torque was sampled at t_k: a row
+  // exactly at a sample instant is recorded after the sample there is taken.
+  auto period = [](double t) { return static_cast<int>(std::floor(t * 100 + 1e-9)); };
   int compared = 0, changed = 0;
   for (size_t i = 1; i + 1 < rows.size(); ++i) {
     if (period(rows[i].t) == period(rows[i + 1].t)) {

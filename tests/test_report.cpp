@@ -32,12 +32,24 @@ Json check(double margin, bool gating) {
               {"tol", 1e-9},         {"t_worst", 0.5},   {"gating", gating}};
 }
 
-Json gas(bool converged, double time) {
-  return Json{{"pass", converged},
-              {"converged", converged},
+/// The GAS check and its analysis, as the runner writes them.
+Json gasCheck(bool converged) {
+  return Json{{"pass", converged}, {"margin", converged ? 1.0 : -1.0}, {"worst", 1e-3},
+              {"tol", 0.02}, {"t_worst", 2.0}, {"gating", false}};
+}
+Json gasAnalysis(bool converged, double time) {
+  return Json{{"converged", converged},
               {"time", converged ? Json(time) : Json(nullptr)},
-              {"margin", converged ? 1.0 : -1.0},
-              {"gating", false}};
+              {"at_rest", converged},
+              {"final_ke", 1e-6},
+              {"final_vdot", 0.0},
+              {"e_inf_end", 1e-3},
+              {"decay_rate", 2.0},
+              {"limit_cycle", false},
+              {"cycle_amplitude", 0.0},
+              {"cycle_frequency", 0.0},
+              {"W_rot_rate", 0.0},
+              {"cause", converged ? "" : "still moving at the end: KE 0.01 J"}};
 }
 
 /// What one synthetic trial looks like; defaults: everything passes.
@@ -74,7 +86,7 @@ Json makeRow(const Spec& s, const Run& run) {
   Json r{{"job", s.job},
          {"jobs_total", run.jobs_total},
          {"suite", run.suite},
-         {"master_seed", run.master_seed},
+         {"master_seed", std::to_string(run.master_seed)},
          {"version", run.version},
          {"study", s.study},
          {"law", s.law},
@@ -84,35 +96,54 @@ Json makeRow(const Spec& s, const Run& run) {
          {"rate_hz", s.rate_hz > 0 ? Json(s.rate_hz) : Json(nullptr)},
          {"integrator", "cpodes"},
          {"accuracy", 1e-8},
+         {"tier", "ideal"},
+         {"gaf", "exact"},
+         {"torque_scale", 1.0},
          {"family", s.family},
          {"trial", s.trial},
-         {"seed", s.seed},
-         {"initial", {{"q", {0.1, -0.2}}, {"u", {0.0, 0.3}}}},
+         {"seed", std::to_string(s.seed)},
+         {"initial", {{"q", {0.1, -0.2}}, {"u", {0.0, 0.3}}, {"base_rpy", {0.0, 0.0, 1.0}},
+                      {"lift", 0.0}}},
          {"status", s.error.empty() ? "ok" : "error"}};
   if (!s.error.empty()) r["error"] = s.error;
   r["t_end"] = s.error.empty() ? 2.0 : 0.37;
   r["steps"] = 12345;
-  r["wall_seconds"] = s.wall_seconds;
+  r["integrator_messages"] = 0;
+  r["gating_passed"] = s.error.empty() && s.physics >= 0 && s.closure >= 0 && s.accounted >= 0;
   if (!s.error.empty()) return r;
   Json checks{{"physics", check(s.physics, true)}, {"closure", check(s.closure, true)}};
   checks[kind + "_literal"] = check(s.literal, false);
   checks[kind + "_accounted"] = check(s.accounted, true);
-  checks["gas"] = gas(s.converged, s.convergence_time);
+  if (kind == "lyapunov") checks["gas"] = gasCheck(s.converged);
   r["checks"] = checks;
+  if (kind == "lyapunov") r["gas"] = gasAnalysis(s.converged, s.convergence_time);
   r["literal_deficit"] = s.deficit;
-  r["explain"] = {{"Pi", s.Pi},       {"Pi_flight", s.Pi_flight}, {"Pi_budget", s.Pi_budget},
-                  {"W_rot", s.W_rot}, {"U_plus", s.U_plus},       {"flight", s.Pi_flight > 0}};
+  r["blew_up"] = false;
+  r["peak_energy"] = 1.0;
+  r["peak_tau_pss"] = 12.5;
+  r["explain"] = {{"Pi", s.Pi},           {"Pi_flight", s.Pi_flight}, {"Pi_budget", s.Pi_budget},
+                  {"Pi_eps", nullptr},    {"Pi_hold", nullptr},       {"W_rot", s.W_rot},
+                  {"U_plus", s.U_plus},   {"flight", s.Pi_flight > 0}, {"fell", false}};
   r["final"] = {{"e_inf", 1e-3},
                 {"u_norm", 1e-2},
                 {"V0", 1.0},
                 {"VT", s.V_ratio},
                 {"V_ratio", s.V_ratio},
-                {"convergence_time", s.converged ? Json(s.convergence_time) : Json(nullptr)}};
-  r["ledger"] = {{"W_act", 1.0}, {"W_c", 0.5}, {"W_rel", 0.2},      {"W_rot", s.W_rot},
-                 {"D_j", 0.3},   {"Pi", s.Pi}, {"A_f", 0},          {"A_j", 0},
-                 {"A_c", 0},     {"U", 0},     {"U_plus", s.U_plus}};
-  r["peak_tau_pss"] = 12.5;
+                {"convergence_time", s.converged ? Json(s.convergence_time) : Json(nullptr)},
+                {"trunk_height", 0.07}};
+  Json ledger = Json::object();
+  for (const auto& t : walker::host::kLedgerTerms) ledger[t.name] = 0.0;
+  ledger["W_act"] = 1.0, ledger["W_c"] = 0.5, ledger["W_rel"] = 0.2, ledger["W_rot"] = s.W_rot;
+  ledger["D_j"] = 0.3, ledger["Pi"] = s.Pi, ledger["U_plus"] = s.U_plus;
+  r["ledger"] = ledger;
   return r;
+}
+
+/// The row's line as the runner writes it: the JSON text with its checksum as last key.
+std::string line(const Json& r) {
+  std::string text = r.dump();
+  text.pop_back();
+  return text + ",\"checksum\":\"" + walker::verify::checksum(text + "}") + "\"}";
 }
 
 /// Seeds that need all 64 bits, distinct per job.
@@ -224,7 +255,7 @@ struct TempDir {
 void writeRows(const fs::path& dir, const std::vector<Json>& rows) {
   fs::create_directories(dir);
   std::ofstream out(dir / "trials.jsonl");
-  for (const auto& r : rows) out << r.dump() << "\n";
+  for (const auto& r : rows) out << line(r) << "\n";
 }
 
 std::string readFile(const fs::path& file) {
@@ -237,7 +268,7 @@ std::string readFile(const fs::path& file) {
 std::vector<rep::TrialRow> parseAll(const std::vector<Json>& rows) {
   std::vector<rep::TrialRow> out;
   for (std::size_t i = 0; i < rows.size(); ++i)
-    out.push_back(rep::parseRow(rows[i].dump(), "mem:" + std::to_string(i + 1)));
+    out.push_back(walker::verify::parseRow(line(rows[i]), "mem:" + std::to_string(i + 1)));
   return out;
 }
 
@@ -288,7 +319,7 @@ bool contains(const std::string& s, const std::string& part) {
 BOOST_AUTO_TEST_CASE(summary_counts_worst_margins_and_seeds) {
   const Json s = rep::summarise(parseAll(makeRows(referenceSpecs(), Run{})));
   BOOST_TEST(s["suite"] == "ci");
-  BOOST_TEST(s["master_seed"].get<std::uint64_t>() == 1u);
+  BOOST_TEST(s["master_seed"] == "1");
   BOOST_TEST(s["version"] == "v0.1-test");
   BOOST_TEST(s["integrator"] == "cpodes");
   BOOST_TEST(s["accuracy"].get<double>() == 1e-8);
@@ -299,20 +330,20 @@ BOOST_AUTO_TEST_CASE(summary_counts_worst_margins_and_seeds) {
   BOOST_TEST(g22["trials"].get<int>() == 3);
   BOOST_TEST(g22["ok"].get<int>() == 2);
   BOOST_REQUIRE_EQUAL(g22["errors"].size(), 1u);
-  BOOST_TEST(g22["errors"][0]["seed"].get<std::uint64_t>() == seedOf(2));
+  BOOST_TEST(g22["errors"][0]["seed"] == std::to_string(seedOf(2)));
   BOOST_TEST(g22["errors"][0]["trial"].get<int>() == 2);
   BOOST_TEST(contains(g22["errors"][0]["reason"].get<std::string>(), "integrator failed"));
   const Json& closure = g22["checks"]["closure"];
   BOOST_TEST(closure["run"].get<int>() == 2);
   BOOST_TEST(closure["passed"].get<int>() == 1);
   BOOST_TEST(closure["worst_margin"].get<double>() == -0.5);
-  BOOST_TEST(closure["worst"]["seed"].get<std::uint64_t>() == seedOf(1));
+  BOOST_TEST(closure["worst"]["seed"] == std::to_string(seedOf(1)));
   BOOST_TEST(closure["worst"]["trial"].get<int>() == 1);
   BOOST_TEST(closure["gating"].get<bool>());
   const Json& physics = g22["checks"]["physics"];
   BOOST_TEST(physics["passed"].get<int>() == 2);
   BOOST_TEST(physics["worst_margin"].get<double>() == 0.8, boost::test_tools::tolerance(1e-12));
-  BOOST_TEST(physics["worst"]["seed"].get<std::uint64_t>() == seedOf(1));
+  BOOST_TEST(physics["worst"]["seed"] == std::to_string(seedOf(1)));
   BOOST_TEST(!g22["checks"]["passivity_literal"]["gating"].get<bool>());
   BOOST_TEST(g22["literal"]["held_fraction"].get<double>() == 1.0);
   BOOST_TEST(g22["literal"]["equation"].get<int>() == 24);
@@ -325,7 +356,7 @@ BOOST_AUTO_TEST_CASE(summary_counts_worst_margins_and_seeds) {
   BOOST_TEST(lit["equation"].get<int>() == 30);
   BOOST_TEST(lit["held"].get<int>() == 0);
   BOOST_TEST(lit["held_fraction"].get<double>() == 0.0);
-  BOOST_TEST(lit["worst"]["seed"].get<std::uint64_t>() == seedOf(4));
+  BOOST_TEST(lit["worst"]["seed"] == std::to_string(seedOf(4)));
   BOOST_TEST(lit["worst"]["deficit"].get<double>() == 1.2);
   BOOST_TEST(lit["worst"]["explained_by"] == "W_rot");
   BOOST_TEST(g27["checks"]["lyapunov_literal"]["worst_margin"].get<double>() == -5.0);
@@ -337,7 +368,7 @@ BOOST_AUTO_TEST_CASE(summary_counts_worst_margins_and_seeds) {
   BOOST_TEST(g27["gas"]["median_time"].get<double>() == 1.0);
   BOOST_TEST(g27["worst_V_ratio"]["value"].get<double>() == 0.8,
              boost::test_tools::tolerance(1e-12));
-  BOOST_TEST(g27["worst_V_ratio"]["seed"].get<std::uint64_t>() == seedOf(5));
+  BOOST_TEST(g27["worst_V_ratio"]["seed"] == std::to_string(seedOf(5)));
 }
 
 BOOST_AUTO_TEST_CASE(summary_does_not_depend_on_row_order) {
@@ -448,12 +479,30 @@ BOOST_AUTO_TEST_CASE(malformed_rows_name_file_line_and_key) {
   {
     fs::create_directories(tmp / "bad");
     std::ofstream out(tmp / "bad" / "trials.jsonl");
-    out << rows[0].dump() << "\n\n"
-        << rows[1].dump() << "\n{\"job\": 2, \"law\": \n"
-        << rows[3].dump() << "\n";
+    out << line(rows[0]) << "\n\n"
+        << line(rows[1]) << "\n{\"job\": 2, \"law\": \n"
+        << line(rows[3]) << "\n";
   }
   const std::string msg = errorOf([&] { rep::readTrials(tmp / "bad"); });
-  BOOST_TEST(contains(msg, (tmp / "bad" / "trials.jsonl").string() + ":4: malformed JSON"), msg);
+  BOOST_TEST(contains(msg, (tmp / "bad" / "trials.jsonl").string() + ":4: no \"checksum\""), msg);
+  // Malformed JSON whose checksum matches its text is still refused as malformed.
+  {
+    const std::string text = "{\"job\": 2, \"law\": ";
+    std::ofstream out(tmp / "bad" / "trials.jsonl");
+    out << text << ",\"checksum\":\"" << walker::verify::checksum(text + "}") << "\"}\n";
+  }
+  BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "bad"); }), ":1: malformed JSON"));
+
+  // A row whose content was edited after it was written: its checksum no longer matches.
+  {
+    std::string edited = line(rows[1]);
+    edited.replace(edited.find("\"trial\":1"), 9, "\"trial\":7");
+    std::ofstream out(tmp / "bad" / "trials.jsonl");
+    out << line(rows[0]) << "\n" << edited << "\n";
+  }
+  const std::string edit_msg = errorOf([&] { rep::readTrials(tmp / "bad"); });
+  BOOST_TEST(contains(edit_msg, "trials.jsonl:2: checksum"), edit_msg);
+  BOOST_TEST(contains(edit_msg, "edited or corrupted"), edit_msg);
 
   rows[1]["checks"]["closure"]["margin"] = "large";
   writeRows(tmp / "key", rows);
@@ -477,7 +526,7 @@ BOOST_AUTO_TEST_CASE(malformed_rows_name_file_line_and_key) {
       contains(errorOf([&] { rep::readTrials(tmp / "nowhere"); }), "no readable trials.jsonl"));
 
   // Seeds use all 64 bits.
-  const auto parsed = rep::parseRow(makeRows(referenceSpecs(), Run{})[5].dump(), "x:1");
+  const auto parsed = walker::verify::parseRow(line(makeRows(referenceSpecs(), Run{})[5]), "x:1");
   BOOST_TEST(parsed.seed == seedOf(5));
 }
 

@@ -1,6 +1,8 @@
 // Tests of verification/runner.cpp and suite.cpp: seeding, determinism across thread
 // counts and shards, suite-file errors, and the ci suite's gating checks on a few trials.
 #define BOOST_TEST_MODULE runner
+#include <unistd.h>
+
 #include <boost/test/unit_test.hpp>
 
 #include <filesystem>
@@ -18,7 +20,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("walker_test_runner_" + name);
+  const fs::path p = fs::temp_directory_path() /
+                     ("walker_test_runner_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }

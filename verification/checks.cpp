@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <sstream>
 #include <stdexcept>
+
+#include "verification/paper_claims.hpp"
 
 namespace walker::verify {
 namespace {
@@ -23,13 +26,7 @@ double supplyOf(Supply s, const host::Ledger& l) {
 // Ledger differences since the first sample (the ledger starts at zero, but a trial may
 // start from a State that carries earlier integrals).
 host::Ledger since(const sim::Sample& s0, const sim::Sample& s) {
-  const host::Ledger& a = s0.ledger;
-  host::Ledger d = s.ledger;
-  d.W_act -= a.W_act, d.W_c -= a.W_c, d.W_rel -= a.W_rel, d.W_rot -= a.W_rot;
-  d.D_j -= a.D_j, d.Pi -= a.Pi, d.Pi_eps -= a.Pi_eps, d.Pi_budget -= a.Pi_budget;
-  d.Pi_hold -= a.Pi_hold, d.Pi_flight -= a.Pi_flight;
-  d.A_f -= a.A_f, d.A_j -= a.A_j, d.A_c -= a.A_c, d.U -= a.U, d.U_plus -= a.U_plus;
-  return d;
+  return host::difference(s0.ledger, s.ledger);
 }
 
 double maxAbs(std::initializer_list<double> xs) {
@@ -38,7 +35,84 @@ double maxAbs(std::initializer_list<double> xs) {
   return m;
 }
 
+double norm2(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v * v;
+  return s;
+}
+
+/// The PSS form's activity rule on the joint rates the law saw (docs/theory.md section 3).
+bool pssActive(const control::PssParams& p, const std::vector<double>& qdot) {
+  switch (p.form) {
+    case control::PssForm::paper:
+      for (double v : qdot)
+        if (std::abs(v) > p.eps) return true;
+      return false;
+    case control::PssForm::min_norm: return norm2(qdot) > p.eps * p.eps;
+    case control::PssForm::regularized: return norm2(qdot) >= p.eps * p.eps;
+  }
+  return false;
+}
+
+/// The law's dissipation rates recomputed from the recorded trajectory: a_f = u_bᵀK_F u_b
+/// with u_b = [ω; v] of the base, a_j = eᵀK_j e, a_c = v_cᵀK_c v_c.
+struct Rates {
+  double a_f = 0, a_j = 0, a_c = 0;
+};
+Rates recomputeRates(const control::Gains& g, const sim::Sample& s) {
+  Rates r;
+  for (int i = 0; i < 3; ++i) {
+    r.a_f += g.K_F[i] * s.trunk_omega[i] * s.trunk_omega[i] +
+             g.K_F[3 + i] * s.trunk_vel[i] * s.trunk_vel[i];
+    r.a_c += g.K_c[i] * s.com_vel[i] * s.com_vel[i];
+  }
+  for (std::size_t k = 0; k < s.q.size(); ++k) {
+    const double e = s.q_des[k] - s.q[k];
+    r.a_j += g.K_j[static_cast<Eigen::Index>(k)] * e * e;
+  }
+  return r;
+}
+
+void note(CheckResult& c, const std::string& what) {
+  if (!c.pass && c.detail.empty()) c.detail = what;
+}
+
 }  // namespace
+
+const std::array<CheckInfo, 13> kChecks = {{
+    {"physics", &TrialChecks::physics,
+     "a simulator set-up that loses or invents energy: a force left out of W_act or W_c"},
+    {"closure", &TrialChecks::closure,
+     "a law or ledger whose power balance does not close: a wrong σ, a dropped term, a ledger "
+     "term left out"},
+    {"claims", &TrialChecks::claims,
+     "a law that declares a claim (supply, storage, closure terms, equation) other than the "
+     "paper's"},
+    {"measurement", &TrialChecks::measurement,
+     "a host that measures G, h, J_cᵀf_g, v_c or the contact forces wrongly (against calcM "
+     "and dense Jacobians)"},
+    {"replay", &TrialChecks::replay,
+     "a host that applies a torque other than the law's: a held torque never written, a law "
+     "that is not its equation"},
+    {"pss", &TrialChecks::pss,
+     "a PSS vector without q̇ᵀv = 1 where the PSS is active, a PSS switched off, a budget "
+     "exceeded"},
+    {"pi_causes", &TrialChecks::pi_causes,
+     "a Π that no cause explains: ε loss while the PSS is active, budget loss within the "
+     "budget, hold loss in continuous mode, parts that do not sum to Π"},
+    {"rates", &TrialChecks::rates,
+     "a wrong a_f, a_j or a_c formula, or a ledger that integrates something else"},
+    {"law36", &TrialChecks::law36,
+     "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not"},
+    {"passivity_literal", &TrialChecks::passivity_literal,
+     "the paper's passivity claim as stated (a finding: Π and W_rot explain a failure)"},
+    {"passivity_accounted", &TrialChecks::passivity_accounted,
+     "the claim with Π joining the supply; implied by closure"},
+    {"lyapunov_literal", &TrialChecks::lyapunov_literal,
+     "the paper's V non-increasing as stated (a finding: Π, W_rot and U+ explain a failure)"},
+    {"lyapunov_accounted", &TrialChecks::lyapunov_accounted,
+     "V - Π - W_rot - U+ non-increasing; implied by closure"},
+}};
 
 void CheckResult::add(double violation, double tolerance, double t) {
   ran = true;
@@ -53,9 +127,10 @@ void CheckResult::add(double violation, double tolerance, double t) {
 }
 
 bool TrialChecks::gatingPassed() const {
-  for (const CheckResult* c : {&physics, &closure, &passivity_literal, &passivity_accounted,
-                               &lyapunov_literal, &lyapunov_accounted})
-    if (c->ran && c->gating && !c->pass) return false;
+  for (const CheckInfo& c : kChecks) {
+    const CheckResult& r = this->*c.member;
+    if (r.ran && r.gating && !r.pass) return false;
+  }
   return !(gas.ran && gas.gating && !gas.converged);
 }
 
@@ -80,34 +155,102 @@ double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s)
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates) {
   if (samples.size() < 2) throw std::invalid_argument("runChecks: fewer than two samples");
-  const Claim& c = law.claim;
+  const Claim& c = paperClaim(law.id);  // the paper's, not the law's own declaration
   auto tolerance = [&](double scale) {
     return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
   };
   TrialChecks out;
-  out.physics.gating = true;
   const sim::Sample& s0 = samples.front();
   const double E0 = s0.physicsEnergy();
   const bool passivity = c.kind == Claim::Kind::passivity;
   const bool lyapunov = c.kind == Claim::Kind::lyapunov;
-  out.closure.gating = out.passivity_accounted.gating = out.lyapunov_accounted.gating = true;
+  for (const CheckInfo& k : kChecks) (out.*k.member).gating = true;
   out.passivity_literal.gating = out.lyapunov_literal.gating = literal_gates;
 
+  // The declaration against the paper's claim (once per trial).
+  const std::vector<std::string> differ = claimDifferences(law.id, law.claim);
+  out.claims.add(differ.empty() ? 0.0 : 1.0, 0.5, s0.t);
+  if (!differ.empty()) {
+    std::string d = "declared claim differs from the paper's: ";
+    for (std::size_t i = 0; i < differ.size(); ++i) d += (i ? "; " : "") + differ[i];
+    out.claims.detail = d;
+  }
+
+  const control::LawParams& p = opt.law;
+  const bool is36 = law.id == control::LawId::eq36;
+  const bool rates_apply = c.A_f || c.A_j || c.A_c;
+  const bool sampled = opt.mode == host::Mode::sampled;
+  int replayed = 0;
   double deficit = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const sim::Sample& s = samples[i];
     // 1. Physics balance: KE + PE_g - W_act - W_c constant.  Its error is the sum of
     // its terms' errors, each of order accuracy × the term's magnitude.
     const double E = s.physicsEnergy();
-    const host::Ledger d_phys = since(s0, s);
-    const double scale_phys = maxAbs({E, s.kinetic_energy, s.potential_gravity, d_phys.W_act,
-                                      d_phys.W_c});
-    out.physics.add(std::abs(E - E0), tolerance(scale_phys), s.t);
+    const host::Ledger d = since(s0, s);
+    out.physics.add(std::abs(E - E0),
+                    tolerance(maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c})),
+                    s.t);
+    out.peak_energy = std::max({out.peak_energy, std::abs(s.kinetic_energy), std::abs(d.Pi),
+                                std::abs(d.W_rot), std::abs(d.W_act), std::abs(d.W_c)});
+
+    // The host's measurement against the dense one; the replayed torque against the
+    // law's equation, before and after the actuator limits.
+    out.measurement.add(s.measure_error, opt.rounding * std::max(1.0, s.measure_scale), s.t);
+    if (s.replayed) {
+      ++replayed;
+      const double r = std::max(s.replay_error, s.replay_applied_error);
+      out.replay.add(r, opt.rounding * s.replay_scale, s.t);
+    }
     if (c.kind == Claim::Kind::none) continue;
-    // 4. Closure of the law's own balance.
+
+    // The PSS identity q̇ᵀτ_pss = σ_applied where the form is active, and the budget.
+    if (law.has_pss) {
+      const std::vector<double>& qd = s.qdot;
+      double qtau = 0, tau_max = 0, mag = std::abs(s.sigma_applied);
+      for (std::size_t k = 0; k < qd.size(); ++k) {
+        qtau += qd[k] * s.tau_pss[k];
+        mag += std::abs(qd[k] * s.tau_pss[k]);
+        tau_max = std::max(tau_max, std::abs(s.tau_pss[k]));
+      }
+      const double tol = opt.rounding * std::max(mag, 1e-12);
+      out.pss.add(pssActive(p.pss, qd) ? std::abs(qtau - s.sigma_applied) : 0.0, tol, s.t);
+      if (p.pss.budget > 0) out.pss.add(tau_max - p.pss.budget, opt.rounding * p.pss.budget, s.t);
+    }
+
+    // 4. Closure of the law's balance, with the paper's terms.
     const double scale = closureScale(c, s0, s);
     out.closure.add(std::abs(closureResidual(c, s0, s)), tolerance(scale), s.t);
-    const host::Ledger d = since(s0, s);
+
+    // Π by cause: the parts sum to Π; none accrues where its cause is absent.
+    if (law.has_pss) {
+      const double parts = d.Pi_eps + d.Pi_budget + d.Pi_hold;
+      const double tol = tolerance(maxAbs({d.Pi, d.Pi_eps, d.Pi_budget, d.Pi_hold}));
+      out.pi_causes.add(std::abs(d.Pi - parts), tol, s.t);
+      out.pi_causes.add(std::abs(d.Pi_eps_active), tol, s.t);
+      out.pi_causes.add(std::abs(d.Pi_budget_unclamped), tol, s.t);
+      if (!sampled && !opt.torque_limits) out.pi_causes.add(std::abs(d.Pi_hold), tol, s.t);
+    }
+
+    // The law's rates, recomputed from the trajectory.
+    if (rates_apply) {
+      const Rates r = recomputeRates(p.gains, s);
+      auto one = [&](bool used, double got, double want) {
+        if (used) out.rates.add(std::abs(got - want), opt.rounding * std::max(want, 1e-12), s.t);
+      };
+      one(c.A_f, s.a_f, r.a_f);
+      one(c.A_j, s.a_j, r.a_j);
+      one(c.A_c, s.a_c, r.a_c);
+    }
+
+    // Law (36): κ in [κ_min, 1] (up to the integrator's error), nothing κ could have paid
+    // left unpaid.
+    if (is36) {
+      const double kt = tolerance(1.0);
+      out.law36.add(std::max(p.law36.kappa_min - s.kappa, s.kappa - 1.0), kt, s.t);
+      out.law36.add(d.U_plus_unexcused, tolerance(maxAbs({d.U_plus, d.U})), s.t);
+    }
+
     const double dQ = s.storage() - s0.storage();
     if (passivity) {
       // 2. ΔQ ≤ literal supply (- W_rot in the full floating base); accounted: + Π.
@@ -120,31 +263,51 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     }
     if (lyapunov && i > 0) {
       // 3. V non-increasing between consecutive samples; accounted: V - Π - [W_rot] - [U⁺].
-      const sim::Sample& p = samples[i - 1];
-      const host::Ledger dp = since(s0, p);
-      const double dV = s.storage() - p.storage();
-      out.lyapunov_literal.add(dV, tolerance(maxAbs({s.storage(), p.storage()})), s.t);
+      const sim::Sample& prev = samples[i - 1];
+      const host::Ledger dp = since(s0, prev);
+      const double dV = s.storage() - prev.storage();
+      out.lyapunov_literal.add(dV, tolerance(maxAbs({s.storage(), prev.storage()})), s.t);
       auto W = [&](const sim::Sample& x, const host::Ledger& l) {
         return x.storage() - l.Pi - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
       };
-      const double scale_acc = maxAbs({s.storage(), p.storage(), d.Pi, d.W_rot, d.U_plus});
-      out.lyapunov_accounted.add(W(s, d) - W(p, dp), tolerance(scale_acc), s.t);
+      const double scale_acc = maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus});
+      out.lyapunov_accounted.add(W(s, d) - W(prev, dp), tolerance(scale_acc), s.t);
       deficit += std::max(0.0, dV);
     }
   }
   out.literal_deficit = passivity ? std::max(0.0, deficit) : deficit;
+  out.blew_up = out.peak_energy > opt.blow_up_factor * opt.robot_energy;
 
-  // 5. GAS: reach the bound and stay there until the end.
-  if (law.has_pss) {
-    out.gas.ran = true;
+  // A sampled run whose output samples never coincide with a control sample could not be
+  // replayed: that is a failure of the check, not a pass.
+  if (sampled && replayed == 0) {
+    out.replay.add(std::numeric_limits<double>::infinity(), 1.0, s0.t);
+    out.replay.detail = "no output sample was a control sample: nothing could be replayed "
+                        "(choose an output interval that is a multiple of the control period)";
+  }
+  auto at = [](const CheckResult& r) {
+    std::ostringstream os;
+    os << "worst " << r.worst << " against tolerance " << r.tol << " at t = " << r.t_worst << " s";
+    return os.str();
+  };
+  note(out.physics, "energy balance drifted: " + at(out.physics));
+  note(out.closure, "the law's balance did not close: " + at(out.closure));
+  note(out.measurement, "host measurement differs from the dense one: " + at(out.measurement));
+  note(out.replay, "applied torque differs from the law's equation: " + at(out.replay));
+  note(out.pss, "PSS identity q̇ᵀτ_pss = σ or its budget broken: " + at(out.pss));
+  note(out.pi_causes, "a part of Π accrued without its cause: " + at(out.pi_causes));
+  note(out.rates, "a_f/a_j/a_c differ from their formulas: " + at(out.rates));
+  note(out.law36, "κ out of range or withheld dissipation left unpaid: " + at(out.law36));
+
+  // 5. GAS (stability claims only): converged, or why not.
+  if (lyapunov) {
+    GasOptions go;
+    go.e_tol = opt.e_tol;
+    go.u_tol = opt.u_tol;
+    go.tracking = law.tracking;
+    go.robot_energy = opt.robot_energy;
+    out.gas = analyseGas(samples, go);
     out.gas.gating = gas_gates;
-    auto inside = [&](const sim::Sample& s) {
-      return s.e_inf < opt.e_tol && (law.tracking || s.u_norm < opt.u_tol);
-    };
-    size_t first = samples.size();
-    while (first > 0 && inside(samples[first - 1])) --first;
-    out.gas.converged = first < samples.size();
-    if (out.gas.converged) out.gas.time = samples[first].t;
   }
   return out;
 }

@@ -1,26 +1,32 @@
-// The checks of SPEC.md section 5, evaluated over the output samples of one trial.
-// Pure functions of the samples and the law's declared claim (controller/laws.hpp):
-// nothing here re-derives a law's balance.
+// The checks of docs/theory.md section 5, evaluated over the output samples of one trial.
+// Pure functions of the samples, the law's parameters and the paper's claims
+// (verification/paper_claims.hpp): the law's declaration of its own claim is compared with
+// the paper's (check `claims`), never used to judge the law.
 //
 // Tolerances come from the integrator accuracy and the magnitudes involved, never from
 // trial and error.  Every integral of the ledger is a State variable under the
 // integrator's relative error control, and Q is computed from the error-controlled
 // q and u, so the error of a balance of terms T_1..T_m is of order accuracy × max|T_i|.
-// With E_scale = 1 J as the floor (SPEC.md check 1):
+// With E_scale = 1 J as the floor:
 //   tol(t) = 10 · accuracy · max(E_scale, |T_1(t)|, ..., |T_m(t)|).
-// For check 1 the terms are E, KE, PE_gravity, W_act and W_c.  (SPEC.md writes
-// max(|E|, E_scale); but E is a difference of terms that can each be many times larger
-// than E, when the actuators and the contacts exchange joules, and the error of the
-// difference is the sum of the terms' errors, not a fraction of the difference.)
+// For check 1 the terms are E, KE, PE_gravity, W_act and W_c: E is a difference of terms
+// that can each be many times larger than E, when the actuators and the contacts exchange
+// joules, and the error of the difference is the sum of the terms' errors.
+// Checks of quantities recomputed from the same State (the replay, the PSS identity, the
+// law's rates) have rounding tolerances: 1e-9 relative to the magnitudes of their terms,
+// a million times the rounding of double arithmetic and far below any wrong formula.
 // A check's margin is in units of its tolerance: margin = min_t (tol - violation)/tol;
 // it passes iff margin >= 0.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "controller/laws.hpp"
+#include "controller/simbody/host.hpp"
+#include "verification/gas.hpp"
 #include "verification/sample.hpp"
 
 namespace walker::verify {
@@ -29,8 +35,17 @@ struct CheckOptions {
   double accuracy = 1e-6;   ///< the integrator accuracy of the run
   double factor = 10.0;     ///< tolerance = factor · accuracy · scale
   double energy_scale = 1.0;///< E_scale [J]
+  double rounding = 1e-9;   ///< relative tolerance of the recomputed quantities
   double e_tol = 0.02;      ///< GAS: joint error bound [rad]
   double u_tol = 0.05;      ///< GAS (regulation): bound on |u|
+  /// The law as it ran (gains, PSS form, ε, budget, (36)'s parameters).  Its id must be the
+  /// LawInfo's.
+  control::LawParams law;
+  host::Mode mode = host::Mode::continuous;
+  bool torque_limits = false;  ///< actuator limits were on (Π_hold is not zero then)
+  /// m g h of the robot standing (h: its CoM height): the scale of the plausibility bound.
+  double robot_energy = 1.0;
+  double blow_up_factor = 10.0;  ///< a run blew up when an energy term exceeds this × m g h
 };
 
 struct CheckResult {
@@ -38,41 +53,46 @@ struct CheckResult {
   bool pass = true;
   bool gating = false;
   double margin = std::numeric_limits<double>::infinity();
-  double worst = 0;         ///< the violation at the worst sample [J]
-  double tol = 0;           ///< the tolerance there [J]
+  double worst = 0;         ///< the violation at the worst sample (the check's unit)
+  double tol = 0;           ///< the tolerance there
   double t_worst = 0;       ///< its time [s]
+  std::string detail;       ///< what failed, in words (empty when it passed)
   /// Folds one sample's violation v against tolerance tol at time t.
   void add(double violation, double tolerance, double t);
 };
 
-struct GasResult {
-  bool ran = false;
-  bool converged = false;
-  double time = std::numeric_limits<double>::quiet_NaN();  ///< first time after which it stayed
-  bool gating = false;
-};
-
 struct TrialChecks {
-  CheckResult physics, closure;
-  CheckResult passivity_literal, passivity_accounted;
-  CheckResult lyapunov_literal, lyapunov_accounted;
+  CheckResult physics, closure, claims, measurement, replay, pss, pi_causes, rates, law36;
+  CheckResult passivity_literal, passivity_accounted, lyapunov_literal, lyapunov_accounted;
   GasResult gas;
   /// How far the literal claim failed [J]: for passivity max_t (ΔQ - literal supply),
   /// for Lyapunov the total positive increase of V; 0 when it held.
   double literal_deficit = 0;
+  /// Plausibility: an energy term exceeded blow_up_factor × m g h.  Not a gate: a finding
+  /// about the law, and a reason to keep the run out of the convergence studies' means.
+  bool blew_up = false;
+  double peak_energy = 0;   ///< max_t of |KE|, |Π|, |W_rot|, |W_act|, |W_c| [J]
   bool gatingPassed() const;
 };
 
-/// The closure residual of the law's balance at `s` since `s0` (SPEC.md section 5):
-/// ΔQ + D_j + [A_f] + [A_j] + [A_c] - supply - [W_rot] - Π - [U].
+/// Every check of a TrialChecks, in report order, with what kind of error it catches.
+struct CheckInfo {
+  const char* name;
+  CheckResult TrialChecks::*member;
+  const char* catches;
+};
+extern const std::array<CheckInfo, 13> kChecks;
+
+/// The closure residual of the law's balance at `s` since `s0` (docs/theory.md section 5):
+/// ΔQ + D_j + [A_f] + [A_j] + [A_c] - supply - [W_rot] - Π - [U], with the terms of claim c.
 double closureResidual(const control::Claim& c, const sim::Sample& s0, const sim::Sample& s);
 /// max |term| of that balance, the scale of its tolerance [J].
 double closureScale(const control::Claim& c, const sim::Sample& s0, const sim::Sample& s);
 
-/// Runs every applicable check over a trial's samples (at least two).  `tracking` says
-/// whether GAS is judged on |e| alone (tracking) or on |e| and |u| (regulation).
-/// The accounted forms, physics and closure gate; the literal forms and GAS gate when
-/// `literal_gates` / `gas_gates` say so.
+/// Runs every applicable check over a trial's samples (at least two).  `law` is the law's
+/// own description (its declared claim is compared with the paper's; everything else is
+/// judged by the paper's).  The accounted forms, physics, closure and the independent
+/// checks gate; the literal forms and GAS gate when `literal_gates` / `gas_gates` say so.
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates);
 

@@ -15,261 +15,10 @@
 #include <utility>
 
 #include "controller/laws.hpp"
+#include "verification/checks.hpp"
+#include "verification/paper_claims.hpp"
 
 namespace walker::report {
-
-// =========================================================================================
-// Reading one row
-
-namespace {
-
-/// Short text of a JSON value for error messages.
-std::string shortDump(const Json& v) {
-  std::string s = v.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
-}
-
-/// Reads keys of one JSON object; every error names the row ("FILE:LINE"), the key path
-/// and what was expected.
-class Fields {
- public:
-  Fields(const Json& obj, std::string where, std::string path = "")
-      : obj_(obj), where_(std::move(where)), path_(std::move(path)) {}
-
-  bool present(const char* key) const { return obj_.contains(key); }
-  bool presentNonNull(const char* key) const { return present(key) && !obj_.at(key).is_null(); }
-
-  const Json& at(const char* key) const {
-    if (!present(key)) throw ReportError(where_ + ": missing key \"" + name(key) + "\"");
-    return obj_.at(key);
-  }
-  std::string str(const char* key) const {
-    const Json& v = at(key);
-    if (!v.is_string()) fail(key, "a string", v);
-    return v.get<std::string>();
-  }
-  /// A number; JSON null (how NaN and infinities are written) reads as NaN.
-  double num(const char* key) const {
-    const Json& v = at(key);
-    if (v.is_null()) return kNaN;
-    if (!v.is_number()) fail(key, "a number", v);
-    return v.get<double>();
-  }
-  /// num(key) if present, else NaN.
-  double numIfPresent(const char* key) const { return present(key) ? num(key) : kNaN; }
-  /// A number, or none for null or absent.
-  std::optional<double> optNum(const char* key) const {
-    if (!presentNonNull(key)) return std::nullopt;
-    return num(key);
-  }
-  long integer(const char* key) const {
-    const Json& v = at(key);
-    if (!v.is_number_integer()) fail(key, "an integer", v);
-    return v.get<long>();
-  }
-  std::uint64_t unsignedInt(const char* key) const {
-    const Json& v = at(key);
-    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-    if (v.is_number_integer() && v.get<long long>() >= 0) return v.get<std::uint64_t>();
-    fail(key, "an unsigned integer", v);
-  }
-  bool boolean(const char* key) const {
-    const Json& v = at(key);
-    if (!v.is_boolean()) fail(key, "true or false", v);
-    return v.get<bool>();
-  }
-  Fields object(const char* key) const {
-    const Json& v = at(key);
-    if (!v.is_object()) fail(key, "an object", v);
-    return Fields(v, where_, name(key));
-  }
-  const Json& json() const { return obj_; }
-  const std::string& where() const { return where_; }
-  std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& expected,
-                         const Json& found) const {
-    throw ReportError(where_ + ": key \"" + name(key) + "\": expected " + expected + ", found " +
-                      found.type_name() + " " + shortDump(found));
-  }
-
- private:
-  const Json& obj_;
-  std::string where_;
-  std::string path_;
-};
-
-/// One of `allowed`, else an error listing them.
-std::string oneOf(const Fields& in, const char* key, const std::vector<std::string>& allowed) {
-  std::string v = in.str(key);
-  if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
-  in.fail(key, "one of " + list, Json(v));
-}
-
-void readIdentity(const Fields& in, TrialRow& r) {
-  r.job = in.integer("job");
-  r.jobs_total = in.integer("jobs_total");
-  if (r.jobs_total <= 0 || r.job < 0 || r.job >= r.jobs_total)
-    throw ReportError(in.where() + ": job " + std::to_string(r.job) + " is outside 0.." +
-                      std::to_string(r.jobs_total - 1) + " (jobs_total " +
-                      std::to_string(r.jobs_total) + ")");
-  r.suite = in.str("suite");
-  r.master_seed = in.unsignedInt("master_seed");
-  r.version = in.str("version");
-  r.study = oneOf(in, "study", {"main", "eps", "rate"});
-  r.law = in.str("law");
-  r.mode = in.str("mode");
-  r.pss = in.str("pss");
-  r.eps = in.num("eps");
-  r.rate_hz = in.optNum("rate_hz");
-  if (r.study == "rate" && !r.rate_hz)
-    throw ReportError(in.where() + ": a \"rate\" study row needs a rate_hz (found none)");
-  r.integrator = in.str("integrator");
-  r.accuracy = in.num("accuracy");
-  r.family = in.str("family");
-  r.trial = in.integer("trial");
-  r.seed = in.unsignedInt("seed");
-}
-
-CheckResult readCheck(const Fields& c, const std::string& name) {
-  CheckResult k;
-  k.pass = c.boolean("pass");
-  k.margin = c.num("margin");
-  k.gating = c.boolean("gating");
-  k.worst = c.numIfPresent("worst");
-  k.tol = c.numIfPresent("tol");
-  k.t_worst = c.numIfPresent("t_worst");
-  if (name == "gas") {
-    k.converged = c.boolean("converged");
-    k.time = c.optNum("time");
-  }
-  // The runner's contract: pass iff margin >= 0.  A row that breaks it is a runner bug.
-  if (std::isfinite(k.margin) && (k.margin >= 0) != k.pass)
-    throw ReportError(c.where() + ": key \"" + c.name("pass") + "\" is " +
-                      (k.pass ? "true" : "false") + " but margin is " + shortDump(Json(k.margin)) +
-                      " (pass iff margin >= 0)");
-  return k;
-}
-
-void readChecks(const Fields& in, TrialRow& r) {
-  const Fields checks = in.object("checks");
-  for (const auto& [name, value] : checks.json().items()) {
-    if (!value.is_object()) checks.fail(name, "an object", value);
-    r.checks[name] = readCheck(Fields(value, in.where(), checks.name(name)), name);
-  }
-}
-
-void readExplain(const Fields& e, Explain& x) {
-  x.Pi = e.num("Pi");
-  x.Pi_flight = e.num("Pi_flight");
-  x.Pi_budget = e.num("Pi_budget");
-  x.W_rot = e.num("W_rot");
-  x.U_plus = e.num("U_plus");
-  x.flight = e.boolean("flight");
-  x.Pi_eps = e.optNum("Pi_eps");
-  x.Pi_hold = e.optNum("Pi_hold");
-}
-
-void readFinal(const Fields& f, FinalState& x) {
-  x.e_inf = f.numIfPresent("e_inf");
-  x.u_norm = f.numIfPresent("u_norm");
-  x.V0 = f.numIfPresent("V0");
-  x.VT = f.numIfPresent("VT");
-  x.V_ratio = f.num("V_ratio");
-  x.convergence_time = f.optNum("convergence_time");
-}
-
-void readOutcome(const Fields& in, TrialRow& r) {
-  r.ok = oneOf(in, "status", {"ok", "error"}) == "ok";
-  r.t_end = in.numIfPresent("t_end");
-  r.steps = in.presentNonNull("steps") ? in.integer("steps") : 0;
-  r.wall_seconds = in.numIfPresent("wall_seconds");
-  r.peak_tau_pss = in.numIfPresent("peak_tau_pss");
-  if (!r.ok) {
-    r.error = in.str("error");
-    return;  // the checks could not be run; whatever else is there is not read
-  }
-  readChecks(in, r);
-  r.literal_deficit = in.num("literal_deficit");
-  readExplain(in.object("explain"), r.explain);
-  readFinal(in.object("final"), r.final);
-}
-
-std::string trimmed(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
-}
-
-}  // namespace
-
-const CheckResult* TrialRow::findCheck(const std::string& name) const {
-  const auto it = checks.find(name);
-  return it == checks.end() ? nullptr : &it->second;
-}
-
-const CheckResult* TrialRow::literalCheck() const {
-  if (const auto* c = findCheck("passivity_literal")) return c;
-  return findCheck("lyapunov_literal");
-}
-
-const CheckResult* TrialRow::accountedCheck() const {
-  if (const auto* c = findCheck("passivity_accounted")) return c;
-  return findCheck("lyapunov_accounted");
-}
-
-TrialRow parseRow(const std::string& line, const std::string& where) {
-  TrialRow r;
-  r.where = where;
-  r.text = trimmed(line);
-  try {
-    r.raw = Json::parse(r.text);
-  } catch (const Json::parse_error& e) {
-    throw ReportError(where + ": malformed JSON: " + e.what());
-  }
-  if (!r.raw.is_object())
-    throw ReportError(where + ": expected a JSON object, found " + r.raw.type_name());
-  const Fields in(r.raw, where);
-  readIdentity(in, r);
-  readOutcome(in, r);
-  return r;
-}
-
-std::vector<TrialRow> readTrials(const fs::path& dir) {
-  const fs::path file = dir / "trials.jsonl";
-  std::ifstream in(file);
-  if (!in)
-    throw ReportError(dir.string() + ": no readable trials.jsonl (is this a run directory?)");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  std::vector<TrialRow> rows;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (trimmed(lines[i]).empty()) continue;
-    const std::string where = file.string() + ":" + std::to_string(i + 1);
-    try {
-      rows.push_back(parseRow(lines[i], where));
-    } catch (const ReportError& e) {
-      const bool last = i + 1 == lines.size();
-      throw ReportError(std::string(e.what()) +
-                        (last ? " (the last line: was the run interrupted while writing?)" : ""));
-    }
-  }
-  return rows;
-}
-
-std::vector<TrialRow> readTrials(const std::vector<fs::path>& dirs) {
-  std::vector<TrialRow> rows;
-  for (const auto& dir : dirs) {
-    auto part = readTrials(dir);
-    rows.insert(rows.end(), std::make_move_iterator(part.begin()),
-                std::make_move_iterator(part.end()));
-  }
-  return rows;
-}
 
 // =========================================================================================
 // Merging
@@ -303,12 +52,7 @@ std::vector<std::string> distinct(const std::vector<TrialRow>& rows,
 }
 
 /// The two rows agree on everything but timing.
-bool sameApartFromTiming(const TrialRow& a, const TrialRow& b) {
-  Json x = a.raw, y = b.raw;
-  x.erase("wall_seconds");
-  y.erase("wall_seconds");
-  return x == y;
-}
+bool sameApartFromTiming(const TrialRow& a, const TrialRow& b) { return a.text == b.text; }
 
 }  // namespace
 
@@ -406,10 +150,10 @@ ClaimTerms claimTerms(const std::string& law) {
   } catch (const std::invalid_argument&) {
     return t;
   }
-  const control::Claim& c = control::lawInfo(id).claim;
+  const control::Claim& c = verify::paperClaim(id);
   t.equation = c.paper_equation;
-  t.literal = c.literal;
-  t.accounted = c.accounted;
+  t.literal = control::lawInfo(id).claim.literal;
+  t.accounted = control::lawInfo(id).claim.accounted;
   if (c.kind == control::Claim::Kind::passivity) {
     t.W_rot = c.literal_minus_W_rot;
     t.U_plus = false;
@@ -454,7 +198,7 @@ double fraction(std::size_t part, std::size_t whole) {
 
 /// job, trial, seed of a row, for "worst" entries.
 Json identify(const TrialRow& r) {
-  return Json{{"job", r.job}, {"trial", r.trial}, {"seed", r.seed}};
+  return Json{{"job", r.job}, {"trial", r.trial}, {"seed", std::to_string(r.seed)}};
 }
 
 /// The configuration a group shares.
@@ -466,20 +210,20 @@ Json configuration(const TrialRow& r) {
               {"rate_hz", number(r.rate_hz)},
               {"integrator", r.integrator},
               {"accuracy", number(r.accuracy)},
-              {"tier", r.raw.value("tier", std::string("ideal"))},
-              {"gaf", r.raw.value("gaf", std::string("exact"))},
-              {"torque_scale", r.raw.value("torque_scale", 1.0)},
+              {"tier", r.tier},
+              {"gaf", r.gaf},
+              {"torque_scale", r.torque_scale},
               {"family", r.family}};
 }
 
+/// Check names in report order: the gating checks of checks.hpp, the claims, GAS.
 const std::vector<std::string>& canonicalChecks() {
-  static const std::vector<std::string> names{"physics",
-                                              "closure",
-                                              "passivity_accounted",
-                                              "lyapunov_accounted",
-                                              "passivity_literal",
-                                              "lyapunov_literal",
-                                              "gas"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const verify::CheckInfo& c : verify::kChecks) v.emplace_back(c.name);
+    v.emplace_back("gas");
+    return v;
+  }();
   return names;
 }
 
@@ -613,22 +357,31 @@ Json literalSummary(const Rows& rows, const ClaimTerms& claim) {
 }
 
 Json gasSummary(const Rows& rows) {
-  std::size_t run = 0, converged = 0;
-  std::vector<double> times;
+  std::size_t run = 0, converged = 0, at_rest = 0;
+  std::vector<double> times, rates;
+  std::map<std::string, std::size_t> causes;
   for (const auto* r : rows) {
-    const CheckResult* c = r->findCheck("gas");
-    if (!c) continue;
+    if (!r->gas.ran) continue;
     ++run;
-    if (c->converged.value_or(false)) {
+    at_rest += r->gas.at_rest;
+    if (std::isfinite(r->gas.decay_rate)) rates.push_back(r->gas.decay_rate);
+    if (r->gas.converged) {
       ++converged;
-      const auto t = c->time ? c->time : r->final.convergence_time;
-      if (t && std::isfinite(*t)) times.push_back(*t);
+      if (std::isfinite(r->gas.time)) times.push_back(r->gas.time);
+    } else {
+      // The cause's kind: its words up to the first ':'.
+      ++causes[r->gas.cause.substr(0, r->gas.cause.find(':'))];
     }
   }
+  Json c = Json::object();
+  for (const auto& [k, n] : causes) c[k] = n;
   return Json{{"run", run},
               {"converged", converged},
               {"converged_fraction", number(fraction(converged, run))},
-              {"median_time", number(median(times))}};
+              {"at_rest", at_rest},
+              {"median_time", number(median(times))},
+              {"median_decay_rate", number(median(rates))},
+              {"causes", c}};
 }
 
 /// The largest finite V(T)/V(0) over the ok rows, or null.
@@ -680,8 +433,7 @@ std::vector<Rows> groupBy(const std::vector<TrialRow>& rows,
 
 /// The realistic tier's settings (absent in ideal rows): tier, GAF source, torque scale.
 std::string tierKey(const TrialRow& r) {
-  return r.raw.value("tier", std::string("ideal")) + "|" + r.raw.value("gaf", std::string("exact")) +
-         "|" + keyText(r.raw.value("torque_scale", 1.0));
+  return r.tier + "|" + r.gaf + "|" + keyText(r.torque_scale);
 }
 
 std::string mainKey(const TrialRow& r) {
@@ -778,7 +530,7 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
     Json id{{"job", r.job}, {"study", r.study}};
     id.update(configuration(r));
     id["trial"] = r.trial;
-    id["seed"] = r.seed;
+    id["seed"] = std::to_string(r.seed);
     if (!r.ok) {
       // A convergence-study run that could not finish (an explosion, a budget) is a
       // finding about the law at that setting, shown in its study's table; a main trial
@@ -854,7 +606,7 @@ Json summarise(std::vector<TrialRow> rows) {
   sortByJob(rows);
   Json s{{"schema", "walker-verify-summary"}, {"schema_version", 1}};
   s["suite"] = rows.empty() ? Json(nullptr) : Json(rows.front().suite);
-  s["master_seed"] = rows.empty() ? Json(nullptr) : Json(rows.front().master_seed);
+  s["master_seed"] = rows.empty() ? Json(nullptr) : Json(std::to_string(rows.front().master_seed));
   std::vector<Json> versions, integrators, accuracies;
   for (const auto& r : rows) {
     versions.emplace_back(r.version);
@@ -922,7 +674,9 @@ std::string hertz(const Json& v) {
 std::string percent(const Json& fraction) {
   return fraction.is_number() ? fmt(100.0 * fraction.get<double>()) + " %" : "n/a";
 }
-std::string seedText(const Json& id) { return id.is_null() ? "n/a" : id["seed"].dump(); }
+/// A JSON value as words: a string without its quotes.
+std::string plain(const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+std::string seedText(const Json& id) { return id.is_null() ? "n/a" : plain(id["seed"]); }
 
 /// Whether rows of the summary differ in integrator or accuracy (then the configuration
 /// text names them).
@@ -974,7 +728,7 @@ std::string gasCell(const Json& gas) {
 }
 
 std::string vRatioCell(const Json& w) {
-  return w.is_null() ? "n/a" : fmt(w["value"]) + " (seed " + w["seed"].dump() + ")";
+  return w.is_null() ? "n/a" : fmt(w["value"]) + " (seed " + plain(w["seed"]) + ")";
 }
 
 /// Markdown table row; '|' and line breaks inside a cell (an error reason) are escaped.
@@ -1043,7 +797,7 @@ std::string explanationLine(const Json& g, bool with_integrator) {
                   "): " + literalName(lit);
   if (!lit["claim"].get<std::string>().empty()) s += " `" + lit["claim"].get<std::string>() + "`";
   s += " failed in " + std::to_string(failed) + "/" + lit["run"].dump() + " trials; worst trial " +
-       w["trial"].dump() + " (seed " + w["seed"].dump() + ", job " + w["job"].dump() +
+       w["trial"].dump() + " (seed " + plain(w["seed"]) + ", job " + w["job"].dump() +
        "): deficit " + joules(w["deficit"]) + ", ";
   const std::string dominant =
       w["explained_by"].is_null() ? "" : w["explained_by"].get<std::string>();
@@ -1248,7 +1002,7 @@ std::string headerSection(const Json& s, const std::vector<std::string>& notes) 
   std::ostringstream md;
   md << "# Verification report\n\n"
      << "Suite `" << (s["suite"].is_string() ? s["suite"].get<std::string>() : "n/a")
-     << "`, master seed " << s["master_seed"].dump() << ", version "
+     << "`, master seed " << plain(s["master_seed"]) << ", version "
      << uniformText(s, "version", "versions");
   if (s["version"] == "mixed") md << " (**mixed versions**)";
   md << "; integrator " << uniformText(s, "integrator", "integrators") << ", accuracy "
@@ -1291,7 +1045,7 @@ std::string gatingSection(const Json& s) {
     const bool error = f["check"].is_null();
     md << tableRow({f["job"].dump(), f["study"].get<std::string>(), f["law"].get<std::string>(),
                     configurationText(f, mixedIntegration(s)), f["family"].get<std::string>(),
-                    f["trial"].dump(), f["seed"].dump(),
+                    f["trial"].dump(), plain(f["seed"]),
                     error ? "(error)" : f["check"].get<std::string>(),
                     error ? f["error"].get<std::string>() : fmt(f["margin"])});
   }
@@ -1334,7 +1088,7 @@ std::string errorSection(const Json& s) {
            << tableRule(8);
       md << tableRow({f["job"].dump(), f["study"].get<std::string>(), f["law"].get<std::string>(),
                       configurationText(f, mixedIntegration(s)), f["family"].get<std::string>(),
-                      f["trial"].dump(), f["seed"].dump(), f["error"].get<std::string>()});
+                      f["trial"].dump(), plain(f["seed"]), f["error"].get<std::string>()});
     }
   return n ? md.str() + "\n" : "";
 }
@@ -1505,6 +1259,56 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
   result.rows = rows.size();
   result.summary = writeSummaryAndReport(rows, out_dir, report_options, notes);
   return result;
+}
+
+void printSummaryTable(const Json& summary, std::ostream& out) {
+  // Columns: the independent checks (one letter each would be cryptic; short names).
+  const std::vector<std::pair<const char*, const char*>> cols = {
+      {"physics", "physics"},   {"closure", "closure"}, {"claims", "claims"},
+      {"measurement", "meas"},  {"replay", "replay"},   {"pss", "pss"},
+      {"pi_causes", "pi-cause"}, {"rates", "rates"},    {"law36", "law36"}};
+  char line[512];
+  std::string head = "law   configuration              family  trials errors";
+  for (const auto& c : cols) {
+    std::snprintf(line, sizeof line, " %8s", c.second);
+    head += line;
+  }
+  head += "  accounted   literal    GAS\n";
+  out << head;
+  for (const auto& g : summary.value("groups", Json::array())) {
+    const Json checks = g.value("checks", Json::object());
+    auto frac = [&](const std::string& check) -> std::string {
+      if (!checks.contains(check)) return "-";
+      return std::to_string(checks[check].value("passed", 0)) + "/" +
+             std::to_string(checks[check].value("run", 0));
+    };
+    auto either = [&](const char* a, const char* b) { return frac(a) != "-" ? frac(a) : frac(b); };
+    // A short label: mode and rate, PSS form; realistic: GAF source and torque scale.
+    std::string config = g.value("mode", "") == "sampled"
+                             ? std::to_string(static_cast<int>(jsonNumber(g["rate_hz"]))) + " Hz"
+                             : "continuous";
+    config += " " + g.value("pss", "").substr(0, 3);
+    if (g.value("tier", "ideal") == "realistic") {
+      char t[64];
+      std::snprintf(t, sizeof t, " %s x%g", g.value("gaf", "").c_str(),
+                    g.value("torque_scale", 1.0));
+      config += t;
+    }
+    std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6d %6zu", g.value("law", "").c_str(),
+                  config.c_str(), g.value("family", "").c_str(), g.value("trials", 0),
+                  g.value("errors", Json::array()).size());
+    std::string row = line;
+    for (const auto& c : cols) {
+      std::snprintf(line, sizeof line, " %8s", frac(c.first).c_str());
+      row += line;
+    }
+    std::snprintf(line, sizeof line, "  %9s %9s %6s\n",
+                  either("passivity_accounted", "lyapunov_accounted").c_str(),
+                  either("passivity_literal", "lyapunov_literal").c_str(), frac("gas").c_str());
+    out << row << line;
+  }
+  out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
+                                                : "GATING FAILURES: see report.md.\n");
 }
 
 }  // namespace walker::report

@@ -31,110 +31,30 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "verification/trial_row.hpp"
 
 namespace walker::report {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
-/// Bad input: a malformed row (the message starts "FILE:LINE:"), rows of different runs,
-/// a duplicate or missing job (the message names the job and the files).
-class ReportError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// One check of one trial: row["checks"][name].  JSON null reads as NaN.
-struct CheckResult {
-  bool pass = false;
-  double margin = kNaN;           ///< (tol - violation)/tol, in units of tol; pass iff margin >= 0
-  double worst = kNaN;            ///< the violation at its worst (the check's unit, J for energies)
-  double tol = kNaN;              ///< tolerance (same unit)
-  double t_worst = kNaN;          ///< time of the worst violation [s]
-  bool gating = false;            ///< this check gates CI for this trial
-  std::optional<bool> converged;  ///< "gas" only
-  std::optional<double> time;     ///< "gas" only: convergence time [s], none if not converged
-};
-
-/// Ledger terms at the end of a trial that explain a literal claim's failure [J].
-struct Explain {
-  double Pi = kNaN;         ///< Π, power asked for but not delivered, integrated
-  double Pi_flight = kNaN;  ///< part of Π accumulated while no foot touched the ground
-  double Pi_budget = kNaN;  ///< part of Π due to the PSS budget clamp
-  double W_rot = kNaN;      ///< base-rotation residual
-  double U_plus = kNaN;     ///< (36)'s energy that stiffness modulation could not pay for
-  bool flight = false;      ///< airborne at some output sample
-  /// Optional split of Π by cause (when the row has it): ε / dead band, zero-order hold.
-  std::optional<double> Pi_eps, Pi_hold;
-  /// Π not due to flight or the budget: the ε regularisation / dead band / sampling.
-  double piRest() const { return Pi - Pi_flight - Pi_budget; }
-};
-
-/// row["final"].
-struct FinalState {
-  double e_inf = kNaN;                     ///< |e|∞ at the end [rad]
-  double u_norm = kNaN;                    ///< |u| at the end
-  double V0 = kNaN, VT = kNaN;             ///< storage at 0 and at the end [J]
-  double V_ratio = kNaN;                   ///< VT/V0 (NaN when the row has null)
-  std::optional<double> convergence_time;  ///< [s]
-};
-
-/// One row of trials.jsonl, parsed.  Keys beyond the schema are kept in `raw` only.
-struct TrialRow {
-  long job = 0, jobs_total = 0;  ///< global job index in 0..jobs_total-1, and the count
-  std::string suite;
-  std::uint64_t master_seed = 0;
-  std::string version;            ///< git describe of the code that ran
-  std::string study;              ///< "main", "eps" or "rate"
-  std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
-  double eps = kNaN;              ///< PSS ε [rad/s]
-  std::optional<double> rate_hz;  ///< control rate [Hz]; none in continuous mode
-  std::string integrator;
-  double accuracy = kNaN;
-  std::string family;  ///< "stance" or "drop"
-  long trial = 0;
-  std::uint64_t seed = 0;  ///< the trial's seed, SplitMix64(master, k)
-  bool ok = false;         ///< status == "ok"
-  std::string error;       ///< reason, when !ok
-  double t_end = kNaN;     ///< [s]
-  long steps = 0;
-  double wall_seconds = kNaN;  ///< timing only: never in summary.json
-  std::map<std::string, CheckResult> checks;
-  double literal_deficit = kNaN;  ///< [J], >= 0
-  Explain explain;
-  FinalState final;
-  double peak_tau_pss = kNaN;  ///< [N m]
-
-  Json raw;           ///< the object as read
-  std::string text;   ///< the line as read (merge writes it back verbatim)
-  std::string where;  ///< "FILE:LINE"
-
-  /// The check called `name`, or nullptr.
-  const CheckResult* findCheck(const std::string& name) const;
-  /// The literal claim's check ("passivity_literal" or "lyapunov_literal"), or nullptr.
-  const CheckResult* literalCheck() const;
-  /// The accounted claim's check ("passivity_accounted" or "lyapunov_accounted"), or nullptr.
-  const CheckResult* accountedCheck() const;
-};
+/// Bad input: a malformed row, rows of different runs, a duplicate or missing job.
+using ReportError = verify::RowError;
+using verify::CheckResult;
+using verify::Explain;
+using verify::FinalState;
+using verify::TrialRow;
+using verify::kNaN;
 
 // ---------------------------------------------------------------------------------------
 // Reading
 
-/// Parses one line of trials.jsonl.  `where` ("FILE:LINE") starts every error message,
-/// which then names the key and what was expected.
-TrialRow parseRow(const std::string& line, const std::string& where);
-
-/// Reads DIR/trials.jsonl (blank lines are skipped).  Throws ReportError naming the file
-/// and line of the first malformed row, or the directory if it has no trials.jsonl.
-std::vector<TrialRow> readTrials(const fs::path& dir);
-
-/// Reads every directory's trials.jsonl, in the order given.
-std::vector<TrialRow> readTrials(const std::vector<fs::path>& dirs);
+using verify::readTrials;
 
 // ---------------------------------------------------------------------------------------
 // Merging
@@ -200,6 +120,7 @@ Json summarise(std::vector<TrialRow> rows);
 
 struct ReportOptions {
   bool plots = true;                ///< write OUT/plots/ and run gnuplot
+  bool interrupted = false;         ///< the run was stopped: summary and report say so
   std::string gnuplot = "gnuplot";  ///< the command (tests point it at a missing one)
   std::vector<std::string> notes;   ///< extra lines for the top of report.md
 };
@@ -230,6 +151,10 @@ void writeTrialsJsonl(std::vector<TrialRow> rows, const fs::path& file);
 /// subset of the jobs is allowed (a shard).  Returns the summary.
 Json writeReport(std::vector<TrialRow> rows, const fs::path& out_dir,
                  const ReportOptions& options = {});
+
+/// The summary table on a terminal: one line per law, configuration and family, with a
+/// column per check (passed/run), and the verdict line.
+void printSummaryTable(const Json& summary, std::ostream& out);
 
 struct MergeResult {
   std::size_t rows = 0;

@@ -3,25 +3,30 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <ostream>
+#include <set>
+#include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "verification/checks.hpp"
+#include "verification/junit.hpp"
+#include "verification/messages.hpp"
 #include "verification/report.hpp"
 #include "verification/simulation.hpp"
 
 namespace walker::verify {
 namespace {
 
-using nlohmann::json;
+namespace fs = std::filesystem;
 
 const Family& findFamily(const Suite& s, const std::string& name) {
   for (const Family& f : s.families)
@@ -73,69 +78,144 @@ void applyInitialState(sim::Simulation& sim, const InitialState& x) {
   for (int k = 0; k < m.jointCount(); ++k) s.updU()[m.joints()[k].u] = x.qdot[k];
 }
 
-json checkJson(const CheckResult& c) {
-  return {{"pass", c.pass}, {"margin", c.margin}, {"worst", c.worst}, {"tol", c.tol},
-          {"t_worst", c.t_worst}, {"gating", c.gating}};
-}
-
-json ledgerJson(const host::Ledger& l) {
-  return {{"W_act", l.W_act}, {"W_c", l.W_c}, {"W_rel", l.W_rel}, {"W_rot", l.W_rot},
-          {"D_j", l.D_j}, {"Pi", l.Pi}, {"Pi_eps", l.Pi_eps}, {"Pi_budget", l.Pi_budget},
-          {"Pi_hold", l.Pi_hold}, {"Pi_flight", l.Pi_flight}, {"A_f", l.A_f},
-          {"A_j", l.A_j}, {"A_c", l.A_c}, {"U", l.U}, {"U_plus", l.U_plus}};
-}
-
-// JSON has no infinity or NaN: a check that did not constrain anything has margin +inf,
-// written as a large finite number; NaN as null.
-json finite(double x) {
-  if (std::isnan(x)) return nullptr;
-  if (std::isinf(x)) return x > 0 ? 1e300 : -1e300;
-  return x;
-}
-
-void sanitize(json& j) {
-  if (j.is_object() || j.is_array()) {
-    for (auto& v : j) sanitize(v);
-  } else if (j.is_number_float()) {
-    j = finite(j.get<double>());
+/// What the ledger says about a literal failure, and how the trial ended.
+void explain(const std::vector<sim::Sample>& samples, TrialRow& row) {
+  const sim::Sample& first = samples.front();
+  const sim::Sample& last = samples.back();
+  bool flight = false, fell = false, touched = false;
+  double peak = 0;
+  const double z0 = first.trunk_pos[2];
+  for (const auto& s : samples) {
+    // Airborne: no foot on the ground after the walker had touched it (a stance start
+    // "just touching" has no contact force at t = 0).
+    flight = flight || (touched && s.feet_in_contact == 0);
+    touched = touched || s.feet_in_contact > 0;
+    fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * M_PI / 180 ||
+           std::abs(s.trunk_rpy[1]) > 20 * M_PI / 180;
+    peak = std::max(peak, s.max_abs_tau_pss);
   }
+  const host::Ledger& L = last.ledger;
+  row.explain = Explain{L.Pi, L.Pi_flight, L.Pi_budget, L.Pi_eps, L.Pi_hold,
+                        L.W_rot, L.U_plus, flight, fell};
+  row.final.e_inf = last.e_inf;
+  row.final.u_norm = last.u_norm;
+  row.final.V0 = first.storage();
+  row.final.VT = last.storage();
+  row.final.V_ratio = first.storage() > 0 ? last.storage() / first.storage() : kNaN;
+  row.final.trunk_height = last.trunk_pos[2];
+  row.ledger = L;
+  row.peak_tau_pss = peak;
 }
 
-// The summary table on the terminal: one line per law, configuration and family.
-void printSummary(const report::Json& summary, std::ostream& out) {
-  char line[256];
-  std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6s %6s %8s %8s %9s %9s %7s\n", "law",
-                "configuration", "family", "trials", "errors", "physics", "closure", "accounted",
-                "literal", "GAS");
-  out << line;
-  for (const auto& g : summary.value("groups", report::Json::array())) {
-    auto frac = [&](const char* check) -> std::string {
-      const auto& c = g.value("checks", report::Json::object());
-      if (!c.contains(check)) return "-";
-      return std::to_string(c[check].value("passed", 0)) + "/" + std::to_string(c[check].value("run", 0));
-    };
-    auto either = [&](const char* a, const char* b) { return frac(a) != "-" ? frac(a) : frac(b); };
-    // A short label: mode and rate, PSS form; realistic: GAF source and torque scale.
-    std::string config = g.value("mode", "") == "sampled"
-                             ? std::to_string(static_cast<int>(g.value("rate_hz", 0.0))) + " Hz"
-                             : "continuous";
-    config += " " + g.value("pss", "").substr(0, 3);
-    if (g.value("tier", "ideal") == "realistic") {
-      char t[64];
-      std::snprintf(t, sizeof t, " %s x%g", g.value("gaf", "").c_str(), g.value("torque_scale", 1.0));
-      config += t;
+std::string fixed(double x, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+std::string duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  if (seconds < 90) return fixed(seconds, 0) + " s";
+  return fixed(seconds / 60, 1) + " min";
+}
+
+// SIGINT/SIGTERM: the first signal stops the suite cleanly (the trials in flight end as
+// "interrupted" and are not written); the handlers are restored when the suite ends.
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_cancel{false};
+extern "C" void onSignal(int sig) {
+  g_signal.store(sig);
+  g_cancel.store(true);
+}
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_signal = 0;
+    g_cancel = false;
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+/// Fails early, naming the directory, if OUT cannot be written.
+void requireWritable(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the output directory " + dir.string() + ": " + ec.message());
+  const fs::path probe = dir / ".walker-write-test";
+  {
+    std::ofstream f(probe);
+    f << "probe\n";
+    f.flush();
+    if (!f) throw std::runtime_error("cannot write in the output directory " + dir.string());
+  }
+  fs::remove(probe, ec);
+}
+
+/// Writes `text` to `file` through a temporary file in the same directory (flushed,
+/// checked, renamed into place): the file is either the old one or the whole new one.
+void writeAtomically(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + file.string() + " (disk full?)");
     }
-    std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6d %6zu %8s %8s %9s %9s %7s\n",
-                  g.value("law", "").c_str(), config.c_str(),
-                  g.value("family", "").c_str(), g.value("trials", 0),
-                  g.value("errors", report::Json::array()).size(), frac("physics").c_str(),
-                  frac("closure").c_str(),
-                  either("passivity_accounted", "lyapunov_accounted").c_str(),
-                  either("passivity_literal", "lyapunov_literal").c_str(), frac("gas").c_str());
-    out << line;
   }
-  out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
-                                                : "GATING FAILURES: see report.md.\n");
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+}
+
+/// Rows of an interrupted run of the same suite: every complete line of the partial file
+/// (a line cut short by the interruption is dropped, and said so).
+std::vector<TrialRow> readPartial(const fs::path& file, const TrialRow& identity,
+                                  std::vector<std::string>& notes) {
+  std::vector<TrialRow> rows;
+  std::ifstream in(file);
+  if (!in) return rows;
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = file.string() + ":" + std::to_string(i + 1);
+    try {
+      TrialRow r = parseRow(lines[i], where);
+      if (r.suite != identity.suite || r.master_seed != identity.master_seed ||
+          r.version != identity.version || r.jobs_total != identity.jobs_total)
+        throw std::invalid_argument(
+            "--resume: " + where + " is a row of another run (suite " + r.suite + ", seed " +
+            std::to_string(r.master_seed) + ", version " + r.version + ", " +
+            std::to_string(r.jobs_total) + " jobs; this run: " + identity.suite + ", " +
+            std::to_string(identity.master_seed) + ", " + identity.version + ", " +
+            std::to_string(identity.jobs_total) + ")");
+      rows.push_back(std::move(r));
+    } catch (const RowError& e) {
+      if (i + 1 != lines.size()) throw std::invalid_argument(std::string("--resume: ") + e.what());
+      notes.push_back(std::string("dropped the partial file's last line, cut short by the "
+                                  "interruption: ") + e.what());
+    }
+  }
+  return rows;
+}
+
+/// The JSON line of timing.jsonl.
+std::string timingLine(const TrialRow& r) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "{\"job\":%ld,\"wall_seconds\":%.6g}", r.job, r.wall_seconds);
+  return buf;
 }
 
 }  // namespace
@@ -158,31 +238,40 @@ InitialState drawInitialState(const Family& f, const model::Morphology& m, Split
   return x;
 }
 
-json runJob(const Suite& suite, const model::Morphology& morph, const Job& job) {
-  const control::LawInfo& info = control::lawInfo(job.law);
+TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
+                const JobRun& run) {
+  control::LawInfo info = control::lawInfo(job.law);
+  if (run.law_seam) run.law_seam(info);
   SplitMix64 rng(job.seed);
   const InitialState x0 = drawInitialState(findFamily(suite, job.family), morph, rng);
-  json row = {{"job", job.index},
-              {"study", job.study},
-              {"law", control::toString(job.law)},
-              {"mode", host::toString(job.config.mode)},
-              {"pss", control::toString(job.config.pss)},
-              {"eps", job.config.eps},
-              {"rate_hz", job.config.mode == host::Mode::sampled ? json(job.config.rate_hz) : json()},
-              {"integrator", sim::toString(job.config.integrator)},
-              {"accuracy", job.config.accuracy},
-              {"tier", job.config.tier},
-              {"gaf", job.config.tier == "realistic" ? control::toString(job.config.gaf) : "exact"},
-              {"torque_scale", job.config.torque_scale},
-              {"family", job.family},
-              {"trial", job.trial},
-              {"seed", job.seed}};
-  std::vector<double> u0 = {x0.w[0], x0.w[1], x0.w[2], x0.v[0], x0.v[1], x0.v[2]};
-  u0.insert(u0.end(), x0.qdot.begin(), x0.qdot.end());
-  row["initial"] = {{"q", x0.q}, {"u", u0}, {"base_rpy", {x0.rpy[0], x0.rpy[1], x0.rpy[2]}},
-                    {"lift", x0.lift}};
+  TrialRow row;
+  row.job = job.index;
+  row.suite = suite.name;
+  row.master_seed = suite.master_seed;
+  row.version = WALKER_VERSION;
+  row.study = job.study;
+  row.law = control::toString(job.law);
+  row.mode = host::toString(job.config.mode);
+  row.pss = control::toString(job.config.pss);
+  row.eps = job.config.eps;
+  if (job.config.mode == host::Mode::sampled) row.rate_hz = job.config.rate_hz;
+  row.integrator = sim::toString(job.config.integrator);
+  row.accuracy = job.config.accuracy;
+  row.tier = job.config.tier;
+  row.gaf = job.config.tier == "realistic" ? control::toString(job.config.gaf) : "exact";
+  row.torque_scale = job.config.torque_scale;
+  row.family = job.family;
+  row.trial = job.trial;
+  row.seed = job.seed;
+  row.initial.q = x0.q;
+  row.initial.u = {x0.w[0], x0.w[1], x0.w[2], x0.v[0], x0.v[1], x0.v[2]};
+  row.initial.u.insert(row.initial.u.end(), x0.qdot.begin(), x0.qdot.end());
+  std::copy(x0.rpy, x0.rpy + 3, row.initial.base_rpy);
+  row.initial.lift = x0.lift;
+
   std::vector<sim::Sample> samples;
   sim::RunResult r;
+  CheckOptions co;
   try {
     sim::SimOptions so;
     so.duration = job.config.duration;
@@ -191,84 +280,73 @@ json runJob(const Suite& suite, const model::Morphology& morph, const Job& job) 
     so.accuracy = job.config.accuracy;
     so.max_steps = suite.max_steps;
     so.max_wall_seconds = suite.max_wall_seconds;
-    sim::Simulation simulation(morph, hostOptions(suite, morph, job, rng), so);
+    host::HostOptions ho = hostOptions(suite, morph, job, rng);
+    if (run.host_seam) run.host_seam(ho);
+    sim::Simulation simulation(morph, ho, so);
+    simulation.setCancel(run.cancel);
     applyInitialState(simulation, x0);
-    r = simulation.run([&](const sim::Sample& s) { samples.push_back(s); });
+    co.law = simulation.host().options().law;
+    co.mode = ho.mode;
+    co.torque_limits = ho.torque_limits;
+    co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
+    r = simulation.run([&](const sim::Sample& s) {
+      samples.push_back(s);
+      if (run.on_sample) run.on_sample(s);
+    });
   } catch (const std::exception& e) {
     r.stop_reason = std::string("set-up failed: ") + e.what();
   }
-  row["t_end"] = r.t_end;
-  row["steps"] = r.steps;
-  row["wall_seconds"] = r.wall_seconds;
-  if (!r.finished) {
-    row["status"] = "error";
-    row["error"] = r.stop_reason;
-  } else {
-    row["status"] = "ok";
-  }
+  row.t_end = r.t_end;
+  row.steps = r.steps;
+  row.wall_seconds = r.wall_seconds;
+  row.integrator_messages = job.config.integrator == sim::IntegratorKind::cpodes
+                                ? r.step_limit_returns : 0;
+  row.ok = r.finished;
+  if (!r.finished) row.error = r.stop_reason;
   if (samples.size() >= 2) {
-    CheckOptions co;
     co.accuracy = job.config.accuracy;
     co.e_tol = suite.e_tol;
     co.u_tol = suite.u_tol;
     TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
                               suite.expect_gas.count(job.law) > 0);
     if (job.config.tier == "realistic") {
-      // SPEC.md section 5, tiers: the realistic robot's claims are margins and violation
-      // counts, not gates.  Physics and closure still gate: they test the set-up and the
-      // ledger, which must hold whatever the sensors do.
+      // The realistic robot's claims are margins and violation counts, not gates
+      // (docs/theory.md section 5, tiers).  The rest still gates: it tests the set-up,
+      // the ledger and the host, which must hold whatever the sensors do.
       for (CheckResult* k : {&c.passivity_literal, &c.passivity_accounted, &c.lyapunov_literal,
                              &c.lyapunov_accounted})
         k->gating = false;
       c.gas.gating = false;
     }
-    json checks = {{"physics", checkJson(c.physics)}};
-    if (c.closure.ran) checks["closure"] = checkJson(c.closure);
-    if (c.passivity_literal.ran) checks["passivity_literal"] = checkJson(c.passivity_literal);
-    if (c.passivity_accounted.ran) checks["passivity_accounted"] = checkJson(c.passivity_accounted);
-    if (c.lyapunov_literal.ran) checks["lyapunov_literal"] = checkJson(c.lyapunov_literal);
-    if (c.lyapunov_accounted.ran) checks["lyapunov_accounted"] = checkJson(c.lyapunov_accounted);
-    if (c.gas.ran)
-      checks["gas"] = {{"pass", c.gas.converged}, {"converged", c.gas.converged},
-                       {"time", finite(c.gas.time)}, {"margin", c.gas.converged ? 1.0 : -1.0},
-                       {"gating", c.gas.gating}};
-    row["checks"] = checks;
-    row["literal_deficit"] = c.literal_deficit;
-    const sim::Sample& first = samples.front();
-    const sim::Sample& last = samples.back();
-    bool flight = false, fell = false, touched = false;
-    double peak = 0;
-    const double z0 = first.trunk_pos[2];
-    for (const auto& s : samples) {
-      // Airborne: no foot on the ground after the walker had touched it (a stance start
-      // "just touching" has no contact force at t = 0).
-      flight = flight || (touched && s.feet_in_contact == 0);
-      touched = touched || s.feet_in_contact > 0;
-      fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * M_PI / 180 ||
-             std::abs(s.trunk_rpy[1]) > 20 * M_PI / 180;
-      peak = std::max(peak, s.max_abs_tau_pss);
+    for (const CheckInfo& k : kChecks)
+      if ((c.*k.member).ran) row.checks[k.name] = c.*k.member;
+    if (c.gas.ran) {
+      CheckResult g;
+      g.ran = true;
+      g.pass = c.gas.converged;
+      g.margin = c.gas.converged ? 1.0 : -1.0;
+      g.worst = c.gas.e_inf_end;
+      g.tol = co.e_tol;
+      g.t_worst = samples.back().t;
+      g.gating = c.gas.gating;
+      if (!c.gas.converged) g.detail = c.gas.cause;
+      row.checks["gas"] = g;
+      row.gas = c.gas;
+      row.final.convergence_time =
+          c.gas.converged ? std::optional<double>(c.gas.time) : std::nullopt;
     }
-    const host::Ledger& L = last.ledger;
-    row["explain"] = {{"Pi", L.Pi}, {"Pi_flight", L.Pi_flight}, {"Pi_budget", L.Pi_budget},
-                      {"Pi_eps", L.Pi_eps}, {"Pi_hold", L.Pi_hold}, {"W_rot", L.W_rot},
-                      {"U_plus", L.U_plus}, {"flight", flight}, {"fell", fell}};
-    row["final"] = {{"e_inf", last.e_inf}, {"u_norm", last.u_norm}, {"V0", first.storage()},
-                    {"VT", last.storage()},
-                    {"V_ratio", first.storage() > 0 ? last.storage() / first.storage() : 0.0},
-                    {"convergence_time", finite(c.gas.time)},
-                    {"trunk_height", last.trunk_pos[2]}};
-    row["ledger"] = ledgerJson(L);
-    row["peak_tau_pss"] = peak;
-    row["gating_passed"] = r.finished && c.gatingPassed();
-  } else {
-    row["gating_passed"] = false;
+    row.literal_deficit = c.literal_deficit;
+    row.blew_up = c.blew_up;
+    row.peak_energy = c.peak_energy;
+    explain(samples, row);
+    row.gating_passed = r.finished && c.gatingPassed();
   }
-  sanitize(row);
   return row;
 }
 
 Suite effectiveSuite(const VerifyOptions& opt) {
   Suite s = loadSuite(opt.suite);
+  if (!opt.morphology.empty()) s.morphology = opt.morphology;
   if (!opt.laws.empty()) {
     s.laws = opt.laws;
     std::vector<control::LawId> conv;
@@ -287,67 +365,246 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   if (opt.shards < 1 || opt.shard < 0 || opt.shard >= opt.shards)
     throw std::invalid_argument("shard " + std::to_string(opt.shard) + "/" +
                                 std::to_string(opt.shards) + ": expected i/K with 0 <= i < K");
+  if (opt.threads < 0)
+    throw std::invalid_argument("threads = " + std::to_string(opt.threads) + ": expected >= 0");
+  if (opt.job && opt.resume)
+    throw std::invalid_argument("--job and --resume: rerun one job, or resume a run, not both");
   const Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
   const std::vector<Job> all = planJobs(suite);
+  for (const Job& j : all) findFamily(suite, j.family);  // bad suites fail before running
+  const fs::path dir = opt.out_dir;
+  TrialRow identity;
+  identity.suite = suite.name;
+  identity.master_seed = suite.master_seed;
+  identity.version = WALKER_VERSION;
+  identity.jobs_total = static_cast<long>(all.size());
+  auto stamp = [&](TrialRow& r) { r.jobs_total = identity.jobs_total; };
+
+  // One job again, with its trajectory: the worst trial of a report can be looked at.
+  if (opt.job) {
+    if (*opt.job < 0 || *opt.job >= static_cast<long>(all.size()))
+      throw std::invalid_argument("--job " + std::to_string(*opt.job) + ": the suite has jobs 0.." +
+                                  std::to_string(all.size() - 1));
+    requireWritable(dir);
+    const Job& job = all[static_cast<std::size_t>(*opt.job)];
+    std::ostringstream csv;
+    std::unique_ptr<sim::CsvWriter> writer;
+    std::unique_ptr<model::WalkerModel> layout;  // the CSV's column names
+    layout = std::make_unique<model::WalkerModel>(morph);
+    layout->finalize();
+    writer = std::make_unique<sim::CsvWriter>(csv, *layout);
+    JobRun run = opt.seams;
+    run.on_sample = [&](const sim::Sample& s) { writer->write(s); };
+    TrialRow row = runJob(suite, morph, job, run);
+    stamp(row);
+    const std::string stem = "job-" + std::to_string(job.index);
+    writeAtomically(dir / (stem + ".csv"), csv.str());
+    writeAtomically(dir / (stem + ".jsonl"), toJsonLine(row) + "\n");
+    out << "job " << job.index << ": " << row.law << ", " << row.study << ", family " << row.family
+        << ", trial " << row.trial << ", seed " << row.seed << ": "
+        << (row.ok ? "finished" : "ERROR: " + row.error) << "\n";
+    for (const auto& [name, c] : row.checks)
+      out << "  " << name << ": " << (c.pass ? "pass" : "FAIL") << " (margin " << c.margin
+          << (c.gating ? ", gating" : "") << ")" << (c.detail.empty() ? "" : ": " + c.detail)
+          << "\n";
+    out << "Wrote " << (dir / (stem + ".csv")).string() << " (trajectory) and "
+        << (dir / (stem + ".jsonl")).string() << " (row)\n";
+    return row.gating_passed ? 0 : 1;
+  }
+
   std::vector<Job> jobs;
   for (const Job& j : all)
     if (j.index % opt.shards == opt.shard) jobs.push_back(j);
-  for (const Job& j : jobs) findFamily(suite, j.family);  // bad suites fail before running
 
-  const int threads = std::max(1, opt.threads > 0 ? opt.threads
-                                                  : static_cast<int>(std::thread::hardware_concurrency()));
-  std::filesystem::create_directories(opt.out_dir);
-  // Rows are appended to a partial file as they finish, so that nothing is lost if the
-  // run is interrupted; trials.jsonl is written in job order at the end.
-  std::ofstream partial(opt.out_dir + "/trials.partial.jsonl");
-  std::vector<json> rows(jobs.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  requireWritable(dir);
+  const fs::path partial_file = dir / "trials.partial.jsonl";
+  std::vector<std::string> notes;
+  std::vector<TrialRow> done;
+  if (opt.resume) {
+    done = readPartial(partial_file, identity, notes);
+    std::set<long> have;
+    for (const TrialRow& r : done) have.insert(r.job);
+    std::vector<Job> rest;
+    for (const Job& j : jobs)
+      if (!have.count(j.index)) rest.push_back(j);
+    jobs = rest;
+    notes.push_back("resumed: " + std::to_string(done.size()) + " rows from an interrupted run, " +
+                    std::to_string(jobs.size()) + " jobs run now");
+  }
+  // Nothing of an older run may stand beside the new rows.
+  for (const char* stale : {"summary.json", "report.md", "trials.jsonl", "timing.jsonl"}) {
+    std::error_code ec;
+    fs::remove(dir / stale, ec);
+  }
+  // The partial file holds the rows already done (resume) and then the new ones.
+  {
+    std::string text;
+    for (const TrialRow& r : done) text += r.text + "\n";
+    writeAtomically(partial_file, text);
+  }
+  std::ofstream partial(partial_file, std::ios::app);
+
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(
+      std::max<std::size_t>(1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
+  double sim_seconds = 0;
+  for (const Job& j : jobs) sim_seconds += j.config.duration;
+  // The pace measured on this project's 2-core machine, about 0.5 simulated seconds per
+  // wall second per thread across the laws; the estimate is refined from the first jobs.
+  constexpr double kPace = 0.5;
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "walker verify: suite %s, %zu job%s (%.0f simulated s) on %d thread%s; about "
+                "%s at the usual pace\n",
+                suite.name.c_str(), jobs.size(), jobs.size() == 1 ? "" : "s", sim_seconds,
+                threads, threads == 1 ? "" : "s",
+                duration(sim_seconds / kPace / threads).c_str());
+  out << line << std::flush;
+
+  SignalGuard signals;
+  std::vector<TrialRow> rows(jobs.size());
+  std::vector<bool> have(jobs.size(), false);
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::atomic<double> sim_done{0};
+  std::atomic<bool> write_failed{false};
   std::mutex io;
+  long unattributed = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string version = WALKER_VERSION;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      json row = runJob(suite, morph, jobs[i]);
-      row["jobs_total"] = all.size();
-      row["suite"] = suite.name;
-      row["master_seed"] = suite.master_seed;
-      row["version"] = version;
-      std::lock_guard<std::mutex> lock(io);
-      partial << row.dump() << "\n" << std::flush;
-      rows[i] = std::move(row);
-      const std::size_t k = ++done;
-      if (opt.progress) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::fprintf(stderr, "\r[%zu/%zu] %5.0f s  %-5s %-6s %-7s trial %-3d    ", k, jobs.size(),
-                     el, control::toString(jobs[i].law), jobs[i].study.c_str(),
-                     jobs[i].family.c_str(), jobs[i].trial);
-        std::fflush(stderr);
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  StderrCapture capture(opt.verbose, [&](double, const std::string&) {
+    std::lock_guard<std::mutex> lock(io);
+    ++unattributed;  // counted per trial from the integrator's own statistics
+  });
+  const bool tty = ::isatty(2);
+  auto progressLine = [&](bool final) {
+    const std::size_t k = finished;
+    const double el = elapsed();
+    const double pace = sim_done > 0 ? sim_done / el : kPace * threads;
+    const double eta = (sim_seconds - sim_done) / std::max(pace, 1e-9);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s[%zu/%zu] %s elapsed, ETA %s%s", tty ? "\r" : "", k,
+                  jobs.size(), duration(el).c_str(), final ? "0 s" : duration(eta).c_str(),
+                  tty ? "    " : "\n");
+    capture.write(buf);
+  };
+  std::atomic<bool> all_done{false};
+  std::thread progress;
+  if (opt.progress) {
+    progress = std::thread([&] {
+      double last = 0;
+      while (!all_done) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        const double el = elapsed();
+        if (el - last >= (tty ? 1.0 : 10.0)) {
+          progressLine(false);
+          last = el;
+        }
       }
+    });
+  }
+  auto worker = [&] {
+    for (std::size_t i = next++; i < jobs.size() && !g_cancel; i = next++) {
+      JobRun run = opt.seams;
+      run.cancel = &g_cancel;
+      TrialRow row = runJob(suite, morph, jobs[i], run);
+      stamp(row);
+      if (g_cancel && !row.ok && row.error == "interrupted") break;  // not a result
+      std::lock_guard<std::mutex> lock(io);
+      partial << toJsonLine(row) << "\n" << std::flush;
+      if (!partial) {
+        write_failed = true;
+        g_cancel = true;
+        break;
+      }
+      rows[i] = std::move(row);
+      have[i] = true;
+      sim_done = sim_done + jobs[i].config.duration;
+      ++finished;
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (int t = 0; t < threads; ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      notes.push_back("could start only " + std::to_string(t) + " of " + std::to_string(threads) +
+                      " threads (" + e.what() + ")");
+      break;
+    }
+  }
+  if (pool.empty()) worker();  // no thread could start: run the jobs here
   for (auto& t : pool) t.join();
-  if (opt.progress) std::fprintf(stderr, "\n");
+  all_done = true;
+  if (progress.joinable()) progress.join();
+  if (opt.progress) {
+    progressLine(true);
+    if (tty) capture.write("\n");
+  }
   partial.close();
 
-  std::ofstream f(opt.out_dir + "/trials.jsonl");
-  for (const json& r : rows) f << r.dump() << "\n";
-  f.close();
-  std::filesystem::remove(opt.out_dir + "/trials.partial.jsonl");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<TrialRow> result = done;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (have[i]) result.push_back(rows[i]);
+  std::sort(result.begin(), result.end(),
+            [](const TrialRow& a, const TrialRow& b) { return a.job < b.job; });
+  const double wall = elapsed();
+  if (write_failed)
+    throw std::runtime_error("cannot write " + partial_file.string() + " (disk full?): the " +
+                             std::to_string(result.size()) + " rows written before are kept "
+                             "in it; free space and rerun with --resume");
+  const bool interrupted = g_signal != 0;
+  long messages = 0;
+  for (const TrialRow& r : result) messages += r.integrator_messages;
   report::ReportOptions ro;
-  char line[200];
+  ro.notes = notes;
   std::snprintf(line, sizeof line, "Ran %zu trials in %.1f s on %d thread(s) (%.2f trials/s)%s.",
-                jobs.size(), wall, threads, jobs.size() / std::max(wall, 1e-9),
+                result.size() - done.size(), wall, threads,
+                (result.size() - done.size()) / std::max(wall, 1e-9),
                 opt.shards > 1 ? (", shard " + std::to_string(opt.shard) + "/" +
                                   std::to_string(opt.shards)).c_str()
                                : "");
   ro.notes.push_back(line);
-  const report::Json summary = report::writeReport(report::readTrials(opt.out_dir), opt.out_dir, ro);
-  printSummary(summary, out);
-  out << line << "\n" << "Wrote " << opt.out_dir << "/trials.jsonl, summary.json, report.md\n";
+  if (interrupted) {
+    ro.notes.push_back("INTERRUPTED by signal " + std::to_string(g_signal.load()) + ": " +
+                       std::to_string(result.size()) + " of " + std::to_string(jobs.size() + done.size()) +
+                       " jobs done; rerun with --resume to run the rest");
+    ro.interrupted = true;
+  }
+  if (unattributed > 0 && !opt.verbose)
+    ro.notes.push_back("the integrators printed " + std::to_string(unattributed) +
+                       " messages (captured, not shown; --verbose shows them)");
+  // Complete: every row in job order, the timing beside them; the partial file goes.
+  if (!interrupted) {
+    std::string text, timing;
+    for (const TrialRow& r : result) {
+      text += (r.text.empty() ? toJsonLine(r) : r.text) + "\n";
+      if (std::isfinite(r.wall_seconds)) timing += timingLine(r) + "\n";
+    }
+    writeAtomically(dir / "trials.jsonl", text);
+    writeAtomically(dir / "timing.jsonl", timing);
+    std::error_code ec;
+    fs::remove(partial_file, ec);
+  }
+  // Rows as read back (their text is what the report and merge see).
+  std::vector<TrialRow> parsed;
+  for (const TrialRow& r : result) {
+    TrialRow p = parseRow(r.text.empty() ? toJsonLine(r) : r.text, "row of job " + std::to_string(r.job));
+    p.wall_seconds = r.wall_seconds;
+    parsed.push_back(std::move(p));
+  }
+  const report::Json summary = report::writeReport(parsed, dir, ro);
+  if (!opt.junit.empty()) writeAtomically(opt.junit, junitXml(parsed));
+  report::printSummaryTable(summary, out);
+  out << line << "\n";
+  if (messages > 0)
+    out << "CPodes hit its step limit " << messages << " times (" << sim::kInternalStepLimit
+        << " steps without reaching the next output); the trials recovered or are error rows.\n";
+  out << "Wrote " << dir.string() << "/" << (interrupted ? "trials.partial.jsonl" : "trials.jsonl")
+      << ", summary.json, report.md" << (opt.junit.empty() ? "" : ", " + opt.junit) << "\n";
+  if (interrupted) return 130;
   return summary.value("gating_passed", false) ? 0 : 1;
 }
 

@@ -1,23 +1,35 @@
 // The verification runner: plans a suite's jobs, runs them on a thread pool (one System
-// per trial, so one per thread at a time), checks each trial and writes one JSON row per
-// trial.  Results do not depend on the thread count or on sharding: every trial is
-// seeded from the master seed and its index alone, and rows are written in job order.
+// per trial, so one per thread at a time), checks each trial and writes one row per trial
+// (verification/trial_row.hpp).  Results do not depend on the thread count or on sharding:
+// every trial is seeded from the master seed and its index alone, and rows are written in
+// job order.
+//
+// Output directory (OUT):
+//   trials.partial.jsonl  rows as they finish (any order), while the suite runs; kept when
+//                         the run is interrupted or the disk fills, and read by --resume
+//   trials.jsonl          every row, in job order, when the run is complete
+//   timing.jsonl          {"job", "wall_seconds"} per row (timing is kept out of the rows,
+//                         so that equal runs give byte-identical rows)
+//   summary.json, report.md, plots/   (verification/report.hpp)
+// A new run first removes an older run's summary.json, report.md and trials.jsonl, so that
+// nothing stale is left beside new rows.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "model/morphology.hpp"
 #include "verification/suite.hpp"
+#include "verification/trial_row.hpp"
 
 namespace walker::verify {
 
-/// A random initial state drawn from a family (SPEC.md section 5).
+/// A random initial state drawn from a family (docs/theory.md section 5).
 struct InitialState {
   std::vector<double> q;        ///< joint angles, paper order [rad]
   std::vector<double> qdot;     ///< joint rates [rad/s]
@@ -30,27 +42,51 @@ struct InitialState {
 /// Draws the initial state of a trial (the generator is advanced by exactly the draws).
 InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng);
 
-/// Runs one job to its row (never throws for a failing trial: that is an error row).
-nlohmann::json runJob(const Suite& suite, const model::Morphology& morph, const Job& job);
+/// How one job runs beyond the suite: what to do with each sample, when to stop, and the
+/// test seams.
+struct JobRun {
+  /// Called with every output sample (e.g. to write the trial's trajectory).
+  std::function<void(const sim::Sample&)> on_sample;
+  /// Set from another thread to stop the trial (it then ends as an error row).
+  const std::atomic<bool>* cancel = nullptr;
+  /// Seams for tests only (not reachable from the command line): change the host's
+  /// options (e.g. a wrong law through evaluate_override) or the law's description of
+  /// itself (e.g. a wrong claim) before the trial runs.
+  std::function<void(host::HostOptions&)> host_seam;
+  std::function<void(control::LawInfo&)> law_seam;
+};
+
+/// Runs one job to its row (never throws for a failing trial: that is an error row).  The
+/// row's run identity (jobs_total, suite, master seed, version) is filled too.
+TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
+                const JobRun& run = {});
 
 struct VerifyOptions {
   std::string suite = "ci";
+  std::string morphology;                 ///< overrides the suite's (a preset or a file)
   std::vector<control::LawId> laws;       ///< restrict to these (empty: the suite's)
   int trials = -1;                        ///< override every family's trial count
   bool convergence = true;                ///< run the suite's convergence studies
   std::optional<std::uint64_t> seed;      ///< override the master seed
-  int threads = 0;                        ///< 0: the number of cores
+  int threads = 0;                        ///< 0: the number of cores (capped at the jobs)
   int shard = 0, shards = 1;              ///< run jobs k with k mod shards == shard
   std::string out_dir = "verify-out";
-  bool progress = false;                  ///< progress line on stderr
+  std::optional<long> job;                ///< rerun this job alone, with its trajectory
+  bool resume = false;                    ///< run only the jobs missing from a partial run
+  bool progress = true;                   ///< progress on stderr (a line on a terminal)
+  bool verbose = false;                   ///< pass the integrators' messages through
+  std::string junit;                      ///< also write JUnit XML here
+  JobRun seams;                           ///< test seams only (JobRun::host_seam, law_seam)
 };
 
-/// The suite as the options change it (laws, trials, seed).
+/// The suite as the options change it (laws, trials, seed, morphology).
 Suite effectiveSuite(const VerifyOptions& opt);
 
-/// Runs the suite; writes OUT/trials.jsonl (job order), OUT/summary.json, OUT/report.md;
-/// prints the summary table to `out`.  Returns the exit status: 0 when every gating check
-/// passed, 1 otherwise.  Throws std::invalid_argument for bad options.
+/// Runs the suite; writes OUT as described above and prints the summary table to `out`.
+/// Returns the exit status: 0 when every gating check passed, 1 otherwise, 130 when
+/// interrupted (SIGINT or SIGTERM: the rows so far are kept and summarised as partial).
+/// Throws std::invalid_argument for bad options and std::runtime_error when OUT cannot
+/// be written (before any trial runs).
 int runVerify(const VerifyOptions& opt, std::ostream& out);
 
 }  // namespace walker::verify

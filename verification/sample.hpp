@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "controller/ledger.hpp"
+#include "controller/simbody/ledger.hpp"
 
 namespace walker::sim {
 
@@ -22,6 +22,18 @@ struct Sample {
   host::Ledger ledger;
   double kappa = 1;
   double sigma = 0, pss_power = 0, f_v = 0, p_s = 0;
+  double sigma_applied = 0;  ///< σ after the budget: τ_pss = v σ_applied [W]
+  double a_f = 0, a_j = 0, a_c = 0;  ///< the law's injected dissipation rates [W]
+  double U_rate = 0;         ///< (36): ½κ̇ eᵀK_P,nom e - p_s [W]
+  std::vector<double> tau_law;  ///< the law's torque before the actuator limits (held, sampled)
+  // The torque replay (docs/theory.md section 5): the law recomputed here from its
+  // equation on a dense measurement (verification/reference.hpp), at this sample.
+  bool replayed = false;       ///< false where the held torque is not this instant's
+  double replay_error = 0;     ///< max_k |τ_law,k - τ_ref,k| [N m]
+  double replay_applied_error = 0;  ///< max_k |τ_k - limits(τ_ref)_k| [N m]
+  double replay_scale = 1;     ///< magnitude of the reference's terms [N m]
+  double measure_error = 0;    ///< max |host measurement - dense measurement|
+  double measure_scale = 0;    ///< magnitude of the dense measurement's fields
   double spring_energy = 0;  ///< ½eᵀK_P e with the current K_P
   double max_abs_tau_pss = 0;
   bool pss_active = false;

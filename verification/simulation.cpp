@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -81,6 +82,42 @@ Simulation::Simulation(const model::Morphology& morphology, host::HostOptions ho
   host_ = std::make_unique<host::ControllerHost>(*model_, std::move(host_options));
   model_->finalize();
   initial_ = model_->standingState();
+  const int n = model_->jointCount();
+  dense_m_ = control::Measurement(n, model_->footCount());
+  torque_limit_.resize(n);
+  speed_limit_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    torque_limit_[k] = host_->options().torque_scale * model_->joints()[k].torque_limit;
+    speed_limit_[k] = model_->joints()[k].speed_limit;
+  }
+}
+
+// The torque replay: the law recomputed from its equation (verification/reference.hpp),
+// on the dense measurement (ideal tier) or on what the law saw at this sample (realistic
+// tier: the sensed record; its model-based fields are still checked against the dense
+// ones through the exact record), compared with the torque the walker received.
+void Simulation::replay(const SimTK::State& s, Sample& out) const {
+  const host::HostOptions& ho = host_->options();
+  verify::denseMeasurement(*model_, ho.reference.get(), s, dense_m_, dense_);
+  const control::LawInfo& info = control::lawInfo(ho.law.id);
+  const verify::Difference d = verify::measurementDifference(host_->measurement(s), dense_m_, info.inputs);
+  out.measure_error = d.max_abs;
+  out.measure_scale = d.scale;
+  const bool sampled = ho.mode == host::Mode::sampled;
+  out.replayed = !sampled || host_->heldSampleTime(s) == s.getTime();
+  if (!out.replayed) return;
+  const control::Measurement& input = ho.sensing ? host_->sampledMeasurement(s) : dense_m_;
+  const verify::ReferenceCommand ref = verify::referenceCommand(ho.law, input, host_->kappa(s));
+  const Eigen::VectorXd law = host_->lawTorque(s), applied = host_->appliedTorque(s);
+  const Eigen::VectorXd expect =
+      ho.torque_limits ? verify::referenceLimits(ref.tau, dense_m_.qdot, torque_limit_, speed_limit_)
+                       : ref.tau;
+  out.replay_error = (law - ref.tau).cwiseAbs().maxCoeff();
+  out.replay_applied_error = (applied - expect).cwiseAbs().maxCoeff();
+  if (std::isnan(out.replay_error)) out.replay_error = std::numeric_limits<double>::infinity();
+  if (std::isnan(out.replay_applied_error))
+    out.replay_applied_error = std::numeric_limits<double>::infinity();
+  out.replay_scale = ref.scale;
 }
 
 Simulation::~Simulation() = default;
@@ -99,6 +136,7 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   out.q_des = copy(meas.q_des);
   out.qdot_des = copy(meas.qdot_des);
   out.tau = copy(tau);
+  out.tau_law = copy(host_->lawTorque(s));
   out.tau_pss = copy(e.tau_pss);
   out.foot_force.resize(3 * m.footCount());
   for (int i = 0; i < m.footCount(); ++i)
@@ -130,10 +168,16 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   out.pss_active = e.pss_active;
   out.f_v = e.f_v;
   out.p_s = e.p_s;
+  out.sigma_applied = e.sigma_applied;
+  out.a_f = e.a_f;
+  out.a_j = e.a_j;
+  out.a_c = e.a_c;
+  out.U_rate = e.U_rate;
   out.spring_energy = e.spring_energy;
   out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
   out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();
   out.u_norm = s.getU().norm();
+  if (opts_.replay) replay(s, out);
   return out;
 }
 
@@ -144,35 +188,59 @@ RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
   SimTK::State s0 = initial_;
   host_->initialize(s0);
   auto integ = makeIntegrator(model_->system(), opts_);
+  const host::HostOptions& ho = host_->options();
+  const bool sampled = ho.mode == host::Mode::sampled;
+  // Every stepTo ends exactly where asked (no interpolated states), and returns after at
+  // most this many internal steps, so that the budgets below are checked while a long
+  // interval is being integrated, not only after it.
+  integ->setAllowInterpolation(false);
+  integ->setInternalStepLimit(kInternalStepLimit);
   SimTK::TimeStepper ts(model_->system(), *integ);
+  ts.setReportAllSignificantStates(true);  // return at step limits too (the budgets)
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
+  // Output instants.  In sampled mode, when the output interval is a whole number m of
+  // control periods, the k-th output is at (k m) / rate: exactly a sample instant of the
+  // host (its t_j = j / rate), so that the replay sees the torque held from there.
+  const double t0 = s0.getTime();
+  const double m = sampled ? opts_.output_interval * ho.rate_hz : 0;
+  const bool aligned = sampled && t0 == 0 && std::abs(m - std::round(m)) < 1e-9 && m >= 1;
+  auto outputTime = [&](long k) {
+    const double t = aligned ? (k * std::round(m)) / ho.rate_hz : t0 + k * opts_.output_interval;
+    return std::min(t, t0 + opts_.duration);
+  };
+  // Sampled mode: an output instant that is also a sample instant (k / rate exactly, as
+  // the host's event handler computes them) is recorded after the sample taken there (the
+  // event handler would take it only when the next interval starts).
+  auto sampleNow = [&] {
+    const double t = integ->getTime();
+    if (!sampled || host_->heldSampleTime(integ->getState()) == t) return;
+    if (std::round(t * ho.rate_hz) / ho.rate_hz != t) return;  // between samples
+    host_->sample(integ->updAdvancedState());
+    integ->reinitialize(SimTK::Stage::Dynamics, false);
+  };
   try {
     ts.initialize(s0);
     if (on_sample) on_sample(sampleAt(integ->getState()));
-    const double t0 = s0.getTime();
     const long n_out = static_cast<long>(std::ceil(opts_.duration / opts_.output_interval - 1e-9));
-    for (long k = 1; k <= n_out; ++k) {
-      const double target = std::min(t0 + k * opts_.output_interval, t0 + opts_.duration);
+    for (long k = 1; k <= n_out && r.stop_reason.empty(); ++k) {
+      const double target = outputTime(k);
       // The first stepTo after initialize may return at the start of the interval.
       while (integ->getTime() < target) {
-        ts.stepTo(target);
-        if (integ->getNumStepsTaken() > opts_.max_steps) {
+        if (ts.stepTo(target) == SimTK::Integrator::ReachedStepLimit) ++r.step_limit_returns;
+        if (cancel_ && cancel_->load())
+          r.stop_reason = "interrupted";
+        else if (integ->getNumStepsTaken() > opts_.max_steps)
           r.stop_reason = "step budget of " + std::to_string(opts_.max_steps) + " steps exceeded";
-          break;
-        }
-        if (elapsed() > opts_.max_wall_seconds) {
+        else if (elapsed() > opts_.max_wall_seconds)
           r.stop_reason = "wall-time budget of " + std::to_string(opts_.max_wall_seconds) +
                           " s exceeded";
-          break;
-        }
+        else if (!allFinite(integ->getState()))
+          r.stop_reason = "non-finite state at t = " + std::to_string(integ->getTime());
+        if (!r.stop_reason.empty()) break;
       }
-      const SimTK::State& s = integ->getState();
-      if (!allFinite(s)) {
-        r.stop_reason = "non-finite state at t = " + std::to_string(s.getTime());
-        break;
-      }
-      if (on_sample) on_sample(sampleAt(s));
       if (!r.stop_reason.empty()) break;
+      sampleNow();
+      if (on_sample) on_sample(sampleAt(integ->getState()));
     }
     r.finished = r.stop_reason.empty();
   } catch (const std::exception& e) {
@@ -195,9 +263,10 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
        << ",trunk_x,trunk_y,trunk_z,trunk_roll,trunk_pitch,trunk_yaw"
        << ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
        << ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
-       << ",actuator_work,contact_work,energy_residual"
-       << ",W_rel,W_rot,D_j,Pi,A_f,A_j,A_c,U,U_plus,Pi_eps,Pi_budget,Pi_hold,Pi_flight"
-       << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact\n";
+       << ",actuator_work,contact_work,energy_residual";
+  // The rest of the ledger, by the table's names (W_act and W_c are the two above).
+  for (std::size_t i = 2; i < host::kLedgerSize; ++i) out_ << ',' << host::kLedgerTerms[i].name;
+  out_ << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact\n";
 }
 
 void CsvWriter::write(const Sample& s) {
@@ -211,10 +280,9 @@ void CsvWriter::write(const Sample& s) {
   const host::Ledger& l = s.ledger;
   out_ << ',' << s.kinetic_energy << ',' << s.potential_gravity << ',' << s.potential_contact
        << ',' << s.dissipated_contact << ',' << l.W_act << ',' << l.W_c << ','
-       << s.physicsEnergy() - e0_ << ',' << l.W_rel << ',' << l.W_rot << ',' << l.D_j << ','
-       << l.Pi << ',' << l.A_f << ',' << l.A_j << ',' << l.A_c << ',' << l.U << ','
-       << l.U_plus << ',' << l.Pi_eps << ',' << l.Pi_budget << ',' << l.Pi_hold << ','
-       << l.Pi_flight << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
+       << s.physicsEnergy() - e0_;
+  for (std::size_t i = 2; i < host::kLedgerSize; ++i) out_ << ',' << l.*host::kLedgerTerms[i].member;
+  out_ << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
        << (s.pss_active ? 1 : 0) << ',' << s.f_v << ',' << s.p_s << ',' << s.spring_energy
        << ',' << s.feet_in_contact << '\n';
 }

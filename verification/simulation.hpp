@@ -3,6 +3,7 @@
 // contact forces and the energy ledger.  One Simulation per thread.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <iosfwd>
 #include <limits>
@@ -11,8 +12,9 @@
 #include <vector>
 
 #include "controller/simbody/host.hpp"
-#include "verification/sample.hpp"
 #include "model/walker_model.hpp"
+#include "verification/reference.hpp"
+#include "verification/sample.hpp"
 
 namespace walker::sim {
 
@@ -29,6 +31,9 @@ struct SimOptions {
   double fixed_step = 2.5e-4;     ///< step of the fixed-step integrator [s]
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   long max_steps = std::numeric_limits<long>::max();
+  /// Recompute the law's torque at every output sample from its equation on a dense
+  /// measurement (the torque replay of docs/theory.md section 5).
+  bool replay = true;
 };
 
 struct RunResult {
@@ -37,8 +42,16 @@ struct RunResult {
   double t_end = 0;
   double wall_seconds = 0;
   long steps = 0;
+  /// stepTo calls that ended at the integrator's internal step limit (kInternalStepLimit
+  /// steps without reaching the next output or sample instant).  CPodes prints one
+  /// "mxstep steps taken before reaching tout" message for each.
+  long step_limit_returns = 0;
   double realTimeFactor() const { return wall_seconds > 0 ? t_end / wall_seconds : 0; }
 };
+
+/// Internal steps after which stepTo returns, so that the budgets are checked during a
+/// long interval too.
+constexpr int kInternalStepLimit = 500;
 
 class Simulation {
  public:
@@ -58,14 +71,24 @@ class Simulation {
   /// states or exceeded budgets: those end the run with a stop reason.
   RunResult run(const std::function<void(const Sample&)>& on_sample);
 
+  /// Set from another thread to stop a run (it ends with stop reason "interrupted").
+  void setCancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
+
   /// The sample at a State (realized to Acceleration inside).
   Sample sampleAt(const SimTK::State& s) const;
 
  private:
+  void replay(const SimTK::State& s, Sample& out) const;
+
   std::unique_ptr<model::WalkerModel> model_;
   std::unique_ptr<host::ControllerHost> host_;
   SimOptions opts_;
   SimTK::State initial_;
+  // The replay's scratch (one Simulation per thread).
+  const std::atomic<bool>* cancel_ = nullptr;
+  mutable verify::DenseScratch dense_;
+  mutable control::Measurement dense_m_;
+  Eigen::VectorXd torque_limit_, speed_limit_;
 };
 
 /// Writes samples as CSV (columns documented in README.md).

@@ -13,7 +13,8 @@
 //    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"torque_scale": 0.5}, ...],
 //    "families": [{"name": "stance", "trials": 8, "joint_range": rad, "tilt_deg": deg,
 //                  "base_speed": m/s, "base_rate": rad/s, "joint_rate": rad/s,
-//                  "lift": [min, max] m}, ...],
+//                  "lift": [min, max] m, optional "duration": s (the run's when absent),
+//                  optional "laws": [...] (every law of the suite when absent)}, ...],
 //    "tracking": {"amplitude": rad, "frequency": [min, max] Hz},
 //    "gas": {"e_tol": rad, "u_tol": 1},
 //    "expect": {"literal": ["eq.."], "gas": ["eq.."]},
@@ -22,6 +23,8 @@
 //                    "rates": [...], "rate_pss": "paper", "rate_integrator": "rk-merson",
 //                    "rate_accuracy": a}}
 #include "verification/suite.hpp"
+
+#include <algorithm>
 
 #include <cmath>
 #include <fstream>
@@ -194,6 +197,8 @@ void readFamilies(ObjectReader& root, Suite& s) {
     positive(r, "base_rate", f.base_rate, true);
     positive(r, "joint_rate", f.joint_rate, true);
     range(r, "lift", f.lift_min, f.lift_max);
+    if (r.has("duration")) positive(r, "duration", f.duration);
+    if (r.has("laws")) f.laws = lawList(r, "laws");
     s.families.push_back(f);
   }
 }
@@ -298,8 +303,13 @@ std::vector<Job> planJobs(const Suite& suite) {
   configs.insert(configs.end(), suite.sweep.begin(), suite.sweep.end());
   for (const RunConfig& cfg : configs)
     for (control::LawId law : suite.laws)
-      for (const Family& f : suite.families)
-        for (int k = 0; k < f.trials; ++k) add("main", law, cfg, f.name, k);
+      for (const Family& f : suite.families) {
+        if (!f.laws.empty() && std::find(f.laws.begin(), f.laws.end(), law) == f.laws.end())
+          continue;
+        RunConfig fc = cfg;
+        if (f.duration > 0) fc.duration = f.duration;
+        for (int k = 0; k < f.trials; ++k) add("main", law, fc, f.name, k);
+      }
   const Convergence& c = suite.convergence;
   for (control::LawId law : c.laws) {
     for (double eps : c.eps)

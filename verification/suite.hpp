@@ -43,6 +43,8 @@ struct Family {
   double base_rate = 0.3;     ///< base angular velocity components within ± [rad/s]
   double joint_rate = 1.0;    ///< joint rates within ± [rad/s]
   double lift_min = 0, lift_max = 0;  ///< lowest foot this high above touching [m]
+  double duration = 0;        ///< trial length [s]; 0: the run configuration's
+  std::vector<control::LawId> laws;  ///< the laws it runs; empty: every law of the suite
 };
 
 /// How one configuration runs (the main trials, or one point of a convergence study).

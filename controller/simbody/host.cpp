@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace walker::host {
@@ -23,6 +24,8 @@ Mode parseMode(const std::string& s) {
 
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // Everything computed from a State at Velocity stage, cached lazily in the State.
 struct HostCache {
   HostCache() = default;
@@ -40,16 +43,30 @@ struct HostCache {
   SimTK::Vector gen, Ms;
 };
 
-enum LedgerSlot { kW_act, kW_c, kW_rel, kW_rot, kD_j, kPi, kA_f, kA_j, kA_c, kU, kU_plus,
-                  kPi_eps, kPi_budget, kPi_hold, kPi_flight, kKappa, kSlots };
-static_assert(kKappa == Ledger::kSize, "ledger layout");
+// The z slots: the ledger's terms in kLedgerTerms order, then κ (law 36's state).
+constexpr int kKappa = static_cast<int>(kLedgerSize);
+constexpr int kSlots = kKappa + 1;
+
+/// Whether the PSS is active, decided from q̇ and ε alone (the form's own rule), not from
+/// what the law reports: the paper form when some |q̇_i| > ε, min-norm when |q̇| > ε,
+/// regularized when |q̇| >= ε.
+bool pssActive(const control::PssParams& p, const Eigen::VectorXd& qdot) {
+  switch (p.form) {
+    case control::PssForm::paper: return qdot.cwiseAbs().maxCoeff() > p.eps;
+    case control::PssForm::min_norm: return qdot.squaredNorm() > p.eps * p.eps;
+    case control::PssForm::regularized: return qdot.squaredNorm() >= p.eps * p.eps;
+  }
+  return false;
+}
 
 }  // namespace
 
 class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
  public:
   Impl(const model::WalkerModel& model, HostOptions opts, SimTK::SubsystemIndex sub)
-      : model_(model), opts_(std::move(opts)), sub_(sub) {}
+      : model_(model), opts_(std::move(opts)), sub_(sub),
+        inputs_(opts_.measure_everything ? control::Inputs{true, true, true}
+                                         : control::lawInfo(opts_.law.id).inputs) {}
 
   const HostOptions& options() const { return opts_; }
 
@@ -60,6 +77,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     // changing it invalidates Dynamics only.
     held_ = s.allocateDiscreteVariable(sub_, Stage::Dynamics,
                                        new SimTK::Value<Eigen::VectorXd>(Eigen::VectorXd::Zero(n)));
+    held_t_ = s.allocateDiscreteVariable(
+        sub_, Stage::Report,
+        new SimTK::Value<double>(std::numeric_limits<double>::quiet_NaN()));
     const int nf = model_.footCount();
     sensor_ = s.allocateDiscreteVariable(
         sub_, Stage::Dynamics, new SimTK::Value<control::SensorState>(control::SensorState(n)));
@@ -79,12 +99,20 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       mobility_forces[joints[k].u] += appliedTorque(s, c, k);
   }
 
-  // τ_applied,k: the law's torque (continuous) or the held one (sampled), clamped to
-  // the joint's torque limit when limits are on.
+  // The law's torque before the limits: the law's now (continuous) or the held one.
+  double lawTorque(const State& s, const HostCache& c, int k) const {
+    return opts_.mode == Mode::continuous ? c.eval.tau[k] : held(s)[k];
+  }
+  const Eigen::VectorXd& held(const State& s) const {
+    return SimTK::Value<Eigen::VectorXd>::downcast(s.getDiscreteVariable(sub_, held_)).get();
+  }
+  double heldTime(const State& s) const {
+    return SimTK::Value<double>::downcast(s.getDiscreteVariable(sub_, held_t_)).get();
+  }
+
+  // τ_applied,k: lawTorque clamped to the joint's torque limit when limits are on.
   double appliedTorque(const State& s, const HostCache& c, int k) const {
-    double tau = opts_.mode == Mode::continuous
-                     ? c.eval.tau[k]
-                     : SimTK::Value<Eigen::VectorXd>::downcast(s.getDiscreteVariable(sub_, held_)).get()[k];
+    double tau = lawTorque(s, c, k);
     if (opts_.torque_limits) {
       const model::JointInfo& j = model_.joints()[k];
       const double lim = opts_.torque_scale * j.torque_limit;
@@ -119,23 +147,48 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const HostCache& c = ensureCache(s);
     const control::Evaluation& e = c.eval;
     const Powers p = powers(s, c);
+    Ledger rate;
+    rate.W_act = p.P_act;
+    rate.W_c = p.P_c;
+    rate.W_rel = p.P_rel;
+    rate.W_rot = p.P_rot;
+    rate.D_j = e.D_rate;
+    rate.Pi = p.P_pi;
+    rate.Pi_eps = p.P_pi_eps;
+    rate.Pi_budget = p.P_pi_budget;
+    rate.Pi_hold = p.P_pi_hold;
+    rate.Pi_flight = c.m.foot_in_contact.sum() == 0 ? p.P_pi : 0.0;
+    rate.A_f = e.a_f;
+    rate.A_j = e.a_j;
+    rate.A_c = e.a_c;
+    rate.U = e.U_rate;
+    rate.U_plus = std::max(0.0, e.U_rate);
+    // Each cause's part where the host finds that cause absent (zero for a right law).
+    const control::PssParams& pss = opts_.law.pss;
+    const bool has_pss = control::lawInfo(opts_.law.id).has_pss;
+    if (has_pss && pssActive(pss, c.m.qdot)) rate.Pi_eps_active = p.P_pi_eps;
+    const double vmax = e.v.cwiseAbs().maxCoeff();
+    const double S = pss.budget > 0 && vmax > 0 ? pss.budget / vmax
+                                                : std::numeric_limits<double>::infinity();
+    if (has_pss && std::abs(e.sigma) <= S) rate.Pi_budget_unclamped = p.P_pi_budget;
+    if (opts_.law.id == control::LawId::eq36 && e.U_rate > 0 && kappaCouldPay(s, c))
+      rate.U_plus_unexcused = e.U_rate;
     SimTK::Vector& zdot = s.updZDot(sub_);
-    zdot[z0_ + kW_act] = p.P_act;
-    zdot[z0_ + kW_c] = p.P_c;
-    zdot[z0_ + kW_rel] = p.P_rel;
-    zdot[z0_ + kW_rot] = p.P_rot;
-    zdot[z0_ + kD_j] = e.D_rate;
-    zdot[z0_ + kPi] = p.P_pi;
-    zdot[z0_ + kA_f] = e.a_f;
-    zdot[z0_ + kA_j] = e.a_j;
-    zdot[z0_ + kA_c] = e.a_c;
-    zdot[z0_ + kU] = e.U_rate;
-    zdot[z0_ + kU_plus] = std::max(0.0, e.U_rate);
-    zdot[z0_ + kPi_eps] = p.P_pi_eps;
-    zdot[z0_ + kPi_budget] = p.P_pi_budget;
-    zdot[z0_ + kPi_hold] = p.P_pi_hold;
-    zdot[z0_ + kPi_flight] = c.m.foot_in_contact.sum() == 0 ? p.P_pi : 0.0;
+    for (std::size_t i = 0; i < kLedgerSize; ++i) zdot[z0_ + int(i)] = rate.*kLedgerTerms[i].member;
     zdot[z0_ + kKappa] = e.kappa_dot;
+  }
+
+  // Law (36): could a falling κ have paid for the withheld dissipation p_s < 0 here?  Yes
+  // while κ is inside (κ_min, 1], eᵀK_P,nom e > 0 and the paying rate 2 p_s/(eᵀK_P,nom e)
+  // is within the fall-rate bound.  Decided from the State and the parameters, not from
+  // the κ̇ the law reports.
+  bool kappaCouldPay(const State& s, const HostCache& c) const {
+    const control::Law36Params& k = opts_.law.law36;
+    const double kappa = s.getZ(sub_)[z0_ + kKappa];
+    if (!(kappa > k.kappa_min && kappa <= 1.0)) return false;
+    const double E = (c.m.q_des - c.m.q).cwiseAbs2().dot(opts_.law.gains.K_P);
+    if (!(E > 0)) return false;
+    return 2.0 * c.eval.p_s / E >= -k.kappa_rate_max;
   }
 
   const HostCache& ensureCache(const State& s) const {
@@ -186,16 +239,22 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       for (int k = 0; k < n; ++k) m.q_des[k] = model_.posture()[k], m.qdot_des[k] = 0;
     m.mass = model_.totalMass();
     m.g = model::kGravity;
-    const Vec3 p_c = matter.calcSystemMassCenterLocationInGround(s);
-    const Vec3 v_c = matter.calcSystemMassCenterVelocityInGround(s);
+    Vec3 p_c, v_c;
+    massCentre(s, p_c, v_c);
     m.v_c = Eigen::Vector3d(v_c[0], v_c[1], v_c[2]);
     const int b0 = model_.baseU();
     for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
 
-    // G = g M s_z: gravity acts like a uniform upward acceleration g.
-    matter.multiplyByM(s, model_.s_z(), Ms);
-    for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * Ms[b0 + i];
-    for (int k = 0; k < n; ++k) m.G_j[k] = m.g * Ms[joints[k].u];
+    // G = g M s_z: gravity acts like a uniform upward acceleration g.  Only for laws that
+    // read it; the others see NaN.
+    if (inputs_.G) {
+      matter.multiplyByM(s, model_.s_z(), Ms);
+      for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * Ms[b0 + i];
+      for (int k = 0; k < n; ++k) m.G_j[k] = m.g * Ms[joints[k].u];
+    } else {
+      m.G_b.setConstant(kNaN);
+      m.G_j.setConstant(kNaN);
+    }
 
     // Contacts: per foot point p_i, material velocity v_i, force F_i on the robot.
     const SimTK::CompliantContactSubsystem& contact = model_.contact();
@@ -250,10 +309,34 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     contactTerms(s, p_c, m, F_bodies, gen);
   }
 
+  // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's
+  // calcSystemMassCenterLocation/VelocityInGround, without their per-call set-up).
+  void massCentre(const State& s, Vec3& p_c, Vec3& v_c) const {
+    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+    p_c = v_c = Vec3(0);
+    for (const model::WalkerModel::BodyMass& bm : model_.bodyMasses()) {
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(bm.body);
+      const SimTK::Transform& X = b.getBodyTransform(s);
+      const SimTK::SpatialVec& V = b.getBodyVelocity(s);
+      const Vec3 r = X.R() * bm.com_B;
+      p_c += bm.mass * (X.p() + r);
+      v_c += bm.mass * (V[1] + V[0] % r);
+    }
+    p_c /= model_.totalMass();
+    v_c /= model_.totalMass();
+  }
+
   // h = Σ J_iᵀ F_i and J_cᵀ f_g = -Σ J_ciᵀ F_i from the per-foot forces and points of
-  // `m` (the exact ones, or a GAF estimate's), with two Jacobian-transpose products.
+  // `m` (the exact ones, or a GAF estimate's), each with one Jacobian-transpose product,
+  // for the laws that read them (NaN for the others).
   void contactTerms(const State& s, const Vec3& p_c, control::Measurement& m,
                     SimTK::Vector_<SpatialVec>& F_bodies, SimTK::Vector& gen) const {
+    if (!inputs_.h) {
+      m.h_b.setConstant(kNaN);
+      m.h_j.setConstant(kNaN);
+    }
+    if (!inputs_.JcT_fg) m.JcT_fg.setConstant(kNaN);
+    if (!inputs_.h && !inputs_.JcT_fg) return;
     const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
     const auto& joints = model_.joints();
     const auto& feet = model_.feet();
@@ -268,9 +351,12 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       F_bodies[feet[i].body] += SpatialVec((p_i - b.getBodyOriginLocation(s)) % F, F);
       F_sum += m.foot_force.col(i);
     }
-    matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
-    for (int i = 0; i < 6; ++i) m.h_b[i] = gen[b0 + i];
-    for (int k = 0; k < n; ++k) m.h_j[k] = gen[joints[k].u];
+    if (inputs_.h) {
+      matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
+      for (int i = 0; i < 6; ++i) m.h_b[i] = gen[b0 + i];
+      for (int k = 0; k < n; ++k) m.h_j[k] = gen[joints[k].u];
+    }
+    if (!inputs_.JcT_fg) return;
     // J_cᵀ f_g = -Σ (J_i - J_com)ᵀ F_i, joint columns: subtract ΣF spread over the
     // bodies' mass centres in proportion to their mass (J_comᵀ ΣF), then apply Jᵀ.
     const Vec3 Fs(F_sum.x(), F_sum.y(), F_sum.z());
@@ -284,7 +370,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     for (int k = 0; k < n; ++k) m.JcT_fg[k] = -gen[joints[k].u];
   }
 
+  // Evaluates the law and holds its torque; once per sample instant (a second call at
+  // the same time, from the event handler after a driver already sampled, does nothing).
   void sample(State& s) const {
+    if (heldTime(s) == s.getTime()) return;
     ensureCache(s);
     // The cache entry is this State's own: its scratch (sensed record, Jacobian buffers)
     // is written through updCacheEntry, which leaves the entry realized.
@@ -294,9 +383,11 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       control::SensorState st =
           SimTK::Value<control::SensorState>::downcast(s.getDiscreteVariable(sub_, sensor_));
       control::sense(opts_.sensors, 1.0 / opts_.rate_hz, c.m, st, c.sensed);
-      if (opts_.sensors.gaf != control::GafSource::exact)
-        contactTerms(s, model_.matter().calcSystemMassCenterLocationInGround(s), c.sensed,
-                     c.F_bodies, c.gen);
+      if (opts_.sensors.gaf != control::GafSource::exact) {
+        Vec3 p_c, v_c;
+        massCentre(s, p_c, v_c);
+        contactTerms(s, p_c, c.sensed, c.F_bodies, c.gen);
+      }
       control::LawState ls;
       ls.kappa = s.getZ(sub_)[z0_ + kKappa];
       evaluateLaw(c.sensed, ls, c.sensed_eval);
@@ -307,7 +398,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       tau = c.eval.tau;  // copied before the discrete variables' update invalidates the cache
       SimTK::Value<control::Measurement>::updDowncast(s.updDiscreteVariable(sub_, seen_)) = c.m;
     }
+    if (opts_.hold_override) opts_.hold_override(tau);
     SimTK::Value<Eigen::VectorXd>::updDowncast(s.updDiscreteVariable(sub_, held_)) = tau;
+    SimTK::Value<double>::updDowncast(s.updDiscreteVariable(sub_, held_t_)) = s.getTime();
   }
 
   void evaluateLaw(const control::Measurement& m, const control::LawState& ls,
@@ -328,6 +421,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     SimTK::Vector& z = s.updZ(sub_);
     for (int i = 0; i < kSlots; ++i) z[z0_ + i] = 0;
     z[z0_ + kKappa] = 1.0;
+    SimTK::Value<double>::updDowncast(s.updDiscreteVariable(sub_, held_t_)) =
+        std::numeric_limits<double>::quiet_NaN();
     model_.system().realize(s, Stage::Velocity);
     if (opts_.mode == Mode::sampled) sample(s);
   }
@@ -335,21 +430,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   Ledger ledger(const State& s) const {
     const SimTK::Vector& z = s.getZ(sub_);
     Ledger l;
-    l.W_act = z[z0_ + kW_act];
-    l.W_c = z[z0_ + kW_c];
-    l.W_rel = z[z0_ + kW_rel];
-    l.W_rot = z[z0_ + kW_rot];
-    l.D_j = z[z0_ + kD_j];
-    l.Pi = z[z0_ + kPi];
-    l.A_f = z[z0_ + kA_f];
-    l.A_j = z[z0_ + kA_j];
-    l.A_c = z[z0_ + kA_c];
-    l.U = z[z0_ + kU];
-    l.U_plus = z[z0_ + kU_plus];
-    l.Pi_eps = z[z0_ + kPi_eps];
-    l.Pi_budget = z[z0_ + kPi_budget];
-    l.Pi_hold = z[z0_ + kPi_hold];
-    l.Pi_flight = z[z0_ + kPi_flight];
+    for (std::size_t i = 0; i < kLedgerSize; ++i) l.*kLedgerTerms[i].member = z[z0_ + int(i)];
     return l;
   }
   double kappa(const State& s) const { return s.getZ(sub_)[z0_ + kKappa]; }
@@ -358,23 +439,33 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   const model::WalkerModel& model_;
   HostOptions opts_;
   SimTK::SubsystemIndex sub_;
+  control::Inputs inputs_;  ///< what the law reads: the host measures no more
   // State indices, written once in realizeTopology.
   mutable SimTK::ZIndex z0_;
-  mutable SimTK::DiscreteVariableIndex held_, sensor_, seen_;
+  mutable SimTK::DiscreteVariableIndex held_, held_t_, sensor_, seen_;
   mutable SimTK::CacheEntryIndex cache_;
 };
 
 namespace {
 
-// Sampled mode: the law is evaluated at t_k = k / rate and its torque held.
-class SampleHandler : public SimTK::PeriodicEventHandler {
+// Sampled mode: the law is evaluated at t_k = k / rate and its torque held.  The sample
+// instants are computed as k / rate (not by adding intervals), so that a driver that
+// steps to k / rate lands on them exactly (verification/simulation.cpp does).
+class SampleHandler : public SimTK::ScheduledEventHandler {
  public:
-  SampleHandler(const ControllerHost::Impl* impl, double interval)
-      : SimTK::PeriodicEventHandler(interval), impl_(impl) {}
+  SampleHandler(const ControllerHost::Impl* impl, double rate) : impl_(impl), rate_(rate) {}
+  SimTK::Real getNextEventTime(const State& s, bool include_current) const override {
+    const double t = s.getTime();
+    double k = std::floor(t * rate_);
+    while (k > 0 && k / rate_ > t) k -= 1;
+    while ((k + 1) / rate_ <= t) k += 1;
+    return include_current && k / rate_ == t ? t : (k + 1) / rate_;
+  }
   void handleEvent(State& s, SimTK::Real, bool&) const override { impl_->sample(s); }
 
  private:
   const ControllerHost::Impl* impl_;
+  double rate_;
 };
 
 }  // namespace
@@ -410,10 +501,10 @@ ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
     throw std::invalid_argument("rate " + std::to_string(options.rate_hz) +
                                 " Hz: expected a finite control rate > 0");
   const bool sampled = options.mode == Mode::sampled;
-  const double interval = 1.0 / options.rate_hz;
+  const double rate = options.rate_hz;
   impl_ = new Impl(model, std::move(options), model.forces().getMySubsystemIndex());
   SimTK::Force::Custom(model.forces(), impl_);  // the force subsystem owns impl_
-  if (sampled) model.system().addEventHandler(new SampleHandler(impl_, interval));
+  if (sampled) model.system().addEventHandler(new SampleHandler(impl_, rate));
 }
 
 ControllerHost::~ControllerHost() = default;
@@ -432,6 +523,16 @@ Eigen::VectorXd ControllerHost::appliedTorque(const State& s) const {
   const auto& c = impl_->ensureCache(s);
   for (int k = 0; k < model_.jointCount(); ++k) tau[k] = impl_->appliedTorque(s, c, k);
   return tau;
+}
+Eigen::VectorXd ControllerHost::lawTorque(const State& s) const {
+  Eigen::VectorXd tau(model_.jointCount());
+  const auto& c = impl_->ensureCache(s);
+  for (int k = 0; k < model_.jointCount(); ++k) tau[k] = impl_->lawTorque(s, c, k);
+  return tau;
+}
+double ControllerHost::heldSampleTime(const State& s) const {
+  return options().mode == Mode::sampled ? impl_->heldTime(s)
+                                         : std::numeric_limits<double>::quiet_NaN();
 }
 Powers ControllerHost::powers(const State& s) const {
   return impl_->powers(s, impl_->ensureCache(s));

@@ -32,10 +32,10 @@
 #include <string>
 
 #include "controller/laws.hpp"
-#include "controller/ledger.hpp"
 #include "controller/measurement.hpp"
-#include "controller/sensors.hpp"
 #include "controller/reference.hpp"
+#include "controller/sensors.hpp"
+#include "controller/simbody/ledger.hpp"
 #include "model/walker_model.hpp"
 
 namespace walker::host {
@@ -58,12 +58,18 @@ struct HostOptions {
   /// their filter state in the Simbody State.
   bool sensing = false;
   control::SensorParams sensors;
-  /// A seam for tests only (not reachable from the command line): evaluates a variant
-  /// of the law instead of control::evaluate, e.g. a deliberately wrong one, to show
-  /// that the checks catch it.
+  /// Measure every field, not only those the law reads (control::Inputs): for tests and
+  /// benchmarks that compare the whole measurement.
+  bool measure_everything = false;
+  /// Seams for tests only (not reachable from the command line), to show that the
+  /// checks catch a wrong controller:
+  ///  - evaluate_override evaluates a variant of the law instead of control::evaluate;
+  ///  - hold_override changes the torque about to be held at a sample (sampled mode),
+  ///    e.g. a host that never writes it.
   std::function<void(const control::LawParams&, const control::Measurement&,
                      const control::LawState&, control::Evaluation&)>
       evaluate_override;
+  std::function<void(Eigen::VectorXd& tau)> hold_override;
 };
 
 class ControllerHost {
@@ -88,7 +94,13 @@ class ControllerHost {
   /// (realized to Velocity at least; computed lazily and cached in the State).
   const control::Measurement& measurement(const SimTK::State& s) const;
   const control::Evaluation& evaluation(const SimTK::State& s) const;
+  /// The torque the joints receive: the law's (continuous) or the held one (sampled),
+  /// after the actuator limits when they are on.
   Eigen::VectorXd appliedTorque(const SimTK::State& s) const;
+  /// Before the actuator limits: the law's torque now (continuous) or the held one.
+  Eigen::VectorXd lawTorque(const SimTK::State& s) const;
+  /// Sampled mode: the time of the sample whose torque is held (NaN in continuous mode).
+  double heldSampleTime(const SimTK::State& s) const;
   Powers powers(const SimTK::State& s) const;
   Ledger ledger(const SimTK::State& s) const;
   double kappa(const SimTK::State& s) const;
@@ -100,7 +112,11 @@ class ControllerHost {
   /// What the law saw at the last sample (realistic tier: sensed; else exact).
   const control::Measurement& sampledMeasurement(const SimTK::State& s) const;
 
-  /// Sampled mode: evaluates the law now and stores the torque to hold.
+  /// Sampled mode: evaluates the law now and stores the torque to hold; does nothing if
+  /// the held torque is already this instant's.  The host's event handler calls it at
+  /// every t_k = k / rate; a driver that steps to t_k itself may call it first (then
+  /// reinitialize its integrator at Stage::Dynamics), e.g. to record the state after the
+  /// sample.
   void sample(SimTK::State& s) const;
 
   class Impl;

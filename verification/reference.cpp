@@ -1,0 +1,264 @@
+#include "verification/reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace walker::verify {
+
+using SimTK::MobilizedBodyIndex;
+using SimTK::State;
+using SimTK::Vec3;
+
+void denseMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+                      const State& s, control::Measurement& m, DenseScratch& w) {
+  const SimTK::SimbodyMatterSubsystem& matter = wm.matter();
+  const auto& joints = wm.joints();
+  const int n = wm.jointCount();
+  const int nu = wm.nu();
+  const SimTK::Vector& u = s.getU();
+  m.t = s.getTime();
+  for (int k = 0; k < n; ++k) {
+    m.q[k] = s.getQ()[joints[k].q];
+    m.qdot[k] = u[joints[k].u];
+  }
+  if (reference)
+    reference->evaluate(m.t, m.q_des, m.qdot_des);
+  else
+    for (int k = 0; k < n; ++k) m.q_des[k] = wm.posture()[k], m.qdot_des[k] = 0;
+  m.mass = matter.calcSystemMass(s);
+  m.g = model::kGravity;
+  const int b0 = wm.baseU();
+  for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
+
+  // G = g M s_z with the dense mass matrix.
+  matter.calcM(s, w.M);
+  w.Msz = w.M * wm.s_z();
+  for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * w.Msz[b0 + i];
+  for (int k = 0; k < n; ++k) m.G_j[k] = m.g * w.Msz[joints[k].u];
+
+  // The CoM Jacobian: the mass-weighted station Jacobians of the bodies' mass centres.
+  const int nb = matter.getNumBodies();
+  if (static_cast<int>(w.com_bodies.size()) != nb - 1) {
+    w.com_bodies.clear();
+    for (MobilizedBodyIndex b(1); b < nb; ++b) w.com_bodies.push_back(b);
+    w.com_stations.resize(nb - 1);
+  }
+  for (int k = 0; k < nb - 1; ++k)
+    w.com_stations[k] = matter.getMobilizedBody(w.com_bodies[k]).getBodyMassCenterStation(s);
+  matter.calcStationJacobian(s, w.com_bodies, w.com_stations, w.Jcom);  // 3(nb-1) x nu
+  SimTK::Matrix Jc(3, nu);
+  Jc = 0;
+  Vec3 p_c(0);
+  for (int k = 0; k < nb - 1; ++k) {
+    const SimTK::MobilizedBody& b = matter.getMobilizedBody(w.com_bodies[k]);
+    const double wk = b.getBodyMass(s) / m.mass;
+    Jc += wk * w.Jcom(3 * k, 0, 3, nu);
+    p_c += wk * b.findStationLocationInGround(s, w.com_stations[k]);
+  }
+  const SimTK::Vector vc = Jc * u;
+  m.v_c = Eigen::Vector3d(vc[0], vc[1], vc[2]);
+
+  // Contact forces and points from the contact subsystem; a foot out of contact gets
+  // zero force at its sphere's lowest point.
+  const SimTK::CompliantContactSubsystem& contact = wm.contact();
+  const SimTK::ContactTrackerSubsystem& tracker = wm.tracker();
+  const auto& feet = wm.feet();
+  const int nf = wm.footCount();
+  m.foot_force.setZero();
+  m.foot_in_contact.setZero();
+  std::vector<Vec3> p(nf);
+  for (int i = 0; i < nf; ++i)
+    p[i] = matter.getMobilizedBody(feet[i].body).findStationLocationInGround(s, feet[i].centre_B) -
+           Vec3(0, 0, feet[i].radius);
+  for (int k = 0; k < contact.getNumContactForces(s); ++k) {
+    const SimTK::ContactForce& cf = contact.getContactForce(s, k);
+    const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
+    MobilizedBodyIndex b1 = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+    MobilizedBodyIndex b2 = tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
+    // The force is reported as acting on surface 2; the robot's foot is whichever
+    // surface is not Ground.
+    const bool foot_is_2 = b1 == SimTK::GroundIndex;
+    const MobilizedBodyIndex body = foot_is_2 ? b2 : b1;
+    for (int i = 0; i < nf; ++i) {
+      if (feet[i].body != body) continue;
+      const Vec3 F = (foot_is_2 ? 1.0 : -1.0) * cf.getForceOnSurface2()[1];
+      m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
+      m.foot_in_contact[i] = 1;
+      p[i] = cf.getContactPoint();
+    }
+  }
+
+  // h, J_cᵀf_g and the foot velocities with one dense station Jacobian per foot.
+  w.h.resize(nu);
+  w.h = 0;
+  SimTK::Vector JcT(nu, 0.0);
+  Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nf; ++i) {
+    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    matter.calcStationJacobian(s, feet[i].body, b.findStationAtGroundPoint(s, p[i]), w.J);
+    SimTK::Vector F(3);
+    for (int a = 0; a < 3; ++a) F[a] = m.foot_force(a, i);
+    w.h += ~w.J * F;
+    JcT -= ~(w.J - Jc) * F;
+    w.v = w.J * u;
+    const Vec3 r = p[i] - p_c;
+    m.foot_p_rel.col(i) = Eigen::Vector3d(r[0], r[1], r[2]);
+    m.foot_v_rel.col(i) = Eigen::Vector3d(w.v[0] - vc[0], w.v[1] - vc[1], w.v[2] - vc[2]);
+    F_sum += m.foot_force.col(i);
+  }
+  m.f_g = -F_sum;
+  for (int i = 0; i < 6; ++i) m.h_b[i] = w.h[b0 + i];
+  for (int k = 0; k < n; ++k) {
+    m.h_j[k] = w.h[joints[k].u];
+    m.JcT_fg[k] = JcT[joints[k].u];
+  }
+}
+
+Difference measurementDifference(const control::Measurement& a, const control::Measurement& ref,
+                                 const control::Inputs& inputs) {
+  Difference d;
+  auto fold = [&d](const auto& x, const auto& y) {
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+      const double diff = std::abs(x.data()[i] - y.data()[i]);
+      d.max_abs = std::isnan(diff) ? std::numeric_limits<double>::infinity()
+                                   : std::max(d.max_abs, diff);
+      d.scale = std::max(d.scale, std::abs(y.data()[i]));
+    }
+  };
+  fold(a.q, ref.q);
+  fold(a.qdot, ref.qdot);
+  fold(a.q_des, ref.q_des);
+  fold(a.qdot_des, ref.qdot_des);
+  fold(a.v_c, ref.v_c);
+  fold(a.u_b, ref.u_b);
+  fold(a.f_g, ref.f_g);
+  fold(a.foot_force, ref.foot_force);
+  fold(a.foot_p_rel, ref.foot_p_rel);
+  fold(a.foot_v_rel, ref.foot_v_rel);
+  if (inputs.G) fold(a.G_b, ref.G_b), fold(a.G_j, ref.G_j);
+  if (inputs.h) fold(a.h_b, ref.h_b), fold(a.h_j, ref.h_j);
+  if (inputs.JcT_fg) fold(a.JcT_fg, ref.JcT_fg);
+  return d;
+}
+
+namespace {
+
+/// The PSS vector v of docs/theory.md section 3, written from its definition.
+void pssVector(const control::PssParams& p, const Eigen::VectorXd& qd, Eigen::VectorXd& v,
+               bool& active) {
+  const int n = static_cast<int>(qd.size());
+  v.setZero(n);
+  double n2 = 0;
+  for (int i = 0; i < n; ++i) n2 += qd[i] * qd[i];
+  switch (p.form) {
+    case control::PssForm::paper: {  // (2): v_i = 1/(r q̇_i) on A = {|q̇_i| > ε}
+      int r = 0;
+      for (int i = 0; i < n; ++i) r += std::abs(qd[i]) > p.eps;
+      for (int i = 0; i < n; ++i)
+        if (std::abs(qd[i]) > p.eps) v[i] = 1.0 / (r * qd[i]);
+      active = r > 0;
+      return;
+    }
+    case control::PssForm::min_norm:  // v = q̇/|q̇|² above ε
+      active = n2 > p.eps * p.eps;
+      if (active) v = qd / n2;
+      return;
+    case control::PssForm::regularized:  // v = q̇/max(|q̇|², ε²)
+      active = n2 >= p.eps * p.eps;
+      if (n2 > 0 || p.eps > 0) v = qd / std::max(n2, p.eps * p.eps);
+      return;
+  }
+}
+
+}  // namespace
+
+ReferenceCommand referenceCommand(const control::LawParams& p, const control::Measurement& m,
+                                  double kappa_state) {
+  using control::LawId;
+  const int n = m.jointCount();
+  const control::Gains& g = p.gains;
+  const bool is36 = p.id == LawId::eq36;
+  const double kappa = is36 ? std::clamp(kappa_state, p.law36.kappa_min, 1.0) : 1.0;
+  ReferenceCommand r;
+  const Eigen::VectorXd e = m.q_des - m.q;
+  const Eigen::VectorXd KP = kappa * g.K_P;
+
+  // The scalar terms of σ (docs/theory.md section 4).
+  double ubG = 0, ubh = 0, a_f = 0;
+  for (int i = 0; i < 6; ++i) a_f += g.K_F[i] * m.u_b[i] * m.u_b[i];
+  double a_c = 0, vcfg = 0;
+  for (int i = 0; i < 3; ++i) a_c += g.K_c[i] * m.v_c[i] * m.v_c[i], vcfg += m.v_c[i] * m.f_g[i];
+  double a_j = 0, track = 0;
+  for (int k = 0; k < n; ++k) a_j += g.K_j[k] * e[k] * e[k], track += m.qdot_des[k] * KP[k] * e[k];
+  const double mgz = m.mass * m.g * m.v_c[2];
+
+  bool with_G = false, minus_h = false, with_J = false, pss = true;
+  double sigma = 0;
+  switch (p.id) {
+    case LawId::pd: with_G = true, pss = false; break;
+    case LawId::eq2: with_G = true; break;
+    case LawId::eq8: case LawId::eq10: with_G = minus_h = true; break;
+    case LawId::eq12: with_G = true; break;
+    case LawId::eq15: with_G = minus_h = true; break;
+    case LawId::eq22: case LawId::eq25: break;
+    case LawId::eq27: case LawId::eq36: with_J = true; break;
+  }
+  if (with_G) for (int i = 0; i < 6; ++i) ubG += m.u_b[i] * m.G_b[i];
+  if (minus_h) for (int i = 0; i < 6; ++i) ubh += m.u_b[i] * m.h_b[i];
+  switch (p.id) {
+    case LawId::pd: break;
+    case LawId::eq2: sigma = ubG; break;                                   // (2)
+    case LawId::eq8: sigma = ubG - ubh; break;                             // (8)
+    case LawId::eq10: sigma = ubG - ubh - a_f - a_j; break;                // (10)
+    case LawId::eq12: sigma = ubG - track; break;                          // (12)
+    case LawId::eq15: sigma = ubG - ubh - track - a_f - a_j; break;        // (15)
+    case LawId::eq22: sigma = mgz; break;                                  // (22)
+    case LawId::eq25: sigma = vcfg + mgz; break;                           // (25)
+    case LawId::eq27: sigma = vcfg + mgz - track - a_c; break;             // (27)
+    case LawId::eq36: sigma = vcfg + mgz - track - a_c - a_j; break;       // (36): f_v
+  }
+
+  r.tau_rest.resize(n);
+  double rest_scale = 0;
+  for (int k = 0; k < n; ++k) {
+    const double G = with_G ? m.G_j[k] : 0, h = minus_h ? m.h_j[k] : 0,
+                 J = with_J ? m.JcT_fg[k] : 0;
+    r.tau_rest[k] = KP[k] * e[k] - g.K_D[k] * m.qdot[k] + G - h + J;
+    rest_scale = std::max(rest_scale, std::abs(KP[k] * e[k]) + std::abs(g.K_D[k] * m.qdot[k]) +
+                                          std::abs(G) + std::abs(h) + std::abs(J));
+  }
+  r.v.setZero(n);
+  if (pss) pssVector(p.pss, m.qdot, r.v, r.active);
+  const double vmax = r.v.cwiseAbs().maxCoeff();
+  double S = std::numeric_limits<double>::infinity();
+  if (p.pss.budget > 0 && vmax > 0) S = p.pss.budget / vmax;
+  if (is36)  // (36) on real actuators: the headroom each actuator has left bounds it too
+    for (Eigen::Index k = 0; k < p.law36.torque_limits.size(); ++k)
+      if (r.v[k] != 0)
+        S = std::min(S, std::max(0.0, p.law36.torque_limits[k] - std::abs(r.tau_rest[k])) /
+                            std::abs(r.v[k]));
+  r.sigma_applied = pss ? std::clamp(sigma, -S, S) : 0.0;
+  r.sigma = is36 ? r.sigma_applied : (pss ? sigma : 0.0);
+  r.tau_pss = r.sigma_applied * r.v;
+  r.tau = r.tau_rest + r.tau_pss;
+  const double sigma_scale = std::abs(ubG) + std::abs(ubh) + std::abs(track) + std::abs(vcfg) +
+                             std::abs(mgz) + a_f + a_j + a_c;
+  r.scale = std::max(1.0, rest_scale + vmax * sigma_scale);
+  return r;
+}
+
+Eigen::VectorXd referenceLimits(const Eigen::VectorXd& tau, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& torque_limit,
+                                const Eigen::VectorXd& speed_limit) {
+  Eigen::VectorXd out = tau;
+  for (Eigen::Index k = 0; k < tau.size(); ++k) {
+    out[k] = std::min(torque_limit[k], std::max(-torque_limit[k], tau[k]));
+    if (out[k] * qdot[k] > 0)
+      out[k] *= std::max(0.0, 1.0 - std::abs(qdot[k]) / speed_limit[k]);
+  }
+  return out;
+}
+
+}  // namespace walker::verify

@@ -1,0 +1,65 @@
+// The verification's own reference for what a law should have commanded: the measurement
+// the dense way (calcM, dense station Jacobians) and every law of the paper written from
+// its equation (docs/theory.md section 4), independent of the host's O(n) operators and
+// of controller/laws.cpp and controller/pss.cpp.  The torque replay check (checks.hpp)
+// compares it with the torque the walker actually received.  Slow on purpose: it runs at
+// output samples, never in the control loop.
+#pragma once
+
+#include <Simbody.h>
+
+#include <Eigen/Core>
+
+#include "controller/laws.hpp"
+#include "controller/measurement.hpp"
+#include "controller/reference.hpp"
+#include "model/walker_model.hpp"
+
+namespace walker::verify {
+
+/// Scratch of the dense measurement (sized on first use).
+struct DenseScratch {
+  SimTK::Matrix M, J, Jcom;
+  SimTK::Vector Msz, h, v;
+  SimTK::Array_<SimTK::MobilizedBodyIndex> com_bodies;
+  SimTK::Array_<SimTK::Vec3> com_stations;
+};
+
+/// The measurement of docs/theory.md section 2 the dense way: the mass matrix (calcM) for
+/// G = g M s_z, one station Jacobian per foot for h = Σ J_iᵀF_i and v_i = J_i u, and a CoM
+/// Jacobian from the bodies' mass-centre station Jacobians for J_cᵀf_g = -Σ (J_i - J_com)ᵀF_i
+/// and v_c.  Every field is filled, whatever the law reads.  q_d and q̇_d come from
+/// `reference` (the posture when null).  The State must be realized to Velocity.
+void denseMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+                      const SimTK::State& s, control::Measurement& m, DenseScratch& scratch);
+
+/// Largest absolute difference of `a` from the dense `ref` over the fields a law with
+/// `inputs` reads (G, h, J_cᵀf_g as declared; always q, q̇, q_d, q̇_d, v_c, u_b, f_g and
+/// the per-foot data), and the largest magnitude among them (the scale of a tolerance).
+struct Difference {
+  double max_abs = 0;
+  double scale = 0;
+};
+Difference measurementDifference(const control::Measurement& a, const control::Measurement& ref,
+                                 const control::Inputs& inputs);
+
+/// A law's command written from its equation: τ = K_P e - K_D q̇ + terms + v σ_applied.
+struct ReferenceCommand {
+  Eigen::VectorXd tau, tau_rest, tau_pss, v;
+  double sigma = 0;          ///< the law's request (for (36): f_v - p_s)
+  double sigma_applied = 0;  ///< after the budget
+  bool active = false;       ///< the PSS form's activity rule
+  double scale = 1;          ///< magnitude of the terms, for a relative tolerance [N m]
+};
+
+/// `kappa` is (36)'s stiffness state (read clamped to [κ_min, 1]; ignored by the others).
+ReferenceCommand referenceCommand(const control::LawParams& p, const control::Measurement& m,
+                                  double kappa);
+
+/// The actuators: |τ| ≤ limit, and torque in the direction of motion falling linearly to
+/// zero at the speed limit.
+Eigen::VectorXd referenceLimits(const Eigen::VectorXd& tau, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& torque_limit,
+                                const Eigen::VectorXd& speed_limit);
+
+}  // namespace walker::verify

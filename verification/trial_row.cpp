@@ -1,0 +1,468 @@
+#include "verification/trial_row.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+namespace walker::verify {
+
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kMaxLine = 1 << 20;  ///< a row is a few kB; refuse anything absurd
+constexpr int kMaxDepth = 16;              ///< rows nest 3 levels deep
+
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json number(const std::optional<double>& v) { return v ? number(*v) : Json(nullptr); }
+
+Json checkJson(const CheckResult& c) {
+  Json j{{"pass", c.pass}, {"margin", c.margin},       {"worst", number(c.worst)},
+         {"tol", number(c.tol)}, {"t_worst", number(c.t_worst)}, {"gating", c.gating}};
+  // JSON has no infinity: a check that constrained nothing has margin +inf, written as a
+  // large finite number so that "pass iff margin >= 0" still reads off the row.
+  j["margin"] = std::isnan(c.margin) ? Json(nullptr)
+                : std::isinf(c.margin) ? Json(c.margin > 0 ? 1e300 : -1e300)
+                                       : Json(c.margin);
+  if (!c.detail.empty()) j["detail"] = c.detail;
+  return j;
+}
+
+Json gasJson(const GasResult& g) {
+  return Json{{"converged", g.converged},         {"time", number(g.time)},
+              {"at_rest", g.at_rest},             {"final_ke", number(g.final_ke)},
+              {"final_vdot", number(g.final_vdot)}, {"e_inf_end", number(g.e_inf_end)},
+              {"decay_rate", number(g.decay_rate)}, {"limit_cycle", g.limit_cycle},
+              {"cycle_amplitude", number(g.cycle_amplitude)},
+              {"cycle_frequency", number(g.cycle_frequency)},
+              {"W_rot_rate", number(g.W_rot_rate)}, {"cause", g.cause}};
+}
+
+Json vec(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(number(x));
+  return a;
+}
+
+/// Short text of a JSON value for error messages.
+std::string shortDump(const Json& v) {
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+/// Reads keys of one JSON object; every error names the row ("FILE:LINE"), the key path
+/// and what was expected.
+class Fields {
+ public:
+  Fields(const Json& obj, std::string where, std::string path = "")
+      : obj_(obj), where_(std::move(where)), path_(std::move(path)) {}
+
+  bool present(const char* key) const { return obj_.contains(key); }
+  const Json& at(const char* key) const {
+    if (!present(key)) throw RowError(where_ + ": missing key \"" + name(key) + "\"");
+    return obj_.at(key);
+  }
+  std::string str(const char* key) const {
+    const Json& v = at(key);
+    if (!v.is_string()) fail(key, "a string", v);
+    return v.get<std::string>();
+  }
+  /// A number; JSON null (how NaN and infinities are written) reads as NaN.
+  double num(const char* key) const {
+    const Json& v = at(key);
+    if (v.is_null()) return kNaN;
+    if (!v.is_number()) fail(key, "a number", v);
+    return v.get<double>();
+  }
+  std::optional<double> optNum(const char* key) const {
+    if (!present(key) || at(key).is_null()) return std::nullopt;
+    return num(key);
+  }
+  long integer(const char* key, long lo, long hi) const {
+    const Json& v = at(key);
+    if (!v.is_number_integer()) fail(key, "an integer", v);
+    const long x = v.get<long>();
+    if (x < lo || x > hi)
+      fail(key, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi), v);
+    return x;
+  }
+  /// A 64-bit unsigned integer written as a decimal string.
+  std::uint64_t seed(const char* key) const {
+    const Json& v = at(key);
+    if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      if (!s.empty() && s.size() <= 20 && std::all_of(s.begin(), s.end(), ::isdigit)) {
+        try {
+          return std::stoull(s);
+        } catch (const std::exception&) {
+        }
+      }
+    }
+    fail(key, "a decimal string of a 64-bit unsigned integer", v);
+  }
+  bool boolean(const char* key) const {
+    const Json& v = at(key);
+    if (!v.is_boolean()) fail(key, "true or false", v);
+    return v.get<bool>();
+  }
+  Fields object(const char* key) const {
+    const Json& v = at(key);
+    if (!v.is_object()) fail(key, "an object", v);
+    return Fields(v, where_, name(key));
+  }
+  std::vector<double> numbers(const char* key, std::size_t max_size) const {
+    const Json& v = at(key);
+    if (!v.is_array() || v.size() > max_size)
+      fail(key, "an array of at most " + std::to_string(max_size) + " numbers", v);
+    std::vector<double> out;
+    for (const Json& x : v) {
+      if (!x.is_null() && !x.is_number()) fail(key, "an array of numbers", v);
+      out.push_back(x.is_null() ? kNaN : x.get<double>());
+    }
+    return out;
+  }
+  /// One of `allowed`, else an error listing them.
+  std::string oneOf(const char* key, const std::vector<std::string>& allowed) const {
+    std::string v = str(key);
+    if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+    fail(key, "one of " + list, Json(v));
+  }
+  const Json& json() const { return obj_; }
+  const std::string& where() const { return where_; }
+  std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected,
+                         const Json& found) const {
+    throw RowError(where_ + ": key \"" + name(key) + "\": expected " + expected + ", found " +
+                   found.type_name() + " " + shortDump(found));
+  }
+
+ private:
+  const Json& obj_;
+  std::string where_;
+  std::string path_;
+};
+
+/// The names a value read from a row may take: they reach file names, plot scripts and
+/// report tables, so nothing else is accepted.
+std::vector<std::string> lawNames() {
+  std::vector<std::string> v;
+  for (control::LawId id : control::allLaws()) v.emplace_back(control::toString(id));
+  return v;
+}
+
+/// A name of letters, digits, '-', '_' and '.', 1 to 64 characters.
+std::string safeName(const Fields& in, const char* key) {
+  const std::string v = in.str(key);
+  const bool ok = !v.empty() && v.size() <= 64 &&
+                  std::all_of(v.begin(), v.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
+                           c == '.';
+                  });
+  if (!ok) in.fail(key, "a name of letters, digits, '-', '_' or '.' (1-64 characters)", Json(v));
+  return v;
+}
+
+CheckResult readCheck(const Fields& c) {
+  CheckResult k;
+  k.ran = true;
+  k.pass = c.boolean("pass");
+  k.margin = c.num("margin");
+  k.gating = c.boolean("gating");
+  k.worst = c.num("worst");
+  k.tol = c.num("tol");
+  k.t_worst = c.num("t_worst");
+  if (c.present("detail")) k.detail = c.str("detail");
+  // The runner's contract: pass iff margin >= 0.  A row that breaks it is a runner bug.
+  if (!std::isnan(k.margin) && (k.margin >= 0) != k.pass)
+    throw RowError(c.where() + ": key \"" + c.name("pass") + "\" is " +
+                   (k.pass ? "true" : "false") + " but margin is " + shortDump(Json(k.margin)) +
+                   " (pass iff margin >= 0)");
+  return k;
+}
+
+GasResult readGas(const Fields& g) {
+  GasResult r;
+  r.ran = true;
+  r.converged = g.boolean("converged");
+  r.time = g.num("time");
+  r.at_rest = g.boolean("at_rest");
+  r.final_ke = g.num("final_ke");
+  r.final_vdot = g.num("final_vdot");
+  r.e_inf_end = g.num("e_inf_end");
+  r.decay_rate = g.num("decay_rate");
+  r.limit_cycle = g.boolean("limit_cycle");
+  r.cycle_amplitude = g.num("cycle_amplitude");
+  r.cycle_frequency = g.num("cycle_frequency");
+  r.W_rot_rate = g.num("W_rot_rate");
+  r.cause = g.str("cause");
+  return r;
+}
+
+void readIdentity(const Fields& in, TrialRow& r) {
+  r.jobs_total = in.integer("jobs_total", 1, 10'000'000);
+  r.job = in.integer("job", 0, r.jobs_total - 1);
+  r.suite = safeName(in, "suite");
+  r.master_seed = in.seed("master_seed");
+  r.version = in.str("version");
+  if (r.version.size() > 200) in.fail("version", "at most 200 characters", Json(r.version));
+  r.study = in.oneOf("study", {"main", "eps", "rate"});
+  r.law = in.oneOf("law", lawNames());
+  r.mode = in.oneOf("mode", {"continuous", "sampled"});
+  r.pss = in.oneOf("pss", {"paper", "min-norm", "regularized"});
+  r.eps = in.num("eps");
+  r.rate_hz = in.optNum("rate_hz");
+  if (r.study == "rate" && !r.rate_hz)
+    throw RowError(in.where() + ": a \"rate\" study row needs a rate_hz (found none)");
+  r.integrator = in.oneOf("integrator", {"cpodes", "rk-merson", "rk3", "semi-explicit-euler2"});
+  r.accuracy = in.num("accuracy");
+  r.tier = in.oneOf("tier", {"ideal", "realistic"});
+  r.gaf = in.oneOf("gaf", {"exact", "pads", "encoder"});
+  r.torque_scale = in.num("torque_scale");
+  r.family = safeName(in, "family");
+  r.trial = in.integer("trial", 0, 10'000'000);
+  r.seed = in.seed("seed");
+  const Fields ini = in.object("initial");
+  r.initial.q = ini.numbers("q", 10'000);
+  r.initial.u = ini.numbers("u", 10'000);
+  const std::vector<double> rpy = ini.numbers("base_rpy", 3);
+  if (rpy.size() != 3) ini.fail("base_rpy", "3 numbers", ini.at("base_rpy"));
+  std::copy(rpy.begin(), rpy.end(), r.initial.base_rpy);
+  r.initial.lift = ini.num("lift");
+}
+
+void readOutcome(const Fields& in, TrialRow& r) {
+  r.ok = in.oneOf("status", {"ok", "error"}) == "ok";
+  r.t_end = in.num("t_end");
+  r.steps = in.integer("steps", 0, std::numeric_limits<long>::max());
+  r.integrator_messages = in.integer("integrator_messages", 0, std::numeric_limits<long>::max());
+  r.gating_passed = in.boolean("gating_passed");
+  if (!r.ok) r.error = in.str("error");
+  if (!in.present("checks")) return;  // an error before the first sample: nothing to read
+  const Fields checks = in.object("checks");
+  for (const auto& [name, value] : checks.json().items()) {
+    if (!value.is_object()) checks.fail(name, "an object", value);
+    r.checks[name] = readCheck(Fields(value, in.where(), checks.name(name)));
+  }
+  if (in.present("gas")) r.gas = readGas(in.object("gas"));
+  r.literal_deficit = in.num("literal_deficit");
+  r.blew_up = in.boolean("blew_up");
+  r.peak_energy = in.num("peak_energy");
+  r.peak_tau_pss = in.num("peak_tau_pss");
+  const Fields e = in.object("explain");
+  Explain& x = r.explain;
+  x.Pi = e.num("Pi");
+  x.Pi_flight = e.num("Pi_flight");
+  x.Pi_budget = e.num("Pi_budget");
+  x.Pi_eps = e.num("Pi_eps");
+  x.Pi_hold = e.num("Pi_hold");
+  x.W_rot = e.num("W_rot");
+  x.U_plus = e.num("U_plus");
+  x.flight = e.boolean("flight");
+  x.fell = e.boolean("fell");
+  const Fields f = in.object("final");
+  r.final.e_inf = f.num("e_inf");
+  r.final.u_norm = f.num("u_norm");
+  r.final.V0 = f.num("V0");
+  r.final.VT = f.num("VT");
+  r.final.V_ratio = f.num("V_ratio");
+  r.final.convergence_time = f.optNum("convergence_time");
+  r.final.trunk_height = f.num("trunk_height");
+  const Fields l = in.object("ledger");
+  for (const host::LedgerTerm& t : host::kLedgerTerms) r.ledger.*t.member = l.num(t.name);
+}
+
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+const char* kChecksumKey = ",\"checksum\":\"";
+
+}  // namespace
+
+std::string checksum(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+const CheckResult* TrialRow::findCheck(const std::string& name) const {
+  const auto it = checks.find(name);
+  return it == checks.end() ? nullptr : &it->second;
+}
+
+const CheckResult* TrialRow::literalCheck() const {
+  if (const auto* c = findCheck("passivity_literal")) return c;
+  return findCheck("lyapunov_literal");
+}
+
+const CheckResult* TrialRow::accountedCheck() const {
+  if (const auto* c = findCheck("passivity_accounted")) return c;
+  return findCheck("lyapunov_accounted");
+}
+
+std::string toJsonLine(const TrialRow& r) {
+  Json j{{"job", r.job},
+         {"jobs_total", r.jobs_total},
+         {"suite", r.suite},
+         {"master_seed", std::to_string(r.master_seed)},
+         {"version", r.version},
+         {"study", r.study},
+         {"law", r.law},
+         {"mode", r.mode},
+         {"pss", r.pss},
+         {"eps", number(r.eps)},
+         {"rate_hz", number(r.rate_hz)},
+         {"integrator", r.integrator},
+         {"accuracy", number(r.accuracy)},
+         {"tier", r.tier},
+         {"gaf", r.gaf},
+         {"torque_scale", number(r.torque_scale)},
+         {"family", r.family},
+         {"trial", r.trial},
+         {"seed", std::to_string(r.seed)}};
+  j["initial"] = Json{{"q", vec(r.initial.q)},
+                      {"u", vec(r.initial.u)},
+                      {"base_rpy", vec({r.initial.base_rpy[0], r.initial.base_rpy[1],
+                                        r.initial.base_rpy[2]})},
+                      {"lift", number(r.initial.lift)}};
+  j["status"] = r.ok ? "ok" : "error";
+  if (!r.ok) j["error"] = r.error;
+  j["t_end"] = number(r.t_end);
+  j["steps"] = r.steps;
+  j["integrator_messages"] = r.integrator_messages;
+  j["gating_passed"] = r.gating_passed;
+  if (!r.checks.empty()) {
+    Json checks = Json::object();
+    // Report order: kChecks, then gas, then anything else by name.
+    for (const CheckInfo& c : kChecks)
+      if (const CheckResult* k = r.findCheck(c.name)) checks[c.name] = checkJson(*k);
+    for (const auto& [name, k] : r.checks)
+      if (!checks.contains(name)) checks[name] = checkJson(k);
+    j["checks"] = checks;
+    if (r.gas.ran) j["gas"] = gasJson(r.gas);
+    j["literal_deficit"] = number(r.literal_deficit);
+    j["blew_up"] = r.blew_up;
+    j["peak_energy"] = number(r.peak_energy);
+    j["peak_tau_pss"] = number(r.peak_tau_pss);
+    const Explain& x = r.explain;
+    j["explain"] = Json{{"Pi", number(x.Pi)},           {"Pi_flight", number(x.Pi_flight)},
+                        {"Pi_budget", number(x.Pi_budget)}, {"Pi_eps", number(x.Pi_eps)},
+                        {"Pi_hold", number(x.Pi_hold)},   {"W_rot", number(x.W_rot)},
+                        {"U_plus", number(x.U_plus)},     {"flight", x.flight},
+                        {"fell", x.fell}};
+    const FinalState& f = r.final;
+    j["final"] = Json{{"e_inf", number(f.e_inf)},
+                      {"u_norm", number(f.u_norm)},
+                      {"V0", number(f.V0)},
+                      {"VT", number(f.VT)},
+                      {"V_ratio", number(f.V_ratio)},
+                      {"convergence_time", number(f.convergence_time)},
+                      {"trunk_height", number(f.trunk_height)}};
+    Json l = Json::object();
+    for (const host::LedgerTerm& t : host::kLedgerTerms) l[t.name] = number(r.ledger.*t.member);
+    j["ledger"] = l;
+  }
+  std::string text = j.dump();
+  text.pop_back();  // the closing brace: the checksum covers everything before it
+  const std::string sum = checksum(text + "}");
+  return text + kChecksumKey + sum + "\"}";
+}
+
+TrialRow parseRow(const std::string& line, const std::string& where) {
+  TrialRow r;
+  r.where = where;
+  r.text = trimmed(line);
+  if (r.text.size() > kMaxLine)
+    throw RowError(where + ": a line of " + std::to_string(r.text.size()) +
+                   " bytes: a trial row is at most " + std::to_string(kMaxLine));
+  // The checksum first: it covers the text exactly as written.
+  const auto at = r.text.rfind(kChecksumKey);
+  const std::size_t key_len = std::char_traits<char>::length(kChecksumKey);
+  if (at == std::string::npos || r.text.size() != at + key_len + 16 + 2 ||
+      r.text.compare(r.text.size() - 2, 2, "\"}") != 0)
+    throw RowError(where + ": no \"checksum\" as the row's last key (not a row of this "
+                           "version, or cut short)");
+  const std::string written = r.text.substr(at + key_len, 16);
+  const std::string actual = checksum(r.text.substr(0, at) + "}");
+  if (written != actual)
+    throw RowError(where + ": checksum " + written + " does not match the row's content (" +
+                   actual + "): the row was edited or corrupted");
+  Json raw;
+  try {
+    raw = Json::parse(r.text, [](int depth, Json::parse_event_t, Json&) {
+      if (depth > kMaxDepth) throw RowError("nested deeper than " + std::to_string(kMaxDepth));
+      return true;
+    });
+  } catch (const Json::parse_error& e) {
+    throw RowError(where + ": malformed JSON: " + e.what());
+  } catch (const RowError& e) {
+    throw RowError(where + ": " + e.what());
+  }
+  if (!raw.is_object())
+    throw RowError(where + ": expected a JSON object, found " + std::string(raw.type_name()));
+  const Fields in(raw, where);
+  readIdentity(in, r);
+  readOutcome(in, r);
+  return r;
+}
+
+std::vector<TrialRow> readTrials(const fs::path& dir) {
+  const fs::path file = dir / "trials.jsonl";
+  std::ifstream in(file);
+  if (!in)
+    throw RowError(dir.string() + ": no readable trials.jsonl (is this a run directory?)");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::vector<TrialRow> rows;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (trimmed(lines[i]).empty()) continue;
+    const std::string where = file.string() + ":" + std::to_string(i + 1);
+    try {
+      rows.push_back(parseRow(lines[i], where));
+    } catch (const RowError& e) {
+      const bool last = i + 1 == lines.size();
+      throw RowError(std::string(e.what()) +
+                        (last ? " (the last line: was the run interrupted while writing?)" : ""));
+    }
+  }
+  // Timing lives beside the rows (rows of equal runs are byte-identical): read it if there.
+  std::ifstream timing(dir / "timing.jsonl");
+  std::map<long, double> wall;
+  for (std::string line; std::getline(timing, line);) {
+    long job = -1;
+    double w = kNaN;
+    if (std::sscanf(line.c_str(), "{\"job\":%ld,\"wall_seconds\":%lf}", &job, &w) == 2) wall[job] = w;
+  }
+  for (TrialRow& r : rows)
+    if (wall.count(r.job)) r.wall_seconds = wall[r.job];
+  return rows;
+}
+
+std::vector<TrialRow> readTrials(const std::vector<fs::path>& dirs) {
+  std::vector<TrialRow> rows;
+  for (const auto& dir : dirs) {
+    auto part = readTrials(dir);
+    rows.insert(rows.end(), std::make_move_iterator(part.begin()),
+                std::make_move_iterator(part.end()));
+  }
+  return rows;
+}
+
+}  // namespace walker::verify

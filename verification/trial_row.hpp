@@ -1,0 +1,139 @@
+// One trial of a verification suite, as a typed record, and its JSON form: one line of
+// DIR/trials.jsonl.  This file is the only place that writes or reads that form; the
+// runner builds rows, merge and the report read them.
+//
+// The JSON form: an object per line with the keys of TrialRow below (nested objects for
+// initial, checks, gas, explain, final, ledger).  64-bit seeds are written as decimal
+// strings (most JSON readers keep only 53 bits of a number).  NaN and infinities are
+// written as null and read back as NaN.  The last key, "checksum", is the FNV-1a 64-bit
+// hash (16 hex digits) of the line's text before it; a row whose checksum does not match
+// its content was edited or corrupted and is refused.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "controller/simbody/ledger.hpp"
+#include "verification/checks.hpp"
+
+namespace walker::verify {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Bad input: a malformed row (the message starts "FILE:LINE:"), rows of different runs,
+/// a duplicate or missing job (the message names the job and the files).
+class RowError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Ledger terms at the end of a trial that explain a literal claim's failure [J].
+struct Explain {
+  double Pi = kNaN;         ///< Π, power asked for but not delivered, integrated
+  double Pi_flight = kNaN;  ///< part of Π accumulated while no foot touched the ground
+  double Pi_budget = kNaN;  ///< part of Π due to the PSS budget clamp
+  double Pi_eps = kNaN;     ///< part of Π due to the ε regularisation or dead band
+  double Pi_hold = kNaN;    ///< part of Π due to the zero-order hold and the limits
+  double W_rot = kNaN;      ///< base-rotation residual
+  double U_plus = kNaN;     ///< (36)'s energy that stiffness modulation could not pay for
+  bool flight = false;      ///< airborne at some output sample after touching the ground
+  bool fell = false;        ///< trunk below 60 % of its start height, or tilted over 20°
+  /// Π not due to flight or the budget: the ε regularisation / dead band / sampling.
+  double piRest() const { return Pi - Pi_flight - Pi_budget; }
+};
+
+/// The state at the end of a trial.
+struct FinalState {
+  double e_inf = kNaN;                     ///< |e|∞ at the end [rad]
+  double u_norm = kNaN;                    ///< |u| at the end
+  double V0 = kNaN, VT = kNaN;             ///< storage at 0 and at the end [J]
+  double V_ratio = kNaN;                   ///< VT/V0
+  std::optional<double> convergence_time;  ///< [s]
+  double trunk_height = kNaN;              ///< [m]
+};
+
+/// The trial's random start (docs/theory.md section 5, families).
+struct InitialRecord {
+  std::vector<double> q;    ///< joint angles [rad]
+  std::vector<double> u;    ///< [ω; v] of the base, then the joint rates
+  double base_rpy[3] = {0, 0, 0};
+  double lift = 0;          ///< lowest foot above touching [m]
+};
+
+struct TrialRow {
+  // Identity: which job of which run, and its configuration.
+  long job = 0, jobs_total = 0;
+  std::string suite;
+  std::uint64_t master_seed = 0;
+  std::string version;            ///< git describe of the code that ran
+  std::string study = "main";     ///< "main", "eps" or "rate"
+  std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
+  double eps = kNaN;              ///< PSS ε [rad/s]
+  std::optional<double> rate_hz;  ///< control rate [Hz]; none in continuous mode
+  std::string integrator;
+  double accuracy = kNaN;
+  std::string tier = "ideal";     ///< "ideal" or "realistic"
+  std::string gaf = "exact";      ///< the GAF source the law saw
+  double torque_scale = 1;        ///< multiplies the actuators' torque limits
+  std::string family;             ///< "stance", "drop", ...
+  long trial = 0;
+  std::uint64_t seed = 0;         ///< the trial's seed, SplitMix64(master, k)
+  InitialRecord initial;
+
+  // Outcome.
+  bool ok = false;                ///< the run finished (status "ok")
+  std::string error;              ///< why not, when !ok
+  double t_end = kNaN;            ///< [s]
+  long steps = 0;
+  /// Timing: not part of the row's JSON form (rows of equal runs are byte-identical);
+  /// the runner writes it to DIR/timing.jsonl, which the report reads when present.
+  double wall_seconds = kNaN;
+  long integrator_messages = 0;   ///< messages the integrator printed during the trial
+  std::map<std::string, CheckResult> checks;  ///< by name (checks.hpp kChecks, and "gas")
+  GasResult gas;                  ///< the stability analysis (gas.ran for Lyapunov laws)
+  double literal_deficit = kNaN;  ///< [J], >= 0
+  bool blew_up = false;           ///< an energy term exceeded 10 m g h
+  double peak_energy = kNaN;      ///< the largest energy term [J]
+  Explain explain;
+  FinalState final;
+  host::Ledger ledger;            ///< at the end
+  double peak_tau_pss = kNaN;     ///< [N m]
+  bool gating_passed = false;
+
+  // Where a row that was read came from (not part of the JSON form).
+  std::string where;  ///< "FILE:LINE"
+  std::string text;   ///< the line as read (merge writes it back verbatim)
+
+  /// The check called `name`, or nullptr.
+  const CheckResult* findCheck(const std::string& name) const;
+  /// The literal claim's check ("passivity_literal" or "lyapunov_literal"), or nullptr.
+  const CheckResult* literalCheck() const;
+  /// The accounted claim's check ("passivity_accounted" or "lyapunov_accounted"), or nullptr.
+  const CheckResult* accountedCheck() const;
+};
+
+/// The row's JSON line (no newline), with its checksum.
+std::string toJsonLine(const TrialRow& row);
+
+/// Parses one line of trials.jsonl.  `where` ("FILE:LINE") starts every error message,
+/// which then names the key and what was expected.  Refuses a row whose checksum does
+/// not match.
+TrialRow parseRow(const std::string& line, const std::string& where);
+
+/// FNV-1a, 64 bits, as 16 lowercase hex digits.
+std::string checksum(const std::string& text);
+
+/// Reads DIR/trials.jsonl (blank lines are skipped) and the wall times of DIR/timing.jsonl
+/// when it is there.  Throws RowError naming the file and line of the first malformed row,
+/// or the directory if it has no trials.jsonl.
+std::vector<TrialRow> readTrials(const std::filesystem::path& dir);
+/// Reads every directory's trials.jsonl, in the order given.
+std::vector<TrialRow> readTrials(const std::vector<std::filesystem::path>& dirs);
+
+}  // namespace walker::verify

@@ -29,6 +29,13 @@ struct Sample {
   double e_inf = 0;          ///< max_k |q_d,k - q_k| [rad]
   double u_norm = 0;         ///< |u| over all generalized speeds (base and joints)
 
+  // For the animation (every body's pose) and the paper's Figs. 5 and 7 (what the law saw).
+  /// 7 per body: origin position [m] and orientation quaternion (w, x, y, z) in Ground;
+  /// bodies in bodyNames() order: the base, then the body each joint moves, paper order.
+  std::vector<double> body_pose;
+  double seen_com_vel[3] = {0, 0, 0};  ///< CoM velocity the law saw at the last sample [m/s]
+  std::vector<double> seen_foot_fz;    ///< per foot, the vertical force the law saw [N]
+
   /// Physics balance E = KE + PE_gravity - W_act - W_c (constant in exact arithmetic).
   double physicsEnergy() const {
     return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c;

@@ -134,6 +134,22 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
   out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();
   out.u_norm = s.getU().norm();
+  // Every body's pose (bodyNames() order), and what the law saw at the last sample: the
+  // sensed record in sampled mode; in continuous mode the law sees the exact one.
+  auto pose = [&](const SimTK::MobilizedBody& b) {
+    const SimTK::Transform& X_GB = b.getBodyTransform(s);
+    const SimTK::Quaternion quat = X_GB.R().convertRotationToQuaternion();
+    for (int a = 0; a < 3; ++a) out.body_pose.push_back(X_GB.p()[a]);
+    for (int a = 0; a < 4; ++a) out.body_pose.push_back(quat[a]);
+  };
+  out.body_pose.reserve(7 * (m.jointCount() + 1));
+  pose(m.base());
+  for (const auto& j : m.joints()) pose(m.matter().getMobilizedBody(j.body));
+  const control::Measurement& seen =
+      host_->options().mode == host::Mode::sampled ? host_->sampledMeasurement(s) : meas;
+  for (int a = 0; a < 3; ++a) out.seen_com_vel[a] = seen.v_c[a];
+  out.seen_foot_fz.resize(m.footCount());
+  for (int i = 0; i < m.footCount(); ++i) out.seen_foot_fz[i] = seen.foot_force(2, i);
   return out;
 }
 
@@ -197,7 +213,12 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
        << ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
        << ",actuator_work,contact_work,energy_residual"
        << ",W_rel,W_rot,D_j,Pi,A_f,A_j,A_c,U,U_plus,Pi_eps,Pi_budget,Pi_hold,Pi_flight"
-       << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact\n";
+       << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact";
+  out_ << ",seen_com_vx,seen_com_vy,seen_com_vz";
+  for (const auto& f : model.feet()) out_ << ",seen_F_" << f.leg << "_z";
+  for (const std::string& b : bodyNames(model.morphology()))
+    for (const char* a : {"x", "y", "z", "qw", "qx", "qy", "qz"}) out_ << ",pose_" << b << '_' << a;
+  out_ << '\n';
 }
 
 void CsvWriter::write(const Sample& s) {
@@ -216,7 +237,20 @@ void CsvWriter::write(const Sample& s) {
        << l.U_plus << ',' << l.Pi_eps << ',' << l.Pi_budget << ',' << l.Pi_hold << ','
        << l.Pi_flight << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
        << (s.pss_active ? 1 : 0) << ',' << s.f_v << ',' << s.p_s << ',' << s.spring_energy
-       << ',' << s.feet_in_contact << '\n';
+       << ',' << s.feet_in_contact;
+  for (double x : s.seen_com_vel) out_ << ',' << x;
+  for (const auto* v : {&s.seen_foot_fz, &s.body_pose})
+    for (double x : *v) out_ << ',' << x;
+  out_ << '\n';
+}
+
+std::vector<std::string> bodyNames(const model::Morphology& m) {
+  static const char* kLinks[3] = {"coxa", "femur", "tibia"};
+  std::vector<std::string> names = {"trunk_middle"};
+  for (const model::Leg& leg : m.legs)
+    for (const char* link : kLinks) names.push_back(leg.name + "_" + link);
+  for (const model::TrunkJoint& tj : m.trunk_joints) names.push_back("trunk_" + tj.child);
+  return names;
 }
 
 }  // namespace walker::sim

@@ -68,6 +68,11 @@ class Simulation {
   SimTK::State initial_;
 };
 
+/// The bodies whose poses a Sample carries (CSV columns pose_<name>_*): "trunk_middle"
+/// (the base), then the body each joint moves, in the paper's joint order:
+/// "<leg>_coxa", "<leg>_femur", "<leg>_tibia" per leg, "trunk_<child>" per trunk joint.
+std::vector<std::string> bodyNames(const model::Morphology& m);
+
 /// Writes samples as CSV (columns documented in README.md).
 class CsvWriter {
  public:

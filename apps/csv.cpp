@@ -1,0 +1,78 @@
+#include "apps/csv.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace walker::apps {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(trim(field));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+Table readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CsvError(path + ": cannot open the file for reading");
+  Table t;
+  std::string line;
+  if (!std::getline(in, line) || trim(line).empty())
+    throw CsvError(path + ": empty file (expected a header line of column names, README.md)");
+  t.names = split(line);
+  for (std::size_t i = 0; i < t.names.size(); ++i) {
+    if (t.names[i].empty())
+      throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " has no name");
+    if (!t.index.emplace(t.names[i], i).second)
+      throw CsvError(path + ": line 1: column name \"" + t.names[i] + "\" appears twice");
+  }
+  t.cols.assign(t.names.size(), {});
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> f = split(line);
+    if (f.size() != t.names.size())
+      throw CsvError(path + ": line " + std::to_string(line_no) + ": " +
+                     std::to_string(f.size()) + " fields, the header has " +
+                     std::to_string(t.names.size()));
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const char* s = f[i].c_str();
+      char* end = nullptr;
+      errno = 0;
+      const double x = std::strtod(s, &end);
+      if (f[i].empty() || *end != '\0')
+        throw CsvError(path + ": line " + std::to_string(line_no) + ", column " +
+                       t.names[i] + ": \"" + f[i] + "\" is not a number");
+      t.cols[i].push_back(x);
+    }
+  }
+  if (t.rows() == 0) throw CsvError(path + ": no data rows after the header");
+  return t;
+}
+
+std::vector<std::string> missingColumns(const Table& t, const std::vector<std::string>& wanted) {
+  std::vector<std::string> missing;
+  for (const std::string& c : wanted)
+    if (!t.has(c) && std::find(missing.begin(), missing.end(), c) == missing.end())
+      missing.push_back(c);
+  return missing;
+}
+
+}  // namespace walker::apps

@@ -1,9 +1,10 @@
 #include "apps/plot.hpp"
 
+#include "apps/csv.hpp"
+
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,76 +23,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kLegJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 constexpr const char* kLegJointTitles[3] = {"hip yaw", "hip pitch", "knee"};
-
-class CsvError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct Table {
-  std::vector<std::string> names;
-  std::map<std::string, std::size_t> index;
-  std::vector<std::vector<double>> cols;
-
-  bool has(const std::string& c) const { return index.count(c) != 0; }
-  const std::vector<double>& col(const std::string& c) const { return cols.at(index.at(c)); }
-  std::size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
-};
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-Table readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CsvError(path + ": cannot open the file for reading");
-  Table t;
-  std::string line;
-  if (!std::getline(in, line) || trim(line).empty())
-    throw CsvError(path + ": empty file (expected a header line of column names, README.md)");
-  t.names = split(line);
-  for (std::size_t i = 0; i < t.names.size(); ++i) {
-    if (t.names[i].empty())
-      throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " has no name");
-    if (!t.index.emplace(t.names[i], i).second)
-      throw CsvError(path + ": line 1: column name \"" + t.names[i] + "\" appears twice");
-  }
-  t.cols.assign(t.names.size(), {});
-  std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> f = split(line);
-    if (f.size() != t.names.size())
-      throw CsvError(path + ": line " + std::to_string(line_no) + ": " +
-                     std::to_string(f.size()) + " fields, the header has " +
-                     std::to_string(t.names.size()));
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const char* s = f[i].c_str();
-      char* end = nullptr;
-      errno = 0;
-      const double x = std::strtod(s, &end);
-      if (f[i].empty() || *end != '\0')
-        throw CsvError(path + ": line " + std::to_string(line_no) + ", column " +
-                       t.names[i] + ": \"" + f[i] + "\" is not a number");
-      t.cols[i].push_back(x);
-    }
-  }
-  if (t.rows() == 0) throw CsvError(path + ": no data rows after the header");
-  return t;
-}
 
 std::string shellQuote(const std::string& s) {
   std::string q = "'";
@@ -126,9 +57,12 @@ struct Series {
 };
 
 struct Panel {
+  Panel(std::string t, std::string y) : title(std::move(t)), ylabel(std::move(y)) {}
   std::string title, ylabel;
   std::vector<Series> series;
   std::vector<std::pair<double, std::string>> hlines;  // constant lines: value, title
+  std::string label;        // a note written inside the frame, top left
+  bool yrange_from_data = false;  // y range from the series alone (not the hlines)
 };
 
 struct Figure {
@@ -140,6 +74,7 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                           "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
 std::string colour(std::size_t i) { return std::string("lc rgb '") + kColours[i % 8] + "'"; }
+const std::string kReference = "lw 1 dt 2 lc rgb '#555555'";  // exact values beside seen ones
 
 /// The .dat text: t then every series of every panel, in order.
 std::string datText(const Figure& f, const std::vector<double>& t) {
@@ -161,15 +96,29 @@ std::string datText(const Figure& f, const std::vector<double>& t) {
   return d.str();
 }
 
+/// [lo, hi] of the panel's finite series values, padded by 8 % (and widened when flat).
+std::pair<double, double> dataRange(const Panel& p) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Series& s : p.series)
+    for (double y : s.y)
+      if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+  if (!(lo <= hi)) return {-1, 1};
+  const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
+  return {lo - pad, hi + pad};
+}
+
 std::string gpText(const Figure& f) {
   std::ostringstream g;
-  g << "set terminal pngcairo size 1000,600 noenhanced font ',9'\n"
+  // Taller figures for more panels, so that each stays readable.
+  const int height = f.panels.size() > 1 ? 250 + 200 * static_cast<int>(f.panels.size()) : 600;
+  g << "set terminal pngcairo size 1000," << height << " noenhanced font ',9'\n"
     << "set encoding utf8\n"
     << "set output " << gpString(f.name + ".png") << "\n"
     << "set datafile missing 'NaN'\n"
-    << "set grid\nset key outside right top\n"
+    // The key sits right of the frame, never over the data.
+    << "set grid\nset key outside right top Left reverse samplen 2 width -2\n"
     // Fixed margins: the panels of a figure line up whatever their key and tic widths.
-    << "set lmargin at screen 0.08\nset rmargin at screen 0.76\n"
+    << "set lmargin at screen 0.08\nset rmargin at screen 0.74\n"
     << "set xlabel 't [s]'\n";
   const bool multi = f.panels.size() > 1;
   if (multi)
@@ -185,12 +134,21 @@ std::string gpText(const Figure& f) {
       g << (i + 1 < f.panels.size() ? "unset xlabel\n" : "set xlabel 't [s]'\n");
     }
     g << "set ylabel " << gpString(p.ylabel) << "\n";
+    if (p.yrange_from_data) {
+      const auto [lo, hi] = dataRange(p);
+      g << "set yrange [" << num(lo) << ":" << num(hi) << "]\n";
+    } else {
+      g << "set autoscale y\n";
+    }
+    g << "unset label\n";
+    if (!p.label.empty())
+      g << "set label 1 " << gpString(p.label)
+        << " at graph 0.01, graph 0.95 left front boxed\n";
     g << "plot ";
     bool first = true;
     for (const Series& s : p.series) {
       g << (first ? "" : ", \\\n     ") << gpString(f.name + ".dat") << " using 1:" << column++
-        << " with lines " << s.style << " title "
-        << gpString(s.title);
+        << " with lines " << s.style << " title " << gpString(s.title);
       first = false;
     }
     for (std::size_t k = 0; k < p.hlines.size(); ++k) {
@@ -226,7 +184,40 @@ std::string runGnuplot(const std::string& gnuplot, const fs::path& dir, const st
   return "";
 }
 
+bool allEqual(const std::vector<double>& y, double value) {
+  return std::all_of(y.begin(), y.end(), [&](double x) { return x == value; });
+}
+
+/// The rows of `tab` with t in [t0, t1], every column cut alike.
+Table window(const Table& tab, double t0, double t1) {
+  Table w = tab;
+  const std::vector<double>& t = tab.col("t");
+  for (std::size_t c = 0; c < tab.cols.size(); ++c) {
+    w.cols[c].clear();
+    for (std::size_t r = 0; r < t.size(); ++r)
+      if (t[r] >= t0 && t[r] <= t1) w.cols[c].push_back(tab.cols[c][r]);
+  }
+  return w;
+}
+
 }  // namespace
+
+std::pair<double, double> parseWindow(const std::string& s) {
+  const auto colon = s.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t used0 = 0, used1 = 0;
+    const std::string a = s.substr(0, colon), b = s.substr(colon + 1);
+    const double t0 = std::stod(a, &used0), t1 = std::stod(b, &used1);
+    if (used0 != a.size() || used1 != b.size() || !(t0 < t1) || !std::isfinite(t0) ||
+        !std::isfinite(t1))
+      throw std::invalid_argument("shape");
+    return {t0, t1};
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--window '" + s + "': expected T0:T1 in seconds with T0 < T1, "
+                                "e.g. 5:7");
+  }
+}
 
 int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostream& log) {
   return plotRun(csv_path, out_dir, log, PlotOptions{});
@@ -254,26 +245,33 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   const std::size_t n_right = std::max<std::size_t>(1, legs.size() / 2);
   std::vector<std::string> right(legs.begin(), legs.begin() + std::min(n_right, legs.size()));
 
-  std::vector<std::string> missing;
-  auto need = [&](const std::string& c) {
-    if (!tab.has(c) && std::find(missing.begin(), missing.end(), c) == missing.end())
-      missing.push_back(c);
-  };
-  need("t");
-  if (legs.empty()) missing.push_back("F_<leg>_z (no leg force column at all)");
+  std::vector<std::string> wanted = {"t"};
   for (const std::string& leg : right) {
-    need("F_" + leg + "_z");
+    wanted.push_back("F_" + leg + "_z");
     for (const char* j : kLegJoints)
       for (const char* prefix : {"q_", "qdes_", "qd_", "tau_", "taupss_"})
-        need(prefix + leg + "_" + j);
+        wanted.push_back(prefix + leg + "_" + j);
   }
-  for (const char* c : {"com_vx", "com_vy", "com_vz", "sigma", "f_v", "p_s", "kappa"}) need(c);
+  for (const char* c : {"com_vx", "com_vy", "com_vz", "sigma", "f_v", "p_s", "kappa"})
+    wanted.push_back(c);
+  std::vector<std::string> missing = missingColumns(tab, wanted);
+  if (legs.empty()) missing.push_back("F_<leg>_z (no leg force column at all)");
   if (!missing.empty()) {
     std::string list;
     for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
     log << "walker plot: " << csv_path << ": missing column" << (missing.size() > 1 ? "s " : " ")
         << list << " (a trajectory CSV of `walker simulate --out`, columns in README.md)\n";
     return 2;
+  }
+
+  if (options.window) {
+    const auto [t0, t1] = *options.window;
+    tab = window(tab, t0, t1);
+    if (tab.rows() == 0) {
+      log << "walker plot: " << csv_path << ": no row has t in the window [" << num(t0) << ", "
+          << num(t1) << "] s\n";
+      return 2;
+    }
   }
 
   const fs::path dir(out_dir);
@@ -295,15 +293,17 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   const std::string& front_right = right.back();
   std::string right_names;
   for (const std::string& leg : right) right_names += (right_names.empty() ? "" : ", ") + leg;
+  const std::string seen = options.seen_label.empty() ? "seen by the law" : options.seen_label;
 
   std::vector<Figure> figs;
+  std::vector<std::pair<std::string, std::string>> skipped;  // figure, why
 
   // Figs. 3, 4: joint tracking.
   auto tracking = [&](const std::string& name, const std::string& leg, const std::string& what) {
     Figure f{name, "Joint position tracking during walking (" + what + " leg " + leg + ")", {}};
     for (int j = 0; j < 3; ++j) {
       const std::string jn = leg + "_" + kLegJoints[j];
-      Panel p{jointTitle(leg, j) + " (" + kLegJointTitles[j] + ")", "angle [rad]", {}, {}};
+      Panel p{jointTitle(leg, j) + " (" + kLegJointTitles[j] + ")", "angle [rad]"};
       p.series.push_back({"q " + jn, tab.col("q_" + jn), "lw 1.5 " + colour(0)});
       p.series.push_back({"q_d " + jn, tab.col("qdes_" + jn), "lw 1.5 dt 2 " + colour(1)});
       f.panels.push_back(std::move(p));
@@ -313,13 +313,20 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   tracking("fig03_tracking_rear_right", rear_right, "rear right");
   tracking("fig04_tracking_front_right", front_right, "front right");
 
-  // Fig. 5: vertical ground reaction forces.
+  // Fig. 5: vertical ground reaction forces as the controller read them (the paper plots
+  // its pressure pads), the simulated ones beside them.  One panel per right leg.
   {
     Figure f{"fig05_grf_right", "Vertical ground reaction forces (right legs: " + right_names + ")", {}};
-    Panel p{"", "F_z [N]", {}, {}};
-    for (std::size_t k = 0; k < right.size(); ++k)
-      p.series.push_back({"F_z " + right[k], tab.col("F_" + right[k] + "_z"), "lw 1.5 " + colour(k)});
-    f.panels.push_back(std::move(p));
+    for (std::size_t k = 0; k < right.size(); ++k) {
+      Panel p{"leg " + right[k], "F_z [N]"};
+      const std::string seen_col = "seen_F_" + right[k] + "_z";
+      if (tab.has(seen_col))
+        p.series.push_back({"F_z " + right[k] + " (" + seen + ")", tab.col(seen_col),
+                            "lw 1.5 " + colour(k)});
+      p.series.push_back({"F_z " + right[k] + " (simulated)", tab.col("F_" + right[k] + "_z"),
+                          tab.has(seen_col) ? kReference : "lw 1.5 " + colour(k)});
+      f.panels.push_back(std::move(p));
+    }
     figs.push_back(std::move(f));
   }
 
@@ -328,7 +335,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
                       const std::string& symbol, const std::string& ylabel) {
     Figure f{name, title + " (right legs: " + right_names + ")", {}};
     for (const std::string& leg : right) {
-      Panel p{"leg " + leg, ylabel, {}, {}};
+      Panel p{"leg " + leg, ylabel};
       for (int j = 0; j < 3; ++j)
         p.series.push_back({symbol + " " + jointTitle(leg, j),
                             tab.col(prefix + leg + "_" + kLegJoints[j]), "lw 1.5 " + colour(j)});
@@ -338,69 +345,111 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   };
   perJoint("fig06_joint_velocities_right", "Joint velocities", "qd_", "qdot", "rate [rad/s]");
 
-  // Fig. 7: CoM velocity.
+  // Fig. 7: the CoM velocity the controller estimated (the paper's), the exact one beside
+  // it.  One panel per axis.
   {
     Figure f{"fig07_com_velocity", "Cartesian CoM velocity (Ground frame)", {}};
-    Panel p{"", "velocity [m/s]", {}, {}};
     int k = 0;
-    for (const char* c : {"com_vx", "com_vy", "com_vz"})
-      p.series.push_back({c, tab.col(c), "lw 1.5 " + colour(k++)});
-    f.panels.push_back(std::move(p));
+    for (const char* a : {"x", "y", "z"}) {
+      Panel p{std::string("v_c,") + a, "velocity [m/s]"};
+      const std::string seen_col = std::string("seen_com_v") + a;
+      if (tab.has(seen_col))
+        p.series.push_back({std::string("v_c,") + a + " (" + seen + ")", tab.col(seen_col),
+                            "lw 1.5 " + colour(k)});
+      p.series.push_back({std::string("v_c,") + a + " (simulated)",
+                          tab.col(std::string("com_v") + a),
+                          tab.has(seen_col) ? kReference : "lw 1.5 " + colour(k)});
+      ++k;
+      f.panels.push_back(std::move(p));
+    }
     figs.push_back(std::move(f));
   }
 
   perJoint("fig08_torques_right", "Joint torques (input signals)", "tau_", "tau", "torque [N m]");
 
-  // Fig. 9: total PSS torque per right leg.
+  // Fig. 9: total PSS torque per right leg; the budget's bound as a note and, where it
+  // falls inside the data's range, as lines (the y range is the data's).
   {
     Figure f{"fig09_pss_torque_right",
              "Total power shaping signal torque, sum of taupss over each leg's joints (right legs)",
              {}};
-    Panel p{"", "PSS torque [N m]", {}, {}};
+    Panel p{"", "PSS torque [N m]"};
+    bool any = false;
     for (std::size_t k = 0; k < right.size(); ++k) {
       std::vector<double> sum(rows, 0.0);
       for (const char* j : kLegJoints) {
         const auto& c = tab.col("taupss_" + right[k] + "_" + j);
         for (std::size_t r = 0; r < rows; ++r) sum[r] += c[r];
       }
+      any = any || !allEqual(sum, 0.0);
       p.series.push_back({"sum taupss " + right[k], std::move(sum), "lw 1.5 " + colour(k)});
     }
+    p.yrange_from_data = true;
     if (options.pss_budget > 0) {
       const double bound = 3 * options.pss_budget;
-      const std::string label = "bound +-3 x tau_pss,max = +-" + num(bound) + " N m";
-      p.hlines.push_back({bound, label});
-      p.hlines.push_back({-bound, label});
+      const auto [lo, hi] = dataRange(p);
+      const bool inside = (bound >= lo && bound <= hi) || (-bound >= lo && -bound <= hi);
+      p.label = "bound |sum| <= 3 x tau_pss,max = " + num(bound) + " N m" +
+                (inside ? "" : " (outside this range)");
+      if (inside) {
+        p.hlines.push_back({bound, "bound"});
+        p.hlines.push_back({-bound, "bound"});
+      }
     }
     f.panels.push_back(std::move(p));
-    figs.push_back(std::move(f));
+    if (any)
+      figs.push_back(std::move(f));
+    else
+      skipped.push_back({f.name, "every taupss_ column is zero: the run's law has no PSS "
+                                 "(law pd) or it never acted"});
   }
 
-  // Fig. 10: f_v - p_s.
+  // Fig. 10: f_v - p_s (the applied σ of law (36)), and its two parts in panels of their
+  // own, so that curves which coincide where the budget does not bind stay apart.
   {
     Figure f{"fig10_fv_minus_ps", "Power signal f_v - p_s (the applied sigma of law (36))", {}};
-    Panel p{"", "power [W]", {}, {}};
-    p.series.push_back({"f_v - p_s (sigma)", tab.col("sigma"), "lw 2 " + colour(0)});
-    p.series.push_back({"f_v", tab.col("f_v"), "lw 1 dt 2 " + colour(1)});
-    p.series.push_back({"p_s", tab.col("p_s"), "lw 1 dt 3 " + colour(2)});
-    f.panels.push_back(std::move(p));
-    figs.push_back(std::move(f));
+    const bool has_sigma = !allEqual(tab.col("sigma"), 0.0);
+    const bool has_fv = !allEqual(tab.col("f_v"), 0.0) || !allEqual(tab.col("p_s"), 0.0);
+    if (has_sigma) {
+      Panel p{has_fv ? "f_v - p_s, the PSS power applied" : "sigma, the PSS power applied",
+              "power [W]"};
+      p.series.push_back({has_fv ? "f_v - p_s" : "sigma", tab.col("sigma"), "lw 1.5 " + colour(0)});
+      f.panels.push_back(std::move(p));
+    }
+    if (has_fv) {
+      Panel a{"f_v, the power law (36) asks for", "power [W]"};
+      a.series.push_back({"f_v", tab.col("f_v"), "lw 1.5 " + colour(1)});
+      f.panels.push_back(std::move(a));
+      Panel b{"p_s = f_v - sigma, withheld by the PSS budget", "power [W]"};
+      b.series.push_back({"p_s", tab.col("p_s"), "lw 1.5 " + colour(2)});
+      f.panels.push_back(std::move(b));
+    }
+    if (f.panels.empty())
+      skipped.push_back({f.name, "sigma, f_v and p_s are zero throughout: the run's law has "
+                                 "no PSS (law pd)"});
+    else
+      figs.push_back(std::move(f));
   }
 
   // Fig. 11: stiffness modulation (and the effective gain it gives, in its own panel).
   {
     Figure f{"fig11_kappa", "Proportional gain modulation", {}};
-    Panel p{"stiffness modulation kappa, K_P = kappa K_P,nom", "kappa [-]", {}, {}};
+    Panel p{"stiffness modulation kappa, K_P = kappa K_P,nom", "kappa [-]"};
     p.series.push_back({"kappa", tab.col("kappa"), "lw 2 " + colour(0)});
     f.panels.push_back(std::move(p));
     if (options.kp_nominal > 0) {
       std::vector<double> kp = tab.col("kappa");
       for (double& x : kp) x *= options.kp_nominal;
       Panel g{"effective proportional gain (K_P,nom = " + num(options.kp_nominal) + " N m/rad)",
-              "K_P [N m/rad]", {}, {}};
+              "K_P [N m/rad]"};
       g.series.push_back({"K_P = kappa x K_P,nom", std::move(kp), "lw 2 " + colour(1)});
       f.panels.push_back(std::move(g));
     }
-    figs.push_back(std::move(f));
+    if (allEqual(tab.col("kappa"), 1.0) && allEqual(tab.col("f_v"), 0.0))
+      skipped.push_back({f.name, "kappa is 1 throughout and f_v is zero: only law (36) "
+                                 "modulates its stiffness"});
+    else
+      figs.push_back(std::move(f));
   }
 
   try {
@@ -412,6 +461,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     log << "walker plot: " << e.what() << "\n";
     return 2;
   }
+  for (const auto& [name, why] : skipped) log << "skipped " << name << ": " << why << "\n";
 
   if (!commandExists(options.gnuplot)) {
     log << "walker plot: gnuplot (`" << options.gnuplot << "`) not found: no PNGs; the .dat and "

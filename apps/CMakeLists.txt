@@ -1,5 +1,28 @@
-# Thin command-line front ends.
-add_executable(walker walker.cpp plot.cpp)
-target_include_directories(walker PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker PRIVATE walker_verification CLI11::CLI11)
+# The figures, the animation and the progress line (a library the CLI and the tests
+# share), and the thin command-line front end over it.
+#
+# walker animate inlines three.js and its OrbitControls (Debian: libjs-three) into every
+# page it writes, so that the page needs no network; they are embedded at build time.
+find_file(WALKER_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH
+          REQUIRED DOC "three.js (Debian: libjs-three), inlined into walker animate's pages")
+find_file(WALKER_ORBIT_JS OrbitControls.js PATHS /usr/share/javascript/three/examples/js/controls
+          NO_DEFAULT_PATH REQUIRED DOC "three.js OrbitControls (Debian: libjs-three)")
+set(_assets ${CMAKE_CURRENT_BINARY_DIR}/animate_assets.cpp)
+add_custom_command(OUTPUT ${_assets}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${_assets} -DNAMESPACE=walker::apps::assets
+          "-DITEMS=page_html=${CMAKE_CURRENT_SOURCE_DIR}/animate_page.html,three_js=${WALKER_THREE_JS},orbit_js=${WALKER_ORBIT_JS}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS animate_page.html ${WALKER_THREE_JS} ${WALKER_ORBIT_JS}
+          ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding three.js and the animation page")
+set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+
+add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp ${_assets})
+target_include_directories(walker_apps PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(walker_apps PUBLIC walker_verification)
+target_precompile_headers(walker_apps REUSE_FROM walker_model)
+
+add_executable(walker walker.cpp)
+target_link_libraries(walker PRIVATE walker_apps CLI11::CLI11)
+target_compile_definitions(walker PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
 target_precompile_headers(walker REUSE_FROM walker_model)

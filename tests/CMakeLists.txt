@@ -37,3 +37,22 @@ walker_test(test_runner LIBS walker_verification)
 target_precompile_headers(test_runner REUSE_FROM walker_model)
 walker_test(test_gait LIBS walker_controller walker_morphology)
 walker_test(test_sensors LIBS walker_controller)
+
+# apps/: the figures, the animation, the progress line
+walker_test(test_plot LIBS walker_apps)
+walker_test(test_progress LIBS walker_apps)
+walker_test(test_animate LIBS walker_apps)
+target_precompile_headers(test_animate REUSE_FROM walker_model)
+
+# The animation page in headless Chromium (Debian's chromium), and the check's own
+# self-test on broken input (tests/browser/check_animation.py; /usr/bin/python3, no PyPI).
+find_program(WALKER_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+foreach(kind page self_test)
+  set(_args --walker $<TARGET_FILE:walker> --work ${CMAKE_CURRENT_BINARY_DIR}/browser_${kind})
+  if(kind STREQUAL self_test)
+    list(APPEND _args --self-test)
+  endif()
+  add_test(NAME browser_animation_${kind}
+           COMMAND ${WALKER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_animation.py ${_args})
+  set_tests_properties(browser_animation_${kind} PROPERTIES LABELS browser TIMEOUT 300)
+endforeach()

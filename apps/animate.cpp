@@ -1,0 +1,235 @@
+#include "apps/animate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+#include "apps/csv.hpp"
+#include "model/morphology.hpp"
+#include "verification/simulation.hpp"
+
+namespace walker::apps {
+
+namespace assets {
+extern const char page_html[];  // apps/animate_page.html
+extern const char three_js[];   // three.min.js (libjs-three)
+extern const char orbit_js[];   // examples/js/controls/OrbitControls.js (libjs-three)
+}  // namespace assets
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPoseAxes[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+constexpr const char* kLinks[3] = {"coxa", "femur", "tibia"};
+// One colour per leg (cycled), the trunk grey-blue.
+constexpr const char* kLegColours[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4",
+                                       "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+
+/// A JSON string literal that is also safe inside a <script> element.
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += static_cast<char>(c);
+    else if (c == '<') out += "\\u003c";
+    else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+/// A number with `digits` significant digits, as JSON (non-finite values become 0: the
+/// page draws a pose, not a gap, and the CSV reader has already accepted the value).
+void appendNumber(std::string& out, double x, int digits) {
+  if (!std::isfinite(x)) x = 0;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  out += buf;
+}
+
+/// JSON array of the rows of the columns `cols`, interleaved row by row.
+std::string interleaved(const Table& tab, const std::vector<std::string>& cols, int digits) {
+  std::string out = "[";
+  for (std::size_t r = 0; r < tab.rows(); ++r)
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (r || c) out += ',';
+      appendNumber(out, tab.col(cols[c])[r], digits);
+    }
+  return out + "]";
+}
+
+std::string vec3(const model::Vec3& v) {
+  std::string out = "[";
+  for (int a = 0; a < 3; ++a) {
+    if (a) out += ',';
+    appendNumber(out, v[a], 8);
+  }
+  return out + "]";
+}
+
+/// One body's shape, as JSON, and the foot it carries (tibiae).
+struct Shape {
+  std::string json;
+  bool foot = false;
+  double length = 0;
+};
+
+/// Every body's shape from the morphology, by its sim::bodyNames() name.
+std::map<std::string, Shape> shapes(const model::Morphology& m) {
+  std::map<std::string, Shape> out;
+  for (const model::TrunkSegment& seg : m.segments)
+    out["trunk_" + seg.name] = {"\"shape\":\"box\",\"size\":" + vec3(seg.size) +
+                                    ",\"colour\":\"#8da0b6\"",
+                                false, 0};
+  for (std::size_t l = 0; l < m.legs.size(); ++l)
+    for (int j = 0; j < 3; ++j) {
+      const model::Link& link = m.legs[l].links[j];
+      std::string json = "\"shape\":\"cylinder\",\"length\":";
+      appendNumber(json, link.length, 8);
+      json += ",\"radius\":";
+      appendNumber(json, link.radius, 8);
+      json += std::string(",\"colour\":\"") + kLegColours[l % 8] + "\"";
+      out[m.legs[l].name + "_" + kLinks[j]] = {json, j == 2, link.length};
+    }
+  return out;
+}
+
+/// Writes `page` with its placeholders replaced in order; the replacements themselves are
+/// never searched.
+std::string fill(std::string_view page, const std::vector<std::pair<std::string, const std::string*>>& subs) {
+  std::string out;
+  std::size_t at = 0;
+  for (const auto& [key, value] : subs) {
+    const std::size_t k = page.find(key, at);
+    if (k == std::string_view::npos)
+      throw std::logic_error("animate_page.html has no placeholder " + key);
+    out.append(page.substr(at, k - at));
+    out += *value;
+    at = k + key.size();
+  }
+  out.append(page.substr(at));
+  return out;
+}
+
+}  // namespace
+
+std::string morphologyPathFor(const std::string& csv_path) {
+  return fs::path(csv_path).replace_extension(".morphology.json").string();
+}
+
+int animateRun(const std::string& csv_path, const std::string& html_path, std::ostream& log,
+               const AnimateOptions& options) {
+  Table tab;
+  try {
+    tab = readCsv(csv_path);
+  } catch (const CsvError& e) {
+    log << "walker animate: " << e.what() << "\n";
+    return 2;
+  }
+
+  const std::string morph_source =
+      options.morphology.empty() ? morphologyPathFor(csv_path) : options.morphology;
+  if (options.morphology.empty() && !fs::exists(morph_source)) {
+    log << "walker animate: " << morph_source << " not found: the body shapes come from the "
+        << "run's morphology, which `walker simulate --out " << csv_path
+        << "` writes there; or give it with --morphology <preset|file>\n";
+    return 2;
+  }
+  model::Morphology morph;
+  try {
+    morph = model::loadMorphology(morph_source);
+  } catch (const model::MorphologyError& e) {
+    log << "walker animate: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    log << "walker animate: " << e.what() << "\n";
+    return 2;
+  }
+
+  const std::vector<std::string> bodies = sim::bodyNames(morph);
+  std::vector<std::string> wanted = {"t", "trunk_x", "trunk_y", "trunk_z"};
+  for (const std::string& b : bodies)
+    for (const char* a : kPoseAxes) wanted.push_back("pose_" + b + "_" + a);
+  for (const model::Leg& leg : morph.legs)
+    for (const char* a : {"x", "y", "z"}) wanted.push_back("F_" + leg.name + "_" + a);
+  const std::vector<std::string> missing = missingColumns(tab, wanted);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 12; ++i)
+      list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 12) list += ", ... (" + std::to_string(missing.size()) + " in all)";
+    log << "walker animate: " << csv_path << ": missing column" << (missing.size() > 1 ? "s " : " ")
+        << list << " (a trajectory CSV of `walker simulate --out` for the morphology "
+        << morph.name << " from " << morph_source << "; columns in README.md)\n";
+    return 2;
+  }
+
+  // The run, as one JSON object (RUN in the page).
+  const std::map<std::string, Shape> shape = shapes(morph);
+  std::string run = "{\"title\":" + jsonString(fs::path(csv_path).filename().string() + " (" +
+                                               morph.name + ")");
+  run += ",\"ground_height\":";
+  appendNumber(run, morph.ground.height, 8);
+  // Arrows: the static load of one foot, m g / feet, is drawn 5 cm long.
+  run += ",\"force_scale\":";
+  appendNumber(run, 0.05 / (morph.totalMass() * 9.81 / morph.legs.size()), 6);
+  run += ",\"t\":" + interleaved(tab, {"t"}, 8);
+  run += ",\"bodies\":[";
+  std::vector<int> foot_body(morph.legs.size(), -1);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const Shape& s = shape.at(bodies[b]);
+    run += (b ? ",{" : "{") + std::string("\"name\":") + jsonString(bodies[b]) + "," + s.json + "}";
+    for (std::size_t l = 0; l < morph.legs.size(); ++l)
+      if (bodies[b] == morph.legs[l].name + "_tibia") foot_body[l] = static_cast<int>(b);
+  }
+  run += "],\"feet\":[";
+  for (std::size_t l = 0; l < morph.legs.size(); ++l) {
+    run += l ? ",{" : "{";
+    run += "\"leg\":" + jsonString(morph.legs[l].name) + ",\"body\":" + std::to_string(foot_body[l]) +
+           ",\"centre\":" + vec3({morph.legs[l].links[2].length, 0, 0}) + ",\"radius\":";
+    appendNumber(run, morph.foot_radius, 8);
+    run += "}";
+  }
+  run += "],\"pose\":[";
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    std::vector<std::string> cols;
+    for (const char* a : kPoseAxes) cols.push_back("pose_" + bodies[b] + "_" + a);
+    run += (b ? "," : "") + interleaved(tab, cols, 6);
+  }
+  run += "],\"force\":[";
+  for (std::size_t l = 0; l < morph.legs.size(); ++l) {
+    std::vector<std::string> cols;
+    for (const char* a : {"x", "y", "z"}) cols.push_back("F_" + morph.legs[l].name + "_" + a);
+    run += (l ? "," : "") + interleaved(tab, cols, 5);
+  }
+  run += "],\"trunk\":" + interleaved(tab, {"trunk_x", "trunk_y", "trunk_z"}, 6);
+  if (tab.has("kappa")) run += ",\"kappa\":" + interleaved(tab, {"kappa"}, 5);
+  run += "}";
+
+  const std::string three(assets::three_js), orbit(assets::orbit_js);
+  const std::string page = fill(assets::page_html, {{"@THREE_JS@", &three},
+                                                    {"@ORBIT_JS@", &orbit},
+                                                    {"@RUN_JSON@", &run}});
+  std::ofstream out(html_path, std::ios::binary);
+  out << page;
+  out.close();
+  if (!out) {
+    log << "walker animate: cannot write " << html_path << "\n";
+    return 2;
+  }
+  log << "wrote " << html_path << " (" << tab.rows() << " frames, " << bodies.size()
+      << " bodies, " << page.size() / 1024 << " KiB; open it in a browser, no network needed)\n";
+  return 0;
+}
+
+}  // namespace walker::apps

@@ -1,0 +1,199 @@
+// Tests of apps/animate.cpp (the HTML animation) and of the CSV columns it reads, which
+// verification/simulation.cpp writes: every body's pose and what the law saw.
+#define BOOST_TEST_MODULE animate
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "apps/animate.hpp"
+#include "apps/csv.hpp"
+#include "verification/simulation.hpp"
+
+using namespace walker;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh directory under the build tree's temp dir.
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("walker_test_animate_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// A short run of `preset` under law pd written as simulate does: run.csv and
+/// run.morphology.json.  `lift` > 0 starts it in the air.
+fs::path writeRun(const fs::path& dir, const std::string& preset, double lift = 0,
+                  host::Mode mode = host::Mode::continuous) {
+  const model::Morphology morph = model::preset(preset);
+  host::HostOptions ho;
+  ho.law.id = control::LawId::pd;
+  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  ho.mode = mode;
+  ho.rate_hz = 1000;
+  sim::SimOptions so;
+  so.duration = 0.1;
+  so.integrator = mode == host::Mode::sampled ? sim::IntegratorKind::rk_merson
+                                              : sim::IntegratorKind::cpodes;
+  sim::Simulation simulation(morph, ho, so);
+  if (lift > 0)
+    simulation.model().setPose(simulation.initialState(), morph.posture, 0, 0, 0, lift);
+  const fs::path csv = dir / "run.csv";
+  std::ofstream out(csv);
+  sim::CsvWriter w(out, simulation.model());
+  simulation.run([&](const sim::Sample& s) { w.write(s); });
+  out.close();
+  std::ofstream(apps::morphologyPathFor(csv.string())) << model::toJson(morph);
+  return csv;
+}
+
+/// The RUN object inlined into a page.
+nlohmann::json runOf(const std::string& page) {
+  const std::string key = "var RUN = ";
+  const auto a = page.find(key);
+  BOOST_REQUIRE(a != std::string::npos);
+  const auto b = page.find(";\n</script>", a);
+  BOOST_REQUIRE(b != std::string::npos);
+  return nlohmann::json::parse(page.substr(a + key.size(), b - a - key.size()));
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(side_file_path) {
+  BOOST_TEST(apps::morphologyPathFor("out/run.csv") == "out/run.morphology.json");
+  BOOST_TEST(apps::morphologyPathFor("run") == "run.morphology.json");
+}
+
+// The poses are those of the bodies: the base's is the trunk's, every foot sphere of a
+// standing walker touches the ground, and the quaternions are unit.
+BOOST_AUTO_TEST_CASE(pose_columns_place_the_bodies) {
+  const fs::path dir = scratch("poses");
+  const fs::path csv = writeRun(dir, "arachnid");
+  const apps::Table t = apps::readCsv(csv.string());
+  const model::Morphology m = model::preset("arachnid");
+  const auto bodies = sim::bodyNames(m);
+  BOOST_TEST(bodies.size() == static_cast<size_t>(m.jointCount() + 1));
+  for (size_t r = 0; r < t.rows(); ++r) {
+    for (const char* a : {"x", "y", "z"})
+      BOOST_TEST(t.col(std::string("pose_trunk_middle_") + a)[r] ==
+                     t.col(std::string("trunk_") + a)[r],
+                 boost::test_tools::tolerance(1e-9));
+    for (const std::string& b : bodies) {
+      double n2 = 0;
+      for (const char* a : {"qw", "qx", "qy", "qz"}) n2 += std::pow(t.col("pose_" + b + "_" + a)[r], 2);
+      BOOST_TEST(std::abs(n2 - 1) < 1e-6);
+    }
+    for (const model::Leg& leg : m.legs) {
+      // Foot centre = tibia origin + R (length, 0, 0); R from the quaternion.
+      const std::string p = "pose_" + leg.name + "_tibia_";
+      const double w = t.col(p + "qw")[r], x = t.col(p + "qx")[r], y = t.col(p + "qy")[r],
+                   z = t.col(p + "qz")[r];
+      const double L = leg.links[2].length;
+      const double foot_z = t.col(p + "z")[r] + L * 2 * (x * z - w * y);
+      const double bottom = foot_z - m.foot_radius - m.ground.height;
+      BOOST_TEST(std::abs(bottom) < 1e-3, leg.name << " foot bottom at " << bottom << " m");
+    }
+  }
+}
+
+// In continuous mode the law sees the exact measurement; with --gaf pads in sampled mode
+// the pad readings are multiples of 0.7 kgf (checked in test_sensors); here: the columns
+// exist and equal the exact ones in continuous mode.
+BOOST_AUTO_TEST_CASE(seen_columns) {
+  const fs::path dir = scratch("seen");
+  const apps::Table t = apps::readCsv(writeRun(dir, "mammal").string());
+  for (size_t r = 0; r < t.rows(); ++r) {
+    for (const char* a : {"x", "y", "z"})
+      BOOST_TEST(t.col(std::string("seen_com_v") + a)[r] == t.col(std::string("com_v") + a)[r]);
+    for (const char* leg : {"RR", "FR", "FL", "RL"})
+      BOOST_TEST(t.col(std::string("seen_F_") + leg + "_z")[r] ==
+                 t.col(std::string("F_") + leg + "_z")[r]);
+  }
+  // Sampled mode: what the law saw at the last sample, not the exact value now.
+  const fs::path d2 = scratch("seen_sampled");
+  const apps::Table s = apps::readCsv(writeRun(d2, "mammal", 0.01, host::Mode::sampled).string());
+  double differ = 0;
+  for (size_t r = 0; r < s.rows(); ++r)
+    differ = std::max(differ, std::abs(s.col("seen_com_vz")[r] - s.col("com_vz")[r]));
+  BOOST_TEST(differ > 0);  // a falling walker: the held sample lags the exact velocity
+  BOOST_TEST(differ < 0.05);
+}
+
+BOOST_AUTO_TEST_CASE(page_is_self_contained_and_carries_the_run) {
+  const fs::path dir = scratch("page");
+  const fs::path csv = writeRun(dir, "arachnid", 0.02);
+  std::ostringstream log;
+  BOOST_TEST(apps::animateRun(csv.string(), (dir / "run.html").string(), log) == 0, log.str());
+  const std::string page = slurp(dir / "run.html");
+  // three.js and OrbitControls inlined; nothing fetched.
+  BOOST_TEST(page.find("REVISION=\"111\"") != std::string::npos);
+  BOOST_TEST(page.find("THREE.OrbitControls") != std::string::npos);
+  BOOST_TEST(page.find("<script src") == std::string::npos);
+  BOOST_TEST(page.find("<link") == std::string::npos);
+  BOOST_TEST(page.find("@RUN_JSON@") == std::string::npos);
+  const nlohmann::json run = runOf(page);
+  const apps::Table t = apps::readCsv(csv.string());
+  const model::Morphology m = model::preset("arachnid");
+  BOOST_TEST(run["t"].size() == t.rows());
+  BOOST_TEST(run["bodies"].size() == static_cast<size_t>(m.jointCount() + 1));
+  BOOST_TEST(run["feet"].size() == m.legs.size());
+  for (const auto& p : run["pose"]) BOOST_TEST(p.size() == 7 * t.rows());
+  for (const auto& f : run["force"]) BOOST_TEST(f.size() == 3 * t.rows());
+  BOOST_TEST(run["trunk"].size() == 3 * t.rows());
+  // Shapes from the morphology: the middle segment's box, the RR tibia's cylinder.
+  BOOST_TEST(run["bodies"][0]["shape"] == "box");
+  BOOST_TEST(run["bodies"][0]["size"][0].get<double>() == m.segments[1].size[0]);
+  BOOST_TEST(run["bodies"][3]["name"] == "RR_tibia");
+  BOOST_TEST(run["bodies"][3]["length"].get<double>() == m.legs[0].links[2].length);
+  BOOST_TEST(run["feet"][0]["body"] == 3);
+  // The data are the CSV's, rounded to 6 significant digits.
+  const double z = t.col("pose_RR_tibia_z")[5];
+  BOOST_TEST(run["pose"][3][7 * 5 + 2].get<double>() == z, boost::test_tools::tolerance(1e-5));
+}
+
+// Bad input: a clear message naming what is missing, exit status 2, no page.
+BOOST_AUTO_TEST_CASE(refuses_bad_input) {
+  const fs::path dir = scratch("bad");
+  const fs::path csv = writeRun(dir, "arachnid");
+  std::ostringstream log;
+  // No side file and no --morphology.
+  fs::remove(apps::morphologyPathFor(csv.string()));
+  BOOST_TEST(apps::animateRun(csv.string(), (dir / "a.html").string(), log) == 2);
+  BOOST_TEST(log.str().find("run.morphology.json not found") != std::string::npos, log.str());
+  BOOST_TEST(!fs::exists(dir / "a.html"));
+  // The wrong robot: a six-legged morphology's bodies are not in the CSV.
+  log.str("");
+  const std::string six = (dir / "six.json").string();
+  std::ofstream(six) << model::toJson(model::withLegCount(model::preset("arachnid"), 6));
+  apps::AnimateOptions o;
+  o.morphology = six;
+  BOOST_TEST(apps::animateRun(csv.string(), (dir / "b.html").string(), log, o) == 2);
+  BOOST_TEST(log.str().find("missing columns pose_MR_coxa_x") != std::string::npos, log.str());
+  // With the right preset named, it works without the side file.
+  log.str("");
+  o.morphology = "arachnid";
+  BOOST_TEST(apps::animateRun(csv.string(), (dir / "c.html").string(), log, o) == 0, log.str());
+  // A CSV without pose columns (written before they existed).
+  log.str("");
+  const fs::path old = dir / "old.csv";
+  std::ofstream(old) << "t,trunk_x,trunk_y,trunk_z\n0,0,0,0.1\n";
+  BOOST_TEST(apps::animateRun(old.string(), (dir / "d.html").string(), log, o) == 2);
+  BOOST_TEST(log.str().find("pose_trunk_middle_x") != std::string::npos, log.str());
+  // An unwritable output.
+  log.str("");
+  BOOST_TEST(apps::animateRun(csv.string(), (dir / "no/such/dir/e.html").string(), log, o) == 2);
+  BOOST_TEST(log.str().find("cannot write") != std::string::npos, log.str());
+}

@@ -4,6 +4,8 @@
 //   walker simulate   [--morphology P] [--law ID] [--duration T] [--out run.csv] ...
 //   walker morphology show|write|validate|export-urdf ...
 //   walker laws
+//   walker plot run.csv --out DIR       walker animate run.csv --out run.html
+//   walker verify ...                   walker --version
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -18,7 +20,9 @@
 #include <random>
 #include <sstream>
 
+#include "apps/animate.hpp"
 #include "apps/plot.hpp"
+#include "apps/progress.hpp"
 #include "controller/gait.hpp"
 #include "controller/laws.hpp"
 #include "model/morphology.hpp"
@@ -59,6 +63,8 @@ struct SimulateArgs {
   std::string reconfigure;      // FROM:TO@Ts
   double reconfigure_duration = 2.0;
   std::string plot_dir;
+  std::string animate;          // --animate FILE: the run's HTML animation
+  bool quiet = false;           // no progress line
 };
 
 // --reconfigure FROM:TO@Ts: the walker is built as FROM; over [T, T + duration] its
@@ -140,6 +146,8 @@ int runSimulate(const SimulateArgs& a) {
   ho.mode = host::parseMode(a.mode);
   ho.rate_hz = a.rate;
   ho.torque_limits = a.torque_limits;
+  // Refused in every tier, though only the realistic tier reads it.
+  const control::GafSource gaf = control::parseGafSource(a.gaf);
   if (a.tier == "realistic") {
     // SPEC.md section 5, tiers: sampled, torque and speed limits, 12-bit encoders with
     // differentiated rates, an estimated or pressure-pad GAF.
@@ -147,7 +155,7 @@ int runSimulate(const SimulateArgs& a) {
     ho.torque_limits = true;
     ho.sensing = true;
     ho.sensors = a.sensors;
-    ho.sensors.gaf = control::parseGafSource(a.gaf);
+    ho.sensors.gaf = gaf;
   } else if (a.tier != "ideal") {
     throw std::invalid_argument("tier '" + a.tier + "': expected ideal or realistic");
   }
@@ -160,6 +168,11 @@ int runSimulate(const SimulateArgs& a) {
   so.integrator = !a.integrator.empty()          ? sim::parseIntegrator(a.integrator)
                   : ho.mode == host::Mode::sampled ? sim::IntegratorKind::rk_merson
                                                    : sim::IntegratorKind::cpodes;
+  // The figures and the animation are drawn from the CSV: refuse before simulating.
+  if (a.out.empty() && !a.plot_dir.empty())
+    throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
+  if (a.out.empty() && !a.animate.empty())
+    throw std::invalid_argument("--animate needs --out (the animation is made from the CSV)");
   sim::Simulation simulation(morph, ho, so);
   perturbStart(simulation, a);
 
@@ -169,14 +182,22 @@ int runSimulate(const SimulateArgs& a) {
     csv_file.open(a.out);
     if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
     csv = std::make_unique<sim::CsvWriter>(csv_file, simulation.model());
+    // The body shapes of the run, for `walker animate` (apps/animate.hpp).
+    const std::string side = apps::morphologyPathFor(a.out);
+    std::ofstream m(side);
+    m << model::toJson(morph) << "\n";
+    if (!m) throw std::runtime_error("cannot write '" + side + "'");
   }
   std::vector<sim::Sample> samples;
   double z_min = 1e9, z_max = -1e9;
+  apps::Progress progress("simulate", a.duration, " s simulated", isatty(fileno(stderr)) != 0);
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
     if (csv) csv->write(s);
     samples.push_back(s);
     if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
+    if (!a.quiet) progress.update(s.t);
   });
+  progress.finish();
   const sim::Sample& first = samples.front();
   const sim::Sample& last = samples.back();
 
@@ -228,7 +249,7 @@ int runSimulate(const SimulateArgs& a) {
                                (last.potential_contact - first.potential_contact) +
                                (last.dissipated_contact - first.dissipated_contact);
   std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
-            << contact_books << " J (not gated: SPEC.md section 5, check 1)\n";
+            << contact_books << " J (not gated: docs/theory.md section 5, check 1)\n";
   if (a.gait == "crawl") {
     // Tracking per leg (RMS of q_d - q over its three joints, after the fade-in) and peaks.
     const auto& joints = simulation.model().joints();
@@ -262,14 +283,24 @@ int runSimulate(const SimulateArgs& a) {
               << dy << " m along y) in " << r.t_end << " s: " << dx / std::max(r.t_end, 1e-9)
               << " m/s\n";
   }
-  if (csv) std::cout << "  wrote " << a.out << "\n";
-  if (!a.plot_dir.empty()) {
-    if (!csv) throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
+  if (csv) {
     csv_file.close();
+    if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
+    std::cout << "  wrote " << a.out << " and " << apps::morphologyPathFor(a.out) << "\n";
+  }
+  if (!a.plot_dir.empty()) {
     apps::PlotOptions po;
     po.pss_budget = a.pss_budget;
     po.kp_nominal = ho.law.gains.K_P.size() ? ho.law.gains.K_P[0] : 0;
+    po.seen_label = !ho.sensing                         ? "seen by the law: exact"
+                    : gaf == control::GafSource::pads    ? "pressure pads"
+                    : gaf == control::GafSource::encoder ? "encoder estimate"
+                                                         : "seen by the law: exact";
     const int status = apps::plotRun(a.out, a.plot_dir, std::cout, po);
+    if (status != 0) return status;
+  }
+  if (!a.animate.empty()) {
+    const int status = apps::animateRun(a.out, a.animate, std::cout);
     if (status != 0) return status;
   }
   return r.finished ? 0 : 1;
@@ -307,14 +338,32 @@ void printMorphology(const model::Morphology& m, bool as_json) {
 }
 
 void printLaws() {
-  std::cout << "id    eq  kind                          claim (literal) | closure (accounted)\n";
+  // Columns sized to their widest entry; the torque on a second line, indented.
+  struct Row {
+    std::string id, eq, kind, literal, accounted, torque;
+  };
+  std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", ""}};
   for (control::LawId id : control::allLaws()) {
     const control::LawInfo& L = control::lawInfo(id);
-    std::cout << std::left << std::setw(6) << control::toString(id) << std::setw(4)
-              << (L.equation ? std::to_string(L.equation) : "-") << std::setw(30) << L.kind
-              << L.claim.literal << " | " << L.claim.accounted << "\n"
-              << "            tau = K_P e - K_D qdot " << L.terms << (L.has_pss ? " + v sigma, sigma = " : "")
-              << (L.has_pss ? L.sigma : "") << "\n";
+    std::string terms = L.terms;
+    if (terms == "(none)") terms.clear();
+    else if (terms.size() > 1 && (terms[0] == '+' || terms[0] == '-') && terms[1] != ' ')
+      terms.insert(1, " ");
+    std::string torque = "tau = K_P e - K_D qdot" + (terms.empty() ? "" : " " + terms);
+    if (L.has_pss) torque += std::string(" + v sigma, sigma = ") + L.sigma;
+    rows.push_back({control::toString(id), L.equation ? std::to_string(L.equation) : "-", L.kind,
+                    L.claim.literal, L.claim.accounted, torque});
+  }
+  std::size_t w[4] = {0, 0, 0, 0};
+  for (const Row& r : rows)
+    for (const auto& [k, text] : {std::pair<int, const std::string*>{0, &r.id}, {1, &r.eq},
+                                  {2, &r.kind}, {3, &r.literal}})
+      w[k] = std::max(w[k], text->size());
+  for (const Row& r : rows) {
+    std::cout << std::left << std::setw(w[0] + 2) << r.id << std::setw(w[1] + 2) << r.eq
+              << std::setw(w[2] + 2) << r.kind << std::setw(w[3] + 2) << r.literal << r.accounted
+              << std::right << "\n";
+    if (!r.torque.empty()) std::cout << std::string(w[0] + 2, ' ') << r.torque << "\n";
   }
 }
 
@@ -324,6 +373,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
                "verification"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("walker ") + WALKER_PROJECT_VERSION + " (git " +
+                                        WALKER_VERSION + ")");
 
   SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "Simulate the walker under a control law");
@@ -378,6 +429,8 @@ int main(int argc, char** argv) {
   sim->add_option("--reconfigure-duration", sa.reconfigure_duration, "blend duration [s]")
       ->capture_default_str();
   sim->add_option("--plot", sa.plot_dir, "also draw the paper's figures from --out into DIR");
+  sim->add_option("--animate", sa.animate, "also write the run's 3-D animation (HTML) to FILE");
+  sim->add_flag("--quiet", sa.quiet, "no progress line on stderr");
   sim->add_option("--controller", sa.controller,
                   "controller JSON file: gains and law (36) parameters (README.md)");
 
@@ -406,6 +459,18 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "output directory for the PNGs")->required();
   plot->add_option("--pss-budget", plot_opts.pss_budget, "draw the PSS budget in Fig. 9 [N m]");
   plot->add_option("--kp", plot_opts.kp_nominal, "K_P,nom for Fig. 11's effective gain [N m/rad]");
+  std::string plot_window;
+  plot->add_option("--window", plot_window, "only the time window T0:T1 [s], e.g. 5:7");
+
+  std::string anim_csv, anim_out;
+  apps::AnimateOptions anim_opts;
+  auto* animate = app.add_subcommand(
+      "animate", "Write a self-contained HTML page that plays a simulate CSV in 3-D");
+  animate->add_option("csv", anim_csv, "CSV written by walker simulate --out")->required();
+  animate->add_option("--out", anim_out, "output HTML file")->required();
+  animate->add_option("--morphology", anim_opts.morphology,
+                      "the run's morphology (preset or file; default: the .morphology.json "
+                      "that simulate wrote beside the CSV)");
 
   verify::VerifyOptions vo;
   vo.progress = isatty(fileno(stderr));
@@ -473,7 +538,11 @@ int main(int argc, char** argv) {
       return verify::runVerify(vo, std::cout);
     }
     if (*laws) return printLaws(), 0;
-    if (*plot) return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
+    if (*plot) {
+      if (!plot_window.empty()) plot_opts.window = apps::parseWindow(plot_window);
+      return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
+    }
+    if (*animate) return apps::animateRun(anim_csv, anim_out, std::cout, anim_opts);
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
       std::ofstream f(m_out);

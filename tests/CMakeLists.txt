@@ -56,3 +56,10 @@ foreach(kind page self_test)
            COMMAND ${WALKER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_animation.py ${_args})
   set_tests_properties(browser_animation_${kind} PROPERTIES LABELS browser TIMEOUT 300)
 endforeach()
+
+# The README's Slurm recipe, run on a single-node Slurm started on localhost (Debian's
+# slurm-wlm; root only: skipped, exit status 77, for other users).
+add_test(NAME slurm_recipe
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:walker>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_recipe)
+set_tests_properties(slurm_recipe PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -1,23 +1,60 @@
 #!/usr/bin/env bash
 # Installs what is missing (Debian packages, by name) and builds into build/.
 # Used by both README commands and by .ci/run.
+#
+# One line per phase (packages, configure, build) with its elapsed time; the whole output
+# of apt-get, CMake and the compiler goes to build.log, whose tail is shown if a phase fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# Build: cmake g++ make + the libraries.  Plots: gnuplot-nox.  The animation: libjs-three
+# (three.js, inlined into every page) and chromium (its headless test).  The Slurm test:
+# slurm-wlm (slurmctld, slurmd and the client commands; it pulls in munge, which the test's
+# auth/none set-up does not start).  The browser and Slurm tests' scripts: python3.
 packages=(cmake g++ make libsimbody-dev libeigen3-dev libboost-test-dev nlohmann-json3-dev
-          libcli11-dev liburdfdom-dev libbenchmark-dev gnuplot-nox)
+          libcli11-dev liburdfdom-dev libbenchmark-dev gnuplot-nox libjs-three chromium
+          slurm-wlm python3)
+log=build.log
+: > "$log"
+
+phase_start=0
+phase() {  # phase NAME: starts a phase's line
+  printf 'bootstrap: %s ... ' "$1"
+  phase_start=$(date +%s)
+}
+phase_done() {  # phase_done [TEXT]: ends it with the elapsed time
+  echo "${1:-done} ($(( $(date +%s) - phase_start )) s)"
+}
+fail() {
+  echo "FAILED ($(( $(date +%s) - phase_start )) s); the last lines of $log:"
+  tail -n 40 "$log"
+  exit 1
+}
+
+phase packages
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "bootstrap: installing ${missing[*]}"
   SUDO=""
   [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  {
+    echo "### apt-get install ${missing[*]}"
+    $SUDO apt-get update &&
+      DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+  } >> "$log" 2>&1 || fail
+  phase_done "installed ${missing[*]}"
+else
+  phase_done "all ${#packages[@]} present"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" > build.log 2>&1 || { cat build.log; exit 1; }
-cmake --build build -j"$(nproc)" >> build.log 2>&1 || { tail -n 60 build.log; exit 1; }
-echo "bootstrap: built into build/ (log: build.log)"
+phase configure
+{ echo "### cmake -S . -B build"; cmake -S . -B build -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}"; } \
+  >> "$log" 2>&1 || fail
+phase_done
+
+phase "build ($(nproc) jobs)"
+{ echo "### cmake --build build"; cmake --build build -j"$(nproc)"; } >> "$log" 2>&1 || fail
+phase_done
+echo "bootstrap: built into build/ (log: $log)"

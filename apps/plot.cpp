@@ -61,7 +61,7 @@ struct Panel {
   std::string title, ylabel;
   std::vector<Series> series;
   std::vector<std::pair<double, std::string>> hlines;  // constant lines: value, title
-  std::string label;        // a note written inside the frame, top left
+  std::string label;        // a note right of the frame, under the key; '\n' breaks lines
   bool yrange_from_data = false;  // y range from the series alone (not the hlines)
 };
 
@@ -116,7 +116,7 @@ std::string gpText(const Figure& f) {
     << "set output " << gpString(f.name + ".png") << "\n"
     << "set datafile missing 'NaN'\n"
     // The key sits right of the frame, never over the data.
-    << "set grid\nset key outside right top Left reverse samplen 2 width -2\n"
+    << "set grid\nset key at screen 0.76, graph 1.0 left top Left reverse samplen 2\n"
     // Fixed margins: the panels of a figure line up whatever their key and tic widths.
     << "set lmargin at screen 0.08\nset rmargin at screen 0.74\n"
     << "set xlabel 't [s]'\n";
@@ -141,9 +141,11 @@ std::string gpText(const Figure& f) {
       g << "set autoscale y\n";
     }
     g << "unset label\n";
-    if (!p.label.empty())
-      g << "set label 1 " << gpString(p.label)
-        << " at graph 0.01, graph 0.95 left front boxed\n";
+    std::istringstream note(p.label);
+    int line = 0;
+    for (std::string text; std::getline(note, text); ++line)
+      g << "set label " << line + 1 << " " << gpString(text) << " at screen 0.76, graph "
+        << num(0.7 - 0.06 * line) << " left\n";
     g << "plot ";
     bool first = true;
     for (const Series& s : p.series) {
@@ -389,8 +391,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
       const double bound = 3 * options.pss_budget;
       const auto [lo, hi] = dataRange(p);
       const bool inside = (bound >= lo && bound <= hi) || (-bound >= lo && -bound <= hi);
-      p.label = "bound |sum| <= 3 x tau_pss,max = " + num(bound) + " N m" +
-                (inside ? "" : " (outside this range)");
+      p.label = "bound on |sum|: 3 x tau_pss,max\n= " + num(bound) + " N m" +
+                (inside ? "" : "\n(outside this range)");
       if (inside) {
         p.hlines.push_back({bound, "bound"});
         p.hlines.push_back({-bound, "bound"});

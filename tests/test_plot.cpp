@@ -125,9 +125,10 @@ BOOST_AUTO_TEST_CASE(fig09_bound_and_fig10_panels) {
   apps::plotRun(csv.string(), (dir / "figs").string(), log, o);
   const std::string gp = slurp(dir / "figs" / "fig09_pss_torque_right.gp");
   BOOST_TEST(gp.find("set yrange [") != std::string::npos, gp);
-  BOOST_TEST(gp.find("4.5 N m (outside this range)") != std::string::npos, gp);
+  BOOST_TEST(gp.find("'= 4.5 N m'") != std::string::npos, gp);
+  BOOST_TEST(gp.find("'(outside this range)'") != std::string::npos, gp);
   BOOST_TEST(gp.find("4.5 with lines") == std::string::npos, gp);
-  BOOST_TEST(gp.find("key outside") != std::string::npos);
+  BOOST_TEST(gp.find("set key at screen 0.76") != std::string::npos);  // right of the frame
   // A bound inside the range is drawn as lines too.
   o.pss_budget = 0.2;  // bound 0.6 N m = the sums
   apps::plotRun(csv.string(), (dir / "figs").string(), log, o);

@@ -12,7 +12,8 @@ the page in headless Chromium and checks
   2. a screenshot (--screenshot): a PNG that is not blank (the standard deviation of its
      grey levels exceeds MIN_STDDEV) and shows the walker (at least MIN_LEG_FRACTION of its
      pixels are saturated colours: the legs are drawn in saturated colours, everything
-     else in greys).
+     else in greys) with its contact-force arrows (at least MIN_ARROW_FRACTION of the
+     pixels are the arrows' magenta, #cc00cc; the run stands, so its feet are loaded).
 
 --self-test shows that both checks can fail: a copy of the page with a JavaScript error
 injected must be reported as an error, and a blank page's screenshot (and a uniform PNG
@@ -33,6 +34,7 @@ import zlib
 MIN_FRAMES = 5
 MIN_STDDEV = 8.0           # grey levels, 0-255
 MIN_LEG_FRACTION = 0.002   # of the pixels
+MIN_ARROW_FRACTION = 0.0001
 BUDGET_MS = 3000           # virtual time the page runs before the DOM / screenshot is taken
 
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -120,7 +122,7 @@ def check_png(data):
     width, height, channels, rows = decode_png(data)
     if channels < 3:
         return ["screenshot is grey-scale (colour type without RGB)"]
-    n, s, s2, saturated = 0, 0.0, 0.0, 0
+    n, s, s2, saturated, magenta = 0, 0.0, 0.0, 0, 0
     for line in rows:
         for i in range(0, len(line), channels):
             r, g, b = line[i], line[i + 1], line[i + 2]
@@ -130,6 +132,8 @@ def check_png(data):
             s2 += grey * grey
             if max(r, g, b) - min(r, g, b) > 80:
                 saturated += 1
+            if abs(r - 204) < 40 and g < 60 and abs(b - 204) < 40:
+                magenta += 1
     mean = s / n
     stddev = max(0.0, s2 / n - mean * mean) ** 0.5
     problems = []
@@ -139,8 +143,11 @@ def check_png(data):
     if saturated < MIN_LEG_FRACTION * n:
         problems.append("screenshot shows no walker: %d of %d pixels in saturated colours "
                         "(< %.1f %%)" % (saturated, n, 100 * MIN_LEG_FRACTION))
-    print("  screenshot %dx%d: grey mean %.1f, standard deviation %.1f, %.2f %% saturated pixels"
-          % (width, height, mean, stddev, 100.0 * saturated / n))
+    if magenta < MIN_ARROW_FRACTION * n:
+        problems.append("screenshot shows no contact-force arrow: %d magenta pixels of %d" % (magenta, n))
+    print("  screenshot %dx%d: grey mean %.1f, standard deviation %.1f, %.2f %% saturated, "
+          "%.3f %% magenta pixels" % (width, height, mean, stddev, 100.0 * saturated / n,
+                                      100.0 * magenta / n))
     return problems
 
 
@@ -182,9 +189,9 @@ def main():
     csv = os.path.join(a.work, "run.csv")
     html = os.path.join(a.work, "run.html")
     t0 = time.time()
-    # A short drop: the walker lands, its feet load, the arrows and the trunk move.
-    subprocess.run([a.walker, "simulate", "--law", "eq36", "--pss-budget", "1.5", "--duration",
-                    "0.5", "--drop", "0.02", "--perturb", "0.05", "--seed", "2", "--quiet",
+    # A perturbed stance: the walker moves, its feet stay loaded (the arrows show).
+    subprocess.run([a.walker, "simulate", "--law", "pd", "--duration", "1", "--perturb", "0.05",
+                    "--seed", "2", "--quiet",
                     "--out", csv, "--animate", html], check=True, stdout=subprocess.DEVNULL)
     ok = True
     if not a.self_test:

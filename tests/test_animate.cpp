@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -26,9 +27,11 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-/// A fresh directory under the build tree's temp dir.
+/// A fresh directory under the temp dir, named by the process too: other worktrees may run
+/// the same test at the same time.
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("walker_test_animate_" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("walker_test_animate_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

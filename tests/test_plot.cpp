@@ -4,6 +4,8 @@
 #define BOOST_TEST_MODULE plot
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -60,6 +62,12 @@ fs::path writeCsv(const fs::path& dir, bool pss) {
   return csv;
 }
 
+/// A directory under the temp dir, named by the process too: other worktrees may run the
+/// same test at the same time.
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("walker_test_plot_" + name + "_" + std::to_string(getpid()));
+}
+
 apps::PlotOptions noGnuplot() {
   apps::PlotOptions o;
   o.gnuplot = "walker-test-no-such-gnuplot";
@@ -77,7 +85,7 @@ BOOST_AUTO_TEST_CASE(window_syntax) {
 }
 
 BOOST_AUTO_TEST_CASE(window_cuts_every_figure) {
-  const fs::path dir = fs::temp_directory_path() / "walker_test_plot_window";
+  const fs::path dir = scratch("window");
   const fs::path csv = writeCsv(dir, true);
   apps::PlotOptions o = noGnuplot();
   o.window = apps::parseWindow("0.25:0.55");
@@ -97,7 +105,7 @@ BOOST_AUTO_TEST_CASE(window_cuts_every_figure) {
 
 // A run of law pd: Figs. 9-11 would be empty; they are skipped, and the log says why.
 BOOST_AUTO_TEST_CASE(run_without_pss_skips_its_figures) {
-  const fs::path dir = fs::temp_directory_path() / "walker_test_plot_pd";
+  const fs::path dir = scratch("pd");
   const fs::path csv = writeCsv(dir, false);
   std::ostringstream log;
   apps::plotRun(csv.string(), (dir / "figs").string(), log, noGnuplot());
@@ -107,7 +115,7 @@ BOOST_AUTO_TEST_CASE(run_without_pss_skips_its_figures) {
   }
   BOOST_TEST(fs::exists(dir / "figs" / "fig08_torques_right.gp"));
   // With a PSS they are drawn, and nothing is skipped.
-  const fs::path dir2 = fs::temp_directory_path() / "walker_test_plot_pss";
+  const fs::path dir2 = scratch("pss");
   log.str("");
   apps::plotRun(writeCsv(dir2, true).string(), (dir2 / "figs").string(), log, noGnuplot());
   BOOST_TEST(log.str().find("skipped") == std::string::npos, log.str());
@@ -117,7 +125,7 @@ BOOST_AUTO_TEST_CASE(run_without_pss_skips_its_figures) {
 // Fig. 9: the y range is the data's; a bound far outside it is a note, not a line that
 // squashes the signal.  Fig. 10: f_v - p_s, f_v and p_s in three panels.
 BOOST_AUTO_TEST_CASE(fig09_bound_and_fig10_panels) {
-  const fs::path dir = fs::temp_directory_path() / "walker_test_plot_fig09";
+  const fs::path dir = scratch("fig09");
   const fs::path csv = writeCsv(dir, true);
   apps::PlotOptions o = noGnuplot();
   o.pss_budget = 1.5;  // bound 4.5 N m; the sums are 0.6 N m

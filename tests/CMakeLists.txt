@@ -39,3 +39,29 @@ walker_test(test_gait LIBS walker_controller walker_morphology)
 walker_test(test_sensors LIBS walker_controller)
 walker_test(test_reference LIBS walker_verification)
 target_precompile_headers(test_reference REUSE_FROM walker_model)
+
+# apps/: the figures, the animation, the progress line
+walker_test(test_plot LIBS walker_apps)
+walker_test(test_progress LIBS walker_apps)
+walker_test(test_animate LIBS walker_apps)
+target_precompile_headers(test_animate REUSE_FROM walker_model)
+
+# The animation page in headless Chromium (Debian's chromium), and the check's own
+# self-test on broken input (tests/browser/check_animation.py; /usr/bin/python3, no PyPI).
+find_program(WALKER_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+foreach(kind page self_test)
+  set(_args --walker $<TARGET_FILE:walker> --work ${CMAKE_CURRENT_BINARY_DIR}/browser_${kind})
+  if(kind STREQUAL self_test)
+    list(APPEND _args --self-test)
+  endif()
+  add_test(NAME browser_animation_${kind}
+           COMMAND ${WALKER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_animation.py ${_args})
+  set_tests_properties(browser_animation_${kind} PROPERTIES LABELS browser TIMEOUT 300)
+endforeach()
+
+# The README's Slurm recipe, run on a single-node Slurm started on localhost (Debian's
+# slurm-wlm; root only: skipped, exit status 77, for other users).
+add_test(NAME slurm_recipe
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:walker>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_recipe)
+set_tests_properties(slurm_recipe PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -77,3 +77,30 @@ BOOST_AUTO_TEST_CASE(replay_sees_a_host_that_never_writes_the_held_torque) {
     if (s.replayed) worst = std::max(worst, s.replay_error / s.replay_scale);
   BOOST_TEST(worst > 1e-3);
 }
+
+BOOST_AUTO_TEST_CASE(measurement_difference_sees_a_wrong_field) {
+  // The dense measurement against itself is exact; a wrong h_j is seen only by a law that
+  // reads h (its declared inputs), a wrong v_c by every law.
+  host::HostOptions ho = options(control::LawId::eq10, host::Mode::continuous);
+  sim::SimOptions so;
+  so.duration = 0.01;
+  sim::Simulation simulation(model::preset("arachnid"), ho, so);
+  const SimTK::State& s = simulation.initialState();
+  simulation.model().system().realize(s, SimTK::Stage::Velocity);
+  verify::DenseScratch scratch;
+  control::Measurement dense(14, 4);
+  verify::denseMeasurement(simulation.model(), nullptr, s, dense, scratch);
+  BOOST_TEST(verify::measurementDifference(dense, dense, {true, true, true}).max_abs == 0);
+  control::Measurement wrong = dense;
+  wrong.h_j[3] += 0.01;
+  BOOST_TEST(verify::measurementDifference(wrong, dense, {false, true, false}).max_abs == 0.01,
+             boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(verify::measurementDifference(wrong, dense, {false, false, true}).max_abs == 0);
+  wrong = dense;
+  wrong.v_c.z() += 1e-3;
+  BOOST_TEST(verify::measurementDifference(wrong, dense, {}).max_abs > 0);
+  // And the host's own O(n) measurement matches the dense one.
+  const control::Measurement& host = simulation.host().measurement(s);
+  const auto d = verify::measurementDifference(host, dense, control::lawInfo(control::LawId::eq10).inputs);
+  BOOST_TEST(d.max_abs <= 1e-12 * std::max(1.0, d.scale));
+}

@@ -1,0 +1,207 @@
+// Every check can fail: for each kind of wrong controller a check exists to catch, a
+// mutant built here through the runner's test seams (JobRun::host_seam, law_seam; no
+// preprocessor switches in production code) makes `verify` exit 1, and the summary's
+// gating failures name that check.  The unchanged project passes the same suite.
+#define BOOST_TEST_MODULE mutants
+#include <unistd.h>
+
+#include <boost/test/unit_test.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "verification/runner.hpp"
+
+using namespace walker;
+namespace fs = std::filesystem;
+using control::Evaluation;
+using control::LawParams;
+using control::LawState;
+using control::Measurement;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() /
+                     ("walker_test_mutants_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+/// The ci suite cut to one law, one stance trial of 0.3 s, no convergence study.
+std::string suiteFor(control::LawId law) {
+  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
+  j["name"] = "mutants";
+  j["laws"] = {control::toString(law)};
+  j["run"]["duration"] = 0.3;
+  nlohmann::json stance = j["families"][0];
+  stance["name"] = "stance";
+  stance["trials"] = 1;
+  stance.erase("laws");
+  stance.erase("duration");
+  j["families"] = nlohmann::json::array({stance});
+  j["convergence"]["laws"] = nlohmann::json::array();
+  const fs::path file = scratch(std::string("suite_") + control::toString(law) + ".json");
+  std::ofstream(file) << j.dump(2);
+  return file.string();
+}
+
+struct Outcome {
+  int status = -1;
+  std::set<std::string> failed;  ///< the checks named by summary.json's gating failures
+};
+
+Outcome verifyWith(control::LawId law, const verify::JobRun& seams, const std::string& name) {
+  verify::VerifyOptions o;
+  o.suite = suiteFor(law);
+  o.threads = 1;
+  o.progress = false;
+  o.seams = seams;
+  o.out_dir = scratch(name).string();
+  std::ostringstream out;
+  Outcome r;
+  r.status = verify::runVerify(o, out);
+  std::ifstream f(fs::path(o.out_dir) / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(f);
+  for (const auto& g : s["gating_failures"])
+    if (g["check"].is_string()) r.failed.insert(g["check"].get<std::string>());
+  return r;
+}
+
+std::string names(const std::set<std::string>& s) {
+  std::string out;
+  for (const auto& n : s) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "(none)" : out;
+}
+
+/// A law evaluated by control::evaluate and then changed by `f`.
+std::function<void(const LawParams&, const Measurement&, const LawState&, Evaluation&)> variant(
+    std::function<void(const LawParams&, const Measurement&, Evaluation&)> f) {
+  return [f](const LawParams& p, const Measurement& m, const LawState& s, Evaluation& e) {
+    control::evaluate(p, m, s, e);
+    f(p, m, e);
+  };
+}
+
+/// τ_pss = v σ_applied with another v, and τ = τ_rest + τ_pss.
+void setPss(const Measurement& m, Evaluation& e, const Eigen::VectorXd& v) {
+  e.v = v;
+  e.tau_pss = e.sigma_applied * e.v;
+  e.tau = e.tau_rest + e.tau_pss;
+  e.pss_power = m.qdot.dot(e.tau_pss);
+}
+
+void expectCaught(const Outcome& r, const std::string& check) {
+  BOOST_TEST(r.status == 1, "exit status " << r.status);
+  BOOST_TEST(r.failed.count(check) == 1, "failed: " << names(r.failed) << "; expected " << check);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_unchanged_project_passes) {
+  for (control::LawId law : {control::LawId::eq10, control::LawId::eq22, control::LawId::eq25,
+                             control::LawId::eq36}) {
+    const Outcome r = verifyWith(law, {}, std::string("clean_") + control::toString(law));
+    BOOST_TEST(r.status == 0, control::toString(law) << ": failed " << names(r.failed));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_host_that_never_writes_the_held_torque_fails_replay) {
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.hold_override = [](Eigen::VectorXd& tau) { tau.setZero(); };
+  };
+  expectCaught(verifyWith(control::LawId::eq22, seams, "no_hold"), "replay");
+}
+
+BOOST_AUTO_TEST_CASE(a_pss_vector_without_unit_power_fails_pss) {
+  // v = q̇/|q̇|: q̇ᵀv = |q̇| ≠ 1.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      const double n = m.qdot.norm();
+      setPss(m, e, n > 0 ? Eigen::VectorXd(m.qdot / n) : Eigen::VectorXd(m.qdot * 0.0));
+    });
+  };
+  const Outcome r = verifyWith(control::LawId::eq22, seams, "bad_v");
+  expectCaught(r, "pss");
+  BOOST_TEST(r.failed.count("replay") == 1, names(r.failed));
+}
+
+BOOST_AUTO_TEST_CASE(a_pss_switched_off_fails_pss) {
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      setPss(m, e, Eigen::VectorXd::Zero(m.jointCount()));
+    });
+  };
+  expectCaught(verifyWith(control::LawId::eq25, seams, "pss_off"), "pss");
+}
+
+BOOST_AUTO_TEST_CASE(a_kappa_that_never_falls_fails_law36) {
+  // (36) whose κ never moves: the withheld dissipation p_s < 0 is never paid.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement&, Evaluation& e) {
+      e.kappa_dot = 0;
+      e.U_rate = -e.p_s;
+    });
+  };
+  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa"), "law36");
+}
+
+BOOST_AUTO_TEST_CASE(a_pss_over_its_budget_fails_pss) {
+  // (36) with its clamp removed: σ = f_v whatever the budget.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = [](const LawParams& p, const Measurement& m, const LawState& s,
+                              Evaluation& e) {
+      LawParams unclamped = p;
+      unclamped.pss.budget = 1e9;
+      unclamped.law36.torque_limits.resize(0);
+      control::evaluate(unclamped, m, s, e);
+    };
+  };
+  expectCaught(verifyWith(control::LawId::eq36, seams, "budget"), "pss");
+}
+
+BOOST_AUTO_TEST_CASE(a_wrong_dissipation_formula_fails_rates) {
+  // (10) with a_j doubled, consistently in σ and in what it reports: its own balance still
+  // closes, the formula is wrong.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      const double extra = e.a_j;
+      e.a_j += extra;
+      e.sigma -= extra;
+      e.sigma_applied -= extra;
+      setPss(m, e, e.v);
+    });
+  };
+  const Outcome r = verifyWith(control::LawId::eq10, seams, "a_j");
+  expectCaught(r, "rates");
+  BOOST_TEST(r.failed.count("closure") == 0, names(r.failed));
+}
+
+BOOST_AUTO_TEST_CASE(a_wrong_claim_declaration_fails_claims) {
+  verify::JobRun seams;
+  seams.law_seam = [](control::LawInfo& info) { info.claim.closure_supply = control::Supply::W_c; };
+  expectCaught(verifyWith(control::LawId::eq25, seams, "claim"), "claims");
+}
+
+BOOST_AUTO_TEST_CASE(a_law_that_misreads_its_contact_terms_fails_replay) {
+  // (10) fed half its h_j: the torque differs from the equation on the dense measurement.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = [](const LawParams& p, const Measurement& m, const LawState& s,
+                              Evaluation& e) {
+      Measurement wrong = m;
+      wrong.h_j *= 0.5;
+      control::evaluate(p, wrong, s, e);
+    };
+  };
+  expectCaught(verifyWith(control::LawId::eq10, seams, "h_j"), "replay");
+}

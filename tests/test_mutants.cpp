@@ -153,6 +153,23 @@ BOOST_AUTO_TEST_CASE(a_kappa_that_never_falls_fails_law36) {
   expectCaught(verifyWith(control::LawId::eq36, seams, "kappa"), "law36");
 }
 
+BOOST_AUTO_TEST_CASE(a_kappa_below_its_floor_fails_law36) {
+  // (36) scaling K_P by a tenth of its κ state, its own floor lowered to 0.01: the
+  // stiffness it uses falls below κ_min = 0.2.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = [](const LawParams& p, const Measurement& m, const LawState& s,
+                              Evaluation& e) {
+      LawParams low = p;
+      low.law36.kappa_min = 0.01;
+      LawState tenth = s;
+      tenth.kappa = 0.1 * s.kappa;
+      control::evaluate(low, m, tenth, e);
+    };
+  };
+  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa_floor"), "law36");
+}
+
 BOOST_AUTO_TEST_CASE(a_pss_over_its_budget_fails_pss) {
   // (36) with its clamp removed: σ = f_v whatever the budget.
   verify::JobRun seams;

@@ -120,6 +120,7 @@ Json makeRow(const Spec& s, const Run& run) {
   r["literal_deficit"] = s.deficit;
   r["blew_up"] = false;
   r["peak_energy"] = 1.0;
+  r["robot_energy"] = 0.88;
   r["peak_tau_pss"] = 12.5;
   r["explain"] = {{"Pi", s.Pi},           {"Pi_flight", s.Pi_flight}, {"Pi_budget", s.Pi_budget},
                   {"Pi_eps", nullptr},    {"Pi_hold", nullptr},       {"W_rot", s.W_rot},

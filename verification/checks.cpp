@@ -243,11 +243,12 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       one(c.A_c, s.a_c, r.a_c);
     }
 
-    // Law (36): κ in [κ_min, 1] (up to the integrator's error), nothing κ could have paid
-    // left unpaid.
+    // Law (36): the κ that scales K_P stays in [κ_min, 1], and nothing κ could have paid is
+    // left unpaid.  (The integrated state may overshoot κ_min by the integrator's error
+    // where κ̇ stops there; the law reads it clamped, and the ledger counts that exactly.)
     if (is36) {
-      const double kt = tolerance(1.0);
-      out.law36.add(std::max(p.law36.kappa_min - s.kappa, s.kappa - 1.0), kt, s.t);
+      out.law36.add(std::max(p.law36.kappa_min - s.kappa_used, s.kappa_used - 1.0),
+                    opt.rounding, s.t);
       out.law36.add(d.U_plus_unexcused, tolerance(maxAbs({d.U_plus, d.U})), s.t);
     }
 

@@ -397,6 +397,19 @@ Json worstVRatio(const Rows& rows) {
   return w;
 }
 
+/// The mean over the rows that are measurements: finished, and not blown up (a run whose
+/// energy exceeded 10 m g h says the law exploded there, not how large its deficit is).
+double meanOf(const Rows& rows, const std::function<double(const TrialRow&)>& value) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto* r : rows)
+    if (r->ok && !r->blew_up) {
+      sum += value(*r);
+      ++n;
+    }
+  return n ? sum / static_cast<double>(n) : kNaN;
+}
+
 Json summariseGroup(const Rows& rows) {
   const TrialRow& first = *rows.front();
   const ClaimTerms claim = claimTerms(first.law);
@@ -413,6 +426,32 @@ Json summariseGroup(const Rows& rows) {
   g["literal"] = literalSummary(ok, claim);
   g["gas"] = gasSummary(ok);
   g["worst_V_ratio"] = worstVRatio(ok);
+  // What the literal claim's deficit is made of, on average over the finished trials, by
+  // cause [J] (blown-up trials included and counted: these are the suite's main trials,
+  // not a convergence table).
+  std::size_t blew = 0;
+  for (const auto* r : ok) blew += r->blew_up;
+  g["blew_up"] = blew;
+  auto mean = [&](double TrialRow::*field) {
+    double sum = 0;
+    for (const auto* r : ok) sum += (*r).*field;
+    return number(ok.empty() ? kNaN : sum / static_cast<double>(ok.size()));
+  };
+  auto meanExplain = [&](double Explain::*field) {
+    double sum = 0;
+    for (const auto* r : ok) sum += r->explain.*field;
+    return number(ok.empty() ? kNaN : sum / static_cast<double>(ok.size()));
+  };
+  g["robot_energy"] = mean(&TrialRow::robot_energy);
+  Json causes = Json::object();
+  causes["deficit"] = mean(&TrialRow::literal_deficit);
+  causes["Pi_hold"] = meanExplain(&Explain::Pi_hold);
+  causes["Pi_eps"] = meanExplain(&Explain::Pi_eps);
+  causes["Pi_budget"] = meanExplain(&Explain::Pi_budget);
+  causes["Pi_flight"] = meanExplain(&Explain::Pi_flight);
+  if (claim.W_rot) causes["W_rot"] = meanExplain(&Explain::W_rot);
+  if (claim.U_plus) causes["U_plus"] = meanExplain(&Explain::U_plus);
+  g["causes"] = causes;
   return g;
 }
 
@@ -451,27 +490,23 @@ std::string studyKey(const TrialRow& r) {
 /// The setting a study row varies: ε [rad/s] or the control rate [Hz].
 double variedSetting(const TrialRow& r) { return r.study == "eps" ? r.eps : *r.rate_hz; }
 
-double meanOf(const Rows& rows, const std::function<double(const TrialRow&)>& value) {
-  double sum = 0;
-  std::size_t n = 0;
-  for (const auto* r : rows)
-    if (r->ok) {
-      sum += value(*r);
-      ++n;
-    }
-  return n ? sum / static_cast<double>(n) : kNaN;
-}
-
 /// One setting of a study: means over its ok rows [J].
 Json studyPoint(const Rows& rows) {
   const TrialRow& first = *rows.front();
   const char* setting = first.study == "eps" ? "eps" : "rate_hz";
-  std::size_t errors = 0;
-  for (const auto* r : rows) errors += !r->ok;
+  std::size_t errors = 0, blew_up = 0, run = 0, held = 0;
+  for (const auto* r : rows) {
+    errors += !r->ok;
+    blew_up += r->ok && r->blew_up;
+    if (const CheckResult* c = r->literalCheck(); c && r->ok && !r->blew_up) run++, held += c->pass;
+  }
   return Json{
       {setting, variedSetting(first)},
       {"trials", rows.size()},
       {"errors", errors},
+      {"blew_up", blew_up},
+      {"literal_run", run},
+      {"literal_held", held},
       {"mean_literal_deficit",
        number(meanOf(rows, [](const TrialRow& r) { return r.literal_deficit; }))},
       {"mean_Pi", number(meanOf(rows, [](const TrialRow& r) { return r.explain.Pi; }))},
@@ -521,6 +556,44 @@ Json summariseStudy(const Rows& rows) {
   s["points"] = points;
   s["trend"] = trendJson(points, claimTerms(first.law));
   return s;
+}
+
+/// The headline (report.md's first table): per law, the paper's claim; whether it held
+/// literally where the suite's own artifacts are removed (the finest setting of each
+/// convergence study: the highest control rate, the smallest ε in continuous mode); and
+/// what breaks it at the suite's default setting (its main ideal stance trials), by cause.
+Json headline(const Json& groups, const Json& studies) {
+  Json out = Json::array();
+  std::set<std::string> seen;
+  for (const Json& g : groups) {
+    const std::string law = g["law"].get<std::string>();
+    const std::string family = g["family"].get<std::string>();
+    if (seen.count(law) || g["tier"] != "ideal" || family.rfind("stance", 0) != 0) continue;
+    seen.insert(law);
+    const ClaimTerms claim = claimTerms(law);
+    Json h{{"law", law}, {"equation", claim.equation}, {"claim", claim.literal},
+           {"robot_energy", g["robot_energy"]}};
+    h["default"] = Json{{"mode", g["mode"]},       {"rate_hz", g["rate_hz"]}, {"pss", g["pss"]},
+                        {"eps", g["eps"]},         {"family", family},
+                        {"held_fraction", g["literal"]["held_fraction"]},
+                        {"blew_up", g["blew_up"]}, {"causes", g["causes"]}};
+    std::size_t run = 0, held = 0;
+    Json settings = Json::array();
+    for (const Json& st : studies) {
+      if (st["law"] != law || st["points"].empty()) continue;
+      const Json& p = st["points"].back();  // the finest setting
+      run += p.value("literal_run", 0);
+      held += p.value("literal_held", 0);
+      Json w{{"study", st["study"]}, {"mode", st["mode"]}, {"pss", st["pss"]},
+             {"mean_literal_deficit", p["mean_literal_deficit"]}, {"mean_Pi", p["mean_Pi"]},
+             {"mean_W_rot", p["mean_W_rot"]}, {"blew_up", p.value("blew_up", 0)}};
+      w[st["study"] == "eps" ? "eps" : "rate_hz"] = st["study"] == "eps" ? p["eps"] : p["rate_hz"];
+      settings.push_back(w);
+    }
+    h["artifact_free"] = Json{{"run", run}, {"held", held}, {"settings", settings}};
+    out.push_back(h);
+  }
+  return out;
 }
 
 /// Every gating check that failed, and every error row (its checks could not be run).
@@ -638,6 +711,7 @@ Json summarise(std::vector<TrialRow> rows) {
            rows, [](const TrialRow& r) { return r.study != "main"; }, studyKey))
     studies.push_back(summariseStudy(g));
   s["studies"] = studies;
+  s["headline"] = headline(groups, studies);
   return s;
 }
 
@@ -1031,6 +1105,144 @@ std::string headerSection(const Json& s, const std::vector<std::string>& notes) 
   return md.str();
 }
 
+/// The terms the report uses, in one place (docs/theory.md derives them).
+std::string glossarySection() {
+  return "## Terms\n\n"
+         "- **Q**, **V**: the storage (Lyapunov) function KE + ½ eᵀK_P e, e = q_d - q_j.\n"
+         "- **W_c**, **W_rel**: work of the contact forces on the robot, all of it and relative to "
+         "the centre of mass (CoM).\n"
+         "- **W_rot**: the base-rotation residual, ∫ ω_b·Σ(p_i - p_c)×F_i: the contact moment's "
+         "power that the paper's decoupled model (21) leaves out; it enters the literal claims "
+         "(24), (26), (30), (37) in the full floating base.\n"
+         "- **Π**: power the law asked for and did not get (q̇ᵀτ_applied - q̇ᵀτ_rest - σ), split by "
+         "cause: **Π_eps** (the PSS inactive or regularised below ε), **Π_budget** (the PSS budget "
+         "clamp), **Π_hold** (the zero-order hold between samples, and actuator limits); "
+         "**Π_flight** is the part accrued while no foot touched the ground.\n"
+         "- **U⁺**: law (36)'s withheld dissipation that no fall of κ paid for.\n"
+         "- **Literal claim**: the paper's inequality as stated; **accounted claim**: the same with "
+         "Π, W_rot and U⁺ joining the supply, implied by closure.\n"
+         "- **Closure**: the law's own power balance, every joule explained (0 to tolerance).\n"
+         "- **m g h**: the robot's potential energy standing (h: CoM height), the scale of the "
+         "deficits; a run whose energy terms exceed 10 m g h **blew up**.\n"
+         "- **Margin**: (tolerance - violation)/tolerance; a check passes iff margin >= 0.\n\n";
+}
+
+/// One cause of a literal deficit in words, with its value.
+std::string causeWords(const std::string& name, const Json& value) {
+  static const std::map<std::string, std::string> words = {
+      {"Pi_hold", "\xCE\xA0_hold (the zero-order hold)"},
+      {"Pi_eps", "\xCE\xA0_eps (PSS below \xCE\xB5: the CoM moves while the joints are still)"},
+      {"Pi_budget", "\xCE\xA0_budget (the PSS budget)"},
+      {"Pi_flight", "\xCE\xA0 while airborne"},
+      {"W_rot", "W_rot (base rotation, missing from the decoupled model)"},
+      {"U_plus", "U\xE2\x81\xBA (withheld dissipation κ did not pay)"}};
+  return words.at(name) + " " + joules(value);
+}
+
+std::string percentOf(const Json& v, const Json& scale) {
+  if (!v.is_number() || !scale.is_number() || scale.get<double>() <= 0) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, " (%.0f %%)", 100 * v.get<double>() / scale.get<double>());
+  return buf;
+}
+
+/// report.md's first table: the paper's claims, where the suite's artifacts are removed,
+/// and what breaks them at the default setting, in J and as a fraction of m g h.
+std::string headlineSection(const Json& s) {
+  const Json& rows = s["headline"];
+  if (!rows.is_array() || rows.empty()) return "";
+  std::ostringstream md;
+  md << "## The paper's claims\n\n"
+     << "Holds literally? is judged where the suite's own artifacts are removed: the finest "
+        "setting of each convergence study (the highest control rate; continuous mode at the "
+        "smallest " << kEps << "). What breaks it is measured at the default setting (the main "
+        "stance trials): the mean literal deficit and the ledger terms that make it, in J and as "
+        "a fraction of the robot's m g h.\n\n"
+     << tableRow({"law", "paper's claim", "holds literally? (artifact-free)",
+                  "deficit there", "what breaks it at the default setting"})
+     << tableRule(5);
+  for (const Json& h : rows) {
+    const Json& af = h["artifact_free"];
+    const Json& scale = h["robot_energy"];
+    std::string holds = "not studied";
+    std::string there;
+    if (af["run"].get<int>() > 0) {
+      holds = std::string(af["held"] == af["run"] ? "**yes** " : "**no** ") + af["held"].dump() + "/" +
+              af["run"].dump();
+      for (const Json& w : af["settings"]) {
+        there += (there.empty() ? "" : "; ") +
+                 (w["study"] == "eps" ? std::string("continuous, ") + kEps + " = " + fmt(w["eps"])
+                                      : hertz(w["rate_hz"]) + " " + w["pss"].get<std::string>()) +
+                 ": " + joules(w["mean_literal_deficit"]) +
+                 percentOf(w["mean_literal_deficit"], scale) + " (" + kPi + " " +
+                 joules(w["mean_Pi"]) + (claimTerms(h["law"].get<std::string>()).W_rot
+                                             ? ", W_rot " + joules(w["mean_W_rot"])
+                                             : std::string()) + ")";
+        if (w["blew_up"].get<int>() > 0) there += ", " + w["blew_up"].dump() + " blew up";
+      }
+    }
+    const Json& d = h["default"];
+    const Json& c = d["causes"];
+    std::vector<std::pair<double, std::string>> terms;
+    for (const char* k : {"Pi_hold", "Pi_eps", "Pi_budget", "Pi_flight", "W_rot", "U_plus"})
+      if (c.contains(k) && c[k].is_number() && std::abs(c[k].get<double>()) > 1e-6)
+        terms.emplace_back(c[k].get<double>(), causeWords(k, c[k]) + percentOf(c[k], scale));
+    std::sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string breaks = "deficit " + joules(c["deficit"]) + percentOf(c["deficit"], scale) +
+                         " (held in " + percent(d["held_fraction"]) + ")";
+    for (std::size_t i = 0; i < terms.size(); ++i) breaks += (i ? "; " : ": ") + terms[i].second;
+    if (d["blew_up"].get<int>() > 0)
+      breaks += "; " + d["blew_up"].dump() + " of its trials blew up (energy over 10 m g h)";
+    md << tableRow({h["law"].get<std::string>(),
+                    "(" + h["equation"].dump() + ") `" + h["claim"].get<std::string>() + "`", holds,
+                    there.empty() ? "-" : there, breaks});
+  }
+  md << "\n";
+  return md.str();
+}
+
+/// What each check catches, one line each (checks.hpp kChecks).
+std::string checksSection() {
+  std::ostringstream md;
+  md << "## The checks\n\nEach gating check exists to catch one kind of error:\n\n";
+  for (const verify::CheckInfo& c : verify::kChecks) md << "- `" << c.name << "`: " << c.catches << ".\n";
+  md << "- `gas`: the stability claims (8), (10), (15), (27), (36) observed: does the motion die "
+        "out, and is the rest the desired equilibrium? A finding unless the suite's `expect` "
+        "gates it.\n\n";
+  return md.str();
+}
+
+/// GAS, observed: per Lyapunov law and family, convergence and the causes of the rest.
+std::string gasSection(const Json& s) {
+  std::ostringstream md;
+  bool any = false;
+  for (const Json& g : s["groups"]) {
+    const Json& gas = g["gas"];
+    if (!gas.is_object() || gas["run"].get<int>() == 0) continue;
+    if (!any) {
+      md << "## GAS, observed\n\n"
+         << tableRow({"law", "configuration", "family", "converged", "at rest", "median time",
+                      "median decay rate of V", "why not (trials)"})
+         << tableRule(8);
+      any = true;
+    }
+    std::string causes;
+    for (const auto& [k, n] : gas["causes"].items())
+      causes += (causes.empty() ? "" : "; ") + k + " (" + n.dump() + ")";
+    md << tableRow({g["law"].get<std::string>(), configurationText(g, mixedIntegration(s)),
+                    g["family"].get<std::string>(),
+                    gas["converged"].dump() + "/" + gas["run"].dump(),
+                    gas["at_rest"].dump() + "/" + gas["run"].dump(),
+                    gas["median_time"].is_number() ? fmt(gas["median_time"]) + " s" : "-",
+                    gas["median_decay_rate"].is_number() ? fmt(gas["median_decay_rate"]) + " /s" : "-",
+                    causes.empty() ? "-" : causes});
+  }
+  if (any)
+    md << "\nEvery non-converged trial's cause is in its row (`gas.cause`) and in the JUnit "
+          "output; rerun one with `walker verify --job N` to look at its trajectory.\n\n";
+  return md.str();
+}
+
 std::string gatingSection(const Json& s) {
   const Json& failures = s["gating_failures"];
   if (failures.empty()) return "";
@@ -1182,7 +1394,8 @@ std::string timingSection(const std::vector<TrialRow>& rows) {
 
 std::string renderReport(const Json& summary, const std::vector<TrialRow>& rows,
                          const PlotOutcome& plots, const std::vector<std::string>& notes) {
-  return headerSection(summary, notes) + gatingSection(summary) + summarySection(summary) +
+  return headerSection(summary, notes) + headlineSection(summary) + glossarySection() +
+         gatingSection(summary) + summarySection(summary) + checksSection() + gasSection(summary) +
          errorSection(summary) + explanationSection(summary) + studiesSection(summary, plots) +
          timingSection(rows);
 }

@@ -338,6 +338,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
     row.literal_deficit = c.literal_deficit;
     row.blew_up = c.blew_up;
     row.peak_energy = c.peak_energy;
+    row.robot_energy = co.robot_energy;
     explain(samples, row);
     row.gating_passed = r.finished && c.gatingPassed();
   }

@@ -20,7 +20,8 @@ struct Sample {
   double kinetic_energy = 0, potential_gravity = 0, potential_contact = 0;
   double dissipated_contact = 0;
   host::Ledger ledger;
-  double kappa = 1;
+  double kappa = 1;          ///< (36)'s stiffness state, as integrated
+  double kappa_used = 1;     ///< the κ the law used: the state read clamped to [κ_min, 1]
   double sigma = 0, pss_power = 0, f_v = 0, p_s = 0;
   double sigma_applied = 0;  ///< σ after the budget: τ_pss = v σ_applied [W]
   double a_f = 0, a_j = 0, a_c = 0;  ///< the law's injected dissipation rates [W]

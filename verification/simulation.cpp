@@ -163,6 +163,7 @@ Sample Simulation::sampleAt(const SimTK::State& s) const {
   out.dissipated_contact = m.contactDissipated(s);
   out.ledger = host_->ledger(s);
   out.kappa = host_->kappa(s);
+  out.kappa_used = e.kappa;
   out.sigma = e.sigma;
   out.pss_power = e.pss_power;
   out.pss_active = e.pss_active;

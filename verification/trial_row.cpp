@@ -256,6 +256,7 @@ void readOutcome(const Fields& in, TrialRow& r) {
   r.literal_deficit = in.num("literal_deficit");
   r.blew_up = in.boolean("blew_up");
   r.peak_energy = in.num("peak_energy");
+  r.robot_energy = in.num("robot_energy");
   r.peak_tau_pss = in.num("peak_tau_pss");
   const Fields e = in.object("explain");
   Explain& x = r.explain;
@@ -360,6 +361,7 @@ std::string toJsonLine(const TrialRow& r) {
     j["literal_deficit"] = number(r.literal_deficit);
     j["blew_up"] = r.blew_up;
     j["peak_energy"] = number(r.peak_energy);
+    j["robot_energy"] = number(r.robot_energy);
     j["peak_tau_pss"] = number(r.peak_tau_pss);
     const Explain& x = r.explain;
     j["explain"] = Json{{"Pi", number(x.Pi)},           {"Pi_flight", number(x.Pi_flight)},
@@ -410,10 +412,10 @@ TrialRow parseRow(const std::string& line, const std::string& where) {
       if (depth > kMaxDepth) throw RowError("nested deeper than " + std::to_string(kMaxDepth));
       return true;
     });
-  } catch (const Json::parse_error& e) {
-    throw RowError(where + ": malformed JSON: " + e.what());
   } catch (const RowError& e) {
     throw RowError(where + ": " + e.what());
+  } catch (const Json::exception& e) {  // syntax errors, and numbers beyond a double
+    throw RowError(where + ": malformed JSON: " + e.what());
   }
   if (!raw.is_object())
     throw RowError(where + ": expected a JSON object, found " + std::string(raw.type_name()));

@@ -100,6 +100,7 @@ struct TrialRow {
   double literal_deficit = kNaN;  ///< [J], >= 0
   bool blew_up = false;           ///< an energy term exceeded 10 m g h
   double peak_energy = kNaN;      ///< the largest energy term [J]
+  double robot_energy = kNaN;     ///< m g h of the robot standing: the scale of the deficits [J]
   Explain explain;
   FinalState final;
   host::Ledger ledger;            ///< at the end

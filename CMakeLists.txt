@@ -41,6 +41,7 @@ add_library(walker_simbody INTERFACE)
 target_link_libraries(walker_simbody INTERFACE SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(walker_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
 
+add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(verification)

@@ -8,6 +8,9 @@ function(walker_test name)
   add_test(NAME ${name} COMMAND ${name} --log_level=warning)
 endfunction()
 
+# io/
+walker_test(test_io LIBS walker_io)
+
 # model/
 walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
 find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back

@@ -8,7 +8,7 @@ walker_embed_json(${_gen} walker::model::detail embeddedPresets
 
 add_library(walker_morphology STATIC morphology.cpp json_reader.cpp urdf.cpp ${_gen})
 target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_morphology PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(walker_morphology PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen walker_io)
 
 # The Simbody model built from a morphology.
 add_library(walker_model STATIC walker_model.cpp)

@@ -1,9 +1,78 @@
 #include "model/json_reader.hpp"
 
+#include <sstream>
 #include <stdexcept>
+
+#include "io/files.hpp"
 
 namespace walker::json {
 namespace {
+
+/// Appends `j` as dump() prints it, stopping soon after `out` reaches `limit` characters.
+/// The recursion is as deep as the nesting shown, which is less than `limit`.
+void appendText(const Json& j, std::string& out, std::size_t limit) {
+  if (out.size() > limit) return;
+  auto dumpScalar = [](const Json& v) {
+    return v.dump(-1, ' ', false, Json::error_handler_t::replace);
+  };
+  if (j.is_object()) {
+    out += '{';
+    bool first = true;
+    for (const auto& item : j.items()) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      out += dumpScalar(Json(item.key().substr(0, limit + 1)));
+      out += ':';
+      appendText(item.value(), out, limit);
+    }
+    out += '}';
+  } else if (j.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const Json& v : j) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      appendText(v, out, limit);
+    }
+    out += ']';
+  } else if (j.is_string()) {
+    // Only the start of a long string is shown: it is cut before it is quoted.
+    const std::string& s = j.get_ref<const std::string&>();
+    out += dumpScalar(Json(s.size() > limit + 1 ? s.substr(0, limit + 1) : s));
+  } else {
+    out += dumpScalar(j);
+  }
+}
+
+/// The deepest nesting of arrays and objects in JSON text, found without parsing it
+/// (brackets inside strings do not count), and the byte (1-based) at which the first
+/// container deeper than kMaxDepth opens (0 when none does).  On text that is not JSON it
+/// still bounds the depth the parser reaches before it stops at the first error.
+std::pair<std::size_t, std::size_t> nesting(const std::string& text) {
+  std::size_t depth = 0, deepest = 0, first_too_deep = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (depth == kMaxDepth + 1 && first_too_deep == 0) first_too_deep = i + 1;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return {deepest, first_too_deep};
+}
 
 /// Follows the JSON path of the value being parsed, for a problem that stops the
 /// parser: nlohmann refuses a number that overflows a double ("1e999") without saying
@@ -69,10 +138,31 @@ class PathTracker : public nlohmann::json_sax<Json> {
   std::string path_, token_;
 };
 
-/// Parses JSON text into `out`; a problem that stops the parser is returned.
 }  // namespace
 
+std::string bound(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::string text(const Json& j) {
+  std::string s;
+  appendText(j, s, kMaxValueText);
+  if (s.size() > kMaxValueText) s = s.substr(0, kMaxValueText - 3) + "...";
+  return s;
+}
+
 std::optional<JsonIssue> parse(const std::string& text, Json& out) {
+  if (text.size() > kMaxInputBytes)
+    return JsonIssue{"", "<" + std::to_string(text.size()) + " bytes of text>",
+                     "at most " + std::to_string(kMaxInputBytes) + " bytes of JSON"};
+  if (const auto [deepest, at] = nesting(text); deepest > kMaxDepth)
+    return JsonIssue{"",
+                     "<arrays and objects nested " + std::to_string(deepest) +
+                         " levels deep (level " + std::to_string(kMaxDepth + 1) +
+                         " opens at byte " + std::to_string(at) + ")>",
+                     "JSON nested at most " + std::to_string(kMaxDepth) + " levels deep"};
   try {
     out = Json::parse(text);
     return std::nullopt;
@@ -92,11 +182,43 @@ std::optional<JsonIssue> parse(const std::string& text, Json& out) {
   }
 }
 
+std::optional<JsonIssue> readFile(const std::string& path, const std::string& expected,
+                                  std::string& out) {
+  try {
+    out = io::readRegularFile(path, kMaxInputBytes);
+    return std::nullopt;
+  } catch (const io::ReadError& e) {
+    if (e.kind() == io::ReadError::Kind::too_large)
+      return JsonIssue{"", "<a file of " + std::to_string(e.size()) + " bytes>",
+                       "a file of at most " + std::to_string(kMaxInputBytes) + " bytes"};
+    return JsonIssue{"", "<cannot read the file: " + e.why() + ">", expected};
+  }
+}
+
+std::string describeIssues(const std::vector<JsonIssue>& issues, const std::string& what) {
+  std::string msg =
+      std::to_string(issues.size()) + " problem(s)" + (what.empty() ? "" : " in the " + what) + ":";
+  for (std::size_t i = 0; i < issues.size() && i < kMaxListedIssues; ++i)
+    msg += "\n  " + issues[i].str();
+  if (issues.size() > kMaxListedIssues)
+    msg += "\n  ... and " + std::to_string(issues.size() - kMaxListedIssues) + " more";
+  return msg;
+}
+
 void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what) {
   if (log.count() == 0) return;
-  std::string msg = source + ": " + std::to_string(log.count()) + " problem(s) in the " + what + ":";
-  for (const auto& i : log.issues()) msg += "\n  " + i.str();
-  throw std::invalid_argument(msg);
+  throw std::invalid_argument(source + ": " + describeIssues(log.issues(), what));
+}
+
+bool isSafeName(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  auto alnum = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+  };
+  if (!alnum(name[0])) return false;
+  for (char c : name)
+    if (!alnum(c) && c != '_' && c != '.' && c != '-') return false;
+  return true;
 }
 
 }  // namespace walker::json

@@ -1,7 +1,12 @@
-// A strict JSON reader shared by the morphology and suite loaders: every problem is
-// collected (not just the first) with its JSON-pointer path, the value found and what
-// was expected; unknown keys are errors; a path with a problem taints its children so
-// that a missing value is reported once.
+// A strict JSON reader shared by the morphology, controller-file and suite loaders: every
+// problem is collected (not just the first) with its JSON-pointer path, the value found
+// and what was expected; unknown keys are errors; a path with a problem taints its
+// children so that a missing value is reported once.
+//
+// Input is bounded before it is parsed: a file must be a regular file of at most
+// kMaxInputBytes, and arrays and objects may nest at most kMaxDepth levels deep, so that
+// no recursive walk of a parsed value (dumping, copying, comparing) can overflow the
+// stack.  Values quoted in messages are abbreviated without serialising them whole.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -23,6 +28,12 @@ using model::JsonIssue;
 using model::Vec3;
 
 constexpr std::size_t kMaxValueText = 80;  ///< longer JSON values are abbreviated
+/// The largest JSON input accepted [bytes]: 16 MiB, a thousand times a preset or a suite.
+constexpr std::size_t kMaxInputBytes = std::size_t(16) << 20;
+/// The deepest nesting of arrays and objects accepted; the files here need 5.
+constexpr std::size_t kMaxDepth = 64;
+/// At most this many problems are listed in a message (the count says how many in all).
+constexpr std::size_t kMaxListedIssues = 50;
 
 /// `parent` + "/" + `key`, with the key escaped as in a JSON pointer (RFC 6901).
 inline std::string childPath(const std::string& parent, const std::string& key) {
@@ -47,12 +58,10 @@ inline bool isAtOrBelow(const std::string& path, const std::string& ancestor) {
          (path.size() == ancestor.size() || path[ancestor.size()] == '/');
 }
 
-/// A JSON value as text for a message, abbreviated when long.
-inline std::string text(const Json& j) {
-  std::string s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
-  if (s.size() > kMaxValueText) s = s.substr(0, kMaxValueText - 3) + "...";
-  return s;
-}
+/// A JSON value as text for a message, abbreviated when long (as dump() would print it,
+/// cut at kMaxValueText characters).  Only the part that is shown is serialised, so a
+/// huge or deeply nested value costs no more than a short one.
+std::string text(const Json& j);
 /// A number as JSON text; JSON has no NaN or infinity, so those are spelt out.
 inline std::string text(double x) {
   if (std::isnan(x)) return "nan";
@@ -60,6 +69,8 @@ inline std::string text(double x) {
   return Json(x).dump();
 }
 inline std::string text(const std::string& s) { return Json(s).dump(); }
+/// A bound for a message, in 6 significant digits: 10, 0.0001, 1e+06, 6.28319.
+std::string bound(double x);
 inline std::string text(const char* s) { return text(std::string(s)); }
 
 /// The issues found while reading, and the paths they taint.
@@ -71,10 +82,14 @@ class ReadLog {
   }
   /// Marks a path as unusable without reporting (its problem is reported elsewhere).
   void taint(const std::string& path) { tainted_.insert(path); }
-  /// True when `path` is at or below a tainted path.
+  /// True when `path` is at or below a tainted path (looks up `path` and each of its
+  /// parents: the cost does not grow with the number of problems).
   bool isTainted(const std::string& path) const {
-    return std::any_of(tainted_.begin(), tainted_.end(),
-                       [&](const std::string& t) { return isAtOrBelow(path, t); });
+    if (tainted_.empty()) return false;
+    if (tainted_.count("") || tainted_.count(path)) return true;
+    for (std::size_t i = path.find('/', 1); i != std::string::npos; i = path.find('/', i + 1))
+      if (tainted_.count(path.substr(0, i))) return true;
+    return false;
   }
   std::size_t count() const { return issues_.size(); }
   std::vector<JsonIssue>& issues() { return issues_; }
@@ -220,12 +235,32 @@ class ObjectReader {
 };
 
 
-/// Parses JSON text into `out`; a problem that stops the parser is returned (a syntax
-/// error with its byte, or a number overflowing a double with its path).
+/// Parses JSON text into `out`; a problem that stops the parser is returned: text longer
+/// than kMaxInputBytes, nesting deeper than kMaxDepth (both checked before parsing), a
+/// syntax error with its byte, or a number overflowing a double with its path.
 std::optional<JsonIssue> parse(const std::string& text, Json& out);
 
-/// Throws std::invalid_argument listing every issue of `log`, as
-/// "<source>: N problem(s) in the <what>:" and one line per issue; returns when none.
+/// Reads the JSON input file at `path` into `out` (a regular file of at most
+/// kMaxInputBytes: see io::readRegularFile).  A problem is returned as an issue of the
+/// document: the value "<cannot read the file: WHY>" and `expected` (e.g. "a readable
+/// morphology JSON file"), or the value "<a file of N bytes>" for one too large.
+std::optional<JsonIssue> readFile(const std::string& path, const std::string& expected,
+                                  std::string& out);
+
+/// "N problem(s) in the <what>:" (or "N problem(s):" when `what` is empty) and one line
+/// per issue, at most kMaxListedIssues of them and then "... and K more".
+std::string describeIssues(const std::vector<JsonIssue>& issues, const std::string& what);
+
+/// Throws std::invalid_argument "<source>: " + describeIssues(log's issues, what);
+/// returns when there are none.
 void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what);
+
+/// Whether `name` is a safe name: 1 to 64 characters from A-Z a-z 0-9 _ . - starting
+/// with a letter or a digit.  Names read from files become CSV column names, file names
+/// and plot labels; such a name needs no quoting in any of them.
+bool isSafeName(const std::string& name);
+/// What isSafeName asks for, for messages.
+inline constexpr const char* kSafeNameRule =
+    "1 to 64 characters from A-Z a-z 0-9 _ . - starting with a letter or a digit";
 
 }  // namespace walker::json

@@ -43,6 +43,14 @@
 //    toJson/parseMorphology round trips exactly).  A Morphology built in code must
 //    hold unit axes.
 //
+// Limits (morphology.hpp, namespace limits): at most 64 legs; body masses in (0, 1000] kg
+// and 10 t in all; sizes, lengths and radii in (0, 10] m and coordinates (com, mount
+// positions, trunk joint points) within ±10 m; inertia components within
+// ±mass × (10 m)²; |ground height| <= 1000 m; joint limits and mount yaw within ±2π;
+// torque limits <= 1e5 N m, speed limits <= 1e4 rad/s; contact stiffness <= 1e13 Pa,
+// dissipation and viscous friction <= 1e4 s/m, friction coefficients <= 10, transition
+// velocity <= 100 m/s.  Names are safe names (json::isSafeName).
+//
 // Validation runs in two stages that share one list of issues:
 //  1. Reading (JSON -> Morphology): syntax, missing / unknown keys, wrong types.
 //     Every path with such a problem is "tainted".
@@ -58,12 +66,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <climits>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <optional>
@@ -325,26 +330,74 @@ class Validator {
     report(path, text(x), "a finite number");
     return false;
   }
-  void positive(const std::string& path, double x) {
-    if (finite(path, x) && !(x > 0)) report(path, text(x), "a number > 0");
+  /// A finite x in (0, max]; returns whether it is.
+  bool positive(const std::string& path, double x, double max, const char* unit) {
+    if (!finite(path, x)) return false;
+    if (!(x > 0)) {
+      report(path, text(x), "a number > 0");
+      return false;
+    }
+    return atMost(path, x, max, unit);
   }
-  void nonNegative(const std::string& path, double x) {
-    if (finite(path, x) && !(x >= 0)) report(path, text(x), "a number >= 0");
+  void nonNegative(const std::string& path, double x, double max, const char* unit) {
+    if (!finite(path, x)) return;
+    if (!(x >= 0))
+      report(path, text(x), "a number >= 0");
+    else
+      atMost(path, x, max, unit);
+  }
+  bool atMost(const std::string& path, double x, double max, const char* unit) {
+    if (x <= max) return true;
+    report(path, text(x), "a number <= " + json::bound(max) + inUnit(unit));
+    return false;
+  }
+  /// A finite x with |x| <= max.
+  void within(const std::string& path, double x, double max, const char* unit) {
+    if (finite(path, x) && !(std::abs(x) <= max))
+      report(path, text(x),
+             "a number in [" + json::bound(-max) + ", " + json::bound(max) + "]" + inUnit(unit));
+  }
+  static std::string inUnit(const char* unit) {
+    return *unit ? std::string(" (") + unit + ")" : std::string();
   }
   bool finite(const std::string& path, const Vec3& v) {
     bool ok = true;
     for (std::size_t i = 0; i < 3; ++i) ok = finite(childPath(path, i), v[i]) && ok;
     return ok;
   }
+  /// Finite coordinates within ±kMaxLength.
+  void position(const std::string& path, const Vec3& v) {
+    for (std::size_t i = 0; i < 3; ++i) within(childPath(path, i), v[i], limits::kMaxLength, "m");
+  }
   void nonEmpty(const std::string& path, const std::string& s) {
     if (s.empty()) report(path, text(s), "a non-empty string");
   }
+  /// A non-empty safe name (json::isSafeName).
+  void name(const std::string& path, const std::string& s) {
+    if (s.empty())
+      nonEmpty(path, s);
+    else if (!json::isSafeName(s))
+      report(path, text(s), std::string("a name of ") + json::kSafeNameRule);
+  }
 
-  void inertia(const std::string& path, const Inertia& in) {
+  /// `mass` bounds the components (when it is valid itself: > 0, at most kMaxBodyMass).
+  void inertia(const std::string& path, const Inertia& in, double mass) {
     bool ok = true;
     for (const auto& [name, field] : inertiaFields())
       ok = finite(childPath(path, name), in.*field) && ok;
     if (!ok) return;
+    if (mass > 0 && mass <= limits::kMaxBodyMass) {
+      // A radius of gyration of at most kMaxLength: |I_ab| <= m L^2.
+      const double bound = mass * limits::kMaxLength * limits::kMaxLength;
+      for (const auto& [name, field] : inertiaFields())
+        if (!(std::abs(in.*field) <= bound)) {
+          report(childPath(path, name), text(in.*field),
+                 "a number in [" + json::bound(-bound) + ", " + json::bound(bound) +
+                     "] (kg m^2: mass x (10 m)^2, a radius of gyration of at most 10 m)");
+          ok = false;
+        }
+      if (!ok) return;
+    }
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz,  //
         in.ixy, in.iyy, in.iyz,   //
@@ -362,9 +415,10 @@ class Validator {
   }
 
   void body(const std::string& path, const BodySpec& b) {
-    positive(childPath(path, "mass"), b.mass);
-    finite(childPath(path, "com"), b.com);
-    inertia(childPath(path, "inertia"), b.inertia);
+    const std::string massPath = childPath(path, "mass");
+    const bool massOk = positive(massPath, b.mass, limits::kMaxBodyMass, "kg per body");
+    position(childPath(path, "com"), b.com);
+    inertia(childPath(path, "inertia"), b.inertia, massOk && !tainted(massPath) ? b.mass : 0);
   }
 
   /// Axis, limits and actuator limits of a joint whose JSON object is at `path`.
@@ -383,20 +437,25 @@ class Validator {
     if (lowerFinite && upperFinite && !(j.lower < j.upper))
       report(limitsPath, "[" + text(j.lower) + "," + text(j.upper) + "]",
              "limits [lower, upper] with lower < upper");
-    positive(childPath(path, "torque_limit"), j.torque_limit);
-    positive(childPath(path, "speed_limit"), j.speed_limit);
+    else if (lowerFinite && upperFinite)
+      for (std::size_t k = 0; k < 2; ++k)
+        within(childPath(limitsPath, k), k == 0 ? j.lower : j.upper, limits::kMaxAngle,
+               "rad: 2 pi");
+    positive(childPath(path, "torque_limit"), j.torque_limit, limits::kMaxTorque, "N m");
+    positive(childPath(path, "speed_limit"), j.speed_limit, limits::kMaxSpeed, "rad/s");
   }
 
   std::vector<MorphologyIssue> run(const Morphology& m) {
     if (m.schema_version != 1) report("/schema_version", std::to_string(m.schema_version), "1");
-    nonEmpty("/name", m.name);
+    name("/name", m.name);
     segments(m);
     trunkJoints(m);
     legs(m);
-    positive("/foot/radius", m.foot_radius);
+    positive("/foot/radius", m.foot_radius, limits::kMaxLength, "m");
     posture(m);
     contact(m.contact);
-    finite("/ground/height", m.ground.height);
+    within("/ground/height", m.ground.height, limits::kMaxGroundHeight, "m");
+    totalMass(m);
     return std::move(issues_);
   }
 
@@ -410,7 +469,7 @@ class Validator {
                text(kSegmentNames[i]) + " (the segments are rear, middle, front in that order)");
       if (finite(childPath(path, "size"), seg.size))
         for (std::size_t k = 0; k < 3; ++k)
-          positive(childPath(childPath(path, "size"), k), seg.size[k]);
+          positive(childPath(childPath(path, "size"), k), seg.size[k], limits::kMaxLength, "m");
       body(path, seg.body);
     }
   }
@@ -419,13 +478,13 @@ class Validator {
     for (std::size_t k = 0; k < m.trunk_joints.size(); ++k) {
       const TrunkJoint& tj = m.trunk_joints[k];
       const std::string path = childPath("/trunk/joints", k);
-      nonEmpty(childPath(path, "name"), tj.joint.name);
+      name(childPath(path, "name"), tj.joint.name);
       if (tj.child != kTrunkChildren[k])
         report(childPath(path, "child"), text(tj.child),
                text(kTrunkChildren[k]) +
                    " (trunk joint 0 carries the rear segment, joint 1 the front)");
-      finite(childPath(path, "parent_point"), tj.parent_point);
-      finite(childPath(path, "child_point"), tj.child_point);
+      position(childPath(path, "parent_point"), tj.parent_point);
+      position(childPath(path, "child_point"), tj.child_point);
       joint(path, tj.joint);
     }
   }
@@ -433,11 +492,14 @@ class Validator {
   void legs(const Morphology& m) {
     if (m.legs.size() < 2)
       report("/legs", "<" + std::to_string(m.legs.size()) + " legs>", "at least 2 legs");
+    if (m.legs.size() > static_cast<std::size_t>(limits::kMaxLegs))
+      report("/legs", "<" + std::to_string(m.legs.size()) + " legs>",
+             "at most " + std::to_string(limits::kMaxLegs) + " legs");
     for (std::size_t i = 0; i < m.legs.size(); ++i) {
       const Leg& leg = m.legs[i];
       const std::string path = childPath("/legs", i);
       const std::string namePath = childPath(path, "name");
-      nonEmpty(namePath, leg.name);
+      name(namePath, leg.name);
       for (std::size_t o = 0; o < i; ++o)
         if (m.legs[o].name == leg.name && !leg.name.empty()) {
           const std::string other = childPath(childPath("/legs", o), "name");
@@ -447,8 +509,9 @@ class Validator {
       if (std::find(kSegmentNames.begin(), kSegmentNames.end(), leg.segment) == kSegmentNames.end())
         report(childPath(path, "segment"), text(leg.segment),
                "one of \"rear\", \"middle\", \"front\"");
-      finite(childPath(childPath(path, "mount"), "position"), leg.mount_position);
-      finite(childPath(childPath(path, "mount"), "yaw"), leg.mount_yaw);
+      position(childPath(childPath(path, "mount"), "position"), leg.mount_position);
+      within(childPath(childPath(path, "mount"), "yaw"), leg.mount_yaw, limits::kMaxAngle,
+             "rad: 2 pi");
       for (std::size_t k = 0; k < 3; ++k) {
         const std::string jointPath = childPath(path, kLegJointKeys[k]);
         const std::string derived = legJointName(leg.name, k);
@@ -460,8 +523,8 @@ class Validator {
       }
       for (std::size_t k = 0; k < 3; ++k) {
         const std::string linkPath = childPath(path, kLinkKeys[k]);
-        positive(childPath(linkPath, "length"), leg.links[k].length);
-        positive(childPath(linkPath, "radius"), leg.links[k].radius);
+        positive(childPath(linkPath, "length"), leg.links[k].length, limits::kMaxLength, "m");
+        positive(childPath(linkPath, "radius"), leg.links[k].radius, limits::kMaxLength, "m");
         body(linkPath, leg.links[k].body);
       }
     }
@@ -508,18 +571,34 @@ class Validator {
     return childPath(joint, "limits");
   }
 
+  /// The derived total mass, when every body's mass is in range: at most kMaxTotalMass
+  /// (each body's bound alone allows 64 legs x 3 links x 1000 kg).
+  void totalMass(const Morphology& m) {
+    auto usable = [](const BodySpec& b) { return b.mass > 0 && b.mass <= limits::kMaxBodyMass; };
+    for (const TrunkSegment& seg : m.segments)
+      if (!usable(seg.body)) return;
+    for (const Leg& leg : m.legs)
+      for (const Link& link : leg.links)
+        if (!usable(link.body)) return;
+    const double total = m.totalMass();
+    if (total > limits::kMaxTotalMass)
+      report("", "<total mass " + text(total) + " kg>",
+             "a total mass of at most " + json::bound(limits::kMaxTotalMass) + " kg");
+  }
+
   void contact(const Contact& c) {
-    positive("/contact/stiffness", c.stiffness);
-    nonNegative("/contact/dissipation", c.dissipation);
-    nonNegative("/contact/static_friction", c.static_friction);
-    nonNegative("/contact/dynamic_friction", c.dynamic_friction);
-    nonNegative("/contact/viscous_friction", c.viscous_friction);
+    positive("/contact/stiffness", c.stiffness, limits::kMaxStiffness, "Pa");
+    nonNegative("/contact/dissipation", c.dissipation, limits::kMaxDamping, "s/m");
+    nonNegative("/contact/static_friction", c.static_friction, limits::kMaxFriction, "");
+    nonNegative("/contact/dynamic_friction", c.dynamic_friction, limits::kMaxFriction, "");
+    nonNegative("/contact/viscous_friction", c.viscous_friction, limits::kMaxDamping, "s/m");
     if (c.dynamic_friction >= 0 && std::isfinite(c.static_friction) && c.static_friction >= 0 &&
         c.static_friction < c.dynamic_friction)
       report("/contact/static_friction", text(c.static_friction),
              "a number >= dynamic_friction (" + text(c.dynamic_friction) + ")",
              {"/contact/dynamic_friction"});
-    positive("/contact/transition_velocity", c.transition_velocity);
+    positive("/contact/transition_velocity", c.transition_velocity,
+             limits::kMaxTransitionVelocity, "m/s");
   }
 
   const ReadLog* log_;
@@ -566,9 +645,7 @@ const std::string& presetText(const std::string& name) {
 }
 
 std::string errorMessage(const std::string& source, const std::vector<MorphologyIssue>& issues) {
-  std::string s = source + ": " + std::to_string(issues.size()) + " problem(s):";
-  for (const auto& issue : issues) s += "\n  " + issue.str();
-  return s;
+  return source + ": " + json::describeIssues(issues, "");
 }
 
 }  // namespace
@@ -622,18 +699,10 @@ Morphology parseMorphology(const std::string& json_text, const std::string& sour
 }
 
 Morphology loadMorphologyFile(const std::string& path) {
-  auto unreadable = [&](const std::string& why) {
-    return MorphologyError(
-        path, {{"", "<cannot read the file: " + why + ">", "a readable morphology JSON file"}});
-  };
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw unreadable("it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw unreadable(std::strerror(errno));
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) throw unreadable(std::strerror(errno));
-  return parseMorphology(content.str(), path);
+  std::string content;
+  if (auto problem = json::readFile(path, "a readable morphology JSON file", content))
+    throw MorphologyError(path, {*problem});
+  return parseMorphology(content, path);
 }
 
 std::vector<MorphologyIssue> validateMorphology(const Morphology& m) {
@@ -726,9 +795,10 @@ Morphology loadMorphology(const std::string& preset_or_path) {
 // Generated morphologies
 
 Morphology withLegCount(const Morphology& base, int legs) {
-  if (legs < 2 || legs % 2 != 0)
+  if (legs < 2 || legs % 2 != 0 || legs > limits::kMaxLegs)
     throw std::invalid_argument("withLegCount: legs = " + std::to_string(legs) +
-                                ": expected an even number >= 2");
+                                ": expected an even number in [2, " +
+                                std::to_string(limits::kMaxLegs) + "]");
   if (std::vector<MorphologyIssue> issues = validateMorphology(base); !issues.empty())
     throw MorphologyError("withLegCount base " + text(base.name), std::move(issues));
   const int pairs = legs / 2;

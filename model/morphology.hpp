@@ -130,6 +130,28 @@ struct Morphology {
   int jointIndex(const std::string& name) const;
 };
 
+/// The ranges a morphology must lie in, beyond signs and finiteness: generous bounds for
+/// a legged robot from a few grams to a few tonnes, so that a typo (1e308 kg) is refused
+/// before it reaches the simulator as an infinite total mass or NaN torques.
+namespace limits {
+constexpr int kMaxLegs = 64;
+constexpr double kMaxBodyMass = 1e3;      ///< one segment or link [kg]
+constexpr double kMaxTotalMass = 1e4;     ///< every body together [kg]
+constexpr double kMaxLength = 10;         ///< sizes, lengths, radii, |coordinates| [m]
+constexpr double kMaxGroundHeight = 1e3;  ///< |ground height| [m]
+constexpr double kMaxAngle = 6.283185307179586;  ///< |joint limits|, |mount yaw|: 2π [rad]
+constexpr double kMaxTorque = 1e5;        ///< actuator torque limit [N m]
+constexpr double kMaxSpeed = 1e4;         ///< actuator speed limit [rad/s]
+constexpr double kMaxStiffness = 1e13;    ///< effective Hertz modulus [Pa] (diamond: 1e12)
+constexpr double kMaxDamping = 1e4;       ///< dissipation and viscous friction [s/m]
+constexpr double kMaxFriction = 10;       ///< friction coefficients
+constexpr double kMaxTransitionVelocity = 100;  ///< [m/s]
+}  // namespace limits
+// An inertia's components are bounded by mass × kMaxLength² (a radius of gyration of at
+// most kMaxLength).  Names (of the morphology, legs and trunk joints) are safe names:
+// 1 to 64 characters from A-Z a-z 0-9 _ . - starting with a letter or a digit, because
+// they become CSV column names, file names and plot labels.
+
 /// One problem found while loading a JSON file (a morphology, a suite).
 struct JsonIssue {
   std::string path;      ///< JSON pointer-like path, e.g. "/legs/2/femur/mass"
@@ -178,7 +200,8 @@ Morphology loadMorphology(const std::string& preset_or_path);
 
 /// A morphology like `base` with `legs` legs, for benchmarks and scaling studies (the
 /// growth of the controller's cost with n = 3 legs + 2).  `legs` must be an even number
-/// >= 2 (std::invalid_argument naming the value otherwise); `base` must be valid
+/// in [2, limits::kMaxLegs] (std::invalid_argument naming the value otherwise); `base`
+/// must be valid
 /// (MorphologyError otherwise) and have at least one right leg (mount at y < 0 in the
 /// middle segment frame) and one left leg (y > 0).
 ///

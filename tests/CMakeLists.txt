@@ -13,6 +13,7 @@ walker_test(test_io LIBS walker_io)
 
 # model/
 walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
+walker_test(test_json_reader LIBS walker_morphology)
 find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 

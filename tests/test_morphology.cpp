@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -17,6 +18,8 @@
 #include <sstream>
 
 #include "model/morphology.hpp"
+
+#include <sys/stat.h>
 
 using namespace walker::model;
 using Json = nlohmann::ordered_json;
@@ -167,6 +170,64 @@ struct Case {
 
 /// Stands for a number a double cannot hold: replaced by 1e999 in the text.
 constexpr double kMarker = 123456.25;
+
+/// Applies the case's edit to the arachnid preset and checks that it gives exactly the
+/// one problem the case names, in the loader's message format.
+void checkSingleIssue(const Case& c) {
+  BOOST_TEST_CONTEXT(c.what) {
+    Json j = presetDocument();
+    c.edit(j);
+    std::string text = j.dump(2);
+    const std::string marker = Json(kMarker).dump();
+    for (auto at = text.find(marker); at != std::string::npos; at = text.find(marker))
+      text.replace(at, marker.size(), "1e999");  // parses as infinity
+    std::string what;
+    const auto issues = issuesOf(text, &what);
+    BOOST_TEST_REQUIRE(issues.size() == 1u, describe(issues));
+    const MorphologyIssue& issue = issues[0];
+    BOOST_TEST(issue.path == c.path);
+    if (!c.value.empty()) BOOST_TEST(issue.value == c.value);
+    // Messages with computed numbers are compared up to the numbers.
+    if (c.expected.back() == ' ')
+      BOOST_TEST(issue.expected.rfind(c.expected, 0) == 0, issue.expected);
+    else
+      BOOST_TEST(issue.expected == c.expected);
+    const std::string line = (c.path.empty() ? "<document>" : c.path) + ": found " + issue.value +
+                             ", expected " + issue.expected;
+    BOOST_TEST(issue.str() == line);
+    BOOST_TEST(what == "test.json: 1 problem(s):\n  " + line);
+  }
+}
+
+/// Renames leg `i` of the document to `name`, posture keys included.
+void renameLeg(Json& j, std::size_t i, const std::string& name) {
+  const std::string old = j["legs"][i]["name"].get<std::string>();
+  j["legs"][i]["name"] = name;
+  for (const char* s : {"_hip_yaw", "_hip_pitch", "_knee"}) {
+    j["posture"][name + s] = j["posture"][old + s];
+    j["posture"].erase(old + s);
+  }
+}
+
+/// A scratch path under the temporary directory, removed first.
+std::string scratch(const std::string& name) {
+  const std::string p = (std::filesystem::temp_directory_path() / ("walker_test_morphology_" + name)).string();
+  std::filesystem::remove_all(p);
+  return p;
+}
+
+/// The single issue loading `path` reports.
+MorphologyIssue fileIssue(const std::string& path) {
+  try {
+    loadMorphologyFile(path);
+  } catch (const MorphologyError& e) {
+    BOOST_TEST(e.source() == path);
+    BOOST_REQUIRE_EQUAL(e.issues().size(), 1u);
+    return e.issues()[0];
+  }
+  BOOST_FAIL("loaded " << path);
+  return {};
+}
 
 }  // namespace
 
@@ -495,31 +556,7 @@ BOOST_AUTO_TEST_CASE(each_problem_reported_with_path_value_expected) {
        "", "[1,2]", "an object"},
   };
 
-  for (const Case& c : cases) {
-    BOOST_TEST_CONTEXT(c.what) {
-      Json j = presetDocument();
-      c.edit(j);
-      std::string text = j.dump(2);
-      const std::string marker = Json(kMarker).dump();
-      for (auto at = text.find(marker); at != std::string::npos; at = text.find(marker))
-        text.replace(at, marker.size(), "1e999");  // parses as infinity
-      std::string what;
-      const auto issues = issuesOf(text, &what);
-      BOOST_TEST_REQUIRE(issues.size() == 1u, describe(issues));
-      const MorphologyIssue& issue = issues[0];
-      BOOST_TEST(issue.path == c.path);
-      if (!c.value.empty()) BOOST_TEST(issue.value == c.value);
-      // Messages with computed numbers are compared up to the numbers.
-      if (c.expected.back() == ' ')
-        BOOST_TEST(issue.expected.rfind(c.expected, 0) == 0, issue.expected);
-      else
-        BOOST_TEST(issue.expected == c.expected);
-      const std::string line = (c.path.empty() ? "<document>" : c.path) + ": found " + issue.value +
-                               ", expected " + issue.expected;
-      BOOST_TEST(issue.str() == line);
-      BOOST_TEST(what == "test.json: 1 problem(s):\n  " + line);
-    }
-  }
+  for (const Case& c : cases) checkSingleIssue(c);
 }
 
 BOOST_AUTO_TEST_CASE(renamed_key_is_missing_plus_unknown) {
@@ -699,16 +736,17 @@ BOOST_AUTO_TEST_CASE(round_trip_presets) {
   }
 }
 
-// Doubles that do not print short, signed zeros and extremes survive the trip exactly.
+// Doubles that do not print short, signed zeros and extremes (of the accepted ranges)
+// survive the trip exactly.
 BOOST_AUTO_TEST_CASE(round_trip_awkward_numbers) {
   Morphology m = preset("arachnid");
-  m.name = "awkward \"quoted\" / name";
-  m.description = "unicode: \xce\xbc, newline:\n, tab:\t";
+  m.name = "awkward-Name_2.0";
+  m.description = "unicode: \xce\xbc, \"quoted\" / newline:\n, tab:\t";
   m.legs[0].links[0].body.mass = 0.1 + 0.2;
   m.legs[1].links[2].length = 1.0 / 3.0;
   m.legs[2].mount_position = {-0.0, 1e-300, 4.9406564584124654e-324};  // denormal
   m.segments[1].body.inertia.ixy = -1e-9 / 7;
-  m.contact.stiffness = 1.7976931348623157e308;
+  m.contact.stiffness = std::nextafter(limits::kMaxStiffness, 0.0);
   m.ground.height = -0.0;
   m.posture[3] = std::nextafter(0.3, 1.0);
   m.legs[3].joints[1].axis = {std::sqrt(0.5), std::sqrt(0.5), 0.0};
@@ -744,6 +782,157 @@ BOOST_AUTO_TEST_CASE(unknown_preset) {
     BOOST_TEST_REQUIRE(e.issues().size() == 1u);
     BOOST_TEST(e.issues()[0].expected.find("\"mammal\", \"arachnid\"") != std::string::npos);
   }
+}
+
+// ---------------------------------------------------------------------------------
+// Limits on input: physical ranges, safe names, nesting, size and file type
+
+BOOST_AUTO_TEST_CASE(values_outside_the_physical_ranges_are_refused) {
+  const std::string kRad = "a number in [-6.28319, 6.28319] (rad: 2 pi)";
+  const std::vector<Case> cases{
+      {"a mass of 1e308 kg", [](Json& j) { j["legs"][1]["femur"]["mass"] = 1e308; },
+       "/legs/1/femur/mass", "1e+308", "a number <= 1000 (kg per body)"},
+      {"a femur 1e308 m long", [](Json& j) { j["legs"][1]["femur"]["length"] = 1e308; },
+       "/legs/1/femur/length", "1e+308", "a number <= 10 (m)"},
+      {"a segment 11 m long", [](Json& j) { j["trunk"]["segments"]["rear"]["size"][0] = 11.0; },
+       "/trunk/segments/rear/size/0", "11.0", "a number <= 10 (m)"},
+      {"a link radius of 1e300 m", [](Json& j) { j["legs"][2]["coxa"]["radius"] = 1e300; },
+       "/legs/2/coxa/radius", "1e+300", "a number <= 10 (m)"},
+      {"a foot radius of 11 m", [](Json& j) { j["foot"]["radius"] = 11.0; }, "/foot/radius",
+       "11.0", "a number <= 10 (m)"},
+      {"a centre of mass 20 m away", [](Json& j) { j["legs"][0]["tibia"]["com"][0] = -20.0; },
+       "/legs/0/tibia/com/0", "-20.0", "a number in [-10, 10] (m)"},
+      {"a mount 1e308 m away", [](Json& j) { j["legs"][3]["mount"]["position"][1] = 1e308; },
+       "/legs/3/mount/position/1", "1e+308", "a number in [-10, 10] (m)"},
+      {"a trunk joint 1e308 m away",
+       [](Json& j) { j["trunk"]["joints"][0]["parent_point"][2] = -1e308; },
+       "/trunk/joints/0/parent_point/2", "-1e+308", "a number in [-10, 10] (m)"},
+      {"a mount yaw of 1e308 rad", [](Json& j) { j["legs"][2]["mount"]["yaw"] = 1e308; },
+       "/legs/2/mount/yaw", "1e+308", kRad},
+      {"a joint limit beyond 2 pi", [](Json& j) { j["legs"][0]["knee"]["limits"][0] = -7.0; },
+       "/legs/0/knee/limits/0", "-7.0", kRad},
+      {"a ground 1e308 m high", [](Json& j) { j["ground"]["height"] = 1e308; }, "/ground/height",
+       "1e+308", "a number in [-1000, 1000] (m)"},
+      {"a torque limit of 1e6 N m", [](Json& j) { j["legs"][1]["knee"]["torque_limit"] = 1e6; },
+       "/legs/1/knee/torque_limit", "1000000.0", "a number <= 100000 (N m)"},
+      {"a speed limit of 1e5 rad/s",
+       [](Json& j) { j["trunk"]["joints"][1]["speed_limit"] = 1e5; },
+       "/trunk/joints/1/speed_limit", "100000.0", "a number <= 10000 (rad/s)"},
+      {"a stiffness of 1e14 Pa", [](Json& j) { j["contact"]["stiffness"] = 1e14; },
+       "/contact/stiffness", "100000000000000.0", "a number <= 1e+13 (Pa)"},
+      {"a dissipation of 1e5 s/m", [](Json& j) { j["contact"]["dissipation"] = 1e5; },
+       "/contact/dissipation", "100000.0", "a number <= 10000 (s/m)"},
+      {"a friction coefficient of 11", [](Json& j) { j["contact"]["static_friction"] = 11.0; },
+       "/contact/static_friction", "11.0", "a number <= 10"},
+      {"a transition velocity of 1e3 m/s",
+       [](Json& j) { j["contact"]["transition_velocity"] = 1e3; },
+       "/contact/transition_velocity", "1000.0", "a number <= 100 (m/s)"},
+      // The rear segment weighs 0.12 kg: |I| <= 0.12 kg x (10 m)^2 = 12 kg m^2.
+      {"an inertia of 1e308 kg m^2",
+       [](Json& j) { j["trunk"]["segments"]["rear"]["inertia"]["ixx"] = 1e308; },
+       "/trunk/segments/rear/inertia/ixx", "1e+308",
+       "a number in [-12, 12] (kg m^2: mass x (10 m)^2, a radius of gyration of at most 10 m)"},
+      {"a total mass over 10 t",
+       [](Json& j) {
+         // 15 bodies of 900 kg each: every one in range, 13.5 t together.
+         for (const char* seg : {"rear", "middle", "front"}) j["trunk"]["segments"][seg]["mass"] = 900;
+         for (Json& leg : j["legs"])
+           for (const char* link : {"coxa", "femur", "tibia"}) leg[link]["mass"] = 900;
+       },
+       "", "<total mass 13500.0 kg>", "a total mass of at most 10000 kg"},
+  };
+  for (const Case& c : cases) checkSingleIssue(c);
+  // Just inside every bound: accepted.
+  Json j = presetDocument();
+  j["legs"][1]["femur"]["length"] = 10.0;
+  j["legs"][0]["tibia"]["com"][0] = -10.0;
+  j["ground"]["height"] = -1000.0;
+  j["contact"]["stiffness"] = 1e13;
+  j["legs"][2]["mount"]["yaw"] = limits::kMaxAngle;
+  BOOST_CHECK_NO_THROW(parseMorphology(j.dump()));
+}
+
+// Names become CSV columns, file names and plot labels.
+BOOST_AUTO_TEST_CASE(names_outside_the_safe_set_are_refused) {
+  const std::string kRule =
+      "a name of 1 to 64 characters from A-Z a-z 0-9 _ . - starting with a letter or a digit";
+  const std::vector<Case> cases{
+      {"a comma in a leg name", [](Json& j) { renameLeg(j, 0, "R,R"); }, "/legs/0/name",
+       "\"R,R\"", kRule},
+      {"a quote in a leg name", [](Json& j) { renameLeg(j, 1, "F'R"); }, "/legs/1/name",
+       "\"F'R\"", kRule},
+      {"a line break in a leg name", [](Json& j) { renameLeg(j, 2, "F\nL"); }, "/legs/2/name",
+       "\"F\\nL\"", kRule},
+      {"a leg name starting with _", [](Json& j) { renameLeg(j, 3, "_RL"); }, "/legs/3/name",
+       "\"_RL\"", kRule},
+      {"a leg name of 65 characters", [](Json& j) { renameLeg(j, 0, std::string(65, 'L')); },
+       "/legs/0/name", "", kRule},
+      {"a space in a trunk joint name",
+       [](Json& j) {
+         j["trunk"]["joints"][0]["name"] = "trunk rear";
+         j["posture"]["trunk rear"] = j["posture"]["trunk_rear"];
+         j["posture"].erase("trunk_rear");
+       },
+       "/trunk/joints/0/name", "\"trunk rear\"", kRule},
+      {"a slash in the morphology name", [](Json& j) { j["name"] = "../arachnid"; }, "/name",
+       "\"../arachnid\"", kRule},
+  };
+  for (const Case& c : cases) checkSingleIssue(c);
+  Json j = presetDocument();
+  renameLeg(j, 0, "P12R-left.v2");
+  j["name"] = "arachnid-6legs";
+  BOOST_CHECK_NO_THROW(parseMorphology(j.dump()));
+}
+
+BOOST_AUTO_TEST_CASE(deep_nesting_is_refused_before_parsing) {
+  // The reproduction of the stack overflow: 100000 nested arrays.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const auto issues = issuesOf(deep);
+  BOOST_TEST_REQUIRE(issues.size() == 1u);
+  BOOST_TEST(issues[0].path == "");
+  BOOST_TEST(issues[0].value ==
+             "<arrays and objects nested 100000 levels deep (level 65 opens at byte 65)>");
+  BOOST_TEST(issues[0].expected == "JSON nested at most 64 levels deep");
+  // An unknown key holding a value that takes the document to exactly 64 levels is
+  // parsed (and refused as a key); one level more is refused unparsed.  Levels: the
+  // document 1, "extra" 2, 61 objects 3..63, the array 64.
+  Json j = presetDocument();
+  Json wrapped = Json::object();
+  Json* at = &wrapped;
+  for (int level = 3; level < 64; ++level) at = &((*at)["k"] = Json::object());
+  (*at)["k"] = Json::array({1});
+  j["extra"] = wrapped;
+  BOOST_TEST(issuesOf(j.dump())[0].path == "/extra");
+  (*at)["k"] = Json::array({Json::array({1})});
+  j["extra"] = wrapped;
+  BOOST_TEST(issuesOf(j.dump())[0].value.rfind("<arrays and objects nested 65 levels deep", 0) == 0);
+}
+
+BOOST_AUTO_TEST_CASE(only_regular_files_are_read) {
+  const std::string fifo = scratch("fifo");
+  BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  // Opening a FIFO for reading would wait for a writer: it is refused at once instead.
+  BOOST_TEST(fileIssue(fifo).value == "<cannot read the file: it is a FIFO (named pipe), not a regular file>");
+  BOOST_TEST(fileIssue("/dev/zero").value ==
+             "<cannot read the file: it is a character device, not a regular file>");
+  BOOST_TEST(fileIssue(std::string(WALKER_SOURCE_DIR)).value ==
+             "<cannot read the file: it is a directory, not a regular file>");
+  std::filesystem::remove(fifo);
+
+  // Larger than 16 MiB: refused from its size, without reading it (a sparse file).
+  const std::string big = scratch("big.json");
+  std::ofstream(big) << "{}";
+  std::filesystem::resize_file(big, (std::uintmax_t(17) << 20));
+  const MorphologyIssue issue = fileIssue(big);
+  BOOST_TEST(issue.value == "<a file of 17825792 bytes>");
+  BOOST_TEST(issue.expected == "a file of at most 16777216 bytes");
+  std::filesystem::remove(big);
+
+  // An empty file is a syntax error, not a crash.
+  const std::string empty = scratch("empty.json");
+  std::ofstream{empty};
+  BOOST_TEST(fileIssue(empty).value == "<syntax error at byte 1>");
+  std::filesystem::remove(empty);
 }
 
 // ---------------------------------------------------------------------------------
@@ -879,7 +1068,7 @@ BOOST_AUTO_TEST_CASE(with_leg_count_four_reproduces_the_presets) {
 
 BOOST_AUTO_TEST_CASE(with_leg_count_rejects_odd_and_small_counts) {
   const Morphology base = preset("mammal");
-  for (int legs : {-2, 0, 1, 3, 7}) {
+  for (int legs : {-2, 0, 1, 3, 7, 66}) {
     BOOST_TEST_CONTEXT(legs) {
       try {
         withLegCount(base, legs);

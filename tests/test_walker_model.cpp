@@ -347,3 +347,26 @@ BOOST_AUTO_TEST_CASE(urdf_matches_the_simbody_model) {
     }
   }
 }
+
+// sim::Simulation refuses run options that would never end or fill the memory (the
+// bounds of verification/run_limits.hpp), before it runs anything.
+BOOST_AUTO_TEST_CASE(absurd_run_options_are_refused) {
+  const model::Morphology m = model::preset("arachnid");
+  auto messageFor = [&](const sim::SimOptions& so) -> std::string {
+    try {
+      sim::Simulation s(m, pdOptions(m.jointCount()), so);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  sim::SimOptions so;
+  so.duration = 1e9;
+  BOOST_TEST(messageFor(so) == "duration = 1e+09: expected > 0 and <= 1e4 s");
+  so.duration = 1000;
+  so.output_interval = 1e-5;
+  BOOST_TEST(messageFor(so) ==
+             "output interval = 1e-05: expected at least duration / 1e7 (at most 1e7 output samples)");
+  so.output_interval = 1e-4;  // exactly 1e7 samples: accepted (not run here)
+  BOOST_TEST(messageFor(so) == "accepted");
+}

@@ -1,7 +1,6 @@
 #include "verification/controller_file.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <cmath>
 #include <stdexcept>
 
 #include "model/json_reader.hpp"
@@ -12,20 +11,54 @@ namespace {
 using json::Json;
 using json::ObjectReader;
 
+/// The range a value must lie in: (0, max] when strictly positive, else [0, max].
+struct Range {
+  bool strictly_positive;
+  double max;
+  const char* unit;
+};
+
+// Bounds far beyond any gain that makes sense on a legged robot (the defaults are 2, 0.05
+// and 1e-3), so that a typo (1e308) is refused before it reaches a torque.
+constexpr Range kKP{true, 1e4, "N m/rad"};
+constexpr Range kKD{true, 1e3, "N m s/rad"};
+constexpr Range kKj{false, 1e3, "W/rad^2"};
+constexpr Range kKF{false, 1e3, "on u_b = [w; v]"};
+constexpr Range kKc{false, 1e3, "W s^2/m^2"};
+constexpr Range kKappaRate{true, 1e6, "1/s"};
+
+/// Checks one number against its range; reports at `path` and returns false if outside.
+bool inRange(json::ReadLog& log, const std::string& path, double x, const Range& r) {
+  if (!std::isfinite(x)) {
+    log.report(path, json::text(x), "a finite number");
+    return false;
+  }
+  if (r.strictly_positive ? !(x > 0) : !(x >= 0)) {
+    log.report(path, json::text(x), r.strictly_positive ? "a number > 0" : "a number >= 0");
+    return false;
+  }
+  if (!(x <= r.max)) {
+    log.report(path, json::text(x), "a number <= " + json::bound(r.max) + " (" + r.unit + ")");
+    return false;
+  }
+  return true;
+}
+
 // A gain given as one number for every component, or as an array of `size` numbers.
 template <typename Vec>
-void readGain(ObjectReader& r, const std::string& key, Vec& out, int size) {
+void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const Range& range) {
   if (!r.has(key)) return;
   const Json* v = r.get(key, "a number or an array");
   const std::string path = r.path(key);
   if (v->is_number()) {
-    out.setConstant(size, v->get<double>());
+    if (inRange(r.log(), path, v->get<double>(), range)) out.setConstant(size, v->get<double>());
   } else if (v->is_array() && static_cast<int>(v->size()) == size) {
     out.resize(size);
     for (int i = 0; i < size; ++i) {
+      const std::string element = json::childPath(path, i);
       if (!(*v)[i].is_number())
-        r.log().report(json::childPath(path, i), json::text((*v)[i]), "a number");
-      else
+        r.log().report(element, json::text((*v)[i]), "a number");
+      else if (inRange(r.log(), element, (*v)[i].get<double>(), range))
         out[i] = (*v)[i].get<double>();
     }
   } else {
@@ -34,8 +67,12 @@ void readGain(ObjectReader& r, const std::string& key, Vec& out, int size) {
   }
 }
 
-void readOptional(ObjectReader& r, const std::string& key, double& out) {
-  if (r.has(key)) r.number(key, out);
+void readOptional(ObjectReader& r, const std::string& key, double& out, const Range& range) {
+  if (!r.has(key)) return;
+  double x = out;
+  const std::size_t before = r.log().count();
+  r.number(key, x);
+  if (r.log().count() == before && inRange(r.log(), r.path(key), x, range)) out = x;
 }
 
 }  // namespace
@@ -50,17 +87,17 @@ ControllerFile parseControllerFile(const std::string& text, int n, const std::st
     ObjectReader root(&j, "", log);
     if (root.has("gains")) {
       ObjectReader g = root.object("gains");
-      readGain(g, "K_P", cf.gains.K_P, n);
-      readGain(g, "K_D", cf.gains.K_D, n);
-      readGain(g, "K_j", cf.gains.K_j, n);
-      readGain(g, "K_F", cf.gains.K_F, 6);
-      readGain(g, "K_c", cf.gains.K_c, 3);
+      readGain(g, "K_P", cf.gains.K_P, n, kKP);
+      readGain(g, "K_D", cf.gains.K_D, n, kKD);
+      readGain(g, "K_j", cf.gains.K_j, n, kKj);
+      readGain(g, "K_F", cf.gains.K_F, 6, kKF);
+      readGain(g, "K_c", cf.gains.K_c, 3, kKc);
     }
     if (root.has("law36")) {
       ObjectReader l = root.object("law36");
-      readOptional(l, "kappa_min", cf.law36.kappa_min);
-      readOptional(l, "kappa_rate_max", cf.law36.kappa_rate_max);
-      readOptional(l, "kappa_rise_max", cf.law36.kappa_rise_max);
+      readOptional(l, "kappa_min", cf.law36.kappa_min, {true, 1, "the smallest stiffness scale kappa"});
+      readOptional(l, "kappa_rate_max", cf.law36.kappa_rate_max, kKappaRate);
+      readOptional(l, "kappa_rise_max", cf.law36.kappa_rise_max, kKappaRate);
     }
     root.finish();
   }
@@ -69,11 +106,13 @@ ControllerFile parseControllerFile(const std::string& text, int n, const std::st
 }
 
 ControllerFile loadControllerFile(const std::string& path, int n) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument("controller file '" + path + "': cannot read it");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseControllerFile(ss.str(), n, path);
+  std::string text;
+  if (auto problem = json::readFile(path, "a readable controller JSON file", text)) {
+    json::ReadLog log;
+    log.report(problem->path, problem->value, problem->expected);
+    json::throwIfIssues(log, path, "controller file");
+  }
+  return parseControllerFile(text, n, path);
 }
 
 }  // namespace walker::verify

@@ -7,6 +7,10 @@
 // Both objects and every key in them are optional (missing keys keep the defaults of
 // control::Gains::defaults and control::Law36Params); unknown keys are errors.  Units:
 // K_P [N m/rad], K_D [N m s/rad], K_j [W/rad^2], K_F on u_b = [ω; v], K_c [W s^2/m^2].
+// Ranges (every problem is reported with its JSON path, e.g. /gains/K_P/0): K_P in
+// (0, 1e4], K_D in (0, 1e3], K_j, K_F and K_c in [0, 1e3]; kappa_min in (0, 1],
+// kappa_rate_max and kappa_rise_max in (0, 1e6].  The file is read like every JSON input
+// (model/json_reader.hpp): a regular file of at most 16 MiB, nested at most 64 deep.
 #pragma once
 
 #include <string>
@@ -21,7 +25,7 @@ struct ControllerFile {
 };
 
 /// Parses controller JSON for n joints; throws std::invalid_argument listing every
-/// problem with its JSON path (then control::validate checks the values).
+/// problem with its JSON path ("<source>: N problem(s) in the controller file: ...").
 ControllerFile parseControllerFile(const std::string& json_text, int n, const std::string& source);
 ControllerFile loadControllerFile(const std::string& path, int n);
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "verification/run_limits.hpp"
+
 namespace walker::sim {
 
 const char* toString(IntegratorKind k) {
@@ -58,9 +60,12 @@ void validate(const SimOptions& o) {
     os << field << " = " << v << ": expected " << expected;
     throw std::invalid_argument(os.str());
   };
-  if (!(o.duration > 0 && std::isfinite(o.duration))) bad("duration", o.duration, "> 0");
+  if (!(o.duration > 0 && o.duration <= verify::limits::kMaxDuration))
+    bad("duration", o.duration, "> 0 and <= 1e4 s");
   if (!(o.output_interval > 0 && std::isfinite(o.output_interval)))
     bad("output interval", o.output_interval, "> 0");
+  if (o.duration / o.output_interval > verify::limits::kMaxOutputSamples)
+    bad("output interval", o.output_interval, "at least duration / 1e7 (at most 1e7 output samples)");
   if (!(o.accuracy > 0 && o.accuracy < 1)) bad("accuracy", o.accuracy, "in (0, 1)");
   if (!(o.fixed_step > 0 && std::isfinite(o.fixed_step))) bad("fixed step", o.fixed_step, "> 0");
 }

@@ -21,14 +21,24 @@
 //                    "eps": [...], "eps_integrator": "cpodes", "eps_accuracy": a,
 //                    "rates": [...], "rate_pss": "paper", "rate_integrator": "rk-merson",
 //                    "rate_accuracy": a}}
+//
+// Ranges (verification/run_limits.hpp; every value outside is reported with its JSON
+// path): durations in (0, 1e4] s with at most 1e7 output samples per run; accuracies in
+// [1e-14, 1e-4]; control rates in [1, 1e6] Hz; eps in (0, 1e3] rad/s; budgets at most
+// 1e4 N m; max_steps a whole number in [1, 1e12]; max_wall_seconds in (0, 604800];
+// torque_scale in (0, 100]; trials whole numbers in [0, 100000] and the suite at most 1e6
+// jobs; joint_range and the tracking amplitude at most pi rad, tilt_deg at most 90,
+// base_speed 10 m/s, base_rate 100 rad/s, joint_rate 1000 rad/s, lift within [0, 1] m,
+// tracking frequencies within [0, 100] Hz; e_tol in (0, pi], u_tol in (0, 1e3].  The suite
+// and family names are safe names (json::isSafeName); family names are unique.
 #include "verification/suite.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <set>
 #include <stdexcept>
 
 #include "model/json_reader.hpp"
+#include "verification/run_limits.hpp"
 
 namespace walker::verify {
 
@@ -75,25 +85,101 @@ auto readEnum(ObjectReader& r, const std::string& key, const char* expected, Par
   }
 }
 
-void positive(ObjectReader& r, const std::string& key, double& out, bool allow_zero = false) {
+constexpr double kPi = 3.141592653589793;
+
+/// The range of one number: (lo, hi], or [lo, hi] when lo_inclusive; `note` (the unit
+/// and, where it helps, why) follows it in messages.
+struct Range {
+  double lo, hi;
+  bool lo_inclusive;
+  const char* note;
+  bool contains(double x) const { return (lo_inclusive ? x >= lo : x > lo) && x <= hi; }
+  std::string str() const {
+    return "a number in " + std::string(lo_inclusive ? "[" : "(") + json::bound(lo) + ", " +
+           json::bound(hi) + "]" + (*note ? std::string(" (") + note + ")" : std::string());
+  }
+};
+
+namespace L = limits;
+const Range kDuration{0, L::kMaxDuration, false, "s"};
+const Range kAccuracy{L::kMinAccuracy, L::kMaxAccuracy, true,
+                      "the gating tolerance 10 x accuracy x 1 J must stay below 1% of the "
+                      "walker's m g h, about 0.9 J"};
+const Range kRate{L::kMinRateHz, L::kMaxRateHz, true, "Hz"};
+const Range kEps{0, 1e3, false, "rad/s"};
+const Range kBudget{0, 1e4, false, "N m"};
+const Range kBudgetOrZero{0, 1e4, true, "N m, 0 = none"};
+const Range kWall{0, L::kMaxWallSeconds, false, "s, a week at most"};
+const Range kTorqueScale{0, 100, false, "times the morphology's torque limits"};
+const Range kAngle{0, kPi, true, "rad"};
+
+/// Reads a number that must lie in `range`; a value outside is reported.
+void bounded(ObjectReader& r, const std::string& key, double& out, const Range& range) {
+  const std::size_t before = r.log().count();
   r.number(key, out);
-  if (!(std::isfinite(out) && (allow_zero ? out >= 0 : out > 0)))
-    r.log().report(r.path(key), json::text(out), allow_zero ? "a finite number >= 0" : "a finite number > 0");
+  if (r.log().count() != before) return;  // missing or not a number: reported
+  if (!std::isfinite(out))
+    r.log().report(r.path(key), json::text(out), "a finite number");
+  else if (!range.contains(out))
+    r.log().report(r.path(key), json::text(out), range.str());
 }
 
-std::vector<double> numbers(ObjectReader& r, const std::string& key, bool positive_only) {
+/// Reads a whole number in [lo, hi] (given as a JSON integer or a number like 2e6).
+long wholeNumber(ObjectReader& r, const std::string& key, double lo, double hi, long fallback) {
+  double x = fallback;
+  const std::size_t before = r.log().count();
+  r.number(key, x);
+  if (r.log().count() != before) return fallback;
+  const std::string expected =
+      "a whole number in [" + json::bound(lo) + ", " + json::bound(hi) + "]";
+  if (!(std::isfinite(x) && x == std::floor(x) && x >= lo && x <= hi)) {
+    r.log().report(r.path(key), json::text(x), expected);
+    return fallback;
+  }
+  return static_cast<long>(x);
+}
+
+/// Reads an integer count of trials in [0, kMaxTrials].
+void trialCount(ObjectReader& r, const std::string& key, int& out) {
+  const std::size_t before = r.log().count();
+  r.integer(key, out);
+  if (r.log().count() == before && !(out >= 0 && out <= L::kMaxTrials))
+    r.log().report(r.path(key), std::to_string(out),
+                   "an integer in [0, " + std::to_string(L::kMaxTrials) + "]");
+}
+
+std::vector<double> numbers(ObjectReader& r, const std::string& key, const Range& range) {
   std::vector<double> out;
   const Json* a = r.array(key, "an array of numbers");
   if (!a) return out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const Json& v = (*a)[i];
-    if (!v.is_number() || (positive_only && !(v.get<double>() > 0)))
-      r.log().report(json::childPath(r.path(key), i), json::text(v),
-                     positive_only ? "a number > 0" : "a number");
+    if (!v.is_number() || !range.contains(v.get<double>()))
+      r.log().report(json::childPath(r.path(key), i), json::text(v), range.str());
     else
       out.push_back(v.get<double>());
   }
   return out;
+}
+
+/// Reads a safe name (json::isSafeName).
+void safeName(ObjectReader& r, const std::string& key, std::string& out) {
+  const std::size_t before = r.log().count();
+  r.string(key, out);
+  if (r.log().count() == before && !json::isSafeName(out))
+    r.log().report(r.path(key), json::text(out), std::string("a name of ") + json::kSafeNameRule);
+}
+
+/// At most kMaxOutputSamples output samples in `duration`: reported at the interval.
+void outputSamples(json::ReadLog& log, const std::string& interval_path, double interval,
+                   double duration, const std::string& duration_path) {
+  if (!(interval > 0 && duration > 0 && std::isfinite(duration)) || log.isTainted(interval_path) ||
+      log.isTainted(duration_path))
+    return;
+  if (duration / interval > L::kMaxOutputSamples)
+    log.report(interval_path, json::text(interval),
+               "an output interval >= " + json::bound(duration / L::kMaxOutputSamples) + " s (" +
+                   duration_path + " / 1e7: at most 1e7 output samples per run)");
 }
 
 std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
@@ -113,11 +199,14 @@ std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
   return out;
 }
 
-void range(ObjectReader& r, const std::string& key, double& lo, double& hi) {
+void range(ObjectReader& r, const std::string& key, double& lo, double& hi, double max,
+           const char* unit) {
+  const std::size_t before = r.log().count();
   r.limits(key, lo, hi);
-  if (!(lo >= 0 && hi >= lo && std::isfinite(hi)))
+  if (r.log().count() != before) return;
+  if (!(lo >= 0 && hi >= lo && hi <= max))
     r.log().report(r.path(key), "[" + json::text(lo) + "," + json::text(hi) + "]",
-                   "[min, max] with 0 <= min <= max");
+                   "[min, max] with 0 <= min <= max <= " + json::bound(max) + " (" + unit + ")");
 }
 
 sim::IntegratorKind integrator(ObjectReader& r, const std::string& key) {
@@ -130,8 +219,9 @@ control::PssForm pssForm(ObjectReader& r, const std::string& key) {
                   control::PssForm::regularized);
 }
 
-// The optional keys of a run configuration (also what a sweep entry may change).
-void readRunOptional(ObjectReader& r, RunConfig& c) {
+// The optional keys of a run configuration, and (in a sweep entry) rate_hz, pss and eps,
+// which `run` has already read.
+void readRunOptional(ObjectReader& r, RunConfig& c, bool sweep_entry) {
   if (r.has("tier")) {
     r.string("tier", c.tier);
     if (c.tier != "ideal" && c.tier != "realistic")
@@ -140,10 +230,12 @@ void readRunOptional(ObjectReader& r, RunConfig& c) {
   if (r.has("gaf"))
     c.gaf = readEnum(r, "gaf", "exact, pads or encoder", control::parseGafSource,
                      control::GafSource::encoder);
-  if (r.has("torque_scale")) positive(r, "torque_scale", c.torque_scale);
-  if (r.has("rate_hz")) positive(r, "rate_hz", c.rate_hz);
-  if (r.has("pss")) c.pss = pssForm(r, "pss");
-  if (r.has("eps")) positive(r, "eps", c.eps);
+  if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
+  if (sweep_entry) {
+    if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
+    if (r.has("pss")) c.pss = pssForm(r, "pss");
+    if (r.has("eps")) bounded(r, "eps", c.eps, kEps);
+  }
   if (c.tier == "realistic" && c.mode != host::Mode::sampled)
     r.log().report(r.path("tier"), json::text(c.tier), "sampled mode for the realistic tier");
 }
@@ -155,28 +247,28 @@ void readSweep(ObjectReader& root, Suite& s) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     ObjectReader r(&(*a)[i], json::childPath(root.path("sweep"), i), root.log());
     RunConfig c = s.run;
-    readRunOptional(r, c);
+    readRunOptional(r, c, true);
     s.sweep.push_back(c);
   }
 }
 
 void readRun(ObjectReader r, Suite& s) {
   RunConfig& c = s.run;
-  positive(r, "duration", c.duration);
-  positive(r, "output_interval", c.output_interval);
+  bounded(r, "duration", c.duration, kDuration);
+  bounded(r, "output_interval", c.output_interval, kDuration);
+  outputSamples(r.log(), r.path("output_interval"), c.output_interval, c.duration,
+                r.path("duration"));
   c.integrator = integrator(r, "integrator");
-  positive(r, "accuracy", c.accuracy);
+  bounded(r, "accuracy", c.accuracy, kAccuracy);
   c.mode = readEnum(r, "mode", "continuous or sampled", host::parseMode, host::Mode::continuous);
-  positive(r, "rate_hz", c.rate_hz);
+  bounded(r, "rate_hz", c.rate_hz, kRate);
   c.pss = pssForm(r, "pss");
-  positive(r, "eps", c.eps);
-  positive(r, "pss_budget", c.pss_budget, true);
-  positive(r, "law36_budget", c.law36_budget);
-  readRunOptional(r, c);
-  double steps = 0;
-  positive(r, "max_steps", steps);
-  s.max_steps = static_cast<long>(steps);
-  positive(r, "max_wall_seconds", s.max_wall_seconds);
+  bounded(r, "eps", c.eps, kEps);
+  bounded(r, "pss_budget", c.pss_budget, kBudgetOrZero);
+  bounded(r, "law36_budget", c.law36_budget, kBudget);
+  readRunOptional(r, c, false);
+  s.max_steps = wholeNumber(r, "max_steps", 1, L::kMaxSteps, s.max_steps);
+  bounded(r, "max_wall_seconds", s.max_wall_seconds, kWall);
 }
 
 void readFamilies(ObjectReader& root, Suite& s) {
@@ -185,15 +277,19 @@ void readFamilies(ObjectReader& root, Suite& s) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     ObjectReader r(&(*a)[i], json::childPath(root.path("families"), i), root.log());
     Family f;
-    r.string("name", f.name);
-    r.integer("trials", f.trials);
-    if (f.trials < 0) r.log().report(r.path("trials"), std::to_string(f.trials), "an integer >= 0");
-    positive(r, "joint_range", f.joint_range, true);
-    positive(r, "tilt_deg", f.tilt_deg, true);
-    positive(r, "base_speed", f.base_speed, true);
-    positive(r, "base_rate", f.base_rate, true);
-    positive(r, "joint_rate", f.joint_rate, true);
-    range(r, "lift", f.lift_min, f.lift_max);
+    safeName(r, "name", f.name);
+    for (const Family& other : s.families)
+      if (other.name == f.name && !f.name.empty()) {
+        r.log().report(r.path("name"), json::text(f.name), "a unique family name");
+        break;
+      }
+    trialCount(r, "trials", f.trials);
+    bounded(r, "joint_range", f.joint_range, kAngle);
+    bounded(r, "tilt_deg", f.tilt_deg, {0, 90, true, "deg"});
+    bounded(r, "base_speed", f.base_speed, {0, 10, true, "m/s"});
+    bounded(r, "base_rate", f.base_rate, {0, 100, true, "rad/s"});
+    bounded(r, "joint_rate", f.joint_rate, {0, 1000, true, "rad/s"});
+    range(r, "lift", f.lift_min, f.lift_max, 1, "m");
     s.families.push_back(f);
   }
 }
@@ -201,16 +297,17 @@ void readFamilies(ObjectReader& root, Suite& s) {
 void readConvergence(ObjectReader r, Suite& s) {
   Convergence& c = s.convergence;
   c.laws = lawList(r, "laws");
-  r.integer("trials", c.trials);
-  if (c.trials < 0) r.log().report(r.path("trials"), std::to_string(c.trials), "an integer >= 0");
-  positive(r, "duration", c.duration);
-  c.eps = numbers(r, "eps", true);
+  trialCount(r, "trials", c.trials);
+  bounded(r, "duration", c.duration, kDuration);
+  outputSamples(r.log(), "/run/output_interval", s.run.output_interval, c.duration,
+                r.path("duration"));
+  c.eps = numbers(r, "eps", kEps);
   c.eps_integrator = integrator(r, "eps_integrator");
-  positive(r, "eps_accuracy", c.eps_accuracy);
-  c.rates = numbers(r, "rates", true);
+  bounded(r, "eps_accuracy", c.eps_accuracy, kAccuracy);
+  c.rates = numbers(r, "rates", kRate);
   c.rate_pss = pssForm(r, "rate_pss");
   c.rate_integrator = integrator(r, "rate_integrator");
-  positive(r, "rate_accuracy", c.rate_accuracy);
+  bounded(r, "rate_accuracy", c.rate_accuracy, kAccuracy);
 }
 
 }  // namespace
@@ -222,7 +319,7 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
   Suite s;
   if (log.count() == 0) {
     ObjectReader root(&j, "", log);
-    root.string("name", s.name);
+    safeName(root, "name", s.name);
     if (const Json* seed = root.get("master_seed", "an unsigned integer")) {
       if (seed->is_number_unsigned())
         s.master_seed = seed->get<std::uint64_t>();
@@ -236,13 +333,13 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     readFamilies(root, s);
     {
       ObjectReader t = root.object("tracking");
-      positive(t, "amplitude", s.track_amplitude, true);
-      range(t, "frequency", s.track_freq_min, s.track_freq_max);
+      bounded(t, "amplitude", s.track_amplitude, kAngle);
+      range(t, "frequency", s.track_freq_min, s.track_freq_max, 100, "Hz");
     }
     {
       ObjectReader g = root.object("gas");
-      positive(g, "e_tol", s.e_tol);
-      positive(g, "u_tol", s.u_tol);
+      bounded(g, "e_tol", s.e_tol, {0, kPi, false, "rad"});
+      bounded(g, "u_tol", s.u_tol, {0, 1e3, false, ""});
     }
     {
       ObjectReader e = root.object("expect");
@@ -251,9 +348,21 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     }
     readConvergence(root.object("convergence"), s);
     root.finish();
+    if (log.count() == 0 && plannedJobCount(s) > L::kMaxJobs)
+      log.report("", "<a plan of " + json::bound(plannedJobCount(s)) + " jobs>",
+                 "a suite of at most 1e6 jobs (configurations x laws x trials, and the "
+                 "convergence studies)");
   }
   json::throwIfIssues(log, source, "suite file");
   return s;
+}
+
+double plannedJobCount(const Suite& s) {
+  double trials = 0;
+  for (const Family& f : s.families) trials += f.trials;
+  const Convergence& c = s.convergence;
+  return (1.0 + s.sweep.size()) * s.laws.size() * trials +
+         1.0 * c.laws.size() * (c.eps.size() + c.rates.size()) * c.trials;
 }
 
 std::vector<std::string> suiteNames() {
@@ -271,13 +380,15 @@ std::string loadSuiteText(const std::string& name) {
 Suite loadSuite(const std::string& name_or_path) {
   for (const auto& [name, text] : detail::embeddedSuites())
     if (name == name_or_path) return parseSuite(text, "suite " + name);
-  std::ifstream f(name_or_path);
-  if (!f)
-    throw std::invalid_argument("suite '" + name_or_path +
-                                "': neither a compiled-in suite (ci, full, realistic) nor a readable file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseSuite(ss.str(), name_or_path);
+  std::string text;
+  if (auto problem = json::readFile(
+          name_or_path, "a compiled-in suite (ci, full, realistic) or a readable suite JSON file",
+          text)) {
+    json::ReadLog log;
+    log.report(problem->path, problem->value, problem->expected);
+    json::throwIfIssues(log, name_or_path, "suite file");
+  }
+  return parseSuite(text, name_or_path);
 }
 
 std::vector<Job> planJobs(const Suite& suite) {

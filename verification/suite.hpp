@@ -102,6 +102,8 @@ struct Suite {
 Suite parseSuite(const std::string& json_text, const std::string& source);
 /// "ci", "full" or a file path.
 Suite loadSuite(const std::string& name_or_path);
+/// How many jobs planJobs(s) makes, computed without making them (a double: no overflow).
+double plannedJobCount(const Suite& s);
 std::vector<std::string> suiteNames();
 /// The JSON text of a compiled-in suite; throws std::invalid_argument for another name.
 std::string loadSuiteText(const std::string& name);

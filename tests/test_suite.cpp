@@ -1,0 +1,157 @@
+// Tests of verification/suite.cpp's reading and validation: the compiled-in suites load,
+// and every absurd value (a rate of 1e9 Hz, a duration of 1e9 s, a step budget of 1e30,
+// an accuracy of 0.9, negative trials, unsafe names, deep nesting, a FIFO) is refused
+// with its JSON path, the value and what was expected.
+#define BOOST_TEST_MODULE suite
+#include <boost/test/unit_test.hpp>
+
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "verification/suite.hpp"
+
+using namespace walker;
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+namespace {
+
+Json ciDocument() { return Json::parse(verify::loadSuiteText("ci")); }
+
+/// The message parseSuite throws for `text` (fails the test if it parses).
+std::string errorOf(const std::string& text, const std::string& source = "bad.json") {
+  try {
+    verify::parseSuite(text, source);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  BOOST_FAIL("accepted the suite");
+  return "";
+}
+
+/// One edit of the ci suite and the one problem line it must give.
+struct Case {
+  const char* what;
+  std::function<void(Json&)> edit;
+  std::string line;  ///< "<path>: found <value>, expected <what>"
+};
+
+void checkSingleProblem(const Case& c) {
+  BOOST_TEST_CONTEXT(c.what) {
+    Json j = ciDocument();
+    c.edit(j);
+    BOOST_TEST(errorOf(j.dump()) == "bad.json: 1 problem(s) in the suite file:\n  " + c.line);
+  }
+}
+
+const std::string kAccuracy =
+    "a number in [1e-14, 0.0001] (the gating tolerance 10 x accuracy x 1 J must stay below "
+    "1% of the walker's m g h, about 0.9 J)";
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(compiled_in_suites_load) {
+  for (const std::string& name : verify::suiteNames()) {
+    BOOST_TEST_CONTEXT(name) {
+      const verify::Suite s = verify::loadSuite(name);
+      BOOST_TEST(s.name == name);
+      BOOST_TEST(verify::plannedJobCount(s) == static_cast<double>(verify::planJobs(s).size()));
+    }
+  }
+  const std::string file = std::string(WALKER_SOURCE_DIR) + "/verification/suites/full.json";
+  BOOST_TEST(verify::loadSuite(file).name == "full");
+}
+
+BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
+  const std::vector<Case> cases{
+      {"rate 1e9 Hz", [](Json& j) { j["run"]["rate_hz"] = 1e9; },
+       "/run/rate_hz: found 1000000000.0, expected a number in [1, 1e+06] (Hz)"},
+      {"a sweep rate of 0.5 Hz", [](Json& j) { j["sweep"] = {{{"rate_hz", 0.5}}}; },
+       "/sweep/0/rate_hz: found 0.5, expected a number in [1, 1e+06] (Hz)"},
+      {"a study rate of 1e12 Hz", [](Json& j) { j["convergence"]["rates"][1] = 1e12; },
+       "/convergence/rates/1: found 1000000000000.0, expected a number in [1, 1e+06] (Hz)"},
+      {"duration 1e9 s", [](Json& j) { j["run"]["duration"] = 1e9; },
+       "/run/duration: found 1000000000.0, expected a number in (0, 10000] (s)"},
+      {"a study duration of 1e9 s", [](Json& j) { j["convergence"]["duration"] = 1e9; },
+       "/convergence/duration: found 1000000000.0, expected a number in (0, 10000] (s)"},
+      {"1e8 output samples",
+       [](Json& j) {
+         j["run"]["duration"] = 1000.0;
+         j["run"]["output_interval"] = 1e-5;
+       },
+       "/run/output_interval: found 1e-05, expected an output interval >= 0.0001 s "
+       "(/run/duration / 1e7: at most 1e7 output samples per run)"},
+      {"max_steps 1e30", [](Json& j) { j["run"]["max_steps"] = 1e30; },
+       "/run/max_steps: found 1e+30, expected a whole number in [1, 1e+12]"},
+      {"max_steps 2.5", [](Json& j) { j["run"]["max_steps"] = 2.5; },
+       "/run/max_steps: found 2.5, expected a whole number in [1, 1e+12]"},
+      {"max_wall_seconds 1e9", [](Json& j) { j["run"]["max_wall_seconds"] = 1e9; },
+       "/run/max_wall_seconds: found 1000000000.0, expected a number in (0, 604800] (s, a week "
+       "at most)"},
+      {"accuracy 0.9", [](Json& j) { j["run"]["accuracy"] = 0.9; },
+       "/run/accuracy: found 0.9, expected " + kAccuracy},
+      {"a study accuracy of 1e-3", [](Json& j) { j["convergence"]["eps_accuracy"] = 1e-3; },
+       "/convergence/eps_accuracy: found 0.001, expected " + kAccuracy},
+      {"trials -1", [](Json& j) { j["families"][0]["trials"] = -1; },
+       "/families/0/trials: found -1, expected an integer in [0, 100000]"},
+      {"trials 1e6", [](Json& j) { j["families"][1]["trials"] = 1000000; },
+       "/families/1/trials: found 1000000, expected an integer in [0, 100000]"},
+      {"study trials -3", [](Json& j) { j["convergence"]["trials"] = -3; },
+       "/convergence/trials: found -3, expected an integer in [0, 100000]"},
+      {"a lift of 5 m", [](Json& j) { j["families"][1]["lift"] = {0.0, 5.0}; },
+       "/families/1/lift: found [0.0,5.0], expected [min, max] with 0 <= min <= max <= 1 (m)"},
+      {"a tilt of 1e308 deg", [](Json& j) { j["families"][0]["tilt_deg"] = 1e308; },
+       "/families/0/tilt_deg: found 1e+308, expected a number in [0, 90] (deg)"},
+      {"eps 1e308", [](Json& j) { j["run"]["eps"] = 1e308; },
+       "/run/eps: found 1e+308, expected a number in (0, 1000] (rad/s)"},
+      {"torque_scale 0", [](Json& j) { j["sweep"] = {{{"torque_scale", 0}}}; },
+       "/sweep/0/torque_scale: found 0.0, expected a number in (0, 100] (times the "
+       "morphology's torque limits)"},
+      {"a comma in a family name", [](Json& j) { j["families"][0]["name"] = "st,ance"; },
+       "/families/0/name: found \"st,ance\", expected a name of 1 to 64 characters from A-Z a-z "
+       "0-9 _ . - starting with a letter or a digit"},
+      {"two families of one name", [](Json& j) { j["families"][1]["name"] = "stance"; },
+       "/families/1/name: found \"stance\", expected a unique family name"},
+      {"a quote in the suite name", [](Json& j) { j["name"] = "ci'"; },
+       "/name: found \"ci'\", expected a name of 1 to 64 characters from A-Z a-z 0-9 _ . - "
+       "starting with a letter or a digit"},
+      {"a plan of 1.8e6 jobs",
+       [](Json& j) {
+         j["families"][0]["trials"] = 100000;
+         j["families"][1]["trials"] = 100000;
+       },
+       "<document>: found <a plan of 1.80006e+06 jobs>, expected a suite of at most 1e6 jobs "
+       "(configurations x laws x trials, and the convergence studies)"},
+  };
+  for (const Case& c : cases) checkSingleProblem(c);
+}
+
+BOOST_AUTO_TEST_CASE(deep_nesting_and_bad_files_are_refused) {
+  BOOST_TEST(errorOf(std::string(100000, '[') + std::string(100000, ']')) ==
+             "bad.json: 1 problem(s) in the suite file:\n  <document>: found <arrays and objects "
+             "nested 100000 levels deep (level 65 opens at byte 65)>, expected JSON nested at "
+             "most 64 levels deep");
+  const fs::path fifo = fs::temp_directory_path() / "walker_test_suite_fifo";
+  fs::remove(fifo);
+  BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  for (const std::string& path : {fifo.string(), std::string("/dev/zero"), std::string(WALKER_SOURCE_DIR),
+                                  std::string("/nonexistent.json")}) {
+    BOOST_TEST_CONTEXT(path) {
+      try {
+        verify::loadSuite(path);
+        BOOST_FAIL("loaded " << path);
+      } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        BOOST_TEST(msg.rfind(path + ": 1 problem(s) in the suite file:\n  <document>: found "
+                                    "<cannot read the file: ", 0) == 0, msg);
+        BOOST_TEST(msg.find(">, expected a compiled-in suite (ci, full, realistic) or a readable "
+                            "suite JSON file") != std::string::npos, msg);
+      }
+    }
+  }
+  fs::remove(fifo);
+}

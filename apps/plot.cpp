@@ -1,18 +1,19 @@
 #include "apps/plot.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "io/files.hpp"
+#include "io/process.hpp"
+#include "model/json_reader.hpp"
 
 namespace walker::apps {
 
@@ -54,9 +55,24 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+/// The largest CSV read [bytes]: 4 GiB, hours of simulated walking at 100 rows/s.
+constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t(4) << 30;
+
+/// A CSV column name as it may be quoted in a message: printable ASCII only, abbreviated.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 60)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return "\"" + out + (s.size() > 60 ? "...\"" : "\"");
+}
+
 Table readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CsvError(path + ": cannot open the file for reading");
+  std::string content;
+  try {
+    content = io::readRegularFile(path, kMaxCsvBytes);
+  } catch (const io::ReadError& e) {
+    throw CsvError(path + ": cannot read the file: " + e.why());
+  }
+  std::istringstream in(std::move(content));
   Table t;
   std::string line;
   if (!std::getline(in, line) || trim(line).empty())
@@ -65,6 +81,11 @@ Table readCsv(const std::string& path) {
   for (std::size_t i = 0; i < t.names.size(); ++i) {
     if (t.names[i].empty())
       throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " has no name");
+    // Column names become plot titles and labels: only safe names (the names a
+    // morphology may give, with their prefixes) get anywhere near a gnuplot script.
+    if (!json::isSafeName(t.names[i]))
+      throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " name " +
+                     printable(t.names[i]) + ": expected a name of " + json::kSafeNameRule);
     if (!t.index.emplace(t.names[i], i).second)
       throw CsvError(path + ": line 1: column name \"" + t.names[i] + "\" appears twice");
   }
@@ -85,7 +106,7 @@ Table readCsv(const std::string& path) {
       const double x = std::strtod(s, &end);
       if (f[i].empty() || *end != '\0')
         throw CsvError(path + ": line " + std::to_string(line_no) + ", column " +
-                       t.names[i] + ": \"" + f[i] + "\" is not a number");
+                       t.names[i] + ": " + printable(f[i]) + " is not a number");
       t.cols[i].push_back(x);
     }
   }
@@ -93,16 +114,19 @@ Table readCsv(const std::string& path) {
   return t;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// A single-quoted gnuplot string.
+/// A single-quoted gnuplot string.  Inside single quotes gnuplot interprets nothing but
+/// '' (a quote); a line break would end the command, so control characters become
+/// spaces.  The texts quoted are built from safe names (readCsv) and fixed words.
 std::string gpString(const std::string& s) {
   std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : s) {
+    if (c == '\'')
+      q += "''";
+    else if ((c >= 0 && c < 0x20) || c == 0x7f)
+      q += ' ';
+    else
+      q += c;
+  }
   return q + "'";
 }
 
@@ -112,9 +136,6 @@ std::string num(double x) {
   return buf;
 }
 
-bool commandExists(const std::string& command) {
-  return std::system(("command -v " + shellQuote(command) + " >/dev/null 2>&1").c_str()) == 0;
-}
 
 // ---------------------------------------------------------------------------------------
 // Figures
@@ -205,24 +226,19 @@ std::string gpText(const Figure& f) {
   return g.str();
 }
 
-void writeFile(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-}
-
-/// Runs gnuplot on DIR/<name>.gp; "" on success, else the problem.
+/// Runs gnuplot on DIR/<name>.gp in DIR, without a shell (io::runProgram); "" on
+/// success, else the problem.
 std::string runGnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& name) {
-  const std::string cmd = "cd " + shellQuote(dir.string()) + " && " + shellQuote(gnuplot) + " " +
-                          shellQuote(name + ".gp") + " >" + shellQuote(name + ".log") + " 2>&1";
-  const int rc = std::system(cmd.c_str());
+  io::ProgramOptions po;
+  po.working_dir = dir;
+  po.output_file = dir / (name + ".log");
+  po.timeout_seconds = 300;
+  const io::ProgramResult r = io::runProgram({gnuplot, name + ".gp"}, po);
   const fs::path png = dir / (name + ".png");
   std::error_code ec;
-  if (rc != 0 || !fs::exists(png) || fs::file_size(png, ec) == 0)
-    return "gnuplot failed on " + (dir / (name + ".gp")).string() + " (exit status " +
-           std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) + "; see " +
-           (dir / (name + ".log")).string() + ")";
+  if (!r.ok() || !fs::exists(png) || fs::file_size(png, ec) == 0)
+    return "gnuplot failed on " + (dir / (name + ".gp")).string() + " (" + r.describe() +
+           "; see " + (dir / (name + ".log")).string() + ")";
   return "";
 }
 
@@ -405,15 +421,15 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
 
   try {
     for (const Figure& f : figs) {
-      writeFile(dir / (f.name + ".dat"), datText(f, t));
-      writeFile(dir / (f.name + ".gp"), gpText(f));
+      io::writeFileAtomically(dir / (f.name + ".dat"), datText(f, t));
+      io::writeFileAtomically(dir / (f.name + ".gp"), gpText(f));
     }
   } catch (const std::exception& e) {
     log << "walker plot: " << e.what() << "\n";
     return 2;
   }
 
-  if (!commandExists(options.gnuplot)) {
+  if (io::findProgram(options.gnuplot).empty()) {
     log << "walker plot: gnuplot (`" << options.gnuplot << "`) not found: no PNGs; the .dat and "
         << ".gp files are in " << out_dir << " (Debian: apt-get install gnuplot-nox)\n";
     return 1;

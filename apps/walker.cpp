@@ -11,7 +11,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -20,12 +19,14 @@
 
 #include "apps/plot.hpp"
 #include "controller/gait.hpp"
+#include "io/files.hpp"
 #include "controller/laws.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
 #include "verification/checks.hpp"
 #include "verification/controller_file.hpp"
 #include "verification/report.hpp"
+#include "verification/run_limits.hpp"
 #include "verification/runner.hpp"
 #include "verification/simulation.hpp"
 
@@ -113,7 +114,38 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * u(rng);
 }
 
+/// Refuses an option value outside [lo, hi] (or (lo, hi] when !lo_inclusive), in the
+/// CLI's style: "--rate 1e+12: expected a number in [1, 1e+06] (Hz)".
+void checkRange(const char* option, double x, double lo, double hi, bool lo_inclusive,
+                const std::string& note) {
+  if (std::isfinite(x) && (lo_inclusive ? x >= lo : x > lo) && x <= hi) return;
+  std::ostringstream os;
+  os << option << " " << x << ": expected a number in " << (lo_inclusive ? "[" : "(") << lo << ", "
+     << hi << "]" << (note.empty() ? "" : " (" + note + ")");
+  throw std::invalid_argument(os.str());
+}
+
+/// The simulate options that bound how long a run takes and what its checks mean
+/// (verification/run_limits.hpp), checked before anything is loaded or run.
+void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
+  namespace L = verify::limits;
+  checkRange("--duration", a.duration, 0, L::kMaxDuration, false, "s");
+  checkRange("--output-interval", a.dt_out, 0, L::kMaxDuration, false, "s");
+  if (a.duration / a.dt_out > L::kMaxOutputSamples)
+    throw std::invalid_argument("--output-interval " + std::to_string(a.dt_out) +
+                                ": expected at least --duration / 1e7 (at most 1e7 output "
+                                "samples; they are kept in memory for the checks)");
+  checkRange("--accuracy", a.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
+             "the tolerance of the printed checks is 10 x accuracy x 1 J");
+  if (sampled) checkRange("--rate", a.rate, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
+  checkRange("--perturb", a.perturb, 0, 1, true, "rad");
+  checkRange("--drop", a.drop, 0, 1, true, "m");
+  if (!a.plot_dir.empty() && a.out.empty())
+    throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
+}
+
 int runSimulate(const SimulateArgs& a) {
+  checkSimulateArgs(a, a.mode == "sampled" || a.tier == "realistic");
   std::optional<Reconfigure> reconf;
   if (!a.reconfigure.empty()) reconf = parseReconfigure(a.reconfigure);
   const model::Morphology morph = model::loadMorphology(reconf ? reconf->from : a.morphology);
@@ -163,17 +195,22 @@ int runSimulate(const SimulateArgs& a) {
   sim::Simulation simulation(morph, ho, so);
   perturbStart(simulation, a);
 
-  std::ofstream csv_file;
+  // Every input is read: the CSV goes to a temporary file beside --out, renamed into
+  // place at the end (io::AtomicFile); a failed write stops the writing, not the run, and
+  // is an error once the run is done.
+  std::unique_ptr<io::AtomicFile> csv_file;
   std::unique_ptr<sim::CsvWriter> csv;
   if (!a.out.empty()) {
-    csv_file.open(a.out);
-    if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
-    csv = std::make_unique<sim::CsvWriter>(csv_file, simulation.model());
+    csv_file = std::make_unique<io::AtomicFile>(a.out);
+    csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model());
   }
   std::vector<sim::Sample> samples;
   double z_min = 1e9, z_max = -1e9;
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
-    if (csv) csv->write(s);
+    if (csv && csv_file->good()) {
+      csv->write(s);
+      csv_file->good();  // notes the reason of a failed write at once
+    }
     samples.push_back(s);
     if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
   });
@@ -262,17 +299,57 @@ int runSimulate(const SimulateArgs& a) {
               << dy << " m along y) in " << r.t_end << " s: " << dx / std::max(r.t_end, 1e-9)
               << " m/s\n";
   }
-  if (csv) std::cout << "  wrote " << a.out << "\n";
+  if (csv) {
+    csv_file->commit();  // throws io::WriteError naming the file
+    std::cout << "  wrote " << a.out << "\n";
+  }
+  // The exit status says whether the run finished and its own checks held.
+  const bool checks_held = checks.physics.pass && (!checks.closure.ran || checks.closure.pass);
+  if (!checks_held)
+    std::cout << "  FAILED: "
+              << (!checks.physics.pass && checks.closure.ran && !checks.closure.pass
+                      ? "the energy balance and the closure"
+                  : !checks.physics.pass ? "the energy balance"
+                                         : "the closure of the law's balance")
+              << " EXCEEDED the tolerance (exit status 1)\n";
   if (!a.plot_dir.empty()) {
-    if (!csv) throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
-    csv_file.close();
     apps::PlotOptions po;
     po.pss_budget = a.pss_budget;
     po.kp_nominal = ho.law.gains.K_P.size() ? ho.law.gains.K_P[0] : 0;
     const int status = apps::plotRun(a.out, a.plot_dir, std::cout, po);
     if (status != 0) return status;
   }
-  return r.finished ? 0 : 1;
+  return r.finished && checks_held ? 0 : 1;
+}
+
+/// Refuses an output file that is the input file itself (writing it would destroy it).
+void checkNotInput(const std::string& input, const std::string& output, const char* command) {
+  std::error_code ec;
+  if (std::filesystem::exists(input, ec) && std::filesystem::exists(output, ec) &&
+      std::filesystem::equivalent(input, output, ec))
+    throw std::invalid_argument(std::string(command) + ": the output " + output +
+                                " is the input file " + input + " (give another output file)");
+}
+
+/// Parses a whole number: digits only, no sign, no suffix, at most max.
+std::optional<long> wholeNumber(const std::string& s, long max) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const long v = std::stol(s);
+  if (v > max) return std::nullopt;
+  return v;
+}
+
+/// --shard i/K: two whole numbers, 0 <= i < K.
+void parseShard(const std::string& s, verify::VerifyOptions& vo) {
+  const auto slash = s.find('/');
+  const std::optional<long> i = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(0, slash), 1000000);
+  const std::optional<long> k = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(slash + 1), 1000000);
+  if (!i || !k || *k < 1 || *i >= *k)
+    throw std::invalid_argument("--shard '" + s +
+                                "': expected i/K with whole numbers 0 <= i < K <= 1000000, e.g. 0/4");
+  vo.shard = static_cast<int>(*i);
+  vo.shards = static_cast<int>(*k);
 }
 
 void printMorphology(const model::Morphology& m, bool as_json) {
@@ -420,10 +497,12 @@ int main(int argc, char** argv) {
                                     "actuator limits; a rate, GAF and torque-limit sweep; "
                                     "its claims do not gate)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
-  ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
+  auto* trials_opt = ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
-  ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
-  ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
+  auto* threads_opt =
+      ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
+  auto* shard_opt =
+      ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
   bool no_convergence = false;
   ver->add_flag("--no-convergence", no_convergence, "skip the suite's convergence studies");
@@ -460,15 +539,20 @@ int main(int argc, char** argv) {
       else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
         throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");
       vo.convergence = !no_convergence;
-      if (!v_shard.empty()) {
-        const auto slash = v_shard.find('/');
-        try {
-          if (slash == std::string::npos) throw std::invalid_argument("no slash");
-          vo.shard = std::stoi(v_shard.substr(0, slash));
-          vo.shards = std::stoi(v_shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          throw std::invalid_argument("--shard '" + v_shard + "': expected i/K, e.g. 0/4");
-        }
+      if (*trials_opt && !(vo.trials >= 0 && vo.trials <= verify::limits::kMaxTrials))
+        throw std::invalid_argument("--trials " + std::to_string(vo.trials) +
+                                    ": expected an integer in [0, " +
+                                    std::to_string(verify::limits::kMaxTrials) + "] (per family)");
+      if (*threads_opt && vo.threads < 1)
+        throw std::invalid_argument("--threads " + std::to_string(vo.threads) +
+                                    ": expected an integer >= 1");
+      if (*shard_opt) parseShard(v_shard, vo);
+      if (const double jobs = verify::plannedJobCount(verify::effectiveSuite(vo));
+          jobs > verify::limits::kMaxJobs) {
+        std::ostringstream os;
+        os << "the suite with these options plans " << jobs
+           << " jobs: expected at most 1e6 (fewer --trials or --laws)";
+        throw std::invalid_argument(os.str());
       }
       return verify::runVerify(vo, std::cout);
     }
@@ -476,9 +560,8 @@ int main(int argc, char** argv) {
     if (*plot) return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
-      std::ofstream f(m_out);
-      f << model::presetJson(m_src);
-      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      const std::string json = model::presetJson(m_src);  // before the output is touched
+      io::writeFileAtomically(m_out, json);
       std::cout << "wrote preset " << m_src << " to " << m_out << "\n";
       return 0;
     }
@@ -489,9 +572,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*urdf) {
-      std::ofstream f(m_out);
-      f << model::toUrdf(model::loadMorphology(m_src));
-      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      checkNotInput(m_src, m_out, "export-urdf");
+      model::writeUrdf(model::loadMorphology(m_src), m_out);
       std::cout << "wrote " << m_out << "\n";
       return 0;
     }

@@ -12,6 +12,8 @@
 #include <charconv>
 #include <sstream>
 
+#include "io/files.hpp"
+
 namespace walker::model {
 namespace {
 
@@ -133,6 +135,10 @@ std::string toUrdf(const Morphology& m) {
   }
   os << "</robot>\n";
   return os.str();
+}
+
+void writeUrdf(const Morphology& m, const std::string& path) {
+  io::writeFileAtomically(path, toUrdf(m));
 }
 
 }  // namespace walker::model

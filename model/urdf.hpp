@@ -19,4 +19,8 @@ namespace walker::model {
 /// URDF XML text for the morphology (robot name = morphology name).
 std::string toUrdf(const Morphology& m);
 
+/// Writes toUrdf(m) to `path` atomically (io::AtomicFile: a temporary file beside it,
+/// renamed into place once complete).  Throws io::WriteError naming the file.
+void writeUrdf(const Morphology& m, const std::string& path);
+
 }  // namespace walker::model

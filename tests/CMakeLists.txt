@@ -45,3 +45,7 @@ walker_test(test_runner LIBS walker_verification)
 target_precompile_headers(test_runner REUSE_FROM walker_model)
 walker_test(test_gait LIBS walker_controller walker_morphology)
 walker_test(test_sensors LIBS walker_controller)
+
+# apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
+walker_test(test_cli LIBS walker_io)
+add_dependencies(test_cli walker)

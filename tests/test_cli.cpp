@@ -1,0 +1,191 @@
+// Tests of apps/walker.cpp and apps/plot.cpp as a user meets them: build/bin/walker run
+// on bad input (zero-byte, deeply nested and unsafe files, a FIFO, /dev/zero, /dev/full,
+// absurd options), each with a timeout so that a hang fails the test instead of hanging
+// it.  Every case checks the exit status, the message and that no file was lost.
+#define BOOST_TEST_MODULE cli
+#include <boost/test/unit_test.hpp>
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/process.hpp"
+
+namespace io = walker::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / "walker_test_cli";
+
+struct Run {
+  int status = -1;
+  std::string output;  ///< standard output and error
+};
+
+/// Runs build/bin/walker with `args` in kDir; a run that takes more than `timeout`
+/// seconds is killed and fails the test.
+Run runWalker(const std::vector<std::string>& args, double timeout = 60) {
+  std::vector<std::string> argv{std::string(WALKER_BIN_DIR) + "/walker"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  io::ProgramOptions o;
+  o.working_dir = kDir;
+  o.capture_output = true;
+  o.timeout_seconds = timeout;
+  const io::ProgramResult r = io::runProgram(argv, o);
+  BOOST_TEST_REQUIRE(r.started, r.describe());
+  BOOST_TEST(!r.timed_out, "walker hung: killed after " << timeout << " s");
+  BOOST_TEST(r.signal == 0, "walker died of signal " << r.signal << ":\n" << r.output);
+  return {r.exit_code, r.output};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(kDir / p, std::ios::binary) << text; }
+
+bool contains(const Run& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
+
+#define CHECK_RUN(run, expected_status, text)                                  \
+  do {                                                                         \
+    const Run& r_ = (run);                                                     \
+    BOOST_TEST(r_.status == (expected_status), r_.output);                     \
+    BOOST_TEST(contains(r_, text), "expected \"" << (text) << "\" in:\n" << r_.output); \
+  } while (0)
+
+struct Scratch {
+  Scratch() {
+    fs::remove_all(kDir);
+    fs::create_directories(kDir);
+  }
+  ~Scratch() { fs::remove_all(kDir); }
+};
+
+}  // namespace
+
+BOOST_FIXTURE_TEST_SUITE(cli, Scratch)
+
+BOOST_AUTO_TEST_CASE(bad_morphology_files_end_with_a_message_and_status_2) {
+  write("empty.json", "");
+  CHECK_RUN(runWalker({"morphology", "validate", "empty.json"}), 2,
+            "empty.json: 1 problem(s):\n  <document>: found <syntax error at byte 1>");
+  write("n.json", std::string(100000, '[') + std::string(100000, ']'));
+  CHECK_RUN(runWalker({"morphology", "validate", "n.json"}), 2,
+            "found <arrays and objects nested 100000 levels deep");
+  CHECK_RUN(runWalker({"simulate", "--morphology", "n.json"}), 2, "nested 100000 levels deep");
+  BOOST_REQUIRE(::mkfifo((kDir / "fifo.json").c_str(), 0600) == 0);
+  CHECK_RUN(runWalker({"morphology", "validate", "fifo.json"}, 20), 2,
+            "<cannot read the file: it is a FIFO (named pipe), not a regular file>");
+  CHECK_RUN(runWalker({"simulate", "--morphology", "fifo.json"}, 20), 2, "it is a FIFO");
+  CHECK_RUN(runWalker({"morphology", "validate", "/dev/zero"}, 20), 2,
+            "<cannot read the file: it is a character device, not a regular file>");
+  CHECK_RUN(runWalker({"morphology", "validate", "."}), 2, "it is a directory");
+  // A leg named "R,R" would corrupt the CSV header.
+  Run shown = runWalker({"morphology", "show", "arachnid", "--json"});
+  std::string text = shown.output;
+  for (std::size_t at; (at = text.find("\"RR")) != std::string::npos;) text.replace(at, 3, "\"R,R");
+  write("rr.json", text);
+  CHECK_RUN(runWalker({"morphology", "validate", "rr.json"}), 2, "/legs/0/name: found \"R,R\"");
+}
+
+BOOST_AUTO_TEST_CASE(failed_writes_leave_the_old_file) {
+  write("keep.json", "keep");
+  CHECK_RUN(runWalker({"morphology", "write", "nosuch", "keep.json"}), 2, "unknown morphology preset");
+  BOOST_TEST(slurp(kDir / "keep.json") == "keep");
+  write("keep.urdf", "keep");
+  write("bad.json", "{");
+  CHECK_RUN(runWalker({"morphology", "export-urdf", "bad.json", "keep.urdf"}), 2, "bad.json: 1 problem(s)");
+  BOOST_TEST(slurp(kDir / "keep.urdf") == "keep");
+  CHECK_RUN(runWalker({"morphology", "write", "mammal", "my.json"}), 0, "wrote preset mammal to my.json");
+  const std::string mine = slurp(kDir / "my.json");
+  CHECK_RUN(runWalker({"morphology", "export-urdf", "my.json", "my.json"}), 2,
+            "export-urdf: the output my.json is the input file my.json");
+  BOOST_TEST(slurp(kDir / "my.json") == mine);
+  CHECK_RUN(runWalker({"morphology", "export-urdf", "my.json", "my.urdf"}), 0, "wrote my.urdf");
+  BOOST_TEST(slurp(kDir / "my.urdf").find("<robot name=\"mammal\"") != std::string::npos);
+  CHECK_RUN(runWalker({"morphology", "write", "mammal", "/dev/full"}), 1,
+            "error: cannot write /dev/full: a write failed: No space left on device");
+  CHECK_RUN(runWalker({"morphology", "export-urdf", "mammal", "nodir/x.urdf"}), 1,
+            "cannot write nodir/x.urdf: cannot create a file in nodir");
+  // Nothing but the files named above: no temporary file is left behind.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(kDir)) files += e.path().filename().string()[0] == '.';
+  BOOST_TEST(files == 0);
+}
+
+BOOST_AUTO_TEST_CASE(simulate_checks_its_writes) {
+  const Run full = runWalker({"simulate", "--duration", "0.05", "--out", "/dev/full"});
+  CHECK_RUN(full, 1, "error: cannot write /dev/full: a write failed: No space left on device");
+  BOOST_TEST(!contains(full, "wrote"));
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.05", "--out", "nodir/run.csv"}), 1,
+            "cannot write nodir/run.csv: cannot create a file in nodir");
+  write("run.csv", "old");
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.05", "--out", "run.csv"}), 0, "wrote run.csv");
+  const std::string csv = slurp(kDir / "run.csv");
+  BOOST_TEST(csv.rfind("t,q_RR_hip_yaw,", 0) == 0);
+  BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 7);  // header, t = 0, 0.01, .., 0.05
+}
+
+BOOST_AUTO_TEST_CASE(simulate_exit_status_follows_its_checks) {
+  // The fixed-step integrator does not follow --accuracy, so at 1e-12 its energy drift
+  // exceeds the tolerance 10 x accuracy x 1 J that the summary prints.
+  const Run r = runWalker({"simulate", "--integrator", "semi-explicit-euler2", "--accuracy", "1e-12",
+                        "--duration", "0.1"});
+  CHECK_RUN(r, 1, "EXCEEDED");
+  BOOST_TEST(contains(r, "FAILED: the energy balance EXCEEDED the tolerance (exit status 1)"));
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.05"}), 0, ") ok");
+}
+
+BOOST_AUTO_TEST_CASE(absurd_options_are_refused) {
+  CHECK_RUN(runWalker({"simulate", "--mode", "sampled", "--rate", "1e12"}), 2,
+            "error: --rate 1e+12: expected a number in [1, 1e+06] (Hz)");
+  CHECK_RUN(runWalker({"simulate", "--duration", "1e9"}), 2,
+            "error: --duration 1e+09: expected a number in (0, 10000] (s)");
+  CHECK_RUN(runWalker({"simulate", "--accuracy", "0.9"}), 2, "error: --accuracy 0.9: expected a number in");
+  CHECK_RUN(runWalker({"simulate", "--plot", "figs"}), 2, "--plot needs --out");
+  CHECK_RUN(runWalker({"verify", "--trials", "-5"}), 2,
+            "error: --trials -5: expected an integer in [0, 100000] (per family)");
+  for (const char* shard : {"0/4x", "1/2/3", "4/4", "-1/4", "/4", "0/"})
+    CHECK_RUN(runWalker({"verify", "--shard", shard}), 2,
+              "error: --shard '" + std::string(shard) + "': expected i/K");
+  CHECK_RUN(runWalker({"verify", "--threads", "0"}), 2, "error: --threads 0: expected an integer >= 1");
+  CHECK_RUN(runWalker({"verify", "--trials", "100000"}), 2, "jobs: expected at most 1e6");
+  write("acc.json", R"({"name": "x"})");
+  CHECK_RUN(runWalker({"verify", "--suite", "acc.json"}), 2, "acc.json: ");
+}
+
+// Nothing read from a file reaches a shell or a gnuplot command: a trajectory whose leg
+// name carries gnuplot's system() (in every column of that leg, so that the CSV is
+// otherwise complete) is refused before any script is written.  The same CSV with its
+// own names plots (gnuplot run without a shell, in the output directory).
+BOOST_AUTO_TEST_CASE(plot_labels_from_a_csv_cannot_run_commands) {
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.05", "--out", "run.csv"}), 0, "wrote run.csv");
+  const std::string csv = slurp(kDir / "run.csv");
+  const fs::path marker = kDir / "pwned";
+  const std::string evil = "x');system('touch " + marker.string() + "');('";
+  std::string header = csv.substr(0, csv.find('\n'));
+  for (std::size_t at; (at = header.find("RR_")) != std::string::npos;)
+    header.replace(at, 2, evil);
+  write("evil.csv", header + csv.substr(csv.find('\n')));
+  CHECK_RUN(runWalker({"plot", "evil.csv", "--out", "figs"}), 2, ": expected a name of 1 to 64 characters");
+  BOOST_TEST(!fs::exists(marker));
+  BOOST_TEST(!fs::exists(kDir / "figs"));
+
+  const Run good = runWalker({"plot", "run.csv", "--out", "figs"}, 120);
+  if (io::findProgram("gnuplot").empty()) {
+    CHECK_RUN(good, 1, "gnuplot (`gnuplot`) not found");
+  } else {
+    CHECK_RUN(good, 0, "figs/fig11_kappa.png");
+    BOOST_TEST(fs::file_size(kDir / "figs" / "fig03_tracking_rear_right.png") > 0u);
+  }
+  BOOST_TEST(fs::exists(kDir / "figs" / "fig05_grf_right.gp"));
+}
+
+BOOST_AUTO_TEST_SUITE_END()

@@ -27,6 +27,40 @@ find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizers (docs/dev.md): -DWALKER_SANITIZE=ON means address;undefined; any list of
+# -fsanitize= names may be given instead.  "undefined" brings float-cast-overflow too (a
+# double out of an integer's range, e.g. a step budget of 1e30, is undefined behaviour
+# that GCC's "undefined" leaves out).  Every report is fatal.  Still no -DNDEBUG: the
+# Simbody ABI trap above holds for sanitized builds too.
+set(WALKER_SANITIZE "" CACHE STRING "Sanitizers: ON (= address;undefined) or a ;-list of -fsanitize= names")
+if(WALKER_SANITIZE)
+  if(WALKER_SANITIZE STREQUAL "ON" OR WALKER_SANITIZE STREQUAL "TRUE" OR WALKER_SANITIZE STREQUAL "1")
+    set(_walker_sanitizers address undefined)
+  else()
+    set(_walker_sanitizers ${WALKER_SANITIZE})
+  endif()
+  if("undefined" IN_LIST _walker_sanitizers)
+    list(APPEND _walker_sanitizers float-cast-overflow)
+  endif()
+  list(REMOVE_DUPLICATES _walker_sanitizers)
+  string(JOIN "," _walker_sanitize_flag ${_walker_sanitizers})
+  message(STATUS "walker: sanitizers ${_walker_sanitize_flag}")
+  add_compile_options(-fsanitize=${_walker_sanitize_flag} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${_walker_sanitize_flag})
+endif()
+
+# libFuzzer harnesses of the loaders (fuzz/, docs/dev.md): clang only.  Every library is
+# then built with coverage instrumentation (-fsanitize=fuzzer-no-link).
+option(WALKER_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+if(WALKER_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WALKER_BUILD_FUZZERS needs clang (libFuzzer): configure with "
+                        "CC=clang CXX=clang++ (Debian: apt-get install clang libclang-rt-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # The project version from git describe, for reports.
 execute_process(COMMAND git describe --always --dirty --tags
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE WALKER_GIT_DESCRIBE
@@ -49,6 +83,9 @@ add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+if(WALKER_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

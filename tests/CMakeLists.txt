@@ -1,11 +1,20 @@
-# One Boost.Test executable per source file it tests, run by CTest.
+# One Boost.Test executable per source file it tests, run by CTest.  Labels: "slow" for
+# the tests that take more than about 5 s in an optimised build (SLOW), "fast" for the
+# others (`ctest -L fast`: what the sanitizer build runs in .ci/run).  A timeout makes a
+# hang a failure.
 function(walker_test name)
-  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "SLOW" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     WALKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALKER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_test(NAME ${name} COMMAND ${name} --log_level=warning)
+  if(T_SLOW)
+    set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800)
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS fast TIMEOUT 600)
+  endif()
+  set_property(GLOBAL APPEND PROPERTY WALKER_TEST_TARGETS_${T_SLOW} ${name})
 endfunction()
 
 # io/
@@ -34,18 +43,23 @@ walker_test(test_host LIBS walker_verification)
 target_precompile_headers(test_host REUSE_FROM walker_model)
 
 # verification/
-walker_test(test_checks LIBS walker_verification)
+walker_test(test_checks SLOW LIBS walker_verification)
 target_precompile_headers(test_checks REUSE_FROM walker_model)
 walker_test(test_report LIBS walker_verification)
 walker_test(test_suite LIBS walker_verification)
 target_precompile_headers(test_suite REUSE_FROM walker_model)
 walker_test(test_controller_file LIBS walker_verification)
 target_precompile_headers(test_controller_file REUSE_FROM walker_model)
-walker_test(test_runner LIBS walker_verification)
+walker_test(test_runner SLOW LIBS walker_verification)
 target_precompile_headers(test_runner REUSE_FROM walker_model)
-walker_test(test_gait LIBS walker_controller walker_morphology)
+walker_test(test_gait LIBS walker_controller walker_morphology walker_alloc_count)
 walker_test(test_sensors LIBS walker_controller)
 
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
 walker_test(test_cli LIBS walker_io)
 add_dependencies(test_cli walker)
+
+# `cmake --build build --target walker_fast_tests` builds what `ctest -L fast` runs and
+# nothing else (the sanitizer build of .ci/run).
+get_property(_fast GLOBAL PROPERTY WALKER_TEST_TARGETS_FALSE)
+add_custom_target(walker_fast_tests DEPENDS ${_fast} walker)

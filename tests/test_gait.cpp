@@ -8,36 +8,20 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "controller/gait.hpp"
 #include "model/morphology.hpp"
+#include "tests/support/alloc_count.hpp"
 
 using namespace walker;
 using control::CrawlGait;
 using control::GaitParams;
-
-// Counting global operator new (evaluate() must not allocate; the gait uses fixed-size
-// Eigen temporaries only, so operator new is the allocator that matters).
-// (GCC flags free() of operator new's memory: here both are ours, and match.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_news{0};
-}
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -399,12 +383,20 @@ BOOST_AUTO_TEST_CASE(body_height_offsets_the_feet) {
   BOOST_TEST(g0.postureHeight() == m.foot_radius - z_min, boost::test_tools::tolerance(1e-14));
 }
 
+// The shared counter (tests/support/alloc_count.hpp) sees operator new and malloc, and
+// works under AddressSanitizer; the self-check shows that it counts here.
 BOOST_AUTO_TEST_CASE(evaluate_does_not_allocate) {
   const CrawlGait g(model::preset("arachnid"));
   Eigen::VectorXd q(g.jointCount()), qd(g.jointCount());
-  const long before = g_news.load();
+  {
+    walker::testing::alloc_count::Scope self_check;
+    int* volatile p = new int(3);  // volatile: the pair may not be elided
+    delete p;
+    BOOST_TEST(self_check.allocations() > 0);
+  }
+  walker::testing::alloc_count::Scope scope;
   for (double t = 0; t < 5; t += 0.01) g.evaluate(t, q, qd);
-  BOOST_TEST(g_news.load() - before == 0);
+  BOOST_TEST(scope.allocations() == 0);
 }
 
 BOOST_AUTO_TEST_CASE(bad_parameters_name_the_field_and_value) {

@@ -115,16 +115,16 @@ BOOST_AUTO_TEST_CASE(write_errors_name_the_file) {
   struct stat st {};
   BOOST_TEST((::stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode)));
   // A directory, and a directory where nothing can be created (even by root).
-  BOOST_CHECK_EXCEPTION(io::AtomicFile(fs::temp_directory_path()), io::WriteError,
+  BOOST_CHECK_EXCEPTION(io::AtomicFile{fs::temp_directory_path()}, io::WriteError,
                         [](const io::WriteError& e) {
                           return std::string(e.what()).find(": it is a directory") != std::string::npos;
                         });
-  BOOST_CHECK_EXCEPTION(io::AtomicFile("/proc/walker-test.txt"), io::WriteError,
+  BOOST_CHECK_EXCEPTION(io::AtomicFile{"/proc/walker-test.txt"}, io::WriteError,
                         [](const io::WriteError& e) {
                           return std::string(e.what()).rfind(
                                      "cannot write /proc/walker-test.txt: cannot create a file in /proc", 0) == 0;
                         });
-  BOOST_CHECK_THROW(io::AtomicFile("/nonexistent-dir/x.txt"), io::WriteError);
+  BOOST_CHECK_THROW(io::AtomicFile{"/nonexistent-dir/x.txt"}, io::WriteError);
 }
 
 BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {

@@ -1,7 +1,22 @@
 // See alloc_count.hpp.  The malloc interposition follows tests/test_laws.cpp: the real
 // functions are looked up with dlsym(RTLD_NEXT), and what dlsym itself allocates while
 // they are being looked up comes from a small static arena that is never freed.
+//
+// Under AddressSanitizer (and the other sanitizers that bring their own allocator:
+// thread, memory) the sanitizer already owns malloc and operator new: interposing them
+// again crashed test_laws at start-up.  There nothing is replaced; the count comes from
+// the sanitizer allocator's own hook, called on every allocation (malloc & co. and
+// operator new alike), so the counts mean the same.
 #include "tests/support/alloc_count.hpp"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define WALKER_SANITIZER_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define WALKER_SANITIZER_ALLOCATOR 1
+#endif
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -28,7 +43,23 @@ Scope::~Scope() { g_on.fetch_sub(1); }
 long Scope::allocations() const { return g_count.load() - start_; }
 }  // namespace walker::testing::alloc_count
 
-#if defined(__GLIBC__)
+#if defined(WALKER_SANITIZER_ALLOCATOR)
+// The sanitizer runtime's allocator hook (sanitizer/allocator_interface.h, which GCC does
+// not ship; the runtime has it either way).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+
+namespace {
+void onMalloc(const volatile void*, std::size_t) { walker::testing::alloc_count::note(); }
+void onFree(const volatile void*) {}
+const int g_hooks = __sanitizer_install_malloc_and_free_hooks(onMalloc, onFree);
+}  // namespace
+
+namespace walker::testing::alloc_count {
+bool mallocInterposed() { return g_hooks > 0; }
+}  // namespace walker::testing::alloc_count
+
+#elif defined(__GLIBC__)
 namespace {
 namespace ac = walker::testing::alloc_count;
 alignas(std::max_align_t) char boot[1 << 14];
@@ -125,6 +156,7 @@ bool mallocInterposed() { return false; }
 }  // namespace walker::testing::alloc_count
 #endif  // __GLIBC__
 
+#if !defined(WALKER_SANITIZER_ALLOCATOR)
 namespace {
 void* countedNew(std::size_t n) {
 #if !defined(__GLIBC__)
@@ -172,3 +204,4 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::fre
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+#endif  // !WALKER_SANITIZER_ALLOCATOR

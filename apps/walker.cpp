@@ -9,7 +9,9 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -340,6 +342,17 @@ std::optional<long> wholeNumber(const std::string& s, long max) {
   return v;
 }
 
+/// A seed: a whole number in [0, 2^64 - 1], digits only (CLI11 would wrap "-5" around).
+std::uint64_t parseSeed(const char* option, const std::string& s) {
+  std::uint64_t v = 0;
+  const char* end = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  if (s.empty() || ec != std::errc() || ptr != end)
+    throw std::invalid_argument(std::string(option) + " '" + s +
+                                "': expected a whole number in [0, 18446744073709551615]");
+  return v;
+}
+
 /// --shard i/K: two whole numbers, 0 <= i < K.
 void parseShard(const std::string& s, verify::VerifyOptions& vo) {
   const auto slash = s.find('/');
@@ -426,7 +439,8 @@ int main(int argc, char** argv) {
                   "cpodes, rk-merson, rk3, semi-explicit-euler2 (default: cpodes in continuous "
                   "mode, rk-merson in sampled mode)");
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
-  sim->add_option("--seed", sa.seed, "seed of the start perturbation")->capture_default_str();
+  std::string sim_seed = "0";
+  sim->add_option("--seed", sim_seed, "seed of the start perturbation")->capture_default_str();
   sim->add_option("--perturb", sa.perturb, "start perturbation: joint angles +-P rad, rates "
                                            "+-10P rad/s")->capture_default_str();
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
@@ -487,7 +501,7 @@ int main(int argc, char** argv) {
   verify::VerifyOptions vo;
   vo.progress = isatty(fileno(stderr));
   std::string v_laws, v_shard;
-  unsigned long long v_seed = 0;
+  std::string v_seed;
   auto* ver = app.add_subcommand(
       "verify", "Run the verification suite: checks of the paper's claims over seeded random trials");
   auto* suite_opt = ver->add_option("--suite", vo.suite, "ci, full, realistic, or a suite JSON file")
@@ -520,6 +534,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) {
       if (sa.tier == "realistic" && !*rate_opt) sa.rate = 1000;
+      sa.seed = parseSeed("--seed", sim_seed);
       return runSimulate(sa);
     }
     if (*merge) {
@@ -534,7 +549,7 @@ int main(int argc, char** argv) {
         std::stringstream ss(v_laws);
         for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
       }
-      if (*seed_opt) vo.seed = v_seed;
+      if (*seed_opt) vo.seed = parseSeed("--seed", v_seed);
       if (v_tier == "realistic" && !*suite_opt) vo.suite = "realistic";
       else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
         throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");

@@ -167,4 +167,18 @@ void writeFileAtomically(const fs::path& target, const std::string& content) {
   f.commit();
 }
 
+void ensureWritableDirectory(const fs::path& dir) {
+  const std::string prefix = "cannot write into " + dir.string() + ": ";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw WriteError(prefix + "cannot create it: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw WriteError(prefix + "it is not a directory");
+  try {
+    AtomicFile probe(dir / ".walker-write-probe");
+    probe.discard();
+  } catch (const WriteError& e) {
+    throw WriteError(prefix + e.what());
+  }
+}
+
 }  // namespace walker::io

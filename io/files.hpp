@@ -94,4 +94,9 @@ class AtomicFile {
 /// Writes `content` to `target` through an AtomicFile.  Throws WriteError.
 void writeFileAtomically(const std::filesystem::path& target, const std::string& content);
 
+/// Creates `dir` (and its parents) if missing and checks that a file can be created in
+/// it (a probe file, removed again), for commands that write their results only after a
+/// long run.  Throws WriteError "cannot write into DIR: ...".
+void ensureWritableDirectory(const std::filesystem::path& dir);
+
 }  // namespace walker::io

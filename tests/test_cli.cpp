@@ -156,6 +156,9 @@ BOOST_AUTO_TEST_CASE(absurd_options_are_refused) {
     CHECK_RUN(runWalker({"verify", "--shard", shard}), 2,
               "error: --shard '" + std::string(shard) + "': expected i/K");
   CHECK_RUN(runWalker({"verify", "--threads", "0"}), 2, "error: --threads 0: expected an integer >= 1");
+  CHECK_RUN(runWalker({"verify", "--seed", "-5"}), 2,
+            "error: --seed '-5': expected a whole number in [0, 18446744073709551615]");
+  CHECK_RUN(runWalker({"simulate", "--seed", "18446744073709551616"}), 2, "error: --seed '18446744073709551616'");
   CHECK_RUN(runWalker({"verify", "--trials", "100000"}), 2, "jobs: expected at most 1e6");
   write("acc.json", R"({"name": "x"})");
   CHECK_RUN(runWalker({"verify", "--suite", "acc.json"}), 2, "acc.json: ");

@@ -127,6 +127,25 @@ BOOST_AUTO_TEST_CASE(write_errors_name_the_file) {
   BOOST_CHECK_THROW(io::AtomicFile{"/nonexistent-dir/x.txt"}, io::WriteError);
 }
 
+BOOST_AUTO_TEST_CASE(writable_directories_are_checked_before_the_work) {
+  const fs::path dir = scratch("out") / "a" / "b";
+  io::ensureWritableDirectory(dir);
+  BOOST_TEST(fs::is_directory(dir));
+  BOOST_TEST(fs::is_empty(dir));  // the probe is gone
+  const fs::path file = scratch("plain-file");
+  std::ofstream(file) << "x";
+  BOOST_CHECK_EXCEPTION(io::ensureWritableDirectory(file), io::WriteError, [&](const io::WriteError& e) {
+    return std::string(e.what()).rfind("cannot write into " + file.string() + ": ", 0) == 0;
+  });
+  BOOST_CHECK_EXCEPTION(io::ensureWritableDirectory("/proc/walker-out"), io::WriteError,
+                        [](const io::WriteError& e) {
+                          return std::string(e.what()).rfind("cannot write into /proc/walker-out: ", 0) == 0;
+                        });
+  BOOST_CHECK_THROW(io::ensureWritableDirectory("/proc"), io::WriteError);
+  fs::remove_all(scratch("out"));
+  fs::remove(file);
+}
+
 BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {
   const fs::path marker = scratch("marker");
   io::ProgramOptions o;

@@ -1,5 +1,8 @@
 #include "apps/csv.hpp"
 
+#include "io/files.hpp"
+#include "model/json_reader.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -26,11 +29,26 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+/// The largest CSV read [bytes]: 4 GiB, hours of simulated walking at 100 rows/s.
+constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t(4) << 30;
+
+/// A value as it may be quoted in a message: printable ASCII only, abbreviated.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 60)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return "\"" + out + (s.size() > 60 ? "...\"" : "\"");
+}
+
 }  // namespace
 
 Table readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CsvError(path + ": cannot open the file for reading");
+  std::string content;
+  try {
+    content = io::readRegularFile(path, kMaxCsvBytes);
+  } catch (const io::ReadError& e) {
+    throw CsvError(path + ": cannot read the file: " + e.why());
+  }
+  std::istringstream in(std::move(content));
   Table t;
   std::string line;
   if (!std::getline(in, line) || trim(line).empty())
@@ -39,6 +57,11 @@ Table readCsv(const std::string& path) {
   for (std::size_t i = 0; i < t.names.size(); ++i) {
     if (t.names[i].empty())
       throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " has no name");
+    // Column names become plot titles and labels: only safe names (the names a
+    // morphology may give, with their prefixes) get anywhere near a gnuplot script.
+    if (!json::isSafeName(t.names[i]))
+      throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " name " +
+                     printable(t.names[i]) + ": expected a name of " + json::kSafeNameRule);
     if (!t.index.emplace(t.names[i], i).second)
       throw CsvError(path + ": line 1: column name \"" + t.names[i] + "\" appears twice");
   }
@@ -59,7 +82,7 @@ Table readCsv(const std::string& path) {
       const double x = std::strtod(s, &end);
       if (f[i].empty() || *end != '\0')
         throw CsvError(path + ": line " + std::to_string(line_no) + ", column " +
-                       t.names[i] + ": \"" + f[i] + "\" is not a number");
+                       t.names[i] + ": " + printable(f[i]) + " is not a number");
       t.cols[i].push_back(x);
     }
   }

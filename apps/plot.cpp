@@ -2,18 +2,19 @@
 
 #include "apps/csv.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "io/files.hpp"
+#include "io/process.hpp"
+#include "model/json_reader.hpp"
 
 namespace walker::apps {
 
@@ -24,16 +25,19 @@ namespace fs = std::filesystem;
 constexpr const char* kLegJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 constexpr const char* kLegJointTitles[3] = {"hip yaw", "hip pitch", "knee"};
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// A single-quoted gnuplot string.
+/// A single-quoted gnuplot string.  Inside single quotes gnuplot interprets nothing but
+/// '' (a quote); a line break would end the command, so control characters become
+/// spaces.  The texts quoted are built from safe names (readCsv) and fixed words.
 std::string gpString(const std::string& s) {
   std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : s) {
+    if (c == '\'')
+      q += "''";
+    else if ((c >= 0 && c < 0x20) || c == 0x7f)
+      q += ' ';
+    else
+      q += c;
+  }
   return q + "'";
 }
 
@@ -43,9 +47,6 @@ std::string num(double x) {
   return buf;
 }
 
-bool commandExists(const std::string& command) {
-  return std::system(("command -v " + shellQuote(command) + " >/dev/null 2>&1").c_str()) == 0;
-}
 
 // ---------------------------------------------------------------------------------------
 // Figures
@@ -165,24 +166,19 @@ std::string gpText(const Figure& f) {
   return g.str();
 }
 
-void writeFile(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-}
-
-/// Runs gnuplot on DIR/<name>.gp; "" on success, else the problem.
+/// Runs gnuplot on DIR/<name>.gp in DIR, without a shell (io::runProgram); "" on
+/// success, else the problem.
 std::string runGnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& name) {
-  const std::string cmd = "cd " + shellQuote(dir.string()) + " && " + shellQuote(gnuplot) + " " +
-                          shellQuote(name + ".gp") + " >" + shellQuote(name + ".log") + " 2>&1";
-  const int rc = std::system(cmd.c_str());
+  io::ProgramOptions po;
+  po.working_dir = dir;
+  po.output_file = dir / (name + ".log");
+  po.timeout_seconds = 300;
+  const io::ProgramResult r = io::runProgram({gnuplot, name + ".gp"}, po);
   const fs::path png = dir / (name + ".png");
   std::error_code ec;
-  if (rc != 0 || !fs::exists(png) || fs::file_size(png, ec) == 0)
-    return "gnuplot failed on " + (dir / (name + ".gp")).string() + " (exit status " +
-           std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) + "; see " +
-           (dir / (name + ".log")).string() + ")";
+  if (!r.ok() || !fs::exists(png) || fs::file_size(png, ec) == 0)
+    return "gnuplot failed on " + (dir / (name + ".gp")).string() + " (" + r.describe() +
+           "; see " + (dir / (name + ".log")).string() + ")";
   return "";
 }
 
@@ -456,8 +452,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
 
   try {
     for (const Figure& f : figs) {
-      writeFile(dir / (f.name + ".dat"), datText(f, t));
-      writeFile(dir / (f.name + ".gp"), gpText(f));
+      io::writeFileAtomically(dir / (f.name + ".dat"), datText(f, t));
+      io::writeFileAtomically(dir / (f.name + ".gp"), gpText(f));
     }
   } catch (const std::exception& e) {
     log << "walker plot: " << e.what() << "\n";
@@ -465,7 +461,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   }
   for (const auto& [name, why] : skipped) log << "skipped " << name << ": " << why << "\n";
 
-  if (!commandExists(options.gnuplot)) {
+  if (io::findProgram(options.gnuplot).empty()) {
     log << "walker plot: gnuplot (`" << options.gnuplot << "`) not found: no PNGs; the .dat and "
         << ".gp files are in " << out_dir << " (Debian: apt-get install gnuplot-nox)\n";
     return 1;

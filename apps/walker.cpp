@@ -11,9 +11,10 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -24,12 +25,14 @@
 #include "apps/plot.hpp"
 #include "apps/progress.hpp"
 #include "controller/gait.hpp"
+#include "io/files.hpp"
 #include "controller/laws.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
 #include "verification/checks.hpp"
 #include "verification/controller_file.hpp"
 #include "verification/report.hpp"
+#include "verification/run_limits.hpp"
 #include "verification/runner.hpp"
 #include "verification/simulation.hpp"
 
@@ -119,7 +122,38 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * u(rng);
 }
 
+/// Refuses an option value outside [lo, hi] (or (lo, hi] when !lo_inclusive), in the
+/// CLI's style: "--rate 1e+12: expected a number in [1, 1e+06] (Hz)".
+void checkRange(const char* option, double x, double lo, double hi, bool lo_inclusive,
+                const std::string& note) {
+  if (std::isfinite(x) && (lo_inclusive ? x >= lo : x > lo) && x <= hi) return;
+  std::ostringstream os;
+  os << option << " " << x << ": expected a number in " << (lo_inclusive ? "[" : "(") << lo << ", "
+     << hi << "]" << (note.empty() ? "" : " (" + note + ")");
+  throw std::invalid_argument(os.str());
+}
+
+/// The simulate options that bound how long a run takes and what its checks mean
+/// (verification/run_limits.hpp), checked before anything is loaded or run.
+void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
+  namespace L = verify::limits;
+  checkRange("--duration", a.duration, 0, L::kMaxDuration, false, "s");
+  checkRange("--output-interval", a.dt_out, 0, L::kMaxDuration, false, "s");
+  if (a.duration / a.dt_out > L::kMaxOutputSamples)
+    throw std::invalid_argument("--output-interval " + std::to_string(a.dt_out) +
+                                ": expected at least --duration / 1e7 (at most 1e7 output "
+                                "samples; they are kept in memory for the checks)");
+  checkRange("--accuracy", a.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
+             "the tolerance of the printed checks is 10 x accuracy x 1 J");
+  if (sampled) checkRange("--rate", a.rate, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
+  checkRange("--perturb", a.perturb, 0, 1, true, "rad");
+  checkRange("--drop", a.drop, 0, 1, true, "m");
+  if (!a.plot_dir.empty() && a.out.empty())
+    throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
+}
+
 int runSimulate(const SimulateArgs& a) {
+  checkSimulateArgs(a, a.mode == "sampled" || a.tier == "realistic");
   std::optional<Reconfigure> reconf;
   if (!a.reconfigure.empty()) reconf = parseReconfigure(a.reconfigure);
   const model::Morphology morph = model::loadMorphology(reconf ? reconf->from : a.morphology);
@@ -176,23 +210,23 @@ int runSimulate(const SimulateArgs& a) {
   sim::Simulation simulation(morph, ho, so);
   perturbStart(simulation, a);
 
-  std::ofstream csv_file;
+  // Every input is read: the CSV goes to a temporary file beside --out, renamed into
+  // place at the end (io::AtomicFile); a failed write stops the writing, not the run, and
+  // is an error once the run is done.
+  std::unique_ptr<io::AtomicFile> csv_file;
   std::unique_ptr<sim::CsvWriter> csv;
   if (!a.out.empty()) {
-    csv_file.open(a.out);
-    if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
-    csv = std::make_unique<sim::CsvWriter>(csv_file, simulation.model());
-    // The body shapes of the run, for `walker animate` (apps/animate.hpp).
-    const std::string side = apps::morphologyPathFor(a.out);
-    std::ofstream m(side);
-    m << model::toJson(morph) << "\n";
-    if (!m) throw std::runtime_error("cannot write '" + side + "'");
+    csv_file = std::make_unique<io::AtomicFile>(a.out);
+    csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model());
   }
   std::vector<sim::Sample> samples;
   double z_min = 1e9, z_max = -1e9;
   apps::Progress progress("simulate", a.duration, " s simulated", isatty(fileno(stderr)) != 0);
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
-    if (csv) csv->write(s);
+    if (csv && csv_file->good()) {
+      csv->write(s);
+      csv_file->good();  // notes the reason of a failed write at once
+    }
     samples.push_back(s);
     if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
     if (!a.quiet) progress.update(s.t);
@@ -288,10 +322,20 @@ int runSimulate(const SimulateArgs& a) {
               << " m/s\n";
   }
   if (csv) {
-    csv_file.close();
-    if (!csv_file) throw std::runtime_error("cannot write '" + a.out + "'");
+    csv_file->commit();  // throws io::WriteError naming the file
+    // The body shapes of the run, for `walker animate` (apps/animate.hpp).
+    io::writeFileAtomically(apps::morphologyPathFor(a.out), model::toJson(morph) + "\n");
     std::cout << "  wrote " << a.out << " and " << apps::morphologyPathFor(a.out) << "\n";
   }
+  // The exit status says whether the run finished and its own checks held.
+  const bool checks_held = checks.physics.pass && (!checks.closure.ran || checks.closure.pass);
+  if (!checks_held)
+    std::cout << "  FAILED: "
+              << (!checks.physics.pass && checks.closure.ran && !checks.closure.pass
+                      ? "the energy balance and the closure"
+                  : !checks.physics.pass ? "the energy balance"
+                                         : "the closure of the law's balance")
+              << " EXCEEDED the tolerance (exit status 1)\n";
   if (!a.plot_dir.empty()) {
     apps::PlotOptions po;
     po.pss_budget = a.pss_budget;
@@ -307,7 +351,48 @@ int runSimulate(const SimulateArgs& a) {
     const int status = apps::animateRun(a.out, a.animate, std::cout);
     if (status != 0) return status;
   }
-  return r.finished ? 0 : 1;
+  return r.finished && checks_held ? 0 : 1;
+}
+
+/// Refuses an output file that is the input file itself (writing it would destroy it).
+void checkNotInput(const std::string& input, const std::string& output, const char* command) {
+  std::error_code ec;
+  if (std::filesystem::exists(input, ec) && std::filesystem::exists(output, ec) &&
+      std::filesystem::equivalent(input, output, ec))
+    throw std::invalid_argument(std::string(command) + ": the output " + output +
+                                " is the input file " + input + " (give another output file)");
+}
+
+/// Parses a whole number: digits only, no sign, no suffix, at most max.
+std::optional<long> wholeNumber(const std::string& s, long max) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const long v = std::stol(s);
+  if (v > max) return std::nullopt;
+  return v;
+}
+
+/// A seed: a whole number in [0, 2^64 - 1], digits only (CLI11 would wrap "-5" around).
+std::uint64_t parseSeed(const char* option, const std::string& s) {
+  std::uint64_t v = 0;
+  const char* end = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  if (s.empty() || ec != std::errc() || ptr != end)
+    throw std::invalid_argument(std::string(option) + " '" + s +
+                                "': expected a whole number in [0, 18446744073709551615]");
+  return v;
+}
+
+/// --shard i/K: two whole numbers, 0 <= i < K.
+void parseShard(const std::string& s, verify::VerifyOptions& vo) {
+  const auto slash = s.find('/');
+  const std::optional<long> i = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(0, slash), 1000000);
+  const std::optional<long> k = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(slash + 1), 1000000);
+  if (!i || !k || *k < 1 || *i >= *k)
+    throw std::invalid_argument("--shard '" + s +
+                                "': expected i/K with whole numbers 0 <= i < K <= 1000000, e.g. 0/4");
+  vo.shard = static_cast<int>(*i);
+  vo.shards = static_cast<int>(*k);
 }
 
 void printMorphology(const model::Morphology& m, bool as_json) {
@@ -404,7 +489,8 @@ int main(int argc, char** argv) {
                   "cpodes, rk-merson, rk3, semi-explicit-euler2 (default: cpodes in continuous "
                   "mode, rk-merson in sampled mode)");
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
-  sim->add_option("--seed", sa.seed, "seed of the start perturbation")->capture_default_str();
+  std::string sim_seed = "0";
+  sim->add_option("--seed", sim_seed, "seed of the start perturbation")->capture_default_str();
   sim->add_option("--perturb", sa.perturb, "start perturbation: joint angles +-P rad, rates "
                                            "+-10P rad/s")->capture_default_str();
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
@@ -480,7 +566,7 @@ int main(int argc, char** argv) {
   bool v_quiet = false;
   long v_job = -1;
   std::string v_laws, v_shard;
-  unsigned long long v_seed = 0;
+  std::string v_seed;
   auto* ver = app.add_subcommand(
       "verify", "Run the verification suite: checks of the paper's claims over seeded random trials");
   auto* suite_opt = ver->add_option("--suite", vo.suite, "ci, full, realistic, or a suite JSON file")
@@ -490,10 +576,12 @@ int main(int argc, char** argv) {
                                     "actuator limits; a rate, GAF and torque-limit sweep; "
                                     "its claims do not gate)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
-  ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
+  auto* trials_opt = ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
-  ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
-  ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
+  auto* threads_opt =
+      ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
+  auto* shard_opt =
+      ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
   bool no_convergence = false;
   ver->add_flag("--no-convergence", no_convergence, "skip the suite's convergence studies");
@@ -522,6 +610,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) {
       if (sa.tier == "realistic" && !*rate_opt) sa.rate = 1000;
+      sa.seed = parseSeed("--seed", sim_seed);
       return runSimulate(sa);
     }
     if (*merge) {
@@ -536,22 +625,27 @@ int main(int argc, char** argv) {
         std::stringstream ss(v_laws);
         for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
       }
-      if (*seed_opt) vo.seed = v_seed;
+      if (*seed_opt) vo.seed = parseSeed("--seed", v_seed);
       if (v_tier == "realistic" && !*suite_opt) vo.suite = "realistic";
       else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
         throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");
       vo.convergence = !no_convergence;
       vo.progress = !v_quiet;
       if (*job_opt) vo.job = v_job;
-      if (!v_shard.empty()) {
-        const auto slash = v_shard.find('/');
-        try {
-          if (slash == std::string::npos) throw std::invalid_argument("no slash");
-          vo.shard = std::stoi(v_shard.substr(0, slash));
-          vo.shards = std::stoi(v_shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          throw std::invalid_argument("--shard '" + v_shard + "': expected i/K, e.g. 0/4");
-        }
+      if (*trials_opt && !(vo.trials >= 0 && vo.trials <= verify::limits::kMaxTrials))
+        throw std::invalid_argument("--trials " + std::to_string(vo.trials) +
+                                    ": expected an integer in [0, " +
+                                    std::to_string(verify::limits::kMaxTrials) + "] (per family)");
+      if (*threads_opt && vo.threads < 1)
+        throw std::invalid_argument("--threads " + std::to_string(vo.threads) +
+                                    ": expected an integer >= 1");
+      if (*shard_opt) parseShard(v_shard, vo);
+      if (const double jobs = verify::plannedJobCount(verify::effectiveSuite(vo));
+          jobs > verify::limits::kMaxJobs) {
+        std::ostringstream os;
+        os << "the suite with these options plans " << jobs
+           << " jobs: expected at most 1e6 (fewer --trials or --laws)";
+        throw std::invalid_argument(os.str());
       }
       return verify::runVerify(vo, std::cout);
     }
@@ -563,9 +657,8 @@ int main(int argc, char** argv) {
     if (*animate) return apps::animateRun(anim_csv, anim_out, std::cout, anim_opts);
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
-      std::ofstream f(m_out);
-      f << model::presetJson(m_src);
-      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      const std::string json = model::presetJson(m_src);  // before the output is touched
+      io::writeFileAtomically(m_out, json);
       std::cout << "wrote preset " << m_src << " to " << m_out << "\n";
       return 0;
     }
@@ -576,9 +669,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*urdf) {
-      std::ofstream f(m_out);
-      f << model::toUrdf(model::loadMorphology(m_src));
-      if (!f) throw std::runtime_error("cannot write '" + m_out + "'");
+      checkNotInput(m_src, m_out, "export-urdf");
+      model::writeUrdf(model::loadMorphology(m_src), m_out);
       std::cout << "wrote " << m_out << "\n";
       return 0;
     }

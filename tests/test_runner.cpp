@@ -32,8 +32,12 @@ std::string smallSuite() {
   j["name"] = "small";
   j["laws"] = {"eq22", "eq36"};
   j["run"]["duration"] = 0.2;
-  j["families"][0]["trials"] = 2;
-  j["families"][1]["trials"] = 1;
+  // The ci suite's stance and drop families, for every law, at the run's duration.
+  nlohmann::json stance = j["families"][0], drop = j["families"][2];
+  stance.erase("laws");
+  stance["trials"] = 2;
+  drop["trials"] = 1;
+  j["families"] = {stance, drop};
   j["convergence"]["laws"] = {"eq22"};
   j["convergence"]["duration"] = 0.2;
   j["convergence"]["eps"] = {0.1, 0.01};

@@ -1,20 +1,41 @@
 #!/usr/bin/env bash
-# Installs what is missing (Debian packages, by name) and builds into build/.
+# Installs what is missing (Debian packages, by name) and builds.
 # Used by both README commands and by .ci/run.
 #
+#   tools/bootstrap.sh               the optimised build in build/ (everything)
+#   tools/bootstrap.sh --sanitizers  also clang and its runtimes, and the sanitizer build
+#                                    in build-asan/ (ASan + UBSan, the libFuzzer harnesses;
+#                                    only the targets of the fast and fuzz tests: docs/dev.md)
+#
 # One line per phase (packages, configure, build) with its elapsed time; the whole output
-# of apt-get, CMake and the compiler goes to build.log, whose tail is shown if a phase fails.
+# of apt-get, CMake and the compiler goes to the log (build.log, or build-asan/bootstrap.log),
+# whose tail is shown if a phase fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+sanitizers=false
+case "${1:-}" in
+  "") ;;
+  --sanitizers) sanitizers=true ;;
+  *) echo "bootstrap: unknown option '$1' (expected --sanitizers or nothing)" >&2; exit 2 ;;
+esac
 
 # Build: cmake g++ make + the libraries.  Plots: gnuplot-nox.  The animation: libjs-three
 # (three.js, inlined into every page) and chromium (its headless test).  The Slurm test:
 # slurm-wlm (slurmctld, slurmd and the client commands; it pulls in munge, which the test's
 # auth/none set-up does not start).  The browser and Slurm tests' scripts: python3.
+# The sanitizer build: clang and its runtimes.
 packages=(cmake g++ make libsimbody-dev libeigen3-dev libboost-test-dev nlohmann-json3-dev
           libcli11-dev liburdfdom-dev libbenchmark-dev gnuplot-nox libjs-three chromium
           slurm-wlm python3)
+if $sanitizers; then packages+=(clang libclang-rt-14-dev); fi
+build=build
 log=build.log
+if $sanitizers; then
+  build=build-asan
+  mkdir -p "$build"
+  log=$build/bootstrap.log
+fi
 : > "$log"
 
 phase_start=0
@@ -47,6 +68,20 @@ if [ ${#missing[@]} -gt 0 ]; then
   phase_done "installed ${missing[*]}"
 else
   phase_done "all ${#packages[@]} present"
+fi
+
+if $sanitizers; then
+  phase "configure $build (clang, ASan + UBSan, fuzzers)"
+  { echo "### cmake -S . -B $build"
+    CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DWALKER_SANITIZE=ON \
+      -DWALKER_BUILD_FUZZERS=ON; } >> "$log" 2>&1 || fail
+  phase_done
+  phase "build $build: the fast tests and the fuzzers ($(nproc) jobs)"
+  { echo "### cmake --build $build"
+    cmake --build "$build" -j"$(nproc)" --target walker_fast_tests walker_fuzzers; } >> "$log" 2>&1 || fail
+  phase_done
+  echo "bootstrap: built the sanitizer build into $build/ (log: $log)"
+  exit 0
 fi
 
 phase configure

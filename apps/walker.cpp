@@ -21,6 +21,7 @@
 #include "apps/plot.hpp"
 #include "controller/gait.hpp"
 #include "controller/laws.hpp"
+#include "model/gait_geometry.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
 #include "verification/checks.hpp"
@@ -92,7 +93,8 @@ Reconfigure parseReconfigure(const std::string& s) {
 // The desired trajectory of a morphology: its posture, or a crawl gait on it.
 std::shared_ptr<const control::Reference> referenceFor(const model::Morphology& m,
                                                        const SimulateArgs& a) {
-  if (a.gait == "crawl") return std::make_shared<control::CrawlGait>(m, a.gait_params);
+  if (a.gait == "crawl")
+    return std::make_shared<control::CrawlGait>(model::gaitGeometry(m), a.gait_params);
   if (!a.gait.empty()) throw std::invalid_argument("gait '" + a.gait + "': expected crawl");
   return std::make_shared<control::SetPoint>(
       Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount()));

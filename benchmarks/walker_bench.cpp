@@ -26,6 +26,7 @@
 
 #include "tests/support/alloc_count.hpp"
 #include "controller/gait.hpp"
+#include "model/gait_geometry.hpp"
 #include "verification/checks.hpp"
 #include "verification/runner.hpp"
 #include "benchmarks/bench_support.hpp"
@@ -355,7 +356,7 @@ void walkCase(benchmark::State& st) {
   ho.law = bench::lawParams(control::LawId::eq36, n);
   ho.law.gains.K_P.setConstant(8.0);
   ho.law.gains.K_D.setConstant(0.1);
-  ho.reference = std::make_shared<control::CrawlGait>(morph);
+  ho.reference = std::make_shared<control::CrawlGait>(model::gaitGeometry(morph));
   ho.mode = host::Mode::sampled;
   ho.rate_hz = 1000;
   ho.torque_limits = true;

@@ -1,7 +1,7 @@
 # The pure controller core: Eigen only, no Simbody (it could run on the robot).
 add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp reference.cpp sensors.cpp gait.cpp)
 target_include_directories(walker_controller PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_controller PUBLIC Eigen3::Eigen walker_morphology)
+target_link_libraries(walker_controller PUBLIC Eigen3::Eigen)
 
 # The Simbody host: a Force::Custom that measures, calls a law, applies torques and
 # integrates the energy ledger.

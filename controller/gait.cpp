@@ -12,18 +12,13 @@ namespace walker::control {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr const char* kJointSuffix[3] = {"hip_yaw", "hip_pitch", "knee"};
 
-Eigen::Vector3d vec(const model::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
-
-Eigen::Matrix3d rot(const model::Vec3& axis, double angle) {
-  Eigen::Vector3d a = vec(axis);
+Eigen::Matrix3d rot(const Eigen::Vector3d& axis, double angle) {
+  Eigen::Vector3d a = axis;
   const double n = a.norm();
   if (n > 0) a /= n;
   return Eigen::AngleAxisd(angle, a).toRotationMatrix();
 }
-
-Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 std::string num(double x) {
   std::ostringstream s;
@@ -41,11 +36,10 @@ double nearest(double a, double ref) {
   return a + 2 * kPi * std::round((ref - a) / (2 * kPi));
 }
 
-bool isAxis(const model::Vec3& a, double x, double y, double z) {
-  Eigen::Vector3d v = vec(a);
-  const double n = v.norm();
+bool isAxis(const Eigen::Vector3d& a, double x, double y, double z) {
+  const double n = a.norm();
   if (!(n > 0)) return false;
-  return (v / n - Eigen::Vector3d(x, y, z)).norm() < 1e-12;
+  return (a / n - Eigen::Vector3d(x, y, z)).norm() < 1e-12;
 }
 
 /// Smoothstep on [0, 1] and its derivative.
@@ -61,40 +55,24 @@ void smoothstep(double u, double& s, double& ds) {
 // ------------------------------------------------------------------------------------------
 // Forward kinematics
 
-Pose segmentPose(const model::Morphology& m, const std::string& segment, double q_rear,
-                 double q_front) {
-  Pose X;
-  if (segment == "middle") return X;
-  for (int k = 0; k < 2; ++k) {
-    const model::TrunkJoint& tj = m.trunk_joints[k];
-    if (tj.child != segment) continue;
-    X.R = rot(tj.joint.axis, k == 0 ? q_rear : q_front);
-    X.p = vec(tj.parent_point) - X.R * vec(tj.child_point);
-    return X;
-  }
-  throw std::invalid_argument("segmentPose: no trunk segment \"" + segment +
-                              "\" (expected rear, middle or front)");
-}
-
-Eigen::Vector3d footInBody(const model::Morphology& m, int leg,
+Eigen::Vector3d footInBody(const GaitGeometry& g, int leg,
                            const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const int n_legs = static_cast<int>(m.legs.size());
+  const int n_legs = static_cast<int>(g.legs.size());
   if (leg < 0 || leg >= n_legs)
     throw std::invalid_argument("footInBody: leg index " + std::to_string(leg) +
-                                " out of range (the morphology has " +
+                                " out of range (the geometry has " +
                                 std::to_string(n_legs) + " legs)");
-  if (q.size() != m.jointCount())
+  if (q.size() != g.posture.size())
     throw std::invalid_argument("footInBody: q has " + std::to_string(q.size()) +
-                                " entries, the morphology " + std::to_string(m.jointCount()) +
+                                " entries, the robot " + std::to_string(g.posture.size()) +
                                 " joints");
-  const model::Leg& L = m.legs[leg];
-  const Pose seg = segmentPose(m, L.segment, q[3 * n_legs], q[3 * n_legs + 1]);
+  const GaitLeg& L = g.legs[leg];
   // Mount frame in the body frame, then hip yaw -> coxa, hip pitch -> femur, knee -> tibia.
-  Eigen::Matrix3d R = seg.R * rotZ(L.mount_yaw);
-  Eigen::Vector3d p = seg.p + seg.R * vec(L.mount_position);
+  Eigen::Matrix3d R = L.mount.R;
+  Eigen::Vector3d p = L.mount.p;
   for (int j = 0; j < 3; ++j) {
-    R = R * rot(L.joints[j].axis, q[3 * leg + j]);
-    p = p + R * Eigen::Vector3d(L.links[j].length, 0, 0);
+    R = R * rot(L.axis[j], q[L.joints[j]]);
+    p = p + R * Eigen::Vector3d(L.length[j], 0, 0);
   }
   return p;
 }
@@ -102,18 +80,29 @@ Eigen::Vector3d footInBody(const model::Morphology& m, int leg,
 // ------------------------------------------------------------------------------------------
 // Construction
 
-CrawlGait::CrawlGait(const model::Morphology& m, GaitParams params) : p_(params) {
+CrawlGait::CrawlGait(GaitGeometry geometry, GaitParams params) : p_(params) {
+  const GaitGeometry& m = geometry;
   const int n = static_cast<int>(m.legs.size());
-  n_joints_ = m.jointCount();
+  n_joints_ = static_cast<int>(m.posture.size());
   const std::string who = "CrawlGait(" + m.name + "): ";
   if (n < 4)
     throw std::invalid_argument(
         who + "a static crawl keeps at least three feet on the ground while one leg swings, "
-              "so it needs at least 4 legs; the morphology has " + std::to_string(n));
-  if (static_cast<int>(m.posture.size()) != n_joints_)
-    throw std::invalid_argument(who + "posture has " + std::to_string(m.posture.size()) +
-                                " angles, the morphology " + std::to_string(n_joints_) +
-                                " joints");
+              "so it needs at least 4 legs; the robot has " + std::to_string(n));
+  std::vector<int> owner(n_joints_, -1);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int k = m.legs[i].joints[j];
+      if (k < 0 || k >= n_joints_)
+        throw std::invalid_argument(who + "leg " + m.legs[i].name + ": joint index " +
+                                    std::to_string(k) + " out of range (the posture has " +
+                                    std::to_string(n_joints_) + " joints)");
+      if (owner[k] >= 0)
+        throw std::invalid_argument(who + "joint " + m.legs[i].joint_names[j] +
+                                    " belongs to two legs, " + m.legs[owner[k]].name + " and " +
+                                    m.legs[i].name);
+      owner[k] = i;
+    }
 
   // Parameters.
   auto bad = [&](const char* field, double value, const std::string& why) {
@@ -142,40 +131,35 @@ CrawlGait::CrawlGait(const model::Morphology& m, GaitParams params) : p_(params)
   T_swing_ = (1 - beta) * p_.period;
   v_ = p_.step_length / T_stance_;
 
-  q0_.resize(n_joints_);
-  for (int i = 0; i < n_joints_; ++i) q0_[i] = m.posture[i];
+  q0_ = m.posture;
 
   // Legs: standard axes, mount pose in the body frame, neutral foot.
-  const double q_rear = q0_[3 * n], q_front = q0_[3 * n + 1];
   legs_.resize(n);
   for (int i = 0; i < n; ++i) {
-    const model::Leg& leg = m.legs[i];
+    const GaitLeg& leg = m.legs[i];
     LegData& L = legs_[i];
     L.name = leg.name;
-    L.q_index = 3 * i;
-    const bool standard[3] = {isAxis(leg.joints[0].axis, 0, 0, 1),
-                              isAxis(leg.joints[1].axis, 0, 1, 0),
-                              isAxis(leg.joints[2].axis, 0, 1, 0)};
+    L.joints = leg.joints;
+    L.joint_names = leg.joint_names;
+    const bool standard[3] = {isAxis(leg.axis[0], 0, 0, 1), isAxis(leg.axis[1], 0, 1, 0),
+                              isAxis(leg.axis[2], 0, 1, 0)};
     for (int j = 0; j < 3; ++j)
-      if (!standard[j]) {
-        const model::Vec3& a = leg.joints[j].axis;
+      if (!standard[j])
         throw std::invalid_argument(
-            who + "leg " + leg.name + ", joint " + leg.name + "_" + kJointSuffix[j] +
-            ": axis " + vecText(vec(a)) + " is not the standard one (" +
+            who + "leg " + leg.name + ", joint " + leg.joint_names[j] + ": axis " +
+            vecText(leg.axis[j]) + " is not the standard one (" +
             (j == 0 ? "+z in the mount frame" : "+y in the parent link frame") +
             "); the crawl's closed-form inverse kinematics needs hip yaw about z, hip pitch "
             "and knee about y");
-      }
-    const Pose seg = segmentPose(m, leg.segment, q_rear, q_front);
-    L.R_bm = seg.R * rotZ(leg.mount_yaw);
-    L.p_bm = seg.p + seg.R * vec(leg.mount_position);
-    L.L0 = leg.links[0].length;
-    L.L1 = leg.links[1].length;
-    L.L2 = leg.links[2].length;
+    L.R_bm = leg.mount.R;
+    L.p_bm = leg.mount.p;
+    L.L0 = leg.length[0];
+    L.L1 = leg.length[1];
+    L.L2 = leg.length[2];
     for (int j = 0; j < 3; ++j) {
-      L.q_posture[j] = q0_[3 * i + j];
-      L.lower[j] = leg.joints[j].lower;
-      L.upper[j] = leg.joints[j].upper;
+      L.q_posture[j] = q0_[leg.joints[j]];
+      L.lower[j] = leg.lower[j];
+      L.upper[j] = leg.upper[j];
     }
     const double th1 = L.q_posture[1], th2 = L.q_posture[2];
     const double rho = L.L0 + L.L1 * std::cos(th1) + L.L2 * std::cos(th1 + th2);
@@ -220,11 +204,10 @@ CrawlGait::CrawlGait(const model::Morphology& m, GaitParams params) : p_(params)
     for (int j = 0; j < n; ++j) legs_[sequence_[j]].phase = static_cast<double>(j) / n;
   }
 
-  validate(m);
+  validate(who);
 }
 
-void CrawlGait::validate(const model::Morphology& m) const {
-  const std::string who = "CrawlGait(" + m.name + "): ";
+void CrawlGait::validate(const std::string& who) const {
   // Sample every foot's whole cycle densely, including the phase switches.
   constexpr int kSamples = 4000;
   const double beta = p_.duty_factor;
@@ -261,8 +244,7 @@ void CrawlGait::validate(const model::Morphology& m) const {
                                     " lies on the hip yaw axis (singular)");
       for (int j = 0; j < 3; ++j)
         if (q[j] < L.lower[j] || q[j] > L.upper[j])
-          throw std::invalid_argument(who + where() + " needs " + L.name + "_" +
-                                      kJointSuffix[j] + " = " + num(q[j]) +
+          throw std::invalid_argument(who + where() + " needs " + L.joint_names[j] + " = " + num(q[j]) +
                                       " rad, outside its limits [" + num(L.lower[j]) + ", " +
                                       num(L.upper[j]) + "]");
     }
@@ -398,8 +380,10 @@ void CrawlGait::evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
     ik(L, L.neutral + dp, q);
     legJointRates(L, q, dv, qdot);
     const Eigen::Vector3d diff = q - L.q_posture;
-    q_d.segment<3>(L.q_index) = L.q_posture + s * diff;
-    qdot_d.segment<3>(L.q_index) = ds * diff + s * qdot;
+    for (int j = 0; j < 3; ++j) {
+      q_d[L.joints[j]] = L.q_posture[j] + s * diff[j];
+      qdot_d[L.joints[j]] = ds * diff[j] + s * qdot[j];
+    }
   }
 }
 

@@ -1,10 +1,12 @@
 // A static crawl gait as a desired joint trajectory q_d(t), q̇_d(t) (controller/reference.hpp),
-// for the paper's walking experiment (section IV) on any morphology whose legs have the
-// standard joint axes.  Pure: Eigen and the morphology data only, no Simbody;
-// evaluate() does not allocate.
+// for the paper's walking experiment (section IV) on any robot whose legs are three-joint
+// legs with the standard joint axes.  Pure: Eigen only, no Simbody and no model types: the
+// gait takes the leg geometry it needs (GaitGeometry; model/gait_geometry.hpp builds it from
+// a morphology); evaluate() does not allocate.
 //
-// Method (everything in the body frame = the middle trunk segment's frame, SPEC.md
-// section 1; the trunk joints hold their posture angles, so every leg mount is fixed in it):
+// Method (everything in the body frame = the floating base's frame, for the walker the
+// middle trunk segment's; every joint that is not a leg joint, for the walker the trunk
+// joints, holds its posture value, so every leg mount is fixed in it):
 //
 //  - Neutral feet: the forward kinematics of the standing posture (footInBody).
 //  - Each foot, relative to its neutral position, with stroke s_l = step_length, period T,
@@ -65,7 +67,6 @@
 #include <vector>
 
 #include "controller/reference.hpp"
-#include "model/morphology.hpp"
 
 namespace walker::control {
 
@@ -84,21 +85,42 @@ struct Pose {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-/// Pose of the trunk segment `segment` ("rear", "middle", "front") in the body (middle
-/// segment) frame, for trunk joint angles q_rear, q_front (any joint axes).  Throws
-/// std::invalid_argument for an unknown segment name.
-Pose segmentPose(const model::Morphology& m, const std::string& segment, double q_rear,
-                 double q_front);
+/// One three-joint leg as the crawl sees it: a mount frame fixed in the body frame, then
+/// hip yaw -> coxa, hip pitch -> femur, knee -> tibia.  At zero joint angles every link
+/// frame has the mount frame's orientation and the links lie along its +x axis: the hip
+/// pitch joint is at (L0, 0, 0) in the coxa frame, the knee at (L1, 0, 0) in the femur
+/// frame, the foot sphere's centre at (L2, 0, 0) in the tibia frame.
+struct GaitLeg {
+  std::string name;                        ///< e.g. "RR"
+  std::array<int, 3> joints{};             ///< hip yaw, hip pitch, knee: indices into q
+  std::array<std::string, 3> joint_names;  ///< for messages
+  Pose mount;                              ///< mount frame in the body frame, at the posture
+  std::array<double, 3> length{};          ///< L0 (coxa), L1 (femur), L2 (tibia) [m], > 0
+  /// Joint axes: hip yaw in the mount frame, hip pitch in the coxa frame, knee in the femur
+  /// frame (the crawl needs +z, +y, +y; other axes are reported, not used).
+  std::array<Eigen::Vector3d, 3> axis;
+  std::array<double, 3> lower{}, upper{};  ///< joint limits [rad]
+};
+
+/// The geometry of a robot that the crawl needs.
+struct GaitGeometry {
+  std::string name;          ///< the robot's, for messages
+  Eigen::VectorXd posture;   ///< every joint's standing value (its size is the joint count)
+  double foot_radius = 0;    ///< [m]
+  std::vector<GaitLeg> legs; ///< in the robot's foot order
+};
 
 /// Forward kinematics: the centre of leg `leg`'s foot sphere in the body frame for the
-/// joint angles q (paper order, size jointCount(); the trunk joints' entries are used).
-/// General joint axes (Rodrigues rotations), the same chain as model/walker_model.cpp.
-Eigen::Vector3d footInBody(const model::Morphology& m, int leg,
+/// joint values q (size: the joint count; the leg's own three entries are used, every other
+/// joint is at its posture value, so the mount is fixed).  General joint axes (Rodrigues
+/// rotations), the chain of GaitLeg.  Throws std::invalid_argument for a bad leg index or
+/// size of q.
+Eigen::Vector3d footInBody(const GaitGeometry& g, int leg,
                            const Eigen::Ref<const Eigen::VectorXd>& q);
 
 class CrawlGait final : public Reference {
  public:
-  explicit CrawlGait(const model::Morphology& m, GaitParams params = {});
+  explicit CrawlGait(GaitGeometry geometry, GaitParams params = {});
 
   int jointCount() const override { return n_joints_; }
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
@@ -114,10 +136,10 @@ class CrawlGait final : public Reference {
   /// Height of the body origin over the ground in the posture, and the gait's.
   double postureHeight() const { return h_posture_; }
   double bodyHeight() const { return h_posture_ - dz_; }
-  /// The posture, paper order.
+  /// The posture (every joint, the geometry's order).
   const Eigen::VectorXd& posture() const { return q0_; }
 
-  /// The legs in swing order (indices into the morphology's legs).
+  /// The legs in swing order (indices into the geometry's legs).
   const std::vector<int>& sequence() const { return sequence_; }
   /// Lift-off phase of a leg, in [0, 1) of the cycle.
   double liftOffPhase(int leg) const { return legs_.at(leg).phase; }
@@ -139,7 +161,8 @@ class CrawlGait final : public Reference {
  private:
   struct LegData {
     std::string name;
-    int q_index = 0;              // first joint in paper order
+    std::array<int, 3> joints{};  // indices into q
+    std::array<std::string, 3> joint_names;
     Eigen::Matrix3d R_bm;         // mount frame in the body frame
     Eigen::Vector3d p_bm;
     double L0 = 0, L1 = 0, L2 = 0;
@@ -155,7 +178,7 @@ class CrawlGait final : public Reference {
   void legJointRates(const LegData& L, const Eigen::Vector3d& q, const Eigen::Vector3d& v_body,
                      Eigen::Vector3d& qdot) const;
   void localFoot(const LegData& L, double tau, Eigen::Vector3d& dp, Eigen::Vector3d& dv) const;
-  void validate(const model::Morphology& m) const;
+  void validate(const std::string& who) const;
 
   GaitParams p_;
   int n_joints_ = 0;

@@ -6,9 +6,12 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cpp)
 walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
-add_library(walker_morphology STATIC morphology.cpp json_reader.cpp urdf.cpp ${_gen})
+add_library(walker_morphology STATIC morphology.cpp json_reader.cpp urdf.cpp gait_geometry.cpp
+            ${_gen})
 target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_morphology PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
+# gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
+target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::nlohmann_json
+                      Eigen3::Eigen)
 
 # The Simbody model built from a morphology.
 add_library(walker_model STATIC walker_model.cpp)

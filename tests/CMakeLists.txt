@@ -37,3 +37,13 @@ walker_test(test_runner LIBS walker_verification)
 target_precompile_headers(test_runner REUSE_FROM walker_model)
 walker_test(test_gait LIBS walker_controller walker_morphology)
 walker_test(test_sensors LIBS walker_controller)
+
+# The pure core (controller/ outside controller/simbody/) includes no model/ and no Simbody
+# header; the check rejects a file that does.
+add_test(NAME core_includes_no_model_or_simbody
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/controller
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+add_test(NAME core_include_check_rejects_a_model_include
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(core_include_check_rejects_a_model_include PROPERTIES WILL_FAIL TRUE)

@@ -18,11 +18,13 @@
 #include <vector>
 
 #include "controller/gait.hpp"
+#include "model/gait_geometry.hpp"
 #include "model/morphology.hpp"
 
 using namespace walker;
 using control::CrawlGait;
 using control::GaitParams;
+using model::gaitGeometry;
 
 // Counting global operator new (evaluate() must not allocate; the gait uses fixed-size
 // Eigen temporaries only, so operator new is the allocator that matters).
@@ -126,7 +128,7 @@ bool contains(const std::string& s, const std::string& part) {
 BOOST_AUTO_TEST_CASE(starts_at_the_posture_and_holds_the_trunk) {
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       const Eigen::VectorXd q0 = posture(c.m);
       const Eval e = eval(g, 0);
       BOOST_TEST((e.q - q0).cwiseAbs().maxCoeff() == 0.0);
@@ -135,7 +137,7 @@ BOOST_AUTO_TEST_CASE(starts_at_the_posture_and_holds_the_trunk) {
       for (int i = 0; i < g.legCount(); ++i) {
         const Eigen::Vector3d q = g.legIK(i, g.neutralFoot(i));
         BOOST_TEST((q - q0.segment<3>(3 * i)).cwiseAbs().maxCoeff() < 1e-12, g.legName(i));
-        BOOST_TEST((control::footInBody(c.m, i, q0) - fkIndependent(c.m, i, q0)).norm() < 1e-14);
+        BOOST_TEST((control::footInBody(gaitGeometry(c.m), i, q0) - fkIndependent(c.m, i, q0)).norm() < 1e-14);
       }
       const int n = c.m.jointCount();
       for (double t = 0; t < tEnd(g); t += 0.01) {
@@ -150,7 +152,7 @@ BOOST_AUTO_TEST_CASE(starts_at_the_posture_and_holds_the_trunk) {
 }
 
 BOOST_AUTO_TEST_CASE(four_leg_sequence_and_phases) {
-  const CrawlGait g(model::preset("arachnid"));
+  const CrawlGait g(gaitGeometry(model::preset("arachnid")));
   std::vector<std::string> names;
   for (int i : g.sequence()) names.push_back(g.legName(i));
   const std::vector<std::string> expected{"RL", "FL", "RR", "FR"};
@@ -161,7 +163,7 @@ BOOST_AUTO_TEST_CASE(four_leg_sequence_and_phases) {
   BOOST_TEST(g.liftOffPhase(0) == 0.5, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(g.liftOffPhase(1) == 0.7, boost::test_tools::tolerance(1e-12));
   // Six legs: left rear to front then right rear to front.
-  const CrawlGait g6(model::withLegCount(model::preset("arachnid"), 6),
+  const CrawlGait g6(gaitGeometry(model::withLegCount(model::preset("arachnid"), 6)),
                      GaitParams{0.04, 0.02, 2.0, 0.85});
   names.clear();
   for (int i : g6.sequence()) names.push_back(g6.legName(i));
@@ -172,7 +174,7 @@ BOOST_AUTO_TEST_CASE(four_leg_sequence_and_phases) {
 BOOST_AUTO_TEST_CASE(continuous_across_every_switch) {
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       double qd_max, qdd_max;
       rateBounds(g, qd_max, qdd_max);
       BOOST_TEST(qd_max > 0.0);
@@ -204,7 +206,7 @@ BOOST_AUTO_TEST_CASE(rate_is_the_derivative) {
   std::mt19937 rng(7);
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       std::uniform_real_distribution<double> U(0, tEnd(g));
       const double h = 1e-6;
       double worst = 0;
@@ -223,7 +225,7 @@ BOOST_AUTO_TEST_CASE(rate_is_the_derivative) {
 BOOST_AUTO_TEST_CASE(ik_reproduces_the_foot_targets) {
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       const double r = g.params().ramp;
       double worst_ik = 0, worst_eval = 0;
       for (double t = r; t < tEnd(g); t += 0.003) {
@@ -250,7 +252,7 @@ BOOST_AUTO_TEST_CASE(one_swing_at_a_time) {
       BOOST_TEST_CONTEXT(c.label << ", duty " << duty) {
         GaitParams p;
         p.duty_factor = duty;
-        const CrawlGait g(c.m, p);
+        const CrawlGait g(gaitGeometry(c.m), p);
         const std::vector<double> sw = g.switchingTimes(0, tEnd(g) + 1);
         int max_swinging = 0, min_swinging = n;
         double lift_in_swing = std::numeric_limits<double>::infinity();
@@ -285,7 +287,7 @@ BOOST_AUTO_TEST_CASE(one_swing_at_a_time) {
 BOOST_AUTO_TEST_CASE(stance_feet_move_backward_at_v) {
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       const GaitParams& p = g.params();
       const double v = p.step_length / (p.duty_factor * p.period);
       BOOST_TEST(g.stanceSpeed() == v, boost::test_tools::tolerance(1e-14));
@@ -320,7 +322,7 @@ BOOST_AUTO_TEST_CASE(stance_feet_move_backward_at_v) {
 BOOST_AUTO_TEST_CASE(stays_inside_the_joint_limits) {
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       const auto joints = c.m.joints();
       double margin = std::numeric_limits<double>::infinity();
       for (double t = 0; t < tEnd(g); t += 1e-3) {
@@ -338,7 +340,7 @@ BOOST_AUTO_TEST_CASE(body_origin_inside_the_support_polygon) {
   // presets are symmetric): inside the convex hull of the stance feet, in the body frame.
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(c.m, c.p);
+      const CrawlGait g(gaitGeometry(c.m), c.p);
       double margin = std::numeric_limits<double>::infinity();
       for (double t = g.params().ramp; t < tEnd(g); t += 1e-3) {
         std::vector<Eigen::Vector2d> pts;
@@ -381,10 +383,10 @@ BOOST_AUTO_TEST_CASE(body_origin_inside_the_support_polygon) {
 
 BOOST_AUTO_TEST_CASE(body_height_offsets_the_feet) {
   const model::Morphology m = model::preset("arachnid");
-  const CrawlGait g0(m);
+  const CrawlGait g0(gaitGeometry(m));
   GaitParams p;
   p.body_height = g0.postureHeight() + 0.01;
-  const CrawlGait g(m, p);
+  const CrawlGait g(gaitGeometry(m), p);
   BOOST_TEST(g.bodyHeight() == p.body_height, boost::test_tools::tolerance(1e-12));
   for (int i = 0; i < g.legCount(); ++i) {
     Eigen::Vector3d a, va, b, vb;
@@ -400,7 +402,7 @@ BOOST_AUTO_TEST_CASE(body_height_offsets_the_feet) {
 }
 
 BOOST_AUTO_TEST_CASE(evaluate_does_not_allocate) {
-  const CrawlGait g(model::preset("arachnid"));
+  const CrawlGait g(gaitGeometry(model::preset("arachnid")));
   Eigen::VectorXd q(g.jointCount()), qd(g.jointCount());
   const long before = g_news.load();
   for (double t = 0; t < 5; t += 0.01) g.evaluate(t, q, qd);
@@ -431,18 +433,18 @@ BOOST_AUTO_TEST_CASE(bad_parameters_name_the_field_and_value) {
       {"body_height", "-0.1", with([](GaitParams& p) { p.body_height = -0.1; })},
   };
   for (const Bad& b : bad) {
-    const std::string msg = thrownMessage([&] { CrawlGait g(m, b.p); });
+    const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(m), b.p); });
     BOOST_TEST_CONTEXT(msg) {
       BOOST_TEST(contains(msg, std::string("GaitParams.") + b.field + " = " + b.value));
     }
   }
   // duty_factor limits with 6 legs: 1 - 1/6.
   const model::Morphology m6 = model::withLegCount(m, 6);
-  const std::string msg6 = thrownMessage([&] { CrawlGait g(m6, GaitParams{}); });
+  const std::string msg6 = thrownMessage([&] { CrawlGait g(gaitGeometry(m6), GaitParams{}); });
   BOOST_TEST(contains(msg6, "GaitParams.duty_factor = 0.8"), msg6);
   BOOST_TEST(contains(msg6, "1 - 1/6"), msg6);
-  BOOST_CHECK_NO_THROW(CrawlGait(m, with([](GaitParams& p) { p.duty_factor = 0.75; })));
-  BOOST_CHECK_NO_THROW(CrawlGait(m, with([](GaitParams& p) { p.ramp = 0; })));
+  BOOST_CHECK_NO_THROW(CrawlGait(gaitGeometry(m), with([](GaitParams& p) { p.duty_factor = 0.75; })));
+  BOOST_CHECK_NO_THROW(CrawlGait(gaitGeometry(m), with([](GaitParams& p) { p.ramp = 0; })));
 }
 
 BOOST_AUTO_TEST_CASE(impossible_morphologies_and_footprints) {
@@ -450,29 +452,29 @@ BOOST_AUTO_TEST_CASE(impossible_morphologies_and_footprints) {
   {
     model::Morphology bad = m;
     bad.legs[1].joints[2].axis = {0, 0, 1};
-    const std::string msg = thrownMessage([&] { CrawlGait g(bad); });
+    const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(bad)); });
     BOOST_TEST(contains(msg, "leg FR"), msg);
     BOOST_TEST(contains(msg, "FR_knee"), msg);
   }
   {
     model::Morphology bad = m;
     bad.legs[2].joints[0].axis = {1, 0, 0};
-    const std::string msg = thrownMessage([&] { CrawlGait g(bad); });
+    const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(bad)); });
     BOOST_TEST(contains(msg, "FL_hip_yaw"), msg);
   }
   {
-    const std::string msg = thrownMessage([&] { CrawlGait g(model::withLegCount(m, 2)); });
+    const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(model::withLegCount(m, 2))); });
     BOOST_TEST(contains(msg, "at least 4 legs"), msg);
   }
   for (const char* name : {"arachnid", "mammal"}) {
     const model::Morphology mm = model::preset(name);
     GaitParams far;
     far.step_length = 0.4;  // ±0.2 m: beyond every leg's reach
-    const std::string msg = thrownMessage([&] { CrawlGait g(mm, far); });
+    const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(mm), far); });
     BOOST_TEST(contains(msg, "leg RR"), msg);
     GaitParams high;
     high.body_height = 0.5;
-    const std::string msg2 = thrownMessage([&] { CrawlGait g(mm, high); });
+    const std::string msg2 = thrownMessage([&] { CrawlGait g(gaitGeometry(mm), high); });
     BOOST_TEST(contains(msg2, "leg RR"), msg2);
     BOOST_TEST(contains(msg2, "workspace"), msg2);
   }

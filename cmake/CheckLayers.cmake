@@ -1,0 +1,22 @@
+# cmake -DDIR=<dir> -P CheckLayers.cmake
+# The pure core stays pure: fails when a C++ file under DIR, outside DIR/simbody/, includes
+# a model/ header or Simbody (<Simbody.h>, SimTK*), naming the file and the line.
+if(NOT DIR)
+  message(FATAL_ERROR "CheckLayers.cmake: pass -DDIR=<directory>")
+endif()
+file(GLOB_RECURSE files "${DIR}/*.hpp" "${DIR}/*.cpp" "${DIR}/*.h")
+set(found "")
+foreach(f ${files})
+  file(RELATIVE_PATH rel "${DIR}" "${f}")
+  if(rel MATCHES "^simbody/")
+    continue()
+  endif()
+  file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](walker/)?(model/|Simbody|SimTK|simbody/)")
+  foreach(line ${lines})
+    string(APPEND found "\n  ${rel}: ${line}")
+  endforeach()
+endforeach()
+if(found)
+  message(FATAL_ERROR "the pure core under ${DIR} includes model/ or Simbody headers:${found}")
+endif()
+message(STATUS "${DIR}: no model/ or Simbody includes outside simbody/")

@@ -6,7 +6,8 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cpp)
 walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
-add_library(walker_morphology STATIC morphology.cpp json_reader.cpp urdf.cpp gait_geometry.cpp
+add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
+            robot_file.cpp walker_robot.cpp urdf.cpp gait_geometry.cpp
             ${_gen})
 target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
 # gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).

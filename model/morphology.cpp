@@ -52,9 +52,10 @@
 //     mistyped value is reported once, not again as, say, "mass 0 is not > 0".
 #include "model/morphology.hpp"
 
+#include "model/json_model.hpp"
 #include "model/json_reader.hpp"
+#include "model/robot_file.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -86,69 +87,25 @@ using json::ReadLog;
 using json::childPath;
 using json::isAtOrBelow;
 using json::text;
+using namespace detail;
 
 constexpr std::array<const char*, 3> kSegmentNames{"rear", "middle", "front"};
 constexpr std::array<const char*, 2> kTrunkChildren{"rear", "front"};
 constexpr std::array<const char*, 3> kLegJointKeys{"hip_yaw", "hip_pitch", "knee"};
 constexpr std::array<const char*, 3> kLinkKeys{"coxa", "femur", "tibia"};
 
-constexpr double kMinAxisNorm = 1e-12;        ///< shorter axes are "zero"
-constexpr double kUnitAxisTolerance = 1e-12;  ///< | |axis| - 1 | allowed for a unit axis
-constexpr double kInertiaTolerance = 1e-9;    ///< relative, for the triangle inequality
-
 std::string legJointName(const std::string& leg, std::size_t k) {
   return leg + "_" + kLegJointKeys[k];
-}
-
-std::string text(const Vec3& v) {
-  return "[" + text(v[0]) + "," + text(v[1]) + "," + text(v[2]) + "]";
-}
-std::string text(const Inertia& i) {
-  return "{\"ixx\":" + text(i.ixx) + ",\"iyy\":" + text(i.iyy) + ",\"izz\":" + text(i.izz) +
-         ",\"ixy\":" + text(i.ixy) + ",\"ixz\":" + text(i.ixz) + ",\"iyz\":" + text(i.iyz) + "}";
-}
-
-std::string joinQuoted(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + text(n);
-  return s;
-}
-
-/// The inertia components with their JSON keys, for reading, writing and checking.
-std::array<std::pair<const char*, double Inertia::*>, 6> inertiaFields() {
-  return {{{"ixx", &Inertia::ixx},
-           {"iyy", &Inertia::iyy},
-           {"izz", &Inertia::izz},
-           {"ixy", &Inertia::ixy},
-           {"ixz", &Inertia::ixz},
-           {"iyz", &Inertia::iyz}}};
 }
 
 // ---------------------------------------------------------------------------------
 // Stage 1: reading JSON into a Morphology
 
-void readInertia(ObjectReader& parent, const std::string& key, Inertia& out) {
-  const std::size_t before = parent.log().count();
-  {
-    ObjectReader r = parent.object(key);
-    for (const auto& [name, field] : inertiaFields()) r.number(name, out.*field);
-  }  // unknown keys are reported here, before the count is compared
-  if (parent.log().count() != before) parent.log().taint(parent.path(key));
-}
-
-/// The mass, com and inertia keys shared by segments and links.
-void readBody(ObjectReader& r, BodySpec& body) {
-  r.number("mass", body.mass);
-  r.vec3("com", body.com);
-  readInertia(r, "inertia", body.inertia);
-}
-
 /// The axis, limits and actuator keys shared by leg and trunk joints.
 void readJointSpec(ObjectReader& r, JointSpec& joint) {
   r.vec3("axis", joint.axis);
   r.limits("limits", joint.lower, joint.upper);
-  r.number("torque_limit", joint.torque_limit);
-  r.number("speed_limit", joint.speed_limit);
+  readActuator(r, joint);
 }
 
 void readTrunk(ObjectReader& root, Morphology& m) {
@@ -223,37 +180,13 @@ std::vector<std::string> jointNamePaths(const Morphology& m) {
 /// The posture object, mapped onto paper order.  Needs the joint names, so it is read
 /// last, and only when every name was read and is non-empty (otherwise every key would
 /// look wrong; the bad name is reported).
-void readPosture(ObjectReader& root, Morphology& m) {
-  m.posture.assign(m.jointCount(), 0.0);
-  const Json* posture = root.get("posture", "an object of joint angles");
-  if (!posture) return;
-  const std::string path = root.path("posture");
-  ReadLog& log = root.log();
-  if (!posture->is_object()) {
-    log.report(path, text(*posture), "an object of joint angles");
-    return;
-  }
-  const std::vector<std::string> namePaths = jointNamePaths(m);
+void readWalkerPosture(ObjectReader& root, Morphology& m) {
+  const ReadLog& log = root.log();
   bool namesKnown = !log.isTainted("/legs");
-  for (const std::string& p : namePaths) namesKnown = namesKnown && !log.isTainted(p);
+  for (const std::string& p : jointNamePaths(m)) namesKnown = namesKnown && !log.isTainted(p);
   for (const Leg& leg : m.legs) namesKnown = namesKnown && !leg.name.empty();
   for (const TrunkJoint& tj : m.trunk_joints) namesKnown = namesKnown && !tj.joint.name.empty();
-  if (!namesKnown) {
-    log.taint(path);
-    return;
-  }
-  const std::vector<std::string> names = m.jointNames();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    auto it = posture->find(names[i]);
-    if (it == posture->end())
-      log.report(childPath(path, names[i]), "<missing>", "a number");
-    else
-      readNumber(*it, childPath(path, names[i]), log, m.posture[i]);
-  }
-  for (const auto& item : posture->items())
-    if (std::find(names.begin(), names.end(), item.key()) == names.end())
-      log.report(childPath(path, item.key()), text(item.value()),
-                 "no such key (the posture names every joint: " + joinQuoted(names) + ")");
+  readPosture(root, m.jointNames(), namesKnown, m.posture);
 }
 
 Morphology readMorphology(const Json& json, ReadLog& log) {
@@ -261,130 +194,52 @@ Morphology readMorphology(const Json& json, ReadLog& log) {
   ObjectReader root(&json, "", log);
   if (!json.is_object()) return m;
   root.integer("schema_version", m.schema_version);
+  std::string kind = "walker";
+  if (root.has("kind")) {
+    root.string("kind", kind);
+    if (kind != "walker" && kind != "robot")
+      log.report("/kind", text(kind), "\"walker\" (the default) or \"robot\"");
+  }
   root.string("name", m.name);
   root.string("description", m.description);
+  if (kind == "robot") {
+    readRobot(root, m);
+    readContact(root, m.contact);
+    readGround(root, m.ground);
+    return m;
+  }
   readTrunk(root, m);
   readLegs(root, m);
   {
     ObjectReader foot = root.object("foot");
     foot.number("radius", m.foot_radius);
   }
-  {
-    ObjectReader c = root.object("contact");
-    c.number("stiffness", m.contact.stiffness);
-    c.number("dissipation", m.contact.dissipation);
-    c.number("static_friction", m.contact.static_friction);
-    c.number("dynamic_friction", m.contact.dynamic_friction);
-    c.number("viscous_friction", m.contact.viscous_friction);
-    c.number("transition_velocity", m.contact.transition_velocity);
-  }
-  {
-    ObjectReader g = root.object("ground");
-    g.number("height", m.ground.height);
-  }
-  readPosture(root, m);
+  readContact(root, m.contact);
+  readGround(root, m.ground);
+  readWalkerPosture(root, m);
   return m;
 }
 
-double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
 /// Scales every finite, non-zero axis that is not already of unit length to unit length.
 void normaliseAxes(Morphology& m) {
-  auto normalise = [](Vec3& a) {
-    const double n = norm(a);
-    if (std::isfinite(n) && n >= kMinAxisNorm && std::abs(n - 1) > kUnitAxisTolerance)
-      for (double& x : a) x /= n;
-  };
   for (Leg& leg : m.legs)
-    for (JointSpec& j : leg.joints) normalise(j.axis);
-  for (TrunkJoint& tj : m.trunk_joints) normalise(tj.joint.axis);
+    for (JointSpec& j : leg.joints) normaliseAxis(j.axis);
+  for (TrunkJoint& tj : m.trunk_joints) normaliseAxis(tj.joint.axis);
 }
 
 // ---------------------------------------------------------------------------------
 // Stage 2: the semantic rules
 
-/// Applies the rules to a Morphology; skips rules on tainted inputs (see top).
-class Validator {
+/// Applies the walker's rules to a Morphology; skips rules on tainted inputs (see top).
+class Validator : public Rules {
  public:
-  explicit Validator(const ReadLog* log) : log_(log) {}
-
-  /// Reports a problem at `path` unless it or any of `also` (other inputs of the
-  /// rule) is tainted by a reading problem.
-  void report(const std::string& path, std::string value, std::string expected,
-              std::initializer_list<std::string> also = {}) {
-    if (tainted(path) ||
-        std::any_of(also.begin(), also.end(), [&](const auto& p) { return tainted(p); }))
-      return;
-    issues_.push_back({path, std::move(value), std::move(expected)});
-  }
-  bool tainted(const std::string& path) const { return log_ && log_->isTainted(path); }
-
-  /// Reports a non-finite value; returns whether it is finite.
-  bool finite(const std::string& path, double x) {
-    if (std::isfinite(x)) return true;
-    report(path, text(x), "a finite number");
-    return false;
-  }
-  void positive(const std::string& path, double x) {
-    if (finite(path, x) && !(x > 0)) report(path, text(x), "a number > 0");
-  }
-  void nonNegative(const std::string& path, double x) {
-    if (finite(path, x) && !(x >= 0)) report(path, text(x), "a number >= 0");
-  }
-  bool finite(const std::string& path, const Vec3& v) {
-    bool ok = true;
-    for (std::size_t i = 0; i < 3; ++i) ok = finite(childPath(path, i), v[i]) && ok;
-    return ok;
-  }
-  void nonEmpty(const std::string& path, const std::string& s) {
-    if (s.empty()) report(path, text(s), "a non-empty string");
-  }
-
-  void inertia(const std::string& path, const Inertia& in) {
-    bool ok = true;
-    for (const auto& [name, field] : inertiaFields())
-      ok = finite(childPath(path, name), in.*field) && ok;
-    if (!ok) return;
-    Eigen::Matrix3d I;
-    I << in.ixx, in.ixy, in.ixz,  //
-        in.ixy, in.iyy, in.iyz,   //
-        in.ixz, in.iyz, in.izz;
-    const Eigen::Vector3d p =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
-    const std::string moments = text(p[0]) + ", " + text(p[1]) + ", " + text(p[2]);  // ascending
-    if (!(p[0] > 0))
-      report(path, text(in),
-             "a positive-definite inertia matrix (principal moments found: " + moments + ")");
-    else if (p[0] + p[1] < p[2] * (1 - kInertiaTolerance))
-      report(path, text(in),
-             "principal moments obeying the triangle inequality I1 + I2 >= I3 (found: " + moments +
-                 ")");
-  }
-
-  void body(const std::string& path, const BodySpec& b) {
-    positive(childPath(path, "mass"), b.mass);
-    finite(childPath(path, "com"), b.com);
-    inertia(childPath(path, "inertia"), b.inertia);
-  }
+  using Rules::Rules;
 
   /// Axis, limits and actuator limits of a joint whose JSON object is at `path`.
   void joint(const std::string& path, const JointSpec& j) {
-    const std::string axisPath = childPath(path, "axis");
-    if (finite(axisPath, j.axis)) {
-      const double n = norm(j.axis);
-      if (!(n >= kMinAxisNorm))
-        report(axisPath, text(j.axis), "a non-zero axis (norm >= 1e-12)");
-      else if (std::abs(n - 1) > kUnitAxisTolerance)
-        report(axisPath, text(j.axis), "a unit axis");
-    }
-    const std::string limitsPath = childPath(path, "limits");
-    const bool lowerFinite = finite(childPath(limitsPath, 0), j.lower);
-    const bool upperFinite = finite(childPath(limitsPath, 1), j.upper);
-    if (lowerFinite && upperFinite && !(j.lower < j.upper))
-      report(limitsPath, "[" + text(j.lower) + "," + text(j.upper) + "]",
-             "limits [lower, upper] with lower < upper");
-    positive(childPath(path, "torque_limit"), j.torque_limit);
-    positive(childPath(path, "speed_limit"), j.speed_limit);
+    unitAxis(childPath(path, "axis"), j.axis);
+    limits(childPath(path, "limits"), j.lower, j.upper);
+    actuator(path, j);
   }
 
   std::vector<MorphologyIssue> run(const Morphology& m) {
@@ -394,10 +249,12 @@ class Validator {
     trunkJoints(m);
     legs(m);
     positive("/foot/radius", m.foot_radius);
-    posture(m);
+    std::vector<std::string> limitsPaths;
+    for (std::size_t i = 0; i < m.posture.size(); ++i) limitsPaths.push_back(limitsPath(m, i));
+    posture(m.posture, m.joints(), limitsPaths);
     contact(m.contact);
     finite("/ground/height", m.ground.height);
-    return std::move(issues_);
+    return std::move(issues());
   }
 
  private:
@@ -479,26 +336,6 @@ class Validator {
         }
   }
 
-  void posture(const Morphology& m) {
-    if (m.posture.size() != static_cast<std::size_t>(m.jointCount())) {
-      report("/posture", "<" + std::to_string(m.posture.size()) + " angles>",
-             std::to_string(m.jointCount()) + " angles, one per joint");
-      return;
-    }
-    const std::vector<const JointSpec*> joints = m.joints();
-    for (std::size_t i = 0; i < joints.size(); ++i) {
-      const JointSpec& j = *joints[i];
-      const std::string path = childPath("/posture", j.name);
-      const double q = m.posture[i];
-      // Inverted or non-finite limits are reported with the joint; don't pile on.
-      if (finite(path, q) && std::isfinite(j.lower) && std::isfinite(j.upper) &&
-          j.lower < j.upper && !(q >= j.lower && q <= j.upper))
-        report(path, text(q),
-               "an angle within the joint limits [" + text(j.lower) + ", " + text(j.upper) + "]",
-               {limitsPath(m, i)});
-    }
-  }
-
   /// JSON path of joint i's limits (paper order).
   static std::string limitsPath(const Morphology& m, std::size_t i) {
     const std::size_t legJoints = 3 * m.legs.size();
@@ -508,46 +345,15 @@ class Validator {
     return childPath(joint, "limits");
   }
 
-  void contact(const Contact& c) {
-    positive("/contact/stiffness", c.stiffness);
-    nonNegative("/contact/dissipation", c.dissipation);
-    nonNegative("/contact/static_friction", c.static_friction);
-    nonNegative("/contact/dynamic_friction", c.dynamic_friction);
-    nonNegative("/contact/viscous_friction", c.viscous_friction);
-    if (c.dynamic_friction >= 0 && std::isfinite(c.static_friction) && c.static_friction >= 0 &&
-        c.static_friction < c.dynamic_friction)
-      report("/contact/static_friction", text(c.static_friction),
-             "a number >= dynamic_friction (" + text(c.dynamic_friction) + ")",
-             {"/contact/dynamic_friction"});
-    positive("/contact/transition_velocity", c.transition_velocity);
-  }
-
-  const ReadLog* log_;
-  std::vector<MorphologyIssue> issues_;
 };
 
 // ---------------------------------------------------------------------------------
 // Writing
 
-Json toJsonValue(const Vec3& v) { return Json::array({v[0], v[1], v[2]}); }
-
-Json toJsonValue(const Inertia& in) {
-  Json j = Json::object();
-  for (const auto& [name, field] : inertiaFields()) j[name] = in.*field;
-  return j;
-}
-
-void writeBody(Json& j, const BodySpec& b) {
-  j["mass"] = b.mass;
-  j["com"] = toJsonValue(b.com);
-  j["inertia"] = toJsonValue(b.inertia);
-}
-
 void writeJointSpec(Json& j, const JointSpec& js) {
   j["axis"] = toJsonValue(js.axis);
   j["limits"] = Json::array({js.lower, js.upper});
-  j["torque_limit"] = js.torque_limit;
-  j["speed_limit"] = js.speed_limit;
+  writeActuator(j, js);
 }
 
 // ---------------------------------------------------------------------------------
@@ -576,8 +382,20 @@ std::string errorMessage(const std::string& source, const std::vector<Morphology
 // ---------------------------------------------------------------------------------
 // Public interface
 
+int Morphology::jointCount() const {
+  return robot ? robot->jointCount() : static_cast<int>(3 * legs.size() + 2);
+}
+
+int Morphology::footCount() const {
+  return static_cast<int>(robot ? robot->feet.size() : legs.size());
+}
+
 std::vector<const JointSpec*> Morphology::joints() const {
   std::vector<const JointSpec*> out;
+  if (robot) {
+    for (int k = 0; k < robot->jointCount(); ++k) out.push_back(&robot->joint(k).spec);
+    return out;
+  }
   for (const Leg& leg : legs)
     for (const JointSpec& j : leg.joints) out.push_back(&j);
   for (const TrunkJoint& tj : trunk_joints) out.push_back(&tj.joint);
@@ -591,6 +409,7 @@ std::vector<std::string> Morphology::jointNames() const {
 }
 
 double Morphology::totalMass() const {
+  if (robot) return robot->totalMass();
   double mass = 0;
   for (const TrunkSegment& seg : segments) mass += seg.body.mass;
   for (const Leg& leg : legs)
@@ -616,7 +435,8 @@ Morphology parseMorphology(const std::string& json_text, const std::string& sour
   Morphology m = readMorphology(json, log);
   normaliseAxes(m);
   std::vector<MorphologyIssue> issues = std::move(log.issues());
-  for (MorphologyIssue& issue : Validator(&log).run(m)) issues.push_back(std::move(issue));
+  for (MorphologyIssue& issue : m.robot ? validateRobot(m, &log) : Validator(&log).run(m))
+    issues.push_back(std::move(issue));
   if (!issues.empty()) throw MorphologyError(source, std::move(issues));
   return m;
 }
@@ -637,14 +457,21 @@ Morphology loadMorphologyFile(const std::string& path) {
 }
 
 std::vector<MorphologyIssue> validateMorphology(const Morphology& m) {
-  return Validator(nullptr).run(m);
+  return m.robot ? validateRobot(m, nullptr) : Validator(nullptr).run(m);
 }
 
 std::string toJson(const Morphology& m) {
   Json j = Json::object();
   j["schema_version"] = m.schema_version;
+  if (m.robot) j["kind"] = "robot";
   j["name"] = m.name;
   j["description"] = m.description;
+  if (m.robot) {
+    writeRobot(j, m);
+    j["contact"] = contactJson(m.contact);
+    j["ground"] = {{"height", m.ground.height}};
+    return j.dump(2) + "\n";
+  }
 
   Json segments = Json::object();
   for (const TrunkSegment& seg : m.segments) {
@@ -683,19 +510,8 @@ std::string toJson(const Morphology& m) {
   j["legs"] = legs;
   j["foot"] = {{"radius", m.foot_radius}};
 
-  Json posture = Json::object();
-  const std::vector<std::string> names = m.jointNames();
-  for (std::size_t i = 0; i < std::min(names.size(), m.posture.size()); ++i)
-    posture[names[i]] = m.posture[i];
-  j["posture"] = posture;
-
-  const Contact& c = m.contact;
-  j["contact"] = {{"stiffness", c.stiffness},
-                  {"dissipation", c.dissipation},
-                  {"static_friction", c.static_friction},
-                  {"dynamic_friction", c.dynamic_friction},
-                  {"viscous_friction", c.viscous_friction},
-                  {"transition_velocity", c.transition_velocity}};
+  j["posture"] = postureJson(m.jointNames(), m.posture);
+  j["contact"] = contactJson(m.contact);
   j["ground"] = {{"height", m.ground.height}};
   return j.dump(2) + "\n";
 }
@@ -729,6 +545,9 @@ Morphology withLegCount(const Morphology& base, int legs) {
   if (legs < 2 || legs % 2 != 0)
     throw std::invalid_argument("withLegCount: legs = " + std::to_string(legs) +
                                 ": expected an even number >= 2");
+  if (base.robot)
+    throw std::invalid_argument("withLegCount: base " + text(base.name) +
+                                " is a general robot; it needs a walker morphology");
   if (std::vector<MorphologyIssue> issues = validateMorphology(base); !issues.empty())
     throw MorphologyError("withLegCount base " + text(base.name), std::move(issues));
   const int pairs = legs / 2;

@@ -8,6 +8,11 @@
 // into a Simbody System by model/walker_model.hpp.  This header has no Simbody
 // dependency.
 //
+// A model file may instead hold a general robot ("kind": "robot"; the layout is in
+// model/robot_file.cpp), such as one that model/urdf_import.hpp imports from URDF:
+// Morphology::robot then holds its bodies, joints and feet (model/robot.hpp), and the
+// name, description, posture, contact and ground are the same fields as the walker's.
+//
 // Frames and conventions (SPEC.md section 1):
 //  - Every body frame has x forward, y left, z up when the walker stands with all
 //    joint angles zero and the trunk level.  Quantities are in SI units.
@@ -31,35 +36,14 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "model/robot.hpp"
+
 namespace walker::model {
-
-using Vec3 = std::array<double, 3>;
-
-/// Inertia about the body's centre of mass, in the body frame [kg m^2].
-struct Inertia {
-  double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
-};
-
-/// A revolute joint's axis, limits and actuator limits.
-struct JointSpec {
-  std::string name;          ///< unique over the whole morphology
-  Vec3 axis{0, 0, 1};        ///< unit axis in the parent frame
-  double lower = 0;          ///< lower angle limit [rad]
-  double upper = 0;          ///< upper angle limit [rad]
-  double torque_limit = 0;   ///< actuator stall torque [N m], > 0
-  double speed_limit = 0;    ///< actuator no-load speed [rad/s], > 0
-};
-
-/// A rigid body with box-like size (used for display and URDF geometry).
-struct BodySpec {
-  double mass = 0;           ///< [kg], > 0
-  Vec3 com{0, 0, 0};         ///< centre of mass in the body frame [m]
-  Inertia inertia;           ///< about the centre of mass [kg m^2]
-};
 
 struct TrunkSegment {
   std::string name;          ///< "rear", "middle" or "front"
@@ -89,46 +73,46 @@ struct Leg {
   std::array<Link, 3> links;        ///< coxa, femur, tibia
 };
 
-/// Foot-ground contact: Hertz stiffness with Hunt-Crossley dissipation and Stribeck
-/// friction, as Simbody's CompliantContactSubsystem models it.  These are the
-/// effective parameters of the foot/ground pair (the builder gives both surfaces
-/// materials whose combination equals them).
-struct Contact {
-  double stiffness = 0;            ///< effective Hertz modulus E* [Pa], > 0
-  double dissipation = 0;          ///< Hunt-Crossley c [s/m], >= 0
-  double static_friction = 0;      ///< >= dynamic_friction >= 0
-  double dynamic_friction = 0;
-  double viscous_friction = 0;     ///< [s/m], >= 0
-  double transition_velocity = 0;  ///< Stribeck transition velocity [m/s], > 0
-};
-
-struct Ground {
-  double height = 0;               ///< z of the ground plane [m]
-};
-
+/// A model file: the walker's morphology, or (kind "robot") a general robot such as one
+/// imported from URDF.  Every command and library call that takes a morphology takes
+/// either; the Simbody builder builds both from their Robot description (toRobot).
 struct Morphology {
   int schema_version = 1;
   std::string name;
   std::string description;
+  // The walker (empty for a robot):
   std::array<TrunkSegment, 3> segments;   ///< rear, middle, front (in that order)
   std::array<TrunkJoint, 2> trunk_joints; ///< rear (joint n-1), front (joint n)
   std::vector<Leg> legs;                  ///< paper order: RR, FR, FL, RL for four legs
-  double foot_radius = 0;                 ///< [m], > 0
-  std::vector<double> posture;            ///< standing angles, paper order [rad]
+  double foot_radius = 0;                 ///< [m], > 0 (a robot's feet carry their own)
+  /// A general robot (model/robot.hpp): when set, it is the body tree, the joints and the
+  /// feet, and the walker fields above are unused.
+  std::optional<Robot> robot;
+  // Both:
+  std::vector<double> posture;            ///< standing joint values, joint numbering [rad, m]
   Contact contact;
   Ground ground;
 
-  /// Number of actuated joints: 3 per leg plus the two trunk joints.
-  int jointCount() const { return static_cast<int>(3 * legs.size() + 2); }
-  /// The joint specifications in paper order.
+  bool isRobot() const { return robot.has_value(); }
+  /// Number of actuated joints: the walker's 3 per leg plus the two trunk joints.
+  int jointCount() const;
+  /// Number of feet: the walker's legs, a robot's feet.
+  int footCount() const;
+  /// The joint specifications in joint numbering (the walker's: paper order).
   std::vector<const JointSpec*> joints() const;
-  /// Joint names in paper order.
+  /// Joint names in joint numbering.
   std::vector<std::string> jointNames() const;
   /// Sum of every body's mass [kg].
   double totalMass() const;
   /// Index of a joint by name, or -1.
   int jointIndex(const std::string& name) const;
 };
+
+/// The general description the Simbody builder builds from: a robot's own, or the walker's
+/// compiled into one (bodies trunk_middle (the floating base), trunk_rear, trunk_front,
+/// then <leg>_coxa, _femur, _tibia per leg; joints in paper order; the feet named by their
+/// legs, sphere centres at the tibias' ends).  `m` must be valid.
+Robot toRobot(const Morphology& m);
 
 /// One problem found while loading a JSON file (a morphology, a suite).
 struct JsonIssue {

@@ -19,9 +19,17 @@ SimTK::MassProperties massProperties(const BodySpec& b) {
   return SimTK::MassProperties(b.mass, com, I_com.shiftFromMassCenter(-com, b.mass));
 }
 
-// A Pin rotates about the shared z axis of its F and M frames: align both with `axis`.
-SimTK::Rotation axisFrame(const model::Vec3& axis) {
-  return SimTK::Rotation(SimTK::UnitVec3(toVec3(axis)), SimTK::ZAxis);
+// A Pin rotates about, a Slider translates along, one axis of its F and M frames (z and x):
+// the frame whose `mobilizer_axis` is `axis`.
+SimTK::Rotation axisFrame(const model::Vec3& axis, SimTK::CoordinateAxis mobilizer_axis) {
+  return SimTK::Rotation(SimTK::UnitVec3(toVec3(axis)), mobilizer_axis);
+}
+
+// An Origin: x_parent = Rz(yaw) Ry(pitch) Rx(roll) x_child + xyz.
+SimTK::Transform toTransform(const Origin& o) {
+  return SimTK::Transform(SimTK::Rotation(SimTK::BodyRotationSequence, o.rpy[2], SimTK::ZAxis,
+                                          o.rpy[1], SimTK::YAxis, o.rpy[0], SimTK::XAxis),
+                          toVec3(o.xyz));
 }
 
 // Each surface gets a material whose Simbody combination (Hertz: k^(2/3) in series;
@@ -40,78 +48,66 @@ WalkerModel::WalkerModel(const Morphology& m)
       gravity_(forces_, matter_, -SimTK::ZAxis, kGravity) {
   if (auto issues = validateMorphology(m); !issues.empty())
     throw MorphologyError(m.name.empty() ? "<morphology>" : m.name, std::move(issues));
+  robot_ = toRobot(m);
+  build();
+}
 
+void WalkerModel::build() {
+  const Robot& r = robot_;
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(system_);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(system_, *tracker_);
-  contact_->setTransitionVelocity(m.contact.transition_velocity);
+  contact_->setTransitionVelocity(morph_.contact.transition_velocity);
   contact_->setTrackDissipatedEnergy(true);
-  const SimTK::ContactMaterial material = surfaceMaterial(m.contact);
+  const SimTK::ContactMaterial material = surfaceMaterial(morph_.contact);
 
-  // Trunk: the middle segment floats; rear and front hang off it on trunk joints.
-  const auto& segs = m.segments;
-  SimTK::Body::Rigid middle_body(massProperties(segs[1].body));
-  base_ = SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), middle_body,
-                                     SimTK::Transform());
-  std::vector<SimTK::MobilizedBody> segment(3);
-  segment[1] = base_;
-  auto record = [&](const SimTK::MobilizedBody& mb, const BodySpec& b) {
-    body_masses_.push_back({mb.getMobilizedBodyIndex(), b.mass, toVec3(b.com)});
-  };
-  record(base_, segs[1].body);
-  std::vector<JointInfo> trunk_info;
-  for (const TrunkJoint& tj : m.trunk_joints) {
-    const int k = tj.child == "rear" ? 0 : 2;
-    SimTK::Body::Rigid body(massProperties(segs[k].body));
-    const SimTK::Rotation R = axisFrame(tj.joint.axis);
-    SimTK::MobilizedBody::Pin pin(base_, SimTK::Transform(R, toVec3(tj.parent_point)), body,
-                                  SimTK::Transform(R, toVec3(tj.child_point)));
-    segment[k] = pin;
-    record(pin, segs[k].body);
-    trunk_info.push_back({tj.joint.name, pin.getMobilizedBodyIndex(), SimTK::UIndex(),
-                          SimTK::QIndex(), tj.joint.lower, tj.joint.upper,
-                          tj.joint.torque_limit, tj.joint.speed_limit});
-  }
-  for (const auto& s : segment) segment_bodies_.push_back(s.getMobilizedBodyIndex());
-
-  // Legs: mount frame on its segment, then hip yaw -> coxa, hip pitch -> femur,
-  // knee -> tibia.  Link frames keep the mount orientation at q = 0.
-  const SimTK::ContactCliqueId feet_clique = SimTK::ContactSurface::createNewContactClique();
-  for (const Leg& leg : m.legs) {
-    const int seg = leg.segment == "rear" ? 0 : leg.segment == "middle" ? 1 : 2;
-    SimTK::MobilizedBody parent = segment[seg];
-    SimTK::Transform X_parent_joint(SimTK::Rotation(leg.mount_yaw, SimTK::ZAxis),
-                                    toVec3(leg.mount_position));
-    for (int j = 0; j < 3; ++j) {
-      const JointSpec& js = leg.joints[j];
-      const Link& link = leg.links[j];
-      SimTK::Body::Rigid body(massProperties(link.body));
-      const SimTK::Rotation R = axisFrame(js.axis);
-      SimTK::MobilizedBody::Pin pin(
-          parent, SimTK::Transform(X_parent_joint.R() * R, X_parent_joint.p()), body,
-          SimTK::Transform(R, SimTK::Vec3(0)));
-      joints_.push_back({js.name, pin.getMobilizedBodyIndex(), SimTK::UIndex(),
-                         SimTK::QIndex(), js.lower, js.upper, js.torque_limit,
-                         js.speed_limit});
-      record(pin, link.body);
-      parent = pin;
-      X_parent_joint = SimTK::Transform(SimTK::Vec3(link.length, 0, 0));
+  // The tree: the first body floats; every other one hangs off its parent on a Pin
+  // (revolute, continuous) or a Slider (prismatic) whose F and M frames are the joint frame
+  // turned so that the mobilizer's own axis (Pin: z, Slider: x) is the joint's axis.
+  std::vector<SimTK::MobilizedBody> mobod(r.bodies.size());
+  for (std::size_t i = 0; i < r.bodies.size(); ++i) {
+    const RobotBody& b = r.bodies[i];
+    SimTK::Body::Rigid body(massProperties(b.inertial));
+    if (i == 0) {
+      base_ = SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body,
+                                         SimTK::Transform());
+      mobod[i] = base_;
+    } else {
+      const RobotJoint& j = b.joint;
+      const bool slider = j.type == JointType::prismatic;
+      const SimTK::Transform R(axisFrame(j.spec.axis, slider ? SimTK::CoordinateAxis(SimTK::XAxis)
+                                                                    : SimTK::CoordinateAxis(SimTK::ZAxis)));
+      const SimTK::Transform X_PF = toTransform(j.parent_frame) * R;
+      const SimTK::Transform X_BM = toTransform(j.child_frame) * R;
+      if (slider)
+        mobod[i] = SimTK::MobilizedBody::Slider(mobod[b.parent], X_PF, body, X_BM);
+      else
+        mobod[i] = SimTK::MobilizedBody::Pin(mobod[b.parent], X_PF, body, X_BM);
     }
-    // The foot sphere at the tibia's distal end.
-    const SimTK::Vec3 centre(leg.links[2].length, 0, 0);
-    SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(m.foot_radius), material);
-    surface.joinClique(feet_clique);  // feet never collide with each other
-    parent.updBody().addContactSurface(SimTK::Transform(centre), surface);
-    feet_.push_back({leg.name, parent.getMobilizedBodyIndex(), centre, m.foot_radius});
+    body_masses_.push_back({mobod[i].getMobilizedBodyIndex(), b.inertial.mass,
+                            toVec3(b.inertial.com)});
+    mass_ += b.inertial.mass;
   }
-  joints_.insert(joints_.end(), trunk_info.begin(), trunk_info.end());
+  for (int k = 0; k < r.jointCount(); ++k) {
+    const JointSpec& js = r.joint(k).spec;
+    joints_.push_back({js.name, mobod[r.joint_bodies[k]].getMobilizedBodyIndex(),
+                       SimTK::UIndex(), SimTK::QIndex(), js.lower, js.upper, js.torque_limit,
+                       js.speed_limit});
+  }
+
+  // Sphere feet, which never collide with each other.
+  const SimTK::ContactCliqueId feet_clique = SimTK::ContactSurface::createNewContactClique();
+  for (const RobotFoot& f : r.feet) {
+    SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(f.radius), material);
+    surface.joinClique(feet_clique);
+    mobod[f.body].updBody().addContactSurface(SimTK::Transform(toVec3(f.centre)), surface);
+    feet_.push_back({f.name, mobod[f.body].getMobilizedBodyIndex(), toVec3(f.centre), f.radius});
+  }
 
   // Ground half-space: its outward normal is -x of its own frame; turn it to +z.
   matter_.Ground().updBody().addContactSurface(
       SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),
-                       SimTK::Vec3(0, 0, m.ground.height)),
+                       SimTK::Vec3(0, 0, morph_.ground.height)),
       SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
-
-  mass_ = m.totalMass();
 }
 
 const SimTK::State& WalkerModel::finalize() {
@@ -155,10 +151,14 @@ void WalkerModel::setPose(SimTK::State& s, const std::vector<double>& q_joints, 
 }
 
 double WalkerModel::staticPenetration() const {
-  // Hertz sphere on a plane: F = 4/3 E* sqrt(r) x^(3/2).
+  // Hertz sphere on a plane: F = 4/3 E* sqrt(r) x^(3/2), with the feet's radius (their mean
+  // when they differ).
   const double F = mass_ * kGravity / footCount();
-  return std::pow(3.0 * F / (4.0 * morph_.contact.stiffness * std::sqrt(morph_.foot_radius)),
-                  2.0 / 3.0);
+  double r = feet_.front().radius, sum = 0;
+  for (const FootInfo& f : feet_) sum += f.radius;
+  for (const FootInfo& f : feet_)
+    if (f.radius != r) r = sum / footCount();
+  return std::pow(3.0 * F / (4.0 * morph_.contact.stiffness * std::sqrt(r)), 2.0 / 3.0);
 }
 
 SimTK::State WalkerModel::standingState() const {

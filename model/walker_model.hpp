@@ -1,8 +1,11 @@
-// The Simbody model of a walker, built from its Morphology.
+// The Simbody model of a legged robot, built from its model file (a walker Morphology or
+// a general robot) through the one general description, model::Robot (model/robot.hpp).
 //
-// Bodies: the middle trunk segment on a Free mobilizer from Ground (u_b = [ω; v] in G),
-// the rear and front segments on Pin trunk joints, every leg a chain of three Pin
-// joints (hip yaw, hip pitch, knee).  Each tibia carries a sphere foot that touches a
+// Bodies: the robot's first body (the walker's middle trunk segment) on a Free mobilizer
+// from Ground (u_b = [ω; v] in G); every other body on a Pin (revolute and continuous
+// joints) or a Slider (prismatic joints) to its parent.  For the walker: the rear and front
+// segments on Pin trunk joints, every leg a chain of three Pin joints (hip yaw, hip pitch,
+// knee).  Each foot is a sphere that touches a
 // ground half-space through a CompliantContactSubsystem (Hertz stiffness with
 // Hunt-Crossley dissipation and Stribeck friction; not HuntCrossleyForce, which drops
 // contacts: SIMBODY-NOTES.md), with the dissipated energy tracked in the State.
@@ -26,20 +29,20 @@ namespace walker::model {
 
 constexpr double kGravity = 9.81;
 
-/// An actuated joint, in the paper's numbering.
+/// An actuated joint, in the robot's joint numbering (the walker's: the paper's).
 struct JointInfo {
   std::string name;
-  SimTK::MobilizedBodyIndex body;  ///< the Pin mobilizer's body
+  SimTK::MobilizedBodyIndex body;  ///< the Pin (or Slider) mobilizer's body
   SimTK::UIndex u;                 ///< its generalized speed (valid after finalize)
   SimTK::QIndex q;                 ///< its generalized coordinate (valid after finalize)
   double lower, upper, torque_limit, speed_limit;
 };
 
-/// A sphere foot: the tibia body and the sphere centre on it.
+/// A sphere foot: its body and the sphere centre on it.
 struct FootInfo {
-  std::string leg;
+  std::string leg;                 ///< the foot's name: the walker's leg, a robot's foot
   SimTK::MobilizedBodyIndex body;
-  SimTK::Vec3 centre_B;            ///< sphere centre in the tibia frame [m]
+  SimTK::Vec3 centre_B;            ///< sphere centre in the body frame [m]
   double radius;
 };
 
@@ -51,6 +54,8 @@ class WalkerModel {
   WalkerModel& operator=(const WalkerModel&) = delete;
 
   const Morphology& morphology() const { return morph_; }
+  /// The general description the System was built from (toRobot of the morphology).
+  const Robot& robot() const { return robot_; }
 
   SimTK::MultibodySystem& system() { return system_; }
   const SimTK::MultibodySystem& system() const { return system_; }
@@ -70,7 +75,7 @@ class WalkerModel {
   int footCount() const { return static_cast<int>(feet_.size()); }
   double totalMass() const { return mass_; }
   /// The moving bodies with their mass and mass-centre station (body frame), from the
-  /// morphology: no State needed, so controllers need not query Simbody per call.
+  /// description: no State needed, so controllers need not query Simbody per call.
   struct BodyMass {
     SimTK::MobilizedBodyIndex body;
     double mass;
@@ -82,10 +87,10 @@ class WalkerModel {
   /// s_z: the generalized speed that translates the whole robot up at 1 m/s (size nu).
   const SimTK::Vector& s_z() const { return s_z_; }
   int nu() const { return nu_; }
-  /// The standing posture, paper order.
+  /// The standing posture, joint numbering.
   const std::vector<double>& posture() const { return morph_.posture; }
 
-  /// Sets joint angles (paper order) and zero speeds, places the base with the given
+  /// Sets joint values (joint numbering) and zero speeds, places the base with the given
   /// roll/pitch/yaw (R = Rz Ry Rx) at horizontal position (x, y), and lifts it so that
   /// the lowest foot sphere touches the ground (minus `penetration`, plus `clearance`).
   void setPose(SimTK::State& s, const std::vector<double>& q_joints, double roll = 0,
@@ -94,7 +99,8 @@ class WalkerModel {
   /// The standing State: posture, level trunk, feet pressed into the ground by the
   /// static Hertz penetration of m g shared equally by the feet.
   SimTK::State standingState() const;
-  /// Static penetration of one foot carrying m g / (number of feet) [m].
+  /// Static penetration of one foot carrying m g / (number of feet) [m] (with the feet's
+  /// mean radius when they differ).
   double staticPenetration() const;
 
   // Read-outs used by controllers, checks and output.
@@ -108,7 +114,10 @@ class WalkerModel {
   double contactDissipated(const SimTK::State& s) const;
 
  private:
+  void build();
+
   Morphology morph_;
+  Robot robot_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
@@ -118,7 +127,6 @@ class WalkerModel {
   SimTK::MobilizedBody::Free base_;
   std::vector<JointInfo> joints_;
   std::vector<FootInfo> feet_;
-  std::vector<SimTK::MobilizedBodyIndex> segment_bodies_;  // rear, middle, front
   std::vector<BodyMass> body_masses_;
   double mass_ = 0;
   int base_u_ = -1;

@@ -16,6 +16,8 @@ walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 # Simbody model, host and simulation (share the Simbody precompiled header)
 walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
+walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology
+target_precompile_headers(test_robot REUSE_FROM walker_model)
 
 # Allocation counting (replaces operator new, interposes malloc): linked as objects into
 # the executables that count, test_laws and walker-bench.

@@ -92,7 +92,15 @@ BOOST_AUTO_TEST_CASE(presets_parse_with_urdfdom) {
       double mass = 0;
       for (const auto& l : links) mass += l->inertial ? l->inertial->mass : 0.0;
       BOOST_TEST(std::abs(mass - 1.2) < 1e-12);
-      for (const TrunkSegment& s : m.segments) checkInertial(*model, "trunk_" + s.name, s.body);
+      // The rear and front links' frames sit at their trunk joints (URDF rotates a link
+      // about its own origin): their inertials are shifted by -child_point.
+      for (const TrunkSegment& s : m.segments) {
+        BodySpec body = s.body;
+        for (const TrunkJoint& tj : m.trunk_joints)
+          if (tj.child == s.name)
+            for (int a = 0; a < 3; ++a) body.com[a] = s.body.com[a] - tj.child_point[a];
+        checkInertial(*model, "trunk_" + s.name, body);
+      }
       const char* suffix[3] = {"_coxa", "_femur", "_tibia"};
       for (const Leg& leg : m.legs)
         for (int k = 0; k < 3; ++k) checkInertial(*model, leg.name + suffix[k], leg.links[k].body);
@@ -108,15 +116,15 @@ BOOST_AUTO_TEST_CASE(presets_parse_with_urdfdom) {
       BOOST_TEST(names == std::set<std::string>(expected.begin(), expected.end()),
                  boost::test_tools::per_element());
 
-      for (const TrunkJoint& tj : m.trunk_joints) {
-        const Vec3 xyz{tj.parent_point[0] - tj.child_point[0],
-                       tj.parent_point[1] - tj.child_point[1],
-                       tj.parent_point[2] - tj.child_point[2]};
-        checkJoint(*model, tj.joint, "trunk_middle", "trunk_" + tj.child, xyz, 0.0);
-      }
+      for (const TrunkJoint& tj : m.trunk_joints)
+        checkJoint(*model, tj.joint, "trunk_middle", "trunk_" + tj.child, tj.parent_point, 0.0);
       for (const Leg& leg : m.legs) {
-        checkJoint(*model, leg.joints[0], "trunk_" + leg.segment, leg.name + "_coxa",
-                   leg.mount_position, leg.mount_yaw);
+        Vec3 mount = leg.mount_position;  // in the segment's link frame
+        for (const TrunkJoint& tj : m.trunk_joints)
+          if (tj.child == leg.segment)
+            for (int a = 0; a < 3; ++a) mount[a] = leg.mount_position[a] - tj.child_point[a];
+        checkJoint(*model, leg.joints[0], "trunk_" + leg.segment, leg.name + "_coxa", mount,
+                   leg.mount_yaw);
         checkJoint(*model, leg.joints[1], leg.name + "_coxa", leg.name + "_femur",
                    {leg.links[0].length, 0, 0}, 0.0);
         checkJoint(*model, leg.joints[2], leg.name + "_femur", leg.name + "_tibia",
@@ -171,7 +179,7 @@ BOOST_AUTO_TEST_CASE(awkward_numbers_read_back_exactly) {
   const auto model = parse(m);
   BOOST_TEST(model->getLink("RR_coxa")->inertial->mass == 0.1 + 0.2);
   const urdf::Vector3& p = model->getJoint("FR_hip_yaw")->parent_to_joint_origin_transform.position;
-  BOOST_TEST(p.x == 1.0 / 3.0);
+  BOOST_TEST(p.x == 1.0 / 3.0 - m.trunk_joints[1].child_point[0]);  // FR is on the front link
   BOOST_TEST(p.y == -1e-300);
   BOOST_TEST(model->getLink("trunk_front")->inertial->ixz == -1e-9 / 7);
   BOOST_TEST(model->getJoint("trunk_front")->limits->lower == std::nextafter(-0.6, 0.0));

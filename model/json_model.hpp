@@ -1,0 +1,96 @@
+// Internal to model/: the JSON pieces and the semantic rules that the two kinds of model
+// file share, the walker morphology (model/morphology.cpp) and the general robot
+// (model/robot_file.cpp).  Reading is stage 1, the rules stage 2 (see morphology.cpp).
+#pragma once
+
+#include <array>
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/json_reader.hpp"
+#include "model/robot.hpp"
+
+namespace walker::model::detail {
+
+constexpr double kMinAxisNorm = 1e-12;        ///< shorter axes are "zero"
+constexpr double kUnitAxisTolerance = 1e-12;  ///< | |axis| - 1 | allowed for a unit axis
+constexpr double kInertiaTolerance = 1e-9;    ///< relative, for the triangle inequality
+
+std::string text(const Vec3& v);
+std::string text(const Inertia& i);
+/// "a", "b" for messages.
+std::string joinQuoted(const std::vector<std::string>& names);
+double norm(const Vec3& v);
+/// Scales a finite, non-zero axis that is not already of unit length (within
+/// kUnitAxisTolerance, kept bit for bit so that files round-trip) to unit length.
+void normaliseAxis(Vec3& a);
+
+/// The inertia components with their JSON keys, for reading, writing and checking.
+std::array<std::pair<const char*, double Inertia::*>, 6> inertiaFields();
+
+// Reading (stage 1)
+void readInertia(json::ObjectReader& parent, const std::string& key, Inertia& out);
+/// The mass, com and inertia keys of a body.
+void readBody(json::ObjectReader& r, BodySpec& body);
+/// The torque_limit and speed_limit keys of a joint.
+void readActuator(json::ObjectReader& r, JointSpec& joint);
+void readContact(json::ObjectReader& root, Contact& c);
+void readGround(json::ObjectReader& root, Ground& g);
+/// The "posture" object: one number per name in `names`, nothing else, into `out` (sized
+/// to names).  With namesKnown false (a name could not be read) it only taints the path.
+void readPosture(json::ObjectReader& root, const std::vector<std::string>& names,
+                 bool namesKnown, std::vector<double>& out);
+
+// Writing
+json::Json toJsonValue(const Vec3& v);
+json::Json toJsonValue(const Inertia& in);
+void writeBody(json::Json& j, const BodySpec& b);
+void writeActuator(json::Json& j, const JointSpec& js);
+json::Json postureJson(const std::vector<std::string>& names, const std::vector<double>& q);
+json::Json contactJson(const Contact& c);
+
+/// The semantic rules on values read (stage 2): each problem is named by the JSON path of
+/// the offending value; a rule whose inputs are at or below a path tainted by reading is
+/// skipped, so a missing or mistyped value is reported once.
+class Rules {
+ public:
+  explicit Rules(const json::ReadLog* log) : log_(log) {}
+
+  /// Reports a problem at `path` unless it or any of `also` (other inputs of the
+  /// rule) is tainted by a reading problem.
+  void report(const std::string& path, std::string value, std::string expected,
+              std::initializer_list<std::string> also = {});
+  bool tainted(const std::string& path) const { return log_ && log_->isTainted(path); }
+
+  /// Reports a non-finite value; returns whether it is finite.
+  bool finite(const std::string& path, double x);
+  bool finite(const std::string& path, const Vec3& v);
+  void positive(const std::string& path, double x);
+  void nonNegative(const std::string& path, double x);
+  void nonEmpty(const std::string& path, const std::string& s);
+  /// A unit axis (the loader normalises non-zero axes; code must give unit ones).
+  void unitAxis(const std::string& path, const Vec3& axis);
+  void inertia(const std::string& path, const Inertia& in);
+  /// mass > 0, finite com, a physical inertia, at path/mass, path/com, path/inertia.
+  void body(const std::string& path, const BodySpec& b);
+  /// Finite limits with lower < upper at `limitsPath` ([lower, upper]).
+  void limits(const std::string& limitsPath, double lower, double upper);
+  /// torque_limit > 0 and speed_limit > 0 at path/torque_limit, path/speed_limit.
+  void actuator(const std::string& path, const JointSpec& j);
+  /// Every joint's posture value (at /posture/<name>) within its limits (whose path is in
+  /// limitsPaths, for the taint rule).  posture and joints have the same size or the size
+  /// is reported.
+  void posture(const std::vector<double>& q, const std::vector<const JointSpec*>& joints,
+               const std::vector<std::string>& limitsPaths);
+  void contact(const Contact& c);
+
+  std::vector<JsonIssue>& issues() { return issues_; }
+
+ private:
+  const json::ReadLog* log_;
+  std::vector<JsonIssue> issues_;
+};
+
+}  // namespace walker::model::detail

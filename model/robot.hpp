@@ -1,0 +1,140 @@
+// A general floating-base legged robot, as data: the one description the Simbody builder
+// (model/walker_model.hpp) builds from.  A tree of rigid bodies, each but the first on a
+// one-degree-of-freedom joint (revolute, continuous or prismatic) to its parent; the first
+// body floats; sphere feet on some bodies.  The walker's morphology is compiled into this
+// description (toRobot in model/morphology.hpp), and an imported URDF robot is stored as one
+// (model/urdf_import.hpp).  No Simbody here.
+//
+// Frames and conventions:
+//  - Each joint has a joint frame J.  `parent_frame` places J in the parent body's frame and
+//    `child_frame` places it in the child body's frame at q = 0 (URDF: the child frame is
+//    the joint frame, child_frame = identity).  So, at joint value q, the child body frame
+//    in the parent frame is X_PC = parent_frame * Motion(q) * child_frame^-1.
+//  - `axis` is a unit vector in J.  Revolute and continuous joints rotate the child about
+//    it by q [rad] (right-hand rule); prismatic joints translate it along it by q [m].
+//  - An Origin is a translation and a roll-pitch-yaw rotation as URDF writes them:
+//    R = Rz(yaw) Ry(pitch) Rx(roll), x_parent = R x_child + xyz.
+//  - A continuous joint has no position limits: lower = -inf, upper = +inf.
+//  - Joint numbering: `joint_bodies` lists, for joint k, the body it moves.  The walker's is
+//    the paper's (legs, then the trunk joints); an imported robot's is the URDF's joint
+//    order, depth-first from the root.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace walker::model {
+
+using Vec3 = std::array<double, 3>;
+
+/// Inertia about the body's centre of mass, in the body frame [kg m^2].  ixy, ixz, iyz are
+/// the off-diagonal elements of the inertia matrix (the negated products of inertia), as in
+/// URDF and Simbody.
+struct Inertia {
+  double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
+};
+
+/// A joint's name, axis, limits and actuator limits.
+struct JointSpec {
+  std::string name;          ///< unique over the whole robot
+  Vec3 axis{0, 0, 1};        ///< unit axis (in a Robot: in the joint frame J)
+  double lower = 0;          ///< lower position limit [rad] or [m]
+  double upper = 0;          ///< upper position limit [rad] or [m]
+  double torque_limit = 0;   ///< actuator stall torque [N m] (prismatic: force [N]), > 0
+  double speed_limit = 0;    ///< actuator no-load speed [rad/s] (prismatic: [m/s]), > 0
+};
+
+/// A rigid body's mass properties.
+struct BodySpec {
+  double mass = 0;           ///< [kg], > 0
+  Vec3 com{0, 0, 0};         ///< centre of mass in the body frame [m]
+  Inertia inertia;           ///< about the centre of mass [kg m^2]
+};
+
+/// Foot-ground contact: Hertz stiffness with Hunt-Crossley dissipation and Stribeck
+/// friction, as Simbody's CompliantContactSubsystem models it.  These are the
+/// effective parameters of the foot/ground pair (the builder gives both surfaces
+/// materials whose combination equals them).
+struct Contact {
+  double stiffness = 0;            ///< effective Hertz modulus E* [Pa], > 0
+  double dissipation = 0;          ///< Hunt-Crossley c [s/m], >= 0
+  double static_friction = 0;      ///< >= dynamic_friction >= 0
+  double dynamic_friction = 0;
+  double viscous_friction = 0;     ///< [s/m], >= 0
+  double transition_velocity = 0;  ///< Stribeck transition velocity [m/s], > 0
+};
+
+struct Ground {
+  double height = 0;               ///< z of the ground plane [m]
+};
+
+enum class JointType { revolute, continuous, prismatic };
+const char* toString(JointType t);
+/// "revolute", "continuous", "prismatic"; std::invalid_argument otherwise.
+JointType parseJointType(const std::string& s);
+
+/// A rigid transform: x_parent = R(rpy) x_child + xyz, R = Rz(yaw) Ry(pitch) Rx(roll).
+struct Origin {
+  Vec3 xyz{0, 0, 0};         ///< [m]
+  Vec3 rpy{0, 0, 0};         ///< roll, pitch, yaw [rad]
+};
+
+/// The joint that carries a body on its parent.
+struct RobotJoint {
+  JointSpec spec;            ///< name, axis (in J), limits, actuator limits
+  JointType type = JointType::revolute;
+  Origin parent_frame;       ///< J in the parent body frame
+  Origin child_frame;        ///< J in the child body frame (URDF: identity)
+};
+
+struct RobotBody {
+  std::string name;
+  BodySpec inertial;         ///< mass, centre of mass, inertia about it (body frame)
+  int parent = -1;           ///< index into Robot::bodies; -1 for the floating base only
+  RobotJoint joint;          ///< to the parent; unused for the floating base
+};
+
+/// A sphere foot.
+struct RobotFoot {
+  std::string name;          ///< for output (CSV columns F_<name>_x, ...): a leg or link name
+  int body = 0;              ///< index into Robot::bodies
+  Vec3 centre{0, 0, 0};      ///< sphere centre in the body frame [m]
+  double radius = 0;         ///< [m], > 0
+};
+
+struct Robot {
+  /// bodies[0] floats; every other body comes after its parent.
+  std::vector<RobotBody> bodies;
+  /// The joint numbering: joint k moves bodies[joint_bodies[k]] (each body but the first
+  /// exactly once).
+  std::vector<int> joint_bodies;
+  std::vector<RobotFoot> feet;
+
+  int jointCount() const { return static_cast<int>(joint_bodies.size()); }
+  const RobotJoint& joint(int k) const { return bodies.at(joint_bodies.at(k)).joint; }
+  std::vector<std::string> jointNames() const;
+  /// Index of a joint by name, or -1.
+  int jointIndex(const std::string& name) const;
+  /// Index of a body by name, or -1.
+  int bodyIndex(const std::string& name) const;
+  double totalMass() const;
+};
+
+/// The rotation R = Rz(yaw) Ry(pitch) Rx(roll) and the transform of an Origin.
+Eigen::Matrix3d rotation(const Vec3& rpy);
+Eigen::Isometry3d transform(const Origin& o);
+/// The roll-pitch-yaw angles of a rotation matrix (pitch in [-π/2, π/2]).
+Vec3 rpyOf(const Eigen::Matrix3d& R);
+
+/// The motion of a joint at value q, in its joint frame: a rotation about, or a
+/// translation along, its axis.
+Eigen::Isometry3d jointMotion(const RobotJoint& j, double q);
+
+/// Forward kinematics: every body's frame in the floating base's frame, for joint values q
+/// (joint numbering, size jointCount(); std::invalid_argument otherwise).
+std::vector<Eigen::Isometry3d> bodyPoses(const Robot& r, const std::vector<double>& q);
+
+}  // namespace walker::model

@@ -1,0 +1,21 @@
+// Internal to model/: the "robot" kind of model file (layout in robot_file.cpp), read,
+// checked and written for model/morphology.cpp's loader and writer.
+#pragma once
+
+#include <vector>
+
+#include "model/json_reader.hpp"
+#include "model/morphology.hpp"
+
+namespace walker::model::detail {
+
+/// Reads the robot keys of `root` (everything but schema_version, kind, name and
+/// description) into m, setting m.robot.  Problems go to root's log.
+void readRobot(json::ObjectReader& root, Morphology& m);
+/// The semantic rules of a robot file on m (m.robot set); `log` (may be null) holds the
+/// paths that reading tainted.
+std::vector<JsonIssue> validateRobot(const Morphology& m, const json::ReadLog* log);
+/// Writes the robot keys of m (m.robot set) into j.
+void writeRobot(json::Json& j, const Morphology& m);
+
+}  // namespace walker::model::detail

@@ -22,6 +22,7 @@ find_package(Simbody REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)  # URDF import (model/urdf_import.cpp); tests read exports back
 find_package(Boost 1.70 REQUIRED COMPONENTS unit_test_framework)
 find_package(Threads REQUIRED)
 

@@ -3,6 +3,7 @@
 //
 //   walker simulate   [--morphology P] [--law ID] [--duration T] [--out run.csv] ...
 //   walker morphology show|write|validate|export-urdf ...
+//   walker model import-urdf ROBOT.urdf --feet LINK,... [--foot-radius R] --out ROBOT.json
 //   walker laws
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,8 @@
 #include "model/gait_geometry.hpp"
 #include "model/morphology.hpp"
 #include "model/urdf.hpp"
+#include "model/urdf_import.hpp"
+#include "model/walker_model.hpp"
 #include "verification/checks.hpp"
 #include "verification/controller_file.hpp"
 #include "verification/report.hpp"
@@ -234,14 +237,17 @@ int runSimulate(const SimulateArgs& a) {
   if (a.gait == "crawl") {
     // Tracking per leg (RMS of q_d - q over its three joints, after the fade-in) and peaks.
     const auto& joints = simulation.model().joints();
+    const control::GaitGeometry legs = model::gaitGeometry(morph);
     std::cout << std::fixed << std::setprecision(3) << "  tracking RMS error per leg [rad]:";
     for (size_t leg = 0; leg < feet.size(); ++leg) {
       double sum = 0;
       int count = 0;
       for (const auto& s : samples)
         if (s.t >= a.gait_params.ramp)
-          for (int j = 0; j < 3; ++j, ++count)
-            sum += std::pow(s.q_des[3 * leg + j] - s.q[3 * leg + j], 2);
+          for (int k : legs.legs[leg].joints) {
+            sum += std::pow(s.q_des[k] - s.q[k], 2);
+            ++count;
+          }
       std::cout << " " << feet[leg].leg << "=" << std::sqrt(sum / std::max(count, 1));
     }
     double peak_tau = 0, peak_pss = 0;
@@ -282,30 +288,120 @@ void printMorphology(const model::Morphology& m, bool as_json) {
     std::cout << model::toJson(m) << "\n";
     return;
   }
-  std::cout << "morphology " << m.name << ": " << m.legs.size() << " legs, " << m.jointCount()
+  std::cout << "morphology " << m.name << (m.isRobot() ? " (robot)" : "") << ": "
+            << m.footCount() << (m.isRobot() ? " feet, " : " legs, ") << m.jointCount()
             << " joints, total mass " << m.totalMass() << " kg\n";
   std::cout << "  " << m.description << "\n  bodies:\n";
-  for (const auto& s : m.segments)
-    std::cout << "    trunk_" << s.name << "  mass " << s.body.mass << " kg, size "
-              << s.size[0] << " x " << s.size[1] << " x " << s.size[2] << " m\n";
-  static const char* kLinks[3] = {"coxa", "femur", "tibia"};
-  for (const auto& l : m.legs)
-    for (int j = 0; j < 3; ++j)
-      std::cout << "    " << l.name << "_" << kLinks[j] << "  mass " << l.links[j].body.mass
-                << " kg, length " << l.links[j].length << " m\n";
-  std::cout << "  joints (paper order): number name [lower, upper] rad, torque limit N m, "
-               "speed limit rad/s, posture rad\n";
+  if (m.isRobot()) {
+    const model::Robot& r = *m.robot;
+    for (const auto& b : r.bodies)
+      std::cout << "    " << b.name << "  mass " << b.inertial.mass << " kg"
+                << (b.parent < 0 ? ", the floating base"
+                                 : ", on " + b.joint.spec.name + " (" +
+                                       model::toString(b.joint.type) + ") to " +
+                                       r.bodies[b.parent].name)
+                << "\n";
+  } else {
+    for (const auto& s : m.segments)
+      std::cout << "    trunk_" << s.name << "  mass " << s.body.mass << " kg, size "
+                << s.size[0] << " x " << s.size[1] << " x " << s.size[2] << " m\n";
+    static const char* kLinks[3] = {"coxa", "femur", "tibia"};
+    for (const auto& l : m.legs)
+      for (int j = 0; j < 3; ++j)
+        std::cout << "    " << l.name << "_" << kLinks[j] << "  mass " << l.links[j].body.mass
+                  << " kg, length " << l.links[j].length << " m\n";
+  }
+  std::cout << "  joints (" << (m.isRobot() ? "joint numbering" : "paper order")
+            << "): number name [lower, upper] rad, torque limit N m, speed limit rad/s, "
+               "posture rad\n";
   const auto joints = m.joints();
   for (size_t k = 0; k < joints.size(); ++k)
     std::cout << "    " << std::setw(2) << k + 1 << " " << std::left << std::setw(16)
               << joints[k]->name << std::right << " [" << joints[k]->lower << ", "
               << joints[k]->upper << "]  " << joints[k]->torque_limit << "  "
               << joints[k]->speed_limit << "  " << m.posture[k] << "\n";
-  std::cout << "  foot radius " << m.foot_radius << " m; contact: stiffness "
-            << m.contact.stiffness << " Pa, dissipation " << m.contact.dissipation
+  if (m.isRobot()) {
+    std::cout << "  feet:\n";
+    for (const auto& f : m.robot->feet)
+      std::cout << "    " << f.name << "  radius " << f.radius << " m on "
+                << m.robot->bodies[f.body].name << " at (" << f.centre[0] << ", " << f.centre[1]
+                << ", " << f.centre[2] << ") m\n";
+    std::cout << "  contact:";
+  } else {
+    std::cout << "  foot radius " << m.foot_radius << " m; contact:";
+  }
+  std::cout << " stiffness " << m.contact.stiffness << " Pa, dissipation " << m.contact.dissipation
             << " s/m, friction " << m.contact.static_friction << "/"
             << m.contact.dynamic_friction << "/" << m.contact.viscous_friction
             << ", transition velocity " << m.contact.transition_velocity << " m/s\n";
+}
+
+// walker model import-urdf: the URDF as a model file, and how it stands.
+struct ImportArgs {
+  std::string urdf, out, feet, posture;
+  model::UrdfImportOptions options;
+};
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> items;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+int runImportUrdf(ImportArgs a) {
+  a.options.feet = splitList(a.feet);
+  for (const std::string& item : splitList(a.posture)) {
+    const auto eq = item.find('=');
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      if (eq == std::string::npos) throw std::invalid_argument("no =");
+      value = std::stod(item.substr(eq + 1), &used);
+      if (used != item.size() - eq - 1) throw std::invalid_argument("trailing text");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--posture '" + item + "': expected JOINT=VALUE, e.g. knee=1.2");
+    }
+    a.options.posture.emplace_back(item.substr(0, eq), value);
+  }
+  const model::UrdfImport imported = model::importUrdfFile(a.urdf, a.options);
+  const model::Morphology& m = imported.model;
+  // The standing height: the robot lowered, level, in its posture, until its lowest foot
+  // touches (and presses in by the static penetration).
+  model::WalkerModel wm(m);
+  wm.finalize();
+  const SimTK::State s = wm.standingState();
+  const std::vector<double> gaps = wm.footClearances(s);
+  std::ofstream f(a.out);
+  f << model::toJson(m);
+  if (!f) throw std::runtime_error("cannot write '" + a.out + "'");
+  f.close();
+  std::cout << std::setprecision(4) << "walker model import-urdf: " << a.urdf << " -> " << a.out
+            << "\n  robot " << m.name << ": " << m.robot->bodies.size() << " bodies, "
+            << m.jointCount() << " joints, " << m.footCount() << " feet, total mass "
+            << m.totalMass() << " kg\n  " << m.description << "\n  joint numbering:";
+  const auto names = m.jointNames();
+  for (std::size_t k = 0; k < names.size(); ++k) std::cout << " " << k + 1 << "=" << names[k];
+  std::cout << "\n";
+  for (const std::string& note : imported.notes) std::cout << "  " << note << "\n";
+  std::cout << "  standing: floating base origin at z = "
+            << wm.base().getBodyOriginLocation(s)[2] - m.ground.height
+            << " m over the ground (posture, level base, lowest foot pressed in by "
+            << wm.staticPenetration() * 1000 << " mm); foot clearances [mm]:";
+  const double lowest = *std::min_element(gaps.begin(), gaps.end());
+  int touching = 0;
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    std::cout << " " << wm.feet()[i].leg << "=" << (gaps[i] - lowest) * 1000;
+    touching += gaps[i] - lowest < 1e-3;
+  }
+  std::cout << "\n  " << touching << " of " << gaps.size()
+            << " feet within 1 mm of the ground in the standing posture"
+            << (touching < static_cast<int>(gaps.size())
+                    ? " (the others stand off: change the posture with --posture)"
+                    : "")
+            << "\n";
+  return 0;
 }
 
 void printLaws() {
@@ -399,6 +495,38 @@ int main(int argc, char** argv) {
   urdf->add_option("morphology", m_src, "preset name or JSON file")->required();
   urdf->add_option("out", m_out, "output .urdf file")->required();
 
+  auto* model_cmd = app.add_subcommand("model", "Bring your own robot: import a URDF");
+  model_cmd->require_subcommand(1);
+  ImportArgs ia;
+  ia.options.contact = model::preset("arachnid").contact;
+  auto* import_urdf = model_cmd->add_subcommand(
+      "import-urdf", "Write a model file (for any --morphology) from a URDF robot");
+  import_urdf->add_option("urdf", ia.urdf, "the URDF file")->required();
+  import_urdf->add_option("--feet", ia.feet, "the foot links, comma-separated, in foot order")
+      ->required();
+  import_urdf->add_option("--foot-radius", ia.options.foot_radius,
+                          "foot sphere radius for a foot link without a collision sphere [m]");
+  import_urdf->add_option("--out", ia.out, "the model file to write (JSON)")->required();
+  import_urdf->add_option("--name", ia.options.name, "the model's name (default: the URDF robot's)");
+  import_urdf->add_option("--posture", ia.posture,
+                          "standing joint values JOINT=VALUE,... (default: 0, or the nearer "
+                          "limit when 0 is outside a joint's limits)");
+  model::Contact& ic = ia.options.contact;
+  import_urdf->add_option("--stiffness", ic.stiffness, "effective Hertz modulus E* [Pa]")
+      ->capture_default_str();
+  import_urdf->add_option("--dissipation", ic.dissipation, "Hunt-Crossley dissipation [s/m]")
+      ->capture_default_str();
+  import_urdf->add_option("--static-friction", ic.static_friction, "static friction coefficient")
+      ->capture_default_str();
+  import_urdf->add_option("--dynamic-friction", ic.dynamic_friction, "dynamic friction coefficient")
+      ->capture_default_str();
+  import_urdf->add_option("--viscous-friction", ic.viscous_friction, "viscous friction [s/m]")
+      ->capture_default_str();
+  import_urdf->add_option("--transition-velocity", ic.transition_velocity,
+                          "Stribeck transition velocity [m/s]")->capture_default_str();
+  import_urdf->add_option("--ground-height", ia.options.ground.height, "z of the ground [m]")
+      ->capture_default_str();
+
   auto* laws = app.add_subcommand("laws", "List the control laws with equation, kind and claim");
 
   std::string plot_csv, plot_out;
@@ -421,6 +549,8 @@ int main(int argc, char** argv) {
   ver->add_option("--tier", v_tier, "realistic: the realistic robot's suite (sampled, sensors, "
                                     "actuator limits; a rate, GAF and torque-limit sweep; "
                                     "its claims do not gate)");
+  ver->add_option("--morphology", vo.morphology,
+                  "preset name or model file, e.g. from model import-urdf (default: the suite's)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
   ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
@@ -475,6 +605,7 @@ int main(int argc, char** argv) {
       return verify::runVerify(vo, std::cout);
     }
     if (*laws) return printLaws(), 0;
+    if (*import_urdf) return runImportUrdf(ia);
     if (*plot) return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
@@ -486,7 +617,8 @@ int main(int argc, char** argv) {
     }
     if (*validate) {
       const model::Morphology m = model::loadMorphology(m_src);
-      std::cout << m_src << ": valid (" << m.legs.size() << " legs, " << m.jointCount()
+      std::cout << m_src << ": valid (" << m.footCount() << (m.isRobot() ? " feet, " : " legs, ")
+                << m.jointCount()
                 << " joints, " << m.totalMass() << " kg)\n";
       return 0;
     }

@@ -1,4 +1,4 @@
-# Morphology (data, JSON, presets, URDF): no Simbody.
+# Morphology and robot descriptions (data, JSON, presets, URDF export and import): no Simbody.
 # The presets under presets/ are embedded into the library at configure time, so the
 # files shipped and the compiled-in presets are the same text.
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
@@ -7,12 +7,12 @@ walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
 add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
-            robot_file.cpp walker_robot.cpp urdf.cpp gait_geometry.cpp
+            robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
             ${_gen})
 target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
 # gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
 target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::nlohmann_json
-                      Eigen3::Eigen)
+                      Eigen3::Eigen PRIVATE urdfdom::urdfdom_model)
 
 # The Simbody model built from a morphology.
 add_library(walker_model STATIC walker_model.cpp)

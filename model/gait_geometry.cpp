@@ -2,6 +2,11 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
 namespace walker::model {
 namespace {
 
@@ -25,11 +30,94 @@ control::Pose segmentPose(const Morphology& m, const std::string& segment, doubl
   return X;  // the middle segment: the identity
 }
 
+std::string text(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+/// The frame `x` is a pure translation along its x axis by length >= 0 (to 1e-9).
+bool alongX(const Eigen::Isometry3d& x) {
+  const Eigen::Vector3d p = x.translation();
+  return (x.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+         std::abs(p.y()) < 1e-9 && std::abs(p.z()) < 1e-9 && p.x() > -1e-9;
+}
+
+/// A general robot's legs: the three joints nearest each foot, which must form a leg of
+/// the walker's shape (see gait_geometry.hpp).
+control::GaitGeometry robotGaitGeometry(const Morphology& m) {
+  const Robot& r = *m.robot;
+  control::GaitGeometry g;
+  g.name = m.name;
+  g.posture = Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount());
+  const std::vector<Eigen::Isometry3d> X = bodyPoses(r, m.posture);
+  auto need = [&](const RobotFoot& f, const std::string& why) {
+    return std::invalid_argument(
+        "CrawlGait(" + m.name + "): foot " + f.name + ": " + why +
+        "; the crawl needs three-joint legs of the walker's shape: hip yaw, hip pitch and knee "
+        "joints nearest the foot, the hip pitch joint on the hip yaw's x axis, the knee on "
+        "the hip pitch's, the foot sphere on the knee's, and no turn between them at zero "
+        "angles");
+  };
+  for (const RobotFoot& f : r.feet) {
+    if (f.radius != r.feet.front().radius)
+      throw need(f, "its radius differs from foot " + r.feet.front().name + "'s");
+    std::array<int, 3> body{};  // coxa, femur, tibia
+    int b = f.body;
+    for (int j = 2; j >= 0; --j) {
+      if (b <= 0)
+        throw need(f, "its chain to the floating base has only " + std::to_string(2 - j) +
+                          " joints");
+      body[j] = b;
+      b = r.bodies[b].parent;
+    }
+    control::GaitLeg L;
+    L.name = f.name;
+    const auto inverse = [](const Origin& o) { return transform(o).inverse(); };
+    for (int j = 0; j < 3; ++j) {
+      const RobotJoint& rj = r.bodies[body[j]].joint;
+      if (rj.type == JointType::prismatic)
+        throw need(f, "joint " + rj.spec.name + " is prismatic");
+      L.joints[j] = static_cast<int>(
+          std::find(r.joint_bodies.begin(), r.joint_bodies.end(), body[j]) - r.joint_bodies.begin());
+      L.joint_names[j] = rj.spec.name;
+      L.axis[j] = Eigen::Vector3d(rj.spec.axis[0], rj.spec.axis[1], rj.spec.axis[2]);
+      L.lower[j] = rj.spec.lower;
+      L.upper[j] = rj.spec.upper;
+    }
+    const Eigen::Isometry3d mount =
+        X[r.bodies[body[0]].parent] * transform(r.bodies[body[0]].joint.parent_frame);
+    L.mount.R = mount.linear();
+    L.mount.p = mount.translation();
+    // Each link: from its joint frame to the next joint's frame (the foot centre last).
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Isometry3d in_body = inverse(r.bodies[body[j]].joint.child_frame);
+      const Eigen::Isometry3d next =
+          j < 2 ? in_body * transform(r.bodies[body[j + 1]].joint.parent_frame)
+                : in_body * Eigen::Translation3d(f.centre[0], f.centre[1], f.centre[2]);
+      if (!alongX(next))
+        throw need(f, (j < 2 ? "joint " + r.bodies[body[j + 1]].joint.spec.name
+                             : std::string("the foot centre")) +
+                          " sits at " + text(next.translation()) + " in the frame of joint " +
+                          L.joint_names[j] +
+                          (next.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)
+                               ? ", off its x axis"
+                               : ", turned against it"));
+      L.length[j] = std::max(0.0, next.translation().x());
+    }
+    g.legs.push_back(std::move(L));
+  }
+  g.foot_radius = r.feet.empty() ? 0 : r.feet.front().radius;
+  return g;
+}
+
 }  // namespace
 
 control::GaitGeometry gaitGeometry(const Morphology& m) {
   if (auto issues = validateMorphology(m); !issues.empty())
     throw MorphologyError(m.name.empty() ? "<morphology>" : m.name, std::move(issues));
+  if (m.robot) return robotGaitGeometry(m);
   control::GaitGeometry g;
   g.name = m.name;
   g.posture = Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount());

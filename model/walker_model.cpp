@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace walker::model {
 namespace {
@@ -140,14 +139,25 @@ void WalkerModel::setPose(SimTK::State& s, const std::vector<double>& q_joints, 
   base_.setQToFitTransform(s, SimTK::Transform(R, SimTK::Vec3(0)));
   s.updU() = 0;
   system_.realize(s, SimTK::Stage::Position);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const FootInfo& f : feet_) {
-    const SimTK::Vec3 p = matter_.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B);
-    lowest = std::min(lowest, p[2] - f.radius);
-  }
+  const std::vector<double> bottoms = footBottoms(s);
+  const double lowest = *std::min_element(bottoms.begin(), bottoms.end());
   base_.setQToFitTransform(
       s, SimTK::Transform(R, SimTK::Vec3(0, 0, morph_.ground.height - lowest + clearance - penetration)));
   system_.realize(s, SimTK::Stage::Position);
+}
+
+std::vector<double> WalkerModel::footBottoms(const SimTK::State& s) const {
+  std::vector<double> z;
+  for (const FootInfo& f : feet_)
+    z.push_back(matter_.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B)[2] -
+                f.radius);
+  return z;
+}
+
+std::vector<double> WalkerModel::footClearances(const SimTK::State& s) const {
+  std::vector<double> gaps = footBottoms(s);
+  for (double& z : gaps) z -= morph_.ground.height;
+  return gaps;
 }
 
 double WalkerModel::staticPenetration() const {

@@ -99,6 +99,9 @@ class WalkerModel {
   /// The standing State: posture, level trunk, feet pressed into the ground by the
   /// static Hertz penetration of m g shared equally by the feet.
   SimTK::State standingState() const;
+  /// Height of each foot sphere's lowest point over the ground plane at `s` (realized to
+  /// Position) [m], in foot order: negative when pressed in.
+  std::vector<double> footClearances(const SimTK::State& s) const;
   /// Static penetration of one foot carrying m g / (number of feet) [m] (with the feet's
   /// mean radius when they differ).
   double staticPenetration() const;
@@ -115,6 +118,8 @@ class WalkerModel {
 
  private:
   void build();
+  /// z of each foot sphere's lowest point in Ground.
+  std::vector<double> footBottoms(const SimTK::State& s) const;
 
   Morphology morph_;
   Robot robot_;

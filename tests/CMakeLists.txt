@@ -10,12 +10,14 @@ endfunction()
 
 # model/
 walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
-find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 
 # Simbody model, host and simulation (share the Simbody precompiled header)
 walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
+walker_test(test_urdf_import LIBS walker_verification)
+target_precompile_headers(test_urdf_import REUSE_FROM walker_model)
+add_dependencies(test_urdf_import walker)  # runs the CLI
 walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology
 target_precompile_headers(test_robot REUSE_FROM walker_model)
 

@@ -23,6 +23,14 @@ namespace {
 
 using nlohmann::json;
 
+// The suite runs on any robot with at least two feet (the stance families put it down on
+// them); a walker morphology always has them.
+void requireSuiteRobot(const model::Morphology& m) {
+  if (m.footCount() < 2)
+    throw std::invalid_argument("morphology " + m.name + " has " + std::to_string(m.footCount()) +
+                                " foot: the suite needs a robot with at least two feet");
+}
+
 const Family& findFamily(const Suite& s, const std::string& name) {
   for (const Family& f : s.families)
     if (f.name == name) return f;
@@ -279,6 +287,7 @@ Suite effectiveSuite(const VerifyOptions& opt) {
   if (opt.trials >= 0)
     for (Family& f : s.families) f.trials = opt.trials;
   if (opt.seed) s.master_seed = *opt.seed;
+  if (!opt.morphology.empty()) s.morphology = opt.morphology;
   if (!opt.convergence) s.convergence.laws.clear();
   return s;
 }
@@ -289,6 +298,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
                                 std::to_string(opt.shards) + ": expected i/K with 0 <= i < K");
   const Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
+  requireSuiteRobot(morph);
   const std::vector<Job> all = planJobs(suite);
   std::vector<Job> jobs;
   for (const Job& j : all)

@@ -35,6 +35,7 @@ nlohmann::json runJob(const Suite& suite, const model::Morphology& morph, const 
 
 struct VerifyOptions {
   std::string suite = "ci";
+  std::string morphology;                 ///< a preset or model file (empty: the suite's)
   std::vector<control::LawId> laws;       ///< restrict to these (empty: the suite's)
   int trials = -1;                        ///< override every family's trial count
   bool convergence = true;                ///< run the suite's convergence studies

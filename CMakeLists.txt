@@ -1,16 +1,28 @@
 cmake_minimum_required(VERSION 3.18)
+
+# Optimised by default, without -DNDEBUG.  Debian's libSimTK* are built without -DNDEBUG and
+# the layout of SimTK::CacheEntryInfo depends on it: client code compiled with -DNDEBUG
+# crashes in realizeTopology().  The Release flags default to -O2 (a cache entry set before
+# project(), so -DCMAKE_CXX_FLAGS_RELEASE=... overrides it), and -DNDEBUG is removed from
+# every build type's flags below, whatever they are.  Consumers of the installed package get
+# -UNDEBUG from walker::model (cmake/WalkerPackage.cmake).
+if(NOT DEFINED CMAKE_CXX_FLAGS_RELEASE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING
+      "Flags for Release builds (-DNDEBUG is removed from every build type: Simbody ABI)")
+endif()
+
 project(metamorphic_walker VERSION 0.1.0 LANGUAGES CXX)
 
-# Optimised by default.  Debian's libSimTK* are built without -DNDEBUG and the layout of
-# SimTK::CacheEntryInfo depends on it (SIMBODY-NOTES.md): client code compiled with
-# -DNDEBUG crashes in realizeTopology().  So every build type here keeps NDEBUG off.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (default Release)" FORCE)
 endif()
-foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL DEBUG)
   string(REGEX REPLACE "(^| )[-/]DNDEBUG( |$)" " " CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
 endforeach()
-set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no -DNDEBUG: Simbody ABI)" FORCE)
+
+option(WALKER_BUILD_TESTS "Build the tests (Boost.Test executables run by CTest)" ON)
+option(WALKER_BUILD_BENCHMARKS "Build walker-bench and walker-profile (when Google Benchmark is found)" ON)
+option(WALKER_BUILD_EXAMPLES "Test the installed package with examples/consumer (a CTest test)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,7 +35,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)  # URDF import (model/urdf_import.cpp); tests read exports back
-find_package(Boost 1.70 REQUIRED COMPONENTS unit_test_framework)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -36,21 +47,57 @@ if(NOT WALKER_GIT_DESCRIBE)
   set(WALKER_GIT_DESCRIBE "unknown")
 endif()
 
+# Public headers, the exported targets walker::control, walker::model, walker::simbody,
+# walker::verification and the package config (cmake --install).
+include(${PROJECT_SOURCE_DIR}/cmake/WalkerPackage.cmake)
+
 # One interface target carrying Simbody, with a precompiled header: few translation
 # units include Simbody, and they share one PCH.
 add_library(walker_simbody INTERFACE)
 target_link_libraries(walker_simbody INTERFACE SimTKsimbody SimTKmath SimTKcommon)
-target_include_directories(walker_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+target_include_directories(walker_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${Simbody_INCLUDE_DIR}>)
+target_compile_options(walker_simbody INTERFACE -UNDEBUG)  # the Simbody ABI, see above
+walker_export(walker_simbody simtk)
 
 add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(verification)
 add_subdirectory(apps)
 
-enable_testing()
-add_subdirectory(tests)
+walker_install()
 
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_subdirectory(benchmarks)
+if(WALKER_BUILD_TESTS OR WALKER_BUILD_EXAMPLES)
+  enable_testing()
+endif()
+
+# Allocation counting (replaces operator new, interposes malloc): linked as objects into
+# the executables that count, test_laws and walker-bench.
+if(WALKER_BUILD_TESTS OR WALKER_BUILD_BENCHMARKS)
+  add_library(walker_alloc_count OBJECT tests/support/alloc_count.cpp)
+  walker_includes(walker_alloc_count)
+  target_link_libraries(walker_alloc_count PUBLIC ${CMAKE_DL_LIBS})
+endif()
+
+if(WALKER_BUILD_TESTS)
+  find_package(Boost 1.70 REQUIRED COMPONENTS unit_test_framework)
+  add_subdirectory(tests)
+endif()
+
+if(WALKER_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "Google Benchmark not found: walker-bench and walker-profile are not built")
+  endif()
+endif()
+
+if(WALKER_BUILD_EXAMPLES)
+  # Installs this build into a scratch prefix, then configures, builds and runs
+  # examples/consumer against it in a fresh build directory.
+  add_test(NAME installed_package_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test
+                   -P ${PROJECT_SOURCE_DIR}/cmake/ConsumerTest.cmake)
 endif()

@@ -1,5 +1,5 @@
 # Thin command-line front ends.
 add_executable(walker walker.cpp plot.cpp)
-target_include_directories(walker PRIVATE ${PROJECT_SOURCE_DIR})
+walker_includes(walker)
 target_link_libraries(walker PRIVATE walker_verification CLI11::CLI11)
 target_precompile_headers(walker REUSE_FROM walker_model)

@@ -9,7 +9,8 @@ walker_embed_json(${_gen} walker::model::detail embeddedPresets
 add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
             robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
             ${_gen})
-target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
+walker_includes(walker_morphology)
+walker_export(walker_morphology morphology)
 # gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
 target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::nlohmann_json
                       Eigen3::Eigen PRIVATE urdfdom::urdfdom_model)
@@ -17,4 +18,6 @@ target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::
 # The Simbody model built from a morphology.
 add_library(walker_model STATIC walker_model.cpp)
 target_link_libraries(walker_model PUBLIC walker_morphology walker_simbody Eigen3::Eigen)
-target_precompile_headers(walker_model PUBLIC <Simbody.h>)
+# The PCH is the tree's own (other targets REUSE_FROM it); consumers do not inherit it.
+target_precompile_headers(walker_model PUBLIC "$<BUILD_INTERFACE:<Simbody.h$<ANGLE-R>>")
+walker_export(walker_model model)

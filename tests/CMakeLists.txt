@@ -21,12 +21,6 @@ add_dependencies(test_urdf_import walker)  # runs the CLI
 walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology
 target_precompile_headers(test_robot REUSE_FROM walker_model)
 
-# Allocation counting (replaces operator new, interposes malloc): linked as objects into
-# the executables that count, test_laws and walker-bench.
-add_library(walker_alloc_count OBJECT support/alloc_count.cpp)
-target_include_directories(walker_alloc_count PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_alloc_count PUBLIC ${CMAKE_DL_LIBS})
-
 # controller/
 walker_test(test_pss LIBS walker_controller)
 walker_test(test_laws LIBS walker_controller walker_alloc_count)
@@ -51,3 +45,10 @@ add_test(NAME core_include_check_rejects_a_model_include
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
 set_tests_properties(core_include_check_rejects_a_model_include PROPERTIES WILL_FAIL TRUE)
+
+# The default build type (none given) is optimised and keeps NDEBUG off; a user's own
+# Release flags are kept, but for -DNDEBUG (a configure of this tree into a scratch dir).
+add_test(NAME default_build_type_keeps_ndebug_off
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/default-build-test
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckDefaultBuild.cmake)

@@ -7,7 +7,8 @@ walker_embed_json(${_suites} walker::verify::detail embeddedSuites
 
 add_library(walker_verification STATIC simulation.cpp checks.cpp suite.cpp runner.cpp
             controller_file.cpp ${_suites})
-target_include_directories(walker_verification PUBLIC ${PROJECT_SOURCE_DIR})
+walker_includes(walker_verification)
+walker_export(walker_verification verification)
 target_link_libraries(walker_verification PUBLIC walker_host Threads::Threads)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")

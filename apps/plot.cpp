@@ -253,6 +253,19 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   }
   const std::size_t n_right = std::max<std::size_t>(1, legs.size() / 2);
   std::vector<std::string> right(legs.begin(), legs.begin() + std::min(n_right, legs.size()));
+  // Each right leg's three joints: the walker's by name, or the ones given.
+  std::map<std::string, std::array<std::string, 3>> leg_joints;
+  for (const std::string& leg : right)
+    for (int j = 0; j < 3; ++j) leg_joints[leg][j] = leg + "_" + kLegJoints[j];
+  if (!options.right_legs.empty()) {
+    right.clear();
+    leg_joints.clear();
+    for (const PlotLeg& leg : options.right_legs) {
+      right.push_back(leg.foot);
+      leg_joints[leg.foot] = leg.joints;
+    }
+  }
+  auto jointOf = [&](const std::string& leg, int j) { return leg_joints.at(leg)[j]; };
 
   std::vector<std::string> missing;
   auto need = [&](const std::string& c) {
@@ -263,16 +276,17 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   if (legs.empty()) missing.push_back("F_<leg>_z (no leg force column at all)");
   for (const std::string& leg : right) {
     need("F_" + leg + "_z");
-    for (const char* j : kLegJoints)
+    for (int j = 0; j < 3; ++j)
       for (const char* prefix : {"q_", "qdes_", "qd_", "tau_", "taupss_"})
-        need(prefix + leg + "_" + j);
+        need(prefix + jointOf(leg, j));
   }
   for (const char* c : {"com_vx", "com_vy", "com_vz", "sigma", "f_v", "p_s", "kappa"}) need(c);
   if (!missing.empty()) {
     std::string list;
     for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
     log << "walker plot: " << csv_path << ": missing column" << (missing.size() > 1 ? "s " : " ")
-        << list << " (a trajectory CSV of `walker simulate --out`, columns in README.md)\n";
+        << list << " (a trajectory CSV of `walker simulate --out`, columns in README.md; for a robot "
+           "whose legs are not the walker's, give its model file with --morphology)\n";
     return 2;
   }
 
@@ -288,7 +302,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   const std::vector<double>& t = tab.col("t");
   const std::size_t rows = tab.rows();
   auto jointTitle = [&](const std::string& leg, int j) {
-    const std::string name = leg + "_" + kLegJoints[j];
+    const std::string name = jointOf(leg, j);
     return "q" + std::to_string(joint_number.count(name) ? joint_number.at(name) : 0) + " " + name;
   };
   const std::string& rear_right = right.front();
@@ -302,8 +316,11 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   auto tracking = [&](const std::string& name, const std::string& leg, const std::string& what) {
     Figure f{name, "Joint position tracking during walking (" + what + " leg " + leg + ")", {}};
     for (int j = 0; j < 3; ++j) {
-      const std::string jn = leg + "_" + kLegJoints[j];
-      Panel p{jointTitle(leg, j) + " (" + kLegJointTitles[j] + ")", "angle [rad]", {}, {}};
+      const std::string jn = jointOf(leg, j);
+      // The walker's joints by their role; a robot's legs by their joints' names only.
+      const std::string role =
+          options.right_legs.empty() ? std::string(" (") + kLegJointTitles[j] + ")" : "";
+      Panel p{jointTitle(leg, j) + role, "angle [rad]", {}, {}};
       p.series.push_back({"q " + jn, tab.col("q_" + jn), "lw 1.5 " + colour(0)});
       p.series.push_back({"q_d " + jn, tab.col("qdes_" + jn), "lw 1.5 dt 2 " + colour(1)});
       f.panels.push_back(std::move(p));
@@ -331,7 +348,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
       Panel p{"leg " + leg, ylabel, {}, {}};
       for (int j = 0; j < 3; ++j)
         p.series.push_back({symbol + " " + jointTitle(leg, j),
-                            tab.col(prefix + leg + "_" + kLegJoints[j]), "lw 1.5 " + colour(j)});
+                            tab.col(prefix + jointOf(leg, j)), "lw 1.5 " + colour(j)});
       f.panels.push_back(std::move(p));
     }
     figs.push_back(std::move(f));
@@ -359,8 +376,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     Panel p{"", "PSS torque [N m]", {}, {}};
     for (std::size_t k = 0; k < right.size(); ++k) {
       std::vector<double> sum(rows, 0.0);
-      for (const char* j : kLegJoints) {
-        const auto& c = tab.col("taupss_" + right[k] + "_" + j);
+      for (int j = 0; j < 3; ++j) {
+        const auto& c = tab.col("taupss_" + jointOf(right[k], j));
         for (std::size_t r = 0; r < rows; ++r) sum[r] += c[r];
       }
       p.series.push_back({"sum taupss " + right[k], std::move(sum), "lw 1.5 " + colour(k)});

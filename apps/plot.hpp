@@ -23,14 +23,28 @@
 // FR for four legs; RR, MR, FR for six), the rear right leg is the first and the front
 // right leg the last of them.  A leg's joints are <leg>_hip_yaw, <leg>_hip_pitch,
 // <leg>_knee; joint numbers in the titles are the paper's (the order of the q_ columns).
+// A robot whose legs are named otherwise gives its right legs in PlotOptions::right_legs
+// (walker plot --morphology ROBOT.json does, from the model file).
 #pragma once
 
+#include <array>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace walker::apps {
 
+/// A leg as the figures show it: the name of its foot (the F_<foot>_z column) and its three
+/// joints from the body outward (the q_<joint> columns).
+struct PlotLeg {
+  std::string foot;
+  std::array<std::string, 3> joints;
+};
+
 struct PlotOptions {
+  /// The right legs, rear to front; empty: the walker's (the first half of the F_<leg>_z
+  /// columns, joints <leg>_hip_yaw, <leg>_hip_pitch, <leg>_knee).
+  std::vector<PlotLeg> right_legs;
   double pss_budget = 0;  ///< per-joint PSS torque bound [N m]; > 0 adds fig09's bound lines
   double kp_nominal = 0;  ///< nominal proportional gain K_P,nom [N m/rad]; > 0 adds κ·K_P,nom
   std::string gnuplot = "gnuplot";  ///< the gnuplot command

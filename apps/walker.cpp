@@ -118,6 +118,35 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * u(rng);
 }
 
+// The right legs of a general robot for the figures (`walker plot`): the feet whose centres
+// lie right of the floating base (y < 0 in its frame, standing), rear to front, each with
+// the three joints nearest it.  Empty for the walker (the plot knows its legs).
+std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
+  std::vector<apps::PlotLeg> legs;
+  if (!m.isRobot()) return legs;
+  const model::Robot& r = *m.robot;
+  const auto X = model::bodyPoses(r, m.posture);
+  std::vector<std::pair<double, apps::PlotLeg>> right;
+  for (std::size_t i = 0; i < r.feet.size(); ++i) {
+    const model::RobotFoot& f = r.feet[i];
+    const Eigen::Vector3d p = X[f.body] * Eigen::Vector3d(f.centre[0], f.centre[1], f.centre[2]);
+    const std::vector<int> chain = model::footChain(r, static_cast<int>(i));
+    if (p.y() >= 0) continue;
+    if (chain.size() < 3)
+      throw std::invalid_argument("plot: foot " + f.name + " has " + std::to_string(chain.size()) +
+                                  " joints to the floating base; the figures show three per leg");
+    apps::PlotLeg leg{f.name, {}};
+    for (int j = 0; j < 3; ++j) leg.joints[j] = r.joint(chain[chain.size() - 3 + j]).spec.name;
+    right.emplace_back(p.x(), leg);
+  }
+  if (right.empty())
+    throw std::invalid_argument("plot: " + m.name + " has no foot right of its floating base (y < 0)");
+  std::stable_sort(right.begin(), right.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [x, leg] : right) legs.push_back(std::move(leg));
+  return legs;
+}
+
 int runSimulate(const SimulateArgs& a) {
   std::optional<Reconfigure> reconf;
   if (!a.reconfigure.empty()) reconf = parseReconfigure(a.reconfigure);
@@ -275,6 +304,7 @@ int runSimulate(const SimulateArgs& a) {
     if (!csv) throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
     csv_file.close();
     apps::PlotOptions po;
+    po.right_legs = plotLegs(morph);
     po.pss_budget = a.pss_budget;
     po.kp_nominal = ho.law.gains.K_P.size() ? ho.law.gains.K_P[0] : 0;
     const int status = apps::plotRun(a.out, a.plot_dir, std::cout, po);
@@ -536,6 +566,10 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "output directory for the PNGs")->required();
   plot->add_option("--pss-budget", plot_opts.pss_budget, "draw the PSS budget in Fig. 9 [N m]");
   plot->add_option("--kp", plot_opts.kp_nominal, "K_P,nom for Fig. 11's effective gain [N m/rad]");
+  std::string plot_morphology;
+  plot->add_option("--morphology", plot_morphology,
+                   "the run's model file, for a robot whose legs are not the walker's (which "
+                   "joints belong to which right leg)");
 
   verify::VerifyOptions vo;
   vo.progress = isatty(fileno(stderr));
@@ -606,7 +640,10 @@ int main(int argc, char** argv) {
     }
     if (*laws) return printLaws(), 0;
     if (*import_urdf) return runImportUrdf(ia);
-    if (*plot) return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
+    if (*plot) {
+      if (!plot_morphology.empty()) plot_opts.right_legs = plotLegs(model::loadMorphology(plot_morphology));
+      return apps::plotRun(plot_csv, plot_out, std::cout, plot_opts);
+    }
     if (*show) return printMorphology(model::loadMorphology(m_src), m_json), 0;
     if (*write) {
       std::ofstream f(m_out);

@@ -63,24 +63,20 @@ control::GaitGeometry robotGaitGeometry(const Morphology& m) {
   for (const RobotFoot& f : r.feet) {
     if (f.radius != r.feet.front().radius)
       throw need(f, "its radius differs from foot " + r.feet.front().name + "'s");
-    std::array<int, 3> body{};  // coxa, femur, tibia
-    int b = f.body;
-    for (int j = 2; j >= 0; --j) {
-      if (b <= 0)
-        throw need(f, "its chain to the floating base has only " + std::to_string(2 - j) +
-                          " joints");
-      body[j] = b;
-      b = r.bodies[b].parent;
-    }
+    const std::vector<int> chain = footChain(r, static_cast<int>(&f - r.feet.data()));
+    if (chain.size() < 3)
+      throw need(f, "its chain to the floating base has only " + std::to_string(chain.size()) +
+                        " joints");
     control::GaitLeg L;
     L.name = f.name;
+    std::array<int, 3> body{};  // coxa, femur, tibia
     const auto inverse = [](const Origin& o) { return transform(o).inverse(); };
     for (int j = 0; j < 3; ++j) {
+      L.joints[j] = chain[chain.size() - 3 + j];
+      body[j] = r.joint_bodies[L.joints[j]];
       const RobotJoint& rj = r.bodies[body[j]].joint;
       if (rj.type == JointType::prismatic)
         throw need(f, "joint " + rj.spec.name + " is prismatic");
-      L.joints[j] = static_cast<int>(
-          std::find(r.joint_bodies.begin(), r.joint_bodies.end(), body[j]) - r.joint_bodies.begin());
       L.joint_names[j] = rj.spec.name;
       L.axis[j] = Eigen::Vector3d(rj.spec.axis[0], rj.spec.axis[1], rj.spec.axis[2]);
       L.lower[j] = rj.spec.lower;

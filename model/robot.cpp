@@ -82,6 +82,15 @@ Eigen::Isometry3d jointMotion(const RobotJoint& j, double q) {
   return X;
 }
 
+std::vector<int> footChain(const Robot& r, int foot) {
+  std::vector<int> chain;
+  for (int b = r.feet.at(foot).body; b > 0; b = r.bodies[b].parent)
+    chain.push_back(static_cast<int>(
+        std::find(r.joint_bodies.begin(), r.joint_bodies.end(), b) - r.joint_bodies.begin()));
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
 std::vector<Eigen::Isometry3d> bodyPoses(const Robot& r, const std::vector<double>& q) {
   if (static_cast<int>(q.size()) != r.jointCount())
     throw std::invalid_argument("bodyPoses: " + std::to_string(q.size()) +

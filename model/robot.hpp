@@ -133,6 +133,9 @@ Vec3 rpyOf(const Eigen::Matrix3d& R);
 /// translation along, its axis.
 Eigen::Isometry3d jointMotion(const RobotJoint& j, double q);
 
+/// The joints between the floating base and foot `foot` (joint numbers, the base's first).
+std::vector<int> footChain(const Robot& r, int foot);
+
 /// Forward kinematics: every body's frame in the floating base's frame, for joint values q
 /// (joint numbering, size jointCount(); std::invalid_argument otherwise).
 std::vector<Eigen::Isometry3d> bodyPoses(const Robot& r, const std::vector<double>& q);

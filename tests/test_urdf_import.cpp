@@ -572,6 +572,18 @@ BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
   BOOST_TEST(runCli("model import-urdf " + urdf + " --feet RR_tibia --out " + json + " --posture RR_knee=9", out) == 2,
              out);
   BOOST_TEST(contains(out, "--posture \"RR_knee\""), out);
+
+  // plot: a robot's legs come from its model file (its joints are not <leg>_hip_yaw ...).
+  const std::string pup = writeFile("minipup.json", model::toJson(minipup().model));
+  const std::string csv = (kTmp / "pup.csv").string(), figs = (kTmp / "figs").string();
+  BOOST_TEST(runCli("simulate --morphology " + pup + " --duration 0.1 --out " + csv, out) == 0, out);
+  BOOST_TEST(runCli("plot " + csv + " --out " + figs, out) == 2, out);
+  BOOST_TEST(contains(out, "--morphology"), out);
+  const int status = runCli("plot " + csv + " --out " + figs + " --morphology " + pup, out);
+  BOOST_TEST((status == 0 || status == 1), out);  // 1: no gnuplot, the scripts are written
+  std::ifstream gp(kTmp / "figs" / "fig03_tracking_rear_right.gp");
+  const std::string script((std::istreambuf_iterator<char>(gp)), {});
+  BOOST_TEST(contains(script, "RR_hip_roll"), script);  // the rear right leg, rear to front
 }
 
 // The suite on an imported robot: its stance family drawn around its own posture, inside

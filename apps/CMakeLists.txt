@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${_assets}
 set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp ${_assets})
-target_include_directories(walker_apps PUBLIC ${PROJECT_SOURCE_DIR})
+walker_includes(walker_apps)
 target_link_libraries(walker_apps PUBLIC walker_verification)
 target_precompile_headers(walker_apps REUSE_FROM walker_model)
 

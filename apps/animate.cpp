@@ -156,6 +156,13 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
     return 2;
   }
 
+  if (morph.isRobot()) {
+    log << "walker animate: " << morph.name << " (" << morph_source << ") is a general robot "
+        << "(a model file of kind \"robot\", e.g. from `walker model import-urdf`): the page "
+        << "draws the walker's boxes, links and feet only; the run's every body pose is in the "
+        << "CSV's pose_<body>_* columns\n";
+    return 2;
+  }
   const std::vector<std::string> bodies = sim::bodyNames(morph);
   std::vector<std::string> wanted = {"t", "trunk_x", "trunk_y", "trunk_z"};
   for (const std::string& b : bodies)

@@ -1,4 +1,4 @@
-# Morphology (data, JSON, presets, URDF): no Simbody.
+# Morphology and robot descriptions (data, JSON, presets, URDF export and import): no Simbody.
 # The presets under presets/ are embedded into the library at configure time, so the
 # files shipped and the compiled-in presets are the same text.
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
@@ -6,11 +6,18 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cpp)
 walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
-add_library(walker_morphology STATIC morphology.cpp json_reader.cpp urdf.cpp ${_gen})
-target_include_directories(walker_morphology PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_morphology PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen walker_io)
+add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
+            robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
+            ${_gen})
+walker_includes(walker_morphology)
+walker_export(walker_morphology morphology)
+# gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
+target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::nlohmann_json
+                      Eigen3::Eigen walker_io PRIVATE urdfdom::urdfdom_model)
 
 # The Simbody model built from a morphology.
 add_library(walker_model STATIC walker_model.cpp)
 target_link_libraries(walker_model PUBLIC walker_morphology walker_simbody Eigen3::Eigen)
-target_precompile_headers(walker_model PUBLIC <Simbody.h>)
+# The PCH is the tree's own (other targets REUSE_FROM it); consumers do not inherit it.
+target_precompile_headers(walker_model PUBLIC "$<BUILD_INTERFACE:<Simbody.h$<ANGLE-R>>")
+walker_export(walker_model model)

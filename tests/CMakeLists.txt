@@ -23,18 +23,16 @@ walker_test(test_io LIBS walker_io)
 # model/
 walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
 walker_test(test_json_reader LIBS walker_morphology)
-find_package(urdfdom REQUIRED)  # the URDF export is checked by reading it back
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 
 # Simbody model, host and simulation (share the Simbody precompiled header)
 walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
-
-# Allocation counting (replaces operator new, interposes malloc): linked as objects into
-# the executables that count, test_laws and walker-bench.
-add_library(walker_alloc_count OBJECT support/alloc_count.cpp)
-target_include_directories(walker_alloc_count PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walker_alloc_count PUBLIC ${CMAKE_DL_LIBS})
+walker_test(test_urdf_import LIBS walker_verification)
+target_precompile_headers(test_urdf_import REUSE_FROM walker_model)
+add_dependencies(test_urdf_import walker)  # runs the CLI
+walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology
+target_precompile_headers(test_robot REUSE_FROM walker_model)
 
 # controller/
 walker_test(test_pss LIBS walker_controller)
@@ -92,3 +90,20 @@ add_dependencies(test_cli walker)
 # nothing else (the sanitizer build of .ci/run).
 get_property(_fast GLOBAL PROPERTY WALKER_TEST_TARGETS_FALSE)
 add_custom_target(walker_fast_tests DEPENDS ${_fast} walker)
+
+# The pure core (controller/ outside controller/simbody/) includes no model/ and no Simbody
+# header; the check rejects a file that does.
+add_test(NAME core_includes_no_model_or_simbody
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/controller
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+add_test(NAME core_include_check_rejects_a_model_include
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(core_include_check_rejects_a_model_include PROPERTIES WILL_FAIL TRUE)
+
+# The default build type (none given) is optimised and keeps NDEBUG off; a user's own
+# Release flags are kept, but for -DNDEBUG (a configure of this tree into a scratch dir).
+add_test(NAME default_build_type_keeps_ndebug_off
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/default-build-test
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckDefaultBuild.cmake)

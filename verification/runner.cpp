@@ -28,6 +28,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The suite runs on any robot with at least two feet (the stance families put it down on
+// them); a walker morphology always has them.
+void requireSuiteRobot(const model::Morphology& m) {
+  if (m.footCount() < 2)
+    throw std::invalid_argument("morphology " + m.name + " has " + std::to_string(m.footCount()) +
+                                " foot: the suite needs a robot with at least two feet");
+}
+
 const Family& findFamily(const Suite& s, const std::string& name) {
   for (const Family& f : s.families)
     if (f.name == name) return f;
@@ -358,6 +366,7 @@ Suite effectiveSuite(const VerifyOptions& opt) {
   if (opt.trials >= 0)
     for (Family& f : s.families) f.trials = opt.trials;
   if (opt.seed) s.master_seed = *opt.seed;
+  if (!opt.morphology.empty()) s.morphology = opt.morphology;
   if (!opt.convergence) s.convergence.laws.clear();
   return s;
 }
@@ -372,6 +381,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     throw std::invalid_argument("--job and --resume: rerun one job, or resume a run, not both");
   const Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
+  requireSuiteRobot(morph);
   const std::vector<Job> all = planJobs(suite);
   for (const Job& j : all) findFamily(suite, j.family);  // bad suites fail before running
   const fs::path dir = opt.out_dir;

@@ -1,4 +1,4 @@
-#include "apps/animate.hpp"
+#include <walker/apps/animate.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "apps/csv.hpp"
-#include "model/morphology.hpp"
-#include "verification/simulation.hpp"
+#include <walker/apps/csv.hpp>
+#include <walker/model/morphology.hpp>
+#include <walker/verification/simulation.hpp>
 
 namespace walker::apps {
 

@@ -1,7 +1,7 @@
-#include "apps/csv.hpp"
+#include <walker/apps/csv.hpp>
 
-#include "io/files.hpp"
-#include "model/json_reader.hpp"
+#include <walker/io/files.hpp>
+#include <walker/model/json_reader.hpp>
 
 #include <algorithm>
 #include <cerrno>

@@ -1,6 +1,6 @@
-#include "apps/plot.hpp"
+#include <walker/apps/plot.hpp>
 
-#include "apps/csv.hpp"
+#include <walker/apps/csv.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "io/files.hpp"
-#include "io/process.hpp"
-#include "model/json_reader.hpp"
+#include <walker/io/files.hpp>
+#include <walker/io/process.hpp>
+#include <walker/model/json_reader.hpp>
 
 namespace walker::apps {
 

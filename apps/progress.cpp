@@ -1,4 +1,4 @@
-#include "apps/progress.hpp"
+#include <walker/apps/progress.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -22,23 +22,23 @@
 #include <random>
 #include <sstream>
 
-#include "apps/animate.hpp"
-#include "apps/plot.hpp"
-#include "apps/progress.hpp"
-#include "controller/gait.hpp"
-#include "io/files.hpp"
-#include "controller/laws.hpp"
-#include "model/gait_geometry.hpp"
-#include "model/morphology.hpp"
-#include "model/urdf.hpp"
-#include "model/urdf_import.hpp"
-#include "model/walker_model.hpp"
-#include "verification/checks.hpp"
-#include "verification/controller_file.hpp"
-#include "verification/report.hpp"
-#include "verification/run_limits.hpp"
-#include "verification/runner.hpp"
-#include "verification/simulation.hpp"
+#include <walker/apps/animate.hpp>
+#include <walker/apps/plot.hpp>
+#include <walker/apps/progress.hpp>
+#include <walker/controller/gait.hpp>
+#include <walker/io/files.hpp>
+#include <walker/controller/laws.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/model/morphology.hpp>
+#include <walker/model/urdf.hpp>
+#include <walker/model/urdf_import.hpp>
+#include <walker/model/walker_model.hpp>
+#include <walker/verification/checks.hpp>
+#include <walker/verification/controller_file.hpp>
+#include <walker/verification/report.hpp>
+#include <walker/verification/run_limits.hpp>
+#include <walker/verification/runner.hpp>
+#include <walker/verification/simulation.hpp>
 
 namespace {
 

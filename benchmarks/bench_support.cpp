@@ -1,4 +1,4 @@
-#include "benchmarks/bench_support.hpp"
+#include <walker/benchmarks/bench_support.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "controller/laws.hpp"
-#include "controller/measurement.hpp"
-#include "controller/reference.hpp"
-#include "controller/simbody/host.hpp"
-#include "model/morphology.hpp"
-#include "model/walker_model.hpp"
-#include "verification/reference.hpp"
-#include "verification/simulation.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/measurement.hpp>
+#include <walker/controller/reference.hpp>
+#include <walker/controller/simbody/host.hpp>
+#include <walker/model/morphology.hpp>
+#include <walker/model/walker_model.hpp>
+#include <walker/verification/reference.hpp>
+#include <walker/verification/simulation.hpp>
 
 namespace walker::bench {
 

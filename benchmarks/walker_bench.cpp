@@ -24,12 +24,12 @@
 #include <thread>
 #include <vector>
 
-#include "tests/support/alloc_count.hpp"
-#include "controller/gait.hpp"
-#include "model/gait_geometry.hpp"
-#include "verification/checks.hpp"
-#include "verification/runner.hpp"
-#include "benchmarks/bench_support.hpp"
+#include <walker/tests/support/alloc_count.hpp>
+#include <walker/controller/gait.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/verification/checks.hpp>
+#include <walker/verification/runner.hpp>
+#include <walker/benchmarks/bench_support.hpp>
 
 using namespace walker;
 using bench::Walker;

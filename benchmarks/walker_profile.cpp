@@ -21,7 +21,7 @@
 #include <map>
 #include <string>
 
-#include "benchmarks/bench_support.hpp"
+#include <walker/benchmarks/bench_support.hpp>
 
 using namespace walker;
 

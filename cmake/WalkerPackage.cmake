@@ -27,8 +27,6 @@ function(walker_includes target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${WALKER_INCLUDE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>                # legacy "dir/file.hpp" includes
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/walker> # legacy "dir/file.hpp" includes
   )
 endfunction()
 

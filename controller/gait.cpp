@@ -1,4 +1,4 @@
-#include "controller/gait.hpp"
+#include <walker/controller/gait.hpp>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

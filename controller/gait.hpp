@@ -66,7 +66,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/reference.hpp"
+#include <walker/controller/reference.hpp>
 
 namespace walker::control {
 

@@ -15,7 +15,7 @@
 //   (J)  q̇ᵀJ_cᵀf_g = P_rot - P_rel          (F)  v_c·f_g = -Σ F_i·v_c = P_rel - P_c
 // reduce each law's Q' to its closure.  Regulation laws assume q̇_d = 0 (q_d constant);
 // if the host moves q_d under them, their closure misses ∫q̇_dᵀK_P e dt.
-#include "controller/laws.hpp"
+#include <walker/controller/laws.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -29,8 +29,8 @@
 #include <array>
 #include <string>
 
-#include "controller/measurement.hpp"
-#include "controller/pss.hpp"
+#include <walker/controller/measurement.hpp>
+#include <walker/controller/pss.hpp>
 
 namespace walker::control {
 

@@ -1,5 +1,5 @@
 // The measurement record (SPEC.md section 2): sized once, zero-filled.
-#include "controller/measurement.hpp"
+#include <walker/controller/measurement.hpp>
 
 namespace walker::control {
 

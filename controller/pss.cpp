@@ -1,5 +1,5 @@
 // The power-shaping signal (PSS), SPEC.md section 3.  Allocation-free, any n.
-#include "controller/pss.hpp"
+#include <walker/controller/pss.hpp>
 
 #include <cmath>
 #include <limits>

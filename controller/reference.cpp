@@ -1,4 +1,4 @@
-#include "controller/reference.hpp"
+#include <walker/controller/reference.hpp>
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "controller/sensors.hpp"
+#include <walker/controller/sensors.hpp>
 
 #include <Eigen/Dense>
 

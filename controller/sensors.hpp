@@ -24,7 +24,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "controller/measurement.hpp"
+#include <walker/controller/measurement.hpp>
 
 namespace walker::control {
 

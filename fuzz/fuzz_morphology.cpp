@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace m = walker::model;

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "verification/run_limits.hpp"
-#include "verification/suite.hpp"
+#include <walker/verification/run_limits.hpp>
+#include <walker/verification/suite.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace v = walker::verify;

@@ -1,4 +1,4 @@
-#include "io/process.hpp"
+#include <walker/io/process.hpp>
 
 #include <fcntl.h>
 #include <signal.h>

@@ -1,4 +1,4 @@
-#include "model/gait_geometry.hpp"
+#include <walker/model/gait_geometry.hpp>
 
 #include <Eigen/Geometry>
 

@@ -2,8 +2,8 @@
 // morphology: the gait itself reads no model types.
 #pragma once
 
-#include "controller/gait.hpp"
-#include "model/morphology.hpp"
+#include <walker/controller/gait.hpp>
+#include <walker/model/morphology.hpp>
 
 namespace walker::model {
 

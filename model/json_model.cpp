@@ -1,6 +1,6 @@
-#include "model/json_model.hpp"
+#include <walker/model/json_model.hpp>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 #include <Eigen/Eigenvalues>
 

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "model/json_reader.hpp"
-#include "model/robot.hpp"
+#include <walker/model/json_reader.hpp>
+#include <walker/model/robot.hpp>
 
 namespace walker::model::detail {
 

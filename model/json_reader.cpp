@@ -1,9 +1,9 @@
-#include "model/json_reader.hpp"
+#include <walker/model/json_reader.hpp>
 
 #include <sstream>
 #include <stdexcept>
 
-#include "io/files.hpp"
+#include <walker/io/files.hpp>
 
 namespace walker::json {
 namespace {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 namespace walker::json {
 

@@ -58,11 +58,11 @@
 //     struct and name each problem by the JSON path of the offending value.  A rule
 //     whose inputs are at or below a tainted path is skipped, so a missing or
 //     mistyped value is reported once, not again as, say, "mass 0 is not > 0".
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
-#include "model/json_model.hpp"
-#include "model/json_reader.hpp"
-#include "model/robot_file.hpp"
+#include <walker/model/json_model.hpp>
+#include <walker/model/json_reader.hpp>
+#include <walker/model/robot_file.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -41,7 +41,7 @@
 #include <string>
 #include <vector>
 
-#include "model/robot.hpp"
+#include <walker/model/robot.hpp>
 
 namespace walker::model {
 

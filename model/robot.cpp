@@ -1,4 +1,4 @@
-#include "model/robot.hpp"
+#include <walker/model/robot.hpp>
 
 #include <algorithm>
 #include <cmath>

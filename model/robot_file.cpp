@@ -21,14 +21,14 @@
 //
 // The frames are model/robot.hpp's: the body frame of a body on a joint is the joint frame J
 // (unless child_origin says otherwise), as in URDF.
-#include "model/robot_file.hpp"
+#include <walker/model/robot_file.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 
-#include "model/json_model.hpp"
+#include <walker/model/json_model.hpp>
 
 namespace walker::model::detail {
 namespace {

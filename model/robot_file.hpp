@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "model/json_reader.hpp"
-#include "model/morphology.hpp"
+#include <walker/model/json_reader.hpp>
+#include <walker/model/morphology.hpp>
 
 namespace walker::model::detail {
 

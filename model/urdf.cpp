@@ -9,13 +9,13 @@
 //  - hip yaw:     xyz = mount position in the segment's link frame, rpy = (0, 0, mount yaw);
 //  - hip pitch:   xyz = (coxa length, 0, 0);  knee: xyz = (femur length, 0, 0).
 // Numbers are printed in the shortest form that reads back bit for bit.
-#include "model/urdf.hpp"
+#include <walker/model/urdf.hpp>
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
-#include "io/files.hpp"
+#include <walker/io/files.hpp>
 
 namespace walker::model {
 namespace {

@@ -21,7 +21,7 @@
 
 #include <string>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 namespace walker::model {
 

@@ -2,7 +2,7 @@
 // itself uses) for what urdfdom does not keep or silently defaults (the file order of the
 // joints, whether an attribute is present, whether a link has two parents), then urdfdom
 // for the values (poses, axes, limits, inertials, collision spheres).
-#include "model/urdf_import.hpp"
+#include <walker/model/urdf_import.hpp>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -20,7 +20,7 @@
 #include <set>
 #include <sstream>
 
-#include "model/json_model.hpp"
+#include <walker/model/json_model.hpp>
 
 namespace walker::model {
 namespace {

@@ -31,7 +31,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 namespace walker::model {
 

@@ -1,4 +1,4 @@
-#include "model/walker_model.hpp"
+#include <walker/model/walker_model.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 namespace walker::model {
 

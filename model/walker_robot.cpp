@@ -2,7 +2,7 @@
 // the Simbody builder has one input.
 #include <stdexcept>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 namespace walker::model {
 

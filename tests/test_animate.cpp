@@ -11,9 +11,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "apps/animate.hpp"
-#include "apps/csv.hpp"
-#include "verification/simulation.hpp"
+#include <walker/apps/animate.hpp>
+#include <walker/apps/csv.hpp>
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

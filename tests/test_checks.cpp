@@ -6,9 +6,9 @@
 #define BOOST_TEST_MODULE checks
 #include <boost/test/unit_test.hpp>
 
-#include "verification/checks.hpp"
-#include "verification/runner.hpp"
-#include "verification/simulation.hpp"
+#include <walker/verification/checks.hpp>
+#include <walker/verification/runner.hpp>
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 

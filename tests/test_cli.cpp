@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/process.hpp"
+#include <walker/io/process.hpp>
 
 namespace io = walker::io;
 namespace fs = std::filesystem;

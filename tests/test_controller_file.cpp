@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "verification/controller_file.hpp"
+#include <walker/verification/controller_file.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "controller/gait.hpp"
-#include "model/gait_geometry.hpp"
-#include "model/morphology.hpp"
-#include "tests/support/alloc_count.hpp"
+#include <walker/controller/gait.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/model/morphology.hpp>
+#include <walker/tests/support/alloc_count.hpp>
 
 using namespace walker;
 using control::CrawlGait;

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "controller/simbody/host.hpp"
-#include "verification/simulation.hpp"
+#include <walker/controller/simbody/host.hpp>
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 using Eigen::MatrixXd;

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/files.hpp"
-#include "io/process.hpp"
+#include <walker/io/files.hpp>
+#include <walker/io/process.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

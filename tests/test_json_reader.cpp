@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "model/json_reader.hpp"
+#include <walker/model/json_reader.hpp>
 
 using namespace walker;
 using json::Json;

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "controller/laws.hpp"
-#include "controller/measurement.hpp"
-#include "controller/pss.hpp"
-#include "tests/support/alloc_count.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/measurement.hpp>
+#include <walker/controller/pss.hpp>
+#include <walker/tests/support/alloc_count.hpp>
 
 using namespace walker::control;
 

@@ -17,7 +17,7 @@
 #include <set>
 #include <sstream>
 
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>
 
 #include <sys/stat.h>
 

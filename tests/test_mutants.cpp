@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "verification/runner.hpp"
+#include <walker/verification/runner.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

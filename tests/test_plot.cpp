@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "apps/plot.hpp"
+#include <walker/apps/plot.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

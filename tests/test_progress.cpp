@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "apps/progress.hpp"
+#include <walker/apps/progress.hpp>
 
 using walker::apps::Progress;
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/pss.hpp"
+#include <walker/controller/pss.hpp>
 
 using namespace walker::control;
 

@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include "verification/reference.hpp"
-#include "verification/simulation.hpp"
+#include <walker/verification/reference.hpp>
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "verification/report.hpp"
+#include <walker/verification/report.hpp>
 
 namespace fs = std::filesystem;
 using walker::report::Json;

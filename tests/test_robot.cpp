@@ -8,11 +8,11 @@
 #include <random>
 #include <string>
 
-#include "controller/gait.hpp"
-#include "model/gait_geometry.hpp"
-#include "model/morphology.hpp"
-#include "model/robot.hpp"
-#include "model/walker_model.hpp"
+#include <walker/controller/gait.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/model/morphology.hpp>
+#include <walker/model/robot.hpp>
+#include <walker/model/walker_model.hpp>
 
 using namespace walker;
 using model::Morphology;

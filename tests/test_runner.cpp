@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "verification/report.hpp"
-#include "verification/runner.hpp"
+#include <walker/verification/report.hpp>
+#include <walker/verification/runner.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "controller/sensors.hpp"
+#include <walker/controller/sensors.hpp>
 
 using namespace walker::control;
 

@@ -12,7 +12,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "verification/suite.hpp"
+#include <walker/verification/suite.hpp>
 
 using namespace walker;
 using Json = nlohmann::ordered_json;

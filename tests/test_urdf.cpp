@@ -10,8 +10,8 @@
 #include <map>
 #include <set>
 
-#include "model/morphology.hpp"
-#include "model/urdf.hpp"
+#include <walker/model/morphology.hpp>
+#include <walker/model/urdf.hpp>
 
 using namespace walker::model;
 

@@ -19,14 +19,14 @@
 #include <sstream>
 #include <string>
 
-#include "controller/gait.hpp"
-#include "model/gait_geometry.hpp"
-#include "model/urdf.hpp"
-#include "model/urdf_import.hpp"
-#include "model/walker_model.hpp"
-#include "verification/checks.hpp"
-#include "verification/runner.hpp"
-#include "verification/simulation.hpp"
+#include <walker/controller/gait.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/model/urdf.hpp>
+#include <walker/model/urdf_import.hpp>
+#include <walker/model/walker_model.hpp>
+#include <walker/verification/checks.hpp>
+#include <walker/verification/runner.hpp>
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 using model::Morphology;

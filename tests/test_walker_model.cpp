@@ -8,11 +8,11 @@
 #include <random>
 #include <thread>
 
-#include "model/urdf.hpp"
-#include "model/walker_model.hpp"
+#include <walker/model/urdf.hpp>
+#include <walker/model/walker_model.hpp>
 
 #include <urdf_parser/urdf_parser.h>
-#include "verification/simulation.hpp"
+#include <walker/verification/simulation.hpp>
 
 using namespace walker;
 

@@ -1,4 +1,4 @@
-#include "verification/checks.hpp"
+#include <walker/verification/checks.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "verification/paper_claims.hpp"
+#include <walker/verification/paper_claims.hpp>
 
 namespace walker::verify {
 namespace {

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "controller/laws.hpp"
-#include "controller/simbody/host.hpp"
-#include "verification/gas.hpp"
-#include "verification/sample.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/simbody/host.hpp>
+#include <walker/verification/gas.hpp>
+#include <walker/verification/sample.hpp>
 
 namespace walker::verify {
 

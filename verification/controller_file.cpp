@@ -1,9 +1,9 @@
-#include "verification/controller_file.hpp"
+#include <walker/verification/controller_file.hpp>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "model/json_reader.hpp"
+#include <walker/model/json_reader.hpp>
 
 namespace walker::verify {
 namespace {

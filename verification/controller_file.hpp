@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "controller/laws.hpp"
+#include <walker/controller/laws.hpp>
 
 namespace walker::verify {
 

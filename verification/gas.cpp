@@ -1,4 +1,4 @@
-#include "verification/gas.hpp"
+#include <walker/verification/gas.hpp>
 
 #include <algorithm>
 #include <cmath>

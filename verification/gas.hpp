@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "verification/sample.hpp"
+#include <walker/verification/sample.hpp>
 
 namespace walker::verify {
 

@@ -1,4 +1,4 @@
-#include "verification/junit.hpp"
+#include <walker/verification/junit.hpp>
 
 #include <cmath>
 #include <cstdio>

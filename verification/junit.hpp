@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "verification/trial_row.hpp"
+#include <walker/verification/trial_row.hpp>
 
 namespace walker::verify {
 

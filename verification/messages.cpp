@@ -1,4 +1,4 @@
-#include "verification/messages.hpp"
+#include <walker/verification/messages.hpp>
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "verification/paper_claims.hpp"
+#include <walker/verification/paper_claims.hpp>
 
 #include <array>
 #include <stdexcept>

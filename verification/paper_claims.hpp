@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/laws.hpp"
+#include <walker/controller/laws.hpp>
 
 namespace walker::verify {
 

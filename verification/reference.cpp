@@ -1,4 +1,4 @@
-#include "verification/reference.hpp"
+#include <walker/verification/reference.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -10,10 +10,10 @@
 
 #include <Eigen/Core>
 
-#include "controller/laws.hpp"
-#include "controller/measurement.hpp"
-#include "controller/reference.hpp"
-#include "model/walker_model.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/measurement.hpp>
+#include <walker/controller/reference.hpp>
+#include <walker/model/walker_model.hpp>
 
 namespace walker::verify {
 

@@ -1,5 +1,5 @@
 // Reading trials.jsonl, merging shards, summary.json, report.md and plots (report.hpp).
-#include "verification/report.hpp"
+#include <walker/verification/report.hpp>
 
 #include <sys/wait.h>
 
@@ -14,9 +14,9 @@
 #include <sstream>
 #include <utility>
 
-#include "controller/laws.hpp"
-#include "verification/checks.hpp"
-#include "verification/paper_claims.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/verification/checks.hpp>
+#include <walker/verification/paper_claims.hpp>
 
 namespace walker::report {
 

@@ -1,4 +1,4 @@
-#include "verification/runner.hpp"
+#include <walker/verification/runner.hpp>
 
 #include <unistd.h>
 
@@ -17,11 +17,11 @@
 #include <system_error>
 #include <thread>
 
-#include "verification/checks.hpp"
-#include "verification/junit.hpp"
-#include "verification/messages.hpp"
-#include "verification/report.hpp"
-#include "verification/simulation.hpp"
+#include <walker/verification/checks.hpp>
+#include <walker/verification/junit.hpp>
+#include <walker/verification/messages.hpp>
+#include <walker/verification/report.hpp>
+#include <walker/verification/simulation.hpp>
 
 namespace walker::verify {
 namespace {

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "model/morphology.hpp"
-#include "verification/suite.hpp"
-#include "verification/trial_row.hpp"
+#include <walker/model/morphology.hpp>
+#include <walker/verification/suite.hpp>
+#include <walker/verification/trial_row.hpp>
 
 namespace walker::verify {
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "controller/simbody/ledger.hpp"
+#include <walker/controller/simbody/ledger.hpp>
 
 namespace walker::sim {
 

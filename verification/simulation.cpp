@@ -1,4 +1,4 @@
-#include "verification/simulation.hpp"
+#include <walker/verification/simulation.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "verification/run_limits.hpp"
+#include <walker/verification/run_limits.hpp>
 
 namespace walker::sim {
 

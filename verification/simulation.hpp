@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "controller/simbody/host.hpp"
-#include "model/walker_model.hpp"
-#include "verification/reference.hpp"
-#include "verification/sample.hpp"
+#include <walker/controller/simbody/host.hpp>
+#include <walker/model/walker_model.hpp>
+#include <walker/verification/reference.hpp>
+#include <walker/verification/sample.hpp>
 
 namespace walker::sim {
 

@@ -32,7 +32,7 @@
 // base_speed 10 m/s, base_rate 100 rad/s, joint_rate 1000 rad/s, lift within [0, 1] m,
 // tracking frequencies within [0, 100] Hz; e_tol in (0, pi], u_tol in (0, 1e3].  The suite
 // and family names are safe names (json::isSafeName); family names are unique.
-#include "verification/suite.hpp"
+#include <walker/verification/suite.hpp>
 
 #include <algorithm>
 
@@ -40,8 +40,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "model/json_reader.hpp"
-#include "verification/run_limits.hpp"
+#include <walker/model/json_reader.hpp>
+#include <walker/verification/run_limits.hpp>
 
 namespace walker::verify {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "controller/laws.hpp"
-#include "controller/simbody/host.hpp"
-#include "verification/simulation.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/simbody/host.hpp>
+#include <walker/verification/simulation.hpp>
 
 namespace walker::verify {
 

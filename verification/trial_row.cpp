@@ -1,4 +1,4 @@
-#include "verification/trial_row.hpp"
+#include <walker/verification/trial_row.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "controller/simbody/ledger.hpp"
-#include "verification/checks.hpp"
+#include <walker/controller/simbody/ledger.hpp>
+#include <walker/verification/checks.hpp>
 
 namespace walker::verify {
 

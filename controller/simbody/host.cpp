@@ -1,4 +1,4 @@
-#include "controller/simbody/host.hpp"
+#include <walker/controller/simbody/host.hpp>
 
 #include <Eigen/Geometry>
 

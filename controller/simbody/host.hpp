@@ -31,12 +31,12 @@
 #include <memory>
 #include <string>
 
-#include "controller/laws.hpp"
-#include "controller/measurement.hpp"
-#include "controller/reference.hpp"
-#include "controller/sensors.hpp"
-#include "controller/simbody/ledger.hpp"
-#include "model/walker_model.hpp"
+#include <walker/controller/laws.hpp>
+#include <walker/controller/measurement.hpp>
+#include <walker/controller/reference.hpp>
+#include <walker/controller/sensors.hpp>
+#include <walker/controller/simbody/ledger.hpp>
+#include <walker/model/walker_model.hpp>
 
 namespace walker::host {
 

@@ -7,7 +7,7 @@
 // again crashed test_laws at start-up.  There nothing is replaced; the count comes from
 // the sanitizer allocator's own hook, called on every allocation (malloc & co. and
 // operator new alike), so the counts mean the same.
-#include "tests/support/alloc_count.hpp"
+#include <walker/tests/support/alloc_count.hpp>
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define WALKER_SANITIZER_ALLOCATOR 1

@@ -1,4 +1,4 @@
 // A file that breaks the layering on purpose: tests/CMakeLists.txt checks that
 // cmake/CheckLayers.cmake rejects it.
 #pragma once
-#include "model/morphology.hpp"
+#include <walker/model/morphology.hpp>

@@ -5,7 +5,11 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -139,6 +143,107 @@ BOOST_AUTO_TEST_CASE(results_do_not_depend_on_threads_or_shards) {
   }
   // A shard alone is not the whole suite: merging it alone is refused (a gap).
   BOOST_CHECK_THROW(report::mergeShards({s0}, scratch("gap")), report::ReportError);
+}
+
+std::string readText(const fs::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const fs::path& file) {
+  std::vector<std::string> out;
+  std::ifstream f(file);
+  for (std::string l; std::getline(f, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
+  verify::VerifyOptions o;
+  o.suite = smallSuite();
+  o.threads = 2;
+  o.progress = false;
+  const fs::path full = scratch("full"), part = scratch("part");
+  BOOST_TEST_REQUIRE(runInto(o, full) == 0);
+  const std::vector<std::string> rows = lines(full / "trials.jsonl");
+  BOOST_TEST_REQUIRE(rows.size() == 10u);
+
+  // SIGINT while the suite runs: the rows done are kept, the run says it was interrupted.
+  std::atomic<int> status{-1};
+  std::thread run([&] { status = runInto(o, part); });
+  while (lines(part / "trials.partial.jsonl").empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::raise(SIGINT);
+  run.join();
+  BOOST_TEST(status == 130);
+  const std::size_t kept = lines(part / "trials.partial.jsonl").size();
+  BOOST_TEST(kept >= 1u);
+  BOOST_TEST(kept < rows.size());
+  BOOST_TEST(!fs::exists(part / "trials.jsonl"));
+  BOOST_TEST(readText(part / "report.md").find("INTERRUPTED") != std::string::npos);
+  const nlohmann::json partial_summary = nlohmann::json::parse(readText(part / "summary.json"));
+  BOOST_TEST(!partial_summary["complete"].get<bool>());
+
+  // --resume runs the rest: the rows are those of the uninterrupted run, byte for byte.
+  o.resume = true;
+  BOOST_TEST(runInto(o, part) == 0);
+  BOOST_TEST(readText(part / "trials.jsonl") == readText(full / "trials.jsonl"));
+  BOOST_TEST(readText(part / "summary.json") == readText(full / "summary.json"));
+  BOOST_TEST(!fs::exists(part / "trials.partial.jsonl"));
+
+  // A partial file cut short in its last line: that line is dropped and its job rerun.
+  const fs::path cut = scratch("cut");
+  fs::create_directories(cut);
+  {
+    std::ofstream f(cut / "trials.partial.jsonl");
+    f << rows[0] << "\n" << rows[1] << "\n" << rows[2].substr(0, rows[2].size() / 2);
+  }
+  BOOST_TEST(runInto(o, cut) == 0);
+  BOOST_TEST(readText(cut / "trials.jsonl") == readText(full / "trials.jsonl"));
+  BOOST_TEST(readText(cut / "report.md").find("cut short") != std::string::npos);
+
+  // Rows of another run are refused, naming the file and line.
+  const fs::path foreign = scratch("foreign");
+  fs::create_directories(foreign);
+  {
+    verify::VerifyOptions other = o;
+    other.resume = false;
+    other.seed = 99;
+    const fs::path other_dir = scratch("other");
+    BOOST_TEST(runInto(other, other_dir) == 0);
+    std::ofstream f(foreign / "trials.partial.jsonl");
+    f << lines(other_dir / "trials.jsonl").at(0) << "\n";
+  }
+  try {
+    runInto(o, foreign);
+    BOOST_FAIL("resumed from another run's rows");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    BOOST_TEST(msg.find("trials.partial.jsonl:1 is a row of another run") != std::string::npos, msg);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_new_run_leaves_nothing_stale_and_refuses_an_unwritable_directory) {
+  verify::VerifyOptions o;
+  o.suite = smallSuite();
+  o.progress = false;
+  o.trials = 0;
+  o.convergence = false;
+  const fs::path dir = scratch("stale");
+  fs::create_directories(dir);
+  for (const char* f : {"summary.json", "report.md", "trials.jsonl", "timing.jsonl"})
+    std::ofstream(dir / f) << "old\n";
+  runInto(o, dir);  // no jobs: nothing verified
+  BOOST_TEST(readText(dir / "summary.json") != "old\n");
+  BOOST_TEST(readText(dir / "trials.jsonl").empty());
+  // A directory that cannot be created fails before any trial runs, naming it.
+  try {
+    runInto(o, fs::path("/proc/walker-no-such-dir"));
+    BOOST_FAIL("ran into an unwritable directory");
+  } catch (const std::runtime_error& e) {
+    BOOST_TEST(std::string(e.what()).find("/proc/walker-no-such-dir") != std::string::npos, e.what());
+  }
 }
 
 BOOST_AUTO_TEST_CASE(realistic_suite_sweeps_rate_gaf_and_torque_limit) {

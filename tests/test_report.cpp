@@ -49,6 +49,7 @@ Json gasAnalysis(bool converged, double time) {
               {"cycle_amplitude", 0.0},
               {"cycle_frequency", 0.0},
               {"W_rot_rate", 0.0},
+              {"cause_kind", converged ? "" : "still moving"},
               {"cause", converged ? "" : "still moving at the end: KE 0.01 J"}};
 }
 

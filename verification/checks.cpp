@@ -307,6 +307,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     go.u_tol = opt.u_tol;
     go.tracking = law.tracking;
     go.robot_energy = opt.robot_energy;
+    go.W_rot_applies = c.W_rot;
     out.gas = analyseGas(samples, go);
     out.gas.gating = gas_gates;
   }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <walker/controller/simbody/ledger.hpp>
+
 namespace walker::verify {
 
 namespace {
@@ -89,32 +91,58 @@ GasResult analyseGas(const std::vector<sim::Sample>& s, const GasOptions& opt) {
   }
 
   if (g.converged) return g;
-  // Why not, the first cause that applies.
+  // Why not.  First the state the motion ended in.
   bool flight = false, touched = false;
   for (const auto& x : s) {
     flight = flight || (touched && x.feet_in_contact == 0);
     touched = touched || x.feet_in_contact > 0;
   }
-  if (airborne)
-    g.cause = "flight: no foot on the ground in the final window";
-  else if (g.W_rot_rate > 0 && g.W_rot_rate * span > rest_ke && !g.at_rest)
-    g.cause = words("energy pumped in through W_rot at %.3g W (the base-rotation residual), "
-                    "KE %.3g J at the end", g.W_rot_rate, ke);
-  else if (g.limit_cycle)
-    g.cause = words("limit cycle: trunk height %.3g mm amplitude at %.3g Hz, KE up to %.3g J",
-                    1e3 * g.cycle_amplitude, g.cycle_frequency, ke);
-  else if (g.at_rest && last.e_inf >= opt.e_tol)
-    g.cause = words("offset at rest: |e|inf = %.3g rad (bound %.3g): the legs' load is held by "
-                    "K_P e away from the set point", last.e_inf, opt.e_tol);
-  else if (g.at_rest)
-    g.cause = words("joints chatter at rest: KE %.3g J but |u| = %.3g (bound %.3g)", ke,
-                    last.u_norm, opt.u_tol);
-  else if (VT > V0)
-    g.cause = words("energy grows: V(T)/V(0) = %.3g, KE %.3g J at the end", VT / V0, ke);
-  else
-    g.cause = words("still moving at the end: KE %.3g J, V falling at %.3g W", ke,
-                    -g.final_vdot);
-  if (flight && g.cause.rfind("flight", 0) != 0) g.cause += " (it was airborne earlier)";
+  std::string kind, state;
+  if (airborne) {
+    kind = "flight";
+    state = "the walker hops: no foot on the ground in the final window";
+  } else if (g.limit_cycle) {
+    kind = "limit cycle";
+    state = words("a limit cycle: trunk height %.3g mm amplitude at %.3g Hz, KE up to %.3g J",
+                  1e3 * g.cycle_amplitude, g.cycle_frequency, ke);
+  } else if (g.at_rest && last.e_inf >= opt.e_tol) {
+    kind = "offset at rest";
+    state = words("an offset at rest: |e|inf = %.3g rad (bound %.3g), the legs' load held by "
+                  "K_P e away from the set point", last.e_inf, opt.e_tol);
+  } else if (g.at_rest) {
+    kind = "joints chatter at rest";
+    state = words("joints chatter at rest: KE %.3g J but |u| = %.3g (bound %.3g)", ke,
+                  last.u_norm, opt.u_tol);
+  } else if (VT > V0) {
+    kind = "energy grows";
+    state = words("energy grows: V(T)/V(0) = %.3g, KE %.3g J at the end", VT / V0, ke);
+  } else {
+    kind = "still moving";
+    state = words("still moving at the end: KE %.3g J, V falling at %.3g W", ke, -g.final_vdot);
+  }
+  // Then what fed energy in over the trial, among the terms of the law's balance: the
+  // largest, if it exceeds the rest threshold and the motion did not die out.
+  const double T_all = T - T0;
+  const host::Ledger d = host::difference(s.front().ledger, last.ledger);
+  struct Source { const char* kind; const char* what; double joules; };
+  const Source sources[] = {
+      {"pumped by W_rot", "W_rot (the base-rotation residual)", opt.W_rot_applies ? d.W_rot : 0},
+      {"pumped by Pi_hold", "\xCE\xA0_hold (the zero-order hold)", d.Pi_hold},
+      {"pumped by Pi_eps", "\xCE\xA0_eps (the PSS below \xCE\xB5)", d.Pi_eps}};
+  const Source* top = nullptr;
+  for (const Source& src : sources)
+    if (src.joules > rest_ke && (!top || src.joules > top->joules)) top = &src;
+  if (top && !g.at_rest) {
+    g.cause_kind = top->kind;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "energy pumped in through %s: %.3g J in %.3g s (%.3g W); ",
+                  top->what, top->joules, T_all, top->joules / std::max(T_all, 1e-9));
+    g.cause = buf + state;
+  } else {
+    g.cause_kind = kind;
+    g.cause = state;
+  }
+  if (flight && kind != "flight") g.cause += " (it was airborne earlier)";
   return g;
 }
 

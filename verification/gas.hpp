@@ -22,6 +22,7 @@ struct GasOptions {
   double robot_energy = 1.0;  ///< m g h [J]: rest means KE below rest_fraction · m g h
   double rest_fraction = 1e-4;
   double window = 0.2;        ///< the final fraction of the trial that decides rest
+  bool W_rot_applies = false; ///< W_rot is a term of the law's balance ((27), (36))
 };
 
 struct GasResult {
@@ -40,7 +41,13 @@ struct GasResult {
   double cycle_amplitude = 0;  ///< half the trunk height's peak-to-peak over the window [m]
   double cycle_frequency = 0;  ///< from its mean crossings [Hz]
   double W_rot_rate = 0;       ///< mean P_rot over the window [W]
-  std::string cause;           ///< why not converged ("" when it did), in words
+  /// Why not converged ("" when it did): a kind, one of "pumped by W_rot", "pumped by
+  /// Pi_hold", "pumped by Pi_eps" (the term of the law's balance that fed energy in over
+  /// the trial, while the motion went on), "flight", "limit cycle", "offset at rest",
+  /// "joints chatter at rest", "energy grows", "still moving"; and the words with the
+  /// numbers (the state the motion ended in, after a pumping source).
+  std::string cause_kind;
+  std::string cause;
 };
 
 /// At least two samples.

@@ -369,8 +369,7 @@ Json gasSummary(const Rows& rows) {
       ++converged;
       if (std::isfinite(r->gas.time)) times.push_back(r->gas.time);
     } else {
-      // The cause's kind: its words up to the first ':'.
-      ++causes[r->gas.cause.substr(0, r->gas.cause.find(':'))];
+      ++causes[r->gas.cause_kind];
     }
   }
   Json c = Json::object();

@@ -40,7 +40,8 @@ Json gasJson(const GasResult& g) {
               {"decay_rate", number(g.decay_rate)}, {"limit_cycle", g.limit_cycle},
               {"cycle_amplitude", number(g.cycle_amplitude)},
               {"cycle_frequency", number(g.cycle_frequency)},
-              {"W_rot_rate", number(g.W_rot_rate)}, {"cause", g.cause}};
+              {"W_rot_rate", number(g.W_rot_rate)}, {"cause_kind", g.cause_kind},
+              {"cause", g.cause}};
 }
 
 Json vec(const std::vector<double>& v) {
@@ -203,6 +204,7 @@ GasResult readGas(const Fields& g) {
   r.cycle_amplitude = g.num("cycle_amplitude");
   r.cycle_frequency = g.num("cycle_frequency");
   r.W_rot_rate = g.num("W_rot_rate");
+  r.cause_kind = g.str("cause_kind");
   r.cause = g.str("cause");
   return r;
 }

@@ -8,7 +8,7 @@ function(walker_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     WALKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALKER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_test(NAME ${name} COMMAND ${name} --log_level=warning)
+  add_test(NAME ${name} COMMAND ${name} --log_level=warning --color_output=no)
   if(T_SLOW)
     set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800)
   else()

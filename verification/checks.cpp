@@ -179,6 +179,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   const control::LawParams& p = opt.law;
   const bool is36 = law.id == control::LawId::eq36;
   const bool rates_apply = c.A_f || c.A_j || c.A_c;
+  std::vector<Rates> recomputed;  // the law's rates from the trajectory, per sample
   const bool sampled = opt.mode == host::Mode::sampled;
   int replayed = 0;
   double deficit = 0;
@@ -235,6 +236,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     // The law's rates, recomputed from the trajectory.
     if (rates_apply) {
       const Rates r = recomputeRates(p.gains, s);
+      recomputed.push_back(r);
       auto one = [&](bool used, double got, double want) {
         if (used) out.rates.add(std::abs(got - want), opt.rounding * std::max(want, 1e-12), s.t);
       };
@@ -277,6 +279,30 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     }
   }
   out.literal_deficit = passivity ? std::max(0.0, deficit) : deficit;
+
+  // The ledger's A_f, A_j, A_c against the trapezoidal quadrature of the recomputed rates
+  // over the output samples, to the quadrature's own error: Richardson's estimate from the
+  // same sum at twice the spacing (|T_h - T_2h|/3), ×10, plus the integrator's tolerance.
+  if (rates_apply && recomputed.size() >= 3) {
+    const std::size_t end = (recomputed.size() - 1) / 2 * 2;  // an even number of intervals
+    auto quadrature = [&](double Rates::*rate, std::size_t step) {
+      double sum = 0;
+      for (std::size_t i = step; i <= end; i += step)
+        sum += 0.5 * (samples[i].t - samples[i - step].t) *
+               (recomputed[i].*rate + recomputed[i - step].*rate);
+      return sum;
+    };
+    const host::Ledger d = since(s0, samples[end]);
+    auto one = [&](bool used, double Rates::*rate, double ledger) {
+      if (!used) return;
+      const double h = quadrature(rate, 1), h2 = quadrature(rate, 2);
+      out.rates.add(std::abs(ledger - h), opt.factor * std::abs(h - h2) / 3 + tolerance(std::abs(h)),
+                    samples[end].t);
+    };
+    one(c.A_f, &Rates::a_f, d.A_f);
+    one(c.A_j, &Rates::a_j, d.A_j);
+    one(c.A_c, &Rates::a_c, d.A_c);
+  }
   out.blew_up = out.peak_energy > opt.blow_up_factor * opt.robot_energy;
 
   // A sampled run whose output samples never coincide with a control sample could not be

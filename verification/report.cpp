@@ -1393,7 +1393,7 @@ std::string timingSection(const std::vector<TrialRow>& rows) {
 
 std::string renderReport(const Json& summary, const std::vector<TrialRow>& rows,
                          const PlotOutcome& plots, const std::vector<std::string>& notes) {
-  return headerSection(summary, notes) + headlineSection(summary) + glossarySection() +
+  return headerSection(summary, notes) + glossarySection() + headlineSection(summary) +
          gatingSection(summary) + summarySection(summary) + checksSection() + gasSection(summary) +
          errorSection(summary) + explanationSection(summary) + studiesSection(summary, plots) +
          timingSection(rows);

@@ -493,8 +493,9 @@ class Importer {
                "a value within the joint's limits [" + json::text(s.lower) + ", " +
                    json::text(s.upper) + "]");
       q[k] = value;
+      const std::string prefix = name + " = ";  // (a structured binding cannot be captured in C++17)
       clamped_.erase(std::remove_if(clamped_.begin(), clamped_.end(),
-                                    [&](const std::string& c) { return c.rfind(name + " = ", 0) == 0; }),
+                                    [&prefix](const std::string& c) { return c.rfind(prefix, 0) == 0; }),
                      clamped_.end());
     }
     if (!clamped_.empty()) {

@@ -64,9 +64,9 @@ const Walker& walker(int legs);
 /// The naive measurement the host is compared with: the verification's dense one
 /// (verification/reference.hpp: calcM, dense station and CoM Jacobians).
 using NaiveScratch = verify::DenseScratch;
-inline void naiveMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+inline void naiveMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
                              const SimTK::State& s, control::Measurement& m, NaiveScratch& w) {
-  verify::denseMeasurement(wm, reference, s, m, w);
+  verify::denseMeasurement(sys, reference, s, m, w);
 }
 
 /// Largest absolute difference over the model-based fields (G, h, J_cᵀf_g, f_g, v_c,

@@ -124,7 +124,7 @@ void naiveMeasureCase(benchmark::State& st, int legs) {
   control::Measurement host_m(w.n, w.model->footCount()), m(w.n, w.model->footCount());
   bench::NaiveScratch scratch;
   w.host->fillMeasurement(s, host_m);
-  bench::naiveMeasurement(*w.model, nullptr, s, m, scratch);
+  bench::naiveMeasurement(w.host->system(), nullptr, s, m, scratch);
   const double diff = bench::maxDifference(host_m, m);
   if (!(diff < 1e-9)) {
     st.SkipWithError(("naive and host measurements differ by " + std::to_string(diff)).c_str());
@@ -137,14 +137,14 @@ void naiveMeasureCase(benchmark::State& st, int legs) {
     std::vector<double> h, nv;
     for (int r = 0; r < 5; ++r) {
       h.push_back(medianNs([&] { w.host->fillMeasurement(s, host_m); }, 3, 200));
-      nv.push_back(medianNs([&] { bench::naiveMeasurement(*w.model, nullptr, s, m, scratch); }, 3, 50));
+      nv.push_back(medianNs([&] { bench::naiveMeasurement(w.host->system(), nullptr, s, m, scratch); }, 3, 50));
     }
     std::sort(h.begin(), h.end());
     std::sort(nv.begin(), nv.end());
     host_ns = h[2], naive_ns = nv[2];
   }
   for (auto _ : st) {
-    bench::naiveMeasurement(*w.model, nullptr, s, m, scratch);
+    bench::naiveMeasurement(w.host->system(), nullptr, s, m, scratch);
     benchmark::DoNotOptimize(m.JcT_fg.data());
     benchmark::ClobberMemory();
   }

@@ -25,3 +25,5 @@ run("configure the consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/bu
 run("build the consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run("run the pure-law consumer" ${WORK_DIR}/build/pure_law)
 run("run the Simbody consumer" ${WORK_DIR}/build/stand)
+run("run the hand-built robot" ${WORK_DIR}/build/legged_by_hand)
+run("run your own law through a suite" ${WORK_DIR}/build/own_law ${WORK_DIR}/own-law-out)

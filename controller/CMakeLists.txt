@@ -1,12 +1,13 @@
 # The pure controller core: Eigen only, no Simbody (it could run on the robot).
-add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp reference.cpp sensors.cpp gait.cpp)
+add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp law_table.cpp reference.cpp sensors.cpp
+            gait.cpp)
 walker_includes(walker_controller)
 walker_export(walker_controller control)
 target_link_libraries(walker_controller PUBLIC Eigen3::Eigen)
 
 # The Simbody host: a Force::Custom that measures, calls a law, applies torques and
 # integrates the energy ledger.
-add_library(walker_host STATIC simbody/host.cpp)
+add_library(walker_host STATIC simbody/host.cpp simbody/legged_system.cpp)
 target_link_libraries(walker_host PUBLIC walker_controller walker_model)
 target_precompile_headers(walker_host REUSE_FROM walker_model)
 walker_export(walker_host simbody)

@@ -23,6 +23,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <walker/controller/law_table.hpp>
+
 namespace walker::control {
 
 // ---------------------------------------------------------------------------------------
@@ -55,16 +57,19 @@ const char* toString(LawId id) {
     case LawId::eq27: return "eq27";
     case LawId::eq36: return "eq36";
   }
-  return "?";
+  const LawEntry* registered = findLawEntry(id);
+  return registered ? registered->name.c_str() : "?";
 }
 
 LawId parseLawId(const std::string& s) {
   for (LawId id : allLaws())
     if (s == toString(id)) return id;
+  for (LawId id : registeredLaws())
+    if (s == lawEntry(id).name) return id;
   std::string valid;
-  for (LawId id : allLaws()) {
+  for (const std::string& name : lawNames()) {
     if (!valid.empty()) valid += ", ";
-    valid += toString(id);
+    valid += name;
   }
   throw std::invalid_argument("unknown law id '" + s + "': expected one of " + valid);
 }
@@ -207,8 +212,7 @@ const LawInfo& lawInfo(LawId id) {
   static const std::array<LawInfo, 10> table = makeLawInfo();
   for (const LawInfo& info : table)
     if (info.id == id) return info;
-  throw std::invalid_argument("lawInfo: unknown law id " +
-                              std::to_string(static_cast<int>(id)));
+  return lawEntry(id).info;  // a registered law, or std::invalid_argument
 }
 
 // ---------------------------------------------------------------------------------------
@@ -255,6 +259,7 @@ void checkElements(const char* field, const V& x, bool strictly_positive) {
 }  // namespace
 
 void validate(const LawParams& p, int n_joints) {
+  if (!isBuiltinLaw(p.id)) lawEntry(p.id);  // an unknown id throws, naming it
   if (n_joints <= 0) reject("n_joints", n_joints, "> 0");
   const Gains& g = p.gains;
   checkSize("gains.K_P", g.K_P, n_joints);
@@ -296,12 +301,10 @@ Evaluation::Evaluation(int n)
       tau_pss(Eigen::VectorXd::Zero(n)),
       v(Eigen::VectorXd::Zero(n)) {}
 
-namespace {
+// The common part and the PSS term, public for the laws of your own (law_table.hpp).  Every
+// vector expression below is coefficient-wise and assigned into the preallocated vectors
+// of `out`, so Eigen creates no temporaries: nothing allocates.
 
-/// Resets the scalars and computes the common part with K_P = κ K_P,nom:
-/// e = q_d - q_j, τ_rest = K_P e - K_D q̇, ½eᵀK_P e, q̇ᵀK_D q̇.
-/// (Here and below every vector expression is coefficient-wise and assigned into the
-/// preallocated vectors of `out`, so Eigen creates no temporaries: nothing allocates.)
 void jointPd(const Gains& g, const Measurement& m, double kappa, Evaluation& out) {
   out.e = m.q_des - m.q;
   out.tau_rest = kappa * g.K_P.cwiseProduct(out.e) - g.K_D.cwiseProduct(m.qdot);
@@ -315,15 +318,8 @@ void jointPd(const Gains& g, const Measurement& m, double kappa, Evaluation& out
   out.kappa_dot = out.U_rate = 0;
 }
 
-/// v for the current joint rates, and whether the PSS is active.
-void pssTerm(const PssParams& pss, const Measurement& m, Evaluation& out) {
+void applyPss(const PssParams& pss, double sigma, const Measurement& m, Evaluation& out) {
   out.pss_active = pssVector(pss, m.qdot, out.v);
-}
-
-/// Injects the requested power σ: σ_applied = clamp(σ, ±pssSigmaBound(budget, v)),
-/// τ_pss = v σ_applied, τ = τ_rest + τ_pss.  Evaluation::sigma keeps the request; the
-/// budget's shortfall and q̇ᵀv ≠ 1 show up in the ledger's Π.
-void inject(const PssParams& pss, double sigma, const Measurement& m, Evaluation& out) {
   const double S = pssSigmaBound(pss.budget, out.v);
   out.sigma = sigma;
   out.sigma_applied = std::clamp(sigma, -S, S);
@@ -331,6 +327,8 @@ void inject(const PssParams& pss, double sigma, const Measurement& m, Evaluation
   out.tau = out.tau_rest + out.tau_pss;
   out.pss_power = m.qdot.dot(out.tau_pss);
 }
+
+namespace {
 
 double a_f(const Gains& g, const Measurement& m) { return m.u_b.cwiseAbs2().dot(g.K_F); }
 double a_j(const Gains& g, const Evaluation& out) { return out.e.cwiseAbs2().dot(g.K_j); }
@@ -358,8 +356,7 @@ void law_pd(const LawParams& p, const Measurement& m, Evaluation& out) {
 void law_eq2(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
   out.tau_rest += m.G_j;
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.ubG(), m, out);
+  applyPss(p.pss, m.ubG(), m, out);
 }
 
 /// (8): τ = K_P e - K_D q̇ + G_j - h_j + v (u_bᵀG_b - u_bᵀh_b).  Regulation.
@@ -367,8 +364,7 @@ void law_eq2(const LawParams& p, const Measurement& m, Evaluation& out) {
 void law_eq8(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
   out.tau_rest += m.G_j - m.h_j;
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.ubG() - m.ubh(), m, out);
+  applyPss(p.pss, m.ubG() - m.ubh(), m, out);
 }
 
 /// (10): τ = K_P e - K_D q̇ + G_j - h_j + v (u_bᵀG_b - u_bᵀh_b - a_f - a_j).  Regulation.
@@ -378,8 +374,7 @@ void law_eq10(const LawParams& p, const Measurement& m, Evaluation& out) {
   out.tau_rest += m.G_j - m.h_j;
   out.a_f = a_f(p.gains, m);
   out.a_j = a_j(p.gains, out);
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.ubG() - m.ubh() - out.a_f - out.a_j, m, out);
+  applyPss(p.pss, m.ubG() - m.ubh() - out.a_f - out.a_j, m, out);
 }
 
 /// (12): τ = K_P e - K_D q̇ + G_j + v (u_bᵀG_b - q̇_dᵀK_P e).  Tracking.
@@ -387,8 +382,7 @@ void law_eq10(const LawParams& p, const Measurement& m, Evaluation& out) {
 void law_eq12(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
   out.tau_rest += m.G_j;
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.ubG() - qdotdKe(p.gains, m, 1.0, out), m, out);
+  applyPss(p.pss, m.ubG() - qdotdKe(p.gains, m, 1.0, out), m, out);
 }
 
 /// (15): τ = K_P e - K_D q̇ + G_j - h_j
@@ -399,24 +393,21 @@ void law_eq15(const LawParams& p, const Measurement& m, Evaluation& out) {
   out.tau_rest += m.G_j - m.h_j;
   out.a_f = a_f(p.gains, m);
   out.a_j = a_j(p.gains, out);
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.ubG() - m.ubh() - qdotdKe(p.gains, m, 1.0, out) - out.a_f - out.a_j, m, out);
+  applyPss(p.pss, m.ubG() - m.ubh() - qdotdKe(p.gains, m, 1.0, out) - out.a_f - out.a_j, m, out);
 }
 
 /// (22): τ = K_P e - K_D q̇ + v (m g ż_c).  Model-free regulation.
 /// Claim: passive, (24): ΔQ <= W_c - W_rot; closure ΔQ + D_j - W_c - Π = 0.
 void law_eq22(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
-  pssTerm(p.pss, m, out);
-  inject(p.pss, m.mgzdot(), m, out);
+  applyPss(p.pss, m.mgzdot(), m, out);
 }
 
 /// (25): τ = K_P e - K_D q̇ + v (v_c·f_g + m g ż_c).  Model-free regulation.
 /// Claim: passive, (26): ΔQ <= W_rel - W_rot; closure ΔQ + D_j - W_rel - Π = 0.
 void law_eq25(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
-  pssTerm(p.pss, m, out);
-  inject(p.pss, vcfg_mgzdot(m), m, out);
+  applyPss(p.pss, vcfg_mgzdot(m), m, out);
 }
 
 /// (27): τ = K_P e - K_D q̇ + J_cᵀf_g + v (v_c·f_g + m g ż_c - q̇_dᵀK_P e - a_c).
@@ -426,8 +417,7 @@ void law_eq27(const LawParams& p, const Measurement& m, Evaluation& out) {
   jointPd(p.gains, m, 1.0, out);
   out.tau_rest += m.JcT_fg;
   out.a_c = a_c(p.gains, m);
-  pssTerm(p.pss, m, out);
-  inject(p.pss, vcfg_mgzdot(m) - qdotdKe(p.gains, m, 1.0, out) - out.a_c, m, out);
+  applyPss(p.pss, vcfg_mgzdot(m) - qdotdKe(p.gains, m, 1.0, out) - out.a_c, m, out);
 }
 
 /// (36), as SPEC.md section 4 specifies it: K_P = κ K_P,nom,
@@ -446,7 +436,7 @@ void law_eq36(const LawParams& p, const Measurement& m, const LawState& s, Evalu
   out.a_j = a_j(p.gains, out);
   out.f_v = vcfg_mgzdot(m) - qdotdKe(p.gains, m, kappa, out) - out.a_c - out.a_j;
 
-  pssTerm(p.pss, m, out);
+  out.pss_active = pssVector(p.pss, m.qdot, out.v);
   double S = pssSigmaBound(p.pss.budget, out.v);  // +inf when v = 0
   for (Eigen::Index i = 0; i < k.torque_limits.size(); ++i)
     if (out.v[i] != 0)
@@ -500,8 +490,7 @@ void evaluate(const LawParams& p, const Measurement& m, const LawState& s, Evalu
     case LawId::eq27: law_eq27(p, m, out); return;
     case LawId::eq36: law_eq36(p, m, s, out); return;
   }
-  throw std::invalid_argument("evaluate: unknown law id " +
-                              std::to_string(static_cast<int>(p.id)));
+  lawEntry(p.id).evaluate(p, m, s, out);  // a registered law, or std::invalid_argument
 }
 
 }  // namespace walker::control

@@ -23,6 +23,9 @@
 // whether the PSS was active, and the law's own terms; every law declares its claim
 // (storage, supply, closure terms, literal claim) so that the verification reads
 // them instead of re-deriving them.
+//
+// A program may add laws of its own at run time (controller/law_table.hpp): they get ids
+// past eq36, and toString, parseLawId, lawInfo, validate and evaluate know them.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,15 +37,18 @@
 
 namespace walker::control {
 
+/// The built-in laws.  An id past eq36 is a law registered at run time (registerLaw in
+/// controller/law_table.hpp; isBuiltinLaw tells them apart).
 enum class LawId { pd, eq2, eq8, eq10, eq12, eq15, eq22, eq25, eq27, eq36 };
 
-/// All law ids, in the paper's order (pd first).
+/// The built-in law ids, in the paper's order (pd first).
 const std::array<LawId, 10>& allLaws();
 /// The nine laws of the paper (no pd).
 const std::array<LawId, 9>& paperLaws();
-/// "pd", "eq2", ..., "eq36"
+/// "pd", "eq2", ..., "eq36", or a registered law's name ("?" for an unknown id)
 const char* toString(LawId id);
-/// Parses the ids above; throws std::invalid_argument naming the value and the ids.
+/// Parses the names above and the registered laws' names; throws std::invalid_argument
+/// naming the value and every known name.
 LawId parseLawId(const std::string& s);
 
 /// Which work integral a law's balance is supplied by.
@@ -78,17 +84,18 @@ struct Inputs {
 };
 
 struct LawInfo {
-  LawId id;
-  int equation;          ///< paper equation number (0 for pd)
-  bool model_free;       ///< reads no model quantity but the total mass
-  bool tracking;         ///< uses q̇_d (tracking law) or assumes q_d constant (regulation)
-  bool has_pss;
-  const char* kind;      ///< e.g. "model-based, regulation"
-  const char* sigma;     ///< σ as text
-  const char* terms;     ///< extra joint terms as text
+  LawId id = LawId::pd;
+  int equation = 0;         ///< paper equation number (0 for pd and registered laws)
+  bool model_free = false;  ///< reads no model quantity but the total mass
+  bool tracking = false;    ///< uses q̇_d (tracking law) or assumes q_d constant (regulation)
+  bool has_pss = false;
+  const char* kind = "";    ///< e.g. "model-based, regulation"
+  const char* sigma = "";   ///< σ as text
+  const char* terms = "";   ///< extra joint terms as text
   Claim claim;
   Inputs inputs;
 };
+/// A built-in or registered law's description; throws std::invalid_argument for another id.
 const LawInfo& lawInfo(LawId id);
 
 /// Gains, SI units.  Diagonal matrices are stored as vectors.
@@ -155,13 +162,24 @@ struct Evaluation {
   double D_rate = 0;          ///< q̇ᵀK_D q̇ [W]
 };
 
-/// Checks sizes (gains vs measurement) and parameter sanity; throws
-/// std::invalid_argument naming the field and value.  Call once at set-up.
+/// Checks the id (built-in or registered), sizes (gains vs measurement) and parameter
+/// sanity; throws std::invalid_argument naming the field and value.  Call once at set-up.
 void validate(const LawParams& p, int n_joints);
 
-/// Evaluates law p.id on the measurement.  Allocation-free.  Preconditions (checked
-/// by validate): sizes match.  Non-finite measurement values propagate to τ; the host
-/// checks the measurement before calling.
+/// Evaluates law p.id on the measurement (a registered law through its table entry).
+/// Allocation-free.  Preconditions (checked by validate): sizes match.  Non-finite
+/// measurement values propagate to τ; the host checks the measurement before calling.
 void evaluate(const LawParams& p, const Measurement& m, const LawState& s, Evaluation& out);
+
+// Building blocks of every built-in law, for laws of your own (law_table.hpp).
+
+/// The common part with K_P = κ K_P,nom: e = q_d - q_j, τ_rest = K_P e - K_D q̇,
+/// spring_energy = ½eᵀK_P e, D_rate = q̇ᵀK_D q̇; every other scalar reset (κ = kappa).
+void jointPd(const Gains& g, const Measurement& m, double kappa, Evaluation& out);
+/// The PSS term for a requested power σ: v from the form's vector (pss.hpp) and whether it
+/// is active, σ_applied = clamp(σ, ±pssSigmaBound(budget, v)), τ_pss = v σ_applied,
+/// τ = τ_rest + τ_pss, pss_power = q̇ᵀτ_pss.  Evaluation::sigma keeps the request; the
+/// budget's shortfall and q̇ᵀv ≠ 1 show up in the ledger's Π.
+void applyPss(const PssParams& pss, double sigma, const Measurement& m, Evaluation& out);
 
 }  // namespace walker::control

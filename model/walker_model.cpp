@@ -109,6 +109,18 @@ void WalkerModel::build() {
       SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
 }
 
+host::LeggedSystem WalkerModel::legged() {
+  host::LeggedSystem d{system_, forces_, *contact_, *tracker_, base_.getMobilizedBodyIndex()};
+  for (const JointInfo& j : joints_)
+    d.joints.push_back({j.name, j.body, j.lower, j.upper, j.torque_limit, j.speed_limit});
+  for (const FootInfo& f : feet_) d.feet.push_back({f.leg, f.body, f.centre_B, f.radius});
+  for (const BodyMass& b : body_masses_) d.bodies.push_back({b.body, b.mass, b.com_B});
+  d.posture = morph_.posture;
+  d.gravity = kGravity;
+  d.ground_height = morph_.ground.height;
+  return d;
+}
+
 const SimTK::State& WalkerModel::finalize() {
   if (finalized_) return default_state_;
   default_state_ = system_.realizeTopology();

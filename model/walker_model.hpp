@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/simbody/legged_system.hpp>
 #include <walker/model/morphology.hpp>
 
 namespace walker::model {
@@ -64,6 +65,11 @@ class WalkerModel {
   const SimTK::CompliantContactSubsystem& contact() const { return *contact_; }
   const SimTK::ContactTrackerSubsystem& tracker() const { return *tracker_; }
   const SimTK::MobilizedBody::Free& base() const { return base_; }
+
+  /// This System as the host reads it (controller/simbody/legged_system.hpp): the base,
+  /// the joints with their limits, the feet, the contact subsystem, the bodies' masses,
+  /// the posture, gravity and the ground's height.  Valid before finalize().
+  host::LeggedSystem legged();
 
   /// Realizes the topology (once) and resolves indices; returns the default State.
   const SimTK::State& finalize();

@@ -39,6 +39,10 @@ walker_test(test_pss LIBS walker_controller)
 walker_test(test_laws LIBS walker_controller walker_alloc_count)
 walker_test(test_host LIBS walker_verification)
 target_precompile_headers(test_host REUSE_FROM walker_model)
+walker_test(test_legged_system LIBS walker_verification)
+target_precompile_headers(test_legged_system REUSE_FROM walker_model)
+walker_test(test_law_table LIBS walker_verification)
+target_precompile_headers(test_law_table REUSE_FROM walker_model)
 
 # verification/
 walker_test(test_checks SLOW LIBS walker_verification)

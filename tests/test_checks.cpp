@@ -191,15 +191,13 @@ BOOST_AUTO_TEST_CASE(lyapunov_and_passivity_forms) {
 }
 
 BOOST_AUTO_TEST_CASE(rates_check_sees_a_ledger_that_integrates_something_else) {
-  // (10)'s A_j in the ledger growing by 10 mW more than the quadrature of eᵀK_j e over the
-  // trajectory: the instantaneous rates are right, the integral is not.  (The ledger's
-  // integrals are checked to the integrator's tolerance, 10 · accuracy · max(1 J, |A|): a
-  // difference far below a millijoule is not an energy error any check could see.)
+  // (10)'s ledger integrating A_j at 10 mW more than eᵀK_j e: the law's own rate is right,
+  // what the ledger integrates is not.
   const auto samples = run({control::LawId::eq10, nullptr}, 17);
   const control::LawInfo& info = control::lawInfo(control::LawId::eq10);
   BOOST_TEST(check(info, samples).rates.pass);
   std::vector<sim::Sample> wrong = samples;
-  for (auto& s : wrong) s.ledger.A_j += 0.01 * s.t;
+  for (auto& s : wrong) s.ledger_rate.A_j += 0.01;
   const verify::TrialChecks c = check(info, wrong);
   BOOST_TEST(!c.rates.pass, "rates margin " << c.rates.margin);
 }

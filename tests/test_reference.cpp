@@ -89,7 +89,7 @@ BOOST_AUTO_TEST_CASE(measurement_difference_sees_a_wrong_field) {
   simulation.model().system().realize(s, SimTK::Stage::Velocity);
   verify::DenseScratch scratch;
   control::Measurement dense(14, 4);
-  verify::denseMeasurement(simulation.model(), nullptr, s, dense, scratch);
+  verify::denseMeasurement(simulation.model().legged(), nullptr, s, dense, scratch);
   BOOST_TEST(verify::measurementDifference(dense, dense, {true, true, true}).max_abs == 0);
   control::Measurement wrong = dense;
   wrong.h_j[3] += 0.01;

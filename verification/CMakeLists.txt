@@ -5,7 +5,7 @@ set(_suites ${CMAKE_CURRENT_BINARY_DIR}/suites_embedded.cpp)
 walker_embed_json(${_suites} walker::verify::detail embeddedSuites
                   ${CMAKE_CURRENT_SOURCE_DIR}/suites ci full realistic)
 
-add_library(walker_verification STATIC simulation.cpp reference.cpp paper_claims.cpp checks.cpp gas.cpp
+add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp paper_claims.cpp checks.cpp gas.cpp
             trial_row.cpp messages.cpp junit.cpp suite.cpp runner.cpp
             controller_file.cpp ${_suites})
 walker_includes(walker_verification)

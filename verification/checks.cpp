@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <walker/controller/law_table.hpp>
 #include <walker/verification/paper_claims.hpp>
 
 namespace walker::verify {
@@ -134,6 +135,18 @@ bool TrialChecks::gatingPassed() const {
   return !(gas.ran && gas.gating && !gas.converged);
 }
 
+std::string registeredLawNote(control::LawId id) {
+  const control::LawEntry& e = control::lawEntry(id);
+  if (e.builtin) return "";
+  return "Law " + e.name + " is registered by the program (control::registerLaw), not a law of "
+         "the paper: closure and its literal and accounted claims are judged with the claim "
+         "declared by the user, not the paper's (" + std::string(e.info.claim.literal) +
+         "); the claims check is not applicable (not a law of the paper); " +
+         (e.reference ? "the replay runs against the reference function it was registered with."
+                      : "the replay check does not run: it was registered without a reference "
+                        "function.");
+}
+
 double closureResidual(const Claim& c, const sim::Sample& s0, const sim::Sample& s) {
   const host::Ledger d = since(s0, s);
   double r = s.storage() - s0.storage() + d.D_j - supplyOf(c.closure_supply, d) - d.Pi;
@@ -155,7 +168,10 @@ double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s)
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates) {
   if (samples.size() < 2) throw std::invalid_argument("runChecks: fewer than two samples");
-  const Claim& c = paperClaim(law.id);  // the paper's, not the law's own declaration
+  // A built-in law is judged by the paper's claim, not by its own declaration; a registered
+  // law has no claim in the paper, and is judged by the one it declares.
+  const control::LawEntry& entry = control::lawEntry(law.id);
+  const Claim& c = entry.builtin ? paperClaim(law.id) : law.claim;
   auto tolerance = [&](double scale) {
     return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
   };
@@ -167,19 +183,32 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   for (const CheckInfo& k : kChecks) (out.*k.member).gating = true;
   out.passivity_literal.gating = out.lyapunov_literal.gating = literal_gates;
 
-  // The declaration against the paper's claim (once per trial).
-  const std::vector<std::string> differ = claimDifferences(law.id, law.claim);
-  out.claims.add(differ.empty() ? 0.0 : 1.0, 0.5, s0.t);
-  if (!differ.empty()) {
-    std::string d = "declared claim differs from the paper's: ";
-    for (std::size_t i = 0; i < differ.size(); ++i) d += (i ? "; " : "") + differ[i];
-    out.claims.detail = d;
+  // The declaration against the paper's claim (once per trial); a registered law has none.
+  out.claim_source = entry.builtin ? "paper" : "user";
+  if (entry.builtin) {
+    const std::vector<std::string> differ = claimDifferences(law.id, law.claim);
+    out.claims.add(differ.empty() ? 0.0 : 1.0, 0.5, s0.t);
+    if (!differ.empty()) {
+      std::string d = "declared claim differs from the paper's: ";
+      for (std::size_t i = 0; i < differ.size(); ++i) d += (i ? "; " : "") + differ[i];
+      out.claims.detail = d;
+    }
+  } else {
+    out.claims.detail = "not applicable: " + entry.name +
+                        " is not a law of the paper (its claim is declared by the user, not "
+                        "the paper's)";
   }
+  // The replay needs an independent reference: the verification's own for a built-in law,
+  // the one given at registration for a registered law.
+  const bool replayable = entry.builtin || static_cast<bool>(entry.reference);
+  if (!replayable)
+    out.replay.detail = "not run: " + entry.name +
+                        " was registered without a reference function, so nothing independent "
+                        "says what torque it should have commanded";
 
   const control::LawParams& p = opt.law;
   const bool is36 = law.id == control::LawId::eq36;
   const bool rates_apply = c.A_f || c.A_j || c.A_c;
-  std::vector<Rates> recomputed;  // the law's rates from the trajectory, per sample
   const bool sampled = opt.mode == host::Mode::sampled;
   int replayed = 0;
   double deficit = 0;
@@ -198,7 +227,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     // The host's measurement against the dense one; the replayed torque against the
     // law's equation, before and after the actuator limits.
     out.measurement.add(s.measure_error, opt.rounding * std::max(1.0, s.measure_scale), s.t);
-    if (s.replayed) {
+    if (replayable && s.replayed) {
       ++replayed;
       const double r = std::max(s.replay_error, s.replay_applied_error);
       out.replay.add(r, opt.rounding * s.replay_scale, s.t);
@@ -235,14 +264,17 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
 
     // The law's rates, recomputed from the trajectory.
     if (rates_apply) {
+      // Both what the law reports and what the host integrates into the ledger there.
       const Rates r = recomputeRates(p.gains, s);
-      recomputed.push_back(r);
-      auto one = [&](bool used, double got, double want) {
-        if (used) out.rates.add(std::abs(got - want), opt.rounding * std::max(want, 1e-12), s.t);
+      auto one = [&](bool used, double law_rate, double ledger_rate, double want) {
+        if (!used) return;
+        const double tol = opt.rounding * std::max(want, 1e-12);
+        out.rates.add(std::abs(law_rate - want), tol, s.t);
+        out.rates.add(std::abs(ledger_rate - want), tol, s.t);
       };
-      one(c.A_f, s.a_f, r.a_f);
-      one(c.A_j, s.a_j, r.a_j);
-      one(c.A_c, s.a_c, r.a_c);
+      one(c.A_f, s.a_f, s.ledger_rate.A_f, r.a_f);
+      one(c.A_j, s.a_j, s.ledger_rate.A_j, r.a_j);
+      one(c.A_c, s.a_c, s.ledger_rate.A_c, r.a_c);
     }
 
     // Law (36): the κ that scales K_P stays in [κ_min, 1], and nothing κ could have paid is
@@ -280,34 +312,11 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   }
   out.literal_deficit = passivity ? std::max(0.0, deficit) : deficit;
 
-  // The ledger's A_f, A_j, A_c against the trapezoidal quadrature of the recomputed rates
-  // over the output samples, to the quadrature's own error: Richardson's estimate from the
-  // same sum at twice the spacing (|T_h - T_2h|/3), ×10, plus the integrator's tolerance.
-  if (rates_apply && recomputed.size() >= 3) {
-    const std::size_t end = (recomputed.size() - 1) / 2 * 2;  // an even number of intervals
-    auto quadrature = [&](double Rates::*rate, std::size_t step) {
-      double sum = 0;
-      for (std::size_t i = step; i <= end; i += step)
-        sum += 0.5 * (samples[i].t - samples[i - step].t) *
-               (recomputed[i].*rate + recomputed[i - step].*rate);
-      return sum;
-    };
-    const host::Ledger d = since(s0, samples[end]);
-    auto one = [&](bool used, double Rates::*rate, double ledger) {
-      if (!used) return;
-      const double h = quadrature(rate, 1), h2 = quadrature(rate, 2);
-      out.rates.add(std::abs(ledger - h), opt.factor * std::abs(h - h2) / 3 + tolerance(std::abs(h)),
-                    samples[end].t);
-    };
-    one(c.A_f, &Rates::a_f, d.A_f);
-    one(c.A_j, &Rates::a_j, d.A_j);
-    one(c.A_c, &Rates::a_c, d.A_c);
-  }
   out.blew_up = out.peak_energy > opt.blow_up_factor * opt.robot_energy;
 
   // A sampled run whose output samples never coincide with a control sample could not be
   // replayed: that is a failure of the check, not a pass.
-  if (sampled && replayed == 0) {
+  if (replayable && sampled && replayed == 0) {
     out.replay.add(std::numeric_limits<double>::infinity(), 1.0, s0.t);
     out.replay.detail = "no output sample was a control sample: nothing could be replayed "
                         "(choose an output interval that is a multiple of the control period)";

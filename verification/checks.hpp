@@ -72,6 +72,10 @@ struct TrialChecks {
   /// about the law, and a reason to keep the run out of the convergence studies' means.
   bool blew_up = false;
   double peak_energy = 0;   ///< max_t of |KE|, |Π|, |W_rot|, |W_act|, |W_c| [J]
+  /// Whose claim judged closure and the claim checks: "paper" (a built-in law) or "user"
+  /// (a registered law: its declared claim).  A check that did not run for a reason says
+  /// why in its detail (ran false): `claims` and `replay` for a registered law.
+  std::string claim_source = "paper";
   bool gatingPassed() const;
 };
 
@@ -83,6 +87,10 @@ struct CheckInfo {
 };
 extern const std::array<CheckInfo, 13> kChecks;
 
+/// For a registered law, one sentence for a report: whose claim judged it, that `claims`
+/// does not apply, and whether the replay ran; "" for a built-in law.
+std::string registeredLawNote(control::LawId id);
+
 /// The closure residual of the law's balance at `s` since `s0` (docs/theory.md section 5):
 /// ΔQ + D_j + [A_f] + [A_j] + [A_c] - supply - [W_rot] - Π - [U], with the terms of claim c.
 double closureResidual(const control::Claim& c, const sim::Sample& s0, const sim::Sample& s);
@@ -90,9 +98,12 @@ double closureResidual(const control::Claim& c, const sim::Sample& s0, const sim
 double closureScale(const control::Claim& c, const sim::Sample& s0, const sim::Sample& s);
 
 /// Runs every applicable check over a trial's samples (at least two).  `law` is the law's
-/// own description (its declared claim is compared with the paper's; everything else is
-/// judged by the paper's).  The accounted forms, physics, closure and the independent
-/// checks gate; the literal forms and GAS gate when `literal_gates` / `gas_gates` say so.
+/// own description.  A built-in law's declared claim is compared with the paper's and
+/// everything else is judged by the paper's; a registered law (controller/law_table.hpp) is
+/// judged by its declared claim, `claims` does not run (not a law of the paper) and
+/// `replay` runs only when it was registered with a reference function.  The accounted
+/// forms, physics, closure and the independent checks gate; the literal forms and GAS gate
+/// when `literal_gates` / `gas_gates` say so.
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates);
 

@@ -11,32 +11,37 @@ using SimTK::MobilizedBodyIndex;
 using SimTK::State;
 using SimTK::Vec3;
 
-void denseMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
                       const State& s, control::Measurement& m, DenseScratch& w) {
-  const SimTK::SimbodyMatterSubsystem& matter = wm.matter();
-  const auto& joints = wm.joints();
-  const int n = wm.jointCount();
-  const int nu = wm.nu();
+  const SimTK::SimbodyMatterSubsystem& matter = sys.matter();
+  const int n = sys.jointCount();
+  const int nu = s.getNU();
   const SimTK::Vector& u = s.getU();
+  // The mobilizers' indices from the State itself (not the host's).
+  std::vector<SimTK::UIndex> ju(n);
   m.t = s.getTime();
   for (int k = 0; k < n; ++k) {
-    m.q[k] = s.getQ()[joints[k].q];
-    m.qdot[k] = u[joints[k].u];
+    const SimTK::MobilizedBody& mb = matter.getMobilizedBody(sys.joints[k].body);
+    ju[k] = mb.getFirstUIndex(s);
+    m.q[k] = s.getQ()[mb.getFirstQIndex(s)];
+    m.qdot[k] = u[ju[k]];
   }
   if (reference)
     reference->evaluate(m.t, m.q_des, m.qdot_des);
   else
-    for (int k = 0; k < n; ++k) m.q_des[k] = wm.posture()[k], m.qdot_des[k] = 0;
+    for (int k = 0; k < n; ++k) m.q_des[k] = sys.posture[k], m.qdot_des[k] = 0;
   m.mass = matter.calcSystemMass(s);
-  m.g = model::kGravity;
-  const int b0 = wm.baseU();
+  m.g = sys.gravity;
+  const int b0 = matter.getMobilizedBody(sys.base).getFirstUIndex(s);
   for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
 
-  // G = g M s_z with the dense mass matrix.
+  // G = g M s_z with the dense mass matrix; s_z moves the Free base up at 1 m/s.
   matter.calcM(s, w.M);
-  w.Msz = w.M * wm.s_z();
+  SimTK::Vector s_z(nu, 0.0);
+  s_z[b0 + 5] = 1.0;
+  w.Msz = w.M * s_z;
   for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * w.Msz[b0 + i];
-  for (int k = 0; k < n; ++k) m.G_j[k] = m.g * w.Msz[joints[k].u];
+  for (int k = 0; k < n; ++k) m.G_j[k] = m.g * w.Msz[ju[k]];
 
   // The CoM Jacobian: the mass-weighted station Jacobians of the bodies' mass centres.
   const int nb = matter.getNumBodies();
@@ -62,10 +67,10 @@ void denseMeasurement(const model::WalkerModel& wm, const control::Reference* re
 
   // Contact forces and points from the contact subsystem; a foot out of contact gets
   // zero force at its sphere's lowest point.
-  const SimTK::CompliantContactSubsystem& contact = wm.contact();
-  const SimTK::ContactTrackerSubsystem& tracker = wm.tracker();
-  const auto& feet = wm.feet();
-  const int nf = wm.footCount();
+  const SimTK::CompliantContactSubsystem& contact = sys.contact;
+  const SimTK::ContactTrackerSubsystem& tracker = sys.tracker;
+  const auto& feet = sys.feet;
+  const int nf = sys.footCount();
   m.foot_force.setZero();
   m.foot_in_contact.setZero();
   std::vector<Vec3> p(nf);
@@ -111,8 +116,8 @@ void denseMeasurement(const model::WalkerModel& wm, const control::Reference* re
   m.f_g = -F_sum;
   for (int i = 0; i < 6; ++i) m.h_b[i] = w.h[b0 + i];
   for (int k = 0; k < n; ++k) {
-    m.h_j[k] = w.h[joints[k].u];
-    m.JcT_fg[k] = JcT[joints[k].u];
+    m.h_j[k] = w.h[ju[k]];
+    m.JcT_fg[k] = JcT[ju[k]];
   }
 }
 

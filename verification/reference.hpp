@@ -13,7 +13,7 @@
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
 #include <walker/controller/reference.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/controller/simbody/legged_system.hpp>
 
 namespace walker::verify {
 
@@ -29,8 +29,9 @@ struct DenseScratch {
 /// G = g M s_z, one station Jacobian per foot for h = Σ J_iᵀF_i and v_i = J_i u, and a CoM
 /// Jacobian from the bodies' mass-centre station Jacobians for J_cᵀf_g = -Σ (J_i - J_com)ᵀF_i
 /// and v_c.  Every field is filled, whatever the law reads.  q_d and q̇_d come from
-/// `reference` (the posture when null).  The State must be realized to Velocity.
-void denseMeasurement(const model::WalkerModel& wm, const control::Reference* reference,
+/// `reference` (the posture when null).  Any legged system (the walker's: model.legged());
+/// the mobilizers' indices come from the State.  The State must be realized to Velocity.
+void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
                       const SimTK::State& s, control::Measurement& m, DenseScratch& scratch);
 
 /// Largest absolute difference of `a` from the dense `ref` over the fields a law with

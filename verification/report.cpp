@@ -14,6 +14,7 @@
 #include <sstream>
 #include <utility>
 
+#include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/paper_claims.hpp>
@@ -150,10 +151,13 @@ ClaimTerms claimTerms(const std::string& law) {
   } catch (const std::invalid_argument&) {
     return t;
   }
-  const control::Claim& c = verify::paperClaim(id);
+  // A registered law has no claim in the paper: its own, labelled as such.
+  const bool paper = control::isBuiltinLaw(id);
+  const control::Claim& c = paper ? verify::paperClaim(id) : control::lawInfo(id).claim;
   t.equation = c.paper_equation;
   t.literal = control::lawInfo(id).claim.literal;
   t.accounted = control::lawInfo(id).claim.accounted;
+  if (!paper) t.literal += " (declared by the user, not the paper's)";
   if (c.kind == control::Claim::Kind::passivity) {
     t.W_rot = c.literal_minus_W_rot;
     t.U_plus = false;
@@ -1193,7 +1197,9 @@ std::string headlineSection(const Json& s) {
     if (d["blew_up"].get<int>() > 0)
       breaks += "; " + d["blew_up"].dump() + " of its trials blew up (energy over 10 m g h)";
     md << tableRow({h["law"].get<std::string>(),
-                    "(" + h["equation"].dump() + ") `" + h["claim"].get<std::string>() + "`", holds,
+                    (h["equation"].get<int>() ? "(" + h["equation"].dump() + ") " : std::string()) +
+                        "`" + h["claim"].get<std::string>() + "`",
+                    holds,
                     there.empty() ? "-" : there, breaks});
   }
   md << "\n";

@@ -419,6 +419,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
       out << "  " << name << ": " << (c.pass ? "pass" : "FAIL") << " (margin " << c.margin
           << (c.gating ? ", gating" : "") << ")" << (c.detail.empty() ? "" : ": " + c.detail)
           << "\n";
+    if (!control::isBuiltinLaw(job.law)) out << "  " << registeredLawNote(job.law) << "\n";
     out << "Wrote " << (dir / (stem + ".csv")).string() << " (trajectory) and "
         << (dir / (stem + ".jsonl")).string() << " (row)\n";
     return row.gating_passed ? 0 : 1;
@@ -571,6 +572,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   for (const TrialRow& r : result) messages += r.integrator_messages;
   report::ReportOptions ro;
   ro.notes = notes;
+  for (control::LawId id : suite.laws)
+    if (!control::isBuiltinLaw(id)) ro.notes.push_back(registeredLawNote(id));
   std::snprintf(line, sizeof line, "Ran %zu trials in %.1f s on %d thread(s) (%.2f trials/s)%s.",
                 result.size() - done.size(), wall, threads,
                 (result.size() - done.size()) / std::max(wall, 1e-9),

@@ -20,6 +20,7 @@ struct Sample {
   double kinetic_energy = 0, potential_gravity = 0, potential_contact = 0;
   double dissipated_contact = 0;
   host::Ledger ledger;
+  host::Ledger ledger_rate;  ///< the ledger's integrands here: what the host integrates [W]
   double kappa = 1;          ///< (36)'s stiffness state, as integrated
   double kappa_used = 1;     ///< the κ the law used: the state read clamped to [κ_min, 1]
   double sigma = 0, pss_power = 0, f_v = 0, p_s = 0;

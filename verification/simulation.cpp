@@ -87,174 +87,72 @@ Simulation::Simulation(const model::Morphology& morphology, host::HostOptions ho
   host_ = std::make_unique<host::ControllerHost>(*model_, std::move(host_options));
   model_->finalize();
   initial_ = model_->standingState();
-  const int n = model_->jointCount();
-  dense_m_ = control::Measurement(n, model_->footCount());
-  torque_limit_.resize(n);
-  speed_limit_.resize(n);
-  for (int k = 0; k < n; ++k) {
-    torque_limit_[k] = host_->options().torque_scale * model_->joints()[k].torque_limit;
-    speed_limit_[k] = model_->joints()[k].speed_limit;
-  }
-}
-
-// The torque replay: the law recomputed from its equation (verification/reference.hpp),
-// on the dense measurement (ideal tier) or on what the law saw at this sample (realistic
-// tier: the sensed record; its model-based fields are still checked against the dense
-// ones through the exact record), compared with the torque the walker received.
-void Simulation::replay(const SimTK::State& s, Sample& out) const {
-  const host::HostOptions& ho = host_->options();
-  verify::denseMeasurement(*model_, ho.reference.get(), s, dense_m_, dense_);
-  const control::LawInfo& info = control::lawInfo(ho.law.id);
-  const verify::Difference d = verify::measurementDifference(host_->measurement(s), dense_m_, info.inputs);
-  out.measure_error = d.max_abs;
-  out.measure_scale = d.scale;
-  const bool sampled = ho.mode == host::Mode::sampled;
-  out.replayed = !sampled || host_->heldSampleTime(s) == s.getTime();
-  if (!out.replayed) return;
-  const control::Measurement& input = ho.sensing ? host_->sampledMeasurement(s) : dense_m_;
-  const verify::ReferenceCommand ref = verify::referenceCommand(ho.law, input, host_->kappa(s));
-  const Eigen::VectorXd law = host_->lawTorque(s), applied = host_->appliedTorque(s);
-  const Eigen::VectorXd expect =
-      ho.torque_limits ? verify::referenceLimits(ref.tau, dense_m_.qdot, torque_limit_, speed_limit_)
-                       : ref.tau;
-  out.replay_error = (law - ref.tau).cwiseAbs().maxCoeff();
-  out.replay_applied_error = (applied - expect).cwiseAbs().maxCoeff();
-  if (std::isnan(out.replay_error)) out.replay_error = std::numeric_limits<double>::infinity();
-  if (std::isnan(out.replay_applied_error))
-    out.replay_applied_error = std::numeric_limits<double>::infinity();
-  out.replay_scale = ref.scale;
+  recorder_ = std::make_unique<Recorder>(*host_, opts_.replay);
 }
 
 Simulation::~Simulation() = default;
 
-Sample Simulation::sampleAt(const SimTK::State& s) const {
-  const model::WalkerModel& m = *model_;
-  m.system().realize(s, SimTK::Stage::Acceleration);
-  Sample out;
-  out.t = s.getTime();
-  const Eigen::VectorXd tau = host_->appliedTorque(s);
-  const control::Measurement& meas = host_->measurement(s);
-  const control::Evaluation& e = host_->evaluation(s);
-  auto copy = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-  out.q = copy(meas.q);
-  out.qdot = copy(meas.qdot);
-  out.q_des = copy(meas.q_des);
-  out.qdot_des = copy(meas.qdot_des);
-  out.tau = copy(tau);
-  out.tau_law = copy(host_->lawTorque(s));
-  out.tau_pss = copy(e.tau_pss);
-  out.foot_force.resize(3 * m.footCount());
-  for (int i = 0; i < m.footCount(); ++i)
-    for (int a = 0; a < 3; ++a) out.foot_force[3 * i + a] = meas.foot_force(a, i);
-  out.feet_in_contact = static_cast<int>(meas.foot_in_contact.sum());
-  const SimTK::Vec3 pc = m.matter().calcSystemMassCenterLocationInGround(s);
-  for (int a = 0; a < 3; ++a) {
-    out.com[a] = pc[a];
-    out.com_vel[a] = meas.v_c[a];
-  }
-  const SimTK::Transform& X = m.base().getBodyTransform(s);
-  const SimTK::Vec3 ypr = X.R().convertThreeAxesRotationToThreeAngles(
-      SimTK::BodyRotationSequence, SimTK::ZAxis, SimTK::YAxis, SimTK::XAxis);
-  const SimTK::SpatialVec& V = m.base().getBodyVelocity(s);
-  for (int a = 0; a < 3; ++a) {
-    out.trunk_pos[a] = X.p()[a];
-    out.trunk_rpy[a] = ypr[2 - a];
-    out.trunk_omega[a] = V[0][a];
-    out.trunk_vel[a] = V[1][a];
-  }
-  out.kinetic_energy = m.matter().calcKineticEnergy(s);
-  out.potential_gravity = m.gravityPotential(s);
-  out.potential_contact = m.contactPotential(s);
-  out.dissipated_contact = m.contactDissipated(s);
-  out.ledger = host_->ledger(s);
-  out.kappa = host_->kappa(s);
-  out.kappa_used = e.kappa;
-  out.sigma = e.sigma;
-  out.pss_power = e.pss_power;
-  out.pss_active = e.pss_active;
-  out.f_v = e.f_v;
-  out.p_s = e.p_s;
-  out.sigma_applied = e.sigma_applied;
-  out.a_f = e.a_f;
-  out.a_j = e.a_j;
-  out.a_c = e.a_c;
-  out.U_rate = e.U_rate;
-  out.spring_energy = e.spring_energy;
-  out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
-  out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();
-  out.u_norm = s.getU().norm();
-  // Every body's pose (bodyNames() order), and what the law saw at the last sample: the
-  // sensed record in sampled mode; in continuous mode the law sees the exact one.
-  auto pose = [&](const SimTK::MobilizedBody& b) {
-    const SimTK::Transform& X_GB = b.getBodyTransform(s);
-    const SimTK::Quaternion quat = X_GB.R().convertRotationToQuaternion();
-    for (int a = 0; a < 3; ++a) out.body_pose.push_back(X_GB.p()[a]);
-    for (int a = 0; a < 4; ++a) out.body_pose.push_back(quat[a]);
-  };
-  out.body_pose.reserve(7 * (m.jointCount() + 1));
-  pose(m.base());
-  for (const auto& j : m.joints()) pose(m.matter().getMobilizedBody(j.body));
-  const control::Measurement& seen =
-      host_->options().mode == host::Mode::sampled ? host_->sampledMeasurement(s) : meas;
-  for (int a = 0; a < 3; ++a) out.seen_com_vel[a] = seen.v_c[a];
-  out.seen_foot_fz.resize(m.footCount());
-  for (int i = 0; i < m.footCount(); ++i) out.seen_foot_fz[i] = seen.foot_force(2, i);
-  if (opts_.replay) replay(s, out);
-  return out;
+RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
+  return runHosted(*host_, initial_, opts_, on_sample, cancel_);
 }
 
-RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
+RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initial,
+                    const SimOptions& opts, const std::function<void(const Sample&)>& on_sample,
+                    const std::atomic<bool>* cancel) {
+  validate(opts);
+  const SimTK::MultibodySystem& system = host.system().system;
+  const Recorder recorder(host, opts.replay);
   using Clock = std::chrono::steady_clock;
   const auto wall0 = Clock::now();
   RunResult r;
-  SimTK::State s0 = initial_;
-  host_->initialize(s0);
-  auto integ = makeIntegrator(model_->system(), opts_);
-  const host::HostOptions& ho = host_->options();
+  SimTK::State s0 = initial;
+  host.initialize(s0);
+  auto integ = makeIntegrator(system, opts);
+  const host::HostOptions& ho = host.options();
   const bool sampled = ho.mode == host::Mode::sampled;
   // Every stepTo ends exactly where asked (no interpolated states), and returns after at
   // most this many internal steps, so that the budgets below are checked while a long
   // interval is being integrated, not only after it.
   integ->setAllowInterpolation(false);
   integ->setInternalStepLimit(kInternalStepLimit);
-  SimTK::TimeStepper ts(model_->system(), *integ);
+  SimTK::TimeStepper ts(system, *integ);
   ts.setReportAllSignificantStates(true);  // return at step limits too (the budgets)
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
   // Output instants.  In sampled mode, when the output interval is a whole number m of
   // control periods, the k-th output is at (k m) / rate: exactly a sample instant of the
   // host (its t_j = j / rate), so that the replay sees the torque held from there.
   const double t0 = s0.getTime();
-  const double m = sampled ? opts_.output_interval * ho.rate_hz : 0;
+  const double m = sampled ? opts.output_interval * ho.rate_hz : 0;
   const bool aligned = sampled && t0 == 0 && std::abs(m - std::round(m)) < 1e-9 && m >= 1;
   auto outputTime = [&](long k) {
-    const double t = aligned ? (k * std::round(m)) / ho.rate_hz : t0 + k * opts_.output_interval;
-    return std::min(t, t0 + opts_.duration);
+    const double t = aligned ? (k * std::round(m)) / ho.rate_hz : t0 + k * opts.output_interval;
+    return std::min(t, t0 + opts.duration);
   };
   // Sampled mode: an output instant that is also a sample instant (k / rate exactly, as
   // the host's event handler computes them) is recorded after the sample taken there (the
   // event handler would take it only when the next interval starts).
   auto sampleNow = [&] {
     const double t = integ->getTime();
-    if (!sampled || host_->heldSampleTime(integ->getState()) == t) return;
+    if (!sampled || host.heldSampleTime(integ->getState()) == t) return;
     if (std::round(t * ho.rate_hz) / ho.rate_hz != t) return;  // between samples
-    host_->sample(integ->updAdvancedState());
+    host.sample(integ->updAdvancedState());
     integ->reinitialize(SimTK::Stage::Dynamics, false);
   };
   try {
     ts.initialize(s0);
-    if (on_sample) on_sample(sampleAt(integ->getState()));
-    const long n_out = static_cast<long>(std::ceil(opts_.duration / opts_.output_interval - 1e-9));
+    if (on_sample) on_sample(recorder.record(integ->getState()));
+    const long n_out = static_cast<long>(std::ceil(opts.duration / opts.output_interval - 1e-9));
     for (long k = 1; k <= n_out && r.stop_reason.empty(); ++k) {
       const double target = outputTime(k);
       // The first stepTo after initialize may return at the start of the interval.
       while (integ->getTime() < target) {
         if (ts.stepTo(target) == SimTK::Integrator::ReachedStepLimit) ++r.step_limit_returns;
-        if (cancel_ && cancel_->load())
+        if (cancel && cancel->load())
           r.stop_reason = "interrupted";
-        else if (integ->getNumStepsTaken() > opts_.max_steps)
-          r.stop_reason = "step budget of " + std::to_string(opts_.max_steps) + " steps exceeded";
-        else if (elapsed() > opts_.max_wall_seconds)
-          r.stop_reason = "wall-time budget of " + std::to_string(opts_.max_wall_seconds) +
+        else if (integ->getNumStepsTaken() > opts.max_steps)
+          r.stop_reason = "step budget of " + std::to_string(opts.max_steps) + " steps exceeded";
+        else if (elapsed() > opts.max_wall_seconds)
+          r.stop_reason = "wall-time budget of " + std::to_string(opts.max_wall_seconds) +
                           " s exceeded";
         else if (!allFinite(integ->getState()))
           r.stop_reason = "non-finite state at t = " + std::to_string(integ->getTime());
@@ -262,7 +160,7 @@ RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
       }
       if (!r.stop_reason.empty()) break;
       sampleNow();
-      if (on_sample) on_sample(sampleAt(integ->getState()));
+      if (on_sample) on_sample(recorder.record(integ->getState()));
     }
     r.finished = r.stop_reason.empty();
   } catch (const std::exception& e) {

@@ -13,7 +13,7 @@
 
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/walker_model.hpp>
-#include <walker/verification/reference.hpp>
+#include <walker/verification/recorder.hpp>
 #include <walker/verification/sample.hpp>
 
 namespace walker::sim {
@@ -74,22 +74,28 @@ class Simulation {
   /// Set from another thread to stop a run (it ends with stop reason "interrupted").
   void setCancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
 
-  /// The sample at a State (realized to Acceleration inside).
-  Sample sampleAt(const SimTK::State& s) const;
+  /// The sample at a State (realized to Acceleration inside), by the Recorder.
+  Sample sampleAt(const SimTK::State& s) const { return recorder_->record(s); }
 
  private:
-  void replay(const SimTK::State& s, Sample& out) const;
-
   std::unique_ptr<model::WalkerModel> model_;
   std::unique_ptr<host::ControllerHost> host_;
+  std::unique_ptr<Recorder> recorder_;  // with the replay's scratch (one per thread)
   SimOptions opts_;
   SimTK::State initial_;
-  // The replay's scratch (one Simulation per thread).
   const std::atomic<bool>* cancel_ = nullptr;
-  mutable verify::DenseScratch dense_;
-  mutable control::Measurement dense_m_;
-  Eigen::VectorXd torque_limit_, speed_limit_;
 };
+
+/// Integrates any hosted legged system (the host's, e.g. one built by hand) from `initial`
+/// (topology realized; the host initializes a copy) to the duration, as Simulation::run
+/// does the walker's: `on_sample` gets a Recorder's sample at the start and every output
+/// interval (in sampled mode recorded after the control sample taken at that instant, when
+/// the output interval is a whole number of control periods).  Throws
+/// std::invalid_argument for bad options; never for integrator failures, non-finite
+/// states, exceeded budgets or `cancel` (those end the run with a stop reason).
+RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initial,
+                    const SimOptions& options, const std::function<void(const Sample&)>& on_sample,
+                    const std::atomic<bool>* cancel = nullptr);
 
 /// The bodies whose poses a Sample carries (CSV columns pose_<name>_*): "trunk_middle"
 /// (the base), then the body each joint moves, in the paper's joint order:

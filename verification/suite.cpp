@@ -34,6 +34,8 @@
 // and family names are safe names (json::isSafeName); family names are unique.
 #include <walker/verification/suite.hpp>
 
+#include <walker/controller/law_table.hpp>
+
 #include <algorithm>
 
 #include <cmath>
@@ -195,8 +197,10 @@ std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
       if (!v.is_string()) throw std::invalid_argument("not a string");
       out.push_back(control::parseLawId(v.get<std::string>()));
     } catch (const std::invalid_argument&) {
+      std::string known;
+      for (const std::string& name : control::lawNames()) known += (known.empty() ? "" : ", ") + name;
       r.log().report(json::childPath(r.path(key), i), json::text(v),
-                     "a law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, eq25, eq27, eq36");
+                     "a law id (built in or registered): " + known);
     }
   }
   return out;

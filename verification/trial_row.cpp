@@ -1,5 +1,7 @@
 #include <walker/verification/trial_row.hpp>
 
+#include <walker/controller/law_table.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -154,11 +156,7 @@ class Fields {
 
 /// The names a value read from a row may take: they reach file names, plot scripts and
 /// report tables, so nothing else is accepted.
-std::vector<std::string> lawNames() {
-  std::vector<std::string> v;
-  for (control::LawId id : control::allLaws()) v.emplace_back(control::toString(id));
-  return v;
-}
+std::vector<std::string> lawNames() { return control::lawNames(); }  // built in and registered
 
 /// A name of letters, digits, '-', '_' and '.', 1 to 64 characters.
 std::string safeName(const Fields& in, const char* key) {

@@ -63,15 +63,18 @@ bool pssActive(const control::PssParams& p, const Eigen::VectorXd& qdot) {
 
 class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
  public:
-  Impl(const model::WalkerModel& model, HostOptions opts, SimTK::SubsystemIndex sub)
-      : model_(model), opts_(std::move(opts)), sub_(sub),
-        inputs_(opts_.measure_everything ? control::Inputs{true, true, true}
-                                         : control::lawInfo(opts_.law.id).inputs) {}
+  Impl(const LeggedSystem& sys, HostOptions opts, SimTK::SubsystemIndex sub)
+      : sys_(sys), opts_(std::move(opts)), sub_(sub),
+        entry_(control::lawEntry(opts_.law.id)), info_(entry_.info),
+        inputs_(opts_.measure_everything ? control::Inputs{true, true, true} : info_.inputs),
+        n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()) {}
 
   const HostOptions& options() const { return opts_; }
+  const LeggedSystem& system() const { return sys_; }
+  const control::LawInfo& law() const { return info_; }
 
   void realizeTopology(State& s) const override {
-    const int n = model_.jointCount();
+    const int n = n_;
     z0_ = s.allocateZ(sub_, SimTK::Vector(kSlots, 0.0));
     // The held torque is read where it is applied (calcForce, the ledger), never cached:
     // changing it invalidates Dynamics only.
@@ -80,23 +83,44 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     held_t_ = s.allocateDiscreteVariable(
         sub_, Stage::Report,
         new SimTK::Value<double>(std::numeric_limits<double>::quiet_NaN()));
-    const int nf = model_.footCount();
+    const int nf = nf_;
     sensor_ = s.allocateDiscreteVariable(
         sub_, Stage::Dynamics, new SimTK::Value<control::SensorState>(control::SensorState(n)));
     seen_ = s.allocateDiscreteVariable(
         sub_, Stage::Report, new SimTK::Value<control::Measurement>(control::Measurement(n, nf)));
     cache_ = s.allocateLazyCacheEntry(
         sub_, Stage::Velocity,
-        new SimTK::Value<HostCache>(
-            HostCache(n, model_.footCount(), model_.matter().getNumBodies())));
+        new SimTK::Value<HostCache>(HostCache(n, nf, sys_.matter().getNumBodies())));
+  }
+
+  // The mobilizers' q and u indices, the base's first u and s_z, once the matter
+  // subsystem has allocated them (Model stage; the matter subsystem realizes first).
+  void realizeModel(State& s) const override {
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    std::vector<SimTK::UIndex> u(n_);
+    std::vector<SimTK::QIndex> q(n_);
+    for (int k = 0; k < n_; ++k) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(sys_.joints[k].body);
+      if (mb.getNumU(s) != 1 || mb.getNumQ(s) != 1)
+        throw std::invalid_argument("legged system: joints[" + std::to_string(k) + "] ('" +
+                                    sys_.joints[k].name + "') has " +
+                                    std::to_string(mb.getNumQ(s)) + " q and " +
+                                    std::to_string(mb.getNumU(s)) +
+                                    " u: expected a mobilizer with one of each (Pin, Slider)");
+      u[k] = mb.getFirstUIndex(s);
+      q[k] = mb.getFirstQIndex(s);
+    }
+    u_ = std::move(u);
+    q_ = std::move(q);
+    base_u_ = matter.getMobilizedBody(sys_.base).getFirstUIndex(s);
+    s_z_ = SimTK::Vector(matter.getNumMobilities(), 0.0);
+    s_z_[base_u_ + 5] = 1.0;  // u_b = [ω; v] in Ground: v_z is the sixth
   }
 
   void calcForce(const State& s, SimTK::Vector_<SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobility_forces) const override {
     const HostCache& c = ensureCache(s);
-    const auto& joints = model_.joints();
-    for (int k = 0; k < model_.jointCount(); ++k)
-      mobility_forces[joints[k].u] += appliedTorque(s, c, k);
+    for (int k = 0; k < n_; ++k) mobility_forces[u_[k]] += appliedTorque(s, c, k);
   }
 
   // The law's torque before the limits: the law's now (continuous) or the held one.
@@ -114,7 +138,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   double appliedTorque(const State& s, const HostCache& c, int k) const {
     double tau = lawTorque(s, c, k);
     if (opts_.torque_limits) {
-      const model::JointInfo& j = model_.joints()[k];
+      const ActuatedJoint& j = sys_.joints[k];
       const double lim = opts_.torque_scale * j.torque_limit;
       tau = std::clamp(tau, -lim, lim);
       const double qdot = c.m.qdot[k];
@@ -130,7 +154,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const control::Evaluation& e = c.eval;
     Powers p = c.contact_powers;
     p.P_act = 0;
-    for (int k = 0; k < model_.jointCount(); ++k) p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
+    for (int k = 0; k < n_; ++k) p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
     p.P_pi = p.P_act - (c.m.qdot.dot(e.tau_rest) + e.sigma);
     // Π = σ(q̇ᵀv - 1) + (σ_applied - σ) q̇ᵀv + q̇ᵀ(τ_applied - τ), since τ = τ_rest + v σ_applied.
     const double qv = c.m.qdot.dot(e.v);
@@ -165,7 +189,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     rate.U_plus = std::max(0.0, e.U_rate);
     // Each cause's part where the host finds that cause absent (zero for a right law).
     const control::PssParams& pss = opts_.law.pss;
-    const bool has_pss = control::lawInfo(opts_.law.id).has_pss;
+    const bool has_pss = info_.has_pss;
     if (has_pss && pssActive(pss, c.m.qdot)) rate.Pi_eps_active = p.P_pi_eps;
     const double vmax = e.v.cwiseAbs().maxCoeff();
     const double S = pss.budget > 0 && vmax > 0 ? pss.budget / vmax
@@ -224,44 +248,43 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
 
   void fillInto(const State& s, control::Measurement& m, SimTK::Vector_<SpatialVec>& F_bodies,
                 SimTK::Vector& gen, SimTK::Vector& Ms) const {
-    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
-    const auto& joints = model_.joints();
-    const int n = model_.jointCount();
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    const int n = n_;
     const SimTK::Vector& u = s.getU();
     m.t = s.getTime();
     for (int k = 0; k < n; ++k) {
-      m.q[k] = s.getQ()[joints[k].q];
-      m.qdot[k] = u[joints[k].u];
+      m.q[k] = s.getQ()[q_[k]];
+      m.qdot[k] = u[u_[k]];
     }
     if (opts_.reference)
       opts_.reference->evaluate(m.t, m.q_des, m.qdot_des);
     else
-      for (int k = 0; k < n; ++k) m.q_des[k] = model_.posture()[k], m.qdot_des[k] = 0;
-    m.mass = model_.totalMass();
-    m.g = model::kGravity;
+      for (int k = 0; k < n; ++k) m.q_des[k] = sys_.posture[k], m.qdot_des[k] = 0;
+    m.mass = mass_;
+    m.g = sys_.gravity;
     Vec3 p_c, v_c;
     massCentre(s, p_c, v_c);
     m.v_c = Eigen::Vector3d(v_c[0], v_c[1], v_c[2]);
-    const int b0 = model_.baseU();
+    const int b0 = base_u_;
     for (int i = 0; i < 6; ++i) m.u_b[i] = u[b0 + i];
 
     // G = g M s_z: gravity acts like a uniform upward acceleration g.  Only for laws that
     // read it; the others see NaN.
     if (inputs_.G) {
-      matter.multiplyByM(s, model_.s_z(), Ms);
+      matter.multiplyByM(s, s_z_, Ms);
       for (int i = 0; i < 6; ++i) m.G_b[i] = m.g * Ms[b0 + i];
-      for (int k = 0; k < n; ++k) m.G_j[k] = m.g * Ms[joints[k].u];
+      for (int k = 0; k < n; ++k) m.G_j[k] = m.g * Ms[u_[k]];
     } else {
       m.G_b.setConstant(kNaN);
       m.G_j.setConstant(kNaN);
     }
 
     // Contacts: per foot point p_i, material velocity v_i, force F_i on the robot.
-    const SimTK::CompliantContactSubsystem& contact = model_.contact();
-    const auto& feet = model_.feet();
+    const SimTK::CompliantContactSubsystem& contact = sys_.contact;
+    const auto& feet = sys_.feet;
     m.foot_force.setZero();
     m.foot_in_contact.setZero();
-    const int nf = model_.footCount();
+    const int nf = nf_;
     // foot_p_rel holds the absolute foot point p_i until p_c is subtracted below; with
     // no contact it is the sphere's lowest point.
     auto p_foot = [&](int i) {
@@ -272,7 +295,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       const Vec3 p = b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
       m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
     }
-    const SimTK::ContactTrackerSubsystem& tracker = model_.tracker();
+    const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
     const int nc = contact.getNumContactForces(s);
     const SimTK::ContactSnapshot& active = tracker.getActiveContacts(s);
     for (int k = 0; k < nc; ++k) {
@@ -312,9 +335,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's
   // calcSystemMassCenterLocation/VelocityInGround, without their per-call set-up).
   void massCentre(const State& s, Vec3& p_c, Vec3& v_c) const {
-    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
     p_c = v_c = Vec3(0);
-    for (const model::WalkerModel::BodyMass& bm : model_.bodyMasses()) {
+    for (const BodyMass& bm : sys_.bodies) {
       const SimTK::MobilizedBody& b = matter.getMobilizedBody(bm.body);
       const SimTK::Transform& X = b.getBodyTransform(s);
       const SimTK::SpatialVec& V = b.getBodyVelocity(s);
@@ -322,8 +345,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       p_c += bm.mass * (X.p() + r);
       v_c += bm.mass * (V[1] + V[0] % r);
     }
-    p_c /= model_.totalMass();
-    v_c /= model_.totalMass();
+    p_c /= mass_;
+    v_c /= mass_;
   }
 
   // h = Σ J_iᵀ F_i and J_cᵀ f_g = -Σ J_ciᵀ F_i from the per-foot forces and points of
@@ -337,10 +360,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     }
     if (!inputs_.JcT_fg) m.JcT_fg.setConstant(kNaN);
     if (!inputs_.h && !inputs_.JcT_fg) return;
-    const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
-    const auto& joints = model_.joints();
-    const auto& feet = model_.feet();
-    const int n = model_.jointCount(), nf = model_.footCount(), b0 = model_.baseU();
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    const auto& feet = sys_.feet;
+    const int n = n_, nf = nf_, b0 = base_u_;
     // The contact forces as spatial forces at the body origins.
     F_bodies.setToZero();
     Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
@@ -354,20 +376,20 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     if (inputs_.h) {
       matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
       for (int i = 0; i < 6; ++i) m.h_b[i] = gen[b0 + i];
-      for (int k = 0; k < n; ++k) m.h_j[k] = gen[joints[k].u];
+      for (int k = 0; k < n; ++k) m.h_j[k] = gen[u_[k]];
     }
     if (!inputs_.JcT_fg) return;
     // J_cᵀ f_g = -Σ (J_i - J_com)ᵀ F_i, joint columns: subtract ΣF spread over the
     // bodies' mass centres in proportion to their mass (J_comᵀ ΣF), then apply Jᵀ.
     const Vec3 Fs(F_sum.x(), F_sum.y(), F_sum.z());
-    for (const model::WalkerModel::BodyMass& bm : model_.bodyMasses()) {
+    for (const BodyMass& bm : sys_.bodies) {
       const Vec3 Fb = (bm.mass / m.mass) * Fs;
       // The mass centre's offset from the body origin, in Ground.
       const Vec3 r = matter.getMobilizedBody(bm.body).getBodyRotation(s) * bm.com_B;
       F_bodies[bm.body] -= SpatialVec(r % Fb, Fb);
     }
     matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);
-    for (int k = 0; k < n; ++k) m.JcT_fg[k] = -gen[joints[k].u];
+    for (int k = 0; k < n; ++k) m.JcT_fg[k] = -gen[u_[k]];
   }
 
   // Evaluates the law and holds its torque; once per sample instant (a second call at
@@ -407,8 +429,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
                    control::Evaluation& e) const {
     if (opts_.evaluate_override)
       opts_.evaluate_override(opts_.law, m, ls, e);
-    else
+    else if (entry_.builtin)
       control::evaluate(opts_.law, m, ls, e);
+    else
+      entry_.evaluate(opts_.law, m, ls, e);
   }
 
   const control::Measurement& seen(const State& s) const {
@@ -417,13 +441,13 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
 
   void initialize(State& s) const {
     SimTK::Value<control::SensorState>::updDowncast(s.updDiscreteVariable(sub_, sensor_)) =
-        control::SensorState(model_.jointCount());
+        control::SensorState(n_);
     SimTK::Vector& z = s.updZ(sub_);
     for (int i = 0; i < kSlots; ++i) z[z0_ + i] = 0;
     z[z0_ + kKappa] = 1.0;
     SimTK::Value<double>::updDowncast(s.updDiscreteVariable(sub_, held_t_)) =
         std::numeric_limits<double>::quiet_NaN();
-    model_.system().realize(s, Stage::Velocity);
+    sys_.system.realize(s, Stage::Velocity);
     if (opts_.mode == Mode::sampled) sample(s);
   }
 
@@ -433,13 +457,29 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     for (std::size_t i = 0; i < kLedgerSize; ++i) l.*kLedgerTerms[i].member = z[z0_ + int(i)];
     return l;
   }
+  Ledger ledgerRates(const State& s) const {
+    sys_.system.realize(s, Stage::Dynamics);  // the integrands are written there
+    const SimTK::Vector& zdot = s.getZDot(sub_);
+    Ledger l;
+    for (std::size_t i = 0; i < kLedgerSize; ++i) l.*kLedgerTerms[i].member = zdot[z0_ + int(i)];
+    return l;
+  }
   double kappa(const State& s) const { return s.getZ(sub_)[z0_ + kKappa]; }
 
  private:
-  const model::WalkerModel& model_;
+  const LeggedSystem sys_;
   HostOptions opts_;
   SimTK::SubsystemIndex sub_;
+  const control::LawEntry& entry_;  ///< the law's row of the table (never moves)
+  const control::LawInfo& info_;
   control::Inputs inputs_;  ///< what the law reads: the host measures no more
+  const int n_, nf_;
+  const double mass_;
+  // Resolved in realizeModel.
+  mutable std::vector<SimTK::UIndex> u_;
+  mutable std::vector<SimTK::QIndex> q_;
+  mutable int base_u_ = -1;
+  mutable SimTK::Vector s_z_;
   // State indices, written once in realizeTopology.
   mutable SimTK::ZIndex z0_;
   mutable SimTK::DiscreteVariableIndex held_, held_t_, sensor_, seen_;
@@ -470,24 +510,36 @@ class SampleHandler : public SimTK::ScheduledEventHandler {
 
 }  // namespace
 
-ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
-    : model_(model) {
+namespace {
+
+const LeggedSystem& unfinalized(model::WalkerModel& model, const LeggedSystem& sys) {
   if (model.finalized())
     throw std::logic_error("ControllerHost: the model's topology is already realized");
-  const int n = model.jointCount();
+  return sys;
+}
+
+}  // namespace
+
+ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
+    : ControllerHost(unfinalized(model, model.legged()), std::move(options)) {}
+
+ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
+  validate(sys);
+  const int n = sys.jointCount();
+  const control::LawInfo& info = control::lawInfo(options.law.id);  // an unknown id throws
   if (options.torque_limits && options.law.id == control::LawId::eq36 &&
       options.law.law36.torque_limits.size() == 0) {
     // Law (36) on real actuators: its PSS budget includes the torque headroom left.
     options.law.law36.torque_limits.resize(n);
     for (int k = 0; k < n; ++k)
-      options.law.law36.torque_limits[k] = options.torque_scale * model.joints()[k].torque_limit;
+      options.law.law36.torque_limits[k] = options.torque_scale * sys.joints[k].torque_limit;
   }
   control::validate(options.law, n);
   if (options.reference && options.reference->jointCount() != n)
     throw std::invalid_argument("reference: " + std::to_string(options.reference->jointCount()) +
                                 " joints, the model has " + std::to_string(n));
   if (options.mode == Mode::continuous && control::hasDeadBand(options.law.pss.form) &&
-      control::lawInfo(options.law.id).has_pss)
+      info.has_pss)
     throw std::invalid_argument(
         std::string("pss form '") + control::toString(options.law.pss.form) +
         "' in continuous mode: its dead band switches the torque discontinuously and "
@@ -502,15 +554,16 @@ ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
                                 " Hz: expected a finite control rate > 0");
   const bool sampled = options.mode == Mode::sampled;
   const double rate = options.rate_hz;
-  impl_ = new Impl(model, std::move(options), model.forces().getMySubsystemIndex());
-  SimTK::Force::Custom(model.forces(), impl_);  // the force subsystem owns impl_
-  if (sampled) model.system().addEventHandler(new SampleHandler(impl_, rate));
+  impl_ = new Impl(sys, std::move(options), sys.forces.getMySubsystemIndex());
+  SimTK::Force::Custom(sys.forces, impl_);  // the force subsystem owns impl_
+  if (sampled) sys.system.addEventHandler(new SampleHandler(impl_, rate));
 }
 
 ControllerHost::~ControllerHost() = default;
 
 const HostOptions& ControllerHost::options() const { return impl_->options(); }
-const model::WalkerModel& ControllerHost::model() const { return model_; }
+const LeggedSystem& ControllerHost::system() const { return impl_->system(); }
+const control::LawInfo& ControllerHost::law() const { return impl_->law(); }
 void ControllerHost::initialize(State& s) const { impl_->initialize(s); }
 const control::Measurement& ControllerHost::measurement(const State& s) const {
   return impl_->ensureCache(s).m;
@@ -519,15 +572,17 @@ const control::Evaluation& ControllerHost::evaluation(const State& s) const {
   return impl_->ensureCache(s).eval;
 }
 Eigen::VectorXd ControllerHost::appliedTorque(const State& s) const {
-  Eigen::VectorXd tau(model_.jointCount());
+  const int n = system().jointCount();
+  Eigen::VectorXd tau(n);
   const auto& c = impl_->ensureCache(s);
-  for (int k = 0; k < model_.jointCount(); ++k) tau[k] = impl_->appliedTorque(s, c, k);
+  for (int k = 0; k < n; ++k) tau[k] = impl_->appliedTorque(s, c, k);
   return tau;
 }
 Eigen::VectorXd ControllerHost::lawTorque(const State& s) const {
-  Eigen::VectorXd tau(model_.jointCount());
+  const int n = system().jointCount();
+  Eigen::VectorXd tau(n);
   const auto& c = impl_->ensureCache(s);
-  for (int k = 0; k < model_.jointCount(); ++k) tau[k] = impl_->lawTorque(s, c, k);
+  for (int k = 0; k < n; ++k) tau[k] = impl_->lawTorque(s, c, k);
   return tau;
 }
 double ControllerHost::heldSampleTime(const State& s) const {
@@ -538,6 +593,7 @@ Powers ControllerHost::powers(const State& s) const {
   return impl_->powers(s, impl_->ensureCache(s));
 }
 Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
+Ledger ControllerHost::ledgerRates(const State& s) const { return impl_->ledgerRates(s); }
 double ControllerHost::kappa(const State& s) const { return impl_->kappa(s); }
 void ControllerHost::sample(State& s) const { impl_->sample(s); }
 const control::Measurement& ControllerHost::sampledMeasurement(const State& s) const {
@@ -545,8 +601,8 @@ const control::Measurement& ControllerHost::sampledMeasurement(const State& s) c
 }
 
 void ControllerHost::fillMeasurement(const State& s, control::Measurement& m) const {
-  SimTK::Vector_<SpatialVec> F(model_.matter().getNumBodies());
-  SimTK::Vector gen(model_.nu()), Ms(model_.nu());
+  SimTK::Vector_<SpatialVec> F(system().matter().getNumBodies());
+  SimTK::Vector gen(s.getNU()), Ms(s.getNU());
   impl_->fillInto(s, m, F, gen, Ms);
 }
 

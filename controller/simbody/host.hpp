@@ -18,10 +18,16 @@
 //    handler.  The ledger still evaluates τ_rest and σ at every stage, so Π carries
 //    the whole cost of holding.
 //
+// The System is any Simbody legged system, given by its description (legged_system.hpp):
+// the walker built from a model file is one (model::WalkerModel::legged()), a robot built
+// by hand another.  The law is a built-in one or one registered through the law table
+// (controller/law_table.hpp), named by HostOptions::law.id.
+//
 // Everything that changes lives in the State: the ledger integrals and κ (law 36) are
 // z variables, the held torque a discrete variable (invalidating Dynamics), the
-// measurement and evaluation a lazily realized cache entry (depending on Velocity).  One System serves many States; the only mutable
-// members are the State indices, written once in realizeTopology.
+// measurement and evaluation a lazily realized cache entry (depending on Velocity).  One
+// System serves many States; the only mutable members are the State indices, written in
+// realizeTopology, and the mobilizers' q and u indices, resolved in realizeModel.
 #pragma once
 
 #include <Simbody.h>
@@ -31,11 +37,13 @@
 #include <memory>
 #include <string>
 
+#include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
 #include <walker/controller/reference.hpp>
 #include <walker/controller/sensors.hpp>
 #include <walker/controller/simbody/ledger.hpp>
+#include <walker/controller/simbody/legged_system.hpp>
 #include <walker/model/walker_model.hpp>
 
 namespace walker::host {
@@ -45,6 +53,8 @@ const char* toString(Mode m);
 Mode parseMode(const std::string& s);
 
 struct HostOptions {
+  /// The law (law.id: a built-in law, or one registered with control::registerLaw) and its
+  /// gains, PSS and (36)'s parameters.
   control::LawParams law;
   std::shared_ptr<const control::Reference> reference;  ///< null: the posture
   Mode mode = Mode::continuous;
@@ -74,17 +84,25 @@ struct HostOptions {
 
 class ControllerHost {
  public:
-  /// Adds the host Force to the model's force subsystem (and, in sampled mode, the
-  /// sampling event handler to its System).  Must be called before model.finalize().
-  /// Throws std::invalid_argument for impossible options (sizes, a dead-band PSS in
-  /// continuous mode, a non-positive rate).
+  /// Adds the host Force to the system's force subsystem (and, in sampled mode, the
+  /// sampling event handler to its System); realize the topology after this.  Throws
+  /// std::invalid_argument for a description that validate() refuses and for impossible
+  /// options (sizes, an unknown law, a dead-band PSS in continuous mode, a non-positive
+  /// rate).  At realizeModel, throws std::invalid_argument for an actuated mobilizer that
+  /// has not exactly one q and one u.
+  ControllerHost(const LeggedSystem& system, HostOptions options);
+  /// The walker built from a model file: ControllerHost(model.legged(), options).  Must be
+  /// called before model.finalize() (std::logic_error otherwise).
   ControllerHost(model::WalkerModel& model, HostOptions options);
   ~ControllerHost();
   ControllerHost(const ControllerHost&) = delete;
   ControllerHost& operator=(const ControllerHost&) = delete;
 
   const HostOptions& options() const;
-  const model::WalkerModel& model() const;
+  /// The description the host reads (its own copy).
+  const LeggedSystem& system() const;
+  /// The law's description (from the law table).
+  const control::LawInfo& law() const;
 
   /// Resets the ledger to zero, κ to 1 and (sampled) the held torque to the law's value
   /// at the State's time.  Call on the initial State (topology realized).
@@ -103,6 +121,8 @@ class ControllerHost {
   double heldSampleTime(const SimTK::State& s) const;
   Powers powers(const SimTK::State& s) const;
   Ledger ledger(const SimTK::State& s) const;
+  /// The ledger's integrands at the State: what the host integrates there [W].
+  Ledger ledgerRates(const SimTK::State& s) const;
   double kappa(const SimTK::State& s) const;
 
   /// Fills a measurement exactly from a State realized to Velocity (q_d, q̇_d from the
@@ -122,7 +142,6 @@ class ControllerHost {
   class Impl;
 
  private:
-  model::WalkerModel& model_;
   Impl* impl_;  // owned by the Force::Custom in the System
 };
 

@@ -12,7 +12,12 @@ add_executable(pure_law pure_law.cpp)
 target_link_libraries(pure_law PRIVATE walker::control)
 target_compile_features(pure_law PRIVATE cxx_std_17)
 
-# A robot standing in a Simbody System under a hosted law, with the suite's checks.
-add_executable(stand stand.cpp)
-target_link_libraries(stand PRIVATE walker::verification)
-target_compile_features(stand PRIVATE cxx_std_17)
+# Simbody Systems under hosted laws, with the suite's checks:
+#   stand           a model file (a preset or an imported URDF) under law (22)
+#   legged_by_hand  a quadruped built by hand in plain Simbody (host::LeggedSystem), law (22)
+#   own_law         a law of your own, registered (control::registerLaw), run through a suite
+foreach(program stand legged_by_hand own_law)
+  add_executable(${program} ${program}.cpp)
+  target_link_libraries(${program} PRIVATE walker::verification)
+  target_compile_features(${program} PRIVATE cxx_std_17)
+endforeach()

@@ -1,0 +1,169 @@
+#include <walker/controller/law_table.hpp>
+
+#include <array>
+#include <cctype>
+#include <deque>
+#include <mutex>
+#include <shared_mutex>
+#include <stdexcept>
+
+namespace walker::control {
+namespace {
+
+// Registered ids start here, well past the built-in ones.
+constexpr int kFirstRegistered = 1000;
+
+struct Registry {
+  std::shared_mutex mutex;
+  std::deque<LawEntry> entries;  // a deque: entries never move, so references stay valid
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+const std::array<LawEntry, 10>& builtinEntries() {
+  static const std::array<LawEntry, 10> table = [] {
+    std::array<LawEntry, 10> t;
+    for (std::size_t i = 0; i < allLaws().size(); ++i) {
+      const LawId id = allLaws()[i];
+      t[i].name = toString(id);
+      t[i].info = lawInfo(id);
+      t[i].evaluate = [](const LawParams& p, const Measurement& m, const LawState& s,
+                         Evaluation& out) { evaluate(p, m, s, out); };
+      t[i].builtin = true;
+    }
+    return t;
+  }();
+  return table;
+}
+
+bool safeName(const std::string& s) {
+  if (s.empty() || s.size() > 64 || !std::isalnum(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-')
+      return false;
+  return true;
+}
+
+[[noreturn]] void refuse(const std::string& name, const std::string& what) {
+  throw std::invalid_argument("registerLaw '" + name + "': " + what);
+}
+
+/// Sized for n joints, every field zero and κ = 1 (no allocation once sized).
+void prepare(int n, Evaluation& out) {
+  if (out.e.size() != n || out.tau.size() != n || out.tau_rest.size() != n ||
+      out.tau_pss.size() != n || out.v.size() != n)
+    out = Evaluation(n);
+  for (Eigen::VectorXd* v : {&out.e, &out.tau, &out.tau_rest, &out.tau_pss, &out.v}) v->setZero();
+  out.sigma = out.sigma_applied = out.pss_power = 0;
+  out.pss_active = false;
+  out.a_f = out.a_j = out.a_c = 0;
+  out.f_v = out.p_s = 0;
+  out.kappa = 1;
+  out.kappa_dot = out.U_rate = 0;
+  out.spring_energy = out.D_rate = 0;
+}
+
+}  // namespace
+
+bool isBuiltinLaw(LawId id) {
+  for (LawId b : allLaws())
+    if (b == id) return true;
+  return false;
+}
+
+const LawEntry* findLawEntry(LawId id) {
+  for (const LawEntry& e : builtinEntries())
+    if (e.info.id == id) return &e;
+  const int k = static_cast<int>(id) - kFirstRegistered;
+  Registry& r = registry();
+  std::shared_lock<std::shared_mutex> lock(r.mutex);
+  if (k < 0 || k >= static_cast<int>(r.entries.size())) return nullptr;
+  return &r.entries[static_cast<std::size_t>(k)];
+}
+
+const LawEntry& lawEntry(LawId id) {
+  if (const LawEntry* e = findLawEntry(id)) return *e;
+  throw std::invalid_argument("unknown law id " + std::to_string(static_cast<int>(id)) +
+                              ": neither built in nor registered");
+}
+
+std::vector<LawId> registeredLaws() {
+  Registry& r = registry();
+  std::shared_lock<std::shared_mutex> lock(r.mutex);
+  std::vector<LawId> ids;
+  for (const LawEntry& e : r.entries) ids.push_back(e.info.id);
+  return ids;
+}
+
+std::vector<std::string> lawNames() {
+  std::vector<std::string> names;
+  for (LawId id : allLaws()) names.emplace_back(toString(id));
+  Registry& r = registry();
+  std::shared_lock<std::shared_mutex> lock(r.mutex);
+  for (const LawEntry& e : r.entries) names.push_back(e.name);
+  return names;
+}
+
+LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
+                  ReferenceFunction reference) {
+  if (!safeName(name))
+    refuse(name, "expected a safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting "
+                 "with a letter or a digit");
+  if (!evaluate) refuse(name, "the evaluate function is empty");
+  if (info.model_free && (info.inputs.G || info.inputs.h))
+    refuse(name, std::string("info.model_free is true but info.inputs reads ") +
+                     (info.inputs.G ? "G" : "h") +
+                     ": a model-free law reads no model quantity but the total mass");
+  if (info.equation != 0)
+    refuse(name, "info.equation = " + std::to_string(info.equation) +
+                     ": a registered law is not one of the paper's (expected 0)");
+  if (info.claim.paper_equation != 0)
+    refuse(name, "info.claim.paper_equation = " + std::to_string(info.claim.paper_equation) +
+                     ": a registered law's claim is its own, not the paper's (expected 0)");
+  if (info.claim.kind != Claim::Kind::passivity &&
+      (info.claim.literal_supply != Supply::none || info.claim.literal_minus_W_rot))
+    refuse(name, "info.claim.literal_supply / literal_minus_W_rot: only a passivity claim "
+                 "has a literal supply");
+
+  Registry& r = registry();
+  std::unique_lock<std::shared_mutex> lock(r.mutex);
+  for (LawId id : allLaws())
+    if (name == toString(id)) refuse(name, "the name of a built-in law");
+  for (const LawEntry& e : r.entries)
+    if (e.name == name) refuse(name, "a law of that name is already registered");
+  const LawId id = static_cast<LawId>(kFirstRegistered + static_cast<int>(r.entries.size()));
+  r.entries.emplace_back();
+  LawEntry& e = r.entries.back();  // in place: the text below points into it
+  e.name = name;
+  e.info = info;
+  e.info.id = id;
+  auto own = [](std::string& store, const char*& text) {
+    store = text ? text : "";
+    text = store.c_str();
+  };
+  own(e.kind, e.info.kind);
+  own(e.sigma, e.info.sigma);
+  own(e.terms, e.info.terms);
+  own(e.storage, e.info.claim.storage);
+  own(e.literal, e.info.claim.literal);
+  own(e.accounted, e.info.claim.accounted);
+  e.evaluate = [f = std::move(evaluate), name](const LawParams& p, const Measurement& m,
+                                               const LawState& s, Evaluation& out) {
+    const int n = m.jointCount();
+    prepare(n, out);
+    f(p, m, s, out);
+    for (const Eigen::VectorXd* v : {&out.e, &out.tau, &out.tau_rest, &out.tau_pss, &out.v})
+      if (v->size() != n)
+        throw std::logic_error("law " + name + " resized its Evaluation: a vector of size " +
+                               std::to_string(v->size()) + " for " + std::to_string(n) +
+                               " joints");
+  };
+  e.reference = std::move(reference);
+  e.builtin = false;
+  return id;
+}
+
+}  // namespace walker::control

@@ -1,0 +1,89 @@
+// The law table: the built-in laws (pd and the paper's nine, controller/laws.hpp) and the
+// laws a program registers at run time, each with its description (LawInfo: the claim it
+// declares, the measurement fields it reads) and its evaluation.  A registered law gets a
+// LawId of its own, past the built-in ones, that every part of the project takes where it
+// takes a built-in id: the host (HostOptions::law.id), the suites' "laws" (by name, through
+// parseLawId), the runner, the trial rows and the report.
+//
+// What the verification makes of a registered law (verification/checks.hpp):
+//  - its closure and its literal claim are judged with the claim it declares, since the
+//    paper has none for it; the report says "declared by the user, not the paper's";
+//  - the `claims` check, which compares a declaration with the paper's table, does not
+//    run ("not applicable: not a law of the paper");
+//  - the torque replay runs against the reference function given at registration; a law
+//    registered without one is not replayed, and the check says so;
+//  - every other check (physics, measurement, PSS, Π by cause, rates, GAS) runs as for
+//    the paper's laws.
+//
+// Pure core: Eigen only.  Registration is thread-safe; register before running.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <walker/controller/laws.hpp>
+
+namespace walker::control {
+
+/// A law's evaluation.  Before it is called, `out` is sized for the measurement's n joints
+/// and every field is zero (κ = 1).  It must fill, as the built-in laws do (the helpers
+/// jointPd and applyPss of laws.hpp fill most of them):
+///  - e = q_d - q, tau_rest (the law without its PSS term), v, tau_pss = v σ_applied,
+///    tau = tau_rest + tau_pss, sigma (the power the law asks the PSS for), sigma_applied
+///    (after a budget), pss_power = q̇ᵀtau_pss, pss_active;
+///  - spring_energy = ½ eᵀK_P e (the storage Q = KE + spring_energy of the closure) and
+///    D_rate = q̇ᵀK_D q̇ (the ledger's D_j);
+///  - a_f, a_j, a_c where its claim counts them (the `rates` check recomputes them from
+///    the gains), and U_rate, kappa_dot where it uses the κ state (LawState::kappa, which the
+///    host integrates from kappa_dot).
+/// It must not allocate in the control loop and must not resize `out`.
+using EvaluateFunction =
+    std::function<void(const LawParams&, const Measurement&, const LawState&, Evaluation&)>;
+
+/// The replay's reference for a registered law: its torque τ (before any actuator limit)
+/// written from its equation, independently of the evaluate function, on the measurement
+/// the verification computes the dense way (every field filled).  `scale` is the
+/// magnitude of its terms summed [N m]: the replay's tolerance is 1e-9 × max(1, scale).
+struct ReferenceTorque {
+  Eigen::VectorXd tau;
+  double scale = 1;
+};
+using ReferenceFunction =
+    std::function<ReferenceTorque(const LawParams&, const Measurement&, const LawState&)>;
+
+/// One row of the table.
+struct LawEntry {
+  std::string name;             ///< toString(id)
+  LawInfo info;                 ///< info.id is the law's id; its text points into this entry
+  EvaluateFunction evaluate;    ///< the evaluation (built-in laws: control::evaluate)
+  /// A registered law's reference (empty: none given).  The built-in laws' reference is the
+  /// verification's own (verification/reference.hpp), never this.
+  ReferenceFunction reference;
+  bool builtin = false;         ///< pd or a law of the paper
+  // The text of a registered law's LawInfo, owned here.
+  std::string kind, sigma, terms, storage, literal, accounted;
+};
+
+/// Registers a law of your own under `name` and returns its id.  `info.id` is ignored (the
+/// table assigns it); `info.equation` and `info.claim.paper_equation` must be 0 (it is not a
+/// law of the paper).  Throws std::invalid_argument, naming the field and the value, for a
+/// name that is not a safe name (1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a
+/// letter or digit) or is taken, an empty evaluate function, a model-free law that reads G
+/// or h, or a claim that declares a paper equation.
+LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
+                  ReferenceFunction reference = {});
+
+/// The entry of a built-in or registered id; throws std::invalid_argument for another.
+const LawEntry& lawEntry(LawId id);
+/// The same, or nullptr for an id that is neither.
+const LawEntry* findLawEntry(LawId id);
+/// pd or one of the paper's nine (allLaws()).
+bool isBuiltinLaw(LawId id);
+/// The registered laws, in registration order.
+std::vector<LawId> registeredLaws();
+/// Every law's name: allLaws() in order, then the registered ones.
+std::vector<std::string> lawNames();
+
+}  // namespace walker::control

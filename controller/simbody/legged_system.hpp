@@ -1,0 +1,85 @@
+// What the host (host.hpp) needs to know about a Simbody legged system it did not build:
+// the floating base, the actuated mobilizers in order with their limits, the feet, the
+// contact subsystem, the bodies' masses, the standing posture, and the subsystems the host
+// adds itself to.  Plain references and indices: build the System as you like, describe it,
+// add the host, then realize the topology.  The host resolves the mobilizers' q and u
+// indices itself when the topology and model are realized; the description holds no index
+// that needs a realized State.
+//
+// Conventions the laws rely on (docs/theory.md section 2):
+//  - the base is a MobilizedBody::Free on Ground, u_b = [ω; v] in Ground;
+//  - gravity of magnitude `gravity` acts along -z of Ground;
+//  - each foot is a sphere on its body that touches the ground through the
+//    CompliantContactSubsystem, and feet are the only moving contact surfaces;
+//  - every other moving body is in `bodies` (the host's centre of mass is theirs).
+// The references must outlive the host and every State in use.
+#pragma once
+
+#include <Simbody.h>
+
+#include <string>
+#include <vector>
+
+namespace walker::host {
+
+/// An actuated mobilizer with one q and one u (a Pin, a Slider, ...).
+struct ActuatedJoint {
+  std::string name;
+  SimTK::MobilizedBodyIndex body;  ///< the mobilizer's body
+  double lower = -SimTK::Infinity, upper = SimTK::Infinity;  ///< angle (position) limits
+  double torque_limit = SimTK::Infinity;  ///< [N m] (N for a slider)
+  double speed_limit = SimTK::Infinity;   ///< [rad/s] ([m/s]): the torque-speed line's end
+};
+
+/// A sphere foot: its body, the sphere's centre on it and its radius.
+struct Foot {
+  std::string name;
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 centre_B;            ///< in the body frame [m]
+  double radius = 0;               ///< [m]
+};
+
+/// A moving body's mass and mass-centre station (body frame).
+struct BodyMass {
+  SimTK::MobilizedBodyIndex body;
+  double mass = 0;                 ///< [kg]
+  SimTK::Vec3 com_B;               ///< [m]
+};
+
+struct LeggedSystem {
+  /// The references and the base; fill the rest field by field.
+  LeggedSystem(SimTK::MultibodySystem& system, SimTK::GeneralForceSubsystem& forces,
+               const SimTK::CompliantContactSubsystem& contact,
+               const SimTK::ContactTrackerSubsystem& tracker, SimTK::MobilizedBodyIndex base)
+      : system(system), forces(forces), contact(contact), tracker(tracker), base(base) {}
+
+  SimTK::MultibodySystem& system;            ///< the host adds its event handler here
+  SimTK::GeneralForceSubsystem& forces;      ///< and its Force here
+  const SimTK::CompliantContactSubsystem& contact;
+  const SimTK::ContactTrackerSubsystem& tracker;
+  SimTK::MobilizedBodyIndex base;            ///< a MobilizedBody::Free on Ground
+  std::vector<ActuatedJoint> joints;         ///< the law's joint order
+  std::vector<Foot> feet;
+  std::vector<BodyMass> bodies;              ///< every moving body once (movingBodies())
+  std::vector<double> posture;               ///< the set point q_d when no reference is given
+  double gravity = 9.81;                     ///< [m/s^2], along -z
+  double ground_height = 0;                  ///< z of the ground plane: the zero of m g z_c [m]
+
+  const SimTK::SimbodyMatterSubsystem& matter() const { return system.getMatterSubsystem(); }
+  int jointCount() const { return static_cast<int>(joints.size()); }
+  int footCount() const { return static_cast<int>(feet.size()); }
+  double totalMass() const;
+};
+
+/// Every moving body of `matter` with its default mass properties (call before or after
+/// realizing the topology; the masses are the bodies' defaults).
+std::vector<BodyMass> movingBodies(const SimTK::SimbodyMatterSubsystem& matter);
+
+/// Checks a description against its System; throws std::invalid_argument naming the field
+/// and the value: no joints or feet, a posture of another size, a body index out of range,
+/// a base that is not a Free mobilizer on Ground, a joint on the base or twice, a foot
+/// radius <= 0, limits that are not positive, a body missing from `bodies` or a negative
+/// mass, gravity <= 0.
+void validate(const LeggedSystem& s);
+
+}  // namespace walker::host

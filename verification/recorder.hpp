@@ -1,0 +1,43 @@
+// Output samples of any hosted legged system: the Sample (verification/sample.hpp) of a
+// State, with the torque replay and the dense measurement that the checks compare the
+// host's with (verification/reference.hpp).  verification/simulation.cpp records the
+// walker's runs with it; a program that builds and integrates a System of its own
+// records its States with it and gives the samples to verify::runChecks.
+//
+// The replay: a built-in law is recomputed from its equation (referenceCommand); a
+// registered law through the reference function given at registration
+// (controller/law_table.hpp); a registered law without one is not replayed
+// (Sample::replayed false, and the replay check says why).
+#pragma once
+
+#include <Simbody.h>
+
+#include <Eigen/Core>
+
+#include <walker/controller/simbody/host.hpp>
+#include <walker/verification/reference.hpp>
+#include <walker/verification/sample.hpp>
+
+namespace walker::sim {
+
+class Recorder {
+ public:
+  /// Records the States of `host`'s system (it must outlive the recorder).  `replay`:
+  /// recompute the law's torque and the dense measurement at every sample.
+  explicit Recorder(const host::ControllerHost& host, bool replay = true);
+
+  /// The sample at a State of the host's system (realized to Acceleration inside).  Not
+  /// thread-safe (its scratch is its own): one Recorder per thread.
+  Sample record(const SimTK::State& s) const;
+
+ private:
+  void replay(const SimTK::State& s, Sample& out) const;
+
+  const host::ControllerHost& host_;
+  bool replay_;
+  mutable verify::DenseScratch dense_;
+  mutable control::Measurement dense_m_;
+  Eigen::VectorXd torque_limit_, speed_limit_;
+};
+
+}  // namespace walker::sim

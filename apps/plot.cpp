@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <walker/io/files.hpp>
+#include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
 #include <walker/model/json_reader.hpp>
 
@@ -25,21 +26,9 @@ namespace fs = std::filesystem;
 constexpr const char* kLegJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 constexpr const char* kLegJointTitles[3] = {"hip yaw", "hip pitch", "knee"};
 
-/// A single-quoted gnuplot string.  Inside single quotes gnuplot interprets nothing but
-/// '' (a quote); a line break would end the command, so control characters become
-/// spaces.  The texts quoted are built from safe names (readCsv) and fixed words.
-std::string gpString(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "''";
-    else if ((c >= 0 && c < 0x20) || c == 0x7f)
-      q += ' ';
-    else
-      q += c;
-  }
-  return q + "'";
-}
+/// Text quoted for a gnuplot script (io/gnuplot.hpp).  The texts quoted are built from
+/// safe names (readCsv) and fixed words.
+constexpr auto& gpString = io::gnuplotString;
 
 std::string num(double x) {
   char buf[40];
@@ -164,22 +153,6 @@ std::string gpText(const Figure& f) {
   }
   if (multi) g << "unset multiplot\n";
   return g.str();
-}
-
-/// Runs gnuplot on DIR/<name>.gp in DIR, without a shell (io::runProgram); "" on
-/// success, else the problem.
-std::string runGnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& name) {
-  io::ProgramOptions po;
-  po.working_dir = dir;
-  po.output_file = dir / (name + ".log");
-  po.timeout_seconds = 300;
-  const io::ProgramResult r = io::runProgram({gnuplot, name + ".gp"}, po);
-  const fs::path png = dir / (name + ".png");
-  std::error_code ec;
-  if (!r.ok() || !fs::exists(png) || fs::file_size(png, ec) == 0)
-    return "gnuplot failed on " + (dir / (name + ".gp")).string() + " (" + r.describe() +
-           "; see " + (dir / (name + ".log")).string() + ")";
-  return "";
 }
 
 bool allEqual(const std::vector<double>& y, double value) {
@@ -485,7 +458,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   }
   int status = 0;
   for (const Figure& f : figs) {
-    const std::string problem = runGnuplot(options.gnuplot, dir, f.name);
+    const std::string problem = io::runGnuplot(options.gnuplot, dir, f.name, dir);
     if (problem.empty()) {
       log << "wrote " << (dir / (f.name + ".png")).string() << "\n";
     } else {

@@ -10,7 +10,7 @@ add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp
             controller_file.cpp ${_suites})
 walker_includes(walker_verification)
 walker_export(walker_verification verification)
-target_link_libraries(walker_verification PUBLIC walker_host Threads::Threads)
+target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::Threads)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
 target_sources(walker_verification PRIVATE report.cpp)

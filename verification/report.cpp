@@ -1,14 +1,10 @@
 // Reading trials.jsonl, merging shards, summary.json, report.md and plots (report.hpp).
 #include <walker/verification/report.hpp>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -16,6 +12,9 @@
 
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
+#include <walker/io/files.hpp>
+#include <walker/io/gnuplot.hpp>
+#include <walker/io/process.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/paper_claims.hpp>
 
@@ -901,11 +900,8 @@ std::string explanationLine(const Json& g, bool with_integrator) {
 
 namespace {
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+/// Text quoted for a gnuplot script (io/gnuplot.hpp).
+constexpr auto& gpString = io::gnuplotString;
 
 /// Law ids as file names.
 std::string fileStem(const std::string& law) {
@@ -915,18 +911,13 @@ std::string fileStem(const std::string& law) {
   return s.empty() ? "law" : s;
 }
 
+/// Writes `file` atomically (io/files.hpp); a failure is a ReportError naming the file.
 void writeFile(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw ReportError("cannot write " + tmp.string());
+  try {
+    io::writeFileAtomically(file, text);
+  } catch (const io::WriteError& e) {
+    throw ReportError(e.what());
   }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec)
-    throw ReportError("cannot rename " + tmp.string() + " to " + file.string() + ": " +
-                      ec.message());
 }
 
 /// A positive value for a log axis, else gnuplot's missing marker.
@@ -981,39 +972,24 @@ std::string gnuplotScript(const std::string& law, const std::string& stem,
                                  "dt 3 pt 9 lc rgb '#d62728'"};
   std::ostringstream gp;
   gp << "set terminal pngcairo enhanced size 900," << 60 + 320 * panels.size() << " font ',10'\n"
-     << "set encoding utf8\nset output '" << stem << ".png'\nset datafile missing '?'\n"
+     << "set encoding utf8\nset output " << gpString(stem + ".png")
+     << "\nset datafile missing '?'\n"
      << "set logscale xy\nset grid\nset key outside right top\nset ylabel 'energy [J]'\n"
      << "set format y '10^{%L}'\n"
-     << "set multiplot layout " << panels.size() << ",1 title '" << law
-     << ": literal deficit and ledger terms (means over trials)'\n";
+     << "set multiplot layout " << panels.size() << ",1 title "
+     << gpString(law + ": literal deficit and ledger terms (means over trials)") << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    gp << "set title '" << panels[i].title << "'\nset xlabel '" << panels[i].xlabel << "'\nplot ";
+    gp << "set title " << gpString(panels[i].title) << "\nset xlabel "
+       << gpString(panels[i].xlabel) << "\nplot ";
     for (std::size_t c = 0; c < panels[i].columns.size(); ++c) {
       const int col = panels[i].columns[c];
-      gp << (c ? ", " : "") << "'" << stem << ".dat' index " << i << " using 1:" << col
-         << " with linespoints " << styles[col] << " title '" << titles[col] << "'";
+      gp << (c ? ", " : "") << gpString(stem + ".dat") << " index " << i << " using 1:" << col
+         << " with linespoints " << styles[col] << " title " << gpString(titles[col]);
     }
     gp << "\n";
   }
   gp << "unset multiplot\n";
   return gp.str();
-}
-
-bool commandExists(const std::string& command) {
-  return std::system(("command -v " + shellQuote(command) + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-/// Runs gnuplot on plots/<stem>.gp; a problem, or "" on success.
-std::string runGnuplot(const std::string& gnuplot, const fs::path& plots, const std::string& stem) {
-  const std::string cmd = "cd " + shellQuote(plots.string()) + " && " + shellQuote(gnuplot) + " " +
-                          shellQuote(stem + ".gp") + " >" + shellQuote(stem + ".log") + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const fs::path png = plots / (stem + ".png");
-  std::error_code ec;
-  if (rc != 0 || !fs::exists(png) || fs::file_size(png, ec) == 0)
-    return "gnuplot failed on plots/" + stem + ".gp (exit status " +
-           std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) + "; see plots/" + stem + ".log)";
-  return "";
 }
 
 }  // namespace
@@ -1024,7 +1000,7 @@ PlotOutcome writePlots(const Json& summary, const fs::path& out_dir, const Repor
   if (!options.plots || summary["studies"].empty()) return outcome;
   const fs::path plots = out_dir / "plots";
   fs::create_directories(plots);
-  outcome.gnuplot_found = commandExists(options.gnuplot);
+  outcome.gnuplot_found = !io::findProgram(options.gnuplot).empty();
   if (!outcome.gnuplot_found)
     outcome.problems.push_back("gnuplot (`" + options.gnuplot +
                                "`) not found: plots skipped; the .dat and .gp files are in plots/");
@@ -1052,7 +1028,7 @@ PlotOutcome writePlots(const Json& summary, const fs::path& out_dir, const Repor
     writeFile(plots / (stem + ".dat"), dat.str());
     writeFile(plots / (stem + ".gp"), gnuplotScript(law, stem, panels));
     if (!outcome.gnuplot_found) continue;
-    const std::string problem = runGnuplot(options.gnuplot, plots, stem);
+    const std::string problem = io::runGnuplot(options.gnuplot, plots, stem, "plots");
     if (problem.empty())
       outcome.png_by_law[law] = "plots/" + stem + ".png";
     else

@@ -38,8 +38,8 @@ function(walker_export target name)
   set_property(GLOBAL APPEND PROPERTY WALKER_EXPORTED ${target})
 endfunction()
 
-# Headers only the sources include (file formats' internals).
-set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp)
+# Headers only the sources include (file formats' internals, what the report's files share).
+set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp)
 
 function(walker_install)
   get_property(targets GLOBAL PROPERTY WALKER_EXPORTED)

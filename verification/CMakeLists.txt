@@ -13,4 +13,6 @@ walker_export(walker_verification verification)
 target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::Threads)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
-target_sources(walker_verification PRIVATE report.cpp)
+# The report, one job a file (report_internal.hpp lists them).
+target_sources(walker_verification PRIVATE report.cpp report_merge.cpp report_summary.cpp
+               report_markdown.cpp report_plots.cpp)

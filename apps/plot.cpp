@@ -244,8 +244,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     std::string list;
     for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
     log << "walker plot: " << csv_path << ": missing column" << (missing.size() > 1 ? "s " : " ")
-        << list << " (a trajectory CSV of `walker simulate --out`, columns in README.md; for a robot "
-           "whose legs are not the walker's, give its model file with --morphology)\n";
+        << list << " (a trajectory CSV of `walker simulate --out`, columns in README.md; for a "
+           "robot whose legs are not the walker's, give its model file with --morphology)\n";
     return 2;
   }
 
@@ -304,7 +304,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   // Fig. 5: vertical ground reaction forces as the controller read them (the paper plots
   // its pressure pads), the simulated ones beside them.  One panel per right leg.
   {
-    Figure f{"fig05_grf_right", "Vertical ground reaction forces (right legs: " + right_names + ")", {}};
+    Figure f{"fig05_grf_right",
+             "Vertical ground reaction forces (right legs: " + right_names + ")", {}};
     for (std::size_t k = 0; k < right.size(); ++k) {
       Panel p{"leg " + right[k], "F_z [N]"};
       const std::string seen_col = "seen_F_" + right[k] + "_z";

@@ -253,13 +253,13 @@ std::string glossarySection() {
          "- **W_rot**: the base-rotation residual, ∫ ω_b·Σ(p_i - p_c)×F_i: the contact moment's "
          "power that the paper's decoupled model (21) leaves out; it enters the literal claims "
          "(24), (26), (30), (37) in the full floating base.\n"
-         "- **Π**: power the law asked for and did not get (q̇ᵀτ_applied - q̇ᵀτ_rest - σ), split by "
-         "cause: **Π_eps** (the PSS inactive or regularised below ε), **Π_budget** (the PSS budget "
-         "clamp), **Π_hold** (the zero-order hold between samples, and actuator limits); "
+         "- **Π**: power the law asked for and did not get (q̇ᵀτ_applied - q̇ᵀτ_rest - σ), split "
+         "by cause: **Π_eps** (the PSS inactive or regularised below ε), **Π_budget** (the PSS "
+         "budget clamp), **Π_hold** (the zero-order hold between samples, and actuator limits); "
          "**Π_flight** is the part accrued while no foot touched the ground.\n"
          "- **U⁺**: law (36)'s withheld dissipation that no fall of κ paid for.\n"
-         "- **Literal claim**: the paper's inequality as stated; **accounted claim**: the same with "
-         "Π, W_rot and U⁺ joining the supply, implied by closure.\n"
+         "- **Literal claim**: the paper's inequality as stated; **accounted claim**: the same "
+         "with Π, W_rot and U⁺ joining the supply, implied by closure.\n"
          "- **Closure**: the law's own power balance, every joule explained (0 to tolerance).\n"
          "- **m g h**: the robot's potential energy standing (h: CoM height), the scale of the "
          "deficits; a run whose energy terms exceed 10 m g h **blew up**.\n"
@@ -306,8 +306,8 @@ std::string headlineSection(const Json& s) {
     std::string holds = "not studied";
     std::string there;
     if (af["run"].get<int>() > 0) {
-      holds = std::string(af["held"] == af["run"] ? "**yes** " : "**no** ") + af["held"].dump() + "/" +
-              af["run"].dump();
+      holds = std::string(af["held"] == af["run"] ? "**yes** " : "**no** ") +
+              af["held"].dump() + "/" + af["run"].dump();
       for (const Json& w : af["settings"]) {
         there += (there.empty() ? "" : "; ") +
                  (w["study"] == "eps" ? std::string("continuous, ") + kEps + " = " + fmt(w["eps"])
@@ -326,7 +326,8 @@ std::string headlineSection(const Json& s) {
     for (const char* k : {"Pi_hold", "Pi_eps", "Pi_budget", "Pi_flight", "W_rot", "U_plus"})
       if (c.contains(k) && c[k].is_number() && std::abs(c[k].get<double>()) > 1e-6)
         terms.emplace_back(c[k].get<double>(), causeWords(k, c[k]) + percentOf(c[k], scale));
-    std::sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::sort(terms.begin(), terms.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
     std::string breaks = "deficit " + joules(c["deficit"]) + percentOf(c["deficit"], scale) +
                          " (held in " + percent(d["held_fraction"]) + ")";
     for (std::size_t i = 0; i < terms.size(); ++i) breaks += (i ? "; " : ": ") + terms[i].second;
@@ -346,7 +347,8 @@ std::string headlineSection(const Json& s) {
 std::string checksSection() {
   std::ostringstream md;
   md << "## The checks\n\nEach gating check exists to catch one kind of error:\n\n";
-  for (const verify::CheckInfo& c : verify::kChecks) md << "- `" << c.name << "`: " << c.catches << ".\n";
+  for (const verify::CheckInfo& c : verify::kChecks)
+    md << "- `" << c.name << "`: " << c.catches << ".\n";
   md << "- `gas`: the stability claims (8), (10), (15), (27), (36) observed: does the motion die "
         "out, and is the rest the desired equilibrium? A finding unless the suite's `expect` "
         "gates it.\n\n";
@@ -375,7 +377,8 @@ std::string gasSection(const Json& s) {
                     gas["converged"].dump() + "/" + gas["run"].dump(),
                     gas["at_rest"].dump() + "/" + gas["run"].dump(),
                     gas["median_time"].is_number() ? fmt(gas["median_time"]) + " s" : "-",
-                    gas["median_decay_rate"].is_number() ? fmt(gas["median_decay_rate"]) + " /s" : "-",
+                    gas["median_decay_rate"].is_number() ? fmt(gas["median_decay_rate"]) + " /s"
+                                                         : "-",
                     causes.empty() ? "-" : causes});
   }
   if (any)

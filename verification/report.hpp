@@ -1,4 +1,4 @@
-// The far end of the verification pipeline (SPEC.md section 5): reading the rows the
+// The far end of the verification pipeline (docs/theory.md section 5): reading the rows the
 // trial runner writes to DIR/trials.jsonl (one JSON object per trial), merging shards,
 // summarising (OUT/summary.json) and reporting (OUT/report.md, OUT/plots/).
 //

@@ -1,5 +1,5 @@
 // Tests of io/: reading only regular files within a size limit, atomic checked writes,
-// and running programs without a shell.
+// and running programs (gnuplot among them) without a shell.
 #define BOOST_TEST_MODULE io
 #include <boost/test/unit_test.hpp>
 
@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include <walker/io/files.hpp>
+#include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
 
 using namespace walker;
@@ -191,4 +192,38 @@ BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {
   BOOST_TEST(io::findProgram("sh") != "");
   BOOST_TEST(io::findProgram("walker-no-such-program") == "");
   BOOST_CHECK_THROW(io::runProgram({}), std::invalid_argument);
+}
+
+// gnuplot's runner (io/gnuplot.hpp): the script's name is an argument, never shell text; a
+// failure names the files as the caller shows them.  Quoted script text cannot end its
+// string or its line.
+BOOST_AUTO_TEST_CASE(gnuplot_runs_without_a_shell_and_quotes_its_strings) {
+  BOOST_TEST(io::gnuplotString("it's") == "'it''s'");
+  BOOST_TEST(io::gnuplotString("a\nb\x7f") == "'a b '");
+  BOOST_TEST(io::gnuplotString("\xCE\xB5 [rad/s]") == "'\xCE\xB5 [rad/s]'");  // UTF-8 kept
+
+  const fs::path dir = scratch("gnuplot");
+  fs::create_directories(dir);
+  const fs::path fake = dir / "fake-gnuplot";  // writes <script>.png, says what it ran
+  {
+    std::ofstream out(fake);
+    out << "#!/bin/sh\necho plotting \"$1\"\nprintf x > \"${1%.gp}.png\"\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  const std::string name = "x; touch pwned";
+  BOOST_TEST(io::runGnuplot(fake.string(), dir, name, "plots") == "");
+  BOOST_TEST(fs::file_size(dir / (name + ".png")) == 1u);
+  BOOST_TEST(slurp(dir / (name + ".log")) == "plotting " + name + ".gp\n");
+  BOOST_TEST(!fs::exists(dir / "pwned"));
+
+  BOOST_TEST(io::runGnuplot("false", dir, "fig", "plots") ==
+             "gnuplot failed on plots/fig.gp (exit status 1; see plots/fig.log)");
+  // Exit status 0 without a PNG is a failure too.
+  BOOST_TEST(io::runGnuplot("true", dir, "fig", "plots") ==
+             "gnuplot failed on plots/fig.gp (exit status 0; see plots/fig.log)");
+  const std::string missing = io::runGnuplot("walker-no-such-gnuplot", dir, "fig", dir);
+  BOOST_TEST(missing.rfind("gnuplot failed on " + (dir / "fig.gp").string() + " (cannot start: ",
+                           0) == 0,
+             missing);
+  fs::remove_all(dir);
 }

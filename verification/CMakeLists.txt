@@ -1,4 +1,4 @@
-# Running hosted walkers (trajectory + ledger), the checks of SPEC.md section 5, suites,
+# Running hosted walkers (trajectory + ledger), the checks of docs/theory.md section 5, suites,
 # the trial runner and the reports.  The suites under suites/ are compiled in.
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
 set(_suites ${CMAKE_CURRENT_BINARY_DIR}/suites_embedded.cpp)
@@ -10,7 +10,9 @@ add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp
             controller_file.cpp ${_suites})
 walker_includes(walker_verification)
 walker_export(walker_verification verification)
-target_link_libraries(walker_verification PUBLIC walker_host Threads::Threads)
+target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::Threads)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
-target_sources(walker_verification PRIVATE report.cpp)
+# The report, one job a file (report_internal.hpp lists them).
+target_sources(walker_verification PRIVATE report.cpp report_merge.cpp report_summary.cpp
+               report_markdown.cpp report_plots.cpp)

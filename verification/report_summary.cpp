@@ -614,7 +614,13 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
       {"measurement", "meas"},  {"replay", "replay"},   {"pss", "pss"},
       {"pi_causes", "pi-cause"}, {"rates", "rates"},    {"law36", "law36"}};
   char line[512];
-  std::string head = "law   configuration              family  trials errors";
+  // The family column is as wide as the longest family name ("stance-20s", "basin-0.05").
+  int fw = 6;
+  for (const auto& g : summary.value("groups", Json::array()))
+    fw = std::max(fw, static_cast<int>(g.value("family", "").size()));
+  std::snprintf(line, sizeof line, "law   configuration              %-*s  trials errors", fw,
+                "family");
+  std::string head = line;
   for (const auto& c : cols) {
     std::snprintf(line, sizeof line, " %8s", c.second);
     head += line;
@@ -640,8 +646,8 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
                     g.value("torque_scale", 1.0));
       config += t;
     }
-    std::snprintf(line, sizeof line, "%-5s %-26s %-7s %6d %6zu", g.value("law", "").c_str(),
-                  config.c_str(), g.value("family", "").c_str(), g.value("trials", 0),
+    std::snprintf(line, sizeof line, "%-5s %-26s %-*s %7d %6zu", g.value("law", "").c_str(),
+                  config.c_str(), fw, g.value("family", "").c_str(), g.value("trials", 0),
                   g.value("errors", Json::array()).size());
     std::string row = line;
     for (const auto& c : cols) {

@@ -217,7 +217,7 @@ int runSimulate(const SimulateArgs& a) {
   // Refused in every tier, though only the realistic tier reads it.
   const control::GafSource gaf = control::parseGafSource(a.gaf);
   if (a.tier == "realistic") {
-    // SPEC.md section 5, tiers: sampled, torque and speed limits, 12-bit encoders with
+    // docs/theory.md section 5, tiers: sampled, torque and speed limits, 12-bit encoders with
     // differentiated rates, an estimated or pressure-pad GAF.
     ho.mode = host::Mode::sampled;
     ho.torque_limits = true;

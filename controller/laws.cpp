@@ -1,5 +1,5 @@
 // The paper's control laws as pure, allocation-free functions of a Measurement
-// (SPEC.md section 4), and the claims they make (SPEC.md section 5).
+// (docs/theory.md section 4), and the claims they make (docs/theory.md section 5).
 //
 // Notation: e = q_d - q_j, τ = K_P e - K_D q̇ + (law terms) + v σ_applied,
 // a_f = u_bᵀK_F u_b, a_j = eᵀK_j e, a_c = v_cᵀK_c v_c.
@@ -84,7 +84,7 @@ const char* toString(Supply s) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Claims (SPEC.md section 5).  Each closure's one-line derivation from (Q) is beside it.
+// Claims (docs/theory.md section 5).  Each closure's one-line derivation from (Q) is beside it.
 
 namespace {
 
@@ -420,7 +420,7 @@ void law_eq27(const LawParams& p, const Measurement& m, Evaluation& out) {
   applyPss(p.pss, vcfg_mgzdot(m) - qdotdKe(p.gains, m, 1.0, out) - out.a_c, m, out);
 }
 
-/// (36), as SPEC.md section 4 specifies it: K_P = κ K_P,nom,
+/// (36), as docs/theory.md section 4 specifies it: K_P = κ K_P,nom,
 ///   τ = K_P e - K_D q̇ + J_cᵀf_g + v (f_v - p_s),
 ///   f_v = v_c·f_g + m g ż_c - q̇_dᵀK_P e - a_c - a_j,
 ///   S = budget/max_i|v_i|, σ = clamp(f_v, -S, S), p_s = f_v - σ,

@@ -1,6 +1,6 @@
 // The paper's control laws (2), (8), (10), (12), (15), (22), (25), (27), (36) and the
 // joint PD law with gravity compensation, as pure allocation-free functions of a
-// Measurement (SPEC.md section 4).
+// Measurement (docs/theory.md section 4).
 //
 // Common part: τ = K_P e - K_D q̇_j + (law terms) + v σ, with e = q_d - q_j,
 // a_f = u_bᵀK_F u_b, a_j = eᵀK_j e, a_c = v_cᵀK_c v_c.
@@ -55,7 +55,7 @@ LawId parseLawId(const std::string& s);
 enum class Supply { none, W_c, W_rel };
 const char* toString(Supply s);
 
-/// What a law claims and how its energy closes (SPEC.md section 5).  With
+/// What a law claims and how its energy closes (docs/theory.md section 5).  With
 /// Q = KE + ½ eᵀK_P e the closure residual is
 ///   ΔQ + D_j + [A_f] + [A_j] + [A_c] - supply - [W_rot] - Π - [U]
 /// where bracketed terms appear when the flag is set.  The literal claim is either

@@ -1,4 +1,4 @@
-// The measurement record (SPEC.md section 2): sized once, zero-filled.
+// The measurement record (docs/theory.md section 2): sized once, zero-filled.
 #include <walker/controller/measurement.hpp>
 
 namespace walker::control {

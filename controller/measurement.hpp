@@ -1,4 +1,4 @@
-// The measurement record a control law reads (SPEC.md section 2).
+// The measurement record a control law reads (docs/theory.md section 2).
 //
 // Every law is a pure function of this record, its parameters and its own state.  The
 // Simbody host (controller/simbody/host.hpp) fills it exactly from a SimTK::State; a

@@ -1,4 +1,4 @@
-// The power-shaping signal (PSS), SPEC.md section 3.  Allocation-free, any n.
+// The power-shaping signal (PSS), docs/theory.md section 3.  Allocation-free, any n.
 #include <walker/controller/pss.hpp>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The power-shaping signal (PSS), SPEC.md section 3.
+// The power-shaping signal (PSS), docs/theory.md section 3.
 //
 // A PSS term is τ_pss = v σ: a vector v with q̇_jᵀv = 1 injects exactly the scalar
 // power σ.  Three forms of v are offered:

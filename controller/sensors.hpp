@@ -1,4 +1,4 @@
-// Sensor and estimator models of the realistic tier (SPEC.md section 6), pure and
+// Sensor and estimator models of the realistic tier (docs/theory.md section 6), pure and
 // allocation-free: a sensed Measurement is computed from the exact one, once per control
 // sample, with the filters' state passed in and out (the host keeps it in the Simbody
 // State as a discrete variable).

@@ -13,7 +13,7 @@
 // Morphology::robot then holds its bodies, joints and feet (model/robot.hpp), and the
 // name, description, posture, contact and ground are the same fields as the walker's.
 //
-// Frames and conventions (SPEC.md section 1):
+// Frames and conventions (docs/theory.md section 1):
 //  - Every body frame has x forward, y left, z up when the walker stands with all
 //    joint angles zero and the trunk level.  Quantities are in SI units.
 //  - The middle trunk segment is the floating base.  The rear and front segments hang

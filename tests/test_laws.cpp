@@ -1,5 +1,5 @@
 // Tests of the control laws (controller/laws.hpp) against references written here from
-// SPEC.md sections 3-5, not against the code under test.
+// docs/theory.md sections 3-5, not against the code under test.
 //
 // Random inputs come from one seed (WALKER_TEST_SEED in the environment, else a fixed
 // default); every failure message prints it.  At this level G, h, f_g, J_cᵀf_g, v_c, u_b
@@ -135,7 +135,7 @@ struct Ref {
   double scale = 1;  ///< magnitude for relative comparisons
 };
 
-/// SPEC.md section 3's three forms.
+/// docs/theory.md section 3's three forms.
 std::vector<double> refPss(const PssParams& p, const Eigen::VectorXd& qd, bool& active) {
   const int n = static_cast<int>(qd.size());
   std::vector<double> v(n, 0.0);
@@ -163,7 +163,7 @@ std::vector<double> refPss(const PssParams& p, const Eigen::VectorXd& qd, bool& 
   return v;
 }
 
-/// SPEC.md section 4's table: τ = K_P e - K_D q̇ + terms + v σ_applied.
+/// docs/theory.md section 4's table: τ = K_P e - K_D q̇ + terms + v σ_applied.
 Ref refLaw(const LawParams& p, const Measurement& m, double kappa_state) {
   const int n = m.jointCount();
   const Gains& g = p.gains;

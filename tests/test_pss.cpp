@@ -1,5 +1,5 @@
 // Tests of the power-shaping signal (controller/pss.hpp) against references written here
-// from SPEC.md section 3, not against the code under test.
+// from docs/theory.md section 3, not against the code under test.
 //
 // Random inputs come from one seed (WALKER_TEST_SEED in the environment, else a fixed
 // default); every failure message prints it.
@@ -29,7 +29,7 @@ std::uint64_t testSeed() {
 
 constexpr PssForm kForms[] = {PssForm::paper, PssForm::min_norm, PssForm::regularized};
 
-// --- reference forms, straight from SPEC.md section 3 -------------------------------------
+// --- reference forms, straight from docs/theory.md section 3 -------------------------------------
 
 /// Paper (2): A = {i : |q̇_i| > ε}, r = |A|, v_i = 1/(r q̇_i) on A.
 std::vector<double> refPaper(const std::vector<double>& qd, double eps) {

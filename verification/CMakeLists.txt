@@ -1,4 +1,4 @@
-# Running hosted walkers (trajectory + ledger), the checks of SPEC.md section 5, suites,
+# Running hosted walkers (trajectory + ledger), the checks of docs/theory.md section 5, suites,
 # the trial runner and the reports.  The suites under suites/ are compiled in.
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
 set(_suites ${CMAKE_CURRENT_BINARY_DIR}/suites_embedded.cpp)

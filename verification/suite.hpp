@@ -4,7 +4,7 @@
 //
 // Trials are seeded from one master seed: trial k of a family uses the (k+1)-th output
 // of a SplitMix64 generator seeded with the master seed, so that a trial's result
-// depends neither on the thread count nor on sharding (SPEC.md section 5).
+// depends neither on the thread count nor on sharding (docs/theory.md section 5).
 #pragma once
 
 #include <cstdint>
@@ -33,7 +33,7 @@ class SplitMix64 {
 /// The seed of trial k: the (k+1)-th output of SplitMix64(master).
 std::uint64_t trialSeed(std::uint64_t master, std::uint64_t k);
 
-/// A family of random initial states (SPEC.md section 5).  Angles in rad unless noted.
+/// A family of random initial states (docs/theory.md section 5).  Angles in rad unless noted.
 struct Family {
   std::string name;
   int trials = 0;

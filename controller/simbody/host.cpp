@@ -243,7 +243,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     return c;
   }
 
-  // The measurement of SPEC.md section 2, exactly, with O(n) operators.
+  // The measurement of docs/theory.md section 2, exactly, with O(n) operators.
   void fill(const State& s, HostCache& c) const { fillInto(s, c.m, c.F_bodies, c.gen, c.Ms); }
 
   void fillInto(const State& s, control::Measurement& m, SimTK::Vector_<SpatialVec>& F_bodies,
@@ -543,7 +543,7 @@ ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
     throw std::invalid_argument(
         std::string("pss form '") + control::toString(options.law.pss.form) +
         "' in continuous mode: its dead band switches the torque discontinuously and "
-        "stalls every integrator (SPEC.md section 3); use --pss regularized, or --mode sampled");
+        "stalls every integrator (docs/theory.md section 3); use --pss regularized, or --mode sampled");
   if (options.sensing && options.mode != Mode::sampled)
     throw std::invalid_argument(
         "sensing (the realistic tier) needs sampled mode: the sensor filters run at the "

@@ -1,6 +1,6 @@
 // The Simbody host of a control law: a Force::Custom that fills the Measurement from
-// the State (SPEC.md section 2), calls the pure law, applies the joint torques and
-// integrates the energy ledger (SPEC.md section 5) in the State.
+// the State (docs/theory.md section 2), calls the pure law, applies the joint torques and
+// integrates the energy ledger (docs/theory.md section 5) in the State.
 //
 // Measurement, exactly and with O(n) operators (no calcM, no dense Jacobian):
 //  - G = g M s_z with one multiplyByM;
@@ -11,7 +11,7 @@
 //    total force distributed over the bodies' mass centres by mass (that is J_comᵀ ΣF);
 //  - m, v_c from Simbody; contact forces from the CompliantContactSubsystem.
 //
-// Modes (SPEC.md section 5):
+// Modes (docs/theory.md section 5):
 //  - continuous: the law's torque is applied at every integrator stage;
 //  - sampled: the torque is evaluated at the sample instants t_k = k / rate and held
 //    (zero-order hold) in a discrete State variable updated by a periodic event

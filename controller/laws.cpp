@@ -74,15 +74,6 @@ LawId parseLawId(const std::string& s) {
   throw std::invalid_argument("unknown law id '" + s + "': expected one of " + valid);
 }
 
-const char* toString(Supply s) {
-  switch (s) {
-    case Supply::none: return "none";
-    case Supply::W_c: return "W_c";
-    case Supply::W_rel: return "W_rel";
-  }
-  return "?";
-}
-
 // ---------------------------------------------------------------------------------------
 // Claims (docs/theory.md section 5).  Each closure's one-line derivation from (Q) is beside it.
 

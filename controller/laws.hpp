@@ -53,7 +53,10 @@ LawId parseLawId(const std::string& s);
 
 /// Which work integral a law's balance is supplied by.
 enum class Supply { none, W_c, W_rel };
-const char* toString(Supply s);
+constexpr EnumNames<Supply, 3> enumNames(Supply) {
+  return {"supply", {{{Supply::none, "none"}, {Supply::W_c, "W_c"}, {Supply::W_rel, "W_rel"}}}};
+}
+inline const char* toString(Supply s) { return enumToString(s); }
 
 /// What a law claims and how its energy closes (docs/theory.md section 5).  With
 /// Q = KE + ½ eᵀK_P e the closure residual is

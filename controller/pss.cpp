@@ -7,22 +7,6 @@
 
 namespace walker::control {
 
-const char* toString(PssForm f) {
-  switch (f) {
-    case PssForm::paper: return "paper";
-    case PssForm::min_norm: return "min-norm";
-    case PssForm::regularized: return "regularized";
-  }
-  return "?";
-}
-
-PssForm parsePssForm(const std::string& s) {
-  for (PssForm f : {PssForm::paper, PssForm::min_norm, PssForm::regularized})
-    if (s == toString(f)) return f;
-  throw std::invalid_argument("unknown PSS form '" + s +
-                              "': expected one of paper, min-norm, regularized");
-}
-
 namespace {
 
 /// Paper form (2): A = {i : |q̇_i| > ε}, r = |A|, v_i = 1/(r q̇_i) on A, 0 elsewhere.

@@ -12,14 +12,22 @@
 #include <Eigen/Core>
 #include <string>
 
+#include <walker/controller/enum_names.hpp>
+
 namespace walker::control {
 
 enum class PssForm { paper, min_norm, regularized };
+constexpr EnumNames<PssForm, 3> enumNames(PssForm) {
+  return {"PSS form",
+          {{{PssForm::paper, "paper"},
+            {PssForm::min_norm, "min-norm"},
+            {PssForm::regularized, "regularized"}}}};
+}
 
 /// "paper", "min-norm", "regularized"
-const char* toString(PssForm f);
+inline const char* toString(PssForm f) { return enumToString(f); }
 /// Parses the names above; throws std::invalid_argument naming the value otherwise.
-PssForm parsePssForm(const std::string& s);
+inline PssForm parsePssForm(const std::string& s) { return enumParse<PssForm>(s); }
 /// True for the forms with a dead band (paper, min-norm): they switch discontinuously.
 inline bool hasDeadBand(PssForm f) { return f != PssForm::regularized; }
 

@@ -8,21 +8,6 @@
 
 namespace walker::control {
 
-const char* toString(GafSource s) {
-  switch (s) {
-    case GafSource::exact: return "exact";
-    case GafSource::pads: return "pads";
-    case GafSource::encoder: return "encoder";
-  }
-  return "?";
-}
-
-GafSource parseGafSource(const std::string& s) {
-  for (GafSource g : {GafSource::exact, GafSource::pads, GafSource::encoder})
-    if (s == toString(g)) return g;
-  throw std::invalid_argument("GAF source '" + s + "': expected exact, pads or encoder");
-}
-
 double quantize(double x, double resolution) { return std::round(x / resolution) * resolution; }
 
 SensorState::SensorState(int n)

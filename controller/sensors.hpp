@@ -24,13 +24,21 @@
 #include <Eigen/Core>
 #include <string>
 
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/measurement.hpp>
 
 namespace walker::control {
 
 enum class GafSource { exact, pads, encoder };
-const char* toString(GafSource s);
-GafSource parseGafSource(const std::string& s);  ///< "exact", "pads", "encoder"
+constexpr EnumNames<GafSource, 3> enumNames(GafSource) {
+  return {"GAF source",
+          {{{GafSource::exact, "exact"},
+            {GafSource::pads, "pads"},
+            {GafSource::encoder, "encoder"}}}};
+}
+inline const char* toString(GafSource s) { return enumToString(s); }
+/// "exact", "pads", "encoder"; std::invalid_argument naming the value otherwise.
+inline GafSource parseGafSource(const std::string& s) { return enumParse<GafSource>(s); }
 
 /// round(x / resolution) · resolution; resolution > 0.
 double quantize(double x, double resolution);

@@ -6,24 +6,6 @@
 
 namespace walker::model {
 
-const char* toString(JointType t) {
-  switch (t) {
-    case JointType::revolute:
-      return "revolute";
-    case JointType::continuous:
-      return "continuous";
-    case JointType::prismatic:
-      return "prismatic";
-  }
-  return "?";
-}
-
-JointType parseJointType(const std::string& s) {
-  for (JointType t : {JointType::revolute, JointType::continuous, JointType::prismatic})
-    if (s == toString(t)) return t;
-  throw std::invalid_argument("joint type \"" + s + "\": expected revolute, continuous or prismatic");
-}
-
 std::vector<std::string> Robot::jointNames() const {
   std::vector<std::string> names;
   for (int k = 0; k < jointCount(); ++k) names.push_back(joint(k).spec.name);

@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/enum_names.hpp>
+
 namespace walker::model {
 
 using Vec3 = std::array<double, 3>;
@@ -72,9 +74,15 @@ struct Ground {
 };
 
 enum class JointType { revolute, continuous, prismatic };
-const char* toString(JointType t);
+constexpr EnumNames<JointType, 3> enumNames(JointType) {
+  return {"joint type",
+          {{{JointType::revolute, "revolute"},
+            {JointType::continuous, "continuous"},
+            {JointType::prismatic, "prismatic"}}}};
+}
+inline const char* toString(JointType t) { return enumToString(t); }
 /// "revolute", "continuous", "prismatic"; std::invalid_argument otherwise.
-JointType parseJointType(const std::string& s);
+inline JointType parseJointType(const std::string& s) { return enumParse<JointType>(s); }
 
 /// A rigid transform: x_parent = R(rpy) x_child + xyz, R = Rz(yaw) Ry(pitch) Rx(roll).
 struct Origin {

@@ -59,6 +59,8 @@ walker_test(test_sensors LIBS walker_controller)
 walker_test(test_reference SLOW LIBS walker_verification)
 target_precompile_headers(test_reference REUSE_FROM walker_model)
 walker_test(test_mutants SLOW LIBS walker_verification)
+walker_test(test_run_spec LIBS walker_verification)
+target_precompile_headers(test_run_spec REUSE_FROM walker_model)
 walker_test(test_junit LIBS walker_verification)
 
 # apps/: the figures, the animation, the progress line

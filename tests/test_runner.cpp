@@ -248,7 +248,7 @@ BOOST_AUTO_TEST_CASE(a_new_run_leaves_nothing_stale_and_refuses_an_unwritable_di
 
 BOOST_AUTO_TEST_CASE(realistic_suite_sweeps_rate_gaf_and_torque_limit) {
   const verify::Suite s = verify::loadSuite("realistic");
-  BOOST_TEST(s.run.tier == "realistic");
+  BOOST_TEST(std::string(toString(s.run.tier)) == "realistic");
   BOOST_TEST(s.sweep.size() == 6u);
   const auto jobs = verify::planJobs(s);
   std::set<std::string> configs;

@@ -43,38 +43,6 @@ const Family& findFamily(const Suite& s, const std::string& name) {
                               "' (the convergence studies start from 'stance')");
 }
 
-host::HostOptions hostOptions(const Suite& suite, const model::Morphology& m, const Job& job,
-                              SplitMix64& rng) {
-  const int n = m.jointCount();
-  host::HostOptions ho;
-  ho.law.id = job.law;
-  ho.law.gains = control::Gains::defaults(n);
-  ho.law.pss.form = job.config.pss;
-  ho.law.pss.eps = job.config.eps;
-  ho.law.pss.budget = job.law == control::LawId::eq36 ? job.config.law36_budget
-                                                       : job.config.pss_budget;
-  ho.mode = job.config.mode;
-  ho.rate_hz = job.config.rate_hz;
-  if (job.config.tier == "realistic") {
-    ho.sensing = true;
-    ho.sensors.gaf = job.config.gaf;
-    ho.torque_limits = true;
-    ho.torque_scale = job.config.torque_scale;
-  }
-  if (control::lawInfo(job.law).tracking) {
-    // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
-    Eigen::VectorXd q0(n), a(n), f(n), phi(n);
-    for (int k = 0; k < n; ++k) {
-      q0[k] = m.posture[k];
-      a[k] = suite.track_amplitude;
-      f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
-      phi[k] = rng.uniform(0, 2 * M_PI);
-    }
-    ho.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
-  }
-  return ho;
-}
-
 void applyInitialState(sim::Simulation& sim, const InitialState& x) {
   model::WalkerModel& m = sim.model();
   SimTK::State& s = sim.initialState();
@@ -246,6 +214,40 @@ InitialState drawInitialState(const Family& f, const model::Morphology& m, Split
   return x;
 }
 
+RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
+                SplitMix64& rng) {
+  const RunConfig& c = job.config;
+  RunSpec spec;
+  spec.law = job.law;
+  spec.tier = c.tier;
+  spec.mode = c.mode;
+  spec.rate_hz = c.rate_hz;
+  spec.pss = c.pss;
+  spec.eps = c.eps;
+  spec.pss_budget = job.law == control::LawId::eq36 ? c.law36_budget : c.pss_budget;
+  spec.gaf = c.gaf;
+  spec.torque_scale = c.torque_scale;
+  spec.integrator = c.integrator;
+  spec.accuracy = c.accuracy;
+  spec.duration = c.duration;
+  spec.output_interval = c.output_interval;
+  spec.max_steps = suite.max_steps;
+  spec.max_wall_seconds = suite.max_wall_seconds;
+  if (control::lawInfo(job.law).tracking) {
+    // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
+    const int n = m.jointCount();
+    Eigen::VectorXd q0(n), a(n), f(n), phi(n);
+    for (int k = 0; k < n; ++k) {
+      q0[k] = m.posture[k];
+      a[k] = suite.track_amplitude;
+      f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
+      phi[k] = rng.uniform(0, 2 * M_PI);
+    }
+    spec.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
+  }
+  return spec;
+}
+
 TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
                 const JobRun& run) {
   control::LawInfo info = control::lawInfo(job.law);
@@ -265,8 +267,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   if (job.config.mode == host::Mode::sampled) row.rate_hz = job.config.rate_hz;
   row.integrator = sim::toString(job.config.integrator);
   row.accuracy = job.config.accuracy;
-  row.tier = job.config.tier;
-  row.gaf = job.config.tier == "realistic" ? control::toString(job.config.gaf) : "exact";
+  row.tier = toString(job.config.tier);
+  row.gaf = job.config.tier == Tier::realistic ? control::toString(job.config.gaf) : "exact";
   row.torque_scale = job.config.torque_scale;
   row.family = job.family;
   row.trial = job.trial;
@@ -281,16 +283,10 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   sim::RunResult r;
   CheckOptions co;
   try {
-    sim::SimOptions so;
-    so.duration = job.config.duration;
-    so.output_interval = job.config.output_interval;
-    so.integrator = job.config.integrator;
-    so.accuracy = job.config.accuracy;
-    so.max_steps = suite.max_steps;
-    so.max_wall_seconds = suite.max_wall_seconds;
-    host::HostOptions ho = hostOptions(suite, morph, job, rng);
+    RunSetup setup = runSetup(jobSpec(suite, morph, job, rng), morph.jointCount());
+    host::HostOptions& ho = setup.host;
     if (run.host_seam) run.host_seam(ho);
-    sim::Simulation simulation(morph, ho, so);
+    sim::Simulation simulation(morph, ho, setup.sim);
     simulation.setCancel(run.cancel);
     applyInitialState(simulation, x0);
     co.law = simulation.host().options().law;
@@ -317,7 +313,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
     co.u_tol = suite.u_tol;
     TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
                               suite.expect_gas.count(job.law) > 0);
-    if (job.config.tier == "realistic") {
+    if (job.config.tier == Tier::realistic) {
       // The realistic robot's claims are margins and violation counts, not gates
       // (docs/theory.md section 5, tiers).  The rest still gates: it tests the set-up,
       // the ledger and the host, which must hold whatever the sensors do.

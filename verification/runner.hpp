@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <walker/model/morphology.hpp>
+#include <walker/verification/run_spec.hpp>
 #include <walker/verification/suite.hpp>
 #include <walker/verification/trial_row.hpp>
 
@@ -41,6 +42,11 @@ struct InitialState {
 
 /// Draws the initial state of a trial (the generator is advanced by exactly the draws).
 InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng);
+
+/// The run specification of a job (its configuration, the suite's budgets, and for a
+/// tracking law the sinusoids drawn from the trial's generator `rng`, which is advanced
+/// by exactly those draws).  runJob runs verify::runSetup of it.
+RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job, SplitMix64& rng);
 
 /// How one job runs beyond the suite: what to do with each sample, when to stop, and the
 /// test seams.

@@ -76,16 +76,16 @@ using json::Json;
 using json::ObjectReader;
 
 // Typed readers over the shared strict JSON reader (model/json_reader.hpp).
-template <typename Parse>
-auto readEnum(ObjectReader& r, const std::string& key, const char* expected, Parse parse,
-              decltype(parse(std::string())) fallback) {
+// An enum by its names (controller/enum_names.hpp); a name outside them is reported.
+template <typename E>
+E readEnum(ObjectReader& r, const std::string& key, E fallback) {
   std::string s;
   r.string(key, s);
   if (s.empty()) return fallback;
   try {
-    return parse(s);
-  } catch (const std::invalid_argument& e) {
-    r.log().report(r.path(key), json::text(s), expected);
+    return enumParse<E>(s);
+  } catch (const std::invalid_argument&) {
+    r.log().report(r.path(key), json::text(s), enumChoices<E>());
     return fallback;
   }
 }
@@ -217,34 +217,27 @@ void range(ObjectReader& r, const std::string& key, double& lo, double& hi, doub
 }
 
 sim::IntegratorKind integrator(ObjectReader& r, const std::string& key) {
-  return readEnum(r, key, "cpodes, rk-merson, rk3 or semi-explicit-euler2", sim::parseIntegrator,
-                  sim::IntegratorKind::cpodes);
+  return readEnum(r, key, sim::IntegratorKind::cpodes);
 }
 
 control::PssForm pssForm(ObjectReader& r, const std::string& key) {
-  return readEnum(r, key, "regularized, min-norm or paper", control::parsePssForm,
-                  control::PssForm::regularized);
+  return readEnum(r, key, control::PssForm::regularized);
 }
 
 // The optional keys of a run configuration, and (in a sweep entry) rate_hz, pss and eps,
 // which `run` has already read.
 void readRunOptional(ObjectReader& r, RunConfig& c, bool sweep_entry) {
-  if (r.has("tier")) {
-    r.string("tier", c.tier);
-    if (c.tier != "ideal" && c.tier != "realistic")
-      r.log().report(r.path("tier"), json::text(c.tier), "ideal or realistic");
-  }
-  if (r.has("gaf"))
-    c.gaf = readEnum(r, "gaf", "exact, pads or encoder", control::parseGafSource,
-                     control::GafSource::encoder);
+  if (r.has("tier")) c.tier = readEnum(r, "tier", Tier::ideal);
+  if (r.has("gaf")) c.gaf = readEnum(r, "gaf", control::GafSource::encoder);
   if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
   if (sweep_entry) {
     if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
     if (r.has("pss")) c.pss = pssForm(r, "pss");
     if (r.has("eps")) bounded(r, "eps", c.eps, kEps);
   }
-  if (c.tier == "realistic" && c.mode != host::Mode::sampled)
-    r.log().report(r.path("tier"), json::text(c.tier), "sampled mode for the realistic tier");
+  if (c.tier == Tier::realistic && c.mode != host::Mode::sampled)
+    r.log().report(r.path("tier"), json::text(toString(c.tier)),
+                   "sampled mode for the realistic tier");
 }
 
 void readSweep(ObjectReader& root, Suite& s) {
@@ -267,7 +260,7 @@ void readRun(ObjectReader r, Suite& s) {
                 r.path("duration"));
   c.integrator = integrator(r, "integrator");
   bounded(r, "accuracy", c.accuracy, kAccuracy);
-  c.mode = readEnum(r, "mode", "continuous or sampled", host::parseMode, host::Mode::continuous);
+  c.mode = readEnum(r, "mode", host::Mode::continuous);
   bounded(r, "rate_hz", c.rate_hz, kRate);
   c.pss = pssForm(r, "pss");
   bounded(r, "eps", c.eps, kEps);

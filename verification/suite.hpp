@@ -14,6 +14,7 @@
 
 #include <walker/controller/laws.hpp>
 #include <walker/controller/simbody/host.hpp>
+#include <walker/verification/run_spec.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::verify {
@@ -61,7 +62,7 @@ struct RunConfig {
   double law36_budget = 1.5;  ///< eq36's PSS budget [N m]
   /// "ideal" (exact measurement, no actuator limits) or "realistic" (sensors, the GAF
   /// source below, torque and speed limits scaled by torque_scale; sampled mode only).
-  std::string tier = "ideal";
+  Tier tier = Tier::ideal;
   control::GafSource gaf = control::GafSource::encoder;
   double torque_scale = 1.0;
 };

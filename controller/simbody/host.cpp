@@ -14,14 +14,6 @@ using SimTK::Stage;
 using SimTK::State;
 using SimTK::Vec3;
 
-const char* toString(Mode m) { return m == Mode::continuous ? "continuous" : "sampled"; }
-
-Mode parseMode(const std::string& s) {
-  if (s == "continuous") return Mode::continuous;
-  if (s == "sampled") return Mode::sampled;
-  throw std::invalid_argument("mode '" + s + "': expected continuous or sampled");
-}
-
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

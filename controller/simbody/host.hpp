@@ -37,6 +37,7 @@
 #include <memory>
 #include <string>
 
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
@@ -49,8 +50,12 @@
 namespace walker::host {
 
 enum class Mode { continuous, sampled };
-const char* toString(Mode m);
-Mode parseMode(const std::string& s);
+constexpr EnumNames<Mode, 2> enumNames(Mode) {
+  return {"mode", {{{Mode::continuous, "continuous"}, {Mode::sampled, "sampled"}}}};
+}
+inline const char* toString(Mode m) { return enumToString(m); }
+/// "continuous" or "sampled"; std::invalid_argument naming the value otherwise.
+inline Mode parseMode(const std::string& s) { return enumParse<Mode>(s); }
 
 struct HostOptions {
   /// The law (law.id: a built-in law, or one registered with control::registerLaw) and its

@@ -1,0 +1,92 @@
+// One run's specification: the law, tier, mode, rate, PSS, GAF, integrator, accuracy and
+// actuator limits of a run, whether `walker simulate` or a suite's job asked for it, and
+// the one place they become the host's options and the integrator's (runSetup).  The
+// command line and the suite runner fill a RunSpec each; neither builds HostOptions.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <walker/controller/enum_names.hpp>
+#include <walker/controller/laws.hpp>
+#include <walker/controller/pss.hpp>
+#include <walker/controller/reference.hpp>
+#include <walker/controller/sensors.hpp>
+#include <walker/controller/simbody/host.hpp>
+#include <walker/verification/simulation.hpp>
+
+namespace walker::sim {
+
+// The integrators' names as the command line and suite files spell them: those of
+// sim::toString(IntegratorKind) (verification/simulation.cpp, which keeps its own pair for
+// now; tests/test_run_spec.cpp checks that the two agree).
+constexpr EnumNames<IntegratorKind, 4> enumNames(IntegratorKind) {
+  return {"integrator",
+          {{{IntegratorKind::cpodes, "cpodes"},
+            {IntegratorKind::rk_merson, "rk-merson"},
+            {IntegratorKind::rk3, "rk3"},
+            {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"}}}};
+}
+
+}  // namespace walker::sim
+
+namespace walker::verify {
+
+/// ideal: exact measurement, no actuator limits unless asked for; realistic: sampled,
+/// torque and speed limits, the sensor and GAF models (docs/theory.md section 5, tiers).
+enum class Tier { ideal, realistic };
+constexpr EnumNames<Tier, 2> enumNames(Tier) {
+  return {"tier", {{{Tier::ideal, "ideal"}, {Tier::realistic, "realistic"}}}};
+}
+
+inline const char* toString(Tier t) { return enumToString(t); }
+/// "ideal" or "realistic"; std::invalid_argument otherwise ("tier 'x': expected ...").
+inline Tier parseTier(const std::string& s) { return enumParse<Tier>(s); }
+
+struct RunSpec {
+  control::LawId law = control::LawId::pd;
+  /// Empty: control::Gains::defaults for the robot's joints.
+  std::optional<control::Gains> gains;
+  control::Law36Params law36;
+  /// The desired trajectory; null: the posture.
+  std::shared_ptr<const control::Reference> reference;
+  Tier tier = Tier::ideal;
+  host::Mode mode = host::Mode::continuous;  ///< the realistic tier is always sampled
+  double rate_hz = 4000;                     ///< sampled mode's control rate [Hz]
+  control::PssForm pss = control::PssForm::regularized;
+  double eps = 1e-2;      ///< PSS threshold [rad/s]
+  double pss_budget = 0;  ///< per-joint PSS torque budget [N m], 0: none
+  /// Ideal tier: clamp the torques to the joints' limits (the realistic tier always does).
+  bool torque_limits = false;
+  /// Realistic tier: the sensor models, the GAF source (which replaces sensors.gaf) and
+  /// the factor on every joint's torque limit.
+  control::SensorParams sensors;
+  control::GafSource gaf = control::GafSource::encoder;
+  double torque_scale = 1.0;
+  /// Empty: CPodes in continuous mode, RK-Merson in sampled mode (measured,
+  /// benchmarks/README.md: CPodes finishes continuous PSS runs where RK-Merson stalls; in
+  /// sampled mode every sample restarts CPodes and RK-Merson is 3-4x faster).
+  std::optional<sim::IntegratorKind> integrator;
+  double accuracy = 1e-6;
+  double duration = 2.0;          ///< [s]
+  double output_interval = 0.01;  ///< [s]
+  long max_steps = std::numeric_limits<long>::max();
+  double max_wall_seconds = std::numeric_limits<double>::infinity();
+};
+
+/// What a run is built from.
+struct RunSetup {
+  host::HostOptions host;
+  sim::SimOptions sim;
+};
+
+/// The mode the run has: sampled in the realistic tier, the spec's otherwise.
+host::Mode effectiveMode(const RunSpec& spec);
+/// The integrator the run uses: the spec's, or the default of its effective mode.
+sim::IntegratorKind effectiveIntegrator(const RunSpec& spec);
+/// The host's and the integrator's options of a run on a robot with `joint_count` joints.
+RunSetup runSetup(const RunSpec& spec, int joint_count);
+
+}  // namespace walker::verify

@@ -8,6 +8,7 @@ walker_embed_json(${_gen} walker::model::detail embeddedPresets
 
 add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
             robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
+            reconfigure.cpp
             ${_gen})
 walker_includes(walker_morphology)
 walker_export(walker_morphology morphology)

@@ -62,6 +62,7 @@ walker_test(test_mutants SLOW LIBS walker_verification)
 walker_test(test_run_spec LIBS walker_verification)
 target_precompile_headers(test_run_spec REUSE_FROM walker_model)
 walker_test(test_run_analysis LIBS walker_verification)
+walker_test(test_run_reference LIBS walker_verification)
 walker_test(test_junit LIBS walker_verification)
 
 # apps/: the figures, the animation, the progress line

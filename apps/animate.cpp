@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <walker/apps/csv.hpp>
+#include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/verification/simulation.hpp>
 
@@ -189,7 +190,7 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   appendNumber(run, morph.ground.height, 8);
   // Arrows: the static load of one foot, m g / feet, is drawn 5 cm long.
   run += ",\"force_scale\":";
-  appendNumber(run, 0.05 / (morph.totalMass() * 9.81 / morph.legs.size()), 6);
+  appendNumber(run, 0.05 / (morph.totalMass() * kGravity / morph.legs.size()), 6);
   run += ",\"t\":" + interleaved(tab, {"t"}, 8);
   run += ",\"bodies\":[";
   std::vector<int> foot_body(morph.legs.size(), -1);

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include <walker/controller/constants.hpp>
+
 namespace walker::control {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -27,7 +29,7 @@ struct Measurement {
   Eigen::VectorXd qdot_des;      ///< q̇_d, desired rates (n) [rad/s]
 
   double mass = 0;               ///< m, total mass [kg]
-  double g = 9.81;               ///< gravity magnitude [m/s^2]
+  double g = kGravity;           ///< gravity magnitude [m/s^2]
   Eigen::Vector3d v_c = Eigen::Vector3d::Zero();  ///< CoM velocity in G [m/s]
 
   Vector6d u_b = Vector6d::Zero();  ///< floating-base speeds [ω; v] in G (Simbody order)

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <walker/controller/constants.hpp>
+
 namespace walker::control {
 
 Sinusoids::Sinusoids(Eigen::VectorXd q0, Eigen::VectorXd amplitude,
@@ -15,7 +17,7 @@ Sinusoids::Sinusoids(Eigen::VectorXd q0, Eigen::VectorXd amplitude,
                                 "), amplitude (" + std::to_string(a_.size()) +
                                 "), frequency (" + std::to_string(frequency_hz.size()) +
                                 ") and phase (" + std::to_string(phi_.size()) + ") differ");
-  w_ = (2.0 * M_PI) * frequency_hz;
+  w_ = (2.0 * kPi) * frequency_hz;
 }
 
 void Sinusoids::evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,

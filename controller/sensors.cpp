@@ -13,7 +13,7 @@ double quantize(double x, double resolution) { return std::round(x / resolution)
 SensorState::SensorState(int n)
     : q_prev(Eigen::VectorXd::Zero(n)), qdot_filtered(Eigen::VectorXd::Zero(n)) {}
 
-double lowPassPole(double cutoff_hz, double dt) { return std::exp(-2.0 * M_PI * cutoff_hz * dt); }
+double lowPassPole(double cutoff_hz, double dt) { return std::exp(-2.0 * kPi * cutoff_hz * dt); }
 
 void validate(const SensorParams& p) {
   auto bad = [](const char* field, double v, const char* expected) {
@@ -86,7 +86,7 @@ void sense(const SensorParams& p, double dt, const Measurement& exact, SensorSta
   out = exact;  // same sizes: copies without allocating
   // Encoders: quantised angles, rates by filtered differencing.
   if (p.encoders) {
-    const double res = 2.0 * M_PI / std::ldexp(1.0, p.encoder_bits);
+    const double res = 2.0 * kPi / std::ldexp(1.0, p.encoder_bits);
     const double a = lowPassPole(p.velocity_cutoff_hz, dt);
     for (Eigen::Index k = 0; k < exact.q.size(); ++k) {
       const double q = quantize(exact.q[k], res);

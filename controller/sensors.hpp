@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include <walker/controller/constants.hpp>
 #include <walker/controller/enum_names.hpp>
 #include <walker/controller/measurement.hpp>
 
@@ -48,7 +49,7 @@ struct SensorParams {
   int encoder_bits = 12;           ///< per turn
   double velocity_cutoff_hz = 40;  ///< f_v of the rate filter
   GafSource gaf = GafSource::encoder;
-  double pad_resolution = 0.7 * 9.81;  ///< [N]
+  double pad_resolution = 0.7 * kGravity;  ///< [N]
   double accel_cutoff_hz = 5;      ///< cut-off of the CoM acceleration filter
   double stance_band = 0.001;      ///< [m]: about the static Hertz penetration
 };

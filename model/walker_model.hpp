@@ -23,12 +23,13 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/constants.hpp>
 #include <walker/controller/simbody/legged_system.hpp>
 #include <walker/model/morphology.hpp>
 
 namespace walker::model {
 
-constexpr double kGravity = 9.81;
+using walker::kGravity;  // controller/constants.hpp
 
 /// An actuated joint, in the robot's joint numbering (the walker's: the paper's).
 struct JointInfo {

@@ -54,7 +54,7 @@ Before before(const verify::Suite& suite, const model::Morphology& m, const veri
       q0[k] = m.posture[k];
       a[k] = suite.track_amplitude;
       f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
-      phi[k] = rng.uniform(0, 2 * M_PI);
+      phi[k] = rng.uniform(0, 2 * kPi);
     }
     ho.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
   }

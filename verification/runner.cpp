@@ -17,6 +17,7 @@
 #include <system_error>
 #include <thread>
 
+#include <walker/controller/constants.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/junit.hpp>
 #include <walker/verification/messages.hpp>
@@ -66,8 +67,8 @@ void explain(const std::vector<sim::Sample>& samples, TrialRow& row) {
     // "just touching" has no contact force at t = 0).
     flight = flight || (touched && s.feet_in_contact == 0);
     touched = touched || s.feet_in_contact > 0;
-    fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * M_PI / 180 ||
-           std::abs(s.trunk_rpy[1]) > 20 * M_PI / 180;
+    fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * kPi / 180 ||
+           std::abs(s.trunk_rpy[1]) > 20 * kPi / 180;
     peak = std::max(peak, s.max_abs_tau_pss);
   }
   const host::Ledger& L = last.ledger;
@@ -199,7 +200,7 @@ std::string timingLine(const TrialRow& r) {
 InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng) {
   InitialState x;
   const auto joints = m.joints();
-  const double tilt = f.tilt_deg * M_PI / 180;
+  const double tilt = f.tilt_deg * kPi / 180;
   for (std::size_t k = 0; k < joints.size(); ++k)
     x.q.push_back(std::clamp(m.posture[k] + rng.uniform(-f.joint_range, f.joint_range),
                              joints[k]->lower, joints[k]->upper));
@@ -207,7 +208,7 @@ InitialState drawInitialState(const Family& f, const model::Morphology& m, Split
     x.qdot.push_back(rng.uniform(-f.joint_rate, f.joint_rate));
   x.rpy[0] = rng.uniform(-tilt, tilt);
   x.rpy[1] = rng.uniform(-tilt, tilt);
-  x.rpy[2] = rng.uniform(-M_PI, M_PI);
+  x.rpy[2] = rng.uniform(-kPi, kPi);
   for (double& w : x.w) w = rng.uniform(-f.base_rate, f.base_rate);
   for (double& v : x.v) v = rng.uniform(-f.base_speed, f.base_speed);
   x.lift = rng.uniform(f.lift_min, f.lift_max);
@@ -241,7 +242,7 @@ RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
       q0[k] = m.posture[k];
       a[k] = suite.track_amplitude;
       f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
-      phi[k] = rng.uniform(0, 2 * M_PI);
+      phi[k] = rng.uniform(0, 2 * kPi);
     }
     spec.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
   }

@@ -16,20 +16,9 @@
 #include <walker/controller/simbody/host.hpp>
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/simulation.hpp>
+#include <walker/verification/split_mix64.hpp>
 
 namespace walker::verify {
-
-/// SplitMix64 (Steele, Lea, Flood 2014): a tiny, well-mixed 64-bit generator.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next();
-  /// Uniform in [lo, hi).
-  double uniform(double lo, double hi);
-
- private:
-  std::uint64_t state_;
-};
 
 /// The seed of trial k: the (k+1)-th output of SplitMix64(master).
 std::uint64_t trialSeed(std::uint64_t master, std::uint64_t k);

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/constants.hpp>
+
 namespace walker::host {
 
 /// An actuated mobilizer with one q and one u (a Pin, a Slider, ...).
@@ -62,7 +64,7 @@ struct LeggedSystem {
   std::vector<Foot> feet;
   std::vector<BodyMass> bodies;              ///< every moving body once (movingBodies())
   std::vector<double> posture;               ///< the set point q_d when no reference is given
-  double gravity = 9.81;                     ///< [m/s^2], along -z
+  double gravity = kGravity;                 ///< [m/s^2], along -z
   double ground_height = 0;                  ///< z of the ground plane: the zero of m g z_c [m]
 
   const SimTK::SimbodyMatterSubsystem& matter() const { return system.getMatterSubsystem(); }

@@ -19,12 +19,12 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
-#include <random>
 #include <sstream>
 
 #include <walker/apps/animate.hpp>
 #include <walker/apps/plot.hpp>
 #include <walker/apps/progress.hpp>
+#include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/io/files.hpp>
 #include <walker/controller/laws.hpp>
@@ -37,8 +37,12 @@
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/run_limits.hpp>
+#include <walker/verification/run_analysis.hpp>
+#include <walker/verification/run_reference.hpp>
+#include <walker/verification/run_spec.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
+#include <walker/verification/split_mix64.hpp>
 
 namespace {
 
@@ -47,84 +51,74 @@ using namespace walker;
 struct SimulateArgs {
   std::string morphology = "arachnid";
   std::string law = "pd";
-  std::string mode = "continuous";
-  double rate = 4000;
-  std::string pss = "regularized";
-  double eps = 1e-2;
-  double pss_budget = 0;
-  double duration = 2.0;
-  double dt_out = 0.01;
-  double accuracy = 1e-6;
-  std::string integrator;  // "": CPodes in continuous mode, RK-Merson in sampled mode
+  /// Tier, mode, rate, PSS, GAF, sensors, integrator, accuracy, duration, output interval
+  /// and torque limits, as the options set them; the law, gains and reference are filled
+  /// from the rest by runSimulate.
+  verify::RunSpec run;
   std::string out;
   unsigned long long seed = 0;
   double perturb = 0;
   double drop = 0;
-  bool torque_limits = false;
   std::string controller;
-  std::string tier = "ideal";
-  std::string gaf = "encoder";
-  control::SensorParams sensors;
-  std::string gait;             // "" (hold the posture) or "crawl"
-  control::GaitParams gait_params;
-  std::string reconfigure;      // FROM:TO@Ts
-  double reconfigure_duration = 2.0;
+  verify::ReferenceSpec reference;  // the gait, its parameters, the reconfiguration's blend
+  std::string reconfigure;          // FROM:TO@Ts (model::parseReconfiguration)
   std::string plot_dir;
   std::string animate;          // --animate FILE: the run's HTML animation
   bool quiet = false;           // no progress line
 };
 
-// --reconfigure FROM:TO@Ts: the walker is built as FROM; over [T, T + duration] its
-// reference blends into TO's (TO must be the same robot: same joints).
-struct Reconfigure {
-  std::string from, to;
-  double t0 = 0;
-};
-
-Reconfigure parseReconfigure(const std::string& s) {
-  const auto colon = s.find(':'), at = s.find('@');
-  Reconfigure r;
-  try {
-    if (colon == std::string::npos || at == std::string::npos || at < colon)
-      throw std::invalid_argument("shape");
-    r.from = s.substr(0, colon);
-    r.to = s.substr(colon + 1, at - colon - 1);
-    std::string t = s.substr(at + 1);
-    if (!t.empty() && t.back() == 's') t.pop_back();
-    std::size_t used = 0;
-    r.t0 = std::stod(t, &used);
-    if (used != t.size() || r.from.empty() || r.to.empty() || !(r.t0 >= 0))
-      throw std::invalid_argument("shape");
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--reconfigure '" + s +
-                                "': expected FROM:TO@Ts, e.g. mammal:arachnid@5s");
-  }
-  return r;
-}
-
-// The desired trajectory of a morphology: its posture, or a crawl gait on it.
-std::shared_ptr<const control::Reference> referenceFor(const model::Morphology& m,
-                                                       const SimulateArgs& a) {
-  if (a.gait == "crawl")
-    return std::make_shared<control::CrawlGait>(model::gaitGeometry(m), a.gait_params);
-  if (!a.gait.empty()) throw std::invalid_argument("gait '" + a.gait + "': expected crawl");
-  return std::make_shared<control::SetPoint>(
-      Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount()));
-}
-
 // Perturbs the standing start reproducibly: joint angles by ±perturb rad, joint rates
 // by ±10·perturb rad/s; lifted by `drop` metres.
 void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
   if (a.perturb == 0 && a.drop == 0) return;
-  std::mt19937_64 rng(a.seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  verify::SplitMix64 rng(a.seed);
   std::vector<double> q = sim.model().posture();
   const auto& joints = sim.model().joints();
   for (size_t k = 0; k < q.size(); ++k)
-    q[k] = std::clamp(q[k] + a.perturb * u(rng), joints[k].lower, joints[k].upper);
+    q[k] = std::clamp(q[k] + a.perturb * rng.uniform(-1, 1), joints[k].lower, joints[k].upper);
   SimTK::State& s = sim.initialState();
   sim.model().setPose(s, q, 0, 0, 0, a.drop, a.drop > 0 ? 0 : sim.model().staticPenetration());
-  for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * u(rng);
+  for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * rng.uniform(-1, 1);
+}
+
+/// CLI11's check of an enum option: its names (controller/enum_names.hpp), listed by --help
+/// as {a,b,c}; a value outside them is refused with the option, the value and the names
+/// ("--mode: mode 'x': expected continuous or sampled").
+template <typename E>
+CLI::Validator enumNamesCheck() {
+  std::string desc;
+  for (const std::string& n : enumNameList<E>()) desc += (desc.empty() ? "{" : ",") + n;
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        try {
+          enumParse<E>(s);
+          return {};
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+      },
+      desc + "}");
+}
+
+/// An option whose value is one of an enum's names, parsed into `target` once.
+template <typename E>
+CLI::Option* addEnumOption(CLI::App* app, const std::string& name, E& target,
+                           const std::string& help) {
+  return app
+      ->add_option_function<std::string>(
+          name, [&target](const std::string& s) { target = enumParse<E>(s); }, help)
+      ->check(enumNamesCheck<E>())
+      ->default_str(enumToString(target));
+}
+
+/// The same for an option without a default (empty until given).
+template <typename E>
+CLI::Option* addEnumOption(CLI::App* app, const std::string& name, std::optional<E>& target,
+                           const std::string& help) {
+  return app
+      ->add_option_function<std::string>(
+          name, [&target](const std::string& s) { target = enumParse<E>(s); }, help)
+      ->check(enumNamesCheck<E>());
 }
 
 /// Refuses an option value outside [lo, hi] (or (lo, hi] when !lo_inclusive), in the
@@ -142,15 +136,15 @@ void checkRange(const char* option, double x, double lo, double hi, bool lo_incl
 /// (verification/run_limits.hpp), checked before anything is loaded or run.
 void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
   namespace L = verify::limits;
-  checkRange("--duration", a.duration, 0, L::kMaxDuration, false, "s");
-  checkRange("--output-interval", a.dt_out, 0, L::kMaxDuration, false, "s");
-  if (a.duration / a.dt_out > L::kMaxOutputSamples)
-    throw std::invalid_argument("--output-interval " + std::to_string(a.dt_out) +
+  checkRange("--duration", a.run.duration, 0, L::kMaxDuration, false, "s");
+  checkRange("--output-interval", a.run.output_interval, 0, L::kMaxDuration, false, "s");
+  if (a.run.duration / a.run.output_interval > L::kMaxOutputSamples)
+    throw std::invalid_argument("--output-interval " + std::to_string(a.run.output_interval) +
                                 ": expected at least --duration / 1e7 (at most 1e7 output "
                                 "samples; they are kept in memory for the checks)");
-  checkRange("--accuracy", a.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
+  checkRange("--accuracy", a.run.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
              "the tolerance of the printed checks is 10 x accuracy x 1 J");
-  if (sampled) checkRange("--rate", a.rate, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
+  if (sampled) checkRange("--rate", a.run.rate_hz, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
   checkRange("--perturb", a.perturb, 0, 1, true, "rad");
   checkRange("--drop", a.drop, 0, 1, true, "m");
   if (!a.plot_dir.empty() && a.out.empty())
@@ -179,7 +173,8 @@ std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
     right.emplace_back(p.x(), leg);
   }
   if (right.empty())
-    throw std::invalid_argument("plot: " + m.name + " has no foot right of its floating base (y < 0)");
+    throw std::invalid_argument("plot: " + m.name +
+                                " has no foot right of its floating base (y < 0)");
   std::stable_sort(right.begin(), right.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [x, leg] : right) legs.push_back(std::move(leg));
@@ -187,55 +182,23 @@ std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
 }
 
 int runSimulate(const SimulateArgs& a) {
-  checkSimulateArgs(a, a.mode == "sampled" || a.tier == "realistic");
-  std::optional<Reconfigure> reconf;
-  if (!a.reconfigure.empty()) reconf = parseReconfigure(a.reconfigure);
-  const model::Morphology morph = model::loadMorphology(reconf ? reconf->from : a.morphology);
-  host::HostOptions ho;
-  ho.reference = referenceFor(morph, a);
-  if (reconf) {
-    const model::Morphology target = model::loadMorphology(reconf->to);
-    if (target.jointNames() != morph.jointNames())
-      throw std::invalid_argument("--reconfigure: " + reconf->to + " and " + reconf->from +
-                                  " are not the same robot (their joints differ)");
-    ho.reference = std::make_shared<control::Blend>(ho.reference, referenceFor(target, a),
-                                                    reconf->t0, a.reconfigure_duration);
-  }
-  ho.law.id = control::parseLawId(a.law);
-  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  checkSimulateArgs(a, verify::effectiveMode(a.run) == host::Mode::sampled);
+  verify::ReferenceSpec ref = a.reference;
+  if (!a.reconfigure.empty()) ref.reconfigure = model::parseReconfiguration(a.reconfigure);
+  const model::Morphology morph =
+      model::loadMorphology(ref.reconfigure ? ref.reconfigure->from : a.morphology);
+  verify::RunSpec spec = a.run;
+  spec.reference = verify::runReference(morph, ref);
+  spec.law = control::parseLawId(a.law);
   if (!a.controller.empty()) {
     const verify::ControllerFile cf = verify::loadControllerFile(a.controller, morph.jointCount());
-    ho.law.gains = cf.gains;
-    ho.law.law36 = cf.law36;
+    spec.gains = cf.gains;
+    spec.law36 = cf.law36;
   }
-  ho.law.pss.form = control::parsePssForm(a.pss);
-  ho.law.pss.eps = a.eps;
-  ho.law.pss.budget = a.pss_budget;
-  ho.mode = host::parseMode(a.mode);
-  ho.rate_hz = a.rate;
-  ho.torque_limits = a.torque_limits;
-  // Refused in every tier, though only the realistic tier reads it.
-  const control::GafSource gaf = control::parseGafSource(a.gaf);
-  if (a.tier == "realistic") {
-    // docs/theory.md section 5, tiers: sampled, torque and speed limits, 12-bit encoders with
-    // differentiated rates, an estimated or pressure-pad GAF.
-    ho.mode = host::Mode::sampled;
-    ho.torque_limits = true;
-    ho.sensing = true;
-    ho.sensors = a.sensors;
-    ho.sensors.gaf = gaf;
-  } else if (a.tier != "ideal") {
-    throw std::invalid_argument("tier '" + a.tier + "': expected ideal or realistic");
-  }
-  sim::SimOptions so;
-  so.duration = a.duration;
-  so.output_interval = a.dt_out;
-  so.accuracy = a.accuracy;
-  // Measured (benchmarks/README.md): CPodes finishes continuous PSS runs where RK-Merson
-  // stalls; in sampled mode every sample restarts CPodes and RK-Merson is 3-4x faster.
-  so.integrator = !a.integrator.empty()          ? sim::parseIntegrator(a.integrator)
-                  : ho.mode == host::Mode::sampled ? sim::IntegratorKind::rk_merson
-                                                   : sim::IntegratorKind::cpodes;
+  const control::GafSource gaf = spec.gaf;
+  const verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
+  const host::HostOptions& ho = setup.host;
+  const sim::SimOptions& so = setup.sim;
   // The figures and the animation are drawn from the CSV: refuse before simulating.
   if (a.out.empty() && !a.plot_dir.empty())
     throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
@@ -254,56 +217,58 @@ int runSimulate(const SimulateArgs& a) {
     csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model());
   }
   std::vector<sim::Sample> samples;
-  double z_min = 1e9, z_max = -1e9;
-  apps::Progress progress("simulate", a.duration, " s simulated", isatty(fileno(stderr)) != 0);
+  apps::Progress progress("simulate", a.run.duration, " s simulated",
+                          isatty(fileno(stderr)) != 0);
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
     if (csv && csv_file->good()) {
       csv->write(s);
       csv_file->good();  // notes the reason of a failed write at once
     }
     samples.push_back(s);
-    if (s.t >= 0.5 * a.duration) z_min = std::min(z_min, s.trunk_pos[2]), z_max = std::max(z_max, s.trunk_pos[2]);
     if (!a.quiet) progress.update(s.t);
   });
   progress.finish();
-  const sim::Sample& first = samples.front();
   const sim::Sample& last = samples.back();
+  std::optional<verify::WalkingOptions> walking;
+  if (ref.gait == verify::Gait::crawl)
+    walking = verify::WalkingOptions{model::gaitGeometry(morph), ref.gait_params};
+  const verify::RunAnalysis an = verify::analyseRun(samples, a.run.duration, r.t_end, walking);
 
   const double mg = simulation.model().totalMass() * model::kGravity;
-  double fz = 0;
   std::cout << std::fixed << std::setprecision(4);
   std::cout << "walker simulate: " << morph.name << ", law " << a.law << ", "
-            << host::toString(ho.mode) << (ho.mode == host::Mode::sampled ? " at " + std::to_string(int(ho.rate_hz)) + " Hz" : "")
-            << ", " << a.tier << " tier"
+            << host::toString(ho.mode)
+            << (ho.mode == host::Mode::sampled ? " at " + std::to_string(int(ho.rate_hz)) + " Hz"
+                                               : "")
+            << ", " << verify::toString(spec.tier) << " tier"
             << ", integrator " << sim::toString(so.integrator) << ", accuracy " << std::scientific
-            << std::setprecision(1) << a.accuracy << std::fixed << std::setprecision(4) << "\n";
+            << std::setprecision(1) << a.run.accuracy << std::fixed << std::setprecision(4) << "\n";
   std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
             << std::setprecision(2) << r.realTimeFactor() << "x real time, " << r.steps
             << " steps)" << std::setprecision(4) << "\n";
   if (!r.finished) std::cout << "  STOPPED: " << r.stop_reason << "\n";
-  std::cout << "  trunk height: start " << first.trunk_pos[2] << " m, end " << last.trunk_pos[2]
-            << " m (second half range " << (z_max - z_min) * 1000 << " mm)\n";
-  std::cout << "  trunk roll/pitch at end: " << last.trunk_rpy[0] * 180 / M_PI << " / "
-            << last.trunk_rpy[1] * 180 / M_PI << " deg\n";
+  std::cout << "  trunk height: start " << an.z_start << " m, end " << an.z_end
+            << " m (second half range " << an.z_range_late * 1000 << " mm)\n";
+  std::cout << "  trunk roll/pitch at end: " << an.roll_end * 180 / kPi << " / "
+            << an.pitch_end * 180 / kPi << " deg\n";
   std::cout << "  vertical foot forces at end [N]:";
   const auto& feet = simulation.model().feet();
-  for (size_t i = 0; i < feet.size(); ++i) {
-    std::cout << " " << feet[i].leg << "=" << last.foot_force[3 * i + 2];
-    fz += last.foot_force[3 * i + 2];
-  }
-  std::cout << "\n  total " << fz << " N vs m g = " << mg << " N ("
-            << std::setprecision(2) << 100 * (fz - mg) / mg << "%), feet in contact "
-            << last.feet_in_contact << "/" << feet.size() << std::setprecision(4) << "\n";
+  for (size_t i = 0; i < feet.size(); ++i)
+    std::cout << " " << feet[i].leg << "=" << an.foot_fz_end[i];
+  std::cout << "\n  total " << an.fz_end << " N vs m g = " << mg << " N ("
+            << std::setprecision(2) << 100 * (an.fz_end - mg) / mg << "%), feet in contact "
+            << an.feet_in_contact_end << "/" << feet.size() << std::setprecision(4) << "\n";
   // The suite's checks (verification/checks.hpp): physics always, the law's own closure.
   verify::CheckOptions co;
-  co.accuracy = a.accuracy;
+  co.accuracy = a.run.accuracy;
   co.law = simulation.host().options().law;
   co.mode = ho.mode;
   co.torque_limits = ho.torque_limits;
   co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
   const verify::TrialChecks checks =
-      samples.size() >= 2 ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
-                          : verify::TrialChecks{};
+      samples.size() >= 2
+          ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
+          : verify::TrialChecks{};
   std::cout << std::scientific << std::setprecision(2);
   std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << checks.physics.worst
             << " J, tolerance " << checks.physics.tol << " J there (margin "
@@ -317,46 +282,30 @@ int runSimulate(const SimulateArgs& a) {
               << std::setprecision(3) << last.ledger.Pi << " J, W_rot = " << last.ledger.W_rot
               << " J\n";
   std::cout << std::scientific << std::setprecision(2);
-  const double contact_books = (last.ledger.W_c - first.ledger.W_c) +
-                               (last.potential_contact - first.potential_contact) +
-                               (last.dissipated_contact - first.dissipated_contact);
   std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
-            << contact_books << " J (not gated: docs/theory.md section 5, check 1)\n";
-  if (a.gait == "crawl") {
-    // Tracking per leg (RMS of q_d - q over its three joints, after the fade-in) and peaks.
-    const auto& joints = simulation.model().joints();
-    const control::GaitGeometry legs = model::gaitGeometry(morph);
+            << an.contact_books << " J (not gated: docs/theory.md section 5, check 1)\n";
+  if (an.walking) {
+    const verify::WalkingAnalysis& w = *an.walking;
     std::cout << std::fixed << std::setprecision(3) << "  tracking RMS error per leg [rad]:";
-    for (size_t leg = 0; leg < feet.size(); ++leg) {
-      double sum = 0;
-      int count = 0;
-      for (const auto& s : samples)
-        if (s.t >= a.gait_params.ramp)
-          for (int k : legs.legs[leg].joints) {
-            sum += std::pow(s.q_des[k] - s.q[k], 2);
-            ++count;
-          }
-      std::cout << " " << feet[leg].leg << "=" << std::sqrt(sum / std::max(count, 1));
+    for (size_t leg = 0; leg < feet.size(); ++leg)
+      std::cout << " " << feet[leg].leg << "=" << w.tracking_rms[leg];
+    const std::string peak_joint =
+        w.peak_joint >= 0 ? simulation.model().joints()[w.peak_joint].name : "";
+    std::cout << "\n  peak |tau| " << w.peak_tau << " N m (" << peak_joint << "), peak |tau_pss| "
+              << w.peak_tau_pss << " N m; max |roll|,|pitch| " << w.max_tilt * 180 / kPi
+              << " deg; lowest trunk " << w.lowest_trunk / an.z_start * 100 << "% of start\n";
+    std::cout << "  stance phases per foot, touchdowns per phase / fraction of the phase loaded "
+                 "(phases):";
+    for (const verify::FootStance& f : w.stance) {
+      std::cout << " " << f.leg << "=";
+      if (f.phases == 0)
+        std::cout << "-";
+      else
+        std::cout << std::setprecision(2) << f.touchdowns_per_phase << "/" << std::setprecision(3)
+                  << f.loaded_fraction << " (" << f.phases << ")";
     }
-    double peak_tau = 0, peak_pss = 0;
-    std::string peak_joint;
-    for (const auto& s : samples)
-      for (size_t k = 0; k < s.tau.size(); ++k) {
-        if (std::abs(s.tau[k]) > peak_tau) peak_tau = std::abs(s.tau[k]), peak_joint = joints[k].name;
-        peak_pss = std::max(peak_pss, std::abs(s.tau_pss[k]));
-      }
-    double max_tilt = 0, min_z = 1e9;
-    for (const auto& s : samples) {
-      max_tilt = std::max({max_tilt, std::abs(s.trunk_rpy[0]), std::abs(s.trunk_rpy[1])});
-      min_z = std::min(min_z, s.trunk_pos[2]);
-    }
-    std::cout << "\n  peak |tau| " << peak_tau << " N m (" << peak_joint << "), peak |tau_pss| "
-              << peak_pss << " N m; max |roll|,|pitch| " << max_tilt * 180 / M_PI
-              << " deg; lowest trunk " << min_z / first.trunk_pos[2] * 100 << "% of start\n";
-    const double dx = last.com[0] - first.com[0], dy = last.com[1] - first.com[1];
-    std::cout << std::fixed << std::setprecision(3) << "  walked " << dx << " m along x ("
-              << dy << " m along y) in " << r.t_end << " s: " << dx / std::max(r.t_end, 1e-9)
-              << " m/s\n";
+    std::cout << std::fixed << std::setprecision(3) << "\n  walked " << w.dx << " m along x ("
+              << w.dy << " m along y) in " << r.t_end << " s: " << w.speed << " m/s\n";
   }
   if (csv) {
     csv_file->commit();  // throws io::WriteError naming the file
@@ -376,7 +325,7 @@ int runSimulate(const SimulateArgs& a) {
   if (!a.plot_dir.empty()) {
     apps::PlotOptions po;
     po.right_legs = plotLegs(morph);
-    po.pss_budget = a.pss_budget;
+    po.pss_budget = a.run.pss_budget;
     po.kp_nominal = ho.law.gains.K_P.size() ? ho.law.gains.K_P[0] : 0;
     po.seen_label = !ho.sensing                         ? "seen by the law: exact"
                     : gaf == control::GafSource::pads    ? "pressure pads"
@@ -424,11 +373,13 @@ std::uint64_t parseSeed(const char* option, const std::string& s) {
 /// --shard i/K: two whole numbers, 0 <= i < K.
 void parseShard(const std::string& s, verify::VerifyOptions& vo) {
   const auto slash = s.find('/');
-  const std::optional<long> i = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(0, slash), 1000000);
-  const std::optional<long> k = slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(slash + 1), 1000000);
+  const std::optional<long> i =
+      slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(0, slash), 1000000);
+  const std::optional<long> k =
+      slash == std::string::npos ? std::nullopt : wholeNumber(s.substr(slash + 1), 1000000);
   if (!i || !k || *k < 1 || *i >= *k)
-    throw std::invalid_argument("--shard '" + s +
-                                "': expected i/K with whole numbers 0 <= i < K <= 1000000, e.g. 0/4");
+    throw std::invalid_argument(
+        "--shard '" + s + "': expected i/K with whole numbers 0 <= i < K <= 1000000, e.g. 0/4");
   vo.shard = static_cast<int>(*i);
   vo.shards = static_cast<int>(*k);
 }
@@ -599,23 +550,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
                                    "eq25, eq27, eq36")->capture_default_str();
-  sim->add_option("--mode", sa.mode, "continuous or sampled")->capture_default_str();
-  auto* rate_opt = sim->add_option("--rate", sa.rate, "sampled mode control rate [Hz] (default 4000; 1000 in the realistic tier)");
-  sim->add_option("--tier", sa.tier, "ideal (exact measurement) or realistic (sampled, "
-                                     "torque/speed limits, encoders, estimated GAF)")
+  addEnumOption(sim, "--mode", sa.run.mode, "continuous or sampled");
+  auto* rate_opt = sim->add_option("--rate", sa.run.rate_hz,
+                                   "sampled mode control rate [Hz] (default 4000; 1000 in the "
+                                   "realistic tier)");
+  addEnumOption(sim, "--tier", sa.run.tier,
+                "ideal (exact measurement) or realistic (sampled, torque/speed limits, "
+                "encoders, estimated GAF)");
+  addEnumOption(sim, "--gaf", sa.run.gaf, "realistic tier's GAF source");
+  addEnumOption(sim, "--pss", sa.run.pss, "PSS form");
+  sim->add_option("--eps", sa.run.eps, "PSS threshold epsilon [rad/s]")->capture_default_str();
+  sim->add_option("--pss-budget", sa.run.pss_budget, "per-joint PSS torque budget [N m], 0 = off")
       ->capture_default_str();
-  sim->add_option("--gaf", sa.gaf, "realistic tier's GAF source: exact, pads, encoder")
+  sim->add_option("--duration", sa.run.duration, "simulated time [s]")->capture_default_str();
+  sim->add_option("--output-interval", sa.run.output_interval, "CSV row spacing [s]")
       ->capture_default_str();
-  sim->add_option("--pss", sa.pss, "PSS form: regularized, min-norm, paper")->capture_default_str();
-  sim->add_option("--eps", sa.eps, "PSS threshold epsilon [rad/s]")->capture_default_str();
-  sim->add_option("--pss-budget", sa.pss_budget, "per-joint PSS torque budget [N m], 0 = off")
-      ->capture_default_str();
-  sim->add_option("--duration", sa.duration, "simulated time [s]")->capture_default_str();
-  sim->add_option("--output-interval", sa.dt_out, "CSV row spacing [s]")->capture_default_str();
-  sim->add_option("--accuracy", sa.accuracy, "integrator accuracy")->capture_default_str();
-  sim->add_option("--integrator", sa.integrator,
-                  "cpodes, rk-merson, rk3, semi-explicit-euler2 (default: cpodes in continuous "
-                  "mode, rk-merson in sampled mode)");
+  sim->add_option("--accuracy", sa.run.accuracy, "integrator accuracy")->capture_default_str();
+  addEnumOption(sim, "--integrator", sa.run.integrator,
+                "default: cpodes in continuous mode, rk-merson in sampled mode");
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
   std::string sim_seed = "0";
   sim->add_option("--seed", sim_seed, "seed of the start perturbation")->capture_default_str();
@@ -623,28 +575,33 @@ int main(int argc, char** argv) {
                                            "+-10P rad/s")->capture_default_str();
   sim->add_option("--drop", sa.drop, "start with the lowest foot this high above ground [m]")
       ->capture_default_str();
-  sim->add_flag("--torque-limits", sa.torque_limits, "clamp torques to the joints' limits");
-  sim->add_option("--velocity-cutoff", sa.sensors.velocity_cutoff_hz,
+  sim->add_flag("--torque-limits", sa.run.torque_limits, "clamp torques to the joints' limits");
+  sim->add_option("--velocity-cutoff", sa.run.sensors.velocity_cutoff_hz,
                   "realistic tier: cut-off of the encoder rate filter [Hz]")->capture_default_str();
-  sim->add_option("--accel-cutoff", sa.sensors.accel_cutoff_hz,
-                  "realistic tier: cut-off of the CoM acceleration filter [Hz]")->capture_default_str();
-  sim->add_option("--encoder-bits", sa.sensors.encoder_bits, "realistic tier: encoder bits per turn")
+  sim->add_option("--accel-cutoff", sa.run.sensors.accel_cutoff_hz,
+                  "realistic tier: cut-off of the CoM acceleration filter [Hz]")
       ->capture_default_str();
-  sim->add_option("--stance-band", sa.sensors.stance_band,
+  sim->add_option("--encoder-bits", sa.run.sensors.encoder_bits,
+                  "realistic tier: encoder bits per turn")
+      ->capture_default_str();
+  sim->add_option("--stance-band", sa.run.sensors.stance_band,
                   "realistic tier, encoder GAF: feet within this height of the lowest are "
                   "stance feet [m]")->capture_default_str();
-  sim->add_option("--gait", sa.gait, "crawl: the crawl gait (one leg in swing at a time); "
-                                     "default: hold the posture");
-  sim->add_option("--step-length", sa.gait_params.step_length, "crawl stride of a foot [m]")
+  addEnumOption(sim, "--gait", sa.reference.gait,
+                "crawl: the crawl gait (one leg in swing at a time); default: hold the posture");
+  sim->add_option("--step-length", sa.reference.gait_params.step_length,
+                  "crawl stride of a foot [m]")
       ->capture_default_str();
-  sim->add_option("--step-height", sa.gait_params.step_height, "crawl foot lift [m]")
+  sim->add_option("--step-height", sa.reference.gait_params.step_height, "crawl foot lift [m]")
       ->capture_default_str();
-  sim->add_option("--period", sa.gait_params.period, "crawl cycle period [s]")->capture_default_str();
-  sim->add_option("--duty", sa.gait_params.duty_factor, "crawl duty factor")->capture_default_str();
+  sim->add_option("--period", sa.reference.gait_params.period, "crawl cycle period [s]")
+      ->capture_default_str();
+  sim->add_option("--duty", sa.reference.gait_params.duty_factor, "crawl duty factor")
+      ->capture_default_str();
   sim->add_option("--reconfigure", sa.reconfigure,
                   "FROM:TO@Ts: start as morphology FROM, blend the posture (and gait) into TO's "
                   "from time T, e.g. mammal:arachnid@5s");
-  sim->add_option("--reconfigure-duration", sa.reconfigure_duration, "blend duration [s]")
+  sim->add_option("--reconfigure-duration", sa.reference.blend_duration, "blend duration [s]")
       ->capture_default_str();
   sim->add_option("--plot", sa.plot_dir, "also draw the paper's figures from --out into DIR");
   sim->add_option("--animate", sa.animate, "also write the run's 3-D animation (HTML) to FILE");
@@ -680,7 +637,8 @@ int main(int argc, char** argv) {
   import_urdf->add_option("--foot-radius", ia.options.foot_radius,
                           "foot sphere radius for a foot link without a collision sphere [m]");
   import_urdf->add_option("--out", ia.out, "the model file to write (JSON)")->required();
-  import_urdf->add_option("--name", ia.options.name, "the model's name (default: the URDF robot's)");
+  import_urdf->add_option("--name", ia.options.name,
+                          "the model's name (default: the URDF robot's)");
   import_urdf->add_option("--posture", ia.posture,
                           "standing joint values JOINT=VALUE,... (default: 0, or the nearer "
                           "limit when 0 is outside a joint's limits)");
@@ -704,7 +662,8 @@ int main(int argc, char** argv) {
 
   std::string plot_csv, plot_out;
   apps::PlotOptions plot_opts;
-  auto* plot = app.add_subcommand("plot", "Draw the paper's figures (Figs. 3-11) from a simulate CSV");
+  auto* plot =
+      app.add_subcommand("plot", "Draw the paper's figures (Figs. 3-11) from a simulate CSV");
   plot->add_option("csv", plot_csv, "CSV written by walker simulate --out")->required();
   plot->add_option("--out", plot_out, "output directory for the PNGs")->required();
   plot->add_option("--pss-budget", plot_opts.pss_budget, "draw the PSS budget in Fig. 9 [N m]");
@@ -732,22 +691,25 @@ int main(int argc, char** argv) {
   std::string v_laws, v_shard;
   std::string v_seed;
   auto* ver = app.add_subcommand(
-      "verify", "Run the verification suite: checks of the paper's claims over seeded random trials");
-  auto* suite_opt = ver->add_option("--suite", vo.suite, "ci, full, realistic, or a suite JSON file")
-                        ->capture_default_str();
-  std::string v_tier;
-  ver->add_option("--tier", v_tier, "realistic: the realistic robot's suite (sampled, sensors, "
+      "verify",
+      "Run the verification suite: checks of the paper's claims over seeded random trials");
+  auto* suite_opt =
+      ver->add_option("--suite", vo.suite, "ci, full, realistic, or a suite JSON file")
+          ->capture_default_str();
+  std::optional<verify::Tier> v_tier;
+  addEnumOption(ver, "--tier", v_tier, "realistic: the realistic robot's suite (sampled, sensors, "
                                     "actuator limits; a rate, GAF and torque-limit sweep; "
                                     "its claims do not gate)");
   ver->add_option("--morphology", vo.morphology,
                   "preset name or model file, e.g. from model import-urdf (default: the suite's)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
-  auto* trials_opt = ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
+  auto* trials_opt =
+      ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
   auto* threads_opt =
       ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
-  auto* shard_opt =
-      ver->add_option("--shard", v_shard, "run only shard i of K, as i/K (jobs k with k mod K == i)");
+  auto* shard_opt = ver->add_option("--shard", v_shard,
+                                    "run only shard i of K, as i/K (jobs k with k mod K == i)");
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
   bool no_convergence = false;
   ver->add_flag("--no-convergence", no_convergence, "skip the suite's convergence studies");
@@ -773,7 +735,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) {
-      if (sa.tier == "realistic" && !*rate_opt) sa.rate = 1000;
+      if (sa.run.tier == verify::Tier::realistic && !*rate_opt) sa.run.rate_hz = 1000;
       sa.seed = parseSeed("--seed", sim_seed);
       return runSimulate(sa);
     }
@@ -790,9 +752,7 @@ int main(int argc, char** argv) {
         for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
       }
       if (*seed_opt) vo.seed = parseSeed("--seed", v_seed);
-      if (v_tier == "realistic" && !*suite_opt) vo.suite = "realistic";
-      else if (!v_tier.empty() && v_tier != "realistic" && v_tier != "ideal")
-        throw std::invalid_argument("--tier '" + v_tier + "': expected ideal or realistic");
+      if (v_tier == verify::Tier::realistic && !*suite_opt) vo.suite = "realistic";
       vo.convergence = !no_convergence;
       vo.progress = !v_quiet;
       if (*job_opt) vo.job = v_job;

@@ -8,7 +8,6 @@
 //   walker plot run.csv --out DIR       walker animate run.csv --out run.html
 //   walker verify ...                   walker --version
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -26,8 +25,8 @@
 #include <walker/apps/progress.hpp>
 #include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
-#include <walker/io/files.hpp>
 #include <walker/controller/laws.hpp>
+#include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/urdf.hpp>

@@ -66,6 +66,22 @@ BOOST_AUTO_TEST_CASE(compiled_in_suites_load) {
   BOOST_TEST(verify::loadSuite(file).name == "full");
 }
 
+BOOST_AUTO_TEST_CASE(an_unknown_suite_name_lists_every_compiled_in_suite) {
+  BOOST_TEST_REQUIRE(verify::suiteNames().size() == 3u);
+  for (const auto& load : std::vector<std::function<void()>>{
+           [] { verify::loadSuiteText("no-such-suite"); },
+           [] { verify::loadSuite("no-such-suite"); }}) {
+    try {
+      load();
+      BOOST_FAIL("loaded a suite that does not exist");
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      BOOST_TEST(what.find("no-such-suite") != std::string::npos, what);
+      BOOST_TEST(what.find("ci, full, realistic") != std::string::npos, what);
+    }
+  }
+}
+
 BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
   const std::vector<Case> cases{
       {"rate 1e9 Hz", [](Json& j) { j["run"]["rate_hz"] = 1e9; },

@@ -363,10 +363,22 @@ std::vector<std::string> suiteNames() {
   return names;
 }
 
+namespace {
+
+/// "ci, full, realistic": every compiled-in suite, for messages.
+std::string suiteList() {
+  std::string s;
+  for (const std::string& n : suiteNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
 std::string loadSuiteText(const std::string& name) {
   for (const auto& [n, text] : detail::embeddedSuites())
     if (n == name) return text;
-  throw std::invalid_argument("no compiled-in suite named '" + name + "' (known: ci, full)");
+  throw std::invalid_argument("no compiled-in suite named '" + name + "' (known: " + suiteList() +
+                              ")");
 }
 
 Suite loadSuite(const std::string& name_or_path) {
@@ -374,7 +386,7 @@ Suite loadSuite(const std::string& name_or_path) {
     if (name == name_or_path) return parseSuite(text, "suite " + name);
   std::string text;
   if (auto problem = json::readFile(
-          name_or_path, "a compiled-in suite (ci, full, realistic) or a readable suite JSON file",
+          name_or_path, "a compiled-in suite (" + suiteList() + ") or a readable suite JSON file",
           text)) {
     json::ReadLog log;
     log.report(problem->path, problem->value, problem->expected);

@@ -1,6 +1,6 @@
 // A verification suite: which laws, how to run them, the random initial-state families,
 // the convergence studies, and what each law is expected to satisfy.  Suites are JSON
-// files (the compiled-in `ci` and `full` are verification/suites/<name>.json).
+// files (the compiled-in `ci`, `full` and `realistic` are verification/suites/<name>.json).
 //
 // Trials are seeded from one master seed: trial k of a family uses the (k+1)-th output
 // of a SplitMix64 generator seeded with the master seed, so that a trial's result
@@ -92,10 +92,11 @@ struct Suite {
 /// Parses a suite file's JSON text; throws std::invalid_argument listing every problem
 /// with its JSON path.
 Suite parseSuite(const std::string& json_text, const std::string& source);
-/// "ci", "full" or a file path.
+/// A compiled-in suite (suiteNames(): ci, full, realistic) or a file path.
 Suite loadSuite(const std::string& name_or_path);
 /// How many jobs planJobs(s) makes, computed without making them (a double: no overflow).
 double plannedJobCount(const Suite& s);
+/// The compiled-in suites' names.
 std::vector<std::string> suiteNames();
 /// The JSON text of a compiled-in suite; throws std::invalid_argument for another name.
 std::string loadSuiteText(const std::string& name);

@@ -107,7 +107,8 @@ std::map<std::string, Shape> shapes(const model::Morphology& m) {
 
 /// Writes `page` with its placeholders replaced in order; the replacements themselves are
 /// never searched.
-std::string fill(std::string_view page, const std::vector<std::pair<std::string, const std::string*>>& subs) {
+std::string fill(std::string_view page,
+                 const std::vector<std::pair<std::string, const std::string*>>& subs) {
   std::string out;
   std::size_t at = 0;
   for (const auto& [key, value] : subs) {
@@ -203,7 +204,8 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   run += "],\"feet\":[";
   for (std::size_t l = 0; l < morph.legs.size(); ++l) {
     run += l ? ",{" : "{";
-    run += "\"leg\":" + jsonString(morph.legs[l].name) + ",\"body\":" + std::to_string(foot_body[l]) +
+    run += "\"leg\":" + jsonString(morph.legs[l].name) +
+           ",\"body\":" + std::to_string(foot_body[l]) +
            ",\"centre\":" + vec3({morph.legs[l].links[2].length, 0, 0}) + ",\"radius\":";
     appendNumber(run, morph.foot_radius, 8);
     run += "}";

@@ -162,10 +162,11 @@ std::array<LawInfo, 10> makeLawInfo() {
 
   // (22): t = 0, σ = m g ż_c cancels gravity directly; q̇_d = 0:
   //      Q' = -q̇ᵀK_D q̇ + P_c + Π  =>  ΔQ + D_j - W_c - Π = 0.
-  //      Literal (24): -q̇_fdᵀ[I; J_cᵀ]f_g = -v_c·f_g - q̇ᵀJ_cᵀf_g = (P_c - P_rel) - (P_rot - P_rel)
-  //      = P_c - P_rot by (F), (J): ΔQ <= W_c - W_rot.
+  //      Literal (24): -q̇_fdᵀ[I; J_cᵀ]f_g = -v_c·f_g - q̇ᵀJ_cᵀf_g
+  //      = (P_c - P_rel) - (P_rot - P_rel) = P_c - P_rot by (F), (J): ΔQ <= W_c - W_rot.
   t[6] = {LawId::eq22, 22, true, false, true, "model-free, regulation", "m g zdot_c", "(none)",
-          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi"), Inputs{}};
+          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi"),
+          Inputs{}};
 
   // (25): t = 0, σ = v_c·f_g + m g ż_c.  Gravity cancels, v_c·f_g = P_rel - P_c (F):
   //      Q' = -q̇ᵀK_D q̇ + P_rel + Π  =>  ΔQ + D_j - W_rel - Π = 0.

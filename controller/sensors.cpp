@@ -68,7 +68,8 @@ void distributeByStatics(const Measurement& exact, double stance_top, const Eige
   if (stance == 0) return;
   const Eigen::Vector3d b(-f_g.z(), 0.0, 0.0);
   const bool solvable = stance >= 3 && std::abs(AAt.determinant()) > 1e-12 * AAt.squaredNorm();
-  const Eigen::Vector3d lambda = solvable ? Eigen::Vector3d(AAt.ldlt().solve(b)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d lambda =
+      solvable ? Eigen::Vector3d(AAt.ldlt().solve(b)) : Eigen::Vector3d::Zero();
   for (int i = 0; i < nf; ++i) {
     if (out.foot_in_contact[i] == 0) continue;
     const Eigen::Vector3d a(1.0, exact.foot_p_rel(0, i), exact.foot_p_rel(1, i));

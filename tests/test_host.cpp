@@ -70,7 +70,8 @@ struct Dense {
     J_com = MatrixXd::Zero(3, nu);
     for (SimTK::MobilizedBodyIndex b(1); b < mm.getNumBodies(); ++b) {
       const auto& mb = mm.getMobilizedBody(b);
-      J_com += (mb.getBodyMass(s) / mass) * stationJacobian(mm, s, b, mb.getBodyMassCenterStation(s));
+      J_com +=
+          (mb.getBodyMass(s) / mass) * stationJacobian(mm, s, b, mb.getBodyMassCenterStation(s));
     }
     p_c = toEigen(mm.calcSystemMassCenterLocationInGround(s));
     h = VectorXd::Zero(nu);
@@ -197,8 +198,9 @@ BOOST_AUTO_TEST_CASE(law_torques_match_paper_matrix_form) {
     // Tracking laws follow sinusoids, so q̇_d ≠ 0 enters their σ.
     const model::Morphology morph = model::preset("arachnid");
     VectorXd q0 = Eigen::Map<const VectorXd>(morph.posture.data(), n);
-    ho.reference = std::make_shared<control::Sinusoids>(
-        q0, VectorXd::Constant(n, 0.05), VectorXd::LinSpaced(n, 0.5, 1.5), VectorXd::LinSpaced(n, 0, 3));
+    ho.reference = std::make_shared<control::Sinusoids>(q0, VectorXd::Constant(n, 0.05),
+                                                        VectorXd::LinSpaced(n, 0.5, 1.5),
+                                                        VectorXd::LinSpaced(n, 0, 3));
     Fixture f("arachnid", ho);
     const auto& joints = f.model.joints();
     const int b0 = f.model.baseU();

@@ -58,7 +58,8 @@ BOOST_AUTO_TEST_CASE(reads_regular_files_within_the_limit) {
   const io::ReadError e = readError(f.string(), 4);
   BOOST_TEST((e.kind() == io::ReadError::Kind::too_large));
   BOOST_TEST(e.size() == 5u);
-  BOOST_TEST(std::string(e.what()) == f.string() + ": it has 5 bytes, more than the limit of 4 bytes");
+  BOOST_TEST(std::string(e.what()) ==
+             f.string() + ": it has 5 bytes, more than the limit of 4 bytes");
   fs::remove(f);
 }
 
@@ -107,22 +108,23 @@ BOOST_AUTO_TEST_CASE(write_errors_name_the_file) {
     io::writeFileAtomically("/dev/full", std::string(1 << 16, 'x'));
     BOOST_FAIL("wrote to /dev/full");
   } catch (const io::WriteError& e) {
-    BOOST_TEST(std::string(e.what()) == "cannot write /dev/full: a write failed: No space left on device");
+    BOOST_TEST(std::string(e.what()) ==
+               "cannot write /dev/full: a write failed: No space left on device");
   }
   // /dev/null is a device too: written in place, not replaced.
   io::writeFileAtomically("/dev/null", "discarded");
   struct stat st {};
   BOOST_TEST((::stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode)));
   // A directory, and a directory where nothing can be created (even by root).
-  BOOST_CHECK_EXCEPTION(io::AtomicFile{fs::temp_directory_path()}, io::WriteError,
-                        [](const io::WriteError& e) {
-                          return std::string(e.what()).find(": it is a directory") != std::string::npos;
-                        });
-  BOOST_CHECK_EXCEPTION(io::AtomicFile{"/proc/walker-test.txt"}, io::WriteError,
-                        [](const io::WriteError& e) {
-                          return std::string(e.what()).rfind(
-                                     "cannot write /proc/walker-test.txt: cannot create a file in /proc", 0) == 0;
-                        });
+  BOOST_CHECK_EXCEPTION(
+      io::AtomicFile{fs::temp_directory_path()}, io::WriteError, [](const io::WriteError& e) {
+        return std::string(e.what()).find(": it is a directory") != std::string::npos;
+      });
+  BOOST_CHECK_EXCEPTION(
+      io::AtomicFile{"/proc/walker-test.txt"}, io::WriteError, [](const io::WriteError& e) {
+        return std::string(e.what()).rfind(
+                   "cannot write /proc/walker-test.txt: cannot create a file in /proc", 0) == 0;
+      });
   BOOST_CHECK_THROW(io::AtomicFile{"/nonexistent-dir/x.txt"}, io::WriteError);
 }
 
@@ -133,13 +135,14 @@ BOOST_AUTO_TEST_CASE(writable_directories_are_checked_before_the_work) {
   BOOST_TEST(fs::is_empty(dir));  // the probe is gone
   const fs::path file = scratch("plain-file");
   std::ofstream(file) << "x";
-  BOOST_CHECK_EXCEPTION(io::ensureWritableDirectory(file), io::WriteError, [&](const io::WriteError& e) {
-    return std::string(e.what()).rfind("cannot write into " + file.string() + ": ", 0) == 0;
-  });
-  BOOST_CHECK_EXCEPTION(io::ensureWritableDirectory("/proc/walker-out"), io::WriteError,
-                        [](const io::WriteError& e) {
-                          return std::string(e.what()).rfind("cannot write into /proc/walker-out: ", 0) == 0;
-                        });
+  BOOST_CHECK_EXCEPTION(
+      io::ensureWritableDirectory(file), io::WriteError, [&](const io::WriteError& e) {
+        return std::string(e.what()).rfind("cannot write into " + file.string() + ": ", 0) == 0;
+      });
+  BOOST_CHECK_EXCEPTION(
+      io::ensureWritableDirectory("/proc/walker-out"), io::WriteError, [](const io::WriteError& e) {
+        return std::string(e.what()).rfind("cannot write into /proc/walker-out: ", 0) == 0;
+      });
   BOOST_CHECK_THROW(io::ensureWritableDirectory("/proc"), io::WriteError);
   fs::remove_all(scratch("out"));
   fs::remove(file);
@@ -168,7 +171,8 @@ BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {
 
   const io::ProgramResult missing = io::runProgram({"walker-no-such-program"}, o);
   BOOST_TEST(!missing.started);
-  BOOST_TEST(missing.describe() == "cannot start: No such file or directory (walker-no-such-program)");
+  BOOST_TEST(missing.describe() ==
+             "cannot start: No such file or directory (walker-no-such-program)");
 
   o.timeout_seconds = 0.5;
   const auto t0 = std::chrono::steady_clock::now();

@@ -305,7 +305,8 @@ BOOST_AUTO_TEST_CASE(measurement_is_sized_and_zero) {
   const Measurement m(17, 5);
   BOOST_TEST(m.jointCount() == 17);
   BOOST_TEST(m.footCount() == 5);
-  for (const Eigen::VectorXd* v : {&m.q, &m.qdot, &m.q_des, &m.qdot_des, &m.G_j, &m.h_j, &m.JcT_fg}) {
+  for (const Eigen::VectorXd* v :
+       {&m.q, &m.qdot, &m.q_des, &m.qdot_des, &m.G_j, &m.h_j, &m.JcT_fg}) {
     BOOST_TEST(v->size() == 17);
     BOOST_TEST(v->isZero(0.0));
   }
@@ -344,25 +345,32 @@ BOOST_AUTO_TEST_CASE(torques_match_reference) {
             const double tol = 1e-12 * r.scale;
             BOOST_TEST(maxErr(ev.e, r.e) == 0.0, CTX);
             BOOST_TEST(maxErr(ev.tau_rest, r.tau_rest) <= tol, CTX << ": tau_rest");
-            BOOST_TEST(maxErr(ev.v, r.v) <= 1e-13 * (1 + ev.v.lpNorm<Eigen::Infinity>()), CTX << ": v");
+            BOOST_TEST(maxErr(ev.v, r.v) <= 1e-13 * (1 + ev.v.lpNorm<Eigen::Infinity>()),
+                       CTX << ": v");
             BOOST_TEST(maxErr(ev.tau_pss, r.tau_pss) <= tol, CTX << ": tau_pss");
             BOOST_TEST(maxErr(ev.tau, r.tau) <= tol, CTX << ": tau, err " << maxErr(ev.tau, r.tau));
             BOOST_TEST(ev.pss_active == r.active, CTX << ": pss_active");
-            BOOST_TEST(std::fabs(ev.sigma - r.sigma) <= tol, CTX << ": sigma " << ev.sigma << " vs " << r.sigma);
-            BOOST_TEST(std::fabs(ev.sigma_applied - r.sigma_applied) <= tol, CTX << ": sigma_applied");
+            BOOST_TEST(std::fabs(ev.sigma - r.sigma) <= tol,
+                       CTX << ": sigma " << ev.sigma << " vs " << r.sigma);
+            BOOST_TEST(std::fabs(ev.sigma_applied - r.sigma_applied) <= tol,
+                       CTX << ": sigma_applied");
             double pp = 0;
             for (int i = 0; i < n; ++i) pp += m.qdot[i] * r.tau_pss[i];
-            BOOST_TEST(std::fabs(ev.pss_power - pp) <= tol * (1 + m.qdot.lpNorm<1>()), CTX << ": pss_power");
+            BOOST_TEST(std::fabs(ev.pss_power - pp) <= tol * (1 + m.qdot.lpNorm<1>()),
+                       CTX << ": pss_power");
             BOOST_TEST(std::fabs(ev.a_f - r.a_f) <= 1e-14, CTX << ": a_f");
             BOOST_TEST(std::fabs(ev.a_j - r.a_j) <= 1e-14, CTX << ": a_j");
             BOOST_TEST(std::fabs(ev.a_c - r.a_c) <= 1e-14, CTX << ": a_c");
             BOOST_TEST(std::fabs(ev.f_v - r.f_v) <= tol, CTX << ": f_v");
             BOOST_TEST(std::fabs(ev.p_s - r.p_s) <= tol, CTX << ": p_s");
             BOOST_TEST(ev.kappa == r.kappa, CTX << ": kappa");
-            BOOST_TEST(std::fabs(ev.kappa_dot - r.kappa_dot) <= 1e-12 * (1 + std::fabs(r.kappa_dot)),
-                       CTX << ": kappa_dot " << ev.kappa_dot << " vs " << r.kappa_dot);
-            BOOST_TEST(std::fabs(ev.U_rate - r.U_rate) <= tol, CTX << ": U_rate " << ev.U_rate << " vs " << r.U_rate);
-            BOOST_TEST(std::fabs(ev.spring_energy - r.spring) <= 1e-12 * (1 + r.spring), CTX << ": spring");
+            BOOST_TEST(
+                std::fabs(ev.kappa_dot - r.kappa_dot) <= 1e-12 * (1 + std::fabs(r.kappa_dot)),
+                CTX << ": kappa_dot " << ev.kappa_dot << " vs " << r.kappa_dot);
+            BOOST_TEST(std::fabs(ev.U_rate - r.U_rate) <= tol,
+                       CTX << ": U_rate " << ev.U_rate << " vs " << r.U_rate);
+            BOOST_TEST(std::fabs(ev.spring_energy - r.spring) <= 1e-12 * (1 + r.spring),
+                       CTX << ": spring");
             BOOST_TEST(std::fabs(ev.D_rate - r.D) <= 1e-12 * (1 + r.D), CTX << ": D_rate");
           }
         }
@@ -495,7 +503,8 @@ BOOST_AUTO_TEST_CASE(law36_feasibility) {
     BOOST_TEST(std::fabs(ev.sigma) <= S, CTX << ": |sigma| = " << ev.sigma << " > S = " << S);
     BOOST_TEST(ev.sigma == ev.sigma_applied, CTX);
     BOOST_TEST(ev.p_s == ev.f_v - ev.sigma, CTX << ": p_s != f_v - sigma");
-    for (int i = 0; i < n; ++i) BOOST_TEST(std::fabs(ev.tau_pss[i]) <= budget, CTX << " joint " << i);
+    for (int i = 0; i < n; ++i)
+      BOOST_TEST(std::fabs(ev.tau_pss[i]) <= budget, CTX << " joint " << i);
     if (std::fabs(ev.f_v) <= S) BOOST_TEST(ev.p_s == 0.0, CTX << ": p_s without a binding clamp");
 
     const bool at_min = ev.kappa <= p.law36.kappa_min;
@@ -504,7 +513,8 @@ BOOST_AUTO_TEST_CASE(law36_feasibility) {
       ++n_neg;
       if (pay >= -p.law36.kappa_rate_max) {
         // κ̇ pays for the withheld dissipation exactly: U' = 0.
-        BOOST_TEST(std::fabs(ev.U_rate) <= 1e-12 * std::fabs(ev.p_s), CTX << ": U_rate = " << ev.U_rate);
+        BOOST_TEST(std::fabs(ev.U_rate) <= 1e-12 * std::fabs(ev.p_s),
+                   CTX << ": U_rate = " << ev.U_rate);
         BOOST_TEST(std::fabs(ev.kappa_dot - pay) <= 1e-13 * std::fabs(pay), CTX);
       } else {
         ++n_rate;
@@ -694,8 +704,9 @@ BOOST_AUTO_TEST_CASE(pd_law_has_no_pss) {
   BOOST_TEST(!ev.pss_active);
   BOOST_TEST(ev.sigma == 0.0);
   for (int i = 0; i < n; ++i)
-    BOOST_TEST(ev.tau[i] == p.gains.K_P[i] * (m.q_des[i] - m.q[i]) - p.gains.K_D[i] * m.qdot[i] + m.G_j[i],
-               "seed " << seed << " joint " << i);
+    BOOST_TEST(
+        ev.tau[i] == p.gains.K_P[i] * (m.q_des[i] - m.q[i]) - p.gains.K_D[i] * m.qdot[i] + m.G_j[i],
+        "seed " << seed << " joint " << i);
   BOOST_TEST((lawInfo(LawId::pd).claim.kind == Claim::Kind::none));
   BOOST_TEST(!lawInfo(LawId::pd).has_pss);
 }
@@ -717,11 +728,13 @@ BOOST_AUTO_TEST_CASE(claims_match_spec_section5) {
       {LawId::pd, 0, K::none, 0, Supply::none, 0, 0, 0, 0, 0, Supply::none, 0, false, false},
       {LawId::eq2, 2, K::passivity, 7, Supply::W_c, 0, 0, 0, 0, 0, Supply::W_c, 0, false, false},
       {LawId::eq8, 8, K::lyapunov, 9, Supply::none, 0, 0, 0, 0, 0, Supply::none, 0, false, false},
-      {LawId::eq10, 10, K::lyapunov, 11, Supply::none, 1, 1, 0, 0, 0, Supply::none, 0, false, false},
+      {LawId::eq10, 10, K::lyapunov, 11, Supply::none, 1, 1, 0, 0, 0, Supply::none, 0, false,
+       false},
       {LawId::eq12, 12, K::passivity, 7, Supply::W_c, 0, 0, 0, 0, 0, Supply::W_c, 0, false, true},
       {LawId::eq15, 15, K::lyapunov, 11, Supply::none, 1, 1, 0, 0, 0, Supply::none, 0, false, true},
       {LawId::eq22, 22, K::passivity, 24, Supply::W_c, 0, 0, 0, 0, 0, Supply::W_c, 1, true, false},
-      {LawId::eq25, 25, K::passivity, 26, Supply::W_rel, 0, 0, 0, 0, 0, Supply::W_rel, 1, true, false},
+      {LawId::eq25, 25, K::passivity, 26, Supply::W_rel, 0, 0, 0, 0, 0, Supply::W_rel, 1, true,
+       false},
       {LawId::eq27, 27, K::lyapunov, 30, Supply::none, 0, 0, 1, 1, 0, Supply::none, 0, true, true},
       {LawId::eq36, 36, K::lyapunov, 37, Supply::none, 0, 1, 1, 1, 1, Supply::none, 0, true, true},
   };
@@ -753,7 +766,8 @@ BOOST_AUTO_TEST_CASE(claims_match_spec_section5) {
 BOOST_AUTO_TEST_CASE(ids_and_names) {
   BOOST_TEST(allLaws().size() == 10u);
   BOOST_TEST((allLaws()[0] == LawId::pd));
-  for (std::size_t i = 0; i < paperLaws().size(); ++i) BOOST_TEST((paperLaws()[i] == allLaws()[i + 1]));
+  for (std::size_t i = 0; i < paperLaws().size(); ++i)
+    BOOST_TEST((paperLaws()[i] == allLaws()[i + 1]));
   for (LawId id : allLaws()) BOOST_TEST((parseLawId(toString(id)) == id));
   BOOST_TEST(std::string(toString(LawId::eq36)) == "eq36");
   BOOST_TEST(std::string(toString(Supply::W_rel)) == "W_rel");
@@ -799,8 +813,10 @@ BOOST_AUTO_TEST_CASE(defaults_and_validate) {
       {"gains.K_j[1] = -0.001", [](LawParams& p) { p.gains.K_j[1] = -1e-3; }},
       {"gains.K_F[4] = -1", [](LawParams& p) { p.gains.K_F[4] = -1; }},
       {"gains.K_c[2] = -2", [](LawParams& p) { p.gains.K_c[2] = -2; }},
-      {"gains.K_P has size 13", [](LawParams& p) { p.gains.K_P.resize(13); p.gains.K_P.setOnes(); }},
-      {"gains.K_D has size 15", [](LawParams& p) { p.gains.K_D.resize(15); p.gains.K_D.setOnes(); }},
+      {"gains.K_P has size 13",
+       [](LawParams& p) { p.gains.K_P.resize(13); p.gains.K_P.setOnes(); }},
+      {"gains.K_D has size 15",
+       [](LawParams& p) { p.gains.K_D.resize(15); p.gains.K_D.setOnes(); }},
       {"gains.K_j has size 0", [](LawParams& p) { p.gains.K_j.resize(0); }},
       {"pss.eps = 0", [](LawParams& p) { p.pss.eps = 0; }},
       {"pss.eps = -0.01", [](LawParams& p) { p.pss.eps = -0.01; }},
@@ -821,7 +837,8 @@ BOOST_AUTO_TEST_CASE(defaults_and_validate) {
       BOOST_ERROR("validate accepted a bad parameter: " << b.expect);
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
-      BOOST_TEST(what.find(b.expect) != std::string::npos, "message '" << what << "' lacks '" << b.expect << "'");
+      BOOST_TEST(what.find(b.expect) != std::string::npos,
+                 "message '" << what << "' lacks '" << b.expect << "'");
     }
   }
   // kappa_min = 1 is allowed (no stiffness modulation).
@@ -867,7 +884,8 @@ BOOST_AUTO_TEST_CASE(law36_torque_headroom_keeps_the_input_feasible) {
     bool rest_ok = true;
     for (int k = 0; k < n; ++k) rest_ok = rest_ok && std::abs(e.tau_rest[k]) <= 1.5;
     if (!rest_ok) continue;
-    for (int k = 0; k < n; ++k) BOOST_TEST(std::abs(e.tau[k]) <= 1.5 * (1 + 1e-12), "trial " << trial);
+    for (int k = 0; k < n; ++k)
+      BOOST_TEST(std::abs(e.tau[k]) <= 1.5 * (1 + 1e-12), "trial " << trial);
     bound += e.p_s != 0;
   }
   BOOST_TEST(bound > 10);  // the headroom did bind, so the test means something

@@ -127,7 +127,8 @@ BOOST_AUTO_TEST_CASE(matches_reference_forms) {
       double n2 = dot(qd, qd);
       bool ref_active = false;
       if (f == PssForm::paper)
-        ref_active = std::any_of(qd.begin(), qd.end(), [&](double x) { return std::fabs(x) > eps; });
+        ref_active =
+            std::any_of(qd.begin(), qd.end(), [&](double x) { return std::fabs(x) > eps; });
       else if (f == PssForm::min_norm)
         ref_active = std::sqrt(n2) > eps;
       else

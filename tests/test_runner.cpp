@@ -173,7 +173,8 @@ BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
   // SIGINT while the suite runs: the rows done are kept, the run says it was interrupted.
   std::atomic<int> status{-1};
   std::thread run([&] { status = runInto(o, part); });
-  while (lines(part / "trials.partial.jsonl").empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (lines(part / "trials.partial.jsonl").empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::raise(SIGINT);
   run.join();
   BOOST_TEST(status == 130);
@@ -220,7 +221,8 @@ BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
     BOOST_FAIL("resumed from another run's rows");
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    BOOST_TEST(msg.find("trials.partial.jsonl:1 is a row of another run") != std::string::npos, msg);
+    BOOST_TEST(msg.find("trials.partial.jsonl:1 is a row of another run") != std::string::npos,
+               msg);
   }
 }
 
@@ -242,7 +244,8 @@ BOOST_AUTO_TEST_CASE(a_new_run_leaves_nothing_stale_and_refuses_an_unwritable_di
     runInto(o, fs::path("/proc/walker-no-such-dir"));
     BOOST_FAIL("ran into an unwritable directory");
   } catch (const std::runtime_error& e) {
-    BOOST_TEST(std::string(e.what()).find("/proc/walker-no-such-dir") != std::string::npos, e.what());
+    BOOST_TEST(std::string(e.what()).find("/proc/walker-no-such-dir") != std::string::npos,
+               e.what());
   }
 }
 

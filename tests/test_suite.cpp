@@ -156,8 +156,9 @@ BOOST_AUTO_TEST_CASE(deep_nesting_and_bad_files_are_refused) {
   const fs::path fifo = fs::temp_directory_path() / "walker_test_suite_fifo";
   fs::remove(fifo);
   BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-  for (const std::string& path : {fifo.string(), std::string("/dev/zero"), std::string(WALKER_SOURCE_DIR),
-                                  std::string("/nonexistent.json")}) {
+  for (const std::string& path :
+       {fifo.string(), std::string("/dev/zero"), std::string(WALKER_SOURCE_DIR),
+        std::string("/nonexistent.json")}) {
     BOOST_TEST_CONTEXT(path) {
       try {
         verify::loadSuite(path);

@@ -365,8 +365,9 @@ BOOST_AUTO_TEST_CASE(absurd_run_options_are_refused) {
   BOOST_TEST(messageFor(so) == "duration = 1e+09: expected > 0 and <= 1e4 s");
   so.duration = 1000;
   so.output_interval = 1e-5;
-  BOOST_TEST(messageFor(so) ==
-             "output interval = 1e-05: expected at least duration / 1e7 (at most 1e7 output samples)");
+  BOOST_TEST(
+      messageFor(so) ==
+      "output interval = 1e-05: expected at least duration / 1e7 (at most 1e7 output samples)");
   so.output_interval = 1e-4;  // exactly 1e7 samples: accepted (not run here)
   BOOST_TEST(messageFor(so) == "accepted");
 }

@@ -126,7 +126,9 @@ struct SignalGuard {
 void requireWritable(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the output directory " + dir.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the output directory " + dir.string() + ": " +
+                             ec.message());
   const fs::path probe = dir / ".walker-write-test";
   {
     std::ofstream f(probe);
@@ -153,7 +155,9 @@ void writeAtomically(const fs::path& file, const std::string& text) {
   }
   std::error_code ec;
   fs::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 /// Rows of an interrupted run of the same suite: every complete line of the partial file
@@ -455,8 +459,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   std::ofstream partial(partial_file, std::ios::app);
 
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = static_cast<int>(
-      std::max<std::size_t>(1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
+  const int threads = static_cast<int>(std::max<std::size_t>(
+      1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
   double sim_seconds = 0;
   for (const Job& j : jobs) sim_seconds += j.config.duration;
   // The pace measured on this project's 2-core machine, about 0.5 simulated seconds per
@@ -580,7 +584,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   ro.notes.push_back(line);
   if (interrupted) {
     ro.notes.push_back("INTERRUPTED by signal " + std::to_string(g_signal.load()) + ": " +
-                       std::to_string(result.size()) + " of " + std::to_string(jobs.size() + done.size()) +
+                       std::to_string(result.size()) + " of " +
+                       std::to_string(jobs.size() + done.size()) +
                        " jobs done; rerun with --resume to run the rest");
     ro.interrupted = true;
   }
@@ -602,7 +607,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   // Rows as read back (their text is what the report and merge see).
   std::vector<TrialRow> parsed;
   for (const TrialRow& r : result) {
-    TrialRow p = parseRow(r.text.empty() ? toJsonLine(r) : r.text, "row of job " + std::to_string(r.job));
+    TrialRow p =
+        parseRow(r.text.empty() ? toJsonLine(r) : r.text, "row of job " + std::to_string(r.job));
     p.wall_seconds = r.wall_seconds;
     parsed.push_back(std::move(p));
   }

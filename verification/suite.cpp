@@ -185,7 +185,8 @@ std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
       out.push_back(control::parseLawId(v.get<std::string>()));
     } catch (const std::invalid_argument&) {
       std::string known;
-      for (const std::string& name : control::lawNames()) known += (known.empty() ? "" : ", ") + name;
+      for (const std::string& name : control::lawNames())
+        known += (known.empty() ? "" : ", ") + name;
       r.log().report(json::childPath(r.path(key), i), json::text(v),
                      "a law id (built in or registered): " + known);
     }
@@ -304,7 +305,8 @@ void readConvergence(ObjectReader r, Suite& s) {
 Suite parseSuite(const std::string& json_text, const std::string& source) {
   json::ReadLog log;
   Json j;
-  if (auto issue = json::parse(json_text, j)) log.report(issue->path, issue->value, issue->expected);
+  if (auto issue = json::parse(json_text, j))
+    log.report(issue->path, issue->value, issue->expected);
   Suite s;
   if (log.count() == 0) {
     ObjectReader root(&j, "", log);

@@ -79,7 +79,8 @@ struct Suite {
   /// gaf, torque_scale, pss, eps): a sweep, reported as one group per configuration.
   std::vector<RunConfig> sweep;
   std::vector<Family> families;
-  double track_amplitude = 0.05;            ///< tracking laws: q_d = posture + a sin(2π f t + φ) [rad]
+  /// Tracking laws: q_d = posture + a sin(2π f t + φ), a [rad].
+  double track_amplitude = 0.05;
   double track_freq_min = 0.5, track_freq_max = 1.5;  ///< [Hz]
   double e_tol = 0.02, u_tol = 0.05;        ///< GAS bounds
   std::set<control::LawId> expect_literal;  ///< laws whose literal claim gates

@@ -29,7 +29,8 @@ struct HostCache {
   Powers contact_powers;
   // Scratch of sample(): the sensed measurement and the law's evaluation of it.
   control::Measurement sensed;
-  control::Evaluation sensed_eval;  // P_c, P_rel, P_rot (the actuator terms depend on the held torque)
+  // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
+  control::Evaluation sensed_eval;
   // Scratch for the O(n) operators (sized on first use, once per State).
   SimTK::Vector_<SpatialVec> F_bodies;
   SimTK::Vector gen, Ms;
@@ -284,7 +285,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     };
     for (int i = 0; i < nf; ++i) {
       const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
-      const Vec3 p = b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
+      const Vec3 p =
+          b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
       m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
     }
     const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
@@ -406,7 +408,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       ls.kappa = s.getZ(sub_)[z0_ + kKappa];
       evaluateLaw(c.sensed, ls, c.sensed_eval);
       tau = c.sensed_eval.tau;
-      SimTK::Value<control::Measurement>::updDowncast(s.updDiscreteVariable(sub_, seen_)) = c.sensed;
+      SimTK::Value<control::Measurement>::updDowncast(s.updDiscreteVariable(sub_, seen_)) =
+          c.sensed;
       SimTK::Value<control::SensorState>::updDowncast(s.updDiscreteVariable(sub_, sensor_)) = st;
     } else {
       tau = c.eval.tau;  // copied before the discrete variables' update invalidates the cache
@@ -535,7 +538,8 @@ ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
     throw std::invalid_argument(
         std::string("pss form '") + control::toString(options.law.pss.form) +
         "' in continuous mode: its dead band switches the torque discontinuously and "
-        "stalls every integrator (docs/theory.md section 3); use --pss regularized, or --mode sampled");
+        "stalls every integrator (docs/theory.md section 3); use --pss regularized, "
+        "or --mode sampled");
   if (options.sensing && options.mode != Mode::sampled)
     throw std::invalid_argument(
         "sensing (the realistic tier) needs sampled mode: the sensor filters run at the "

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <walker/apps/csv.hpp>
+#include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/verification/simulation.hpp>
 
@@ -106,7 +107,8 @@ std::map<std::string, Shape> shapes(const model::Morphology& m) {
 
 /// Writes `page` with its placeholders replaced in order; the replacements themselves are
 /// never searched.
-std::string fill(std::string_view page, const std::vector<std::pair<std::string, const std::string*>>& subs) {
+std::string fill(std::string_view page,
+                 const std::vector<std::pair<std::string, const std::string*>>& subs) {
   std::string out;
   std::size_t at = 0;
   for (const auto& [key, value] : subs) {
@@ -189,7 +191,7 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   appendNumber(run, morph.ground.height, 8);
   // Arrows: the static load of one foot, m g / feet, is drawn 5 cm long.
   run += ",\"force_scale\":";
-  appendNumber(run, 0.05 / (morph.totalMass() * 9.81 / morph.legs.size()), 6);
+  appendNumber(run, 0.05 / (morph.totalMass() * kGravity / morph.legs.size()), 6);
   run += ",\"t\":" + interleaved(tab, {"t"}, 8);
   run += ",\"bodies\":[";
   std::vector<int> foot_body(morph.legs.size(), -1);
@@ -202,7 +204,8 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   run += "],\"feet\":[";
   for (std::size_t l = 0; l < morph.legs.size(); ++l) {
     run += l ? ",{" : "{";
-    run += "\"leg\":" + jsonString(morph.legs[l].name) + ",\"body\":" + std::to_string(foot_body[l]) +
+    run += "\"leg\":" + jsonString(morph.legs[l].name) +
+           ",\"body\":" + std::to_string(foot_body[l]) +
            ",\"centre\":" + vec3({morph.legs[l].links[2].length, 0, 0}) + ",\"radius\":";
     appendNumber(run, morph.foot_radius, 8);
     run += "}";

@@ -1,5 +1,5 @@
 // The paper's control laws as pure, allocation-free functions of a Measurement
-// (SPEC.md section 4), and the claims they make (SPEC.md section 5).
+// (docs/theory.md section 4), and the claims they make (docs/theory.md section 5).
 //
 // Notation: e = q_d - q_j, τ = K_P e - K_D q̇ + (law terms) + v σ_applied,
 // a_f = u_bᵀK_F u_b, a_j = eᵀK_j e, a_c = v_cᵀK_c v_c.
@@ -74,17 +74,8 @@ LawId parseLawId(const std::string& s) {
   throw std::invalid_argument("unknown law id '" + s + "': expected one of " + valid);
 }
 
-const char* toString(Supply s) {
-  switch (s) {
-    case Supply::none: return "none";
-    case Supply::W_c: return "W_c";
-    case Supply::W_rel: return "W_rel";
-  }
-  return "?";
-}
-
 // ---------------------------------------------------------------------------------------
-// Claims (SPEC.md section 5).  Each closure's one-line derivation from (Q) is beside it.
+// Claims (docs/theory.md section 5).  Each closure's one-line derivation from (Q) is beside it.
 
 namespace {
 
@@ -171,10 +162,11 @@ std::array<LawInfo, 10> makeLawInfo() {
 
   // (22): t = 0, σ = m g ż_c cancels gravity directly; q̇_d = 0:
   //      Q' = -q̇ᵀK_D q̇ + P_c + Π  =>  ΔQ + D_j - W_c - Π = 0.
-  //      Literal (24): -q̇_fdᵀ[I; J_cᵀ]f_g = -v_c·f_g - q̇ᵀJ_cᵀf_g = (P_c - P_rel) - (P_rot - P_rel)
-  //      = P_c - P_rot by (F), (J): ΔQ <= W_c - W_rot.
+  //      Literal (24): -q̇_fdᵀ[I; J_cᵀ]f_g = -v_c·f_g - q̇ᵀJ_cᵀf_g
+  //      = (P_c - P_rel) - (P_rot - P_rel) = P_c - P_rot by (F), (J): ΔQ <= W_c - W_rot.
   t[6] = {LawId::eq22, 22, true, false, true, "model-free, regulation", "m g zdot_c", "(none)",
-          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi"), Inputs{}};
+          passivity(24, Supply::W_c, Supply::W_c, true, "dQ <= W_c - W_rot", "dQ <= W_c + Pi"),
+          Inputs{}};
 
   // (25): t = 0, σ = v_c·f_g + m g ż_c.  Gravity cancels, v_c·f_g = P_rel - P_c (F):
   //      Q' = -q̇ᵀK_D q̇ + P_rel + Π  =>  ΔQ + D_j - W_rel - Π = 0.
@@ -420,7 +412,7 @@ void law_eq27(const LawParams& p, const Measurement& m, Evaluation& out) {
   applyPss(p.pss, vcfg_mgzdot(m) - qdotdKe(p.gains, m, 1.0, out) - out.a_c, m, out);
 }
 
-/// (36), as SPEC.md section 4 specifies it: K_P = κ K_P,nom,
+/// (36), as docs/theory.md section 4 specifies it: K_P = κ K_P,nom,
 ///   τ = K_P e - K_D q̇ + J_cᵀf_g + v (f_v - p_s),
 ///   f_v = v_c·f_g + m g ż_c - q̇_dᵀK_P e - a_c - a_j,
 ///   S = budget/max_i|v_i|, σ = clamp(f_v, -S, S), p_s = f_v - σ,

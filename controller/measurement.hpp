@@ -1,4 +1,4 @@
-// The measurement record a control law reads (SPEC.md section 2).
+// The measurement record a control law reads (docs/theory.md section 2).
 //
 // Every law is a pure function of this record, its parameters and its own state.  The
 // Simbody host (controller/simbody/host.hpp) fills it exactly from a SimTK::State; a
@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
+
+#include <walker/controller/constants.hpp>
 
 namespace walker::control {
 
@@ -27,7 +29,7 @@ struct Measurement {
   Eigen::VectorXd qdot_des;      ///< q̇_d, desired rates (n) [rad/s]
 
   double mass = 0;               ///< m, total mass [kg]
-  double g = 9.81;               ///< gravity magnitude [m/s^2]
+  double g = kGravity;           ///< gravity magnitude [m/s^2]
   Eigen::Vector3d v_c = Eigen::Vector3d::Zero();  ///< CoM velocity in G [m/s]
 
   Vector6d u_b = Vector6d::Zero();  ///< floating-base speeds [ω; v] in G (Simbody order)

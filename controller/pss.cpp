@@ -1,4 +1,4 @@
-// The power-shaping signal (PSS), SPEC.md section 3.  Allocation-free, any n.
+// The power-shaping signal (PSS), docs/theory.md section 3.  Allocation-free, any n.
 #include <walker/controller/pss.hpp>
 
 #include <cmath>
@@ -6,22 +6,6 @@
 #include <stdexcept>
 
 namespace walker::control {
-
-const char* toString(PssForm f) {
-  switch (f) {
-    case PssForm::paper: return "paper";
-    case PssForm::min_norm: return "min-norm";
-    case PssForm::regularized: return "regularized";
-  }
-  return "?";
-}
-
-PssForm parsePssForm(const std::string& s) {
-  for (PssForm f : {PssForm::paper, PssForm::min_norm, PssForm::regularized})
-    if (s == toString(f)) return f;
-  throw std::invalid_argument("unknown PSS form '" + s +
-                              "': expected one of paper, min-norm, regularized");
-}
 
 namespace {
 

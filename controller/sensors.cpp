@@ -8,27 +8,12 @@
 
 namespace walker::control {
 
-const char* toString(GafSource s) {
-  switch (s) {
-    case GafSource::exact: return "exact";
-    case GafSource::pads: return "pads";
-    case GafSource::encoder: return "encoder";
-  }
-  return "?";
-}
-
-GafSource parseGafSource(const std::string& s) {
-  for (GafSource g : {GafSource::exact, GafSource::pads, GafSource::encoder})
-    if (s == toString(g)) return g;
-  throw std::invalid_argument("GAF source '" + s + "': expected exact, pads or encoder");
-}
-
 double quantize(double x, double resolution) { return std::round(x / resolution) * resolution; }
 
 SensorState::SensorState(int n)
     : q_prev(Eigen::VectorXd::Zero(n)), qdot_filtered(Eigen::VectorXd::Zero(n)) {}
 
-double lowPassPole(double cutoff_hz, double dt) { return std::exp(-2.0 * M_PI * cutoff_hz * dt); }
+double lowPassPole(double cutoff_hz, double dt) { return std::exp(-2.0 * kPi * cutoff_hz * dt); }
 
 void validate(const SensorParams& p) {
   auto bad = [](const char* field, double v, const char* expected) {
@@ -83,7 +68,8 @@ void distributeByStatics(const Measurement& exact, double stance_top, const Eige
   if (stance == 0) return;
   const Eigen::Vector3d b(-f_g.z(), 0.0, 0.0);
   const bool solvable = stance >= 3 && std::abs(AAt.determinant()) > 1e-12 * AAt.squaredNorm();
-  const Eigen::Vector3d lambda = solvable ? Eigen::Vector3d(AAt.ldlt().solve(b)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d lambda =
+      solvable ? Eigen::Vector3d(AAt.ldlt().solve(b)) : Eigen::Vector3d::Zero();
   for (int i = 0; i < nf; ++i) {
     if (out.foot_in_contact[i] == 0) continue;
     const Eigen::Vector3d a(1.0, exact.foot_p_rel(0, i), exact.foot_p_rel(1, i));
@@ -101,7 +87,7 @@ void sense(const SensorParams& p, double dt, const Measurement& exact, SensorSta
   out = exact;  // same sizes: copies without allocating
   // Encoders: quantised angles, rates by filtered differencing.
   if (p.encoders) {
-    const double res = 2.0 * M_PI / std::ldexp(1.0, p.encoder_bits);
+    const double res = 2.0 * kPi / std::ldexp(1.0, p.encoder_bits);
     const double a = lowPassPole(p.velocity_cutoff_hz, dt);
     for (Eigen::Index k = 0; k < exact.q.size(); ++k) {
       const double q = quantize(exact.q[k], res);

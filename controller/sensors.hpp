@@ -1,4 +1,4 @@
-// Sensor and estimator models of the realistic tier (SPEC.md section 6), pure and
+// Sensor and estimator models of the realistic tier (docs/theory.md section 6), pure and
 // allocation-free: a sensed Measurement is computed from the exact one, once per control
 // sample, with the filters' state passed in and out (the host keeps it in the Simbody
 // State as a discrete variable).
@@ -24,13 +24,22 @@
 #include <Eigen/Core>
 #include <string>
 
+#include <walker/controller/constants.hpp>
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/measurement.hpp>
 
 namespace walker::control {
 
 enum class GafSource { exact, pads, encoder };
-const char* toString(GafSource s);
-GafSource parseGafSource(const std::string& s);  ///< "exact", "pads", "encoder"
+constexpr EnumNames<GafSource, 3> enumNames(GafSource) {
+  return {"GAF source",
+          {{{GafSource::exact, "exact"},
+            {GafSource::pads, "pads"},
+            {GafSource::encoder, "encoder"}}}};
+}
+inline const char* toString(GafSource s) { return enumToString(s); }
+/// "exact", "pads", "encoder"; std::invalid_argument naming the value otherwise.
+inline GafSource parseGafSource(const std::string& s) { return enumParse<GafSource>(s); }
 
 /// round(x / resolution) · resolution; resolution > 0.
 double quantize(double x, double resolution);
@@ -40,7 +49,7 @@ struct SensorParams {
   int encoder_bits = 12;           ///< per turn
   double velocity_cutoff_hz = 40;  ///< f_v of the rate filter
   GafSource gaf = GafSource::encoder;
-  double pad_resolution = 0.7 * 9.81;  ///< [N]
+  double pad_resolution = 0.7 * kGravity;  ///< [N]
   double accel_cutoff_hz = 5;      ///< cut-off of the CoM acceleration filter
   double stance_band = 0.001;      ///< [m]: about the static Hertz penetration
 };

@@ -17,6 +17,7 @@
 #include <system_error>
 #include <thread>
 
+#include <walker/controller/constants.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/junit.hpp>
 #include <walker/verification/messages.hpp>
@@ -43,38 +44,6 @@ const Family& findFamily(const Suite& s, const std::string& name) {
                               "' (the convergence studies start from 'stance')");
 }
 
-host::HostOptions hostOptions(const Suite& suite, const model::Morphology& m, const Job& job,
-                              SplitMix64& rng) {
-  const int n = m.jointCount();
-  host::HostOptions ho;
-  ho.law.id = job.law;
-  ho.law.gains = control::Gains::defaults(n);
-  ho.law.pss.form = job.config.pss;
-  ho.law.pss.eps = job.config.eps;
-  ho.law.pss.budget = job.law == control::LawId::eq36 ? job.config.law36_budget
-                                                       : job.config.pss_budget;
-  ho.mode = job.config.mode;
-  ho.rate_hz = job.config.rate_hz;
-  if (job.config.tier == "realistic") {
-    ho.sensing = true;
-    ho.sensors.gaf = job.config.gaf;
-    ho.torque_limits = true;
-    ho.torque_scale = job.config.torque_scale;
-  }
-  if (control::lawInfo(job.law).tracking) {
-    // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
-    Eigen::VectorXd q0(n), a(n), f(n), phi(n);
-    for (int k = 0; k < n; ++k) {
-      q0[k] = m.posture[k];
-      a[k] = suite.track_amplitude;
-      f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
-      phi[k] = rng.uniform(0, 2 * M_PI);
-    }
-    ho.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
-  }
-  return ho;
-}
-
 void applyInitialState(sim::Simulation& sim, const InitialState& x) {
   model::WalkerModel& m = sim.model();
   SimTK::State& s = sim.initialState();
@@ -98,8 +67,8 @@ void explain(const std::vector<sim::Sample>& samples, TrialRow& row) {
     // "just touching" has no contact force at t = 0).
     flight = flight || (touched && s.feet_in_contact == 0);
     touched = touched || s.feet_in_contact > 0;
-    fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * M_PI / 180 ||
-           std::abs(s.trunk_rpy[1]) > 20 * M_PI / 180;
+    fell = fell || s.trunk_pos[2] < 0.6 * z0 || std::abs(s.trunk_rpy[0]) > 20 * kPi / 180 ||
+           std::abs(s.trunk_rpy[1]) > 20 * kPi / 180;
     peak = std::max(peak, s.max_abs_tau_pss);
   }
   const host::Ledger& L = last.ledger;
@@ -157,7 +126,9 @@ struct SignalGuard {
 void requireWritable(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the output directory " + dir.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the output directory " + dir.string() + ": " +
+                             ec.message());
   const fs::path probe = dir / ".walker-write-test";
   {
     std::ofstream f(probe);
@@ -184,7 +155,9 @@ void writeAtomically(const fs::path& file, const std::string& text) {
   }
   std::error_code ec;
   fs::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 /// Rows of an interrupted run of the same suite: every complete line of the partial file
@@ -231,7 +204,7 @@ std::string timingLine(const TrialRow& r) {
 InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng) {
   InitialState x;
   const auto joints = m.joints();
-  const double tilt = f.tilt_deg * M_PI / 180;
+  const double tilt = f.tilt_deg * kPi / 180;
   for (std::size_t k = 0; k < joints.size(); ++k)
     x.q.push_back(std::clamp(m.posture[k] + rng.uniform(-f.joint_range, f.joint_range),
                              joints[k]->lower, joints[k]->upper));
@@ -239,11 +212,45 @@ InitialState drawInitialState(const Family& f, const model::Morphology& m, Split
     x.qdot.push_back(rng.uniform(-f.joint_rate, f.joint_rate));
   x.rpy[0] = rng.uniform(-tilt, tilt);
   x.rpy[1] = rng.uniform(-tilt, tilt);
-  x.rpy[2] = rng.uniform(-M_PI, M_PI);
+  x.rpy[2] = rng.uniform(-kPi, kPi);
   for (double& w : x.w) w = rng.uniform(-f.base_rate, f.base_rate);
   for (double& v : x.v) v = rng.uniform(-f.base_speed, f.base_speed);
   x.lift = rng.uniform(f.lift_min, f.lift_max);
   return x;
+}
+
+RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
+                SplitMix64& rng) {
+  const RunConfig& c = job.config;
+  RunSpec spec;
+  spec.law = job.law;
+  spec.tier = c.tier;
+  spec.mode = c.mode;
+  spec.rate_hz = c.rate_hz;
+  spec.pss = c.pss;
+  spec.eps = c.eps;
+  spec.pss_budget = job.law == control::LawId::eq36 ? c.law36_budget : c.pss_budget;
+  spec.gaf = c.gaf;
+  spec.torque_scale = c.torque_scale;
+  spec.integrator = c.integrator;
+  spec.accuracy = c.accuracy;
+  spec.duration = c.duration;
+  spec.output_interval = c.output_interval;
+  spec.max_steps = suite.max_steps;
+  spec.max_wall_seconds = suite.max_wall_seconds;
+  if (control::lawInfo(job.law).tracking) {
+    // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
+    const int n = m.jointCount();
+    Eigen::VectorXd q0(n), a(n), f(n), phi(n);
+    for (int k = 0; k < n; ++k) {
+      q0[k] = m.posture[k];
+      a[k] = suite.track_amplitude;
+      f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
+      phi[k] = rng.uniform(0, 2 * kPi);
+    }
+    spec.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
+  }
+  return spec;
 }
 
 TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
@@ -265,8 +272,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   if (job.config.mode == host::Mode::sampled) row.rate_hz = job.config.rate_hz;
   row.integrator = sim::toString(job.config.integrator);
   row.accuracy = job.config.accuracy;
-  row.tier = job.config.tier;
-  row.gaf = job.config.tier == "realistic" ? control::toString(job.config.gaf) : "exact";
+  row.tier = toString(job.config.tier);
+  row.gaf = job.config.tier == Tier::realistic ? control::toString(job.config.gaf) : "exact";
   row.torque_scale = job.config.torque_scale;
   row.family = job.family;
   row.trial = job.trial;
@@ -281,16 +288,10 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   sim::RunResult r;
   CheckOptions co;
   try {
-    sim::SimOptions so;
-    so.duration = job.config.duration;
-    so.output_interval = job.config.output_interval;
-    so.integrator = job.config.integrator;
-    so.accuracy = job.config.accuracy;
-    so.max_steps = suite.max_steps;
-    so.max_wall_seconds = suite.max_wall_seconds;
-    host::HostOptions ho = hostOptions(suite, morph, job, rng);
+    RunSetup setup = runSetup(jobSpec(suite, morph, job, rng), morph.jointCount());
+    host::HostOptions& ho = setup.host;
     if (run.host_seam) run.host_seam(ho);
-    sim::Simulation simulation(morph, ho, so);
+    sim::Simulation simulation(morph, ho, setup.sim);
     simulation.setCancel(run.cancel);
     applyInitialState(simulation, x0);
     co.law = simulation.host().options().law;
@@ -317,7 +318,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
     co.u_tol = suite.u_tol;
     TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
                               suite.expect_gas.count(job.law) > 0);
-    if (job.config.tier == "realistic") {
+    if (job.config.tier == Tier::realistic) {
       // The realistic robot's claims are margins and violation counts, not gates
       // (docs/theory.md section 5, tiers).  The rest still gates: it tests the set-up,
       // the ledger and the host, which must hold whatever the sensors do.
@@ -458,8 +459,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   std::ofstream partial(partial_file, std::ios::app);
 
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = static_cast<int>(
-      std::max<std::size_t>(1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
+  const int threads = static_cast<int>(std::max<std::size_t>(
+      1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
   double sim_seconds = 0;
   for (const Job& j : jobs) sim_seconds += j.config.duration;
   // The pace measured on this project's 2-core machine, about 0.5 simulated seconds per
@@ -583,7 +584,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   ro.notes.push_back(line);
   if (interrupted) {
     ro.notes.push_back("INTERRUPTED by signal " + std::to_string(g_signal.load()) + ": " +
-                       std::to_string(result.size()) + " of " + std::to_string(jobs.size() + done.size()) +
+                       std::to_string(result.size()) + " of " +
+                       std::to_string(jobs.size() + done.size()) +
                        " jobs done; rerun with --resume to run the rest");
     ro.interrupted = true;
   }
@@ -605,7 +607,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   // Rows as read back (their text is what the report and merge see).
   std::vector<TrialRow> parsed;
   for (const TrialRow& r : result) {
-    TrialRow p = parseRow(r.text.empty() ? toJsonLine(r) : r.text, "row of job " + std::to_string(r.job));
+    TrialRow p =
+        parseRow(r.text.empty() ? toJsonLine(r) : r.text, "row of job " + std::to_string(r.job));
     p.wall_seconds = r.wall_seconds;
     parsed.push_back(std::move(p));
   }

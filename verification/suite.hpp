@@ -1,10 +1,10 @@
 // A verification suite: which laws, how to run them, the random initial-state families,
 // the convergence studies, and what each law is expected to satisfy.  Suites are JSON
-// files (the compiled-in `ci` and `full` are verification/suites/<name>.json).
+// files (the compiled-in `ci`, `full` and `realistic` are verification/suites/<name>.json).
 //
 // Trials are seeded from one master seed: trial k of a family uses the (k+1)-th output
 // of a SplitMix64 generator seeded with the master seed, so that a trial's result
-// depends neither on the thread count nor on sharding (SPEC.md section 5).
+// depends neither on the thread count nor on sharding (docs/theory.md section 5).
 #pragma once
 
 #include <cstdint>
@@ -14,26 +14,16 @@
 
 #include <walker/controller/laws.hpp>
 #include <walker/controller/simbody/host.hpp>
+#include <walker/verification/run_spec.hpp>
 #include <walker/verification/simulation.hpp>
+#include <walker/verification/split_mix64.hpp>
 
 namespace walker::verify {
-
-/// SplitMix64 (Steele, Lea, Flood 2014): a tiny, well-mixed 64-bit generator.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next();
-  /// Uniform in [lo, hi).
-  double uniform(double lo, double hi);
-
- private:
-  std::uint64_t state_;
-};
 
 /// The seed of trial k: the (k+1)-th output of SplitMix64(master).
 std::uint64_t trialSeed(std::uint64_t master, std::uint64_t k);
 
-/// A family of random initial states (SPEC.md section 5).  Angles in rad unless noted.
+/// A family of random initial states (docs/theory.md section 5).  Angles in rad unless noted.
 struct Family {
   std::string name;
   int trials = 0;
@@ -61,7 +51,7 @@ struct RunConfig {
   double law36_budget = 1.5;  ///< eq36's PSS budget [N m]
   /// "ideal" (exact measurement, no actuator limits) or "realistic" (sensors, the GAF
   /// source below, torque and speed limits scaled by torque_scale; sampled mode only).
-  std::string tier = "ideal";
+  Tier tier = Tier::ideal;
   control::GafSource gaf = control::GafSource::encoder;
   double torque_scale = 1.0;
 };
@@ -89,7 +79,8 @@ struct Suite {
   /// gaf, torque_scale, pss, eps): a sweep, reported as one group per configuration.
   std::vector<RunConfig> sweep;
   std::vector<Family> families;
-  double track_amplitude = 0.05;            ///< tracking laws: q_d = posture + a sin(2π f t + φ) [rad]
+  /// Tracking laws: q_d = posture + a sin(2π f t + φ), a [rad].
+  double track_amplitude = 0.05;
   double track_freq_min = 0.5, track_freq_max = 1.5;  ///< [Hz]
   double e_tol = 0.02, u_tol = 0.05;        ///< GAS bounds
   std::set<control::LawId> expect_literal;  ///< laws whose literal claim gates
@@ -102,10 +93,11 @@ struct Suite {
 /// Parses a suite file's JSON text; throws std::invalid_argument listing every problem
 /// with its JSON path.
 Suite parseSuite(const std::string& json_text, const std::string& source);
-/// "ci", "full" or a file path.
+/// A compiled-in suite (suiteNames(): ci, full, realistic) or a file path.
 Suite loadSuite(const std::string& name_or_path);
 /// How many jobs planJobs(s) makes, computed without making them (a double: no overflow).
 double plannedJobCount(const Suite& s);
+/// The compiled-in suites' names.
 std::vector<std::string> suiteNames();
 /// The JSON text of a compiled-in suite; throws std::invalid_argument for another name.
 std::string loadSuiteText(const std::string& name);

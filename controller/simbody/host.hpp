@@ -1,6 +1,6 @@
 // The Simbody host of a control law: a Force::Custom that fills the Measurement from
-// the State (SPEC.md section 2), calls the pure law, applies the joint torques and
-// integrates the energy ledger (SPEC.md section 5) in the State.
+// the State (docs/theory.md section 2), calls the pure law, applies the joint torques and
+// integrates the energy ledger (docs/theory.md section 5) in the State.
 //
 // Measurement, exactly and with O(n) operators (no calcM, no dense Jacobian):
 //  - G = g M s_z with one multiplyByM;
@@ -11,7 +11,7 @@
 //    total force distributed over the bodies' mass centres by mass (that is J_comᵀ ΣF);
 //  - m, v_c from Simbody; contact forces from the CompliantContactSubsystem.
 //
-// Modes (SPEC.md section 5):
+// Modes (docs/theory.md section 5):
 //  - continuous: the law's torque is applied at every integrator stage;
 //  - sampled: the torque is evaluated at the sample instants t_k = k / rate and held
 //    (zero-order hold) in a discrete State variable updated by a periodic event
@@ -37,6 +37,7 @@
 #include <memory>
 #include <string>
 
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
@@ -49,8 +50,12 @@
 namespace walker::host {
 
 enum class Mode { continuous, sampled };
-const char* toString(Mode m);
-Mode parseMode(const std::string& s);
+constexpr EnumNames<Mode, 2> enumNames(Mode) {
+  return {"mode", {{{Mode::continuous, "continuous"}, {Mode::sampled, "sampled"}}}};
+}
+inline const char* toString(Mode m) { return enumToString(m); }
+/// "continuous" or "sampled"; std::invalid_argument naming the value otherwise.
+inline Mode parseMode(const std::string& s) { return enumParse<Mode>(s); }
 
 struct HostOptions {
   /// The law (law.id: a built-in law, or one registered with control::registerLaw) and its

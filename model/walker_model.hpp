@@ -8,7 +8,7 @@
 // knee).  Each foot is a sphere that touches a
 // ground half-space through a CompliantContactSubsystem (Hertz stiffness with
 // Hunt-Crossley dissipation and Stribeck friction; not HuntCrossleyForce, which drops
-// contacts: SIMBODY-NOTES.md), with the dissipated energy tracked in the State.
+// contacts: docs/simbody-notes.md), with the dissipated energy tracked in the State.
 // Gravity is g = 9.81 m/s^2 along -z.
 //
 // One WalkerModel owns one MultibodySystem.  A System is not thread safe: build one per

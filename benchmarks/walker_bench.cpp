@@ -22,11 +22,15 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
+
+#include <unistd.h>
 
 #include <walker/tests/support/alloc_count.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/model/gait_geometry.hpp>
+#include <walker/io/files.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/benchmarks/bench_support.hpp>
@@ -281,9 +285,42 @@ void stepCase(benchmark::State& st, int legs, bool hosted, Stage invalidate, Sta
 
 enum class Tier { ideal, realistic };
 
-void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik,
-             double eps = 1e-2) {
-  const model::Morphology morph = bench::morphologyWithLegs(4);
+/// The physics-balance and closure residuals of one run, from its samples: printed beside
+/// every speed figure, so that a speed-up bought with accuracy shows.
+struct Residuals {
+  explicit Residuals(control::LawId law) : id(law) {}
+  void add(const sim::Sample& s) {
+    if (!have_first) first = s, have_first = true;
+    physics = std::max(physics, std::abs(s.physicsEnergy() - first.physicsEnergy()));
+    scale = std::max(scale, std::abs(s.physicsEnergy()));
+    const double c = bench::closureResidual(id, first, s);
+    if (std::isfinite(c)) closure = std::max(closure, std::abs(c));
+    Pi = s.ledger.Pi - first.ledger.Pi;
+    W_rot = s.ledger.W_rot - first.ledger.W_rot;
+  }
+  /// Counters physics_J, tol_J = 10·accuracy·max(1, |E|), and for a law with a claim
+  /// closure_J, closure_over_tol, Pi_J (and W_rot_J).
+  void report(benchmark::State& st, double accuracy) const {
+    const double tol = 10 * accuracy * scale;
+    st.counters["physics_J"] = physics;
+    st.counters["tol_J"] = tol;
+    if (control::lawInfo(id).claim.kind != control::Claim::Kind::none) {
+      st.counters["closure_J"] = closure;
+      st.counters["closure_over_tol"] = closure / tol;
+      st.counters["Pi_J"] = Pi;
+      if (control::lawInfo(id).claim.W_rot) st.counters["W_rot_J"] = W_rot;
+    }
+  }
+  control::LawId id;
+  sim::Sample first;
+  bool have_first = false;
+  double physics = 0, closure = 0, scale = 1, Pi = 0, W_rot = 0;
+};
+
+/// The host and run options of a throughput case (see the README's cases).
+std::pair<host::HostOptions, sim::SimOptions> simSetup(const model::Morphology& morph,
+                                                       control::LawId id, Tier tier,
+                                                       sim::IntegratorKind ik, double eps) {
   const int n = morph.jointCount();
   host::HostOptions ho;
   ho.law = bench::lawParams(id, n);
@@ -308,43 +345,109 @@ void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
     so.output_interval = 1e-3;
     so.max_wall_seconds = kStalledWallCap;
   }
+  return {ho, so};
+}
+
+void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik,
+             double eps = 1e-2) {
+  const model::Morphology morph = bench::morphologyWithLegs(4);
+  const auto [ho, so] = simSetup(morph, id, tier, ik, eps);
+  const bool tracking = control::lawInfo(id).tracking;
   sim::RunResult r;
-  double physics = 0, closure = 0, scale = 1, Pi = 0, W_rot = 0;
+  Residuals res(id);
   for (auto _ : st) {
     sim::Simulation simulation(morph, ho, so);
     bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
-    sim::Sample first;
-    bool have_first = false;
-    physics = closure = 0, scale = 1;
-    r = simulation.run([&](const sim::Sample& s) {
-      if (!have_first) first = s, have_first = true;
-      physics = std::max(physics, std::abs(s.physicsEnergy() - first.physicsEnergy()));
-      scale = std::max(scale, std::abs(s.physicsEnergy()));
-      const double c = bench::closureResidual(id, first, s);
-      if (std::isfinite(c)) closure = std::max(closure, std::abs(c));
-      Pi = s.ledger.Pi - first.ledger.Pi;
-      W_rot = s.ledger.W_rot - first.ledger.W_rot;
-    });
+    res = Residuals(id);
+    r = simulation.run([&](const sim::Sample& s) { res.add(s); });
     st.SetIterationTime(r.wall_seconds);
   }
-  const double tol = 10 * so.accuracy * scale;
   st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
   st.counters["t_end"] = r.t_end;
   st.counters["finished"] = r.finished ? 1 : 0;
   st.counters["steps"] = static_cast<double>(r.steps);
-  st.counters["physics_J"] = physics;
-  st.counters["tol_J"] = tol;
-  if (control::lawInfo(id).claim.kind != control::Claim::Kind::none) {
-    st.counters["closure_J"] = closure;
-    st.counters["closure_over_tol"] = closure / tol;
-    st.counters["Pi_J"] = Pi;
-    if (control::lawInfo(id).claim.W_rot) st.counters["W_rot_J"] = W_rot;
-  }
+  res.report(st, so.accuracy);
   std::string label = tier == Tier::ideal ? "continuous" : "sampled 1 kHz, torque limits, exact sensors";
   if (eps != 1e-2) label += ", eps " + std::to_string(eps).substr(0, 4);
   if (tracking) label += ", sinusoids";
   if (!r.finished) label += ", STOPPED at t = " + std::to_string(r.t_end) + ": " + r.stop_reason;
   st.SetLabel(label);
+}
+
+// Trajectory output: the same run without and with the CSV written as `walker simulate
+// --out` writes it (sim::CsvWriter into an io::AtomicFile in the temp directory, checked
+// after every row, committed: flushed, synced, renamed), side by side, kOutPairs times.
+// Counters (medians over the pairs): out_share = time in CsvWriter::write and the commit /
+// wall of the run with output; wall_ratio = wall with output / wall without.
+constexpr int kOutPairs = 5;
+
+void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik) {
+  const model::Morphology morph = bench::morphologyWithLegs(4);
+  const auto [ho, so] = simSetup(morph, id, tier, ik, 1e-2);
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("walker-bench-out-" + std::to_string(::getpid()) + ".csv");
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  std::vector<double> share, ratio, rtf_with, rtf_without;
+  sim::RunResult r;
+  Residuals res(id);
+  std::uintmax_t bytes = 0;
+  for (auto _ : st) {
+    double wall_with_total = 0;
+    for (int pair = 0; pair < kOutPairs; ++pair) {
+      double wall[2] = {0, 0}, writing = 0;
+      for (int with = 0; with < 2; ++with) {
+        sim::Simulation simulation(morph, ho, so);
+        bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
+        std::unique_ptr<io::AtomicFile> file;
+        std::unique_ptr<sim::CsvWriter> csv;
+        if (with) {
+          file = std::make_unique<io::AtomicFile>(path);
+          csv = std::make_unique<sim::CsvWriter>(file->stream(), simulation.model());
+        }
+        res = Residuals(id);
+        r = simulation.run([&](const sim::Sample& s) {
+          res.add(s);
+          if (csv && file->good()) {
+            const auto t0 = Clock::now();
+            csv->write(s);
+            file->good();
+            writing += seconds(Clock::now() - t0);
+          }
+        });
+        wall[with] = r.wall_seconds;
+        if (file) {
+          const auto t0 = Clock::now();
+          file->commit();
+          const double c = seconds(Clock::now() - t0);
+          writing += c, wall[with] += c;
+          bytes = std::filesystem::file_size(path);
+          std::filesystem::remove(path);
+        }
+      }
+      share.push_back(writing / wall[1]);
+      ratio.push_back(wall[1] / wall[0]);
+      rtf_without.push_back(r.t_end / wall[0]);
+      rtf_with.push_back(r.t_end / wall[1]);
+      wall_with_total += wall[1];
+    }
+    st.SetIterationTime(wall_with_total / kOutPairs);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? NAN : v[v.size() / 2];
+  };
+  st.counters["out_share"] = median(share);
+  st.counters["out_share_max"] = maxOf(share);
+  st.counters["wall_ratio"] = median(ratio);
+  st.counters["sim_s_per_wall_s"] = median(rtf_with);
+  st.counters["sim_s_per_wall_s_no_out"] = median(rtf_without);
+  st.counters["csv_MB"] = static_cast<double>(bytes) / 1e6;
+  st.counters["finished"] = r.finished ? 1 : 0;
+  res.report(st, so.accuracy);
+  st.SetLabel(std::string(tier == Tier::ideal ? "continuous" : "sampled 1 kHz, torque limits") +
+              ", CSV every 10 ms vs none, " + std::to_string(kOutPairs) + " pairs");
 }
 
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
@@ -452,6 +555,16 @@ void registerAll() {
             ->Iterations(1)
             ->Repetitions(1);
       }
+  // Output cost: the fastest run (where writing weighs most) and a sampled one.
+  for (auto [id, tier, ik] : {std::tuple{control::LawId::pd, Tier::ideal, sim::IntegratorKind::cpodes},
+                              std::tuple{control::LawId::eq22, Tier::realistic, sim::IntegratorKind::rk_merson}}) {
+    const std::string name = std::string("sim/") + control::toString(id) + "/" +
+                             (tier == Tier::ideal ? "ideal" : "realistic") + "/" +
+                             sim::toString(ik) + "/out";
+    RegisterBenchmark(name.c_str(), [id = id, tier = tier, ik = ik](benchmark::State& st) {
+      outCase(st, id, tier, ik);
+    })->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
+  }
   benchmark::RegisterBenchmark("sim/eq36/realistic-walk/rk-merson", walkCase)
       ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   for (int threads : {1, 2})

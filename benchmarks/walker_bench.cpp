@@ -378,7 +378,8 @@ void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
 // --out` writes it (sim::CsvWriter into an io::AtomicFile in the temp directory, checked
 // after every row, committed: flushed, synced, renamed), side by side, kOutPairs times.
 // Counters (medians over the pairs): out_share = time in CsvWriter::write and the commit /
-// wall of the run with output; wall_ratio = wall with output / wall without.
+// wall of the run with output (commit_share: the commit's part of it); wall_ratio = wall
+// with output / wall without.
 constexpr int kOutPairs = 5;
 
 void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik) {
@@ -389,14 +390,14 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
       ("walker-bench-out-" + std::to_string(::getpid()) + ".csv");
   using Clock = std::chrono::steady_clock;
   auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
-  std::vector<double> share, ratio, rtf_with, rtf_without;
+  std::vector<double> share, commit_share, ratio, rtf_with, rtf_without;
   sim::RunResult r;
   Residuals res(id);
   std::uintmax_t bytes = 0;
   for (auto _ : st) {
     double wall_with_total = 0;
     for (int pair = 0; pair < kOutPairs; ++pair) {
-      double wall[2] = {0, 0}, writing = 0;
+      double wall[2] = {0, 0}, writing = 0, committing = 0;
       for (int with = 0; with < 2; ++with) {
         sim::Simulation simulation(morph, ho, so);
         bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
@@ -421,12 +422,13 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
           const auto t0 = Clock::now();
           file->commit();
           const double c = seconds(Clock::now() - t0);
-          writing += c, wall[with] += c;
+          writing += c, committing = c, wall[with] += c;
           bytes = std::filesystem::file_size(path);
           std::filesystem::remove(path);
         }
       }
       share.push_back(writing / wall[1]);
+      commit_share.push_back(committing / wall[1]);
       ratio.push_back(wall[1] / wall[0]);
       rtf_without.push_back(r.t_end / wall[0]);
       rtf_with.push_back(r.t_end / wall[1]);
@@ -440,6 +442,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
   };
   st.counters["out_share"] = median(share);
   st.counters["out_share_max"] = maxOf(share);
+  st.counters["commit_share"] = median(commit_share);
   st.counters["wall_ratio"] = median(ratio);
   st.counters["sim_s_per_wall_s"] = median(rtf_with);
   st.counters["sim_s_per_wall_s_no_out"] = median(rtf_without);

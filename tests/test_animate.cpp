@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -134,6 +135,86 @@ BOOST_AUTO_TEST_CASE(seen_columns) {
   for (size_t r = 0; r < s.rows(); ++r)
     differ = std::max(differ, std::abs(s.col("seen_com_vz")[r] - s.col("com_vz")[r]));
   BOOST_TEST(differ == 0);
+}
+
+// The CSV carries the recorded values exactly: read back (strtod, as walker plot and
+// animate read it), every number of every row is the Sample's double bit for bit, and the
+// header has one column per field.  A sampled run with the PSS, so that no column is all
+// zeros.
+BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
+  const fs::path dir = scratch("round_trip");
+  const model::Morphology morph = model::preset("arachnid");
+  host::HostOptions ho;
+  ho.law.id = control::LawId::eq22;
+  ho.law.gains = control::Gains::defaults(morph.jointCount());
+  ho.mode = host::Mode::sampled;
+  ho.rate_hz = 1000;
+  sim::SimOptions so;
+  so.duration = 0.1;
+  so.integrator = sim::IntegratorKind::rk_merson;
+  sim::Simulation simulation(morph, ho, so);
+  simulation.model().setPose(simulation.initialState(), morph.posture, 0, 0, 0, 0.002);
+  const fs::path csv = dir / "run.csv";
+  std::vector<sim::Sample> samples;
+  {
+    std::ofstream out(csv);
+    sim::CsvWriter w(out, simulation.model());
+    simulation.run([&](const sim::Sample& s) { w.write(s), samples.push_back(s); });
+  }
+  const apps::Table t = apps::readCsv(csv.string());
+  BOOST_REQUIRE_EQUAL(t.rows(), samples.size());
+  const int n = morph.jointCount(), feet = static_cast<int>(morph.legs.size());
+  BOOST_TEST(t.names.size() == static_cast<size_t>(1 + 6 * n + 3 * feet + 18 + 7 +
+                                                   (host::kLedgerSize - 2) + 8 + 3 + feet +
+                                                   7 * (n + 1)));
+  const auto& joints = simulation.model().joints();
+  const auto bodies = sim::bodyNames(morph);
+  size_t checked = 0, nonzero = 0;
+  auto same = [&](const std::string& column, size_t r, double x) {
+    const double y = t.col(column)[r];
+    BOOST_TEST(std::memcmp(&x, &y, sizeof x) == 0, column << " row " << r << ": wrote " << x
+                                                           << ", read " << y);
+    ++checked, nonzero += x != 0;
+  };
+  for (size_t r = 0; r < samples.size(); ++r) {
+    const sim::Sample& s = samples[r];
+    same("t", r, s.t);
+    for (int k = 0; k < n; ++k) {
+      const std::string& j = joints[k].name;
+      same("q_" + j, r, s.q[k]), same("qd_" + j, r, s.qdot[k]), same("tau_" + j, r, s.tau[k]);
+      same("qdes_" + j, r, s.q_des[k]), same("qddes_" + j, r, s.qdot_des[k]);
+      same("taupss_" + j, r, s.tau_pss[k]);
+    }
+    for (int f = 0; f < feet; ++f) {
+      const std::string leg = morph.legs[f].name;
+      for (int a = 0; a < 3; ++a)
+        same("F_" + leg + "_" + "xyz"[a], r, s.foot_force[3 * f + a]);
+      same("seen_F_" + leg + "_z", r, s.seen_foot_fz[f]);
+    }
+    for (int a = 0; a < 3; ++a) {
+      const std::string x(1, "xyz"[a]);
+      same("com_" + x, r, s.com[a]), same("com_v" + x, r, s.com_vel[a]);
+      same("trunk_" + x, r, s.trunk_pos[a]), same("trunk_v" + x, r, s.trunk_vel[a]);
+      same("trunk_w" + x, r, s.trunk_omega[a]), same("seen_com_v" + x, r, s.seen_com_vel[a]);
+      same(std::string("trunk_") + (a == 0 ? "roll" : a == 1 ? "pitch" : "yaw"), r, s.trunk_rpy[a]);
+    }
+    same("kinetic_energy", r, s.kinetic_energy), same("potential_gravity", r, s.potential_gravity);
+    same("potential_contact", r, s.potential_contact);
+    same("dissipated_contact", r, s.dissipated_contact);
+    same("actuator_work", r, s.ledger.W_act), same("contact_work", r, s.ledger.W_c);
+    same("energy_residual", r, s.physicsEnergy() - samples[0].physicsEnergy());
+    for (size_t i = 2; i < host::kLedgerSize; ++i)
+      same(host::kLedgerTerms[i].name, r, s.ledger.*host::kLedgerTerms[i].member);
+    same("kappa", r, s.kappa), same("sigma", r, s.sigma), same("pss_power", r, s.pss_power);
+    same("pss_active", r, s.pss_active ? 1 : 0), same("f_v", r, s.f_v), same("p_s", r, s.p_s);
+    same("spring_energy", r, s.spring_energy), same("feet_in_contact", r, s.feet_in_contact);
+    for (size_t b = 0; b < bodies.size(); ++b)
+      for (int a = 0; a < 7; ++a)
+        same("pose_" + bodies[b] + "_" + std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}[a],
+             r, s.body_pose[7 * b + a]);
+  }
+  BOOST_TEST(checked == t.names.size() * t.rows());  // every column, every row
+  BOOST_TEST(nonzero > checked / 2);
 }
 
 BOOST_AUTO_TEST_CASE(page_is_self_contained_and_carries_the_run) {

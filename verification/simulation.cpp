@@ -1,5 +1,7 @@
 #include <walker/verification/simulation.hpp>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -172,48 +174,91 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
   return r;
 }
 
+// The rows by std::to_chars into one buffer per row (one stream write, no locale, no
+// flush): the shortest decimal that reads back as the same double (strtod, Python's float),
+// i.e. at most 17 significant digits.  The header goes out with the first row, so that
+// every write, and every failure to write, happens in write(): a row of several kB goes
+// straight to the file (libstdc++ bypasses its buffer for writes of 1 kB and more), and
+// io::AtomicFile::good(), called right after write(), must see the errno of that failure.
 CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(out) {
-  out_ << std::setprecision(10);
-  out_ << "t";
+  std::string h = "t";
+  auto col = [&](const std::string& name) { h += ','; h += name; };
   for (const char* prefix : {"q_", "qd_", "tau_", "qdes_", "qddes_", "taupss_"})
-    for (const auto& j : model.joints()) out_ << ',' << prefix << j.name;
+    for (const auto& j : model.joints()) col(prefix + j.name);
   for (const auto& f : model.feet())
-    for (const char* a : {"x", "y", "z"}) out_ << ",F_" << f.leg << '_' << a;
-  out_ << ",com_x,com_y,com_z,com_vx,com_vy,com_vz"
-       << ",trunk_x,trunk_y,trunk_z,trunk_roll,trunk_pitch,trunk_yaw"
-       << ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
-       << ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
-       << ",actuator_work,contact_work,energy_residual";
+    for (const char* a : {"x", "y", "z"}) col("F_" + f.leg + '_' + a);
+  h += ",com_x,com_y,com_z,com_vx,com_vy,com_vz"
+       ",trunk_x,trunk_y,trunk_z,trunk_roll,trunk_pitch,trunk_yaw"
+       ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
+       ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
+       ",actuator_work,contact_work,energy_residual";
   // The rest of the ledger, by the table's names (W_act and W_c are the two above).
-  for (std::size_t i = 2; i < host::kLedgerSize; ++i) out_ << ',' << host::kLedgerTerms[i].name;
-  out_ << ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact";
-  out_ << ",seen_com_vx,seen_com_vy,seen_com_vz";
-  for (const auto& f : model.feet()) out_ << ",seen_F_" << f.leg << "_z";
+  for (std::size_t i = 2; i < host::kLedgerSize; ++i) col(host::kLedgerTerms[i].name);
+  h += ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact";
+  h += ",seen_com_vx,seen_com_vy,seen_com_vz";
+  for (const auto& f : model.feet()) col("seen_F_" + f.leg + "_z");
   for (const std::string& b : bodyNames(model.morphology()))
-    for (const char* a : {"x", "y", "z", "qw", "qx", "qy", "qz"}) out_ << ",pose_" << b << '_' << a;
-  out_ << '\n';
+    for (const char* a : {"x", "y", "z", "qw", "qx", "qy", "qz"}) col("pose_" + b + '_' + a);
+  columns_ = static_cast<std::size_t>(std::count(h.begin(), h.end(), ',')) + 1;
+  header_ = std::move(h) + '\n';
 }
+
+namespace {
+
+/// Appends text to a row buffer sized for the header's column count (kMaxField each).
+struct RowBuffer {
+  char* p;
+  char* end;
+  void put(double x) {
+    const std::to_chars_result r = std::to_chars(p, end, x);
+    if (r.ec != std::errc()) throw std::logic_error("CsvWriter: row buffer too small");
+    p = r.ptr;
+  }
+  void put(int x) { p = std::to_chars(p, end, x).ptr; }
+  void sep() { *p++ = ','; }
+  void field(double x) { sep(), put(x); }
+  void field(int x) { sep(), put(x); }
+};
+
+/// The longest field: "-2.2250738585072014e-308" is 24 characters, an int 11; and its comma.
+constexpr std::size_t kMaxField = 26;
+
+}  // namespace
 
 void CsvWriter::write(const Sample& s) {
   if (!started_) e0_ = s.physicsEnergy(), started_ = true;
-  out_ << s.t;
+  // Every field of the row, counted so that a Sample of other sizes than the header's
+  // columns cannot overrun the buffer (it throws instead).
+  const std::size_t fields =
+      1 + s.q.size() + s.qdot.size() + s.tau.size() + s.q_des.size() + s.qdot_des.size() +
+      s.tau_pss.size() + s.foot_force.size() + 18 + 7 + (host::kLedgerSize - 2) + 8 + 3 +
+      s.seen_foot_fz.size() + s.body_pose.size();
+  row_.resize(std::max(fields, columns_) * kMaxField + 1);
+  RowBuffer b{row_.data(), row_.data() + row_.size()};
+  b.put(s.t);
   for (const auto* v : {&s.q, &s.qdot, &s.tau, &s.q_des, &s.qdot_des, &s.tau_pss})
-    for (double x : *v) out_ << ',' << x;
-  for (double x : s.foot_force) out_ << ',' << x;
+    for (double x : *v) b.field(x);
+  for (double x : s.foot_force) b.field(x);
   for (const double* a : {s.com, s.com_vel, s.trunk_pos, s.trunk_rpy, s.trunk_vel, s.trunk_omega})
-    for (int i = 0; i < 3; ++i) out_ << ',' << a[i];
+    for (int i = 0; i < 3; ++i) b.field(a[i]);
   const host::Ledger& l = s.ledger;
-  out_ << ',' << s.kinetic_energy << ',' << s.potential_gravity << ',' << s.potential_contact
-       << ',' << s.dissipated_contact << ',' << l.W_act << ',' << l.W_c << ','
-       << s.physicsEnergy() - e0_;
-  for (std::size_t i = 2; i < host::kLedgerSize; ++i) out_ << ',' << l.*host::kLedgerTerms[i].member;
-  out_ << ',' << s.kappa << ',' << s.sigma << ',' << s.pss_power << ','
-       << (s.pss_active ? 1 : 0) << ',' << s.f_v << ',' << s.p_s << ',' << s.spring_energy
-       << ',' << s.feet_in_contact;
-  for (double x : s.seen_com_vel) out_ << ',' << x;
+  for (double x : {s.kinetic_energy, s.potential_gravity, s.potential_contact,
+                   s.dissipated_contact, l.W_act, l.W_c, s.physicsEnergy() - e0_})
+    b.field(x);
+  for (std::size_t i = 2; i < host::kLedgerSize; ++i) b.field(l.*host::kLedgerTerms[i].member);
+  for (double x : {s.kappa, s.sigma, s.pss_power}) b.field(x);
+  b.field(s.pss_active ? 1 : 0);
+  for (double x : {s.f_v, s.p_s, s.spring_energy}) b.field(x);
+  b.field(s.feet_in_contact);
+  for (double x : s.seen_com_vel) b.field(x);
   for (const auto* v : {&s.seen_foot_fz, &s.body_pose})
-    for (double x : *v) out_ << ',' << x;
-  out_ << '\n';
+    for (double x : *v) b.field(x);
+  *b.p++ = '\n';
+  if (!header_.empty()) {
+    out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));
+    header_.clear();
+  }
+  out_.write(row_.data(), b.p - row_.data());
 }
 
 std::vector<std::string> bodyNames(const model::Morphology& m) {

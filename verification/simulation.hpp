@@ -102,15 +102,22 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
 /// "<leg>_coxa", "<leg>_femur", "<leg>_tibia" per leg, "trunk_<child>" per trunk joint.
 std::vector<std::string> bodyNames(const model::Morphology& m);
 
-/// Writes samples as CSV (columns documented in README.md).
+/// Writes samples as CSV (columns documented in README.md): every number as the shortest
+/// decimal that reads back as the same double (std::to_chars; at most 17 significant
+/// digits), so that a reader (apps::readCsv, strtod) gets the recorded values bit for bit.
+/// One stream write per row and no flush: the stream's state says whether a write failed.
 class CsvWriter {
  public:
   CsvWriter(std::ostream& out, const model::WalkerModel& model);
-  /// Writes one row; energy_residual is relative to the first row written.
+  /// Writes one row (the first with the header line before it); energy_residual is
+  /// relative to the first row written.
   void write(const Sample& s);
 
  private:
   std::ostream& out_;
+  std::string header_;       ///< until the first row is written
+  std::size_t columns_ = 0;  ///< of the header
+  std::vector<char> row_;    ///< the row being formatted (reused)
   bool started_ = false;
   double e0_ = 0;
 };

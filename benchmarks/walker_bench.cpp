@@ -376,13 +376,11 @@ void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
 
 // Trajectory output: the same run without and with the CSV written as `walker simulate
 // --out` writes it (sim::CsvWriter into an io::AtomicFile in the temp directory, checked
-// after every row, committed: flushed, synced, renamed), side by side, kOutPairs times.
+// after every row, committed: flushed, synced, renamed), side by side, `pairs` times.
 // Counters (medians over the pairs): out_share = time in CsvWriter::write and the commit /
 // wall of the run with output (commit_share: the commit's part of it); wall_ratio = wall
 // with output / wall without.
-constexpr int kOutPairs = 5;
-
-void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik) {
+void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik, int pairs) {
   const model::Morphology morph = bench::morphologyWithLegs(4);
   const auto [ho, so] = simSetup(morph, id, tier, ik, 1e-2);
   const std::filesystem::path path =
@@ -396,7 +394,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
   std::uintmax_t bytes = 0;
   for (auto _ : st) {
     double wall_with_total = 0;
-    for (int pair = 0; pair < kOutPairs; ++pair) {
+    for (int pair = 0; pair < pairs; ++pair) {
       double wall[2] = {0, 0}, writing = 0, committing = 0;
       for (int with = 0; with < 2; ++with) {
         sim::Simulation simulation(morph, ho, so);
@@ -434,7 +432,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
       rtf_with.push_back(r.t_end / wall[1]);
       wall_with_total += wall[1];
     }
-    st.SetIterationTime(wall_with_total / kOutPairs);
+    st.SetIterationTime(wall_with_total / pairs);
   }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -450,7 +448,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
   st.counters["finished"] = r.finished ? 1 : 0;
   res.report(st, so.accuracy);
   st.SetLabel(std::string(tier == Tier::ideal ? "continuous" : "sampled 1 kHz, torque limits") +
-              ", CSV every 10 ms vs none, " + std::to_string(kOutPairs) + " pairs");
+              ", CSV every 10 ms vs none, " + std::to_string(pairs) + " pairs");
 }
 
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
@@ -472,20 +470,22 @@ void walkCase(benchmark::State& st) {
   so.integrator = sim::IntegratorKind::rk_merson;
   so.max_wall_seconds = kSimWallCap;
   sim::RunResult r;
-  double closure = 0;
+  verify::TrialChecks c;
   for (auto _ : st) {
     sim::Simulation simulation(morph, ho, so);
     std::vector<sim::Sample> samples;
     r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
     verify::CheckOptions co;
     co.accuracy = so.accuracy;
-    const auto c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
-    closure = c.closure.worst / c.closure.tol;
+    c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
     st.SetIterationTime(r.wall_seconds);
   }
   st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
+  st.counters["finished"] = r.finished ? 1 : 0;
   st.counters["steps"] = static_cast<double>(r.steps);
-  st.counters["closure_over_tol"] = closure;
+  st.counters["physics_J"] = c.physics.worst;
+  st.counters["closure_J"] = c.closure.worst;
+  st.counters["closure_over_tol"] = c.closure.worst / c.closure.tol;
   st.SetLabel("crawl, sampled 1 kHz, encoder GAF, torque limits");
 }
 
@@ -546,9 +546,15 @@ void registerAll() {
                               }),
             benchmark::kMicrosecond);
     }
-  for (control::LawId id : {control::LawId::eq22, control::LawId::pd, control::LawId::eq27})
+  for (control::LawId id : control::allLaws())
     for (Tier tier : {Tier::ideal, Tier::realistic})
       for (sim::IntegratorKind ik : {sim::IntegratorKind::cpodes, sim::IntegratorKind::rk_merson}) {
+        // Every law in sampled mode with RK-Merson (issue 10: each within 2x PD's cost);
+        // the other tiers and integrators for pd, eq22, eq27 only.
+        const bool sampled_rk = tier == Tier::realistic && ik == sim::IntegratorKind::rk_merson;
+        if (!sampled_rk && id != control::LawId::pd && id != control::LawId::eq22 &&
+            id != control::LawId::eq27)
+          continue;
         const std::string name = std::string("sim/") + control::toString(id) + "/" +
                                  (tier == Tier::ideal ? "ideal" : "realistic") + "/" +
                                  sim::toString(ik);
@@ -559,13 +565,14 @@ void registerAll() {
             ->Repetitions(1);
       }
   // Output cost: the fastest run (where writing weighs most) and a sampled one.
-  for (auto [id, tier, ik] : {std::tuple{control::LawId::pd, Tier::ideal, sim::IntegratorKind::cpodes},
-                              std::tuple{control::LawId::eq22, Tier::realistic, sim::IntegratorKind::rk_merson}}) {
+  for (auto [id, tier, ik, pairs] :
+       {std::tuple{control::LawId::pd, Tier::ideal, sim::IntegratorKind::cpodes, 5},
+        std::tuple{control::LawId::eq22, Tier::realistic, sim::IntegratorKind::rk_merson, 2}}) {
     const std::string name = std::string("sim/") + control::toString(id) + "/" +
                              (tier == Tier::ideal ? "ideal" : "realistic") + "/" +
                              sim::toString(ik) + "/out";
-    RegisterBenchmark(name.c_str(), [id = id, tier = tier, ik = ik](benchmark::State& st) {
-      outCase(st, id, tier, ik);
+    RegisterBenchmark(name.c_str(), [id = id, tier = tier, ik = ik, pairs = pairs](benchmark::State& st) {
+      outCase(st, id, tier, ik, pairs);
     })->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   }
   benchmark::RegisterBenchmark("sim/eq36/realistic-walk/rk-merson", walkCase)
@@ -787,6 +794,65 @@ void summary(const Collector& c, std::ostream& out) {
       std::ostringstream d;
       d << std::setprecision(3) << f << "x real time (sinusoid tracking standing in for walking; exact sensors)";
       verdict(f >= 5, std::string("realistic tier 1 kHz walking >= 5x real time, ") + integ, d.str());
+    }
+
+  // Issue 10's targets, each speed figure with the residuals of the same run.
+  out << "\nissue 10 targets (speed, then physics balance and closure of the same run):\n";
+  auto residuals = [](const Result& r) {
+    std::ostringstream d;
+    d << std::setprecision(2) << "; physics " << r.counters.at("physics_J") << " J";
+    if (r.counters.count("closure_J"))
+      d << ", closure " << r.counters.at("closure_J") << " J ("
+        << r.counters.at("closure_over_tol") << " x tol)";
+    else
+      d << ", closure: none (no claim)";
+    if (r.counters.count("finished") && !r.counters.at("finished")) d << ", DID NOT FINISH";
+    return d.str();
+  };
+  auto speed = [&](const std::string& name, double target, const std::string& what) {
+    const Result* r = get(name);
+    if (!r) return;
+    const double f = r->counters.at("sim_s_per_wall_s");
+    std::ostringstream d;
+    d << std::setprecision(3) << f << "x real time (" << name << ")" << residuals(*r);
+    verdict(f >= target && (!r->counters.count("finished") || r->counters.at("finished")), what, d.str());
+  };
+  speed("sim/eq22/realistic/rk-merson", 5, "eq22, sampled 1 kHz, stance, sim/wall >= 5");
+  speed("sim/eq36/realistic-walk/rk-merson", 5, "realistic crawl, eq36, 1 kHz, sim/wall >= 5");
+  if (const Result* pd = get("sim/pd/realistic/rk-merson")) {
+    const double pd_cost = 1 / pd->counters.at("sim_s_per_wall_s");
+    double worst = 0;
+    std::string worst_law;
+    std::ostringstream all;
+    for (control::LawId id : control::allLaws()) {
+      if (id == control::LawId::pd) continue;
+      const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/rk-merson");
+      if (!r) continue;
+      const double ratio = (1 / r->counters.at("sim_s_per_wall_s")) / pd_cost;
+      all << " " << control::toString(id) << " " << std::setprecision(3) << ratio << "x"
+          << residuals(*r) << "\n     ";
+      if (ratio > worst) worst = ratio, worst_law = control::toString(id);
+    }
+    std::ostringstream d;
+    d << "worst " << worst_law << " " << std::setprecision(3) << worst << "x PD's wall per simulated s (pd "
+      << pd->counters.at("sim_s_per_wall_s") << "x real time" << residuals(*pd) << "):\n     "
+      << all.str();
+    verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, RK-Merson, <= 2x PD's cost", d.str());
+  }
+  speed("sim/eq22/ideal/cpodes", 2, "continuous regularized eq22, sim/wall >= 2");
+  if (const Result* h = get("measure/host/legs:4")) {
+    std::ostringstream d;
+    d << fmtTime(h->median_ns) << " median (micro-benchmark: no residuals)";
+    verdict(h->median_ns <= 3000, "hosted measurement, n = 14, <= 3 us", d.str());
+  }
+  for (const char* name : {"sim/pd/ideal/cpodes/out", "sim/eq22/realistic/rk-merson/out"})
+    if (const Result* r = get(name)) {
+      const double share = r->counters.at("out_share");
+      std::ostringstream d;
+      d << std::setprecision(3) << "out_share " << share << " (max " << r->counters.at("out_share_max")
+        << ", commit " << r->counters.at("commit_share") << "), wall with / without output "
+        << r->counters.at("wall_ratio") << " (" << name << ")" << residuals(*r);
+      verdict(share <= 0.10, "trajectory writing <= 10 % of a run", d.str());
     }
 }
 

@@ -475,8 +475,12 @@ void walkCase(benchmark::State& st) {
     sim::Simulation simulation(morph, ho, so);
     std::vector<sim::Sample> samples;
     r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
-    verify::CheckOptions co;
+    verify::CheckOptions co;  // as walker simulate sets them
     co.accuracy = so.accuracy;
+    co.law = simulation.host().options().law;
+    co.mode = ho.mode;
+    co.torque_limits = ho.torque_limits;
+    co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
     c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
     st.SetIterationTime(r.wall_seconds);
   }

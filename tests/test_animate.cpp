@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include <walker/apps/animate.hpp>
@@ -172,8 +173,8 @@ BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
   size_t checked = 0, nonzero = 0;
   auto same = [&](const std::string& column, size_t r, double x) {
     const double y = t.col(column)[r];
-    BOOST_TEST(std::memcmp(&x, &y, sizeof x) == 0, column << " row " << r << ": wrote " << x
-                                                           << ", read " << y);
+    BOOST_TEST(std::memcmp(&x, &y, sizeof x) == 0, column << " row " << r << std::setprecision(17)
+                                                           << ": wrote " << x << ", read " << y);
     ++checked, nonzero += x != 0;
   };
   for (size_t r = 0; r < samples.size(); ++r) {

@@ -73,7 +73,7 @@ inline void naiveMeasurement(const host::LeggedSystem& sys, const control::Refer
 /// foot points and velocities), for checking the naive measurement against the host's.
 double maxDifference(const control::Measurement& a, const control::Measurement& b);
 
-/// The law's closure residual between two samples (SPEC.md section 5, closure table,
+/// The law's closure residual between two samples (docs/theory.md section 4, closure table,
 /// read from lawInfo(id).claim): ΔQ + D_j + [A_f] + [A_j] + [A_c] - supply - [W_rot] - Π
 /// - [U].  NaN for a law without a claim (pd).
 double closureResidual(control::LawId id, const sim::Sample& s0, const sim::Sample& s);

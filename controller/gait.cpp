@@ -123,6 +123,8 @@ CrawlGait::CrawlGait(GaitGeometry geometry, GaitParams params) : p_(params) {
               "a crawl of " + std::to_string(n) +
                   " legs swings one leg at a time, which needs 1 - 1/" + std::to_string(n) +
                   " = " + num(duty_min) + " <= duty_factor < 1");
+  if (!std::isfinite(p_.sway) || p_.sway < 0)
+    throw bad("sway", p_.sway, "must be finite and >= 0 [m]");
   if (!std::isnan(p_.body_height) && (!std::isfinite(p_.body_height) || p_.body_height <= 0))
     throw bad("body_height", p_.body_height, "must be NaN (keep the posture's) or finite and > 0 [m]");
 
@@ -196,7 +198,15 @@ CrawlGait::CrawlGait(GaitGeometry geometry, GaitParams params) : p_(params) {
       legs_[right[k]].phase = 0.5 + k * (1 - beta);
     }
     sequence_.insert(sequence_.end(), right.begin(), right.end());
+    sway_window_ = static_cast<double>(left.size()) * (1 - beta);
+    if (p_.sway > 0 && sway_window_ > 0.5 - 1e-9)
+      throw bad("sway", p_.sway,
+                "the sway moves the trunk while all feet are down, between the two sides' "
+                "swings; with duty_factor " + num(beta) + " there is no such phase (needs "
+                "duty_factor > 1 - 1/" + std::to_string(n) + ")");
   } else {
+    if (p_.sway > 0)
+      throw bad("sway", p_.sway, "the sway needs the wave gait (equal left and right sides)");
     std::vector<int> rest = right;
     rest.insert(rest.end(), centre.begin(), centre.end());
     rearToFront(rest);
@@ -282,6 +292,24 @@ void CrawlGait::localFoot(const LegData& L, double tau, Eigen::Vector3d& dp,
     const double since = (ph - swing_fraction) * p_.period;
     dp.x() = half - v_ * since;
     dv.x() = -v_;
+  }
+  if (p_.sway > 0) {
+    // Cycle fraction c: left legs swing in [0, w), right legs in [0.5, 0.5 + w); the
+    // offset is +sway, then -sway, with half-cosine transitions in [w, 0.5) and
+    // [0.5 + w, 1).
+    double c = tau / p_.period;
+    c -= std::floor(c);
+    const double w = sway_window_, gap = 0.5 - w;
+    double y = 1, dy = 0;
+    auto blend = [&](double u, double from) {  // from -> -from over u in [0, 1)
+      y = from * std::cos(kPi * u);
+      dy = -from * kPi * std::sin(kPi * u) / (gap * p_.period);
+    };
+    if (c >= w && c < 0.5) blend((c - w) / gap, 1);
+    else if (c >= 0.5 && c < 0.5 + w) y = -1;
+    else if (c >= 0.5 + w) blend((c - 0.5 - w) / gap, -1);
+    dp.y() += p_.sway * y;
+    dv.y() += p_.sway * dy;
   }
 }
 

@@ -15,7 +15,8 @@
 //      swing ((1-β) T): x is the cubic Hermite from -s_l/2 to +s_l/2 whose end velocities
 //        are -v (the stance velocity, so x is C1 across touch-down and lift-off);
 //        z = dz + step_height · sin²(π s), s = swing time / swing duration (C1 too);
-//      y stays at its neutral value.  dz = posture height - body_height (0 when
+//      y stays at its neutral value, offset by the sway (GaitParams::sway) when there
+//      is one, the same for every foot.  dz = posture height - body_height (0 when
 //      body_height is NaN).  The posture height is foot_radius - min_i z_i of the neutral
 //      feet: the height of the body origin over the ground when the trunk is level and the
 //      lowest foot touches it.
@@ -77,6 +78,13 @@ struct GaitParams {
   double duty_factor = 0.8;    ///< stance fraction, 1 - 1/legs <= duty_factor < 1
   double body_height = std::numeric_limits<double>::quiet_NaN();  ///< [m]; NaN: posture's
   double ramp = 1.0;           ///< fade-in from the posture [s], >= 0
+  /// Lateral body sway [m], >= 0 (0: none, the gait as before).  Wave gait only, with an
+  /// all-feet-down phase between the sides' swings (duty_factor > 1 - 1/legs): every
+  /// foot's body-frame y is offset by +sway while the left legs swing and by -sway while
+  /// the right legs swing (the trunk leans away from the swinging side, so that the CoM
+  /// leaves the edge of the support triangle), with half-cosine transitions (C1) in the
+  /// all-feet-down phases.
+  double sway = 0.0;
 };
 
 /// A rigid pose: x_parent = R x_child + p.
@@ -186,6 +194,7 @@ class CrawlGait final : public Reference {
   std::vector<LegData> legs_;
   std::vector<int> sequence_;
   double v_ = 0, dz_ = 0, h_posture_ = 0;
+  double sway_window_ = 0;  // cycle fraction in which one side's legs swing (wave gait)
   double T_swing_ = 0, T_stance_ = 0;
 };
 

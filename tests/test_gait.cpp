@@ -319,50 +319,130 @@ BOOST_AUTO_TEST_CASE(stays_inside_the_joint_limits) {
   }
 }
 
+namespace {
+
+// The smallest signed distance, over the ramp's end and two cycles, of the body origin
+// from the edges of the convex hull of the stance feet (body frame, x-y): the static
+// stability margin, with the origin standing in for the CoM (the presets are symmetric).
+double staticMargin(const CrawlGait& g) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (double t = g.params().ramp; t < tEnd(g); t += 1e-3) {
+    std::vector<Eigen::Vector2d> pts;
+    for (int i = 0; i < g.legCount(); ++i)
+      if (!g.inSwing(i, t)) {
+        Eigen::Vector3d p, v;
+        g.footTarget(i, t, p, v);
+        pts.emplace_back(p.x(), p.y());
+      }
+    // Convex hull (monotone chain), then the signed distance of the origin.
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+      return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+    });
+    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    };
+    std::vector<Eigen::Vector2d> hull(2 * pts.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+      hull[k++] = pts[i];
+    }
+    for (std::size_t i = pts.size() - 1, lo = k + 1; i-- > 0;) {
+      while (k >= lo && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+      hull[k++] = pts[i];
+    }
+    hull.resize(k - 1);
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+      d = std::min(d, cross(a, b, Eigen::Vector2d::Zero()) / (b - a).norm());
+    }
+    margin = std::min(margin, d);
+  }
+  return margin;
+}
+
+}  // namespace
+
 BOOST_AUTO_TEST_CASE(body_origin_inside_the_support_polygon) {
-  // Static stability (the trunk origin's ground projection as a stand-in for the CoM: the
-  // presets are symmetric): inside the convex hull of the stance feet, in the body frame.
   for (const Case& c : cases()) {
     BOOST_TEST_CONTEXT(c.label) {
-      const CrawlGait g(gaitGeometry(c.m), c.p);
-      double margin = std::numeric_limits<double>::infinity();
-      for (double t = g.params().ramp; t < tEnd(g); t += 1e-3) {
-        std::vector<Eigen::Vector2d> pts;
-        for (int i = 0; i < g.legCount(); ++i)
-          if (!g.inSwing(i, t)) {
-            Eigen::Vector3d p, v;
-            g.footTarget(i, t, p, v);
-            pts.emplace_back(p.x(), p.y());
-          }
-        // Convex hull (monotone chain), then the signed distance of the origin.
-        std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
-          return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-        });
-        auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-          return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-        };
-        std::vector<Eigen::Vector2d> hull(2 * pts.size());
-        std::size_t k = 0;
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-          hull[k++] = pts[i];
-        }
-        for (std::size_t i = pts.size() - 1, lo = k + 1; i-- > 0;) {
-          while (k >= lo && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-          hull[k++] = pts[i];
-        }
-        hull.resize(k - 1);
-        double d = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < hull.size(); ++i) {
-          const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
-          d = std::min(d, cross(a, b, Eigen::Vector2d::Zero()) / (b - a).norm());
-        }
-        margin = std::min(margin, d);
-      }
+      const double margin = staticMargin(CrawlGait(gaitGeometry(c.m), c.p));
       BOOST_TEST_MESSAGE(c.label << ": static stability margin of the body origin " << margin << " m");
       BOOST_TEST(margin > 0.0);
     }
   }
+}
+
+// The sway (GaitParams::sway): every foot gets the same body-frame y offset, +sway while
+// the left legs swing and -sway while the right legs swing, so the trunk leans away from
+// the swinging side and the static margin grows; q_d stays C1 and q̇_d its derivative;
+// impossible uses are refused.
+BOOST_AUTO_TEST_CASE(sway_leans_away_from_the_swinging_side) {
+  for (const Case& c : cases()) {
+    BOOST_TEST_CONTEXT(c.label) {
+      GaitParams p = c.p;
+      p.sway = 0.015;
+      const CrawlGait g0(gaitGeometry(c.m), c.p), g(gaitGeometry(c.m), p);
+      int left_checked = 0, right_checked = 0;
+      for (double t = p.ramp; t < tEnd(g); t += 1e-3) {
+        Eigen::Vector3d a, va, b, vb;
+        double offset = 0;
+        for (int i = 0; i < g.legCount(); ++i) {
+          g0.footTarget(i, t, a, va);
+          g.footTarget(i, t, b, vb);
+          BOOST_TEST((b - a).x() == 0.0);
+          BOOST_TEST((b - a).z() == 0.0);
+          if (i == 0) offset = (b - a).y();
+          BOOST_TEST((b - a).y() == offset, boost::test_tools::tolerance(1e-12));
+        }
+        bool left_swings = false, right_swings = false;
+        for (int i = 0; i < g.legCount(); ++i)
+          if (g.inSwing(i, t)) (g.neutralFoot(i).y() > 0 ? left_swings : right_swings) = true;
+        if (left_swings) {
+          BOOST_TEST(offset == p.sway, boost::test_tools::tolerance(1e-12));
+          ++left_checked;
+        }
+        if (right_swings) {
+          BOOST_TEST(offset == -p.sway, boost::test_tools::tolerance(1e-12));
+          ++right_checked;
+        }
+      }
+      BOOST_TEST(left_checked > 100);
+      BOOST_TEST(right_checked > 100);
+      const double m0 = staticMargin(g0), m1 = staticMargin(g);
+      BOOST_TEST_MESSAGE(c.label << ": static margin " << m0 << " m without sway, " << m1 << " m with");
+      BOOST_TEST(m1 > m0 + 0.005);
+      // C1, and the rate is the derivative (as rate_is_the_derivative, at the sway's
+      // transitions too).
+      double qd_max, qdd_max;
+      rateBounds(g, qd_max, qdd_max);
+      BOOST_TEST(std::isfinite(qdd_max));
+      // Central differences away from the instants where q̈_d jumps (C1, not C2 there):
+      // the gait's switches and the ends of the sway's transitions.
+      const double h = 1e-6, w = g.legCount() / 2 * (1 - p.duty_factor);
+      std::vector<double> kinks = g.switchingTimes(0, tEnd(g));
+      for (double k = 0; p.ramp + k * p.period <= tEnd(g); ++k)
+        for (double f : {w, 0.5, 0.5 + w, 1.0}) kinks.push_back(p.ramp + (k + f) * p.period);
+      double worst = 0;
+      for (double t = 0.0005; t < tEnd(g); t += 0.0013) {
+        if (std::any_of(kinks.begin(), kinks.end(), [&](double k) { return std::abs(t - k) < 2 * h; }))
+          continue;
+        const Eval e = eval(g, t), lo = eval(g, t - h), hi = eval(g, t + h);
+        const double scale = std::max(e.qd.cwiseAbs().maxCoeff(), 1e-3);
+        worst = std::max(worst, ((hi.q - lo.q) / (2 * h) - e.qd).cwiseAbs().maxCoeff() / scale);
+      }
+      BOOST_TEST(worst < 1e-5);
+    }
+  }
+  // Refused: negative or non-finite, no all-feet-down phase (the regular crawl), no wave gait.
+  const auto arachnid = gaitGeometry(model::preset("arachnid"));
+  GaitParams p;
+  p.sway = -0.01;
+  BOOST_TEST(contains(thrownMessage([&] { CrawlGait(arachnid, p); }), "GaitParams.sway = -0.01"));
+  p.sway = 0.01;
+  p.duty_factor = 0.75;
+  BOOST_TEST(contains(thrownMessage([&] { CrawlGait(arachnid, p); }), "no such phase"));
 }
 
 BOOST_AUTO_TEST_CASE(body_height_offsets_the_feet) {

@@ -22,11 +22,15 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
+
+#include <unistd.h>
 
 #include <walker/tests/support/alloc_count.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/model/gait_geometry.hpp>
+#include <walker/io/files.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/benchmarks/bench_support.hpp>
@@ -281,9 +285,42 @@ void stepCase(benchmark::State& st, int legs, bool hosted, Stage invalidate, Sta
 
 enum class Tier { ideal, realistic };
 
-void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik,
-             double eps = 1e-2) {
-  const model::Morphology morph = bench::morphologyWithLegs(4);
+/// The physics-balance and closure residuals of one run, from its samples: printed beside
+/// every speed figure, so that a speed-up bought with accuracy shows.
+struct Residuals {
+  explicit Residuals(control::LawId law) : id(law) {}
+  void add(const sim::Sample& s) {
+    if (!have_first) first = s, have_first = true;
+    physics = std::max(physics, std::abs(s.physicsEnergy() - first.physicsEnergy()));
+    scale = std::max(scale, std::abs(s.physicsEnergy()));
+    const double c = bench::closureResidual(id, first, s);
+    if (std::isfinite(c)) closure = std::max(closure, std::abs(c));
+    Pi = s.ledger.Pi - first.ledger.Pi;
+    W_rot = s.ledger.W_rot - first.ledger.W_rot;
+  }
+  /// Counters physics_J, tol_J = 10·accuracy·max(1, |E|), and for a law with a claim
+  /// closure_J, closure_over_tol, Pi_J (and W_rot_J).
+  void report(benchmark::State& st, double accuracy) const {
+    const double tol = 10 * accuracy * scale;
+    st.counters["physics_J"] = physics;
+    st.counters["tol_J"] = tol;
+    if (control::lawInfo(id).claim.kind != control::Claim::Kind::none) {
+      st.counters["closure_J"] = closure;
+      st.counters["closure_over_tol"] = closure / tol;
+      st.counters["Pi_J"] = Pi;
+      if (control::lawInfo(id).claim.W_rot) st.counters["W_rot_J"] = W_rot;
+    }
+  }
+  control::LawId id;
+  sim::Sample first;
+  bool have_first = false;
+  double physics = 0, closure = 0, scale = 1, Pi = 0, W_rot = 0;
+};
+
+/// The host and run options of a throughput case (see the README's cases).
+std::pair<host::HostOptions, sim::SimOptions> simSetup(const model::Morphology& morph,
+                                                       control::LawId id, Tier tier,
+                                                       sim::IntegratorKind ik, double eps) {
   const int n = morph.jointCount();
   host::HostOptions ho;
   ho.law = bench::lawParams(id, n);
@@ -308,43 +345,110 @@ void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
     so.output_interval = 1e-3;
     so.max_wall_seconds = kStalledWallCap;
   }
+  return {ho, so};
+}
+
+void simCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik,
+             double eps = 1e-2) {
+  const model::Morphology morph = bench::morphologyWithLegs(4);
+  const auto [ho, so] = simSetup(morph, id, tier, ik, eps);
+  const bool tracking = control::lawInfo(id).tracking;
   sim::RunResult r;
-  double physics = 0, closure = 0, scale = 1, Pi = 0, W_rot = 0;
+  Residuals res(id);
   for (auto _ : st) {
     sim::Simulation simulation(morph, ho, so);
     bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
-    sim::Sample first;
-    bool have_first = false;
-    physics = closure = 0, scale = 1;
-    r = simulation.run([&](const sim::Sample& s) {
-      if (!have_first) first = s, have_first = true;
-      physics = std::max(physics, std::abs(s.physicsEnergy() - first.physicsEnergy()));
-      scale = std::max(scale, std::abs(s.physicsEnergy()));
-      const double c = bench::closureResidual(id, first, s);
-      if (std::isfinite(c)) closure = std::max(closure, std::abs(c));
-      Pi = s.ledger.Pi - first.ledger.Pi;
-      W_rot = s.ledger.W_rot - first.ledger.W_rot;
-    });
+    res = Residuals(id);
+    r = simulation.run([&](const sim::Sample& s) { res.add(s); });
     st.SetIterationTime(r.wall_seconds);
   }
-  const double tol = 10 * so.accuracy * scale;
   st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
   st.counters["t_end"] = r.t_end;
   st.counters["finished"] = r.finished ? 1 : 0;
   st.counters["steps"] = static_cast<double>(r.steps);
-  st.counters["physics_J"] = physics;
-  st.counters["tol_J"] = tol;
-  if (control::lawInfo(id).claim.kind != control::Claim::Kind::none) {
-    st.counters["closure_J"] = closure;
-    st.counters["closure_over_tol"] = closure / tol;
-    st.counters["Pi_J"] = Pi;
-    if (control::lawInfo(id).claim.W_rot) st.counters["W_rot_J"] = W_rot;
-  }
+  res.report(st, so.accuracy);
   std::string label = tier == Tier::ideal ? "continuous" : "sampled 1 kHz, torque limits, exact sensors";
   if (eps != 1e-2) label += ", eps " + std::to_string(eps).substr(0, 4);
   if (tracking) label += ", sinusoids";
   if (!r.finished) label += ", STOPPED at t = " + std::to_string(r.t_end) + ": " + r.stop_reason;
   st.SetLabel(label);
+}
+
+// Trajectory output: the same run without and with the CSV written as `walker simulate
+// --out` writes it (sim::CsvWriter into an io::AtomicFile in the temp directory, checked
+// after every row, committed: flushed, synced, renamed), side by side, `pairs` times.
+// Counters (medians over the pairs): out_share = time in CsvWriter::write and the commit /
+// wall of the run with output (commit_share: the commit's part of it); wall_ratio = wall
+// with output / wall without.
+void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::IntegratorKind ik, int pairs) {
+  const model::Morphology morph = bench::morphologyWithLegs(4);
+  const auto [ho, so] = simSetup(morph, id, tier, ik, 1e-2);
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("walker-bench-out-" + std::to_string(::getpid()) + ".csv");
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  std::vector<double> share, commit_share, ratio, rtf_with, rtf_without;
+  sim::RunResult r;
+  Residuals res(id);
+  std::uintmax_t bytes = 0;
+  for (auto _ : st) {
+    double wall_with_total = 0;
+    for (int pair = 0; pair < pairs; ++pair) {
+      double wall[2] = {0, 0}, writing = 0, committing = 0;
+      for (int with = 0; with < 2; ++with) {
+        sim::Simulation simulation(morph, ho, so);
+        bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
+        std::unique_ptr<io::AtomicFile> file;
+        std::unique_ptr<sim::CsvWriter> csv;
+        if (with) {
+          file = std::make_unique<io::AtomicFile>(path);
+          csv = std::make_unique<sim::CsvWriter>(file->stream(), simulation.model());
+        }
+        res = Residuals(id);
+        r = simulation.run([&](const sim::Sample& s) {
+          res.add(s);
+          if (csv && file->good()) {
+            const auto t0 = Clock::now();
+            csv->write(s);
+            file->good();
+            writing += seconds(Clock::now() - t0);
+          }
+        });
+        wall[with] = r.wall_seconds;
+        if (file) {
+          const auto t0 = Clock::now();
+          file->commit();
+          const double c = seconds(Clock::now() - t0);
+          writing += c, committing = c, wall[with] += c;
+          bytes = std::filesystem::file_size(path);
+          std::filesystem::remove(path);
+        }
+      }
+      share.push_back(writing / wall[1]);
+      commit_share.push_back(committing / wall[1]);
+      ratio.push_back(wall[1] / wall[0]);
+      rtf_without.push_back(r.t_end / wall[0]);
+      rtf_with.push_back(r.t_end / wall[1]);
+      wall_with_total += wall[1];
+    }
+    st.SetIterationTime(wall_with_total / pairs);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? NAN : v[v.size() / 2];
+  };
+  st.counters["out_share"] = median(share);
+  st.counters["out_share_max"] = maxOf(share);
+  st.counters["commit_share"] = median(commit_share);
+  st.counters["wall_ratio"] = median(ratio);
+  st.counters["sim_s_per_wall_s"] = median(rtf_with);
+  st.counters["sim_s_per_wall_s_no_out"] = median(rtf_without);
+  st.counters["csv_MB"] = static_cast<double>(bytes) / 1e6;
+  st.counters["finished"] = r.finished ? 1 : 0;
+  res.report(st, so.accuracy);
+  st.SetLabel(std::string(tier == Tier::ideal ? "continuous" : "sampled 1 kHz, torque limits") +
+              ", CSV every 10 ms vs none, " + std::to_string(pairs) + " pairs");
 }
 
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
@@ -366,20 +470,26 @@ void walkCase(benchmark::State& st) {
   so.integrator = sim::IntegratorKind::rk_merson;
   so.max_wall_seconds = kSimWallCap;
   sim::RunResult r;
-  double closure = 0;
+  verify::TrialChecks c;
   for (auto _ : st) {
     sim::Simulation simulation(morph, ho, so);
     std::vector<sim::Sample> samples;
     r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
-    verify::CheckOptions co;
+    verify::CheckOptions co;  // as walker simulate sets them
     co.accuracy = so.accuracy;
-    const auto c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
-    closure = c.closure.worst / c.closure.tol;
+    co.law = simulation.host().options().law;
+    co.mode = ho.mode;
+    co.torque_limits = ho.torque_limits;
+    co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
+    c = verify::runChecks(control::lawInfo(control::LawId::eq36), samples, co, false, false);
     st.SetIterationTime(r.wall_seconds);
   }
   st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
+  st.counters["finished"] = r.finished ? 1 : 0;
   st.counters["steps"] = static_cast<double>(r.steps);
-  st.counters["closure_over_tol"] = closure;
+  st.counters["physics_J"] = c.physics.worst;
+  st.counters["closure_J"] = c.closure.worst;
+  st.counters["closure_over_tol"] = c.closure.worst / c.closure.tol;
   st.SetLabel("crawl, sampled 1 kHz, encoder GAF, torque limits");
 }
 
@@ -440,9 +550,15 @@ void registerAll() {
                               }),
             benchmark::kMicrosecond);
     }
-  for (control::LawId id : {control::LawId::eq22, control::LawId::pd, control::LawId::eq27})
+  for (control::LawId id : control::allLaws())
     for (Tier tier : {Tier::ideal, Tier::realistic})
       for (sim::IntegratorKind ik : {sim::IntegratorKind::cpodes, sim::IntegratorKind::rk_merson}) {
+        // Every law in sampled mode with RK-Merson (issue 10: each within 2x PD's cost);
+        // the other tiers and integrators for pd, eq22, eq27 only.
+        const bool sampled_rk = tier == Tier::realistic && ik == sim::IntegratorKind::rk_merson;
+        if (!sampled_rk && id != control::LawId::pd && id != control::LawId::eq22 &&
+            id != control::LawId::eq27)
+          continue;
         const std::string name = std::string("sim/") + control::toString(id) + "/" +
                                  (tier == Tier::ideal ? "ideal" : "realistic") + "/" +
                                  sim::toString(ik);
@@ -452,6 +568,17 @@ void registerAll() {
             ->Iterations(1)
             ->Repetitions(1);
       }
+  // Output cost: the fastest run (where writing weighs most) and a sampled one.
+  for (auto [id, tier, ik, pairs] :
+       {std::tuple{control::LawId::pd, Tier::ideal, sim::IntegratorKind::cpodes, 5},
+        std::tuple{control::LawId::eq22, Tier::realistic, sim::IntegratorKind::rk_merson, 2}}) {
+    const std::string name = std::string("sim/") + control::toString(id) + "/" +
+                             (tier == Tier::ideal ? "ideal" : "realistic") + "/" +
+                             sim::toString(ik) + "/out";
+    RegisterBenchmark(name.c_str(), [id = id, tier = tier, ik = ik, pairs = pairs](benchmark::State& st) {
+      outCase(st, id, tier, ik, pairs);
+    })->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
+  }
   benchmark::RegisterBenchmark("sim/eq36/realistic-walk/rk-merson", walkCase)
       ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   for (int threads : {1, 2})
@@ -671,6 +798,65 @@ void summary(const Collector& c, std::ostream& out) {
       std::ostringstream d;
       d << std::setprecision(3) << f << "x real time (sinusoid tracking standing in for walking; exact sensors)";
       verdict(f >= 5, std::string("realistic tier 1 kHz walking >= 5x real time, ") + integ, d.str());
+    }
+
+  // Issue 10's targets, each speed figure with the residuals of the same run.
+  out << "\nissue 10 targets (speed, then physics balance and closure of the same run):\n";
+  auto residuals = [](const Result& r) {
+    std::ostringstream d;
+    d << std::setprecision(2) << "; physics " << r.counters.at("physics_J") << " J";
+    if (r.counters.count("closure_J"))
+      d << ", closure " << r.counters.at("closure_J") << " J ("
+        << r.counters.at("closure_over_tol") << " x tol)";
+    else
+      d << ", closure: none (no claim)";
+    if (r.counters.count("finished") && !r.counters.at("finished")) d << ", DID NOT FINISH";
+    return d.str();
+  };
+  auto speed = [&](const std::string& name, double target, const std::string& what) {
+    const Result* r = get(name);
+    if (!r) return;
+    const double f = r->counters.at("sim_s_per_wall_s");
+    std::ostringstream d;
+    d << std::setprecision(3) << f << "x real time (" << name << ")" << residuals(*r);
+    verdict(f >= target && (!r->counters.count("finished") || r->counters.at("finished")), what, d.str());
+  };
+  speed("sim/eq22/realistic/rk-merson", 5, "eq22, sampled 1 kHz, stance, sim/wall >= 5");
+  speed("sim/eq36/realistic-walk/rk-merson", 5, "realistic crawl, eq36, 1 kHz, sim/wall >= 5");
+  if (const Result* pd = get("sim/pd/realistic/rk-merson")) {
+    const double pd_cost = 1 / pd->counters.at("sim_s_per_wall_s");
+    double worst = 0;
+    std::string worst_law;
+    std::ostringstream all;
+    for (control::LawId id : control::allLaws()) {
+      if (id == control::LawId::pd) continue;
+      const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/rk-merson");
+      if (!r) continue;
+      const double ratio = (1 / r->counters.at("sim_s_per_wall_s")) / pd_cost;
+      all << " " << control::toString(id) << " " << std::setprecision(3) << ratio << "x"
+          << residuals(*r) << "\n     ";
+      if (ratio > worst) worst = ratio, worst_law = control::toString(id);
+    }
+    std::ostringstream d;
+    d << "worst " << worst_law << " " << std::setprecision(3) << worst << "x PD's wall per simulated s (pd "
+      << pd->counters.at("sim_s_per_wall_s") << "x real time" << residuals(*pd) << "):\n     "
+      << all.str();
+    verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, RK-Merson, <= 2x PD's cost", d.str());
+  }
+  speed("sim/eq22/ideal/cpodes", 2, "continuous regularized eq22, sim/wall >= 2");
+  if (const Result* h = get("measure/host/legs:4")) {
+    std::ostringstream d;
+    d << fmtTime(h->median_ns) << " median (micro-benchmark: no residuals)";
+    verdict(h->median_ns <= 3000, "hosted measurement, n = 14, <= 3 us", d.str());
+  }
+  for (const char* name : {"sim/pd/ideal/cpodes/out", "sim/eq22/realistic/rk-merson/out"})
+    if (const Result* r = get(name)) {
+      const double share = r->counters.at("out_share");
+      std::ostringstream d;
+      d << std::setprecision(3) << "out_share " << share << " (max " << r->counters.at("out_share_max")
+        << ", commit " << r->counters.at("commit_share") << "), wall with / without output "
+        << r->counters.at("wall_ratio") << " (" << name << ")" << residuals(*r);
+      verdict(share <= 0.10, "trajectory writing <= 10 % of a run", d.str());
     }
 }
 

@@ -597,6 +597,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sim->add_option("--duty", sa.reference.gait_params.duty_factor, "crawl duty factor")
       ->capture_default_str();
+  sim->add_option("--sway", sa.reference.gait_params.sway,
+                  "crawl lateral body sway away from the swinging side [m] (wave gait; 0: none)")
+      ->capture_default_str();
   sim->add_option("--reconfigure", sa.reconfigure,
                   "FROM:TO@Ts: start as morphology FROM, blend the posture (and gait) into TO's "
                   "from time T, e.g. mammal:arachnid@5s");

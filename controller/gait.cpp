@@ -1,5 +1,7 @@
 #include <walker/controller/gait.hpp>
 
+#include <walker/controller/constants.hpp>
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
@@ -10,8 +12,6 @@
 namespace walker::control {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix3d rot(const Eigen::Vector3d& axis, double angle) {
   Eigen::Vector3d a = axis;

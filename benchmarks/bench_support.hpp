@@ -31,7 +31,8 @@ model::Morphology morphologyWithLegs(int legs);
 control::LawParams lawParams(control::LawId id, int n);
 
 /// q_d = posture + 0.05 sin(2π f_k t + φ_k), f_k from 0.5 to 1.5 Hz over the joints,
-/// φ_k = 2π k / n: the stand-in for walking until the gait generator lands.
+/// φ_k = 2π k / n: a tracking load for (27) with every joint moving (the crawl itself is
+/// the `sim/eq36/realistic-walk` case).
 std::shared_ptr<const control::Reference> sinusoids(const model::Morphology& m);
 
 /// A stance start: the posture with joint angles within ±dq, joint rates within ±dqdot,

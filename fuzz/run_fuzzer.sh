@@ -15,7 +15,7 @@ shift 2
 work=$(mktemp -d "${TMPDIR:-/tmp}/walker-fuzz.XXXXXX")
 trap 'rm -rf "$work"' EXIT INT TERM
 mkdir "$work/corpus" "$work/generated"
-# The reproduction of the stack overflow of issue 13: 100000 nested arrays.
+# The reproduction of a stack overflow found earlier in every loader: 100000 nested arrays.
 head -c 100000 /dev/zero | tr '\0' '[' > "$work/generated/nesting-100000.json"
 head -c 100000 /dev/zero | tr '\0' ']' >> "$work/generated/nesting-100000.json"
 

@@ -184,10 +184,19 @@ BOOST_AUTO_TEST_CASE(the_host_measures_a_hand_built_system_as_the_dense_way_does
   control::Measurement dense(6, 3);
   int touching = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    std::vector<double> q(6);
-    for (int k = 0; k < 6; ++k) q[k] = (k % 2 ? 0.01 : 0.1) * u(rng);
-    SimTK::State s = t.place(s0, q, 0.05 * u(rng), 0.05 * u(rng), SimTK::Pi * u(rng),
-                             0.001 * (1 + u(rng)));
+    // One draw per statement: the order of a call's arguments is the compiler's (GCC and
+    // clang differ), and the states must not depend on it.  Even trials stand level in the
+    // posture's joint angles (all three feet alike) pressed in by 2-4 mm, so that every
+    // foot touches; odd ones bend the legs and tilt, so that mostly the lowest foot does.
+    const bool level = trial % 2 == 0;
+    std::vector<double> q(6, 0.0);
+    if (!level)
+      for (int k = 0; k < 6; ++k) q[k] = (k % 2 ? 0.01 : 0.1) * u(rng);
+    const double roll = level ? 0.0 : 0.05 * u(rng);
+    const double pitch = level ? 0.0 : 0.05 * u(rng);
+    const double yaw = SimTK::Pi * u(rng);
+    const double press = (level ? 0.003 : 0.001) * (1 + (level ? 0.3 : 1.0) * u(rng));
+    SimTK::State s = t.place(s0, q, roll, pitch, yaw, press);
     for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = 0.3 * u(rng);
     host.initialize(s);
     t.system.realize(s, SimTK::Stage::Dynamics);
@@ -202,7 +211,9 @@ BOOST_AUTO_TEST_CASE(the_host_measures_a_hand_built_system_as_the_dense_way_does
                  t.matter.getMobilizedBody(t.description->joints[k].body).getOneQ(s, 0));
     BOOST_TEST(host.measurement(s).mass == t.description->totalMass());
   }
-  BOOST_TEST(touching > 20);  // contacts were measured, not only free flight
+  // Contacts were measured, not only free flight: every trial has its lowest foot pressed
+  // in, and the level ones all three.
+  BOOST_TEST(touching >= 40, "feet in contact over the trials: " << touching);
 }
 
 BOOST_AUTO_TEST_CASE(a_hosted_run_of_a_hand_built_system_passes_the_checks) {

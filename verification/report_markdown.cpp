@@ -73,7 +73,7 @@ std::string configurationText(const Json& g, bool with_integrator = false) {
   if (with_integrator) s += ", " + g["integrator"].get<std::string>() + " " + fmt(g["accuracy"]);
   if (g.value("tier", std::string("ideal")) == "realistic")
     s += ", realistic: GAF " + g.value("gaf", std::string("?")) + ", torque limits x" +
-         fmt(g.value("torque_scale", 1.0));
+         fmt(g.value("torque_scale", Json(1.0)));
   return s;
 }
 

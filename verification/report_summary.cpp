@@ -94,20 +94,6 @@ Json identify(const TrialRow& r) {
   return Json{{"job", r.job}, {"trial", r.trial}, {"seed", std::to_string(r.seed)}};
 }
 
-/// The configuration a group shares.
-Json configuration(const TrialRow& r) {
-  return Json{{"law", r.law},
-              {"mode", r.mode},
-              {"pss", r.pss},
-              {"eps", number(r.eps)},
-              {"rate_hz", number(r.rate_hz)},
-              {"integrator", r.integrator},
-              {"accuracy", number(r.accuracy)},
-              {"tier", r.tier},
-              {"gaf", r.gaf},
-              {"torque_scale", r.torque_scale},
-              {"family", r.family}};
-}
 
 /// Check names in report order: the gating checks of checks.hpp, the claims, GAS.
 const std::vector<std::string>& canonicalChecks() {
@@ -308,7 +294,7 @@ Json summariseGroup(const Rows& rows) {
   Rows ok;
   for (const auto* r : rows)
     if (r->ok) ok.push_back(r);
-  Json g = configuration(first);
+  Json g = verify::rowConfiguration(first);
   g["trials"] = rows.size();
   g["ok"] = ok.size();
   g["errors"] = errorList(rows);
@@ -490,7 +476,7 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
   Json out = Json::array();
   for (const auto& r : rows) {
     Json id{{"job", r.job}, {"study", r.study}};
-    id.update(configuration(r));
+    id.update(verify::rowConfiguration(r));
     id["trial"] = r.trial;
     id["seed"] = std::to_string(r.seed);
     if (!r.ok) {
@@ -643,7 +629,7 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
     if (g.value("tier", "ideal") == "realistic") {
       char t[64];
       std::snprintf(t, sizeof t, " %s x%g", g.value("gaf", "").c_str(),
-                    g.value("torque_scale", 1.0));
+                    jsonNumber(g.value("torque_scale", Json(1.0))));
       config += t;
     }
     std::snprintf(line, sizeof line, "%-5s %-26s %-*s %7d %6zu", g.value("law", "").c_str(),

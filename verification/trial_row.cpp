@@ -318,14 +318,8 @@ const CheckResult* TrialRow::accountedCheck() const {
   return findCheck("lyapunov_accounted");
 }
 
-std::string toJsonLine(const TrialRow& r) {
-  Json j{{"job", r.job},
-         {"jobs_total", r.jobs_total},
-         {"suite", r.suite},
-         {"master_seed", std::to_string(r.master_seed)},
-         {"version", r.version},
-         {"study", r.study},
-         {"law", r.law},
+Json rowConfiguration(const TrialRow& r) {
+  return Json{{"law", r.law},
          {"mode", r.mode},
          {"pss", r.pss},
          {"eps", number(r.eps)},
@@ -335,9 +329,19 @@ std::string toJsonLine(const TrialRow& r) {
          {"tier", r.tier},
          {"gaf", r.gaf},
          {"torque_scale", number(r.torque_scale)},
-         {"family", r.family},
-         {"trial", r.trial},
-         {"seed", std::to_string(r.seed)}};
+         {"family", r.family}};
+}
+
+std::string toJsonLine(const TrialRow& r) {
+  Json j{{"job", r.job},
+         {"jobs_total", r.jobs_total},
+         {"suite", r.suite},
+         {"master_seed", std::to_string(r.master_seed)},
+         {"version", r.version},
+         {"study", r.study}};
+  j.update(rowConfiguration(r));
+  j["trial"] = r.trial;
+  j["seed"] = std::to_string(r.seed);
   j["initial"] = Json{{"q", vec(r.initial.q)},
                       {"u", vec(r.initial.u)},
                       {"base_rpy", vec({r.initial.base_rpy[0], r.initial.base_rpy[1],

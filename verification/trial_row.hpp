@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <walker/controller/simbody/ledger.hpp>
 #include <walker/verification/checks.hpp>
 
@@ -121,6 +123,11 @@ struct TrialRow {
 
 /// The row's JSON line (no newline), with its checksum.
 std::string toJsonLine(const TrialRow& row);
+
+/// The configuration a row shares with the other trials of its group (law, mode, PSS, ε,
+/// rate, integrator, accuracy, tier, GAF, torque scale, family), as the row writes it and
+/// in its order: the report groups and names trials by it.
+nlohmann::ordered_json rowConfiguration(const TrialRow& row);
 
 /// Parses one line of trials.jsonl.  `where` ("FILE:LINE") starts every error message,
 /// which then names the key and what was expected.  Refuses a row whose checksum does

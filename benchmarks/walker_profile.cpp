@@ -4,11 +4,13 @@
 //   walker-profile [law=eq22] [integrator=cpodes] [accuracy=1e-6] [duration=0.5]
 //                  [mode=continuous] [rate=1000] [legs=4] [torque_limits=0]
 //                  [transition=<m/s>] [eps=1e-2] [interval=0.01] [reference=posture|sinusoids]
-//                  [events=<Hz>]
+//                  [events=<Hz>] [fixed=<step s>] [budget=<N m>] [zweights=1|0]
 //
 // events=<Hz> adds a periodic event handler that changes nothing, to separate the cost of
 // ending a step at every sample instant (and restarting the integrator there) from the
-// cost of the held torque itself.
+// cost of the held torque itself.  fixed=<h> integrates with the fixed step h (no error
+// control); budget=<N m> caps the PSS torque (0.0001 takes the PSS out of the dynamics);
+// zweights=0 takes every z (the ledger and κ) out of the integrator's error norm.
 // It mirrors sim::Simulation::run (TimeStepper, stepTo at every output interval, the same
 // perturbed stance start as walker-bench) but adds a counting Force to the System, so
 // that the force evaluations (Dynamics realizations) per step are counted exactly,
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
       {"law", "eq22"},   {"integrator", "cpodes"}, {"accuracy", "1e-6"}, {"duration", "0.5"},
       {"mode", "continuous"}, {"rate", "1000"},    {"legs", "4"},        {"torque_limits", "0"},
       {"transition", ""}, {"eps", "1e-2"},         {"interval", "0.01"}, {"reference", ""},
-      {"events", ""}};
+      {"events", ""}, {"fixed", ""}, {"budget", ""}, {"zweights", "1"}};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     const auto eq = s.find('=');
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
   host::HostOptions ho;
   ho.law = bench::lawParams(id, n);
   ho.law.pss.eps = std::stod(a["eps"]);
+  if (!a["budget"].empty()) ho.law.pss.budget = std::stod(a["budget"]);
   const bool tracking = control::lawInfo(id).tracking;
   if (a["reference"] == "sinusoids" || (a["reference"].empty() && tracking))
     ho.reference = bench::sinusoids(morph);
@@ -100,10 +103,13 @@ int main(int argc, char** argv) {
   SimTK::State s0 = wm.standingState();
   bench::perturbStance(wm, s0, 1, 0.02, 0.2);
   host.initialize(s0);
+  // zweights=0: every z (the ledger, and κ) out of the integrator's error norm.
+  if (a["zweights"] == "0") s0.updZWeights() = 0;
 
   auto integ = makeIntegrator(wm.system(), a["integrator"]);
   integ->setAccuracy(std::stod(a["accuracy"]));
   if (a["integrator"] == "semi-explicit-euler2") integ->setFixedStepSize(2.5e-4);
+  if (!a["fixed"].empty()) integ->setFixedStepSize(std::stod(a["fixed"]));
   SimTK::TimeStepper ts(wm.system(), *integ);
   const double duration = std::stod(a["duration"]), dt = std::stod(a["interval"]);
 

@@ -240,8 +240,14 @@ int runSimulate(const SimulateArgs& a) {
             << (ho.mode == host::Mode::sampled ? " at " + std::to_string(int(ho.rate_hz)) + " Hz"
                                                : "")
             << ", " << verify::toString(spec.tier) << " tier"
-            << ", integrator " << sim::toString(so.integrator) << ", accuracy " << std::scientific
-            << std::setprecision(1) << a.run.accuracy << std::fixed << std::setprecision(4) << "\n";
+            << ", integrator " << sim::toString(so.integrator);
+  if (so.integrator == sim::IntegratorKind::rk_merson_fixed)
+    std::cout << ", " << so.substeps << " steps per sample (h = " << std::setprecision(3)
+              << 1e3 / (ho.rate_hz * so.substeps) << " ms), tolerances from step doubling\n";
+  else
+    std::cout << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
+              << std::fixed << std::setprecision(4) << "\n";
+  std::cout << std::fixed << std::setprecision(4);
   std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
             << std::setprecision(2) << r.realTimeFactor() << "x real time, " << r.steps
             << " steps)" << std::setprecision(4) << "\n";
@@ -566,7 +572,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sim->add_option("--accuracy", sa.run.accuracy, "integrator accuracy")->capture_default_str();
   addEnumOption(sim, "--integrator", sa.run.integrator,
-                "default: cpodes in continuous mode, rk-merson in sampled mode");
+                "default: cpodes in continuous mode, rk-merson in sampled mode; rk-merson-fixed "
+                "(sampled): fixed steps with a step-doubling error estimate");
+  sim->add_option("--substeps", sa.run.substeps,
+                  "rk-merson-fixed: steps per control period (even)")
+      ->capture_default_str();
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
   std::string sim_seed = "0";
   sim->add_option("--seed", sim_seed, "seed of the start perturbation")->capture_default_str();

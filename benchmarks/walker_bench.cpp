@@ -297,16 +297,30 @@ struct Residuals {
     if (std::isfinite(c)) closure = std::max(closure, std::abs(c));
     Pi = s.ledger.Pi - first.ledger.Pi;
     W_rot = s.ledger.W_rot - first.ledger.W_rot;
+    if (s.has_step_error) {  // rk-merson-fixed: the run's own estimate, as the checks sum it
+      doubling = true;
+      sim::Sample delta;
+      delta.kinetic_energy = s.step_error.kinetic_energy;
+      delta.potential_gravity = s.step_error.potential_gravity;
+      delta.spring_energy = s.step_error.spring_energy;
+      delta.ledger = s.step_error.ledger;
+      est_physics += std::abs(delta.physicsEnergy());
+      const double c = bench::closureResidual(id, sim::Sample{}, delta);
+      if (std::isfinite(c)) est_closure += std::abs(c);
+    }
   }
-  /// Counters physics_J, tol_J = 10·accuracy·max(1, |E|), and for a law with a claim
-  /// closure_J, closure_over_tol, Pi_J (and W_rot_J).
+  /// Counters physics_J, tol_J (10·accuracy·max(1, |E|); for rk-merson-fixed its
+  /// step-doubling estimate, as the checks take it), and for a law with a claim closure_J,
+  /// closure_over_tol, Pi_J (and W_rot_J).
   void report(benchmark::State& st, double accuracy) const {
-    const double tol = 10 * accuracy * scale;
+    const double rounding = 1e-9 * scale;
+    const double tol = doubling ? est_physics + rounding : 10 * accuracy * scale;
+    const double closure_tol = doubling ? est_closure + rounding : tol;
     st.counters["physics_J"] = physics;
     st.counters["tol_J"] = tol;
     if (control::lawInfo(id).claim.kind != control::Claim::Kind::none) {
       st.counters["closure_J"] = closure;
-      st.counters["closure_over_tol"] = closure / tol;
+      st.counters["closure_over_tol"] = closure / closure_tol;
       st.counters["Pi_J"] = Pi;
       if (control::lawInfo(id).claim.W_rot) st.counters["W_rot_J"] = W_rot;
     }
@@ -315,6 +329,8 @@ struct Residuals {
   sim::Sample first;
   bool have_first = false;
   double physics = 0, closure = 0, scale = 1, Pi = 0, W_rot = 0;
+  bool doubling = false;
+  double est_physics = 0, est_closure = 0;
 };
 
 /// The host and run options of a throughput case (see the README's cases).
@@ -453,7 +469,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
 
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
 // encoder-only GAF, actuator limits, the walking gains; 1 s from the posture.
-void walkCase(benchmark::State& st) {
+void walkCase(benchmark::State& st, sim::IntegratorKind ik) {
   const model::Morphology morph = model::preset("arachnid");
   const int n = morph.jointCount();
   host::HostOptions ho;
@@ -467,7 +483,7 @@ void walkCase(benchmark::State& st) {
   ho.sensing = true;
   sim::SimOptions so;
   so.duration = 1.5;  // past the gait's 1 s fade-in
-  so.integrator = sim::IntegratorKind::rk_merson;
+  so.integrator = ik;
   so.max_wall_seconds = kSimWallCap;
   sim::RunResult r;
   verify::TrialChecks c;
@@ -568,6 +584,17 @@ void registerAll() {
             ->Iterations(1)
             ->Repetitions(1);
       }
+  // Fixed steps synchronised with the samples (4 per 1 kHz sample, step doubling): every
+  // law in the sampled tier, beside the adaptive RK-Merson cases above.
+  for (control::LawId id : control::allLaws())
+    RegisterBenchmark((std::string("sim/") + control::toString(id) + "/realistic/rk-merson-fixed").c_str(),
+                      [id](benchmark::State& st) {
+                        simCase(st, id, Tier::realistic, sim::IntegratorKind::rk_merson_fixed);
+                      })
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->Iterations(1)
+        ->Repetitions(1);
   // Output cost: the fastest run (where writing weighs most) and a sampled one.
   for (auto [id, tier, ik, pairs] :
        {std::tuple{control::LawId::pd, Tier::ideal, sim::IntegratorKind::cpodes, 5},
@@ -579,8 +606,11 @@ void registerAll() {
       outCase(st, id, tier, ik, pairs);
     })->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   }
-  benchmark::RegisterBenchmark("sim/eq36/realistic-walk/rk-merson", walkCase)
-      ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
+  for (sim::IntegratorKind ik : {sim::IntegratorKind::rk_merson, sim::IntegratorKind::rk_merson_fixed})
+    benchmark::RegisterBenchmark(
+        (std::string("sim/eq36/realistic-walk/") + sim::toString(ik)).c_str(),
+        [ik](benchmark::State& st) { walkCase(st, ik); })
+        ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   for (int threads : {1, 2})
     benchmark::RegisterBenchmark(("verify/ci-subset/threads:" + std::to_string(threads)).c_str(),
                                  [threads](benchmark::State& st) { verifyCase(st, threads); })
@@ -821,16 +851,18 @@ void summary(const Collector& c, std::ostream& out) {
     d << std::setprecision(3) << f << "x real time (" << name << ")" << residuals(*r);
     verdict(f >= target && (!r->counters.count("finished") || r->counters.at("finished")), what, d.str());
   };
-  speed("sim/eq22/realistic/rk-merson", 5, "eq22, sampled 1 kHz, stance, sim/wall >= 5");
-  speed("sim/eq36/realistic-walk/rk-merson", 5, "realistic crawl, eq36, 1 kHz, sim/wall >= 5");
-  if (const Result* pd = get("sim/pd/realistic/rk-merson")) {
+  for (const std::string integ : {"rk-merson", "rk-merson-fixed"}) {
+  speed("sim/eq22/realistic/" + integ, 5, "eq22, sampled 1 kHz, stance, sim/wall >= 5 (" + integ + ")");
+  speed("sim/eq36/realistic-walk/" + integ, 5,
+        "realistic crawl, eq36, 1 kHz, sim/wall >= 5 (" + integ + ")");
+  if (const Result* pd = get("sim/pd/realistic/" + integ)) {
     const double pd_cost = 1 / pd->counters.at("sim_s_per_wall_s");
     double worst = 0;
     std::string worst_law;
     std::ostringstream all;
     for (control::LawId id : control::allLaws()) {
       if (id == control::LawId::pd) continue;
-      const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/rk-merson");
+      const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/" + integ);
       if (!r) continue;
       const double ratio = (1 / r->counters.at("sim_s_per_wall_s")) / pd_cost;
       all << " " << control::toString(id) << " " << std::setprecision(3) << ratio << "x"
@@ -841,7 +873,9 @@ void summary(const Collector& c, std::ostream& out) {
     d << "worst " << worst_law << " " << std::setprecision(3) << worst << "x PD's wall per simulated s (pd "
       << pd->counters.at("sim_s_per_wall_s") << "x real time" << residuals(*pd) << "):\n     "
       << all.str();
-    verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, RK-Merson, <= 2x PD's cost", d.str());
+    verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, " + integ + ", <= 2x PD's cost",
+            d.str());
+  }
   }
   speed("sim/eq22/ideal/cpodes", 2, "continuous regularized eq22, sim/wall >= 2");
   if (const Result* h = get("measure/host/legs:4")) {

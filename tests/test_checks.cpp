@@ -22,6 +22,8 @@ struct Trial {
                      const control::LawState&, control::Evaluation&)>
       variant;
   double duration = 0.3;
+  /// rk-merson-fixed with this many steps per sample; 0: RK-Merson under error control.
+  int substeps = 0;
 };
 
 // A short stance trial from the ci suite's stance family, sampled at 4 kHz (RK-Merson).
@@ -42,7 +44,8 @@ std::vector<sim::Sample> run(const Trial& t, std::uint64_t seed) {
   const host::HostOptions ho = hostOptions(t);
   sim::SimOptions so;
   so.duration = t.duration;
-  so.integrator = sim::IntegratorKind::rk_merson;
+  so.integrator = t.substeps ? sim::IntegratorKind::rk_merson_fixed : sim::IntegratorKind::rk_merson;
+  so.substeps = t.substeps ? t.substeps : so.substeps;
   so.accuracy = kAccuracy;
   sim::Simulation simulation(morph, ho, so);
   verify::SplitMix64 rng(seed);
@@ -69,6 +72,17 @@ verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::S
   return verify::runChecks(info, s, options(info.id), false, false);
 }
 
+// The PSS torque and the declared σ both flipped: the law is self-consistent, but its σ is
+// no longer u_bᵀG_b, so the closure of (2) cannot hold.
+void flippedSigma(const control::LawParams& p, const control::Measurement& m,
+                  const control::LawState& s, control::Evaluation& e) {
+  control::evaluate(p, m, s, e);
+  e.tau -= 2 * e.tau_pss;
+  e.tau_pss = -e.tau_pss;
+  e.sigma = -e.sigma;
+  e.sigma_applied = -e.sigma_applied;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
@@ -88,17 +102,7 @@ BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
 }
 
 BOOST_AUTO_TEST_CASE(flipped_sigma_sign_is_caught) {
-  // The PSS torque and the declared σ both flipped: the law is self-consistent, but its
-  // σ is no longer u_bᵀG_b, so the closure of (2) cannot hold.
-  auto flipped = [](const control::LawParams& p, const control::Measurement& m,
-                    const control::LawState& s, control::Evaluation& e) {
-    control::evaluate(p, m, s, e);
-    e.tau -= 2 * e.tau_pss;
-    e.tau_pss = -e.tau_pss;
-    e.sigma = -e.sigma;
-    e.sigma_applied = -e.sigma_applied;
-  };
-  const auto samples = run({control::LawId::eq2, flipped}, 12);
+  const auto samples = run({control::LawId::eq2, flippedSigma}, 12);
   const verify::TrialChecks c = check(control::lawInfo(control::LawId::eq2), samples);
   BOOST_TEST(c.physics.pass);  // physics is still right: only the law is wrong
   BOOST_TEST(!c.closure.pass, "closure margin " << c.closure.margin);
@@ -200,4 +204,54 @@ BOOST_AUTO_TEST_CASE(rates_check_sees_a_ledger_that_integrates_something_else) {
   for (auto& s : wrong) s.ledger_rate.A_j += 0.01;
   const verify::TrialChecks c = check(info, wrong);
   BOOST_TEST(!c.rates.pass, "rates margin " << c.rates.margin);
+}
+
+// rk-merson-fixed: fixed steps synchronised with the samples, tolerances from step doubling.
+
+BOOST_AUTO_TEST_CASE(fixed_steps_pass_every_gating_check_within_their_own_estimate) {
+  for (control::LawId id : control::paperLaws()) {
+    const auto samples = run({id, nullptr, 0.3, 2}, 21);
+    BOOST_TEST_REQUIRE(samples.back().has_step_error);
+    const verify::TrialChecks c = check(control::lawInfo(id), samples);
+    BOOST_TEST_INFO(control::toString(id) << ": physics " << c.physics.worst << " J against "
+                    << c.physics.tol << " J, closure " << c.closure.worst << " J against "
+                    << c.closure.tol << " J");
+    BOOST_TEST(c.physics.pass);
+    BOOST_TEST(c.closure.pass);
+    BOOST_TEST(c.gatingPassed());
+    // The estimate is the run's, not the accuracy setting's: it is not 10 · accuracy · 1 J.
+    BOOST_TEST(c.physics.tol != 10 * kAccuracy * 1.0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(fixed_steps_estimate_falls_with_the_step) {
+  // RK-Merson is of order 4: a step 4x smaller gives an estimate far smaller (256x in the
+  // asymptotic range; the trajectories differ, so only "much smaller" is asserted).
+  auto estimate = [](int substeps) {
+    const auto samples = run({control::LawId::eq22, nullptr, 0.3, substeps}, 22);
+    return check(control::lawInfo(control::LawId::eq22), samples).physics.tol;
+  };
+  const double coarse = estimate(2), fine = estimate(8);
+  BOOST_TEST(fine < coarse / 10, "estimate with 2 steps per sample " << coarse << " J, with 8 "
+                                                                     << fine << " J");
+}
+
+BOOST_AUTO_TEST_CASE(fixed_steps_catch_a_wrong_law_a_wrong_ledger_and_a_missing_estimate) {
+  // The flipped σ of flipped_sigma_sign_is_caught, under fixed steps: closure fails.
+  const auto bad = run({control::LawId::eq2, flippedSigma, 0.3, 2}, 23);
+  const verify::TrialChecks cb = check(control::lawInfo(control::LawId::eq2), bad);
+  BOOST_TEST(cb.physics.pass);
+  BOOST_TEST(!cb.closure.pass, "closure " << cb.closure.worst << " J against " << cb.closure.tol);
+  // Contact work left out of the ledger: physics fails (the doubling does not absorb it:
+  // both trajectories leave it out alike).
+  const auto samples = run({control::LawId::eq22, nullptr, 0.3, 2}, 24);
+  std::vector<sim::Sample> no_wc = samples;
+  for (auto& s : no_wc) s.ledger.W_c = 0;
+  BOOST_TEST(check(control::lawInfo(control::LawId::eq22), samples).physics.pass);
+  BOOST_TEST(!check(control::lawInfo(control::LawId::eq22), no_wc).physics.pass);
+  // The same run with its estimate zeroed fails: the tolerance is the integration error
+  // the doubling measured, and the residual is really there.
+  std::vector<sim::Sample> no_estimate = samples;
+  for (auto& s : no_estimate) s.step_error = {};
+  BOOST_TEST(!check(control::lawInfo(control::LawId::eq22), no_estimate).physics.pass);
 }

@@ -180,7 +180,7 @@ BOOST_AUTO_TEST_CASE(the_integrators_table_agrees_with_its_functions) {
     BOOST_TEST(sim::toString(k) == name);
     BOOST_TEST((sim::parseIntegrator(name) == k));
   }
-  BOOST_TEST(enumNameList<sim::IntegratorKind>().size() == 4u);
+  BOOST_TEST(enumNameList<sim::IntegratorKind>().size() == 5u);
 }
 
 BOOST_AUTO_TEST_CASE(enum_names_parse_and_refuse_naming_field_and_value) {
@@ -200,7 +200,8 @@ BOOST_AUTO_TEST_CASE(enum_names_parse_and_refuse_naming_field_and_value) {
   BOOST_TEST(message(control::parseGafSource, "y") ==
              "GAF source 'y': expected exact, pads or encoder");
   BOOST_TEST(message(sim::parseIntegrator, "euler") ==
-             "integrator 'euler': expected cpodes, rk-merson, rk3 or semi-explicit-euler2");
+             "integrator 'euler': expected cpodes, rk-merson, rk3, semi-explicit-euler2 or "
+             "rk-merson-fixed");
   BOOST_TEST(message(control::parsePssForm, "z") ==
              "PSS form 'z': expected paper, min-norm or regularized");
   BOOST_TEST(std::string(enumToString(static_cast<host::Mode>(7))) == "?");

@@ -172,7 +172,14 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // law has no claim in the paper, and is judged by the one it declares.
   const control::LawEntry& entry = control::lawEntry(law.id);
   const Claim& c = entry.builtin ? paperClaim(law.id) : law.claim;
+  // Fixed steps with step doubling (rk-merson-fixed): the energy balances' tolerance is
+  // the run's own estimate of their integration error up to the sample (the per-output
+  // sums of 2h-minus-h differences the samples carry, in absolute value, accumulated),
+  // plus rounding; the balance checks other than physics take closure's estimate.
+  const bool doubling = samples.front().has_step_error;
+  double step_error_physics = 0, step_error_closure = 0;
   auto tolerance = [&](double scale) {
+    if (doubling) return step_error_closure + opt.rounding * std::max(opt.energy_scale, scale);
     return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
   };
   TrialChecks out;
@@ -218,8 +225,24 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     // its terms' errors, each of order accuracy × the term's magnitude.
     const double E = s.physicsEnergy();
     const host::Ledger d = since(s0, s);
+    if (doubling) {
+      if (!s.has_step_error)
+        throw std::invalid_argument("runChecks: sample at t = " + std::to_string(s.t) +
+                                    " has no step-doubling error estimate, the first has");
+      sim::Sample delta;  // the estimate's terms, as a sample to difference against zero
+      delta.kinetic_energy = s.step_error.kinetic_energy;
+      delta.potential_gravity = s.step_error.potential_gravity;
+      delta.spring_energy = s.step_error.spring_energy;
+      delta.ledger = s.step_error.ledger;
+      step_error_physics += std::abs(delta.physicsEnergy());
+      step_error_closure += std::abs(closureResidual(c, sim::Sample{}, delta));
+    }
+    const double physics_scale =
+        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c});
     out.physics.add(std::abs(E - E0),
-                    tolerance(maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c})),
+                    doubling ? step_error_physics +
+                                   opt.rounding * std::max(opt.energy_scale, physics_scale)
+                             : tolerance(physics_scale),
                     s.t);
     out.peak_energy = std::max({out.peak_energy, std::abs(s.kinetic_energy), std::abs(d.Pi),
                                 std::abs(d.W_rot), std::abs(d.W_act), std::abs(d.W_c)});

@@ -15,6 +15,11 @@
 // Checks of quantities recomputed from the same State (the replay, the PSS identity, the
 // law's rates) have rounding tolerances: 1e-9 relative to the magnitudes of their terms,
 // a million times the rounding of double arithmetic and far below any wrong formula.
+// A run of the fixed-step integrator (rk-merson-fixed, samples with has_step_error) has no
+// accuracy to scale by: its energy balances' tolerance is its own step-doubling estimate
+// of their integration error, accumulated up to the sample, plus the rounding tolerance
+// (physics from the estimate of E, closure and the other balance checks from that of the
+// closure residual); see sim::IntegratorKind.
 // A check's margin is in units of its tolerance: margin = min_t (tol - violation)/tol;
 // it passes iff margin >= 0.
 #pragma once

@@ -67,6 +67,18 @@ void Recorder::replay(const SimTK::State& s, Sample& out) const {
   out.replay_applied_error = finiteOrInfinity((applied - expect).cwiseAbs().maxCoeff());
 }
 
+Sample::EnergyTerms Recorder::energyTerms(const SimTK::State& s) const {
+  const host::LeggedSystem& sys = host_.system();
+  const SimTK::SimbodyMatterSubsystem& matter = sys.matter();
+  Sample::EnergyTerms t;
+  t.kinetic_energy = matter.calcKineticEnergy(s);
+  const SimTK::Vec3 pc = matter.calcSystemMassCenterLocationInGround(s);
+  t.potential_gravity = sys.totalMass() * sys.gravity * (pc[2] - sys.ground_height);
+  t.spring_energy = host_.evaluation(s).spring_energy;
+  t.ledger = host_.ledger(s);
+  return t;
+}
+
 Sample Recorder::record(const SimTK::State& s) const {
   const host::LeggedSystem& sys = host_.system();
   const SimTK::SimbodyMatterSubsystem& matter = sys.matter();
@@ -105,15 +117,16 @@ Sample Recorder::record(const SimTK::State& s) const {
     out.trunk_omega[a] = V[0][a];
     out.trunk_vel[a] = V[1][a];
   }
-  out.kinetic_energy = matter.calcKineticEnergy(s);
-  out.potential_gravity = sys.totalMass() * sys.gravity * (pc[2] - sys.ground_height);
+  const Sample::EnergyTerms energy = energyTerms(s);
+  out.kinetic_energy = energy.kinetic_energy;
+  out.potential_gravity = energy.potential_gravity;
   out.potential_contact = 0;
   for (int i = 0; i < sys.contact.getNumContactForces(s); ++i)
     out.potential_contact += sys.contact.getContactForce(s, i).getPotentialEnergy();
   out.dissipated_contact = sys.contact.getTrackDissipatedEnergy()
                                ? sys.contact.getDissipatedEnergy(s)
                                : std::numeric_limits<double>::quiet_NaN();
-  out.ledger = host_.ledger(s);
+  out.ledger = energy.ledger;
   out.ledger_rate = host_.ledgerRates(s);
   out.kappa = host_.kappa(s);
   out.kappa_used = e.kappa;
@@ -127,7 +140,7 @@ Sample Recorder::record(const SimTK::State& s) const {
   out.a_j = e.a_j;
   out.a_c = e.a_c;
   out.U_rate = e.U_rate;
-  out.spring_energy = e.spring_energy;
+  out.spring_energy = energy.spring_energy;
   out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
   out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();
   out.u_norm = s.getU().norm();

@@ -30,6 +30,10 @@ class Recorder {
   /// thread-safe (its scratch is its own): one Recorder per thread.
   Sample record(const SimTK::State& s) const;
 
+  /// The energy terms the balances are made of (KE, PE_gravity, ½eᵀK_P e, the ledger) at a
+  /// State realized to Acceleration: what record() puts in those fields, without the rest.
+  Sample::EnergyTerms energyTerms(const SimTK::State& s) const;
+
  private:
   void replay(const SimTK::State& s, Sample& out) const;
 

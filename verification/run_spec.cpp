@@ -41,6 +41,7 @@ RunSetup runSetup(const RunSpec& spec, int joint_count) {
   so.output_interval = spec.output_interval;
   so.accuracy = spec.accuracy;
   so.integrator = effectiveIntegrator(spec);
+  so.substeps = spec.substeps;
   so.max_steps = spec.max_steps;
   so.max_wall_seconds = spec.max_wall_seconds;
   return r;

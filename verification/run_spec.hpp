@@ -22,12 +22,13 @@ namespace walker::sim {
 // The integrators' names as the command line and suite files spell them: those of
 // sim::toString(IntegratorKind) (verification/simulation.cpp, which keeps its own pair for
 // now; tests/test_run_spec.cpp checks that the two agree).
-constexpr EnumNames<IntegratorKind, 4> enumNames(IntegratorKind) {
+constexpr EnumNames<IntegratorKind, 5> enumNames(IntegratorKind) {
   return {"integrator",
           {{{IntegratorKind::cpodes, "cpodes"},
             {IntegratorKind::rk_merson, "rk-merson"},
             {IntegratorKind::rk3, "rk3"},
-            {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"}}}};
+            {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"},
+            {IntegratorKind::rk_merson_fixed, "rk-merson-fixed"}}}};
 }
 
 }  // namespace walker::sim
@@ -70,6 +71,7 @@ struct RunSpec {
   /// sampled mode every sample restarts CPodes and RK-Merson is 3-4x faster).
   std::optional<sim::IntegratorKind> integrator;
   double accuracy = 1e-6;
+  int substeps = 4;  ///< rk-merson-fixed: steps per control period
   double duration = 2.0;          ///< [s]
   double output_interval = 0.01;  ///< [s]
   long max_steps = std::numeric_limits<long>::max();

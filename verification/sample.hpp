@@ -50,6 +50,20 @@ struct Sample {
   double seen_com_vel[3] = {0, 0, 0};  ///< CoM velocity the law saw at the last sample [m/s]
   std::vector<double> seen_foot_fz;    ///< per foot, the vertical force the law saw [N]
 
+  // Fixed-step integration with step doubling (sim::IntegratorKind::rk_merson_fixed):
+  // every hold interval is integrated twice from the same start, with steps h and 2h.
+  // step_error is, summed over the hold intervals of the output interval that ends here,
+  // (value at the interval's end with steps 2h) - (with steps h), for the energy terms the
+  // balances are made of: an estimate of the integration error those intervals committed
+  // (docs/theory.md section 5, "Fixed steps").  has_step_error is false for the
+  // error-controlled integrators.
+  struct EnergyTerms {
+    double kinetic_energy = 0, potential_gravity = 0, spring_energy = 0;
+    host::Ledger ledger;
+  };
+  bool has_step_error = false;
+  EnergyTerms step_error;
+
   /// Physics balance E = KE + PE_gravity - W_act - W_c (constant in exact arithmetic).
   double physicsEnergy() const {
     return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <iomanip>
 #include <limits>
 #include <ostream>
@@ -20,16 +21,18 @@ const char* toString(IntegratorKind k) {
     case IntegratorKind::rk_merson: return "rk-merson";
     case IntegratorKind::rk3: return "rk3";
     case IntegratorKind::semi_explicit_euler2: return "semi-explicit-euler2";
+    case IntegratorKind::rk_merson_fixed: return "rk-merson-fixed";
   }
   return "?";
 }
 
 IntegratorKind parseIntegrator(const std::string& s) {
   for (auto k : {IntegratorKind::cpodes, IntegratorKind::rk_merson, IntegratorKind::rk3,
-                 IntegratorKind::semi_explicit_euler2})
+                 IntegratorKind::semi_explicit_euler2, IntegratorKind::rk_merson_fixed})
     if (s == toString(k)) return k;
-  throw std::invalid_argument("integrator '" + s +
-                              "': expected cpodes, rk-merson, rk3 or semi-explicit-euler2");
+  throw std::invalid_argument(
+      "integrator '" + s +
+      "': expected cpodes, rk-merson, rk3, semi-explicit-euler2 or rk-merson-fixed");
 }
 
 namespace {
@@ -52,6 +55,8 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const SimTK::System& sys,
       integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys);
       integ->setFixedStepSize(o.fixed_step);
       break;
+    case IntegratorKind::rk_merson_fixed:
+      throw std::logic_error("makeIntegrator: rk-merson-fixed is driven by runFixed");
   }
   integ->setAccuracy(o.accuracy);
   return integ;
@@ -71,6 +76,30 @@ void validate(const SimOptions& o) {
     bad("output interval", o.output_interval, "at least duration / 1e7 (at most 1e7 output samples)");
   if (!(o.accuracy > 0 && o.accuracy < 1)) bad("accuracy", o.accuracy, "in (0, 1)");
   if (!(o.fixed_step > 0 && std::isfinite(o.fixed_step))) bad("fixed step", o.fixed_step, "> 0");
+  if (o.integrator == IntegratorKind::rk_merson_fixed &&
+      !(o.substeps >= 2 && o.substeps <= 1000 && o.substeps % 2 == 0))
+    bad("substeps", o.substeps, "an even number from 2 to 1000 (rk-merson-fixed halves it)");
+}
+
+// rk-merson-fixed's requirements on the host and the start (validate() has the options').
+void validateFixed(const host::HostOptions& ho, const SimOptions& o, double t0) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (ho.mode != host::Mode::sampled)
+    bad("integrator rk-merson-fixed: mode is continuous: expected sampled (its steps are "
+        "synchronised with the control samples)");
+  const double m = o.output_interval * ho.rate_hz;
+  if (!(m >= 1 && std::abs(m - std::round(m)) < 1e-9)) {
+    std::ostringstream os;
+    os << "output interval = " << o.output_interval << " s: with rk-merson-fixed expected a "
+       << "whole number of control periods (1 / " << ho.rate_hz << " Hz)";
+    bad(os.str());
+  }
+  const double k0 = t0 * ho.rate_hz;
+  if (std::abs(k0 - std::round(k0)) > 1e-9) {
+    std::ostringstream os;
+    os << "start time = " << t0 << " s: with rk-merson-fixed expected a sample instant";
+    bad(os.str());
+  }
 }
 
 bool allFinite(const SimTK::State& s) {
@@ -98,17 +127,143 @@ RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
   return runHosted(*host_, initial_, opts_, on_sample, cancel_);
 }
 
+namespace {
+
+/// Why a run must stop now, or "" (the budgets, an interrupt, a non-finite state).
+std::string budgetExceeded(const SimOptions& opts, const std::atomic<bool>* cancel, long steps,
+                           double wall, const SimTK::State& s) {
+  if (cancel && cancel->load()) return "interrupted";
+  if (steps > opts.max_steps)
+    return "step budget of " + std::to_string(opts.max_steps) + " steps exceeded";
+  if (wall > opts.max_wall_seconds)
+    return "wall-time budget of " + std::to_string(opts.max_wall_seconds) + " s exceeded";
+  if (!allFinite(s)) return "non-finite state at t = " + std::to_string(s.getTime());
+  return "";
+}
+
+Sample::EnergyTerms minus(const Sample::EnergyTerms& a, const Sample::EnergyTerms& b) {
+  Sample::EnergyTerms d;
+  d.kinetic_energy = a.kinetic_energy - b.kinetic_energy;
+  d.potential_gravity = a.potential_gravity - b.potential_gravity;
+  d.spring_energy = a.spring_energy - b.spring_energy;
+  d.ledger = host::difference(b.ledger, a.ledger);
+  return d;
+}
+
+void accumulate(Sample::EnergyTerms& sum, const Sample::EnergyTerms& d) {
+  sum.kinetic_energy += d.kinetic_energy;
+  sum.potential_gravity += d.potential_gravity;
+  sum.spring_energy += d.spring_energy;
+  for (const host::LedgerTerm& t : host::kLedgerTerms) sum.ledger.*t.member += d.ledger.*t.member;
+}
+
+/// Integrates [t, t1] with a TimeStepper (it handles the host's sample event at t1 on the
+/// next call) in at most `max_calls` stepTo calls.
+void stepToExactly(SimTK::TimeStepper& ts, const SimTK::Integrator& integ, double t1,
+                   int max_calls) {
+  for (int calls = 0; integ.getTime() < t1; ++calls) {
+    if (calls == max_calls)
+      throw std::runtime_error("rk-merson-fixed: no progress to t = " + std::to_string(t1) +
+                               " after " + std::to_string(max_calls) + " calls");
+    ts.stepTo(t1);
+  }
+}
+
+// rk-merson-fixed (docs/theory.md section 5, "Fixed steps").  The held torque is constant
+// on each hold interval [t_k, t_k+1], so the interval is integrated by RK-Merson with
+// `substeps` fixed steps h = 1 / (rate · substeps) ending exactly at t_k+1 (no error
+// control, no step-size history to lose at the sample), and a second time from the same
+// State with substeps / 2 steps of 2h.  The difference of the energy terms at t_k+1
+// (2h minus h) estimates the error the interval committed; the run continues from the
+// h-trajectory.  A balance that the exact solution keeps constant changes on the
+// h-trajectory by exactly the sum of its per-interval changes, each of which the doubling
+// estimates (for any method of order >= 1 the 2h error is at least twice the h error, so
+// |Δ_2h - Δ_h| >= |Δ_h - Δ_exact|); an error that is not the integration's (a ledger that
+// integrates the wrong power, a law whose balance does not close) is the same on both
+// trajectories and does not enter the estimate.
+RunResult runFixed(const host::ControllerHost& host, const SimTK::State& s0,
+                   const SimOptions& opts, const std::function<void(const Sample&)>& on_sample,
+                   const std::atomic<bool>* cancel) {
+  const host::HostOptions& ho = host.options();
+  validateFixed(ho, opts, s0.getTime());
+  const SimTK::MultibodySystem& system = host.system().system;
+  const Recorder recorder(host, opts.replay);
+  using Clock = std::chrono::steady_clock;
+  const auto wall0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
+  const double rate = ho.rate_hz, h = 1.0 / (rate * opts.substeps);
+  SimTK::RungeKuttaMersonIntegrator fine(system), coarse(system);
+  fine.setFixedStepSize(h);
+  coarse.setFixedStepSize(2 * h);
+  for (SimTK::Integrator* i : std::initializer_list<SimTK::Integrator*>{&fine, &coarse}) {
+    i->setAccuracy(opts.accuracy);  // the quaternions' projection tolerance only
+    i->setAllowInterpolation(false);
+  }
+  SimTK::TimeStepper ts_fine(system, fine), ts_coarse(system, coarse);
+  ts_fine.setReportAllSignificantStates(true);
+  ts_coarse.setReportAllSignificantStates(true);
+  const int max_calls = 4 * opts.substeps + 8;
+  const long k0 = std::lround(s0.getTime() * rate);
+  const long per_output = std::lround(opts.output_interval * rate);
+  const double t_end = s0.getTime() + opts.duration;
+  const long intervals = static_cast<long>(std::ceil(opts.duration * rate - 1e-9));
+  RunResult r;
+  long coarse_steps = 0;
+  auto record = [&](const SimTK::State& s, const Sample::EnergyTerms& err) {
+    if (!on_sample) return;
+    Sample x = recorder.record(s);
+    x.has_step_error = true;
+    x.step_error = err;
+    on_sample(x);
+  };
+  try {
+    ts_fine.initialize(s0);
+    record(fine.getState(), {});
+    Sample::EnergyTerms since_output;
+    for (long k = 1; k <= intervals; ++k) {
+      const double t1 = std::min(static_cast<double>(k0 + k) / rate, t_end);
+      ts_coarse.initialize(fine.getState());
+      stepToExactly(ts_coarse, coarse, t1, max_calls);
+      coarse_steps += coarse.getNumStepsTaken();
+      stepToExactly(ts_fine, fine, t1, max_calls);
+      r.stop_reason = budgetExceeded(opts, cancel, fine.getNumStepsTaken() + coarse_steps,
+                                     elapsed(), fine.getState());
+      if (!r.stop_reason.empty()) break;
+      accumulate(since_output,
+                 minus(recorder.energyTerms(coarse.getState()), recorder.energyTerms(fine.getState())));
+      // The sample at t1 (its torque holds on the next interval), then the output there.
+      host.sample(fine.updAdvancedState());
+      fine.reinitialize(SimTK::Stage::Dynamics, false);
+      if (k % per_output == 0 || k == intervals) {
+        record(fine.getState(), since_output);
+        since_output = {};
+      }
+    }
+    r.finished = r.stop_reason.empty();
+  } catch (const std::exception& e) {
+    r.stop_reason = std::string("integrator failed: ") + e.what();
+  }
+  r.t_end = fine.getTime();
+  r.steps = fine.getNumStepsTaken() + coarse_steps;
+  r.wall_seconds = elapsed();
+  return r;
+}
+
+}  // namespace
+
 RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initial,
                     const SimOptions& opts, const std::function<void(const Sample&)>& on_sample,
                     const std::atomic<bool>* cancel) {
   validate(opts);
+  SimTK::State s0 = initial;
+  host.initialize(s0);
+  if (opts.integrator == IntegratorKind::rk_merson_fixed)
+    return runFixed(host, s0, opts, on_sample, cancel);
   const SimTK::MultibodySystem& system = host.system().system;
   const Recorder recorder(host, opts.replay);
   using Clock = std::chrono::steady_clock;
   const auto wall0 = Clock::now();
   RunResult r;
-  SimTK::State s0 = initial;
-  host.initialize(s0);
   auto integ = makeIntegrator(system, opts);
   const host::HostOptions& ho = host.options();
   const bool sampled = ho.mode == host::Mode::sampled;
@@ -149,15 +304,8 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
       // The first stepTo after initialize may return at the start of the interval.
       while (integ->getTime() < target) {
         if (ts.stepTo(target) == SimTK::Integrator::ReachedStepLimit) ++r.step_limit_returns;
-        if (cancel && cancel->load())
-          r.stop_reason = "interrupted";
-        else if (integ->getNumStepsTaken() > opts.max_steps)
-          r.stop_reason = "step budget of " + std::to_string(opts.max_steps) + " steps exceeded";
-        else if (elapsed() > opts.max_wall_seconds)
-          r.stop_reason = "wall-time budget of " + std::to_string(opts.max_wall_seconds) +
-                          " s exceeded";
-        else if (!allFinite(integ->getState()))
-          r.stop_reason = "non-finite state at t = " + std::to_string(integ->getTime());
+        r.stop_reason = budgetExceeded(opts, cancel, integ->getNumStepsTaken(), elapsed(),
+                                       integ->getState());
         if (!r.stop_reason.empty()) break;
       }
       if (!r.stop_reason.empty()) break;

@@ -18,9 +18,15 @@
 
 namespace walker::sim {
 
-enum class IntegratorKind { cpodes, rk_merson, rk3, semi_explicit_euler2 };
+/// cpodes, rk_merson, rk3: error-controlled at SimOptions::accuracy.  semi_explicit_euler2:
+/// fixed step SimOptions::fixed_step.  rk_merson_fixed (sampled mode only): RK-Merson with
+/// the fixed step h = 1 / (rate · substeps), synchronised with the samples, every hold
+/// interval integrated a second time from the same start with steps 2h; the difference is
+/// the run's own estimate of its integration error (Sample::step_error), which the energy
+/// checks take as their tolerance (docs/theory.md section 5, "Fixed steps").
+enum class IntegratorKind { cpodes, rk_merson, rk3, semi_explicit_euler2, rk_merson_fixed };
 const char* toString(IntegratorKind k);
-/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2"
+/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed"
 IntegratorKind parseIntegrator(const std::string& s);
 
 struct SimOptions {
@@ -28,7 +34,9 @@ struct SimOptions {
   double output_interval = 0.01;  ///< output sample spacing [s]
   double accuracy = 1e-6;         ///< integrator relative accuracy
   IntegratorKind integrator = IntegratorKind::cpodes;
-  double fixed_step = 2.5e-4;     ///< step of the fixed-step integrator [s]
+  double fixed_step = 2.5e-4;     ///< step of semi-explicit-euler2 [s]
+  /// rk-merson-fixed: steps per control period (even, 2..1000): h = 1 / (rate · substeps).
+  int substeps = 4;
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   long max_steps = std::numeric_limits<long>::max();
   /// Recompute the law's torque at every output sample from its equation on a dense
@@ -41,7 +49,7 @@ struct RunResult {
   std::string stop_reason;      ///< why not, when not finished
   double t_end = 0;
   double wall_seconds = 0;
-  long steps = 0;
+  long steps = 0;                ///< rk-merson-fixed: the steps of h and of 2h
   /// stepTo calls that ended at the integrator's internal step limit (kInternalStepLimit
   /// steps without reaching the next output or sample instant).  CPodes prints one
   /// "mxstep steps taken before reaching tout" message for each.

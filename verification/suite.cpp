@@ -9,7 +9,7 @@
 //            "pss_budget": N m (0 = none), "law36_budget": N m,
 //            "max_steps": n, "max_wall_seconds": s,
 //            optional: "tier": "ideal"|"realistic", "gaf": "exact"|"pads"|"encoder",
-//                      "torque_scale": x},
+//                      "torque_scale": x, "substeps": n (rk-merson-fixed, even)},
 //    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"torque_scale": 0.5}, ...],
 //    "families": [{"name": "stance", "trials": 8, "joint_range": rad, "tilt_deg": deg,
 //                  "base_speed": m/s, "base_rate": rad/s, "joint_rate": rad/s,
@@ -218,6 +218,14 @@ void readRunOptional(ObjectReader& r, RunConfig& c, bool sweep_entry) {
   if (r.has("tier")) c.tier = readEnum(r, "tier", Tier::ideal);
   if (r.has("gaf")) c.gaf = readEnum(r, "gaf", control::GafSource::encoder);
   if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
+  if (!sweep_entry && r.has("substeps")) {
+    const long n = wholeNumber(r, "substeps", 2, 1000, c.substeps);
+    if (n % 2 != 0)
+      r.log().report(r.path("substeps"), std::to_string(n), "an even number in [2, 1000]");
+    c.substeps = static_cast<int>(n);
+  }
+  if (c.integrator == sim::IntegratorKind::rk_merson_fixed && c.mode != host::Mode::sampled)
+    r.log().report(r.path("integrator"), "\"rk-merson-fixed\"", "sampled mode for rk-merson-fixed");
   if (sweep_entry) {
     if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
     if (r.has("pss")) c.pss = pssForm(r, "pss");

@@ -222,7 +222,8 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.rate_hz = in.optNum("rate_hz");
   if (r.study == "rate" && !r.rate_hz)
     throw RowError(in.where() + ": a \"rate\" study row needs a rate_hz (found none)");
-  r.integrator = in.oneOf("integrator", {"cpodes", "rk-merson", "rk3", "semi-explicit-euler2"});
+  r.integrator = in.oneOf("integrator", {"cpodes", "rk-merson", "rk3", "semi-explicit-euler2",
+                                          "rk-merson-fixed"});
   r.accuracy = in.num("accuracy");
   r.tier = in.oneOf("tier", {"ideal", "realistic"});
   r.gaf = in.oneOf("gaf", {"exact", "pads", "encoder"});

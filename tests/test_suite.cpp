@@ -127,20 +127,15 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
       {"torque_scale 0", [](Json& j) { j["sweep"] = {{{"torque_scale", 0}}}; },
        "/sweep/0/torque_scale: found 0.0, expected a number in (0, 100] (times the "
        "morphology's torque limits)"},
-      {"an odd substeps",
-       [](Json& j) {
-         j["run"]["integrator"] = "rk-merson-fixed";
-         j["run"]["substeps"] = 3;
-       },
-       "/run/substeps: found 3, expected an even number in [2, 1000]"},
-      {"substeps 1e4", [](Json& j) { j["run"]["substeps"] = 1e4; },
-       "/run/substeps: found 10000.0, expected a whole number in [2, 1000]"},
-      {"fixed steps in continuous mode",
-       [](Json& j) {
-         j["run"]["integrator"] = "rk-merson-fixed";
-         j["run"]["mode"] = "continuous";
-       },
-       "/run/integrator: found \"rk-merson-fixed\", expected sampled mode for rk-merson-fixed"},
+      {"fixed steps in a suite", [](Json& j) { j["run"]["integrator"] = "rk-merson-fixed"; },
+       "/run/integrator: found \"rk-merson-fixed\", expected an error-controlled integrator "
+       "(cpodes, rk-merson or rk3): a suite's checks gate, and a fixed-step integrator's error "
+       "has no bound"},
+      {"a fixed-step study integrator",
+       [](Json& j) { j["convergence"]["rate_integrator"] = "semi-explicit-euler2"; },
+       "/convergence/rate_integrator: found \"semi-explicit-euler2\", expected an "
+       "error-controlled integrator (cpodes, rk-merson or rk3): a suite's checks gate, and a "
+       "fixed-step integrator's error has no bound"},
       {"a comma in a family name", [](Json& j) { j["families"][0]["name"] = "st,ance"; },
        "/families/0/name: found \"st,ance\", expected a name of 1 to 64 characters from A-Z a-z "
        "0-9 _ . - starting with a letter or a digit"},

@@ -234,7 +234,6 @@ RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
   spec.torque_scale = c.torque_scale;
   spec.integrator = c.integrator;
   spec.accuracy = c.accuracy;
-  spec.substeps = c.substeps;
   spec.duration = c.duration;
   spec.output_interval = c.output_interval;
   spec.max_steps = suite.max_steps;

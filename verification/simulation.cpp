@@ -169,18 +169,21 @@ void stepToExactly(SimTK::TimeStepper& ts, const SimTK::Integrator& integ, doubl
   }
 }
 
-// rk-merson-fixed (docs/theory.md section 5, "Fixed steps").  The held torque is constant
+// rk-merson-fixed (docs/theory.md section 5.3, "Fixed steps").  The held torque is constant
 // on each hold interval [t_k, t_k+1], so the interval is integrated by RK-Merson with
 // `substeps` fixed steps h = 1 / (rate · substeps) ending exactly at t_k+1 (no error
 // control, no step-size history to lose at the sample), and a second time from the same
 // State with substeps / 2 steps of 2h.  The difference of the energy terms at t_k+1
 // (2h minus h) estimates the error the interval committed; the run continues from the
 // h-trajectory.  A balance that the exact solution keeps constant changes on the
-// h-trajectory by exactly the sum of its per-interval changes, each of which the doubling
-// estimates (for any method of order >= 1 the 2h error is at least twice the h error, so
-// |Δ_2h - Δ_h| >= |Δ_h - Δ_exact|); an error that is not the integration's (a ledger that
-// integrates the wrong power, a law whose balance does not close) is the same on both
-// trajectories and does not enter the estimate.
+// h-trajectory by exactly the sum of its per-interval changes, and where the motion is
+// smooth the doubling over-estimates each (RK-Merson's error falls 16-fold per halving).
+// An error that is not the integration's (a ledger that integrates the wrong power, a law
+// whose balance does not close) is the same on both trajectories and does not enter the
+// estimate.  It is an estimate, not a bound: where a foot touches down inside an interval
+// the contact force has a kink, the 2h and h errors need not be in the ratio of the order,
+// and the estimate can fall short (measured: 2.8-fold at a drop's touchdown), which is why
+// the suites refuse this integrator.
 RunResult runFixed(const host::ControllerHost& host, const SimTK::State& s0,
                    const SimOptions& opts, const std::function<void(const Sample&)>& on_sample,
                    const std::atomic<bool>* cancel) {

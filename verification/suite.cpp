@@ -9,7 +9,7 @@
 //            "pss_budget": N m (0 = none), "law36_budget": N m,
 //            "max_steps": n, "max_wall_seconds": s,
 //            optional: "tier": "ideal"|"realistic", "gaf": "exact"|"pads"|"encoder",
-//                      "torque_scale": x, "substeps": n (rk-merson-fixed, even)},
+//                      "torque_scale": x},
 //    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"torque_scale": 0.5}, ...],
 //    "families": [{"name": "stance", "trials": 8, "joint_range": rad, "tilt_deg": deg,
 //                  "base_speed": m/s, "base_rate": rad/s, "joint_rate": rad/s,
@@ -204,8 +204,17 @@ void range(ObjectReader& r, const std::string& key, double& lo, double& hi, doub
                    "[min, max] with 0 <= min <= max <= " + json::bound(max) + " (" + unit + ")");
 }
 
+/// An error-controlled integrator: a suite's checks gate, and a fixed-step integrator's
+/// error has no bound (rk-merson-fixed's step-doubling estimate falls short where a foot
+/// touches down, docs/theory.md section 5.3; semi-explicit-euler2 has no estimate at all).
 sim::IntegratorKind integrator(ObjectReader& r, const std::string& key) {
-  return readEnum(r, key, sim::IntegratorKind::cpodes);
+  const sim::IntegratorKind k = readEnum(r, key, sim::IntegratorKind::cpodes);
+  if (k != sim::IntegratorKind::rk_merson_fixed && k != sim::IntegratorKind::semi_explicit_euler2)
+    return k;
+  r.log().report(r.path(key), json::text(sim::toString(k)),
+                 "an error-controlled integrator (cpodes, rk-merson or rk3): a suite's checks "
+                 "gate, and a fixed-step integrator's error has no bound");
+  return sim::IntegratorKind::cpodes;
 }
 
 control::PssForm pssForm(ObjectReader& r, const std::string& key) {
@@ -218,14 +227,6 @@ void readRunOptional(ObjectReader& r, RunConfig& c, bool sweep_entry) {
   if (r.has("tier")) c.tier = readEnum(r, "tier", Tier::ideal);
   if (r.has("gaf")) c.gaf = readEnum(r, "gaf", control::GafSource::encoder);
   if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
-  if (!sweep_entry && r.has("substeps")) {
-    const long n = wholeNumber(r, "substeps", 2, 1000, c.substeps);
-    if (n % 2 != 0)
-      r.log().report(r.path("substeps"), std::to_string(n), "an even number in [2, 1000]");
-    c.substeps = static_cast<int>(n);
-  }
-  if (c.integrator == sim::IntegratorKind::rk_merson_fixed && c.mode != host::Mode::sampled)
-    r.log().report(r.path("integrator"), "\"rk-merson-fixed\"", "sampled mode for rk-merson-fixed");
   if (sweep_entry) {
     if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
     if (r.has("pss")) c.pss = pssForm(r, "pss");

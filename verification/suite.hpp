@@ -43,7 +43,6 @@ struct RunConfig {
   double output_interval = 0.01;
   sim::IntegratorKind integrator = sim::IntegratorKind::cpodes;
   double accuracy = 1e-8;
-  int substeps = 4;  ///< rk-merson-fixed: steps per control period (optional key)
   host::Mode mode = host::Mode::continuous;
   double rate_hz = 4000;
   control::PssForm pss = control::PssForm::regularized;

@@ -42,8 +42,11 @@ BOOST_AUTO_TEST_CASE(reads_numbers_and_arrays) {
   BOOST_TEST(cf.gains.K_j[0] == 1e-3);  // a default
   BOOST_TEST(cf.law36.kappa_min == 0.5);
   BOOST_TEST(cf.law36.kappa_rate_max == 50.0);
-  const std::string walking = std::string(WALKER_SOURCE_DIR) + "/controller/configs/walking.json";
-  BOOST_TEST(verify::loadControllerFile(walking, kJoints).gains.K_P[0] == 8.0);
+  const std::string configs = std::string(WALKER_SOURCE_DIR) + "/controller/configs/";
+  BOOST_TEST(verify::loadControllerFile(configs + "walking.json", kJoints).gains.K_P[0] == 8.0);
+  const verify::ControllerFile down = verify::loadControllerFile(configs + "walking-feet-down.json", kJoints);
+  BOOST_TEST(down.gains.K_P[0] == 96.0);
+  BOOST_TEST(down.gains.K_D[13] == 0.4);
 }
 
 BOOST_AUTO_TEST_CASE(range_errors_name_the_file_and_the_path) {

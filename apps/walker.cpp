@@ -275,15 +275,23 @@ int runSimulate(const SimulateArgs& a) {
           ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
           : verify::TrialChecks{};
   std::cout << std::scientific << std::setprecision(2);
+  // Fixed steps: the tolerance is the run's step-doubling estimate, which is not a bound,
+  // so the verdict is "within" or "beyond" it and does not set the exit status.
+  auto verdict = [](const verify::CheckResult& r) {
+    if (r.gating) return r.pass ? "ok" : "EXCEEDED";
+    return r.pass ? "within the estimate (not gated: fixed steps)"
+                  : "BEYOND the estimate (not gated: fixed steps; rerun with rk-merson to check)";
+  };
+  const char* tol_name = checks.physics.gating ? "tolerance" : "step-doubling estimate";
   std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << checks.physics.worst
-            << " J, tolerance " << checks.physics.tol << " J there (margin "
+            << " J, " << tol_name << " " << checks.physics.tol << " J there (margin "
             << std::setprecision(3) << std::fixed << checks.physics.margin << ") "
-            << (checks.physics.pass ? "ok" : "EXCEEDED") << "\n";
+            << verdict(checks.physics) << "\n";
   if (checks.closure.ran)
     std::cout << std::scientific << std::setprecision(2) << "  closure of the law's balance: worst "
-              << checks.closure.worst << " J, tolerance " << checks.closure.tol << " J (margin "
-              << std::fixed << std::setprecision(3) << checks.closure.margin << ") "
-              << (checks.closure.pass ? "ok" : "EXCEEDED") << "; Pi = " << std::scientific
+              << checks.closure.worst << " J, " << tol_name << " " << checks.closure.tol
+              << " J (margin " << std::fixed << std::setprecision(3) << checks.closure.margin
+              << ") " << verdict(checks.closure) << "; Pi = " << std::scientific
               << std::setprecision(3) << last.ledger.Pi << " J, W_rot = " << last.ledger.W_rot
               << " J\n";
   std::cout << std::scientific << std::setprecision(2);
@@ -319,14 +327,16 @@ int runSimulate(const SimulateArgs& a) {
     std::cout << "  wrote " << a.out << " and " << apps::morphologyPathFor(a.out) << "\n";
   }
   // The exit status says whether the run finished and its own checks held.
-  const bool checks_held = checks.physics.pass && (!checks.closure.ran || checks.closure.pass);
+  const bool checks_held = (checks.physics.pass || !checks.physics.gating) &&
+                           (!checks.closure.ran || checks.closure.pass || !checks.closure.gating);
   if (!checks_held)
     std::cout << "  FAILED: "
               << (!checks.physics.pass && checks.closure.ran && !checks.closure.pass
                       ? "the energy balance and the closure"
                   : !checks.physics.pass ? "the energy balance"
                                          : "the closure of the law's balance")
-              << " EXCEEDED the tolerance (exit status 1)\n";
+              << " EXCEEDED the tolerance (exit status 1): "
+              << (!checks.physics.pass ? checks.physics.detail : checks.closure.detail) << "\n";
   if (!a.plot_dir.empty()) {
     apps::PlotOptions po;
     po.right_legs = plotLegs(morph);

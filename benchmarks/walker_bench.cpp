@@ -299,14 +299,14 @@ struct Residuals {
     W_rot = s.ledger.W_rot - first.ledger.W_rot;
     if (s.has_step_error) {  // rk-merson-fixed: the run's own estimate, as the checks sum it
       doubling = true;
-      sim::Sample delta;
-      delta.kinetic_energy = s.step_error.kinetic_energy;
-      delta.potential_gravity = s.step_error.potential_gravity;
-      delta.spring_energy = s.step_error.spring_energy;
-      delta.ledger = s.step_error.ledger;
-      est_physics += std::abs(delta.physicsEnergy());
-      const double c = bench::closureResidual(id, sim::Sample{}, delta);
-      if (std::isfinite(c)) est_closure += std::abs(c);
+      double e_physics = 0, e_closure = 0;  // over the output interval, with their signs
+      for (const sim::Sample::EnergyTerms& e : s.step_error) {
+        const sim::Sample delta = sim::energySample(e);
+        e_physics += delta.physicsEnergy();
+        e_closure += bench::closureResidual(id, sim::Sample{}, delta);
+      }
+      est_physics += std::abs(e_physics);
+      if (std::isfinite(e_closure)) est_closure += std::abs(e_closure);
     }
   }
   /// Counters physics_J, tol_J (10·accuracy·max(1, |E|); for rk-merson-fixed its

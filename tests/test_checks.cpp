@@ -72,6 +72,19 @@ verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::S
   return verify::runChecks(info, s, options(info.id), false, false);
 }
 
+// The run's whole step-doubling estimate of its energy balance E: Σ over the output
+// intervals of |E's change by the (2h result - h result) of their hold intervals|.
+double summedEstimate(const std::vector<sim::Sample>& samples) {
+  double sum = 0;
+  for (const sim::Sample& s : samples) {
+    double interval = 0;
+    for (const sim::Sample::EnergyTerms& e : s.step_error)
+      interval += sim::energySample(e).physicsEnergy();
+    sum += std::abs(interval);
+  }
+  return sum;
+}
+
 // The PSS torque and the declared σ both flipped: the law is self-consistent, but its σ is
 // no longer u_bᵀG_b, so the closure of (2) cannot hold.
 void flippedSigma(const control::LawParams& p, const control::Measurement& m,
@@ -208,19 +221,26 @@ BOOST_AUTO_TEST_CASE(rates_check_sees_a_ledger_that_integrates_something_else) {
 
 // rk-merson-fixed: fixed steps synchronised with the samples, tolerances from step doubling.
 
-BOOST_AUTO_TEST_CASE(fixed_steps_pass_every_gating_check_within_their_own_estimate) {
-  for (control::LawId id : control::paperLaws()) {
-    const auto samples = run({id, nullptr, 0.3, 2}, 21);
+BOOST_AUTO_TEST_CASE(fixed_steps_report_their_energy_checks_without_gating) {
+  // The estimate is not a bound (it falls short at touchdowns), so under fixed steps the
+  // energy checks are reported against it and do not gate; the checks of recomputed
+  // quantities (replay, measurement, PSS, rates, claims) gate as ever.
+  for (control::LawId id : {control::LawId::eq22, control::LawId::eq27}) {
+    const auto samples = run({id, nullptr, 0.3, 4}, 21);
     BOOST_TEST_REQUIRE(samples.back().has_step_error);
     const verify::TrialChecks c = check(control::lawInfo(id), samples);
     BOOST_TEST_INFO(control::toString(id) << ": physics " << c.physics.worst << " J against "
-                    << c.physics.tol << " J, closure " << c.closure.worst << " J against "
-                    << c.closure.tol << " J");
-    BOOST_TEST(c.physics.pass);
-    BOOST_TEST(c.closure.pass);
-    BOOST_TEST(c.gatingPassed());
-    // The estimate is the run's, not the accuracy setting's: it is not 10 · accuracy · 1 J.
-    BOOST_TEST(c.physics.tol != 10 * kAccuracy * 1.0);
+                    << c.physics.tol << " J");
+    BOOST_TEST(!c.physics.gating);
+    BOOST_TEST(!c.closure.gating);
+    BOOST_TEST(c.replay.gating);
+    BOOST_TEST(c.replay.pass);
+    BOOST_TEST(c.measurement.pass);
+    // The tolerance is the run's estimate (plus rounding), not the accuracy setting's rule,
+    // and nothing wider: at the worst sample it is at most the whole run's estimate.
+    const double whole = summedEstimate(samples);
+    BOOST_TEST(whole > 0);
+    BOOST_TEST(c.physics.tol <= whole + 1e-8, c.physics.tol << " J against " << whole << " J");
   }
 }
 
@@ -228,8 +248,7 @@ BOOST_AUTO_TEST_CASE(fixed_steps_estimate_falls_with_the_step) {
   // RK-Merson is of order 4: a step 4x smaller gives an estimate far smaller (256x in the
   // asymptotic range; the trajectories differ, so only "much smaller" is asserted).
   auto estimate = [](int substeps) {
-    const auto samples = run({control::LawId::eq22, nullptr, 0.3, substeps}, 22);
-    return check(control::lawInfo(control::LawId::eq22), samples).physics.tol;
+    return summedEstimate(run({control::LawId::eq22, nullptr, 0.3, substeps}, 22));
   };
   const double coarse = estimate(2), fine = estimate(8);
   BOOST_TEST(fine < coarse / 10, "estimate with 2 steps per sample " << coarse << " J, with 8 "
@@ -238,20 +257,70 @@ BOOST_AUTO_TEST_CASE(fixed_steps_estimate_falls_with_the_step) {
 
 BOOST_AUTO_TEST_CASE(fixed_steps_catch_a_wrong_law_a_wrong_ledger_and_a_missing_estimate) {
   // The flipped σ of flipped_sigma_sign_is_caught, under fixed steps: closure fails.
-  const auto bad = run({control::LawId::eq2, flippedSigma, 0.3, 2}, 23);
+  const auto bad = run({control::LawId::eq2, flippedSigma, 0.3, 4}, 23);
   const verify::TrialChecks cb = check(control::lawInfo(control::LawId::eq2), bad);
   BOOST_TEST(cb.physics.pass);
   BOOST_TEST(!cb.closure.pass, "closure " << cb.closure.worst << " J against " << cb.closure.tol);
-  // Contact work left out of the ledger: physics fails (the doubling does not absorb it:
-  // both trajectories leave it out alike).
-  const auto samples = run({control::LawId::eq22, nullptr, 0.3, 2}, 24);
+  BOOST_TEST(cb.closure.detail.find("did not close") != std::string::npos, cb.closure.detail);
+  // Contact work left out of the ledger, on both trajectories alike (the samples and the
+  // 2h - h differences): physics fails, the doubling does not absorb it.
+  const auto samples = run({control::LawId::eq22, nullptr, 0.3, 4}, 24);
   std::vector<sim::Sample> no_wc = samples;
-  for (auto& s : no_wc) s.ledger.W_c = 0;
+  for (auto& s : no_wc) {
+    s.ledger.W_c = 0;
+    for (auto& e : s.step_error) e.ledger.W_c = 0;
+  }
   BOOST_TEST(check(control::lawInfo(control::LawId::eq22), samples).physics.pass);
-  BOOST_TEST(!check(control::lawInfo(control::LawId::eq22), no_wc).physics.pass);
+  const verify::TrialChecks cw = check(control::lawInfo(control::LawId::eq22), no_wc);
+  BOOST_TEST(!cw.physics.pass);
+  BOOST_TEST(cw.physics.detail.find("energy balance drifted") != std::string::npos, cw.physics.detail);
   // The same run with its estimate zeroed fails: the tolerance is the integration error
   // the doubling measured, and the residual is really there.
   std::vector<sim::Sample> no_estimate = samples;
   for (auto& s : no_estimate) s.step_error = {};
   BOOST_TEST(!check(control::lawInfo(control::LawId::eq22), no_estimate).physics.pass);
+}
+
+BOOST_AUTO_TEST_CASE(fixed_steps_refuse_what_they_cannot_do_and_stop_on_the_grid) {
+  const model::Morphology morph = model::preset("arachnid");
+  auto message = [&](host::Mode mode, int substeps, double output_interval) -> std::string {
+    host::HostOptions ho = hostOptions({control::LawId::eq22, nullptr});
+    ho.mode = mode;
+    sim::SimOptions so;
+    so.integrator = sim::IntegratorKind::rk_merson_fixed;
+    so.substeps = substeps;
+    so.output_interval = output_interval;
+    so.duration = 0.01;
+    try {
+      sim::Simulation simulation(morph, ho, so);
+      simulation.run(nullptr);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  BOOST_TEST(message(host::Mode::continuous, 2, 0.01).find("mode is continuous") != std::string::npos);
+  BOOST_TEST(message(host::Mode::sampled, 3, 0.01).find("substeps = 3") != std::string::npos);
+  BOOST_TEST(message(host::Mode::sampled, 2, 3.3e-4).find("output interval = 0.00033") !=
+             std::string::npos);
+  // A duration that ends between two samples (4 kHz: 41.48 periods): 41 whole intervals of
+  // 2 + 1 steps and a last one of 1 + 1, the run ends at the duration, and no control sample
+  // is taken off the grid there (the last output holds the torque of t = 41 / 4000 s, so it
+  // is not replayed as a sample instant).
+  host::HostOptions ho = hostOptions({control::LawId::eq22, nullptr});
+  sim::SimOptions so;
+  so.integrator = sim::IntegratorKind::rk_merson_fixed;
+  so.substeps = 2;
+  so.output_interval = 0.0025;
+  so.duration = 0.01037;
+  sim::Simulation simulation(morph, ho, so);
+  std::vector<sim::Sample> samples;
+  const sim::RunResult r = simulation.run([&](const sim::Sample& x) { samples.push_back(x); });
+  BOOST_TEST_REQUIRE(r.finished, r.stop_reason);
+  BOOST_TEST(r.t_end == 0.01037);
+  BOOST_TEST(r.steps == 41 * 3 + 2);
+  BOOST_TEST(samples.back().t == 0.01037);
+  BOOST_TEST(samples.back().step_error.size() == 2u);  // the intervals from 0.01 s on
+  BOOST_TEST(!samples.back().replayed);
+  BOOST_TEST(samples[samples.size() - 2].replayed);  // t = 0.01 s, a sample instant
 }

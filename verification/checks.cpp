@@ -172,12 +172,24 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // law has no claim in the paper, and is judged by the one it declares.
   const control::LawEntry& entry = control::lawEntry(law.id);
   const Claim& c = entry.builtin ? paperClaim(law.id) : law.claim;
-  // Fixed steps with step doubling (rk-merson-fixed): the energy balances' tolerance is
-  // the run's own estimate of their integration error up to the sample (the per-output
-  // sums of 2h-minus-h differences the samples carry, in absolute value, accumulated),
-  // plus rounding; the balance checks other than physics take closure's estimate.
+  // Fixed steps with step doubling (rk-merson-fixed): a balance's tolerance is the run's
+  // own estimate of its integration error up to the sample, Σ over the output intervals of
+  // |the balance's change by the (2h result - h result) of their hold intervals|, plus
+  // rounding.  Physics and closure have their own; the Lyapunov checks, which compare
+  // consecutive samples, the estimate of their own balance over the last output interval;
+  // the other balance checks that of closure.  The estimate is not a bound (it falls short
+  // where a foot touches down inside a hold interval), so these checks are reported and do
+  // not gate (docs/theory.md section 5.3); the suites refuse fixed steps altogether.
   const bool doubling = samples.front().has_step_error;
   double step_error_physics = 0, step_error_closure = 0;
+  const sim::Sample zero;
+  // A balance's estimate over one output interval: its changes by the 2h - h differences
+  // summed with their signs, as its residual sums the local errors of those intervals.
+  auto estimate = [&](const sim::Sample& s, const auto& balance) {
+    double sum = 0;
+    for (const sim::Sample::EnergyTerms& e : s.step_error) sum += balance(sim::energySample(e));
+    return std::abs(sum);
+  };
   auto tolerance = [&](double scale) {
     if (doubling) return step_error_closure + opt.rounding * std::max(opt.energy_scale, scale);
     return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
@@ -229,13 +241,9 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       if (!s.has_step_error)
         throw std::invalid_argument("runChecks: sample at t = " + std::to_string(s.t) +
                                     " has no step-doubling error estimate, the first has");
-      sim::Sample delta;  // the estimate's terms, as a sample to difference against zero
-      delta.kinetic_energy = s.step_error.kinetic_energy;
-      delta.potential_gravity = s.step_error.potential_gravity;
-      delta.spring_energy = s.step_error.spring_energy;
-      delta.ledger = s.step_error.ledger;
-      step_error_physics += std::abs(delta.physicsEnergy());
-      step_error_closure += std::abs(closureResidual(c, sim::Sample{}, delta));
+      step_error_physics += estimate(s, [](const sim::Sample& x) { return x.physicsEnergy(); });
+      step_error_closure +=
+          estimate(s, [&](const sim::Sample& x) { return closureResidual(c, zero, x); });
     }
     const double physics_scale =
         maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c});
@@ -324,12 +332,23 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       const sim::Sample& prev = samples[i - 1];
       const host::Ledger dp = since(s0, prev);
       const double dV = s.storage() - prev.storage();
-      out.lyapunov_literal.add(dV, tolerance(maxAbs({s.storage(), prev.storage()})), s.t);
       auto W = [&](const sim::Sample& x, const host::Ledger& l) {
         return x.storage() - l.Pi - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
       };
+      const double scale_lit = maxAbs({s.storage(), prev.storage()});
       const double scale_acc = maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus});
-      out.lyapunov_accounted.add(W(s, d) - W(prev, dp), tolerance(scale_acc), s.t);
+      // Between consecutive samples: the estimate of this output interval alone.
+      auto between = [&](double est, double scale) {
+        return doubling ? est + opt.rounding * std::max(opt.energy_scale, scale)
+                        : tolerance(scale);
+      };
+      out.lyapunov_literal.add(
+          dV, between(estimate(s, [](const sim::Sample& x) { return x.storage(); }), scale_lit),
+          s.t);
+      out.lyapunov_accounted.add(
+          W(s, d) - W(prev, dp),
+          between(estimate(s, [&](const sim::Sample& x) { return W(x, x.ledger); }), scale_acc),
+          s.t);
       deficit += std::max(0.0, dV);
     }
   }
@@ -349,6 +368,10 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     os << "worst " << r.worst << " against tolerance " << r.tol << " at t = " << r.t_worst << " s";
     return os.str();
   };
+  if (doubling)  // an estimate, not a bound: reported, never gating
+    for (CheckResult* r : {&out.physics, &out.closure, &out.pi_causes, &out.law36,
+                           &out.passivity_accounted, &out.lyapunov_accounted})
+      r->gating = false;
   note(out.physics, "energy balance drifted: " + at(out.physics));
   note(out.closure, "the law's balance did not close: " + at(out.closure));
   note(out.measurement, "host measurement differs from the dense one: " + at(out.measurement));

@@ -19,8 +19,8 @@
 // accuracy to scale by: its energy balances' tolerance is its own step-doubling estimate
 // of their integration error, accumulated up to the sample, plus the rounding tolerance
 // (physics from the estimate of E, closure and the other balance checks from that of the
-// closure residual); see sim::IntegratorKind.  The estimate is asymptotic (it can fall
-// short where a foot touches down), so a suite never runs with it.
+// closure residual); see sim::IntegratorKind.  The estimate is not a bound (it can fall
+// short where a foot touches down), so those checks are reported and never gate.
 // A check's margin is in units of its tolerance: margin = min_t (tol - violation)/tol;
 // it passes iff margin >= 0.
 #pragma once

@@ -52,17 +52,18 @@ struct Sample {
 
   // Fixed-step integration with step doubling (sim::IntegratorKind::rk_merson_fixed):
   // every hold interval is integrated twice from the same start, with steps h and 2h.
-  // step_error is, summed over the hold intervals of the output interval that ends here,
+  // step_error has one entry per hold interval of the output interval that ends here:
   // (value at the interval's end with steps 2h) - (with steps h), for the energy terms the
-  // balances are made of: an estimate of the integration error those intervals committed
-  // (docs/theory.md section 5, "Fixed steps").  has_step_error is false for the
-  // error-controlled integrators.
+  // balances are made of, an estimate of the integration error that interval committed
+  // (docs/theory.md section 5.3; the checks sum a balance's changes over the output
+  // interval with their signs, as its residual sums the local errors).  has_step_error is false for the error-controlled
+  // integrators.
   struct EnergyTerms {
     double kinetic_energy = 0, potential_gravity = 0, spring_energy = 0;
     host::Ledger ledger;
   };
   bool has_step_error = false;
-  EnergyTerms step_error;
+  std::vector<EnergyTerms> step_error;
 
   /// Physics balance E = KE + PE_gravity - W_act - W_c (constant in exact arithmetic).
   double physicsEnergy() const {
@@ -71,5 +72,16 @@ struct Sample {
   /// Storage Q = KE + ½eᵀK_P e.
   double storage() const { return kinetic_energy + spring_energy; }
 };
+
+/// A sample carrying only the energy terms `d` (the rest zero): with a zero Sample as the
+/// start, any balance of the checks evaluated on it is that balance's change by `d`.
+inline Sample energySample(const Sample::EnergyTerms& d) {
+  Sample x;
+  x.kinetic_energy = d.kinetic_energy;
+  x.potential_gravity = d.potential_gravity;
+  x.spring_energy = d.spring_energy;
+  x.ledger = d.ledger;
+  return x;
+}
 
 }  // namespace walker::sim

@@ -150,13 +150,6 @@ Sample::EnergyTerms minus(const Sample::EnergyTerms& a, const Sample::EnergyTerm
   return d;
 }
 
-void accumulate(Sample::EnergyTerms& sum, const Sample::EnergyTerms& d) {
-  sum.kinetic_energy += d.kinetic_energy;
-  sum.potential_gravity += d.potential_gravity;
-  sum.spring_energy += d.spring_energy;
-  for (const host::LedgerTerm& t : host::kLedgerTerms) sum.ledger.*t.member += d.ledger.*t.member;
-}
-
 /// Integrates [t, t1] with a TimeStepper (it handles the host's sample event at t1 on the
 /// next call) in at most `max_calls` stepTo calls.
 void stepToExactly(SimTK::TimeStepper& ts, const SimTK::Integrator& integ, double t1,
@@ -212,35 +205,42 @@ RunResult runFixed(const host::ControllerHost& host, const SimTK::State& s0,
   const long intervals = static_cast<long>(std::ceil(opts.duration * rate - 1e-9));
   RunResult r;
   long coarse_steps = 0;
-  auto record = [&](const SimTK::State& s, const Sample::EnergyTerms& err) {
-    if (!on_sample) return;
-    Sample x = recorder.record(s);
-    x.has_step_error = true;
-    x.step_error = err;
-    on_sample(x);
+  std::vector<Sample::EnergyTerms> since_output;  // one per hold interval
+  auto record = [&](const SimTK::State& s) {
+    if (on_sample) {
+      Sample x = recorder.record(s);
+      x.has_step_error = true;
+      x.step_error = since_output;
+      on_sample(x);
+    }
+    since_output.clear();
   };
   try {
     ts_fine.initialize(s0);
-    record(fine.getState(), {});
-    Sample::EnergyTerms since_output;
+    record(fine.getState());
     for (long k = 1; k <= intervals; ++k) {
-      const double t1 = std::min(static_cast<double>(k0 + k) / rate, t_end);
+      // The last interval ends at the duration, which may fall between two samples.
+      const double t_grid = static_cast<double>(k0 + k) / rate;
+      const double t1 = k == intervals ? std::min(t_grid, t_end) : t_grid;
+      coarse.resetAllStatistics();
       ts_coarse.initialize(fine.getState());
       stepToExactly(ts_coarse, coarse, t1, max_calls);
       coarse_steps += coarse.getNumStepsTaken();
       stepToExactly(ts_fine, fine, t1, max_calls);
       r.stop_reason = budgetExceeded(opts, cancel, fine.getNumStepsTaken() + coarse_steps,
                                      elapsed(), fine.getState());
+      if (r.stop_reason.empty() && !allFinite(coarse.getState()))
+        r.stop_reason = "non-finite state of the 2h integration at t = " + std::to_string(t1);
       if (!r.stop_reason.empty()) break;
-      accumulate(since_output,
-                 minus(recorder.energyTerms(coarse.getState()), recorder.energyTerms(fine.getState())));
-      // The sample at t1 (its torque holds on the next interval), then the output there.
-      host.sample(fine.updAdvancedState());
-      fine.reinitialize(SimTK::Stage::Dynamics, false);
-      if (k % per_output == 0 || k == intervals) {
-        record(fine.getState(), since_output);
-        since_output = {};
+      since_output.push_back(
+          minus(recorder.energyTerms(coarse.getState()), recorder.energyTerms(fine.getState())));
+      // The sample at t1 if it is a sample instant (its torque holds on the next interval),
+      // then the output there.
+      if (t1 == t_grid) {
+        host.sample(fine.updAdvancedState());
+        fine.reinitialize(SimTK::Stage::Dynamics, false);
       }
+      if (k % per_output == 0 || k == intervals) record(fine.getState());
     }
     r.finished = r.stop_reason.empty();
   } catch (const std::exception& e) {

@@ -23,8 +23,8 @@ namespace walker::sim {
 /// the fixed step h = 1 / (rate · substeps), synchronised with the samples, every hold
 /// interval integrated a second time from the same start with steps 2h; the difference is
 /// the run's own estimate of its integration error (Sample::step_error), which the energy
-/// checks take as their tolerance (docs/theory.md section 5.3).  An estimate, not a bound
-/// (it can fall short at touchdowns): the suites refuse it.
+/// checks report against without gating (docs/theory.md section 5.3): an estimate, not a
+/// bound (it can fall short at touchdowns).  The suites refuse it.
 enum class IntegratorKind { cpodes, rk_merson, rk3, semi_explicit_euler2, rk_merson_fixed };
 const char* toString(IntegratorKind k);
 /// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed"

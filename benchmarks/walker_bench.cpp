@@ -299,14 +299,10 @@ struct Residuals {
     W_rot = s.ledger.W_rot - first.ledger.W_rot;
     if (s.has_step_error) {  // rk-merson-fixed: the run's own estimate, as the checks sum it
       doubling = true;
-      double e_physics = 0, e_closure = 0;  // over the output interval, with their signs
-      for (const sim::Sample::EnergyTerms& e : s.step_error) {
-        const sim::Sample delta = sim::energySample(e);
-        e_physics += delta.physicsEnergy();
-        e_closure += bench::closureResidual(id, sim::Sample{}, delta);
-      }
-      est_physics += std::abs(e_physics);
-      if (std::isfinite(e_closure)) est_closure += std::abs(e_closure);
+      const sim::Sample delta = sim::stepErrorSample(s);
+      est_physics += std::abs(delta.physicsEnergy());
+      const double c = bench::closureResidual(id, sim::Sample{}, delta);
+      if (std::isfinite(c)) est_closure += std::abs(c);
     }
   }
   /// Counters physics_J, tol_J (10·accuracy·max(1, |E|); for rk-merson-fixed its
@@ -852,30 +848,31 @@ void summary(const Collector& c, std::ostream& out) {
     verdict(f >= target && (!r->counters.count("finished") || r->counters.at("finished")), what, d.str());
   };
   for (const std::string integ : {"rk-merson", "rk-merson-fixed"}) {
-  speed("sim/eq22/realistic/" + integ, 5, "eq22, sampled 1 kHz, stance, sim/wall >= 5 (" + integ + ")");
-  speed("sim/eq36/realistic-walk/" + integ, 5,
-        "realistic crawl, eq36, 1 kHz, sim/wall >= 5 (" + integ + ")");
-  if (const Result* pd = get("sim/pd/realistic/" + integ)) {
-    const double pd_cost = 1 / pd->counters.at("sim_s_per_wall_s");
-    double worst = 0;
-    std::string worst_law;
-    std::ostringstream all;
-    for (control::LawId id : control::allLaws()) {
-      if (id == control::LawId::pd) continue;
-      const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/" + integ);
-      if (!r) continue;
-      const double ratio = (1 / r->counters.at("sim_s_per_wall_s")) / pd_cost;
-      all << " " << control::toString(id) << " " << std::setprecision(3) << ratio << "x"
-          << residuals(*r) << "\n     ";
-      if (ratio > worst) worst = ratio, worst_law = control::toString(id);
+    speed("sim/eq22/realistic/" + integ, 5,
+          "eq22, sampled 1 kHz, stance, sim/wall >= 5 (" + integ + ")");
+    speed("sim/eq36/realistic-walk/" + integ, 5,
+          "realistic crawl, eq36, 1 kHz, sim/wall >= 5 (" + integ + ")");
+    if (const Result* pd = get("sim/pd/realistic/" + integ)) {
+      const double pd_cost = 1 / pd->counters.at("sim_s_per_wall_s");
+      double worst = 0;
+      std::string worst_law;
+      std::ostringstream all;
+      for (control::LawId id : control::allLaws()) {
+        if (id == control::LawId::pd) continue;
+        const Result* r = get(std::string("sim/") + control::toString(id) + "/realistic/" + integ);
+        if (!r) continue;
+        const double ratio = (1 / r->counters.at("sim_s_per_wall_s")) / pd_cost;
+        all << " " << control::toString(id) << " " << std::setprecision(3) << ratio << "x"
+            << residuals(*r) << "\n     ";
+        if (ratio > worst) worst = ratio, worst_law = control::toString(id);
+      }
+      std::ostringstream d;
+      d << "worst " << worst_law << " " << std::setprecision(3) << worst
+        << "x PD's wall per simulated s (pd " << pd->counters.at("sim_s_per_wall_s")
+        << "x real time" << residuals(*pd) << "):\n     " << all.str();
+      verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, " + integ + ", <= 2x PD's cost",
+              d.str());
     }
-    std::ostringstream d;
-    d << "worst " << worst_law << " " << std::setprecision(3) << worst << "x PD's wall per simulated s (pd "
-      << pd->counters.at("sim_s_per_wall_s") << "x real time" << residuals(*pd) << "):\n     "
-      << all.str();
-    verdict(worst > 0 && worst <= 2, "every law, sampled 1 kHz, " + integ + ", <= 2x PD's cost",
-            d.str());
-  }
   }
   speed("sim/eq22/ideal/cpodes", 2, "continuous regularized eq22, sim/wall >= 2");
   if (const Result* h = get("measure/host/legs:4")) {

@@ -76,12 +76,7 @@ verify::TrialChecks check(const control::LawInfo& info, const std::vector<sim::S
 // intervals of |E's change by the (2h result - h result) of their hold intervals|.
 double summedEstimate(const std::vector<sim::Sample>& samples) {
   double sum = 0;
-  for (const sim::Sample& s : samples) {
-    double interval = 0;
-    for (const sim::Sample::EnergyTerms& e : s.step_error)
-      interval += sim::energySample(e).physicsEnergy();
-    sum += std::abs(interval);
-  }
+  for (const sim::Sample& s : samples) sum += std::abs(sim::stepErrorSample(s).physicsEnergy());
   return sum;
 }
 

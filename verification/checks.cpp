@@ -186,9 +186,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // A balance's estimate over one output interval: its changes by the 2h - h differences
   // summed with their signs, as its residual sums the local errors of those intervals.
   auto estimate = [&](const sim::Sample& s, const auto& balance) {
-    double sum = 0;
-    for (const sim::Sample::EnergyTerms& e : s.step_error) sum += balance(sim::energySample(e));
-    return std::abs(sum);
+    return std::abs(balance(sim::stepErrorSample(s)));
   };
   auto tolerance = [&](double scale) {
     if (doubling) return step_error_closure + opt.rounding * std::max(opt.energy_scale, scale);

@@ -73,14 +73,18 @@ struct Sample {
   double storage() const { return kinetic_energy + spring_energy; }
 };
 
-/// A sample carrying only the energy terms `d` (the rest zero): with a zero Sample as the
-/// start, any balance of the checks evaluated on it is that balance's change by `d`.
-inline Sample energySample(const Sample::EnergyTerms& d) {
+/// A sample carrying only the energy terms of s.step_error summed over its output interval
+/// (the rest zero): with a zero Sample as the start, any balance of the checks evaluated on
+/// it is that balance's estimated error over the interval, with its sign (the balances are
+/// linear in these terms, so summing first equals summing the balance per hold interval).
+inline Sample stepErrorSample(const Sample& s) {
   Sample x;
-  x.kinetic_energy = d.kinetic_energy;
-  x.potential_gravity = d.potential_gravity;
-  x.spring_energy = d.spring_energy;
-  x.ledger = d.ledger;
+  for (const Sample::EnergyTerms& d : s.step_error) {
+    x.kinetic_energy += d.kinetic_energy;
+    x.potential_gravity += d.potential_gravity;
+    x.spring_energy += d.spring_energy;
+    for (const host::LedgerTerm& t : host::kLedgerTerms) x.ledger.*t.member += d.ledger.*t.member;
+  }
   return x;
 }
 

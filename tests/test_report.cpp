@@ -123,7 +123,8 @@ Json makeRow(const Spec& s, const Run& run) {
   r["peak_energy"] = 1.0;
   r["robot_energy"] = 0.88;
   r["peak_tau_pss"] = 12.5;
-  r["explain"] = {{"Pi", s.Pi},           {"Pi_flight", s.Pi_flight}, {"Pi_budget", s.Pi_budget},
+  r["explain"] = {{"Pi", s.Pi},           {"Pi_flight", s.Pi_flight}, {"Pi_partial", 0.0},
+                  {"Pi_budget", s.Pi_budget},
                   {"Pi_eps", nullptr},    {"Pi_hold", nullptr},       {"W_rot", s.W_rot},
                   {"U_plus", s.U_plus},   {"flight", s.Pi_flight > 0}, {"fell", false}};
   r["final"] = {{"e_inf", 1e-3},
@@ -699,7 +700,7 @@ BOOST_AUTO_TEST_CASE(report_names_the_pi_part_that_dominates) {
   const Json& w = group(s, "eq22")["literal"]["worst"];
   BOOST_TEST(w["explained_by"] == "Pi_flight");
   // (24), evaluated in the full floating base, subtracts W_rot: it is a candidate; U⁺ is not.
-  BOOST_TEST(w["terms"].dump() == R"(["Pi_flight","Pi_budget","Pi_rest","W_rot"])");
+  BOOST_TEST(w["terms"].dump() == R"(["Pi_flight","Pi_partial","Pi_budget","Pi_rest","W_rot"])");
   const std::string md = rep::renderReport(s, {}, rep::PlotOutcome{}, {});
   BOOST_TEST(contains(md, "explained by \xCE\xA0 while the walker fell/was airborne = 0.45 J"), md);
 

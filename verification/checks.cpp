@@ -102,7 +102,8 @@ const std::array<CheckInfo, 13> kChecks = {{
      "a Π that no cause explains: ε loss while the PSS is active, budget loss within the "
      "budget, hold loss in continuous mode, parts that do not sum to Π"},
     {"rates", &TrialChecks::rates,
-     "a wrong a_f, a_j or a_c formula, or a ledger that integrates something else"},
+     "a wrong a_f, a_j or a_c formula, or a ledger that integrates something else (a_f, a_j, "
+     "a_c, V_up's max(0, V̇))"},
     {"law36", &TrialChecks::law36,
      "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not"},
     {"passivity_literal", &TrialChecks::passivity_literal,
@@ -181,7 +182,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // where a foot touches down inside a hold interval), so these checks are reported and do
   // not gate (docs/theory.md section 5.3); the suites refuse fixed steps altogether.
   const bool doubling = samples.front().has_step_error;
-  double step_error_physics = 0, step_error_closure = 0;
+  double step_error_physics = 0, step_error_closure = 0, step_error_vup = 0;
   const sim::Sample zero;
   // A balance's estimate over one output interval: its changes by the 2h - h differences
   // summed with their signs, as its residual sums the local errors of those intervals.
@@ -306,6 +307,27 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       one(c.A_c, s.a_c, s.ledger_rate.A_c, r.a_c);
     }
 
+    // V_up's integrand, max(0, V̇), against V̇ assembled here from the actuator and
+    // contact powers the ledger integrates, gravity's power from the CoM velocity, and the
+    // spring's from the recorded errors (for (36), ½κ̇ eᵀK_P,nom e = U' + p_s).
+    {
+      const Eigen::VectorXd& K_P = p.gains.K_P;
+      double ed_K_e = 0, mag = 0;
+      const std::size_t n = std::min({s.q.size(), s.q_des.size(), s.qdot.size(), s.qdot_des.size()});
+      for (std::size_t k = 0; k < n; ++k) {
+        const double e = s.q_des[k] - s.q[k], ed = s.qdot_des[k] - s.qdot[k];
+        ed_K_e += ed * K_P[static_cast<Eigen::Index>(k)] * e;
+      }
+      const double gravity_power = s.weight * s.com_vel[2];
+      const double terms[] = {s.ledger_rate.W_act, s.ledger_rate.W_c, gravity_power,
+                              s.kappa_used * ed_K_e, s.U_rate, s.p_s};
+      for (double x : terms) mag = std::max(mag, std::abs(x));
+      const double Vdot = s.ledger_rate.W_act + s.ledger_rate.W_c - gravity_power +
+                          s.kappa_used * ed_K_e + s.U_rate + s.p_s;
+      out.rates.add(std::abs(std::max(0.0, Vdot) - s.ledger_rate.V_up),
+                    opt.rounding * std::max(mag, 1e-12), s.t);
+    }
+
     // Law (36): the κ that scales K_P stays in [κ_min, 1], and nothing κ could have paid is
     // left unpaid.  (The integrated state may overshoot κ_min by the integrator's error
     // where κ̇ stops there; the law reads it clamped, and the ledger counts that exactly.)
@@ -325,29 +347,36 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
       deficit = std::max(deficit, v_lit);
     }
+    if (lyapunov) {
+      // 3. V non-increasing, literally: every increase of V at every instant, integrated in
+      // the State (V_up = ∫ max(0, V̇)), so that no increase inside an output interval is
+      // netted out by a later decrease.  Its tolerance: the integration error of V_up
+      // itself, against its magnitude and V's.
+      if (doubling) step_error_vup += estimate(s, [](const sim::Sample& x) { return x.ledger.V_up; });
+      const double scale_up = maxAbs({s.storage(), s0.storage(), d.V_up});
+      out.lyapunov_literal.add(
+          d.V_up, doubling ? step_error_vup + opt.rounding * std::max(opt.energy_scale, scale_up)
+                           : tolerance(scale_up),
+          s.t);
+      deficit = std::max(deficit, d.V_up);
+    }
     if (lyapunov && i > 0) {
-      // 3. V non-increasing between consecutive samples; accounted: V - Π - [W_rot] - [U⁺].
+      // Accounted: V - Π - [W_rot] - [U⁺] non-increasing between consecutive samples.
       const sim::Sample& prev = samples[i - 1];
       const host::Ledger dp = since(s0, prev);
-      const double dV = s.storage() - prev.storage();
       auto W = [&](const sim::Sample& x, const host::Ledger& l) {
         return x.storage() - l.Pi - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
       };
-      const double scale_lit = maxAbs({s.storage(), prev.storage()});
       const double scale_acc = maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus});
       // Between consecutive samples: the estimate of this output interval alone.
       auto between = [&](double est, double scale) {
         return doubling ? est + opt.rounding * std::max(opt.energy_scale, scale)
                         : tolerance(scale);
       };
-      out.lyapunov_literal.add(
-          dV, between(estimate(s, [](const sim::Sample& x) { return x.storage(); }), scale_lit),
-          s.t);
       out.lyapunov_accounted.add(
           W(s, d) - W(prev, dp),
           between(estimate(s, [&](const sim::Sample& x) { return W(x, x.ledger); }), scale_acc),
           s.t);
-      deficit += std::max(0.0, dV);
     }
   }
   out.literal_deficit = passivity ? std::max(0.0, deficit) : deficit;
@@ -376,7 +405,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   note(out.replay, "applied torque differs from the law's equation: " + at(out.replay));
   note(out.pss, "PSS identity q̇ᵀτ_pss = σ or its budget broken: " + at(out.pss));
   note(out.pi_causes, "a part of Π accrued without its cause: " + at(out.pi_causes));
-  note(out.rates, "a_f/a_j/a_c differ from their formulas: " + at(out.rates));
+  note(out.rates, "a_f/a_j/a_c or V_up's integrand differ from their formulas: " + at(out.rates));
   note(out.law36, "κ out of range or withheld dissipation left unpaid: " + at(out.law36));
 
   // 5. GAS (stability claims only): converged, or why not.

@@ -39,6 +39,7 @@ std::string explainedBy(const TrialRow& r) {
   const Explain& x = r.explain;
   const std::pair<const char*, double> terms[] = {{"Pi_hold", x.Pi_hold},     {"Pi_eps", x.Pi_eps},
                                                   {"Pi_budget", x.Pi_budget}, {"Pi_flight", x.Pi_flight},
+                                                  {"Pi_partial", x.Pi_partial},
                                                   {"W_rot", x.W_rot},         {"U_plus", x.U_plus}};
   const char* best = nullptr;
   double v = 0;

@@ -118,6 +118,7 @@ Sample Recorder::record(const SimTK::State& s) const {
     out.trunk_vel[a] = V[1][a];
   }
   const Sample::EnergyTerms energy = energyTerms(s);
+  out.weight = sys.totalMass() * sys.gravity;
   out.kinetic_energy = energy.kinetic_energy;
   out.potential_gravity = energy.potential_gravity;
   out.potential_contact = 0;

@@ -144,6 +144,8 @@ std::string termWords(const std::string& name, const Json& w) {
            " (energy the stiffness modulation could not pay for)";
   if (name == "Pi_flight")
     return std::string(kPi) + " while the walker fell/was airborne = " + joules(value);
+  if (name == "Pi_partial")
+    return std::string(kPi) + " while only some feet touched the ground = " + joules(value);
   if (name == "Pi_budget") return std::string(kPi) + " from the PSS budget = " + joules(value);
   std::string s = std::string(kPi) + " from " + kEps + " / sampling = " + joules(value);
   if (w.contains("Pi_eps") && w.contains("Pi_hold"))
@@ -157,7 +159,8 @@ std::string termWords(const std::string& name, const Json& w) {
 /// cause when the row has it.
 std::string piSplitWords(const Json& w) {
   std::string s = std::string(kPi) + " = " + joules(w["Pi"]) + " (airborne " +
-                  joules(w["Pi_flight"]) + ", PSS budget " + joules(w["Pi_budget"]) + ", " + kEps +
+                  joules(w["Pi_flight"]) + ", partial support " + joules(w["Pi_partial"]) +
+                  ", PSS budget " + joules(w["Pi_budget"]) + ", " + kEps +
                   " / sampling " + joules(w["Pi_rest"]);
   if (w.contains("Pi_eps") && w.contains("Pi_hold"))
     s += "; by cause: " + std::string(kEps) + " " + joules(w["Pi_eps"]) + ", budget " +
@@ -273,6 +276,7 @@ std::string causeWords(const std::string& name, const Json& value) {
       {"Pi_eps", "\xCE\xA0_eps (PSS below \xCE\xB5: the CoM moves while the joints are still)"},
       {"Pi_budget", "\xCE\xA0_budget (the PSS budget)"},
       {"Pi_flight", "\xCE\xA0 while airborne"},
+      {"Pi_partial", "\xCE\xA0 on partial support (some feet off the ground)"},
       {"W_rot", "W_rot (base rotation, missing from the decoupled model)"},
       {"U_plus", "U\xE2\x81\xBA (withheld dissipation κ did not pay)"}};
   return words.at(name) + " " + joules(value);
@@ -323,7 +327,8 @@ std::string headlineSection(const Json& s) {
     const Json& d = h["default"];
     const Json& c = d["causes"];
     std::vector<std::pair<double, std::string>> terms;
-    for (const char* k : {"Pi_hold", "Pi_eps", "Pi_budget", "Pi_flight", "W_rot", "U_plus"})
+    for (const char* k :
+         {"Pi_hold", "Pi_eps", "Pi_budget", "Pi_flight", "Pi_partial", "W_rot", "U_plus"})
       if (c.contains(k) && c[k].is_number() && std::abs(c[k].get<double>()) > 1e-6)
         terms.emplace_back(c[k].get<double>(), causeWords(k, c[k]) + percentOf(c[k], scale));
     std::sort(terms.begin(), terms.end(),

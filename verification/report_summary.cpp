@@ -163,7 +163,8 @@ Json checkSummary(const Rows& rows, const std::string& name) {
 std::vector<std::pair<std::string, double>> candidateTerms(const Explain& x,
                                                            const ClaimTerms& claim) {
   std::vector<std::pair<std::string, double>> t{
-      {"Pi_flight", x.Pi_flight}, {"Pi_budget", x.Pi_budget}, {"Pi_rest", x.piRest()}};
+      {"Pi_flight", x.Pi_flight}, {"Pi_partial", x.Pi_partial}, {"Pi_budget", x.Pi_budget},
+      {"Pi_rest", x.piRest()}};
   if (claim.W_rot) t.emplace_back("W_rot", x.W_rot);
   if (claim.U_plus) t.emplace_back("U_plus", x.U_plus);
   return t;
@@ -177,6 +178,7 @@ Json explanation(const TrialRow& r, const ClaimTerms& claim) {
   e["deficit"] = number(r.literal_deficit);
   e["Pi"] = number(x.Pi);
   e["Pi_flight"] = number(x.Pi_flight);
+  e["Pi_partial"] = number(x.Pi_partial);
   e["Pi_budget"] = number(x.Pi_budget);
   e["Pi_rest"] = number(x.piRest());
   e["W_rot"] = number(x.W_rot);
@@ -327,6 +329,7 @@ Json summariseGroup(const Rows& rows) {
   causes["Pi_eps"] = meanExplain(&Explain::Pi_eps);
   causes["Pi_budget"] = meanExplain(&Explain::Pi_budget);
   causes["Pi_flight"] = meanExplain(&Explain::Pi_flight);
+  causes["Pi_partial"] = meanExplain(&Explain::Pi_partial);
   if (claim.W_rot) causes["W_rot"] = meanExplain(&Explain::W_rot);
   if (claim.U_plus) causes["U_plus"] = meanExplain(&Explain::U_plus);
   g["causes"] = causes;

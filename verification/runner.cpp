@@ -72,7 +72,7 @@ void explain(const std::vector<sim::Sample>& samples, TrialRow& row) {
     peak = std::max(peak, s.max_abs_tau_pss);
   }
   const host::Ledger& L = last.ledger;
-  row.explain = Explain{L.Pi, L.Pi_flight, L.Pi_budget, L.Pi_eps, L.Pi_hold,
+  row.explain = Explain{L.Pi, L.Pi_flight, L.Pi_partial, L.Pi_budget, L.Pi_eps, L.Pi_hold,
                         L.W_rot, L.U_plus, flight, fell};
   row.final.e_inf = last.e_inf;
   row.final.u_norm = last.u_norm;

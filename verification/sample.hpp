@@ -17,6 +17,7 @@ struct Sample {
   double com[3] = {0, 0, 0}, com_vel[3] = {0, 0, 0};
   double trunk_pos[3] = {0, 0, 0}, trunk_rpy[3] = {0, 0, 0};
   double trunk_vel[3] = {0, 0, 0}, trunk_omega[3] = {0, 0, 0};
+  double weight = 0;         ///< m g, the robot's weight [N]
   double kinetic_energy = 0, potential_gravity = 0, potential_contact = 0;
   double dissipated_contact = 0;
   host::Ledger ledger;

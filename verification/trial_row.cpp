@@ -263,6 +263,7 @@ void readOutcome(const Fields& in, TrialRow& r) {
   Explain& x = r.explain;
   x.Pi = e.num("Pi");
   x.Pi_flight = e.num("Pi_flight");
+  x.Pi_partial = e.num("Pi_partial");
   x.Pi_budget = e.num("Pi_budget");
   x.Pi_eps = e.num("Pi_eps");
   x.Pi_hold = e.num("Pi_hold");
@@ -370,6 +371,7 @@ std::string toJsonLine(const TrialRow& r) {
     j["peak_tau_pss"] = number(r.peak_tau_pss);
     const Explain& x = r.explain;
     j["explain"] = Json{{"Pi", number(x.Pi)},           {"Pi_flight", number(x.Pi_flight)},
+                        {"Pi_partial", number(x.Pi_partial)},
                         {"Pi_budget", number(x.Pi_budget)}, {"Pi_eps", number(x.Pi_eps)},
                         {"Pi_hold", number(x.Pi_hold)},   {"W_rot", number(x.W_rot)},
                         {"U_plus", number(x.U_plus)},     {"flight", x.flight},

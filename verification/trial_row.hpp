@@ -39,6 +39,7 @@ class RowError : public std::runtime_error {
 struct Explain {
   double Pi = kNaN;         ///< Π, power asked for but not delivered, integrated
   double Pi_flight = kNaN;  ///< part of Π accumulated while no foot touched the ground
+  double Pi_partial = kNaN; ///< part of Π accumulated while some feet but not all touched
   double Pi_budget = kNaN;  ///< part of Π due to the PSS budget clamp
   double Pi_eps = kNaN;     ///< part of Π due to the ε regularisation or dead band
   double Pi_hold = kNaN;    ///< part of Π due to the zero-order hold and the limits
@@ -46,8 +47,9 @@ struct Explain {
   double U_plus = kNaN;     ///< (36)'s energy that stiffness modulation could not pay for
   bool flight = false;      ///< airborne at some output sample after touching the ground
   bool fell = false;        ///< trunk below 60 % of its start height, or tilted over 20°
-  /// Π not due to flight or the budget: the ε regularisation / dead band / sampling.
-  double piRest() const { return Pi - Pi_flight - Pi_budget; }
+  /// Π not due to flight, partial support or the budget: the ε regularisation / dead band /
+  /// sampling while every foot touched the ground.
+  double piRest() const { return Pi - Pi_flight - Pi_partial - Pi_budget; }
 };
 
 /// The state at the end of a trial.

@@ -174,7 +174,16 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     rate.Pi_eps = p.P_pi_eps;
     rate.Pi_budget = p.P_pi_budget;
     rate.Pi_hold = p.P_pi_hold;
-    rate.Pi_flight = c.m.foot_in_contact.sum() == 0 ? p.P_pi : 0.0;
+    const double touching = c.m.foot_in_contact.sum();
+    rate.Pi_flight = touching == 0 ? p.P_pi : 0.0;
+    rate.Pi_partial = touching > 0 && touching < nf_ ? p.P_pi : 0.0;
+    // V̇ by the work-energy theorem, KE' = P_act + P_c - m g ż_c, and d/dt ½eᵀκK_P e.
+    const control::Measurement& m = c.m;
+    const Eigen::VectorXd& K_P = opts_.law.gains.K_P;
+    const double e_dot_KP_e = (m.qdot_des - m.qdot).dot(K_P.cwiseProduct(e.e));
+    const double Vdot = p.P_act + p.P_c - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
+                        0.5 * e.kappa_dot * e.e.dot(K_P.cwiseProduct(e.e));
+    rate.V_up = std::max(0.0, Vdot);
     rate.A_f = e.a_f;
     rate.A_j = e.a_j;
     rate.A_c = e.a_c;

@@ -21,7 +21,10 @@ struct Ledger {
   double Pi_eps = 0;     ///< ∫ σ (q̇ᵀv - 1): dead band / ε regularisation
   double Pi_budget = 0;  ///< ∫ (σ_applied - σ) q̇ᵀv: the PSS budget clamp
   double Pi_hold = 0;    ///< ∫ q̇ᵀ(τ_applied - τ): zero-order hold and torque limits
-  double Pi_flight = 0;  ///< ∫ Π while no foot touches the ground
+  // Π by support state: Π = Π_full + Π_partial + Π_flight, Π_full while every foot
+  // touches the ground.
+  double Pi_flight = 0;   ///< ∫ Π while no foot touches the ground
+  double Pi_partial = 0;  ///< ∫ Π while some feet touch the ground and some do not
   double A_f = 0, A_j = 0, A_c = 0;  ///< ∫ a_f, a_j, a_c
   double U = 0;       ///< ∫ ½κ̇ eᵀK_P,nom e - p_s
   double U_plus = 0;  ///< ∫ max(0, ½κ̇ eᵀK_P,nom e - p_s)
@@ -31,6 +34,9 @@ struct Ledger {
   double Pi_eps_active = 0;        ///< ∫ σ (q̇ᵀv - 1) while the PSS is active
   double Pi_budget_unclamped = 0;  ///< ∫ (σ_applied - σ) q̇ᵀv while |σ| is within the budget
   double U_plus_unexcused = 0;     ///< ∫ max(0, U') while κ could still have paid
+  /// ∫ max(0, V̇), V = KE + ½eᵀK_P e: every increase of the storage, at every instant
+  /// (the paper's Lyapunov claims say V̇ ≤ 0, so this is their literal deficit)
+  double V_up = 0;
 };
 
 /// One ledger term: its name (the CSV column, the trial row's key), where it lives in a
@@ -41,7 +47,7 @@ struct LedgerTerm {
   const char* integrand;
 };
 
-inline constexpr std::array<LedgerTerm, 18> kLedgerTerms = {{
+inline constexpr std::array<LedgerTerm, 20> kLedgerTerms = {{
     {"W_act", &Ledger::W_act, "q̇ᵀτ_applied, power of the actuators"},
     {"W_c", &Ledger::W_c, "Σ F_i·v_i, power of the contact forces on the robot"},
     {"W_rel", &Ledger::W_rel, "Σ F_i·(v_i - v_c), contact power relative to the CoM"},
@@ -52,6 +58,8 @@ inline constexpr std::array<LedgerTerm, 18> kLedgerTerms = {{
     {"Pi_budget", &Ledger::Pi_budget, "(σ_applied - σ) q̇ᵀv, Π's part from the PSS budget"},
     {"Pi_hold", &Ledger::Pi_hold, "q̇ᵀ(τ_applied - τ), Π's part from the hold and the limits"},
     {"Pi_flight", &Ledger::Pi_flight, "Π's integrand while no foot touches the ground"},
+    {"Pi_partial", &Ledger::Pi_partial,
+     "Π's integrand while some feet touch the ground and some do not"},
     {"A_f", &Ledger::A_f, "a_f = u_bᵀK_F u_b"},
     {"A_j", &Ledger::A_j, "a_j = eᵀK_j e"},
     {"A_c", &Ledger::A_c, "a_c = v_cᵀK_c v_c"},
@@ -62,6 +70,8 @@ inline constexpr std::array<LedgerTerm, 18> kLedgerTerms = {{
      "Π_budget's integrand while |σ| is within the budget"},
     {"U_plus_unexcused", &Ledger::U_plus_unexcused,
      "max(0, U') while κ was above κ_min and free to fall at the paying rate"},
+    {"V_up", &Ledger::V_up,
+     "max(0, V̇) with V̇ = P_act + P_c - m g ż_c + ėᵀK_P e + ½κ̇ eᵀK_P,nom e: V's increases"},
 }};
 
 inline constexpr std::size_t kLedgerSize = kLedgerTerms.size();

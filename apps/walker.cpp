@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include <walker/apps/animate.hpp>
 #include <walker/apps/plot.hpp>
 #include <walker/apps/progress.hpp>
+#include <walker/apps/stability.hpp>
 #include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/controller/laws.hpp>
@@ -34,6 +36,7 @@
 #include <walker/model/walker_model.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/controller_file.hpp>
+#include <walker/verification/equilibrium.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/run_limits.hpp>
 #include <walker/verification/run_analysis.hpp>
@@ -58,6 +61,7 @@ struct SimulateArgs {
   unsigned long long seed = 0;
   double perturb = 0;
   double drop = 0;
+  verify::Start start = verify::Start::standing;
   std::string controller;
   verify::ReferenceSpec reference;  // the gait, its parameters, the reconfiguration's blend
   std::string reconfigure;          // FROM:TO@Ts (model::parseReconfiguration)
@@ -66,9 +70,34 @@ struct SimulateArgs {
   bool quiet = false;           // no progress line
 };
 
-// Perturbs the standing start reproducibly: joint angles by ±perturb rad, joint rates
-// by ±10·perturb rad/s; lifted by `drop` metres.
-void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
+// The start: standing (perturbed reproducibly: joint angles by ±perturb rad, joint rates
+// by ±10·perturb rad/s; lifted by `drop` metres), or the law's equilibrium (its joints
+// offset by ±perturb rad with the base re-seated on its feet, the same rates).
+void perturbStart(sim::Simulation& sim, const SimulateArgs& a, const model::Morphology& morph,
+                  const verify::RunSpec& spec) {
+  if (a.start == verify::Start::equilibrium) {
+    if (a.drop > 0) throw std::invalid_argument("--drop with --start equilibrium: choose one");
+    verify::SplitMix64 rng(a.seed);
+    std::vector<double> offsets(sim.model().jointCount(), 0.0);
+    if (a.perturb > 0)
+      for (double& d : offsets) d = a.perturb * rng.uniform(-1, 1);
+    SimTK::State& s = sim.initialState();
+    const verify::EquilibriumResult r = verify::equilibriumStart(morph, spec, offsets, s);
+    std::printf("  start: the law's equilibrium%s: residual %.2e, %d of %d feet loaded (least "
+                "%.3g N)%s\n",
+                a.perturb > 0 ? " (joints offset, base re-seated)" : "", r.residual,
+                r.feet_loaded, sim.model().footCount(), r.min_foot_load,
+                r.converged ? "" : (" NOT CONVERGED: " + r.message).c_str());
+    if (!r.converged)
+      throw std::runtime_error("--start equilibrium: the equilibrium solve failed: " + r.message);
+    if (a.perturb > 0)
+      for (const auto& j : sim.model().joints()) s.updU()[j.u] = 10 * a.perturb * rng.uniform(-1, 1);
+    return;
+  }
+  if (a.start == verify::Start::touching) {
+    SimTK::State& s = sim.initialState();
+    sim.model().setPose(s, sim.model().posture(), 0, 0, 0, a.drop, 0);
+  }
   if (a.perturb == 0 && a.drop == 0) return;
   verify::SplitMix64 rng(a.seed);
   std::vector<double> q = sim.model().posture();
@@ -76,7 +105,8 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a) {
   for (size_t k = 0; k < q.size(); ++k)
     q[k] = std::clamp(q[k] + a.perturb * rng.uniform(-1, 1), joints[k].lower, joints[k].upper);
   SimTK::State& s = sim.initialState();
-  sim.model().setPose(s, q, 0, 0, 0, a.drop, a.drop > 0 ? 0 : sim.model().staticPenetration());
+  const bool pressed = a.drop == 0 && a.start == verify::Start::standing;
+  sim.model().setPose(s, q, 0, 0, 0, a.drop, pressed ? sim.model().staticPenetration() : 0);
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * rng.uniform(-1, 1);
 }
 
@@ -203,8 +233,8 @@ int runSimulate(const SimulateArgs& a) {
     throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
   if (a.out.empty() && !a.animate.empty())
     throw std::invalid_argument("--animate needs --out (the animation is made from the CSV)");
-  sim::Simulation simulation(morph, ho, so);
-  perturbStart(simulation, a);
+  sim::Simulation simulation(morph, ho, so, setup.mechanics);
+  perturbStart(simulation, a, morph, spec);
 
   // Every input is read: the CSV goes to a temporary file beside --out, renamed into
   // place at the end (io::AtomicFile); a failed write stops the writing, not the run, and
@@ -566,6 +596,12 @@ int main(int argc, char** argv) {
   sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
                                    "eq25, eq27, eq36")->capture_default_str();
   addEnumOption(sim, "--mode", sa.run.mode, "continuous or sampled");
+  addEnumOption(sim, "--start", sa.start,
+                "standing (feet pressed in by the static load, at the posture), touching (the "
+                "lowest foot just touching), equilibrium (the law's own static equilibrium)");
+  addEnumOption(sim, "--mechanics", sa.run.mechanics,
+                "the robot (compliant), or a referee's control: fixed-base (base locked, no "
+                "ground), rotation-locked (base orientation held, compliant feet)");
   auto* rate_opt = sim->add_option("--rate", sa.run.rate_hz,
                                    "sampled mode control rate [Hz] (default 4000; 1000 in the "
                                    "realistic tier)");
@@ -682,6 +718,24 @@ int main(int argc, char** argv) {
 
   auto* laws = app.add_subcommand("laws", "List the control laws with equation, kind and claim");
 
+  apps::StabilityArgs st;
+  auto* stab = app.add_subcommand(
+      "stability", "The law's equilibrium and the eigenvalues of the linearized closed loop there");
+  stab->add_option("--morphology", st.morphology, "preset name or model file")->capture_default_str();
+  stab->add_option("--law", st.law, "control law id")->capture_default_str();
+  stab->add_option("--controller", st.controller, "controller JSON file (gains)");
+  addEnumOption(stab, "--mechanics", st.run.mechanics,
+                "compliant, fixed-base or rotation-locked (walker simulate --help)");
+  addEnumOption(stab, "--pss", st.run.pss, "PSS form (continuous mode: regularized)");
+  stab->add_option("--eps", st.run.eps, "PSS threshold epsilon [rad/s]")->capture_default_str();
+  stab->add_option("--modes", st.modes, "eigenvalues to print")->capture_default_str();
+  stab->add_option("--observe", st.observe,
+                   "simulate this long [s] from the equilibrium displaced along the dominant "
+                   "mode and fit its growth rate (the check of the eigenvalue)");
+  stab->add_option("--map-kp", st.map_kp, "a map over K_P: LO:HI:N, log-spaced (with --map-kd)");
+  stab->add_option("--map-kd", st.map_kd, "and over K_D: LO:HI:N");
+  stab->add_option("--out", st.out, "directory for the map (stability_map.csv, .png)");
+
   std::string plot_csv, plot_out;
   apps::PlotOptions plot_opts;
   auto* plot =
@@ -796,6 +850,7 @@ int main(int argc, char** argv) {
       return verify::runVerify(vo, std::cout);
     }
     if (*laws) return printLaws(), 0;
+    if (*stab) return apps::runStability(st, std::cout);
     if (*import_urdf) return runImportUrdf(ia);
     if (*plot) {
       if (!plot_window.empty()) plot_opts.window = apps::parseWindow(plot_window);

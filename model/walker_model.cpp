@@ -42,8 +42,8 @@ SimTK::ContactMaterial surfaceMaterial(const Contact& c) {
 
 }  // namespace
 
-WalkerModel::WalkerModel(const Morphology& m)
-    : morph_(m), matter_(system_), forces_(system_),
+WalkerModel::WalkerModel(const Morphology& m, Mechanics mechanics)
+    : morph_(m), mechanics_(mechanics), matter_(system_), forces_(system_),
       gravity_(forces_, matter_, -SimTK::ZAxis, kGravity) {
   if (auto issues = validateMorphology(m); !issues.empty())
     throw MorphologyError(m.name.empty() ? "<morphology>" : m.name, std::move(issues));
@@ -102,6 +102,12 @@ void WalkerModel::build() {
     feet_.push_back({f.name, mobod[f.body].getMobilizedBodyIndex(), toVec3(f.centre), f.radius});
   }
 
+  // Fixed base: no ground to touch.  Rotation locked: the base's orientation held at the
+  // identity by a non-working constraint torque.
+  if (mechanics_ == Mechanics::fixed_base) return;
+  if (mechanics_ == Mechanics::rotation_locked)
+    SimTK::Constraint::ConstantOrientation(matter_.updGround(), SimTK::Rotation(), base_,
+                                           SimTK::Rotation());
   // Ground half-space: its outward normal is -x of its own frame; turn it to +z.
   matter_.Ground().updBody().addContactSurface(
       SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),
@@ -141,6 +147,11 @@ const SimTK::State& WalkerModel::finalize() {
 void WalkerModel::setPose(SimTK::State& s, const std::vector<double>& q_joints, double roll,
                           double pitch, double yaw, double clearance,
                           double penetration) const {
+  if (mechanics_ == Mechanics::rotation_locked && (roll != 0 || pitch != 0 || yaw != 0))
+    throw std::invalid_argument(
+        "setPose: roll, pitch, yaw = " + std::to_string(roll) + ", " + std::to_string(pitch) +
+        ", " + std::to_string(yaw) +
+        " with the base's rotation locked: expected 0, 0, 0 (the constraint's orientation)");
   if (static_cast<int>(q_joints.size()) != jointCount())
     throw std::invalid_argument("setPose: " + std::to_string(q_joints.size()) +
                                 " joint angles given, the model has " +
@@ -188,6 +199,12 @@ SimTK::State WalkerModel::standingState() const {
   SimTK::State s = default_state_;
   setPose(s, morph_.posture, 0, 0, 0, 0, staticPenetration());
   return s;
+}
+
+void WalkerModel::applyMechanics(SimTK::State& s) const {
+  if (mechanics_ != Mechanics::fixed_base) return;
+  base_.lock(s, SimTK::Motion::Position);
+  system_.realize(s, SimTK::Stage::Position);
 }
 
 double WalkerModel::gravityPotential(const SimTK::State& s) const {

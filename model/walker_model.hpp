@@ -24,12 +24,31 @@
 #include <vector>
 
 #include <walker/controller/constants.hpp>
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/simbody/legged_system.hpp>
 #include <walker/model/morphology.hpp>
 
 namespace walker::model {
 
 using walker::kGravity;  // controller/constants.hpp
+
+/// How the robot meets the world.  `compliant` is the robot itself: a floating base and
+/// sphere feet with Hunt-Crossley contact on the ground.  The others are the referee's
+/// controls (docs/theory.md section 8), configurations in which some of the paper's
+/// assumptions hold exactly:
+///  - fixed_base: the base's Free mobilizer locked where the State puts it (u_b = 0, no
+///    motion of the base at all) and no ground: the legs move in the air;
+///  - rotation_locked: the floating base kept at the identity orientation by a Simbody
+///    ConstantOrientation constraint (ω_b = 0, so the base-rotation residual P_rot is 0),
+///    compliant feet as usual.
+enum class Mechanics { compliant, fixed_base, rotation_locked };
+constexpr EnumNames<Mechanics, 3> enumNames(Mechanics) {
+  return {"mechanics",
+          {{{Mechanics::compliant, "compliant"},
+            {Mechanics::fixed_base, "fixed-base"},
+            {Mechanics::rotation_locked, "rotation-locked"}}}};
+}
+inline const char* toString(Mechanics m) { return enumToString(m); }
 
 /// An actuated joint, in the robot's joint numbering (the walker's: the paper's).
 struct JointInfo {
@@ -51,11 +70,12 @@ struct FootInfo {
 class WalkerModel {
  public:
   /// Builds the System.  Throws MorphologyError if `m` is invalid.
-  explicit WalkerModel(const Morphology& m);
+  explicit WalkerModel(const Morphology& m, Mechanics mechanics = Mechanics::compliant);
   WalkerModel(const WalkerModel&) = delete;
   WalkerModel& operator=(const WalkerModel&) = delete;
 
   const Morphology& morphology() const { return morph_; }
+  Mechanics mechanics() const { return mechanics_; }
   /// The general description the System was built from (toRobot of the morphology).
   const Robot& robot() const { return robot_; }
 
@@ -100,12 +120,19 @@ class WalkerModel {
   /// Sets joint values (joint numbering) and zero speeds, places the base with the given
   /// roll/pitch/yaw (R = Rz Ry Rx) at horizontal position (x, y), and lifts it so that
   /// the lowest foot sphere touches the ground (minus `penetration`, plus `clearance`).
+  /// Under Mechanics::rotation_locked the base must be level with zero yaw (the
+  /// constraint's orientation): other angles throw std::invalid_argument.  Under
+  /// fixed_base the base is placed the same way (the feet where the ground would be).
   void setPose(SimTK::State& s, const std::vector<double>& q_joints, double roll = 0,
                double pitch = 0, double yaw = 0, double clearance = 0,
                double penetration = 0) const;
   /// The standing State: posture, level trunk, feet pressed into the ground by the
   /// static Hertz penetration of m g shared equally by the feet.
   SimTK::State standingState() const;
+  /// Puts the mechanics into a State whose pose and speeds are set: under fixed_base the
+  /// base's mobilizer is locked at its pose (its speeds become zero).  Call last, after
+  /// the pose; harmless for the other mechanics.
+  void applyMechanics(SimTK::State& s) const;
   /// Height of each foot sphere's lowest point over the ground plane at `s` (realized to
   /// Position) [m], in foot order: negative when pressed in.
   std::vector<double> footClearances(const SimTK::State& s) const;
@@ -129,6 +156,7 @@ class WalkerModel {
   std::vector<double> footBottoms(const SimTK::State& s) const;
 
   Morphology morph_;
+  Mechanics mechanics_;
   Robot robot_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;

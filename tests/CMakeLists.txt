@@ -64,6 +64,10 @@ target_precompile_headers(test_run_spec REUSE_FROM walker_model)
 walker_test(test_run_analysis LIBS walker_verification)
 walker_test(test_run_reference LIBS walker_verification)
 walker_test(test_junit LIBS walker_verification)
+walker_test(test_equilibrium LIBS walker_verification)
+target_precompile_headers(test_equilibrium REUSE_FROM walker_model)
+walker_test(test_stability LIBS walker_verification)
+target_precompile_headers(test_stability REUSE_FROM walker_model)
 
 # apps/: the figures, the animation, the progress line
 walker_test(test_plot LIBS walker_apps)

@@ -36,6 +36,7 @@ RunSetup runSetup(const RunSpec& spec, int joint_count) {
     ho.sensors = spec.sensors;
     ho.sensors.gaf = spec.gaf;
   }
+  r.mechanics = spec.mechanics;
   sim::SimOptions& so = r.sim;
   so.duration = spec.duration;
   so.output_interval = spec.output_interval;

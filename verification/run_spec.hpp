@@ -46,8 +46,23 @@ inline const char* toString(Tier t) { return enumToString(t); }
 /// "ideal" or "realistic"; std::invalid_argument otherwise ("tier 'x': expected ...").
 inline Tier parseTier(const std::string& s) { return enumParse<Tier>(s); }
 
+/// Where a run starts (docs/theory.md section 8.1): `touching`, the lowest foot just touching
+/// the ground (no foot loaded: the robot tips and sinks onto its feet); `standing`, every
+/// foot pressed in by the static Hertz penetration of m g shared equally, at the posture;
+/// `equilibrium`, the law's own static equilibrium (verification/equilibrium.hpp).
+enum class Start { touching, standing, equilibrium };
+constexpr EnumNames<Start, 3> enumNames(Start) {
+  return {"start",
+          {{{Start::touching, "touching"},
+            {Start::standing, "standing"},
+            {Start::equilibrium, "equilibrium"}}}};
+}
+inline const char* toString(Start s) { return enumToString(s); }
+
 struct RunSpec {
   control::LawId law = control::LawId::pd;
+  /// The robot itself, or one of the referee's controls (model/walker_model.hpp).
+  model::Mechanics mechanics = model::Mechanics::compliant;
   /// Empty: control::Gains::defaults for the robot's joints.
   std::optional<control::Gains> gains;
   control::Law36Params law36;
@@ -82,6 +97,7 @@ struct RunSpec {
 struct RunSetup {
   host::HostOptions host;
   sim::SimOptions sim;
+  model::Mechanics mechanics = model::Mechanics::compliant;
 };
 
 /// The mode the run has: sampled in the realistic tier, the spec's otherwise.

@@ -291,7 +291,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
     RunSetup setup = runSetup(jobSpec(suite, morph, job, rng), morph.jointCount());
     host::HostOptions& ho = setup.host;
     if (run.host_seam) run.host_seam(ho);
-    sim::Simulation simulation(morph, ho, setup.sim);
+    sim::Simulation simulation(morph, ho, setup.sim, setup.mechanics);
     simulation.setCancel(run.cancel);
     applyInitialState(simulation, x0);
     co.law = simulation.host().options().law;

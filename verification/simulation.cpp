@@ -112,8 +112,8 @@ bool allFinite(const SimTK::State& s) {
 }  // namespace
 
 Simulation::Simulation(const model::Morphology& morphology, host::HostOptions host_options,
-                       SimOptions sim_options)
-    : model_(std::make_unique<model::WalkerModel>(morphology)), opts_(sim_options) {
+                       SimOptions sim_options, model::Mechanics mechanics)
+    : model_(std::make_unique<model::WalkerModel>(morphology, mechanics)), opts_(sim_options) {
   validate(opts_);
   host_ = std::make_unique<host::ControllerHost>(*model_, std::move(host_options));
   model_->finalize();
@@ -124,7 +124,9 @@ Simulation::Simulation(const model::Morphology& morphology, host::HostOptions ho
 Simulation::~Simulation() = default;
 
 RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
-  return runHosted(*host_, initial_, opts_, on_sample, cancel_);
+  SimTK::State s = initial_;
+  model_->applyMechanics(s);
+  return runHosted(*host_, s, opts_, on_sample, cancel_);
 }
 
 namespace {

@@ -64,8 +64,10 @@ constexpr int kInternalStepLimit = 500;
 
 class Simulation {
  public:
+  /// `mechanics`: the robot itself (compliant) or one of the referee's controls
+  /// (model::Mechanics); the fixed base is locked at the initial State's pose when run.
   Simulation(const model::Morphology& morphology, host::HostOptions host_options,
-             SimOptions sim_options);
+             SimOptions sim_options, model::Mechanics mechanics = model::Mechanics::compliant);
   ~Simulation();
 
   model::WalkerModel& model() { return *model_; }
@@ -75,8 +77,8 @@ class Simulation {
   /// The initial State (standing, by default); change it before run().
   SimTK::State& initialState() { return initial_; }
 
-  /// Integrates from the initial State to the duration, calling `on_sample` at t = 0
-  /// and every output interval.  Never throws for integrator failures, non-finite
+  /// Integrates from the initial State (with the model's mechanics applied to a copy of
+  /// it) to the duration, calling `on_sample` at t = 0 and every output interval.  Never throws for integrator failures, non-finite
   /// states or exceeded budgets: those end the run with a stop reason.
   RunResult run(const std::function<void(const Sample&)>& on_sample);
 

@@ -1,0 +1,217 @@
+#include <walker/verification/equilibrium.hpp>
+
+#include <walker/verification/simulation.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace walker::verify {
+namespace {
+
+using SimTK::Stage;
+using SimTK::State;
+
+/// One coordinate of the solve: a base rotation about Ground's x or y, the base's height,
+/// or a joint; `u` is its row of the generalized forces.
+struct Coordinate {
+  enum class Kind { roll, pitch, height, joint } kind;
+  int u = 0;
+  SimTK::QIndex q;  ///< joints only
+};
+
+class Problem {
+ public:
+  Problem(const host::ControllerHost& host, State& s, const EquilibriumOptions& o)
+      : host_(host), sys_(host.system()), s_(s) {
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    sys_.system.realize(s_, Stage::Position);
+    const SimTK::MobilizedBody& base = matter.getMobilizedBody(sys_.base);
+    const int b0 = base.getFirstUIndex(s_);
+    if (!base.isLocked(s_)) {
+      if (o.base_rotation) {
+        coords_.push_back({Coordinate::Kind::roll, b0 + 0, {}});
+        coords_.push_back({Coordinate::Kind::pitch, b0 + 1, {}});
+      }
+      if (o.base_height) coords_.push_back({Coordinate::Kind::height, b0 + 5, {}});
+    }
+    if (o.joints)
+      for (const host::ActuatedJoint& j : sys_.joints) {
+        const SimTK::MobilizedBody& mb = matter.getMobilizedBody(j.body);
+        if (mb.isLocked(s_)) continue;
+        coords_.push_back({Coordinate::Kind::joint, static_cast<int>(mb.getFirstUIndex(s_)),
+                           mb.getFirstQIndex(s_)});
+      }
+    if (coords_.empty())
+      throw std::invalid_argument(
+          "solveEquilibrium: no coordinate to solve for (the base locked or held and the "
+          "joints held)");
+    X0_ = base.getBodyTransform(s_);
+    q0_ = s_.getQ();
+    udot0_ = SimTK::Vector(s_.getNU(), 0.0);
+  }
+
+  int size() const { return static_cast<int>(coords_.size()); }
+
+  /// Puts x (offsets from the starting pose) into the State, at rest, and returns the
+  /// generalized forces of the solved rows.
+  Eigen::VectorXd residual(const Eigen::VectorXd& x) {
+    set(x);
+    const SimTK::MultibodySystem& system = sys_.system;
+    host_.initialize(s_);
+    system.realize(s_, Stage::Dynamics);
+    sys_.matter().calcResidualForceIgnoringConstraints(
+        s_, system.getMobilityForces(s_, Stage::Dynamics),
+        system.getRigidBodyForces(s_, Stage::Dynamics), udot0_, res_);
+    Eigen::VectorXd r(size());
+    for (int i = 0; i < size(); ++i) r[i] = res_[coords_[i].u];
+    return r;
+  }
+
+ private:
+  void set(const Eigen::VectorXd& x) {
+    s_.updQ() = q0_;
+    SimTK::Rotation R = X0_.R();
+    SimTK::Vec3 p = X0_.p();
+    for (int i = 0; i < size(); ++i) {
+      const Coordinate& c = coords_[i];
+      switch (c.kind) {
+        case Coordinate::Kind::roll: R = SimTK::Rotation(x[i], SimTK::XAxis) * R; break;
+        case Coordinate::Kind::pitch: R = SimTK::Rotation(x[i], SimTK::YAxis) * R; break;
+        case Coordinate::Kind::height: p[2] += x[i]; break;
+        case Coordinate::Kind::joint: s_.updQ()[c.q] += x[i]; break;
+      }
+    }
+    const SimTK::MobilizedBody& base = sys_.matter().getMobilizedBody(sys_.base);
+    if (!base.isLocked(s_)) base.setQToFitTransform(s_, SimTK::Transform(R, p));
+    s_.updU() = 0;
+  }
+
+  const host::ControllerHost& host_;
+  const host::LeggedSystem& sys_;
+  State& s_;
+  std::vector<Coordinate> coords_;
+  SimTK::Transform X0_;
+  SimTK::Vector q0_, udot0_, res_;
+};
+
+double maxAbs(const Eigen::VectorXd& r) { return r.size() ? r.cwiseAbs().maxCoeff() : 0.0; }
+
+}  // namespace
+
+EquilibriumResult solveEquilibrium(const host::ControllerHost& host, State& s,
+                                   const EquilibriumOptions& o) {
+  const host::LeggedSystem& sys = host.system();
+  Problem p(host, s, o);
+  const int k = p.size();
+  const double tol = o.tolerance * sys.totalMass() * sys.gravity;
+  EquilibriumResult out;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(k);
+  Eigen::VectorXd r = p.residual(x);
+  double norm = r.norm();
+  double mu = -1;
+  Eigen::MatrixXd J(k, k);
+  for (out.iterations = 0; out.iterations < o.max_iterations; ++out.iterations) {
+    if (!std::isfinite(norm)) {
+      out.message = "the residual is not finite";
+      break;
+    }
+    if (maxAbs(r) < tol) {
+      out.converged = true;
+      break;
+    }
+    for (int i = 0; i < k; ++i) {
+      Eigen::VectorXd xi = x;
+      xi[i] += o.step;
+      J.col(i) = (p.residual(xi) - r) / o.step;
+    }
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    if (mu < 0) mu = 1e-9 * JtJ.trace() / k;
+    bool accepted = false;
+    for (int tries = 0; tries < 30 && !accepted; ++tries) {
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal().array() += mu;
+      const Eigen::VectorXd dx = -A.ldlt().solve(g);
+      const Eigen::VectorXd r_new = p.residual(x + dx);
+      const double n_new = r_new.norm();
+      if (std::isfinite(n_new) && n_new < norm) {
+        x += dx;
+        r = r_new;
+        norm = n_new;
+        mu = std::max(mu / 4, 1e-15 * JtJ.trace() / k);
+        accepted = true;
+      } else {
+        mu *= 8;
+      }
+    }
+    if (!accepted) {
+      out.message = "no step reduced the residual (a foot leaving the ground, or no "
+                    "equilibrium near the start)";
+      break;
+    }
+  }
+  r = p.residual(x);  // leaves the State at the solution
+  out.residual = maxAbs(r);
+  if (!out.converged && out.message.empty() && maxAbs(r) < tol) out.converged = true;
+  if (!out.converged && out.message.empty())
+    out.message = "not converged in " + std::to_string(o.max_iterations) +
+                  " iterations (residual " + std::to_string(out.residual) + ")";
+  const control::Measurement& m = host.measurement(s);
+  out.min_foot_load = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m.footCount(); ++i) {
+    const double fz = m.foot_force(2, i);
+    out.feet_loaded += fz > 0;
+    out.min_foot_load = std::min(out.min_foot_load, fz);
+  }
+  return out;
+}
+
+RunSpec equilibriumSpec(const RunSpec& spec) {
+  RunSpec eq = spec;
+  eq.tier = Tier::ideal;  // no sensor models: exact measurement, as at rest they agree
+  eq.mode = host::Mode::continuous;
+  eq.pss = control::PssForm::regularized;  // at rest no form injects anything
+  eq.torque_limits = spec.torque_limits || spec.tier == Tier::realistic;
+  eq.integrator.reset();
+  return eq;
+}
+
+RunSetup equilibriumSetup(const RunSpec& spec, int joint_count) {
+  RunSetup setup = runSetup(equilibriumSpec(spec), joint_count);
+  if (spec.tier == Tier::realistic) setup.host.torque_scale = spec.torque_scale;
+  return setup;
+}
+
+EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec& spec,
+                                   const std::vector<double>& joint_offsets, State& s,
+                                   const EquilibriumOptions& options) {
+  const RunSetup setup = equilibriumSetup(spec, morph.jointCount());
+  sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
+  State x = sim.initialState();
+  sim.model().applyMechanics(x);
+  EquilibriumOptions o = options;
+  if (spec.mechanics == model::Mechanics::rotation_locked) o.base_rotation = false;
+  EquilibriumResult r = solveEquilibrium(sim.host(), x, o);
+  if (r.converged && !joint_offsets.empty()) {
+    const auto& joints = sim.model().joints();
+    if (joint_offsets.size() != joints.size())
+      throw std::invalid_argument("equilibriumStart: " + std::to_string(joint_offsets.size()) +
+                                  " joint offsets, the model has " +
+                                  std::to_string(joints.size()) + " joints");
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      x.updQ()[joints[k].q] = std::clamp(x.getQ()[joints[k].q] + joint_offsets[k],
+                                         joints[k].lower, joints[k].upper);
+    o.joints = false;
+    r = solveEquilibrium(sim.host(), x, o);
+  }
+  s.updQ() = x.getQ();
+  s.updU() = 0;
+  return r;
+}
+
+}  // namespace walker::verify

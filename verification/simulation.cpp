@@ -270,10 +270,16 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
   auto integ = makeIntegrator(system, opts);
   const host::HostOptions& ho = host.options();
   const bool sampled = ho.mode == host::Mode::sampled;
-  // Every stepTo ends exactly where asked (no interpolated states), and returns after at
-  // most this many internal steps, so that the budgets below are checked while a long
-  // interval is being integrated, not only after it.
-  integ->setAllowInterpolation(false);
+  // Sampled mode: every stepTo ends exactly where asked (no interpolated states), since
+  // sampleNow() changes the advanced State at an output instant; the sample events end the
+  // steps there anyway.  Continuous mode records the integrator's interpolated State at an
+  // output instant and lets its steps run past it: making CPodes stop at every output
+  // (a tstop each 0.01 s) cut its steps to the output grid and cost it a Newton
+  // convergence failure and a new finite-difference Jacobian on most steps, 8029 steps for
+  // the 20 s pd stand instead of 1054 (issue 22, benchmarks/README.md).  Either way stepTo
+  // returns after at most kInternalStepLimit internal steps, so that the budgets below are
+  // checked while a long interval is being integrated, not only after it.
+  integ->setAllowInterpolation(!sampled);
   integ->setInternalStepLimit(kInternalStepLimit);
   SimTK::TimeStepper ts(system, *integ);
   ts.setReportAllSignificantStates(true);  // return at step limits too (the budgets)

@@ -32,6 +32,7 @@
 #include <walker/model/gait_geometry.hpp>
 #include <walker/io/files.hpp>
 #include <walker/verification/checks.hpp>
+#include <walker/verification/run_spec.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/benchmarks/bench_support.hpp>
 
@@ -463,6 +464,37 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
               ", CSV every 10 ms vs none, " + std::to_string(pairs) + " pairs");
 }
 
+// Issue 22's guard: exactly `walker simulate --morphology arachnid --law pd --duration 20`
+// (continuous, CPodes at 1e-6, output every 10 ms, from the standing state: no
+// perturbation), its options built by verify::runSetup as the command line builds them.
+// 81a9628 made CPodes stop at every output instant (8029 steps instead of 1054); its
+// figure is in benchmarks/figures.json, which benchmarks/compare.py checks (README,
+// "Issue 22").
+void standCase(benchmark::State& st) {
+  const model::Morphology morph = model::preset("arachnid");
+  verify::RunSpec spec;  // the command line's defaults
+  spec.law = control::LawId::pd;
+  spec.duration = 20;
+  verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
+  setup.sim.max_wall_seconds = kSimWallCap;
+  sim::RunResult r;
+  Residuals res(spec.law);
+  for (auto _ : st) {
+    sim::Simulation simulation(morph, setup.host, setup.sim);
+    res = Residuals(spec.law);
+    r = simulation.run([&](const sim::Sample& s) { res.add(s); });
+    st.SetIterationTime(r.wall_seconds);
+  }
+  st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
+  st.counters["t_end"] = r.t_end;
+  st.counters["finished"] = r.finished ? 1 : 0;
+  st.counters["steps"] = static_cast<double>(r.steps);
+  res.report(st, setup.sim.accuracy);
+  std::string label = "continuous, standing start, 20 s (walker simulate --law pd --duration 20)";
+  if (!r.finished) label += ", STOPPED at t = " + std::to_string(r.t_end) + ": " + r.stop_reason;
+  st.SetLabel(label);
+}
+
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
 // encoder-only GAF, actuator limits, the walking gains; 1 s from the posture.
 void walkCase(benchmark::State& st, sim::IntegratorKind ik) {
@@ -602,6 +634,9 @@ void registerAll() {
       outCase(st, id, tier, ik, pairs);
     })->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   }
+  // Issue 22's guard (benchmarks/compare.py): walker simulate's 20 s pd stand.
+  RegisterBenchmark("sim/pd/ideal/cpodes/stand-20s", standCase)
+      ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   for (sim::IntegratorKind ik : {sim::IntegratorKind::rk_merson, sim::IntegratorKind::rk_merson_fixed})
     benchmark::RegisterBenchmark(
         (std::string("sim/eq36/realistic-walk/") + sim::toString(ik)).c_str(),
@@ -875,6 +910,9 @@ void summary(const Collector& c, std::ostream& out) {
     }
   }
   speed("sim/eq22/ideal/cpodes", 2, "continuous regularized eq22, sim/wall >= 2");
+  // Issue 22: 07d4d56 ran it at about 21x real time, 81a9628 at 1-1.4x.
+  speed("sim/pd/ideal/cpodes/stand-20s", 15,
+        "issue 22: walker simulate's 20 s pd stand (continuous, cpodes), sim/wall >= 15");
   if (const Result* h = get("measure/host/legs:4")) {
     std::ostringstream d;
     d << fmtTime(h->median_ns) << " median (micro-benchmark: no residuals)";

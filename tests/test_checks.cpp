@@ -186,7 +186,7 @@ BOOST_AUTO_TEST_CASE(lyapunov_and_passivity_forms) {
     s[i].ledger.Pi = 0.1 * i;
     s[i].ledger.Pi_eps = 0.1 * i;  // Π from the ε regularisation, the PSS inactive
     s[i].ledger.W_act = 0.1 * i;
-    s[i].ledger.V_up = 0.1 * i;  // every increase of V, as the host integrates it
+    s[i].ledger.Q_excess = 0.1 * i;  // every increase of V, as the host integrates it
     s[i].q = s[i].qdot = s[i].q_des = s[i].tau_pss = std::vector<double>(14, 0.0);
   }
   verify::CheckOptions o = options(control::LawId::eq8);

@@ -274,6 +274,8 @@ BOOST_AUTO_TEST_CASE(run_verify_runs_a_suite_naming_registered_laws) {
   stance.erase("duration");
   j["families"] = nlohmann::json::array({stance});
   j["convergence"]["laws"] = nlohmann::json::array();
+  j.erase("experiments");
+  j.erase("maps");
   const fs::path dir = scratch("verify");
   fs::create_directories(dir);
   std::ofstream(dir / "suite.json") << j.dump(2);

@@ -44,7 +44,31 @@ std::string suiteFor(control::LawId law) {
   stance.erase("duration");
   j["families"] = nlohmann::json::array({stance});
   j["convergence"]["laws"] = nlohmann::json::array();
+  j.erase("experiments");
+  j.erase("maps");
   const fs::path file = scratch(std::string("suite_") + control::toString(law) + ".json");
+  std::ofstream(file) << j.dump(2);
+  return file.string();
+}
+
+/// The ci suite cut to one of its experiments, for one law and one trial: the controls.
+std::string suiteWithExperiment(control::LawId law, const std::string& experiment) {
+  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
+  j["name"] = "mutants";
+  j["laws"] = {control::toString(law)};
+  for (auto& f : j["families"]) f["trials"] = 0;
+  j["convergence"]["laws"] = nlohmann::json::array();
+  j.erase("maps");
+  nlohmann::json kept = nlohmann::json::array();
+  for (auto e : j["experiments"])
+    if (e["name"] == experiment) {
+      e["laws"] = {control::toString(law)};
+      e["trials"] = 1;
+      kept.push_back(e);
+    }
+  BOOST_TEST_REQUIRE(kept.size() == 1u, "no experiment " << experiment << " in ci");
+  j["experiments"] = kept;
+  const fs::path file = scratch("suite_" + experiment + ".json");
   std::ofstream(file) << j.dump(2);
   return file.string();
 }
@@ -54,9 +78,10 @@ struct Outcome {
   std::set<std::string> failed;  ///< the checks named by summary.json's gating failures
 };
 
-Outcome verifyWith(control::LawId law, const verify::JobRun& seams, const std::string& name) {
+Outcome verifyWith(control::LawId law, const verify::JobRun& seams, const std::string& name,
+                   const std::string& experiment = "") {
   verify::VerifyOptions o;
-  o.suite = suiteFor(law);
+  o.suite = experiment.empty() ? suiteFor(law) : suiteWithExperiment(law, experiment);
   o.threads = 1;
   o.progress = false;
   o.seams = seams;
@@ -150,7 +175,7 @@ BOOST_AUTO_TEST_CASE(a_kappa_that_never_falls_fails_law36) {
       e.U_rate = -e.p_s;
     });
   };
-  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa"), "law36");
+  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa", "tight-budget"), "law36");
 }
 
 BOOST_AUTO_TEST_CASE(a_kappa_below_its_floor_fails_law36) {
@@ -167,7 +192,7 @@ BOOST_AUTO_TEST_CASE(a_kappa_below_its_floor_fails_law36) {
       control::evaluate(low, m, tenth, e);
     };
   };
-  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa_floor"), "law36");
+  expectCaught(verifyWith(control::LawId::eq36, seams, "kappa_floor", "tight-budget"), "law36");
 }
 
 BOOST_AUTO_TEST_CASE(a_pss_over_its_budget_fails_pss) {
@@ -182,7 +207,7 @@ BOOST_AUTO_TEST_CASE(a_pss_over_its_budget_fails_pss) {
       control::evaluate(unclamped, m, s, e);
     };
   };
-  expectCaught(verifyWith(control::LawId::eq36, seams, "budget"), "pss");
+  expectCaught(verifyWith(control::LawId::eq36, seams, "budget", "tight-budget"), "pss");
 }
 
 BOOST_AUTO_TEST_CASE(a_wrong_dissipation_formula_fails_rates) {
@@ -222,3 +247,48 @@ BOOST_AUTO_TEST_CASE(a_law_that_misreads_its_contact_terms_fails_replay) {
   };
   expectCaught(verifyWith(control::LawId::eq10, seams, "h_j"), "replay");
 }
+
+// The controls catch wrong laws too: a positive control is where a right law's claim must
+// hold, so a law that is not the paper's fails it, naming the expectation.
+
+BOOST_AUTO_TEST_CASE(a_law_without_its_gravity_term_fails_the_fixed_base_control) {
+  // (2) without +G_j: on the fixed base its legs fall under gravity and Q rises.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      e.tau_rest -= m.G_j;
+      e.tau -= m.G_j;
+    });
+  };
+  const Outcome clean = verifyWith(control::LawId::eq2, {}, "fb_clean", "fixed-base-passivity");
+  BOOST_TEST(clean.status == 0, names(clean.failed));
+  expectCaught(verifyWith(control::LawId::eq2, seams, "fb_no_gravity", "fixed-base-passivity"),
+               "expectation");
+}
+
+BOOST_AUTO_TEST_CASE(a_law_with_its_gravity_term_flipped_fails_the_fixed_base_gas_control) {
+  // (10) with -G_j for +G_j, where the suite expects GAS: the legs come to rest where
+  // K_P e = 2 G_j, away from the set point.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      e.tau_rest -= 2 * m.G_j;
+      e.tau -= 2 * m.G_j;
+    });
+  };
+  expectCaught(verifyWith(control::LawId::eq10, seams, "fb_gravity_flipped", "fixed-base-gas"),
+               "expectation");
+}
+
+BOOST_AUTO_TEST_CASE(a_negative_control_fails_when_the_finding_comes_out_held) {
+  // The anti-damped control made right again (its variant undone by a seam that restores
+  // +K_D): the claim now holds where the suite expects it to fail.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = [](const LawParams& p, const Measurement& m, const LawState& s,
+                              Evaluation& e) { control::evaluate(p, m, s, e); };
+  };
+  expectCaught(verifyWith(control::LawId::eq2, seams, "neg_undone", "anti-damped-passivity"),
+               "expectation");
+}
+

@@ -100,11 +100,23 @@ Json makeRow(const Spec& s, const Run& run) {
          {"tier", "ideal"},
          {"gaf", "exact"},
          {"torque_scale", 1.0},
+         {"mechanics", "compliant"},
+         {"start", "equilibrium"},
+         {"kp", nullptr},
+         {"kd", nullptr},
+         {"stiffness_scale", 1.0},
+         {"transition_velocity", nullptr},
+         {"variant", "none"},
+         {"experiment", ""},
          {"family", s.family},
          {"trial", s.trial},
          {"seed", std::to_string(s.seed)},
          {"initial", {{"q", {0.1, -0.2}}, {"u", {0.0, 0.3}}, {"base_rpy", {0.0, 0.0, 1.0}},
                       {"lift", 0.0}}},
+         {"finding", "literal"},
+         {"expect", "none"},
+         {"start_residual", 1e-12},
+         {"start_feet_loaded", 4},
          {"status", s.error.empty() ? "ok" : "error"}};
   if (!s.error.empty()) r["error"] = s.error;
   r["t_end"] = s.error.empty() ? 2.0 : 0.37;
@@ -119,6 +131,8 @@ Json makeRow(const Spec& s, const Run& run) {
   r["checks"] = checks;
   if (kind == "lyapunov") r["gas"] = gasAnalysis(s.converged, s.convergence_time);
   r["literal_deficit"] = s.deficit;
+  r["settle"] = 0.05;
+  r["literal_deficit_settled"] = s.deficit;
   r["blew_up"] = false;
   r["peak_energy"] = 1.0;
   r["robot_energy"] = 0.88;

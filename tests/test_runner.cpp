@@ -37,15 +37,18 @@ std::string smallSuite() {
   j["laws"] = {"eq22", "eq36"};
   j["run"]["duration"] = 0.2;
   // The ci suite's stance and drop families, for every law, at the run's duration.
-  nlohmann::json stance = j["families"][0], drop = j["families"][2];
+  nlohmann::json stance = j["families"][0], drop = j["families"][3];
   stance.erase("laws");
   stance["trials"] = 2;
   drop["trials"] = 1;
   j["families"] = {stance, drop};
   j["convergence"]["laws"] = {"eq22"};
+  j["convergence"]["trials"] = 1;
   j["convergence"]["duration"] = 0.2;
   j["convergence"]["eps"] = {0.1, 0.01};
   j["convergence"]["rates"] = {1000, 4000};
+  j.erase("experiments");
+  j.erase("maps");
   const fs::path file = scratch("suite.json");
   std::ofstream(file) << j.dump(2);
   return file.string();
@@ -293,8 +296,8 @@ BOOST_AUTO_TEST_CASE(suite_file_errors_name_the_field) {
   BOOST_CHECK_THROW(verify::runVerify(o, out), std::invalid_argument);
 }
 
-// The ci suite, one stance and one drop trial per law, no convergence study: every
-// gating check passes for all nine laws.
+// The ci suite, one trial per family and experiment, no convergence study: every gating
+// check passes for all nine laws, and every control meets its expectation.
 BOOST_AUTO_TEST_CASE(ci_suite_gating_checks_pass_on_a_few_trials) {
   verify::VerifyOptions o;
   o.suite = "ci";
@@ -305,7 +308,7 @@ BOOST_AUTO_TEST_CASE(ci_suite_gating_checks_pass_on_a_few_trials) {
   const int status = runInto(o, dir);
   std::ifstream f(dir / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(f);
-  BOOST_TEST(summary["rows"].get<int>() == 18);
+  BOOST_TEST(summary["rows"].get<double>() == verify::plannedJobCount(verify::effectiveSuite(o)));
   BOOST_TEST(summary["complete"].get<bool>());
   BOOST_TEST(status == 0, "gating failures: " << summary["gating_failures"].dump(1));
 }

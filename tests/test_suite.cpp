@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include <walker/verification/suite.hpp>
@@ -136,11 +137,11 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
        "/convergence/rate_integrator: found \"semi-explicit-euler2\", expected an "
        "error-controlled integrator (cpodes, rk-merson or rk3): a suite's checks gate, and a "
        "fixed-step integrator's error has no bound"},
-      {"a comma in a family name", [](Json& j) { j["families"][0]["name"] = "st,ance"; },
-       "/families/0/name: found \"st,ance\", expected a name of 1 to 64 characters from A-Z a-z "
+      {"a comma in a family name", [](Json& j) { j["families"][2]["name"] = "t,ip"; },
+       "/families/2/name: found \"t,ip\", expected a name of 1 to 64 characters from A-Z a-z "
        "0-9 _ . - starting with a letter or a digit"},
-      {"two families of one name", [](Json& j) { j["families"][1]["name"] = "stance"; },
-       "/families/1/name: found \"stance\", expected a unique family name"},
+      {"two families of one name", [](Json& j) { j["families"][2]["name"] = "stance"; },
+       "/families/2/name: found \"stance\", expected a unique family name"},
       {"a quote in the suite name", [](Json& j) { j["name"] = "ci'"; },
        "/name: found \"ci'\", expected a name of 1 to 64 characters from A-Z a-z 0-9 _ . - "
        "starting with a letter or a digit"},
@@ -151,8 +152,9 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
            j["families"][f].erase("laws");  // every law of the suite in both
          }
        },
-       "<document>: found <a plan of 1.80008e+06 jobs>, expected a suite of at most 1e6 jobs "
-       "(configurations x laws x trials, and the convergence studies)"},
+       "<document>: found <a plan of 1.8002e+06 jobs>, expected a suite of at most 1e6 jobs "
+       "(configurations x laws x trials, the convergence studies, the experiments and the "
+       "maps)"},
   };
   for (const Case& c : cases) checkSingleProblem(c);
 }
@@ -182,4 +184,78 @@ BOOST_AUTO_TEST_CASE(deep_nesting_and_bad_files_are_refused) {
     }
   }
   fs::remove(fifo);
+}
+
+// Seeds (docs/theory.md section 5.5): SplitMix64's reference outputs, the stream of a
+// family and study, and a plan whose seeds are distinct across trials, families, studies
+// and experiments and equal across laws.
+BOOST_AUTO_TEST_CASE(seeds_are_splitmix64s_and_distinct_where_they_must_be) {
+  // Vigna's splitmix64.c from seed 1234567 (recomputed independently in Python).
+  verify::SplitMix64 g(1234567);
+  for (std::uint64_t want : {6457827717110365317ull, 3203168211198807973ull, 9817491932198370423ull,
+                             4593380528125082431ull, 16408922859458223821ull})
+    BOOST_TEST(g.next() == want);
+  verify::SplitMix64 h(1234567);
+  for (std::uint64_t k = 0; k < 4; ++k) BOOST_TEST(verify::trialSeed(1234567, k) == h.next());
+  // The stream of the main trials of family "stance" under master seed 1: SplitMix64(1 XOR
+  // FNV-1a-64("main/stance")).next(), computed independently in Python.
+  BOOST_TEST(verify::streamSeed(1, "main/stance") == 10527231410021818ull);
+  const verify::Suite s = verify::loadSuite("ci");
+  const std::vector<verify::Job> jobs = verify::planJobs(s);
+  BOOST_TEST(static_cast<double>(jobs.size()) == verify::plannedJobCount(s));
+  std::map<std::uint64_t, std::string> first;
+  std::map<std::string, std::uint64_t> by_trial;
+  for (const verify::Job& j : jobs) {
+    const std::string experiment = j.experiment >= 0 ? s.experiments[j.experiment].name : "";
+    const std::string where = j.study + "/" + experiment + "/" + j.family + "/" + std::to_string(j.trial);
+    const auto [it, fresh] = by_trial.emplace(where, j.seed);
+    // Equal across laws (and across configurations of the main trials)...
+    BOOST_TEST(it->second == j.seed, where);
+    if (!fresh) continue;
+    // ...and distinct across everything else.
+    const auto [other, unseen] = first.emplace(j.seed, where);
+    BOOST_TEST(unseen, "seed " << j.seed << " of " << where << " is also " << other->second);
+  }
+  BOOST_TEST(by_trial.size() > 50u);
+}
+
+BOOST_AUTO_TEST_CASE(experiments_and_maps_are_read_and_refused_where_wrong) {
+  const verify::Suite s = verify::loadSuite("ci");
+  BOOST_TEST_REQUIRE(!s.experiments.empty());
+  BOOST_TEST_REQUIRE(!s.maps.empty());
+  std::size_t controls = 0;
+  for (const auto& e : s.experiments) {
+    controls += e.expect != verify::Expectation::none;
+    BOOST_TEST(!e.isolates.empty(), e.name);
+    BOOST_TEST(!e.if_holds.empty(), e.name);
+    BOOST_TEST(!e.if_fails.empty(), e.name);
+  }
+  BOOST_TEST(controls >= 4u);  // positive and negative, passivity and GAS
+  const std::vector<Case> cases = {
+      {"a variant expected to hold",
+       [](Json& j) { j["experiments"][2]["expect"] = "holds"; },
+       "/experiments/2/expect: found \"holds\", expected fails or none with a variant (a law "
+       "made wrong on purpose)"},
+      {"an experiment on a family that does not exist",
+       [](Json& j) { j["experiments"][0]["family"] = "nowhere"; },
+       "/experiments/0/family: found \"nowhere\", expected the name of one of the suite's "
+       "families"},
+      {"a bound on a finding that is not a held literal claim",
+       [](Json& j) { j["experiments"][2]["deficit_at_most"] = 0.1; },
+       "/experiments/2/deficit_at_most: found 0.1, expected no bound unless expect is holds and "
+       "claim literal"},
+      {"a map grid of 60 points a side",
+       [](Json& j) { j["maps"][0]["kp"] = {0.5, 20, 60}; },
+       "/maps/0/kp: found [0.5,20,60], expected [lo, hi, n] with 0 < lo <= hi <= 10000 and n in "
+       "1..50"},
+      {"an equilibrium start with a tilt",
+       [](Json& j) { j["families"][0]["tilt_deg"] = 3; },
+       "/families/0/start: found \"equilibrium\", expected tilt_deg 0 and lift [0, 0] with an "
+       "equilibrium start (the base is re-seated on its feet)"},
+  };
+  for (const Case& c : cases) checkSingleProblem(c);
+  Json j = ciDocument();
+  j["experiments"][0]["run"]["gains"] = 1;
+  const std::string e = errorOf(j.dump());
+  BOOST_TEST(e.find("/experiments/0/run/gains: found 1, expected no such key") != std::string::npos, e);
 }

@@ -598,6 +598,8 @@ BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot) {
   suite["families"][0]["trials"] = 1;
   suite["families"][1]["trials"] = 1;
   suite["convergence"]["laws"] = nlohmann::json::array();
+  suite.erase("experiments");
+  suite.erase("maps");
   verify::VerifyOptions o;
   o.suite = writeFile("suite.json", suite.dump());
   o.morphology = file;

@@ -103,7 +103,7 @@ const std::array<CheckInfo, 13> kChecks = {{
      "budget, hold loss in continuous mode, parts that do not sum to Π"},
     {"rates", &TrialChecks::rates,
      "a wrong a_f, a_j or a_c formula, or a ledger that integrates something else (a_f, a_j, "
-     "a_c, V_up's max(0, V̇))"},
+     "a_c, Q_excess's max(0, Q̇ - s))"},
     {"law36", &TrialChecks::law36,
      "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not"},
     {"passivity_literal", &TrialChecks::passivity_literal,
@@ -182,7 +182,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // where a foot touches down inside a hold interval), so these checks are reported and do
   // not gate (docs/theory.md section 5.3); the suites refuse fixed steps altogether.
   const bool doubling = samples.front().has_step_error;
-  double step_error_physics = 0, step_error_closure = 0, step_error_vup = 0;
+  double step_error_physics = 0, step_error_closure = 0, step_error_excess = 0;
   const sim::Sample zero;
   // A balance's estimate over one output interval: its changes by the 2h - h differences
   // summed with their signs, as its residual sums the local errors of those intervals.
@@ -230,6 +230,14 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   const bool sampled = opt.mode == host::Mode::sampled;
   int replayed = 0;
   double deficit = 0;
+  // The literal value at the first sample at or after the settling time, and the largest
+  // deficit since then.
+  double at_settle = std::numeric_limits<double>::quiet_NaN(), settled = 0;
+  auto fromSettle = [&](double t, double value) {
+    if (!(t >= opt.settle)) return;
+    if (std::isnan(at_settle)) at_settle = value;
+    settled = std::max(settled, value - at_settle);
+  };
   for (size_t i = 0; i < samples.size(); ++i) {
     const sim::Sample& s = samples[i];
     // 1. Physics balance: KE + PE_g - W_act - W_c constant.  Its error is the sum of
@@ -307,9 +315,10 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       one(c.A_c, s.a_c, s.ledger_rate.A_c, r.a_c);
     }
 
-    // V_up's integrand, max(0, V̇), against V̇ assembled here from the actuator and
-    // contact powers the ledger integrates, gravity's power from the CoM velocity, and the
-    // spring's from the recorded errors (for (36), ½κ̇ eᵀK_P,nom e = U' + p_s).
+    // Q_excess's integrand, max(0, Q̇ - s), against Q̇ assembled here from the actuator and
+    // contact powers the ledger integrates, gravity's power from the recorded CoM velocity
+    // and the spring's from the recorded errors (for (36), ½κ̇ eᵀK_P,nom e = U' + p_s), and s
+    // the paper's literal supply rate (not the law's declaration of it).
     {
       const Eigen::VectorXd& K_P = p.gains.K_P;
       double ed_K_e = 0, mag = 0;
@@ -318,13 +327,17 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
         const double e = s.q_des[k] - s.q[k], ed = s.qdot_des[k] - s.qdot[k];
         ed_K_e += ed * K_P[static_cast<Eigen::Index>(k)] * e;
       }
+      const host::Ledger& rate = s.ledger_rate;
       const double gravity_power = s.weight * s.com_vel[2];
-      const double terms[] = {s.ledger_rate.W_act, s.ledger_rate.W_c, gravity_power,
-                              s.kappa_used * ed_K_e, s.U_rate, s.p_s};
+      double supply = 0;
+      if (passivity)
+        supply = supplyOf(c.literal_supply, rate) - (c.literal_minus_W_rot ? rate.W_rot : 0);
+      const double terms[] = {rate.W_act, rate.W_c, gravity_power, s.kappa_used * ed_K_e,
+                              s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
       for (double x : terms) mag = std::max(mag, std::abs(x));
-      const double Vdot = s.ledger_rate.W_act + s.ledger_rate.W_c - gravity_power +
-                          s.kappa_used * ed_K_e + s.U_rate + s.p_s;
-      out.rates.add(std::abs(std::max(0.0, Vdot) - s.ledger_rate.V_up),
+      const double Qdot =
+          rate.W_act + rate.W_c - gravity_power + s.kappa_used * ed_K_e + s.U_rate + s.p_s;
+      out.rates.add(std::abs(std::max(0.0, Qdot - supply) - rate.Q_excess),
                     opt.rounding * std::max(mag, 1e-12), s.t);
     }
 
@@ -337,28 +350,27 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       out.law36.add(d.U_plus_unexcused, tolerance(maxAbs({d.U_plus, d.U})), s.t);
     }
 
+    // 2 and 3, literally: Q̇ ≤ s at every instant (s the supply of section 4.2 in the full
+    // floating base, 0 for V̇ ≤ 0), every excess integrated in the State (Q_excess), so that
+    // no excess is netted out by dissipation before or after it.  Its tolerance: the
+    // integration error of Q_excess itself, against its magnitude and Q's.
     const double dQ = s.storage() - s0.storage();
-    if (passivity) {
-      // 2. ΔQ ≤ literal supply (- W_rot in the full floating base); accounted: + Π.
-      const double lit = supplyOf(c.literal_supply, d) - (c.literal_minus_W_rot ? d.W_rot : 0);
-      const double acc = supplyOf(c.closure_supply, d) + d.Pi;
-      const double v_lit = dQ - lit;
-      out.passivity_literal.add(v_lit, tolerance(std::max(scale, std::abs(d.W_rot))), s.t);
-      out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
-      deficit = std::max(deficit, v_lit);
+    if (passivity || lyapunov) {
+      if (doubling)
+        step_error_excess += estimate(s, [](const sim::Sample& x) { return x.ledger.Q_excess; });
+      const double scale_x = maxAbs({s.storage(), s0.storage(), d.Q_excess});
+      CheckResult& literal = passivity ? out.passivity_literal : out.lyapunov_literal;
+      literal.add(d.Q_excess,
+                  doubling ? step_error_excess + opt.rounding * std::max(opt.energy_scale, scale_x)
+                           : tolerance(scale_x),
+                  s.t);
+      deficit = std::max(deficit, d.Q_excess);
+      fromSettle(s.t, d.Q_excess);
     }
-    if (lyapunov) {
-      // 3. V non-increasing, literally: every increase of V at every instant, integrated in
-      // the State (V_up = ∫ max(0, V̇)), so that no increase inside an output interval is
-      // netted out by a later decrease.  Its tolerance: the integration error of V_up
-      // itself, against its magnitude and V's.
-      if (doubling) step_error_vup += estimate(s, [](const sim::Sample& x) { return x.ledger.V_up; });
-      const double scale_up = maxAbs({s.storage(), s0.storage(), d.V_up});
-      out.lyapunov_literal.add(
-          d.V_up, doubling ? step_error_vup + opt.rounding * std::max(opt.energy_scale, scale_up)
-                           : tolerance(scale_up),
-          s.t);
-      deficit = std::max(deficit, d.V_up);
+    if (passivity) {
+      // Accounted: ΔQ ≤ supply + Π (implied by closure).
+      const double acc = supplyOf(c.closure_supply, d) + d.Pi;
+      out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
     }
     if (lyapunov && i > 0) {
       // Accounted: V - Π - [W_rot] - [U⁺] non-increasing between consecutive samples.
@@ -379,7 +391,8 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
           s.t);
     }
   }
-  out.literal_deficit = passivity ? std::max(0.0, deficit) : deficit;
+  out.literal_deficit = deficit;
+  out.literal_deficit_settled = settled;
 
   out.blew_up = out.peak_energy > opt.blow_up_factor * opt.robot_energy;
 
@@ -405,7 +418,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   note(out.replay, "applied torque differs from the law's equation: " + at(out.replay));
   note(out.pss, "PSS identity q̇ᵀτ_pss = σ or its budget broken: " + at(out.pss));
   note(out.pi_causes, "a part of Π accrued without its cause: " + at(out.pi_causes));
-  note(out.rates, "a_f/a_j/a_c or V_up's integrand differ from their formulas: " + at(out.rates));
+  note(out.rates, "a_f/a_j/a_c or Q_excess's integrand differ from their formulas: " + at(out.rates));
   note(out.law36, "κ out of range or withheld dissipation left unpaid: " + at(out.law36));
 
   // 5. GAS (stability claims only): converged, or why not.

@@ -52,6 +52,9 @@ struct CheckOptions {
   /// m g h of the robot standing (h: its CoM height): the scale of the plausibility bound.
   double robot_energy = 1.0;
   double blow_up_factor = 10.0;  ///< a run blew up when an energy term exceeds this × m g h
+  /// The literal deficit is also measured from the first sample at or after this time, once
+  /// the start has settled [s].
+  double settle = 0;
 };
 
 struct CheckResult {
@@ -71,9 +74,12 @@ struct TrialChecks {
   CheckResult physics, closure, claims, measurement, replay, pss, pi_causes, rates, law36;
   CheckResult passivity_literal, passivity_accounted, lyapunov_literal, lyapunov_accounted;
   GasResult gas;
-  /// How far the literal claim failed [J]: for passivity max_t (ΔQ - literal supply),
-  /// for Lyapunov the total positive increase of V; 0 when it held.
+  /// How far the literal claim failed [J]: Q_excess(T) = ∫ max(0, Q̇ - s), every instant at
+  /// which the storage rose faster than the literal supply s allows (s = 0 for V̇ ≤ 0);
+  /// 0 when it held.
   double literal_deficit = 0;
+  /// The same from the settling time on (CheckOptions::settle): Q_excess(T) - Q_excess(t_s) [J].
+  double literal_deficit_settled = 0;
   /// Plausibility: an energy term exceeded blow_up_factor × m g h.  Not a gate: a finding
   /// about the law, and a reason to keep the run out of the convergence studies' means.
   bool blew_up = false;

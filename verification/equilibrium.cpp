@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cstdio>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -57,10 +59,17 @@ class Problem {
 
   int size() const { return static_cast<int>(coords_.size()); }
 
-  /// Puts x (offsets from the starting pose) into the State, at rest, and returns the
+  /// Puts x (offsets of the problem's coordinates from the pose at construction; the other
+  /// coordinates stay as the State has them) into the State, at rest, and returns the
   /// generalized forces of the solved rows.
   Eigen::VectorXd residual(const Eigen::VectorXd& x) {
     set(x);
+    return rowsAt();
+  }
+
+  /// The generalized forces of the solved rows at the State as it is, at rest.
+  Eigen::VectorXd rowsAt() {
+    s_.updU() = 0;
     const SimTK::MultibodySystem& system = sys_.system;
     host_.initialize(s_);
     system.realize(s_, Stage::Dynamics);
@@ -74,20 +83,20 @@ class Problem {
 
  private:
   void set(const Eigen::VectorXd& x) {
-    s_.updQ() = q0_;
     SimTK::Rotation R = X0_.R();
     SimTK::Vec3 p = X0_.p();
+    bool base = false;
     for (int i = 0; i < size(); ++i) {
       const Coordinate& c = coords_[i];
       switch (c.kind) {
-        case Coordinate::Kind::roll: R = SimTK::Rotation(x[i], SimTK::XAxis) * R; break;
-        case Coordinate::Kind::pitch: R = SimTK::Rotation(x[i], SimTK::YAxis) * R; break;
-        case Coordinate::Kind::height: p[2] += x[i]; break;
-        case Coordinate::Kind::joint: s_.updQ()[c.q] += x[i]; break;
+        case Coordinate::Kind::roll: R = SimTK::Rotation(x[i], SimTK::XAxis) * R; base = true; break;
+        case Coordinate::Kind::pitch: R = SimTK::Rotation(x[i], SimTK::YAxis) * R; base = true; break;
+        case Coordinate::Kind::height: p[2] += x[i]; base = true; break;
+        case Coordinate::Kind::joint: s_.updQ()[c.q] = q0_[c.q] + x[i]; break;
       }
     }
-    const SimTK::MobilizedBody& base = sys_.matter().getMobilizedBody(sys_.base);
-    if (!base.isLocked(s_)) base.setQToFitTransform(s_, SimTK::Transform(R, p));
+    if (base)
+      sys_.matter().getMobilizedBody(sys_.base).setQToFitTransform(s_, SimTK::Transform(R, p));
     s_.updU() = 0;
   }
 
@@ -103,15 +112,22 @@ double maxAbs(const Eigen::VectorXd& r) { return r.size() ? r.cwiseAbs().maxCoef
 
 }  // namespace
 
-EquilibriumResult solveEquilibrium(const host::ControllerHost& host, State& s,
-                                   const EquilibriumOptions& o) {
-  const host::LeggedSystem& sys = host.system();
-  Problem p(host, s, o);
-  const int k = p.size();
-  const double tol = o.tolerance * sys.totalMass() * sys.gravity;
-  EquilibriumResult out;
+namespace {
+
+/// Newton's method on f(x) = 0 from x = 0 (x the offsets of `k` coordinates), with a
+/// forward-difference Jacobian and backtracking; where Newton's step does not reduce |f|,
+/// Levenberg-damped steps.  Leaves f evaluated last at the solution.
+struct Solve {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;  ///< max |f| at the end
+  std::string message;
+};
+Solve newton(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, int k, double tol,
+             const EquilibriumOptions& o) {
+  Solve out;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(k);
-  Eigen::VectorXd r = p.residual(x);
+  Eigen::VectorXd r = f(x);
   double norm = r.norm();
   double mu = -1;
   Eigen::MatrixXd J(k, k);
@@ -127,40 +143,89 @@ EquilibriumResult solveEquilibrium(const host::ControllerHost& host, State& s,
     for (int i = 0; i < k; ++i) {
       Eigen::VectorXd xi = x;
       xi[i] += o.step;
-      J.col(i) = (p.residual(xi) - r) / o.step;
+      J.col(i) = (f(xi) - r) / o.step;
     }
+    bool accepted = false;
+    auto attempt = [&](const Eigen::VectorXd& dx) {
+      const Eigen::VectorXd r_new = f(x + dx);
+      const double n_new = r_new.norm();
+      if (!(std::isfinite(n_new) && n_new < norm)) return false;
+      x += dx;
+      r = r_new;
+      norm = n_new;
+      return true;
+    };
+    const Eigen::VectorXd step = -J.colPivHouseholderQr().solve(r);
+    for (double alpha = 1; alpha > 1e-3 && !accepted && step.allFinite(); alpha /= 2)
+      accepted = attempt(alpha * step);
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
     if (mu < 0) mu = 1e-9 * JtJ.trace() / k;
-    bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       Eigen::MatrixXd A = JtJ;
       A.diagonal().array() += mu;
-      const Eigen::VectorXd dx = -A.ldlt().solve(g);
-      const Eigen::VectorXd r_new = p.residual(x + dx);
-      const double n_new = r_new.norm();
-      if (std::isfinite(n_new) && n_new < norm) {
-        x += dx;
-        r = r_new;
-        norm = n_new;
-        mu = std::max(mu / 4, 1e-15 * JtJ.trace() / k);
-        accepted = true;
-      } else {
-        mu *= 8;
-      }
+      accepted = attempt(-A.ldlt().solve(g));
+      mu = accepted ? std::max(mu / 4, 1e-15 * JtJ.trace() / k) : mu * 8;
     }
     if (!accepted) {
-      out.message = "no step reduced the residual (a foot leaving the ground, or no "
-                    "equilibrium near the start)";
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "no step reduced the residual %.3g (a foot leaving the ground, or no "
+                    "equilibrium near the start)", maxAbs(r));
+      out.message = buf;
       break;
     }
   }
-  r = p.residual(x);  // leaves the State at the solution
+  r = f(x);  // leaves the State at the solution
   out.residual = maxAbs(r);
-  if (!out.converged && out.message.empty() && maxAbs(r) < tol) out.converged = true;
+  if (!out.converged && maxAbs(r) < tol) out.converged = true;
   if (!out.converged && out.message.empty())
     out.message = "not converged in " + std::to_string(o.max_iterations) +
                   " iterations (residual " + std::to_string(out.residual) + ")";
+  return out;
+}
+
+}  // namespace
+
+EquilibriumResult solveEquilibrium(const host::ControllerHost& host, State& s,
+                                   const EquilibriumOptions& o) {
+  const host::LeggedSystem& sys = host.system();
+  const double tol = o.tolerance * sys.totalMass() * sys.gravity;
+  const SimTK::Vector q_start = s.getQ();
+  Solve solve;
+  {
+    Problem p(host, s, o);
+    solve = newton([&](const Eigen::VectorXd& x) { return p.residual(x); }, p.size(), tol, o);
+  }
+  // Soft joints on stiff feet make the joint-and-base problem badly scaled: a joint step
+  // that sags the legs moves the feet by more than their penetration.  Then the base is
+  // re-seated on its feet (its roll, pitch and height solved) inside every evaluation, and
+  // Newton's method runs over the joints alone, whose residual is then smooth.
+  const bool base_free = !sys.matter().getMobilizedBody(sys.base).isLocked(s);
+  if (!solve.converged && o.joints && base_free && (o.base_rotation || o.base_height)) {
+    s.updQ() = q_start;
+    EquilibriumOptions joints_only = o, base_only = o;
+    joints_only.base_rotation = joints_only.base_height = false;
+    base_only.joints = false;
+    Problem outer(host, s, joints_only);
+    std::string inner_failure;
+    auto f = [&](const Eigen::VectorXd& x) {
+      outer.residual(x);  // the joints; the base stays where the last seat left it
+      Problem inner(host, s, base_only);
+      const Solve seat =
+          newton([&](const Eigen::VectorXd& y) { return inner.residual(y); }, inner.size(), tol, o);
+      if (!seat.converged && inner_failure.empty()) inner_failure = seat.message;
+      return outer.rowsAt();
+    };
+    solve = newton(f, outer.size(), tol, o);
+    if (!solve.converged && !inner_failure.empty())
+      solve.message += "; re-seating the base: " + inner_failure;
+  }
+  EquilibriumResult out;
+  out.converged = solve.converged;
+  out.iterations = solve.iterations;
+  out.residual = solve.residual;
+  out.message = solve.message;
   const control::Measurement& m = host.measurement(s);
   out.min_foot_load = std::numeric_limits<double>::infinity();
   for (int i = 0; i < m.footCount(); ++i) {
@@ -203,11 +268,23 @@ EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec
       throw std::invalid_argument("equilibriumStart: " + std::to_string(joint_offsets.size()) +
                                   " joint offsets, the model has " +
                                   std::to_string(joints.size()) + " joints");
-    for (std::size_t k = 0; k < joints.size(); ++k)
-      x.updQ()[joints[k].q] = std::clamp(x.getQ()[joints[k].q] + joint_offsets[k],
-                                         joints[k].lower, joints[k].upper);
-    o.joints = false;
-    r = solveEquilibrium(sim.host(), x, o);
+    const SimTK::State at_rest = x;
+    const bool locked =
+        sim.model().matter().getMobilizedBody(sim.host().system().base).isLocked(x);
+    // The offsets, then the base re-seated on its feet (a locked base has nothing to
+    // re-seat).  Offsets that would lift a foot (a table with one leg short) are halved
+    // until every foot stays loaded, at most five times; the scale used is reported.
+    for (double scale = 1; scale >= 1.0 / 32; scale /= 2) {
+      x = at_rest;
+      for (std::size_t k = 0; k < joints.size(); ++k)
+        x.updQ()[joints[k].q] = std::clamp(x.getQ()[joints[k].q] + scale * joint_offsets[k],
+                                           joints[k].lower, joints[k].upper);
+      if (locked) break;
+      o.joints = false;
+      r = solveEquilibrium(sim.host(), x, o);
+      r.offset_scale = scale;
+      if (r.converged && r.feet_loaded == sim.model().footCount()) break;
+    }
   }
   s.updQ() = x.getQ();
   s.updU() = 0;

@@ -10,8 +10,10 @@
 // and gravity are vertical, so horizontal translation and yaw are neutral: they are not
 // solved for (any value is an equilibrium) and the equilibrium is found over the base's
 // roll and pitch (about Ground's x and y), its height and the joints, by Newton's method
-// on the generalized-force residual with a finite-difference Jacobian and Levenberg
-// damping.  A locked mobilizer (the fixed base) and a held coordinate (the base's rotation
+// on the generalized-force residual with a finite-difference Jacobian, backtracking and
+// Levenberg damping; where that fails (soft joints on stiff feet make it badly scaled), by
+// Newton's method over the joints alone with the base re-seated on its feet inside every
+// evaluation.  A locked mobilizer (the fixed base) and a held coordinate (the base's rotation
 // under a constraint, the joints when re-seating the base after a joint offset) are left
 // as they are, with their rows.
 #pragma once
@@ -43,6 +45,9 @@ struct EquilibriumResult {
   int feet_loaded = 0;       ///< feet with a positive normal force there
   double min_foot_load = 0;  ///< the smallest of the feet's normal forces [N]
   std::string message;       ///< why it did not converge ("" when it did)
+  /// equilibriumStart: the fraction of the joint offsets applied (1, or less where the
+  /// whole offsets would have lifted a foot)
+  double offset_scale = 1;
 };
 
 /// Moves `s` (topology realized, any time) to the host's closed-loop equilibrium nearest
@@ -65,7 +70,8 @@ RunSetup equilibriumSetup(const RunSpec& spec, int joint_count);
 /// t = 0, actuator limits, mechanics) solved from the standing pose on a continuous host
 /// without sensors of its own, then each joint offset by `joint_offsets` (empty: none; the
 /// joint numbering) and the base re-seated on its feet (its roll, pitch and height solved
-/// again with the joints held).  Writes the pose into `s`, a State of a model built from
+/// again with the joints held); offsets that would lift a foot are halved until every foot
+/// stays loaded (at most five times; EquilibriumResult::offset_scale).  Writes the pose into `s`, a State of a model built from
 /// `morph` with the same mechanics, with u = 0.  Under rotation-locked mechanics the base's
 /// rotation is held (the constraint's).
 EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec& spec,

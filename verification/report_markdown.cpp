@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -114,9 +115,13 @@ std::string tableRow(const std::vector<std::string>& cells) {
   std::string s = "|";
   for (const auto& c : cells) {
     s += " ";
+    // Cells carry text from rows and suite files: no table syntax, no HTML.
     for (char ch : c)
       s += ch == '|'                  ? std::string("\\|")
            : ch == '\n' || ch == '\r' ? std::string(" ")
+           : ch == '<'                ? std::string("&lt;")
+           : ch == '>'                ? std::string("&gt;")
+           : ch == '&'                ? std::string("&amp;")
                                       : std::string(1, ch);
     s += " |";
   }
@@ -285,7 +290,7 @@ std::string causeWords(const std::string& name, const Json& value) {
 std::string percentOf(const Json& v, const Json& scale) {
   if (!v.is_number() || !scale.is_number() || scale.get<double>() <= 0) return "";
   char buf[32];
-  std::snprintf(buf, sizeof buf, " (%.0f %%)", 100 * v.get<double>() / scale.get<double>());
+  std::snprintf(buf, sizeof buf, " (%.2g %%)", 100 * v.get<double>() / scale.get<double>());
   return buf;
 }
 
@@ -302,8 +307,9 @@ std::string headlineSection(const Json& s) {
         "stance trials): the mean literal deficit and the ledger terms that make it, in J and as "
         "a fraction of the robot's m g h.\n\n"
      << tableRow({"law", "paper's claim", "holds literally? (artifact-free)",
-                  "deficit there", "what breaks it at the default setting"})
-     << tableRule(5);
+                  "deficit there", "what breaks it at the default setting",
+                  "what decides the cause"})
+     << tableRule(6);
   for (const Json& h : rows) {
     const Json& af = h["artifact_free"];
     const Json& scale = h["robot_energy"];
@@ -338,11 +344,26 @@ std::string headlineSection(const Json& s) {
     for (std::size_t i = 0; i < terms.size(); ++i) breaks += (i ? "; " : ": ") + terms[i].second;
     if (d["blew_up"].get<int>() > 0)
       breaks += "; " + d["blew_up"].dump() + " of its trials blew up (energy over 10 m g h)";
-    md << tableRow({h["law"].get<std::string>(),
+    // What decides the cause: the linearization at the default equilibrium and the
+    // experiments on this law.  Without them the terms above are the ledger's, a hypothesis.
+    std::string decided;
+    const std::string law = h["law"].get<std::string>();
+    if (d.contains("linear") && d["linear"].is_object() && d["linear"]["growth"].is_number())
+      decided = "linearized at its equilibrium: " + plain(d["linear"]["verdict"]) + ", Re " +
+                fmt(d["linear"]["growth"]) + " /s";
+    for (const Json& e : s.value("experiments", Json::array()))
+      if (e["law"] == law && e.value("expect", "none") == "none")
+        decided += (decided.empty() ? "" : "; ") + e["experiment"].get<std::string>() + " (" +
+                   e["claim_held"].dump() + "/" + e["claim_run"].dump() + " held): " +
+                   plain(e["conclusion"]);
+    if (decided.empty())
+      decided = "hypothesis: no decisive experiment in this suite (the terms beside it are the "
+                "ledger's, not a cause shown by switching one off)";
+    md << tableRow({law,
                     (h["equation"].get<int>() ? "(" + h["equation"].dump() + ") " : std::string()) +
                         "`" + h["claim"].get<std::string>() + "`",
                     holds,
-                    there.empty() ? "-" : there, breaks});
+                    there.empty() ? "-" : there, breaks, decided});
   }
   md << "\n";
   return md.str();
@@ -357,6 +378,136 @@ std::string checksSection() {
   md << "- `gas`: the stability claims (8), (10), (15), (27), (36) observed: does the motion die "
         "out, and is the rest the desired equilibrium? A finding unless the suite's `expect` "
         "gates it.\n\n";
+  return md.str();
+}
+
+/// The configuration's referee keys, when it has any: the mechanics, the gains, the contact,
+/// the variant ("fixed-base, K_D 0.5"); "" for the robot as built at the suite's gains.
+std::string refereeText(const Json& g) {
+  std::vector<std::string> parts;
+  if (g.value("mechanics", "compliant") != "compliant") parts.push_back(g["mechanics"]);
+  if (g.contains("kp") && g["kp"].is_number()) parts.push_back("K_P " + fmt(g["kp"]));
+  if (g.contains("kd") && g["kd"].is_number()) parts.push_back("K_D " + fmt(g["kd"]));
+  if (g.contains("stiffness_scale") && jsonNumber(g["stiffness_scale"]) != 1)
+    parts.push_back("contact stiffness x" + fmt(g["stiffness_scale"]));
+  if (g.contains("transition_velocity") && g["transition_velocity"].is_number())
+    parts.push_back("transition velocity " + fmt(g["transition_velocity"]) + " m/s");
+  if (g.value("variant", "none") != "none") parts.push_back("variant " + g["variant"].get<std::string>());
+  std::string s;
+  for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
+  return s;
+}
+
+/// Controls (experiments with an expectation, which gate) and decisive experiments (which
+/// the headline cites): what each isolates, how it ran, what came out, what follows.
+std::string experimentsSection(const Json& s) {
+  const Json& exps = s.value("experiments", Json::array());
+  if (exps.empty()) return "";
+  std::ostringstream md;
+  md << "## Controls and decisive experiments\n\n"
+        "Each runs the suite's configuration with the keys named changed (docs/theory.md "
+        "section 8). A **control** has an expectation that gates: a positive control is a "
+        "configuration where the paper's assumptions hold, so a right law's claim must hold "
+        "there; a negative control one where the finding must come out as a failure (a "
+        "verifier that always said \"holds\" would fail it). A **decisive experiment** switches "
+        "off, locks or sweeps one suspected cause of a failure; the conclusion that follows "
+        "from its outcome is the suite's own words.\n\n";
+  for (const bool controls : {true, false}) {
+    bool any = false;
+    for (const Json& e : exps) {
+      if ((e.value("expect", "none") != "none") != controls) continue;
+      if (!any) {
+        md << (controls ? "### Controls\n\n" : "### Decisive experiments\n\n")
+           << tableRow({"experiment", "law", "isolates", "how it ran", "claim", "held",
+                        controls ? "expected: met" : "mean deficit", "GAS", "what follows"})
+           << tableRule(9);
+        any = true;
+      }
+      std::string how = refereeText(e);
+      how += (how.empty() ? "" : "; ") + configurationText(e, true) + ", " +
+             e["family"].get<std::string>() + " start " + e.value("start", "?");
+      const std::string held = e["claim_held"].dump() + "/" + e["claim_run"].dump();
+      const std::string third =
+          controls ? e["expect"].get<std::string>() + ": " + e["expectation_met"].dump() + "/" +
+                         e["expectation_run"].dump() +
+                         (e["expectation_met"] == e["expectation_run"] ? "" : " " + std::string(kCross))
+                   : joules(e["causes"]["deficit"]);
+      md << tableRow({e["experiment"].get<std::string>(), e["law"].get<std::string>(),
+                      plain(e["isolates"]), how, e["finding"].get<std::string>(), held, third,
+                      gasCell(e["gas"]), plain(e["conclusion"])});
+    }
+    if (any) md << "\n";
+  }
+  return md.str();
+}
+
+/// The linearized closed loop at each stability law's equilibrium, and the maps.
+std::string linearSection(const Json& s, const PlotOutcome& plots) {
+  std::ostringstream md;
+  bool any = false;
+  auto header = [&] {
+    if (any) return;
+    md << "## Linear stability at the equilibrium\n\n"
+          "The closed loop (continuous mode, contacts included) linearized at the law's static "
+          "equilibrium for the configuration (docs/theory.md section 8.3). A positive real part "
+          "is an exponentially growing motion: the equilibrium is not locally stable, so the law "
+          "cannot be GAS there. Neutral modes (|Re| < 1e-3 /s: the standing robot's sliding, "
+          "which Simbody's friction leaves undamped to first order) are left out.\n\n";
+    any = true;
+  };
+  bool table = false;
+  for (const std::string key : {"groups", "experiments"})
+    for (const Json& g : s.value(key, Json::array())) {
+      const Json& l = g.value("linear", Json());
+      if (!l.is_object()) continue;
+      header();
+      if (!table) {
+        md << tableRow({"law", "configuration", "family", "equilibrium", "largest Re", "frequency",
+                        "moves most", "verdict"})
+           << tableRule(8);
+        table = true;
+      }
+      std::string config = refereeText(g);
+      if (g.value("experiment", "") != "")
+        config = "experiment " + g["experiment"].get<std::string>() + (config.empty() ? "" : ": " + config);
+      md << tableRow({g["law"].get<std::string>(), config.empty() ? "the suite's run" : config,
+                      g["family"].get<std::string>(), l["equilibrium"].get<bool>() ? "found" : "NOT found",
+                      l["growth"].is_number() ? fmt(l["growth"]) + " /s" : "-",
+                      l["frequency_hz"].is_number() ? fmt(l["frequency_hz"]) + " Hz" : "-",
+                      plain(l["mode"]), plain(l["verdict"])});
+    }
+  if (table) md << "\n";
+  for (const Json& m : s.value("maps", Json::array())) {
+    header();
+    const std::string law = m["law"].get<std::string>();
+    md << "### Map: " << law << "\n\n";
+    const auto png = plots.png_by_law.find("map:" + law);
+    if (png != plots.png_by_law.end()) md << "![" << law << " stability map](" << png->second << ")\n\n";
+    std::vector<double> kds;
+    for (const Json& p : m["points"])
+      if (std::find(kds.begin(), kds.end(), jsonNumber(p["kd"])) == kds.end()) kds.push_back(jsonNumber(p["kd"]));
+    std::vector<std::string> head{"K_P \\ K_D"};
+    for (double kd : kds) head.push_back(fmt(kd));
+    md << tableRow(head) << tableRule(head.size());
+    std::vector<std::string> row;
+    double kp = std::numeric_limits<double>::quiet_NaN();
+    for (const Json& p : m["points"]) {
+      if (jsonNumber(p["kp"]) != kp) {
+        if (!row.empty()) md << tableRow(row);
+        kp = jsonNumber(p["kp"]);
+        row = {fmt(kp)};
+      }
+      row.push_back(p["equilibrium"].get<bool>() && p["growth"].is_number() ? fmt(p["growth"]) : "-");
+    }
+    if (!row.empty()) md << tableRow(row);
+    md << "\nLargest non-neutral Re λ [1/s]; '-': no equilibrium with every foot loaded.";
+    std::string obs;
+    for (const Json& o : m["observed"])
+      obs += (obs.empty() ? "" : "; ") + std::string("K_P ") + fmt(o["kp"]) + ", K_D " + fmt(o["kd"]) +
+             ": " + o["converged"].dump() + "/" + o["run"].dump();
+    if (!obs.empty()) md << " GAS observed in the suite's trials (converged/run): " << obs << ".";
+    md << "\n\n";
+  }
   return md.str();
 }
 
@@ -545,8 +696,8 @@ std::string renderReport(const Json& summary, const std::vector<TrialRow>& rows,
                          const PlotOutcome& plots, const std::vector<std::string>& notes) {
   return headerSection(summary, notes) + glossarySection() + headlineSection(summary) +
          gatingSection(summary) + summarySection(summary) + checksSection() + gasSection(summary) +
-         errorSection(summary) + explanationSection(summary) + studiesSection(summary, plots) +
-         timingSection(rows);
+         experimentsSection(summary) + linearSection(summary, plots) + errorSection(summary) +
+         explanationSection(summary) + studiesSection(summary, plots) + timingSection(rows);
 }
 
 }  // namespace walker::report

@@ -106,12 +106,64 @@ std::string gnuplotScript(const std::string& law, const std::string& stem,
   return gp.str();
 }
 
+/// A stability map: the dominant Re λ over K_P x K_D (log axes, a diverging palette), the
+/// stable points circled, and the gains at which the suite's trials observed GAS (a filled
+/// dot when every trial there converged, a cross otherwise).
+std::string mapScript(const std::string& law, const std::string& stem, double span) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 800,600\nset output " << gpString(stem + ".png") << "\n"
+     << "set logscale xy\nset xlabel 'K_P [N m/rad]'\nset ylabel 'K_D [N m s/rad]'\n"
+     << "set title " << gpString(law + ": largest non-neutral Re of the linearized closed "
+                                      "loop's eigenvalues [1/s]")
+     << "\nset cbrange [" << -span << ":" << span << "]\n"
+     << "set palette defined (0 'blue', 0.5 'white', 1 'red')\n"
+     << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\nset key outside bottom center\n"
+     << "plot " << gpString(stem + ".dat") << " index 0 using 1:2:3 with points pt 5 ps 5 palette notitle, \\\n"
+     << "     '' index 0 using 1:($3 < 0 ? $2 : 1/0) with points pt 6 ps 5 lc 'black' title "
+        "'linearly stable', \\\n"
+     << "     '' index 1 using 1:($3 > 0 ? $2 : 1/0) with points pt 7 ps 1.5 lc 'black' title "
+        "'GAS observed in every trial', \\\n"
+     << "     '' index 1 using 1:($3 > 0 ? 1/0 : $2) with points pt 2 ps 2 lc 'black' title "
+        "'GAS not observed'\n";
+  return gp.str();
+}
+
+/// OUT/plots/map_<law>.dat, .gp and .png for each stability map of the summary.
+void writeMaps(const Json& summary, const fs::path& plots, const ReportOptions& options,
+               PlotOutcome& outcome) {
+  for (const Json& m : summary.value("maps", Json::array())) {
+    const std::string law = m["law"].get<std::string>();
+    std::ostringstream dat;
+    double span = 0;
+    for (const Json& p : m["points"])
+      if (p["equilibrium"].get<bool>() && p["growth"].is_number()) {
+        dat << jsonNumber(p["kp"]) << " " << jsonNumber(p["kd"]) << " " << jsonNumber(p["growth"]) << "\n";
+        span = std::max(span, std::abs(jsonNumber(p["growth"])));
+      }
+    dat << "\n\n";
+    for (const Json& o : m["observed"])
+      dat << jsonNumber(o["kp"]) << " " << jsonNumber(o["kd"]) << " "
+          << (o["converged"] == o["run"] ? 1 : 0) << "\n";
+    if (!(span > 0)) span = 1;
+    const std::string stem = "map_" + fileStem(law);
+    writeFile(plots / (stem + ".dat"), dat.str());
+    writeFile(plots / (stem + ".gp"), mapScript(law, stem, span));
+    if (!outcome.gnuplot_found) continue;
+    const std::string problem = io::runGnuplot(options.gnuplot, plots, stem, "plots");
+    if (problem.empty())
+      outcome.png_by_law["map:" + law] = "plots/" + stem + ".png";
+    else
+      outcome.problems.push_back(problem);
+  }
+}
+
 }  // namespace
 
 PlotOutcome writePlots(const Json& summary, const fs::path& out_dir, const ReportOptions& options) {
   PlotOutcome outcome;
   outcome.requested = options.plots;
-  if (!options.plots || summary["studies"].empty()) return outcome;
+  const bool maps = !summary.value("maps", Json::array()).empty();
+  if (!options.plots || (summary["studies"].empty() && !maps)) return outcome;
   const fs::path plots = out_dir / "plots";
   fs::create_directories(plots);
   outcome.gnuplot_found = !io::findProgram(options.gnuplot).empty();
@@ -148,6 +200,7 @@ PlotOutcome writePlots(const Json& summary, const fs::path& out_dir, const Repor
     else
       outcome.problems.push_back(problem);
   }
+  writeMaps(summary, plots, options, outcome);
   return outcome;
 }
 

@@ -264,6 +264,19 @@ Json gasSummary(const Rows& rows) {
               {"causes", c}};
 }
 
+/// The linearization at the group's equilibrium: every trial of a configuration has the same
+/// one (the equilibrium does not depend on the trial's perturbation), so the first's; null
+/// when no row has one.
+Json linearJson(const verify::LinearRecord& l) {
+  return Json{{"equilibrium", l.equilibrium}, {"growth", number(l.growth)},
+              {"frequency_hz", number(l.frequency_hz)}, {"mode", l.mode}, {"verdict", l.verdict}};
+}
+Json linearSummary(const Rows& rows) {
+  for (const auto* r : rows)
+    if (r->linear.ran) return linearJson(r->linear);
+  return nullptr;
+}
+
 /// The largest finite V(T)/V(0) over the ok rows, or null.
 Json worstVRatio(const Rows& rows) {
   const TrialRow* worst = nullptr;
@@ -305,6 +318,7 @@ Json summariseGroup(const Rows& rows) {
   g["checks"] = checks;
   g["literal"] = literalSummary(ok, claim);
   g["gas"] = gasSummary(ok);
+  g["linear"] = linearSummary(rows);
   g["worst_V_ratio"] = worstVRatio(ok);
   // What the literal claim's deficit is made of, on average over the finished trials, by
   // cause [J] (blown-up trials included and counted: these are the suite's main trials,
@@ -325,6 +339,8 @@ Json summariseGroup(const Rows& rows) {
   g["robot_energy"] = mean(&TrialRow::robot_energy);
   Json causes = Json::object();
   causes["deficit"] = mean(&TrialRow::literal_deficit);
+  causes["deficit_settled"] = mean(&TrialRow::literal_deficit_settled);
+  g["settle"] = first.settle;
   causes["Pi_hold"] = meanExplain(&Explain::Pi_hold);
   causes["Pi_eps"] = meanExplain(&Explain::Pi_eps);
   causes["Pi_budget"] = meanExplain(&Explain::Pi_budget);
@@ -351,15 +367,9 @@ std::vector<Rows> groupBy(const std::vector<TrialRow>& rows,
   return groups;
 }
 
-/// The realistic tier's settings (absent in ideal rows): tier, GAF source, torque scale.
-std::string tierKey(const TrialRow& r) {
-  return r.tier + "|" + r.gaf + "|" + keyText(r.torque_scale);
-}
 
-std::string mainKey(const TrialRow& r) {
-  return r.law + "|" + r.mode + "|" + r.pss + "|" + keyText(r.eps) + "|" + keyText(r.rate_hz) +
-         "|" + r.integrator + "|" + keyText(r.accuracy) + "|" + tierKey(r) + "|" + r.family;
-}
+/// A main or experiment group: the whole configuration of the row (verify::rowConfiguration).
+std::string mainKey(const TrialRow& r) { return verify::rowConfiguration(r).dump(); }
 
 /// A study's key leaves out the setting it varies.
 std::string studyKey(const TrialRow& r) {
@@ -454,7 +464,8 @@ Json headline(const Json& groups, const Json& studies) {
     h["default"] = Json{{"mode", g["mode"]},       {"rate_hz", g["rate_hz"]}, {"pss", g["pss"]},
                         {"eps", g["eps"]},         {"family", family},
                         {"held_fraction", g["literal"]["held_fraction"]},
-                        {"blew_up", g["blew_up"]}, {"causes", g["causes"]}};
+                        {"blew_up", g["blew_up"]}, {"causes", g["causes"]},
+                        {"linear", g["linear"]}};
     std::size_t run = 0, held = 0;
     Json settings = Json::array();
     for (const Json& st : studies) {
@@ -474,6 +485,76 @@ Json headline(const Json& groups, const Json& studies) {
   return out;
 }
 
+/// One experiment on one law (docs/theory.md section 8.4): its group summary, what it
+/// isolates, its expectation and how many trials met it, and the conclusion its outcome
+/// draws: if_holds when the claim held in every trial, if_fails when it failed in every
+/// one, "mixed" otherwise.
+Json summariseExperiment(const Rows& rows) {
+  Json g = summariseGroup(rows);
+  const TrialRow& first = *rows.front();
+  g["expect"] = first.expect;
+  g["finding"] = first.finding;
+  g["isolates"] = first.isolates;
+  std::size_t run = 0, held = 0, met = 0, expected = 0;
+  for (const auto* r : rows) {
+    if (!r->ok) continue;
+    const CheckResult* c = first.finding == "gas" ? r->findCheck("gas") : r->literalCheck();
+    if (!c) continue;
+    ++run;
+    held += c->pass;
+    if (const CheckResult* e = r->findCheck("expectation")) ++expected, met += e->pass;
+  }
+  g["claim_run"] = run;
+  g["claim_held"] = held;
+  g["expectation_run"] = expected;
+  g["expectation_met"] = met;
+  g["conclusion"] = run == 0 ? "no trial finished"
+                    : held == run ? first.if_holds
+                    : held == 0   ? first.if_fails
+                                  : "mixed: the claim held in " + std::to_string(held) + " of " +
+                                        std::to_string(run) + " trials";
+  return g;
+}
+
+/// The stability maps: per law, its points (K_P, K_D, the dominant Re λ), and the trials
+/// that observed GAS at a point's gains (main and experiment rows of the law on compliant
+/// feet with those gains: the defaults, K_P 2 and K_D 0.05, or the configuration's).
+Json mapsSummary(const std::vector<TrialRow>& rows) {
+  Json out = Json::array();
+  std::map<std::string, Json> by_law;
+  std::vector<std::string> order;
+  for (const auto& r : rows) {
+    if (r.study != "map" || !r.ok) continue;
+    if (!by_law.count(r.law)) {
+      by_law[r.law] = Json{{"law", r.law}, {"points", Json::array()}, {"observed", Json::array()}};
+      order.push_back(r.law);
+    }
+    Json p = linearJson(r.linear);
+    p["kp"] = number(r.kp);
+    p["kd"] = number(r.kd);
+    by_law[r.law]["points"].push_back(p);
+  }
+  for (const auto& law : order) {
+    Json& m = by_law[law];
+    std::map<std::pair<double, double>, std::pair<int, int>> seen;  // (kp, kd) -> run, converged
+    for (const auto& r : rows) {
+      if (r.law != law || !r.ok || !r.gas.ran || r.mechanics != "compliant" || r.tier != "ideal")
+        continue;
+      static const control::Gains defaults = control::Gains::defaults(1);
+      const double kp = std::isfinite(r.kp) ? r.kp : defaults.K_P[0];
+      const double kd = std::isfinite(r.kd) ? r.kd : defaults.K_D[0];
+      auto& c = seen[{kp, kd}];
+      ++c.first;
+      c.second += r.gas.converged;
+    }
+    for (const auto& [gains, c] : seen)
+      m["observed"].push_back(Json{{"kp", gains.first}, {"kd", gains.second}, {"run", c.first},
+                                   {"converged", c.second}});
+    out.push_back(m);
+  }
+  return out;
+}
+
 /// Every gating check that failed, and every error row (its checks could not be run).
 Json gatingFailures(const std::vector<TrialRow>& rows) {
   Json out = Json::array();
@@ -483,10 +564,10 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
     id["trial"] = r.trial;
     id["seed"] = std::to_string(r.seed);
     if (!r.ok) {
-      // A convergence-study run that could not finish (an explosion, a budget) is a
-      // finding about the law at that setting, shown in its study's table; a main trial
-      // that could not finish is a gating failure.
-      if (r.study != "main") continue;
+      // A convergence-study run or an experiment without an expectation that could not
+      // finish (an explosion, a budget) is a finding about the law at that setting, shown in
+      // its table; a main trial or a control that could not finish is a gating failure.
+      if (r.study != "main" && !(r.study == "experiment" && r.expect != "none")) continue;
       Json e = id;
       e["check"] = nullptr;
       e["error"] = r.error;
@@ -586,9 +667,16 @@ Json summarise(std::vector<TrialRow> rows) {
   s["groups"] = groups;
   Json studies = Json::array();
   for (const auto& g : groupBy(
-           rows, [](const TrialRow& r) { return r.study != "main"; }, studyKey))
+           rows, [](const TrialRow& r) { return r.study == "eps" || r.study == "rate"; },
+           studyKey))
     studies.push_back(summariseStudy(g));
   s["studies"] = studies;
+  Json exps = Json::array();
+  for (const auto& g : groupBy(
+           rows, [](const TrialRow& r) { return r.study == "experiment"; }, mainKey))
+    exps.push_back(summariseExperiment(g));
+  s["experiments"] = exps;
+  s["maps"] = mapsSummary(rows);
   s["headline"] = headline(groups, studies);
   return s;
 }
@@ -647,6 +735,26 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
                   either("passivity_accounted", "lyapunov_accounted").c_str(),
                   either("passivity_literal", "lyapunov_literal").c_str(), frac("gas").c_str());
     out << row << line;
+  }
+  const Json exps = summary.value("experiments", Json::array());
+  if (!exps.empty()) {
+    int ew = 10;
+    for (const auto& e : exps) ew = std::max(ew, static_cast<int>(e.value("experiment", "").size()));
+    std::snprintf(line, sizeof line, "\n%-*s law   mechanics        claim   trials held  expect  met  what follows\n",
+                  ew, "experiment");
+    out << line;
+    for (const auto& e : exps) {
+      const std::string expect = e.value("expect", "none");
+      const std::string met = expect == "none" ? "-"
+                                               : std::to_string(e.value("expectation_met", 0)) + "/" +
+                                                     std::to_string(e.value("expectation_run", 0));
+      std::snprintf(line, sizeof line, "%-*s %-5s %-16s %-7s %6d %2d/%-2d %-6s %5s  ", ew,
+                    e.value("experiment", "").c_str(), e.value("law", "").c_str(),
+                    e.value("mechanics", "").c_str(), e.value("finding", "").c_str(),
+                    e.value("trials", 0), e.value("claim_held", 0), e.value("claim_run", 0),
+                    expect.c_str(), met.c_str());
+      out << line << (e["conclusion"].is_string() ? e["conclusion"].get<std::string>() : "") << "\n";
+    }
   }
   out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
                                                 : "GATING FAILURES: see report.md.\n");

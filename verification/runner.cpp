@@ -19,10 +19,12 @@
 
 #include <walker/controller/constants.hpp>
 #include <walker/verification/checks.hpp>
+#include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
 #include <walker/verification/messages.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/simulation.hpp>
+#include <walker/verification/stability_study.hpp>
 
 namespace walker::verify {
 namespace {
@@ -44,15 +46,102 @@ const Family& findFamily(const Suite& s, const std::string& name) {
                               "' (the convergence studies start from 'stance')");
 }
 
-void applyInitialState(sim::Simulation& sim, const InitialState& x) {
+/// The morphology a configuration runs on: the contact's stiffness scaled and its
+/// transition velocity replaced as the configuration says.
+model::Morphology configuredMorphology(const model::Morphology& m, const RunConfig& c) {
+  model::Morphology out = m;
+  out.contact.stiffness *= c.stiffness_scale;
+  if (c.transition_velocity) out.contact.transition_velocity = *c.transition_velocity;
+  return out;
+}
+
+/// Puts a family's start into the simulation's initial State.  touching and standing:
+/// the drawn pose, lifted or pressed in; equilibrium: the law's equilibrium with the drawn
+/// joint offsets (x.q - posture), re-seated, then turned by the drawn yaw.  Then the drawn
+/// speeds; under rotation-locked mechanics the base's rotation and its rate stay zero (the
+/// constraint's).  `x` is updated to the State's actual pose (the record of the row).
+EquilibriumResult applyInitialState(sim::Simulation& sim, const model::Morphology& morph,
+                                    const Family& f, const RunSpec& spec, InitialState& x) {
   model::WalkerModel& m = sim.model();
   SimTK::State& s = sim.initialState();
-  m.setPose(s, x.q, x.rpy[0], x.rpy[1], x.rpy[2], x.lift, 0.0);
+  const bool locked = spec.mechanics == model::Mechanics::rotation_locked;
+  if (locked) x.rpy[0] = x.rpy[1] = x.rpy[2] = 0, x.w[0] = x.w[1] = x.w[2] = 0;
+  EquilibriumResult eq;
+  if (f.start == Start::equilibrium) {
+    std::vector<double> offsets(x.q.size());
+    for (std::size_t k = 0; k < x.q.size(); ++k) offsets[k] = x.q[k] - morph.posture[k];
+    eq = equilibriumStart(morph, spec, offsets, s);
+    m.system().realize(s, SimTK::Stage::Position);
+    const SimTK::Transform X = m.base().getBodyTransform(s);
+    m.base().setQToFitTransform(
+        s, SimTK::Transform(SimTK::Rotation(x.rpy[2], SimTK::ZAxis) * X.R(), X.p()));
+    m.system().realize(s, SimTK::Stage::Position);
+    const SimTK::Vec3 ypr = m.base().getBodyRotation(s).convertThreeAxesRotationToThreeAngles(
+        SimTK::BodyRotationSequence, SimTK::ZAxis, SimTK::YAxis, SimTK::XAxis);
+    for (int a = 0; a < 3; ++a) x.rpy[a] = ypr[2 - a];
+    for (int k = 0; k < m.jointCount(); ++k) x.q[k] = s.getQ()[m.joints()[k].q];
+  } else {
+    const double press = f.start == Start::standing && x.lift == 0 ? m.staticPenetration() : 0.0;
+    m.setPose(s, x.q, x.rpy[0], x.rpy[1], x.rpy[2], x.lift, press);
+  }
   for (int i = 0; i < 3; ++i) {
     s.updU()[m.baseU() + i] = x.w[i];
     s.updU()[m.baseU() + 3 + i] = x.v[i];
   }
   for (int k = 0; k < m.jointCount(); ++k) s.updU()[m.joints()[k].u] = x.qdot[k];
+  return eq;
+}
+
+/// The law of a negative control: the law with one term made wrong (suite.hpp Variant).
+void applyVariant(Variant v, host::HostOptions& ho) {
+  if (v == Variant::none) return;
+  // damping_flipped: -K_D, in the torque and in the law's D_j alike.
+  auto inner = ho.evaluate_override;
+  ho.evaluate_override = [inner](const control::LawParams& p, const control::Measurement& m,
+                                 const control::LawState& ls, control::Evaluation& e) {
+    control::LawParams flipped = p;
+    flipped.gains.K_D = -p.gains.K_D;
+    if (inner)
+      inner(flipped, m, ls, e);
+    else
+      control::evaluate(flipped, m, ls, e);
+  };
+}
+
+/// An experiment's expectation against its trial's checks: passes iff the claim came out
+/// as expected.  Margin: for "holds", the literal check's (or (bound - deficit)/bound with
+/// a bound) or ±1 for GAS; for "fails", minus that.
+CheckResult expectation(const Experiment& x, const TrialChecks& c, double t_end) {
+  CheckResult r;
+  r.ran = true;
+  r.gating = true;
+  r.t_worst = t_end;
+  double holds_margin = 0;  // >= 0 iff the claim held
+  if (x.claim == Finding::gas) {
+    holds_margin = c.gas.converged ? 1.0 : -1.0;
+    r.worst = c.gas.e_inf_end;
+  } else {
+    const CheckResult& lit = c.passivity_literal.ran ? c.passivity_literal : c.lyapunov_literal;
+    r.worst = c.literal_deficit;
+    if (!std::isnan(x.deficit_at_most)) {
+      holds_margin = (x.deficit_at_most - c.literal_deficit) / x.deficit_at_most;
+      r.tol = x.deficit_at_most;
+    } else {
+      holds_margin = lit.margin;
+      r.tol = lit.tol;
+    }
+  }
+  r.margin = x.expect == Expectation::holds ? holds_margin : -holds_margin;
+  if (std::isnan(r.margin)) r.margin = -std::numeric_limits<double>::infinity();
+  r.pass = r.margin >= 0;
+  if (!r.pass) {
+    const char* claim = x.claim == Finding::gas ? "GAS" : "the literal claim";
+    r.detail = std::string("expected ") + claim +
+               (x.expect == Expectation::holds ? " to hold" : " to fail") + " in experiment " +
+               x.name + " (" + x.isolates + "); it " +
+               (x.expect == Expectation::holds ? "failed" : "held");
+  }
+  return r;
 }
 
 /// What the ledger says about a literal failure, and how the trial ended.
@@ -238,27 +327,78 @@ RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
   spec.output_interval = c.output_interval;
   spec.max_steps = suite.max_steps;
   spec.max_wall_seconds = suite.max_wall_seconds;
+  spec.mechanics = c.mechanics;
+  if (c.kp || c.kd) {
+    control::Gains g = control::Gains::defaults(m.jointCount());
+    if (c.kp) g.K_P.setConstant(*c.kp);
+    if (c.kd) g.K_D.setConstant(*c.kd);
+    spec.gains = g;
+  }
   if (control::lawInfo(job.law).tracking) {
-    // q_d = posture + a sin(2π f t + φ), f and φ drawn per joint from the trial's stream.
+    // q_d = posture + a (sin(2π f t + φ) - sin φ), f and φ drawn per joint from the trial's
+    // stream: the reference starts at the posture (where an equilibrium start stands every
+    // foot on the ground) and moves from there.
     const int n = m.jointCount();
     Eigen::VectorXd q0(n), a(n), f(n), phi(n);
     for (int k = 0; k < n; ++k) {
-      q0[k] = m.posture[k];
-      a[k] = suite.track_amplitude;
+      a[k] = c.track_amplitude ? *c.track_amplitude : suite.track_amplitude;
       f[k] = rng.uniform(suite.track_freq_min, suite.track_freq_max);
       phi[k] = rng.uniform(0, 2 * kPi);
+      q0[k] = m.posture[k] - a[k] * std::sin(phi[k]);
     }
     spec.reference = std::make_shared<control::Sinusoids>(q0, a, f, phi);
   }
   return spec;
 }
 
-TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
+/// The linearization at the law's equilibrium for a job's specification.
+LinearRecord linearRecord(const model::Morphology& morph, const RunSpec& spec) {
+  LinearRecord l;
+  l.ran = true;
+  const StabilityPoint p = analyseStability(morph, spec);
+  const bool feet = spec.mechanics == model::Mechanics::fixed_base ||
+                    p.equilibrium.feet_loaded == morph.footCount();
+  l.equilibrium = p.equilibrium.converged && feet;
+  if (p.linear) {
+    const LinearMode& m = p.linear->dominant();
+    l.growth = m.growth_rate;
+    l.frequency_hz = m.frequency_hz;
+    if (!m.shape.empty()) l.mode = m.shape.front().first;
+    l.verdict = p.linear->verdict();
+  }
+  return l;
+}
+
+/// A map point: the linearization alone, no simulation.
+TrialRow mapRow(const Suite& suite, const model::Morphology& morph, const Job& job,
+                TrialRow row) {
+  SplitMix64 rng(job.seed);
+  try {
+    row.linear = linearRecord(morph, jobSpec(suite, morph, job, rng));
+    row.ok = true;
+  } catch (const std::exception& e) {
+    row.error = std::string("linearization failed: ") + e.what();
+  }
+  row.gating_passed = true;  // a map is a finding
+  return row;
+}
+
+TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const Job& job,
                 const JobRun& run) {
   control::LawInfo info = control::lawInfo(job.law);
   if (run.law_seam) run.law_seam(info);
+  const RunConfig& cfg = job.config;
+  static const Family kMapFamily = [] {
+    Family f;
+    f.name = "map";
+    return f;
+  }();
+  const Family& family = job.study == "map" ? kMapFamily : findFamily(suite, job.family);
+  const Experiment* experiment =
+      job.experiment >= 0 ? &suite.experiments.at(static_cast<std::size_t>(job.experiment)) : nullptr;
+  const model::Morphology morph = configuredMorphology(suite_morph, cfg);
   SplitMix64 rng(job.seed);
-  const InitialState x0 = drawInitialState(findFamily(suite, job.family), morph, rng);
+  InitialState x0 = drawInitialState(family, morph, rng);
   TrialRow row;
   row.job = job.index;
   row.suite = suite.name;
@@ -266,38 +406,62 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   row.version = WALKER_VERSION;
   row.study = job.study;
   row.law = control::toString(job.law);
-  row.mode = host::toString(job.config.mode);
-  row.pss = control::toString(job.config.pss);
-  row.eps = job.config.eps;
-  if (job.config.mode == host::Mode::sampled) row.rate_hz = job.config.rate_hz;
-  row.integrator = sim::toString(job.config.integrator);
-  row.accuracy = job.config.accuracy;
-  row.tier = toString(job.config.tier);
-  row.gaf = job.config.tier == Tier::realistic ? control::toString(job.config.gaf) : "exact";
-  row.torque_scale = job.config.torque_scale;
+  row.mode = host::toString(cfg.mode);
+  row.pss = control::toString(cfg.pss);
+  row.eps = cfg.eps;
+  if (cfg.mode == host::Mode::sampled) row.rate_hz = cfg.rate_hz;
+  row.integrator = sim::toString(cfg.integrator);
+  row.accuracy = cfg.accuracy;
+  row.tier = toString(cfg.tier);
+  row.gaf = cfg.tier == Tier::realistic ? control::toString(cfg.gaf) : "exact";
+  row.torque_scale = cfg.torque_scale;
+  row.mechanics = model::toString(cfg.mechanics);
+  row.start = toString(family.start);
+  row.kp = cfg.kp ? *cfg.kp : kNaN;
+  row.kd = cfg.kd ? *cfg.kd : kNaN;
+  row.stiffness_scale = cfg.stiffness_scale;
+  row.transition_velocity = cfg.transition_velocity ? *cfg.transition_velocity : kNaN;
+  row.variant = toString(cfg.variant);
   row.family = job.family;
   row.trial = job.trial;
   row.seed = job.seed;
-  row.initial.q = x0.q;
-  row.initial.u = {x0.w[0], x0.w[1], x0.w[2], x0.v[0], x0.v[1], x0.v[2]};
-  row.initial.u.insert(row.initial.u.end(), x0.qdot.begin(), x0.qdot.end());
-  std::copy(x0.rpy, x0.rpy + 3, row.initial.base_rpy);
-  row.initial.lift = x0.lift;
+  row.settle = family.settle;
+  if (job.study == "map") return mapRow(suite, morph, job, row);
+  if (experiment) {
+    row.experiment = experiment->name;
+    row.finding = enumToString(experiment->claim);
+    row.expect = enumToString(experiment->expect);
+    row.isolates = experiment->isolates;
+    row.if_holds = experiment->if_holds;
+    row.if_fails = experiment->if_fails;
+  }
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
   CheckOptions co;
   try {
-    RunSetup setup = runSetup(jobSpec(suite, morph, job, rng), morph.jointCount());
+    const RunSpec spec = jobSpec(suite, morph, job, rng);
+    // (A variant's law is not the spec's: its linearization would be the unchanged law's.)
+    if (info.claim.kind == control::Claim::Kind::lyapunov && cfg.tier == Tier::ideal &&
+        cfg.variant == Variant::none)
+      row.linear = linearRecord(morph, spec);
+    RunSetup setup = runSetup(spec, morph.jointCount());
     host::HostOptions& ho = setup.host;
+    applyVariant(cfg.variant, ho);
     if (run.host_seam) run.host_seam(ho);
     sim::Simulation simulation(morph, ho, setup.sim, setup.mechanics);
     simulation.setCancel(run.cancel);
-    applyInitialState(simulation, x0);
+    const EquilibriumResult eq = applyInitialState(simulation, morph, family, spec, x0);
+    if (family.start == Start::equilibrium) {
+      row.start_residual = eq.residual;
+      row.start_feet_loaded = eq.feet_loaded;
+      if (!eq.converged) throw std::runtime_error("the equilibrium start failed: " + eq.message);
+    }
     co.law = simulation.host().options().law;
     co.mode = ho.mode;
     co.torque_limits = ho.torque_limits;
     co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
+    co.settle = family.settle;
     r = simulation.run([&](const sim::Sample& s) {
       samples.push_back(s);
       if (run.on_sample) run.on_sample(s);
@@ -305,20 +469,24 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
   } catch (const std::exception& e) {
     r.stop_reason = std::string("set-up failed: ") + e.what();
   }
+  row.initial.q = x0.q;
+  row.initial.u = {x0.w[0], x0.w[1], x0.w[2], x0.v[0], x0.v[1], x0.v[2]};
+  row.initial.u.insert(row.initial.u.end(), x0.qdot.begin(), x0.qdot.end());
+  std::copy(x0.rpy, x0.rpy + 3, row.initial.base_rpy);
+  row.initial.lift = x0.lift;
   row.t_end = r.t_end;
   row.steps = r.steps;
   row.wall_seconds = r.wall_seconds;
-  row.integrator_messages = job.config.integrator == sim::IntegratorKind::cpodes
-                                ? r.step_limit_returns : 0;
+  row.integrator_messages = cfg.integrator == sim::IntegratorKind::cpodes ? r.step_limit_returns : 0;
   row.ok = r.finished;
   if (!r.finished) row.error = r.stop_reason;
   if (samples.size() >= 2) {
-    co.accuracy = job.config.accuracy;
+    co.accuracy = cfg.accuracy;
     co.e_tol = suite.e_tol;
     co.u_tol = suite.u_tol;
     TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
                               suite.expect_gas.count(job.law) > 0);
-    if (job.config.tier == Tier::realistic) {
+    if (cfg.tier == Tier::realistic) {
       // The realistic robot's claims are margins and violation counts, not gates
       // (docs/theory.md section 5, tiers).  The rest still gates: it tests the set-up,
       // the ledger and the host, which must hold whatever the sensors do.
@@ -327,6 +495,13 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
         k->gating = false;
       c.gas.gating = false;
     }
+    if (cfg.variant != Variant::none)
+      // A law made wrong on purpose is not its equation: the checks that compare it with
+      // its equation or assume its terms' signs (the accounted claims take D_j >= 0) report
+      // and do not gate; the simulator's, the measurement's and the ledger's still do.
+      for (CheckResult* k : {&c.claims, &c.replay, &c.pss, &c.pi_causes, &c.rates, &c.law36,
+                             &c.passivity_accounted, &c.lyapunov_accounted})
+        k->gating = false;
     for (const CheckInfo& k : kChecks)
       if ((c.*k.member).ran) row.checks[k.name] = c.*k.member;
     if (c.gas.ran) {
@@ -344,12 +519,19 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
       row.final.convergence_time =
           c.gas.converged ? std::optional<double>(c.gas.time) : std::nullopt;
     }
+    bool expected = true;
+    if (experiment && experiment->expect != Expectation::none) {
+      const CheckResult e = expectation(*experiment, c, samples.back().t);
+      row.checks["expectation"] = e;
+      expected = e.pass;
+    }
     row.literal_deficit = c.literal_deficit;
+    row.literal_deficit_settled = c.literal_deficit_settled;
     row.blew_up = c.blew_up;
     row.peak_energy = c.peak_energy;
     row.robot_energy = co.robot_energy;
     explain(samples, row);
-    row.gating_passed = r.finished && c.gatingPassed();
+    row.gating_passed = r.finished && c.gatingPassed() && expected;
   }
   return row;
 }
@@ -364,8 +546,17 @@ Suite effectiveSuite(const VerifyOptions& opt) {
       if (std::find(opt.laws.begin(), opt.laws.end(), id) != opt.laws.end()) conv.push_back(id);
     s.convergence.laws = conv;
   }
-  if (opt.trials >= 0)
+  if (!opt.laws.empty())
+    for (Experiment& e : s.experiments) {
+      std::vector<control::LawId> kept;
+      for (auto id : e.laws)
+        if (std::find(opt.laws.begin(), opt.laws.end(), id) != opt.laws.end()) kept.push_back(id);
+      e.laws = kept;
+    }
+  if (opt.trials >= 0) {
     for (Family& f : s.families) f.trials = opt.trials;
+    for (Experiment& e : s.experiments) e.trials = opt.trials;
+  }
   if (opt.seed) s.master_seed = *opt.seed;
   if (!opt.morphology.empty()) s.morphology = opt.morphology;
   if (!opt.convergence) s.convergence.laws.clear();
@@ -384,7 +575,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   const model::Morphology morph = model::loadMorphology(suite.morphology);
   requireSuiteRobot(morph);
   const std::vector<Job> all = planJobs(suite);
-  for (const Job& j : all) findFamily(suite, j.family);  // bad suites fail before running
+  for (const Job& j : all)  // bad suites fail before running
+    if (j.study != "map") findFamily(suite, j.family);
   const fs::path dir = opt.out_dir;
   TrialRow identity;
   identity.suite = suite.name;

@@ -10,10 +10,19 @@
 //            "max_steps": n, "max_wall_seconds": s,
 //            optional: "tier": "ideal"|"realistic", "gaf": "exact"|"pads"|"encoder",
 //                      "torque_scale": x},
-//    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"torque_scale": 0.5}, ...],
+//            optional in "run", a sweep entry or an experiment's "run" (the referee's
+//            keys, docs/theory.md section 8): "mechanics": "compliant"|"fixed-base"|
+//            "rotation-locked", "kp": N m/rad, "kd": N m s/rad (every joint),
+//            "stiffness_scale": x, "transition_velocity": m/s,
+//            "track_amplitude": rad (the tracking laws' sinusoids; 0: the posture)},
+//    optional "sweep": [{"rate_hz": 250}, {"gaf": "pads"}, {"kd": 0.5}, ...] (a sweep entry
+//            may also change "pss", "eps", "law36_budget"),
 //    "families": [{"name": "stance", "trials": 8, "joint_range": rad, "tilt_deg": deg,
 //                  "base_speed": m/s, "base_rate": rad/s, "joint_rate": rad/s,
-//                  "lift": [min, max] m, optional "duration": s (the run's when absent),
+//                  "lift": [min, max] m, optional "start": "touching"|"standing"|
+//                  "equilibrium" (default touching; equilibrium needs tilt 0 and lift
+//                  [0, 0]), optional "settle": s (the deficit is also reported from then
+//                  on), optional "duration": s (the run's when absent),
 //                  optional "laws": [...] (every law of the suite when absent)}, ...],
 //    "tracking": {"amplitude": rad, "frequency": [min, max] Hz},
 //    "gas": {"e_tol": rad, "u_tol": 1},
@@ -21,7 +30,16 @@
 //    "convergence": {"laws": [...], "trials": n, "duration": s,
 //                    "eps": [...], "eps_integrator": "cpodes", "eps_accuracy": a,
 //                    "rates": [...], "rate_pss": "paper", "rate_integrator": "rk-merson",
-//                    "rate_accuracy": a}}
+//                    "rate_accuracy": a},
+//    optional "experiments": [{"name": "rotation-locked", "laws": [...], "family": "stance",
+//                  "trials": n, "run": {changes: any key of a sweep entry, and "mode",
+//                  "integrator", "accuracy", "duration", "variant": "none"|
+//                  "damping-flipped"}, "claim": "literal"|"gas", "expect": "holds"|
+//                  "fails"|"none", optional "deficit_at_most": J (expect holds, literal),
+//                  "isolates": text, "if_holds": text, "if_fails": text}, ...],
+//    optional "maps": [{"laws": [...], "kp": [lo, hi, n], "kd": [lo, hi, n]}] (log-spaced
+//                  grids of every joint's gains, n in 1..50; the eigenvalues at each point,
+//                  no simulation)}
 //
 // Ranges (verification/run_limits.hpp; every value outside is reported with its JSON
 // path): durations in (0, 1e4] s with at most 1e7 output samples per run; accuracies in
@@ -45,6 +63,7 @@
 #include <walker/controller/constants.hpp>
 #include <walker/model/json_reader.hpp>
 #include <walker/verification/run_limits.hpp>
+#include <walker/verification/stability_study.hpp>
 
 namespace walker::verify {
 
@@ -56,6 +75,16 @@ const std::vector<std::pair<std::string, std::string>>& embeddedSuites();
 std::uint64_t trialSeed(std::uint64_t master, std::uint64_t k) {
   // The (k+1)-th output of SplitMix64(master), without generating the first k.
   SplitMix64 g(master + k * 0x9E3779B97F4A7C15ull);
+  return g.next();
+}
+
+std::uint64_t streamSeed(std::uint64_t master, const std::string& key) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
+  for (unsigned char c : key) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  SplitMix64 g(master ^ h);
   return g.next();
 }
 
@@ -221,16 +250,50 @@ control::PssForm pssForm(ObjectReader& r, const std::string& key) {
   return readEnum(r, key, control::PssForm::regularized);
 }
 
-// The optional keys of a run configuration, and (in a sweep entry) rate_hz, pss and eps,
-// which `run` has already read.
-void readRunOptional(ObjectReader& r, RunConfig& c, bool sweep_entry) {
+/// Where a run configuration is read: the suite's `run`, a sweep entry (changes to it), or
+/// an experiment's `run` (changes that may also set the mode, integrator, accuracy,
+/// duration and a variant).
+enum class RunKeys { run, sweep, experiment };
+
+/// An optional positive number in `range`, set into `out` when present.
+void optionalBounded(ObjectReader& r, const std::string& key, std::optional<double>& out,
+                     const Range& range) {
+  if (!r.has(key)) return;
+  double x = 0;
+  bounded(r, key, x, range);
+  out = x;
+}
+
+// The optional keys of a run configuration, and (in a sweep entry or an experiment) the
+// keys `run` has already read that they may change.
+void readRunOptional(ObjectReader& r, RunConfig& c, RunKeys keys) {
   if (r.has("tier")) c.tier = readEnum(r, "tier", Tier::ideal);
   if (r.has("gaf")) c.gaf = readEnum(r, "gaf", control::GafSource::encoder);
   if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
-  if (sweep_entry) {
+  if (r.has("mechanics")) c.mechanics = readEnum(r, "mechanics", model::Mechanics::compliant);
+  optionalBounded(r, "kp", c.kp, {0, 1e4, false, "N m/rad, every joint"});
+  optionalBounded(r, "kd", c.kd, {0, 1e3, false, "N m s/rad, every joint"});
+  if (r.has("stiffness_scale"))
+    bounded(r, "stiffness_scale", c.stiffness_scale,
+            {1e-3, 1e4, true, "times the morphology's contact stiffness"});
+  optionalBounded(r, "transition_velocity", c.transition_velocity, {0, 100, false, "m/s"});
+  if (r.has("track_amplitude")) {
+    double a = 0;
+    bounded(r, "track_amplitude", a, kAngle);
+    c.track_amplitude = a;
+  }
+  if (keys != RunKeys::run) {
+    if (r.has("law36_budget")) bounded(r, "law36_budget", c.law36_budget, kBudget);
     if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
     if (r.has("pss")) c.pss = pssForm(r, "pss");
     if (r.has("eps")) bounded(r, "eps", c.eps, kEps);
+  }
+  if (keys == RunKeys::experiment) {
+    if (r.has("mode")) c.mode = readEnum(r, "mode", host::Mode::continuous);
+    if (r.has("integrator")) c.integrator = integrator(r, "integrator");
+    if (r.has("accuracy")) bounded(r, "accuracy", c.accuracy, kAccuracy);
+    if (r.has("duration")) bounded(r, "duration", c.duration, kDuration);
+    if (r.has("variant")) c.variant = readEnum(r, "variant", Variant::none);
   }
   if (c.tier == Tier::realistic && c.mode != host::Mode::sampled)
     r.log().report(r.path("tier"), json::text(toString(c.tier)),
@@ -244,7 +307,7 @@ void readSweep(ObjectReader& root, Suite& s) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     ObjectReader r(&(*a)[i], json::childPath(root.path("sweep"), i), root.log());
     RunConfig c = s.run;
-    readRunOptional(r, c, true);
+    readRunOptional(r, c, RunKeys::sweep);
     s.sweep.push_back(c);
   }
 }
@@ -263,7 +326,7 @@ void readRun(ObjectReader r, Suite& s) {
   bounded(r, "eps", c.eps, kEps);
   bounded(r, "pss_budget", c.pss_budget, kBudgetOrZero);
   bounded(r, "law36_budget", c.law36_budget, kBudget);
-  readRunOptional(r, c, false);
+  readRunOptional(r, c, RunKeys::run);
   s.max_steps = wholeNumber(r, "max_steps", 1, L::kMaxSteps, s.max_steps);
   bounded(r, "max_wall_seconds", s.max_wall_seconds, kWall);
 }
@@ -287,6 +350,14 @@ void readFamilies(ObjectReader& root, Suite& s) {
     bounded(r, "base_rate", f.base_rate, {0, 100, true, "rad/s"});
     bounded(r, "joint_rate", f.joint_rate, {0, 1000, true, "rad/s"});
     range(r, "lift", f.lift_min, f.lift_max, 1, "m");
+    if (r.has("start")) f.start = readEnum(r, "start", Start::touching);
+    // (A tilt or lift that was refused already is not reported again here.)
+    if (f.start == Start::equilibrium && !r.log().isTainted(r.path("tilt_deg")) &&
+        !r.log().isTainted(r.path("lift")) && (f.tilt_deg != 0 || f.lift_max != 0))
+      r.log().report(r.path("start"), json::text("equilibrium"),
+                     "tilt_deg 0 and lift [0, 0] with an equilibrium start (the base is "
+                     "re-seated on its feet)");
+    if (r.has("settle")) bounded(r, "settle", f.settle, {0, L::kMaxDuration, true, "s"});
     if (r.has("duration")) bounded(r, "duration", f.duration, kDuration);
     if (r.has("laws")) f.laws = lawList(r, "laws");
     s.families.push_back(f);
@@ -307,6 +378,87 @@ void readConvergence(ObjectReader r, Suite& s) {
   c.rate_pss = pssForm(r, "rate_pss");
   c.rate_integrator = integrator(r, "rate_integrator");
   bounded(r, "rate_accuracy", c.rate_accuracy, kAccuracy);
+}
+
+void readExperiments(ObjectReader& root, Suite& s) {
+  if (!root.has("experiments")) return;
+  const Json* a = root.array("experiments", "an array of experiments");
+  if (!a) return;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    ObjectReader r(&(*a)[i], json::childPath(root.path("experiments"), i), root.log());
+    Experiment e;
+    safeName(r, "name", e.name);
+    for (const Experiment& other : s.experiments)
+      if (other.name == e.name && !e.name.empty()) {
+        r.log().report(r.path("name"), json::text(e.name), "a unique experiment name");
+        break;
+      }
+    e.laws = lawList(r, "laws");
+    r.string("family", e.family);
+    if (!e.family.empty() &&
+        std::none_of(s.families.begin(), s.families.end(),
+                     [&](const Family& f) { return f.name == e.family; }))
+      r.log().report(r.path("family"), json::text(e.family), "the name of one of the suite's families");
+    trialCount(r, "trials", e.trials);
+    e.run = s.run;
+    ObjectReader run = r.object("run");
+    const bool own_duration = run.has("duration");
+    readRunOptional(run, e.run, RunKeys::experiment);
+    run.finish();
+    // The duration: the experiment's own, else its family's, else the run's.
+    for (const Family& f : s.families)
+      if (f.name == e.family && f.duration > 0 && !own_duration) e.run.duration = f.duration;
+    e.claim = readEnum(r, "claim", Finding::literal);
+    e.expect = readEnum(r, "expect", Expectation::none);
+    if (r.has("deficit_at_most")) {
+      bounded(r, "deficit_at_most", e.deficit_at_most, {0, 1e3, false, "J"});
+      if (e.expect != Expectation::holds || e.claim != Finding::literal)
+        r.log().report(r.path("deficit_at_most"), json::text(e.deficit_at_most),
+                       "no bound unless expect is holds and claim literal");
+    }
+    r.string("isolates", e.isolates);
+    r.string("if_holds", e.if_holds);
+    r.string("if_fails", e.if_fails);
+    if (e.run.variant != Variant::none && e.expect == Expectation::holds)
+      r.log().report(r.path("expect"), json::text("holds"),
+                     "fails or none with a variant (a law made wrong on purpose)");
+    s.experiments.push_back(e);
+  }
+}
+
+/// [lo, hi, n]: a log-spaced grid of gains.
+void grid(ObjectReader& r, const std::string& key, double& lo, double& hi, int& n, double max) {
+  const Json* a = r.array(key, "[lo, hi, n]");
+  if (!a) return;
+  const bool ok = a->size() == 3 && (*a)[0].is_number() && (*a)[1].is_number() &&
+                  (*a)[2].is_number_integer() && (*a)[0].get<double>() > 0 &&
+                  (*a)[0].get<double>() <= (*a)[1].get<double>() && (*a)[1].get<double>() <= max &&
+                  (*a)[2].get<int>() >= 1 && (*a)[2].get<int>() <= 50;
+  if (!ok) {
+    r.log().report(r.path(key), json::text(*a),
+                   "[lo, hi, n] with 0 < lo <= hi <= " + json::bound(max) + " and n in 1..50");
+    return;
+  }
+  lo = (*a)[0].get<double>();
+  hi = (*a)[1].get<double>();
+  n = (*a)[2].get<int>();
+}
+
+void readMaps(ObjectReader& root, Suite& s) {
+  if (!root.has("maps")) return;
+  const Json* a = root.array("maps", "an array of stability maps");
+  if (!a) return;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    ObjectReader r(&(*a)[i], json::childPath(root.path("maps"), i), root.log());
+    StabilityMap m;
+    const std::vector<control::LawId> law = lawList(r, "laws");
+    grid(r, "kp", m.kp_lo, m.kp_hi, m.kp_n, 1e4);
+    grid(r, "kd", m.kd_lo, m.kd_hi, m.kd_n, 1e3);
+    for (control::LawId id : law) {
+      m.law = id;
+      s.maps.push_back(m);
+    }
+  }
 }
 
 }  // namespace
@@ -347,11 +499,13 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
       for (auto id : lawList(e, "gas")) s.expect_gas.insert(id);
     }
     readConvergence(root.object("convergence"), s);
+    readExperiments(root, s);
+    readMaps(root, s);
     root.finish();
     if (log.count() == 0 && plannedJobCount(s) > L::kMaxJobs)
       log.report("", "<a plan of " + json::bound(plannedJobCount(s)) + " jobs>",
-                 "a suite of at most 1e6 jobs (configurations x laws x trials, and the "
-                 "convergence studies)");
+                 "a suite of at most 1e6 jobs (configurations x laws x trials, the "
+                 "convergence studies, the experiments and the maps)");
   }
   json::throwIfIssues(log, source, "suite file");
   return s;
@@ -364,8 +518,11 @@ double plannedJobCount(const Suite& s) {
       if (f.laws.empty() || std::find(f.laws.begin(), f.laws.end(), law) != f.laws.end())
         per_config += f.trials;
   const Convergence& c = s.convergence;
+  double experiments = 0;
+  for (const Experiment& e : s.experiments) experiments += 1.0 * e.laws.size() * e.trials;
+  for (const StabilityMap& m : s.maps) experiments += 1.0 * m.kp_n * m.kd_n;
   return (1.0 + s.sweep.size()) * per_config +
-         1.0 * c.laws.size() * (c.eps.size() + c.rates.size()) * c.trials;
+         1.0 * c.laws.size() * (c.eps.size() + c.rates.size()) * c.trials + experiments;
 }
 
 std::vector<std::string> suiteNames() {
@@ -409,15 +566,19 @@ Suite loadSuite(const std::string& name_or_path) {
 std::vector<Job> planJobs(const Suite& suite) {
   std::vector<Job> jobs;
   auto add = [&](const std::string& study, control::LawId law, const RunConfig& cfg,
-                 const std::string& family, int k) {
+                 const std::string& family, int k, int experiment = -1) {
     Job j;
     j.index = static_cast<int>(jobs.size());
     j.study = study;
+    j.experiment = experiment;
     j.law = law;
     j.config = cfg;
     j.family = family;
     j.trial = k;
-    j.seed = trialSeed(suite.master_seed, static_cast<std::uint64_t>(k));
+    const std::string stream =
+        experiment >= 0 ? study + "/" + suite.experiments[experiment].name + "/" + family
+                        : study + "/" + family;
+    j.seed = trialSeed(streamSeed(suite.master_seed, stream), static_cast<std::uint64_t>(k));
     jobs.push_back(j);
   };
   std::vector<RunConfig> configs = {suite.run};
@@ -454,6 +615,24 @@ std::vector<Job> planJobs(const Suite& suite) {
         cfg.integrator = c.rate_integrator;
         cfg.accuracy = c.rate_accuracy;
         add("rate", law, cfg, "stance", k);
+      }
+  }
+  for (std::size_t e = 0; e < suite.experiments.size(); ++e) {
+    const Experiment& x = suite.experiments[e];
+    for (control::LawId law : x.laws)
+      for (int k = 0; k < x.trials; ++k)
+        add("experiment", law, x.run, x.family, k, static_cast<int>(e));
+  }
+  for (const StabilityMap& m : suite.maps) {
+    const std::vector<double> kp = logSpaced(m.kp_lo, m.kp_hi, m.kp_n),
+                              kd = logSpaced(m.kd_lo, m.kd_hi, m.kd_n);
+    int k = 0;
+    for (double p : kp)
+      for (double d : kd) {
+        RunConfig cfg = suite.run;
+        cfg.kp = p;
+        cfg.kd = d;
+        add("map", m.law, cfg, "map", k++);
       }
   }
   return jobs;

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -22,6 +24,23 @@ namespace walker::verify {
 
 /// The seed of trial k: the (k+1)-th output of SplitMix64(master).
 std::uint64_t trialSeed(std::uint64_t master, std::uint64_t k);
+/// The master of one stream of trials: the first output of SplitMix64(master XOR
+/// FNV-1a-64(key)), key "<study>/<family>" ("main/stance", "eps/stance", "experiment/
+/// <name>/<family>").  Trial k of the stream is trialSeed(streamSeed(...), k): seeds are
+/// distinct across trials, families, studies and experiments, equal across laws (trial k
+/// of two laws starts from the same state: a paired comparison), and independent of the
+/// laws filter, threads and shards.
+std::uint64_t streamSeed(std::uint64_t master, const std::string& key);
+
+/// A named variant of a law for a negative control: the law with one term made wrong on
+/// purpose, so that a finding must come out as a failure (docs/theory.md section 8.4).
+/// damping_flipped: the law evaluated with -K_D (its ledger's D_j too, so that the law's
+/// balance still closes).  Only in a suite's experiments.
+enum class Variant { none, damping_flipped };
+constexpr EnumNames<Variant, 2> enumNames(Variant) {
+  return {"variant", {{{Variant::none, "none"}, {Variant::damping_flipped, "damping-flipped"}}}};
+}
+inline const char* toString(Variant v) { return enumToString(v); }
 
 /// A family of random initial states (docs/theory.md section 5).  Angles in rad unless noted.
 struct Family {
@@ -33,6 +52,12 @@ struct Family {
   double base_rate = 0.3;     ///< base angular velocity components within ± [rad/s]
   double joint_rate = 1.0;    ///< joint rates within ± [rad/s]
   double lift_min = 0, lift_max = 0;  ///< lowest foot this high above touching [m]
+  /// Where its trials start (run_spec.hpp): touching (the lowest foot just touching, lifted
+  /// by lift), standing (pressed in), or the law's equilibrium (the joints offset within
+  /// ±joint_range and the base re-seated on its feet; tilt and lift must be 0).
+  Start start = Start::touching;
+  /// The literal deficit is also reported from this time on, after the start has settled [s].
+  double settle = 0;
   double duration = 0;        ///< trial length [s]; 0: the run configuration's
   std::vector<control::LawId> laws;  ///< the laws it runs; empty: every law of the suite
 };
@@ -54,6 +79,59 @@ struct RunConfig {
   Tier tier = Tier::ideal;
   control::GafSource gaf = control::GafSource::encoder;
   double torque_scale = 1.0;
+  /// The robot itself, or a referee's control (model/walker_model.hpp).
+  model::Mechanics mechanics = model::Mechanics::compliant;
+  /// Every joint's K_P [N m/rad] and K_D [N m s/rad]; none: control::Gains::defaults.
+  std::optional<double> kp, kd;
+  double stiffness_scale = 1.0;  ///< x the morphology's contact stiffness
+  /// The tracking laws' sinusoid amplitude [rad]; none: the suite's (0: q_d stays at the
+  /// posture, a regulation problem for a tracking law).
+  std::optional<double> track_amplitude;
+  std::optional<double> transition_velocity;  ///< the Stribeck transition velocity [m/s]
+  Variant variant = Variant::none;  ///< experiments only
+};
+
+/// What an experiment's claim is, and what it must come out as.
+enum class Finding { literal, gas };
+constexpr EnumNames<Finding, 2> enumNames(Finding) {
+  return {"claim", {{{Finding::literal, "literal"}, {Finding::gas, "gas"}}}};
+}
+enum class Expectation { none, holds, fails };
+constexpr EnumNames<Expectation, 3> enumNames(Expectation) {
+  return {"expect",
+          {{{Expectation::none, "none"}, {Expectation::holds, "holds"},
+            {Expectation::fails, "fails"}}}};
+}
+
+/// A map of the linearized closed loop's dominant eigenvalue over a grid of K_P x K_D
+/// (log-spaced), for one law at the suite's run configuration: jobs of study "map", no
+/// simulation (docs/theory.md section 8.3).
+struct StabilityMap {
+  control::LawId law = control::LawId::eq27;
+  double kp_lo = 0.5, kp_hi = 20, kd_lo = 0.01, kd_hi = 1;
+  int kp_n = 6, kd_n = 6;
+};
+
+/// An experiment (docs/theory.md section 8.4): the suite's run with some keys changed (the
+/// mechanics, the gains, the contact, ε, the mode, a variant), on trials of one family,
+/// for some laws.  With an expectation it is a control that gates: a positive control
+/// (the paper's assumptions hold, so a right law's claim must hold) or a negative one (the
+/// finding must come out as a failure).  Without one it is a decisive experiment the
+/// report cites: what it isolates, and the conclusion if the claim holds there or fails.
+struct Experiment {
+  std::string name;
+  std::vector<control::LawId> laws;
+  std::string family;
+  int trials = 1;
+  RunConfig run;
+  Finding claim = Finding::literal;
+  Expectation expect = Expectation::none;
+  /// expect holds, claim literal: the literal deficit at most this [J] (the claim's
+  /// O(ε T) part, derived in the suite file's words); NaN: within the literal check's
+  /// own tolerance.
+  double deficit_at_most = std::numeric_limits<double>::quiet_NaN();
+  std::string isolates;           ///< what it switches off, locks or sweeps, in words
+  std::string if_holds, if_fails; ///< the conclusion in each case, in words
 };
 
 struct Convergence {
@@ -79,7 +157,7 @@ struct Suite {
   /// gaf, torque_scale, pss, eps): a sweep, reported as one group per configuration.
   std::vector<RunConfig> sweep;
   std::vector<Family> families;
-  /// Tracking laws: q_d = posture + a sin(2π f t + φ), a [rad].
+  /// Tracking laws: q_d = posture + a (sin(2π f t + φ) - sin φ), a [rad]: from the posture.
   double track_amplitude = 0.05;
   double track_freq_min = 0.5, track_freq_max = 1.5;  ///< [Hz]
   double e_tol = 0.02, u_tol = 0.05;        ///< GAS bounds
@@ -88,6 +166,8 @@ struct Suite {
   long max_steps = 5'000'000;
   double max_wall_seconds = 300;
   Convergence convergence;
+  std::vector<Experiment> experiments;
+  std::vector<StabilityMap> maps;
 };
 
 /// Parses a suite file's JSON text; throws std::invalid_argument listing every problem
@@ -105,7 +185,8 @@ std::string loadSuiteText(const std::string& name);
 /// One unit of work: a law on one initial state under one configuration.
 struct Job {
   int index = 0;              ///< position in the plan (the global job number)
-  std::string study;          ///< "main", "eps" or "rate"
+  std::string study;          ///< "main", "eps", "rate", "experiment" or "map"
+  int experiment = -1;        ///< index into Suite::experiments (study "experiment")
   control::LawId law = control::LawId::eq22;
   RunConfig config;
   std::string family;
@@ -113,8 +194,9 @@ struct Job {
   std::uint64_t seed = 0;
 };
 
-/// Every job of the suite, in a fixed order: main trials (law, family, trial), then the
-/// convergence studies (law, ε ..., rate ..., trial).
+/// Every job of the suite, in a fixed order: main trials (configuration, law, family,
+/// trial), then the convergence studies (law, ε ..., rate ..., trial), then the experiments
+/// (experiment, law, trial), then the maps (map, K_P, K_D: the gains in the job's config).
 std::vector<Job> planJobs(const Suite& suite);
 
 }  // namespace walker::verify

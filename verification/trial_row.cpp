@@ -1,6 +1,8 @@
 #include <walker/verification/trial_row.hpp>
 
 #include <walker/controller/law_table.hpp>
+#include <walker/model/json_reader.hpp>
+#include <walker/verification/suite.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -214,7 +216,7 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.master_seed = in.seed("master_seed");
   r.version = in.str("version");
   if (r.version.size() > 200) in.fail("version", "at most 200 characters", Json(r.version));
-  r.study = in.oneOf("study", {"main", "eps", "rate"});
+  r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map"});
   r.law = in.oneOf("law", lawNames());
   r.mode = in.oneOf("mode", {"continuous", "sampled"});
   r.pss = in.oneOf("pss", {"paper", "min-norm", "regularized"});
@@ -228,6 +230,17 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.tier = in.oneOf("tier", {"ideal", "realistic"});
   r.gaf = in.oneOf("gaf", {"exact", "pads", "encoder"});
   r.torque_scale = in.num("torque_scale");
+  r.mechanics = in.oneOf("mechanics", enumNameList<model::Mechanics>());
+  r.start = in.oneOf("start", enumNameList<Start>());
+  r.kp = in.num("kp");
+  r.kd = in.num("kd");
+  r.stiffness_scale = in.num("stiffness_scale");
+  r.transition_velocity = in.num("transition_velocity");
+  r.variant = in.oneOf("variant", enumNameList<Variant>());
+  r.experiment = in.str("experiment");
+  if (r.study == "experiment" ? !json::isSafeName(r.experiment) : !r.experiment.empty())
+    in.fail("experiment", r.study == "experiment" ? "a safe name" : "\"\" outside an experiment",
+            Json(r.experiment));
   r.family = safeName(in, "family");
   r.trial = in.integer("trial", 0, 10'000'000);
   r.seed = in.seed("seed");
@@ -238,6 +251,28 @@ void readIdentity(const Fields& in, TrialRow& r) {
   if (rpy.size() != 3) ini.fail("base_rpy", "3 numbers", ini.at("base_rpy"));
   std::copy(rpy.begin(), rpy.end(), r.initial.base_rpy);
   r.initial.lift = ini.num("lift");
+  r.finding = in.oneOf("finding", enumNameList<Finding>());
+  r.expect = in.oneOf("expect", enumNameList<Expectation>());
+  if (r.study == "experiment") {
+    for (auto [key, field] : {std::pair{"isolates", &TrialRow::isolates},
+                              std::pair{"if_holds", &TrialRow::if_holds},
+                              std::pair{"if_fails", &TrialRow::if_fails}}) {
+      r.*field = in.str(key);
+      if ((r.*field).size() > 2000) in.fail(key, "at most 2000 characters", Json(r.*field));
+    }
+  }
+  r.start_residual = in.num("start_residual");
+  r.start_feet_loaded = in.integer("start_feet_loaded", -1, 100000);
+  if (in.present("linear")) {
+    const Fields l = in.object("linear");
+    r.linear.ran = true;
+    r.linear.equilibrium = l.boolean("equilibrium");
+    r.linear.growth = l.num("growth");
+    r.linear.frequency_hz = l.num("frequency_hz");
+    r.linear.mode = l.str("mode");
+    if (!r.linear.mode.empty()) r.linear.mode = safeName(l, "mode");
+    r.linear.verdict = l.oneOf("verdict", {"unstable", "stable", "stable up to neutral modes", ""});
+  }
 }
 
 void readOutcome(const Fields& in, TrialRow& r) {
@@ -255,6 +290,8 @@ void readOutcome(const Fields& in, TrialRow& r) {
   }
   if (in.present("gas")) r.gas = readGas(in.object("gas"));
   r.literal_deficit = in.num("literal_deficit");
+  r.settle = in.num("settle");
+  r.literal_deficit_settled = in.num("literal_deficit_settled");
   r.blew_up = in.boolean("blew_up");
   r.peak_energy = in.num("peak_energy");
   r.robot_energy = in.num("robot_energy");
@@ -331,6 +368,14 @@ Json rowConfiguration(const TrialRow& r) {
          {"tier", r.tier},
          {"gaf", r.gaf},
          {"torque_scale", number(r.torque_scale)},
+         {"mechanics", r.mechanics},
+         {"start", r.start},
+         {"kp", number(r.kp)},
+         {"kd", number(r.kd)},
+         {"stiffness_scale", number(r.stiffness_scale)},
+         {"transition_velocity", number(r.transition_velocity)},
+         {"variant", r.variant},
+         {"experiment", r.experiment},
          {"family", r.family}};
 }
 
@@ -349,6 +394,19 @@ std::string toJsonLine(const TrialRow& r) {
                       {"base_rpy", vec({r.initial.base_rpy[0], r.initial.base_rpy[1],
                                         r.initial.base_rpy[2]})},
                       {"lift", number(r.initial.lift)}};
+  j["finding"] = r.finding;
+  j["expect"] = r.expect;
+  if (r.study == "experiment") {
+    j["isolates"] = r.isolates;
+    j["if_holds"] = r.if_holds;
+    j["if_fails"] = r.if_fails;
+  }
+  j["start_residual"] = number(r.start_residual);
+  j["start_feet_loaded"] = r.start_feet_loaded;
+  if (r.linear.ran)
+    j["linear"] = Json{{"equilibrium", r.linear.equilibrium}, {"growth", number(r.linear.growth)},
+                       {"frequency_hz", number(r.linear.frequency_hz)}, {"mode", r.linear.mode},
+                       {"verdict", r.linear.verdict}};
   j["status"] = r.ok ? "ok" : "error";
   if (!r.ok) j["error"] = r.error;
   j["t_end"] = number(r.t_end);
@@ -365,6 +423,8 @@ std::string toJsonLine(const TrialRow& r) {
     j["checks"] = checks;
     if (r.gas.ran) j["gas"] = gasJson(r.gas);
     j["literal_deficit"] = number(r.literal_deficit);
+    j["settle"] = number(r.settle);
+    j["literal_deficit_settled"] = number(r.literal_deficit_settled);
     j["blew_up"] = r.blew_up;
     j["peak_energy"] = number(r.peak_energy);
     j["robot_energy"] = number(r.robot_energy);

@@ -52,6 +52,17 @@ struct Explain {
   double piRest() const { return Pi - Pi_flight - Pi_partial - Pi_budget; }
 };
 
+/// The linearized closed loop at the law's equilibrium for the row's configuration
+/// (verification/stability_study.hpp): for the stability laws' trials and the map jobs.
+struct LinearRecord {
+  bool ran = false;
+  bool equilibrium = false;   ///< found, with every foot loaded (or a fixed base)
+  double growth = kNaN;       ///< the dominant non-neutral Re λ [1/s]
+  double frequency_hz = kNaN; ///< its |Im λ| / 2π
+  std::string mode;           ///< the coordinate it moves most
+  std::string verdict;        ///< "unstable", "stable", "stable up to neutral modes"
+};
+
 /// The state at the end of a trial.
 struct FinalState {
   double e_inf = kNaN;                     ///< |e|∞ at the end [rad]
@@ -76,7 +87,8 @@ struct TrialRow {
   std::string suite;
   std::uint64_t master_seed = 0;
   std::string version;            ///< git describe of the code that ran
-  std::string study = "main";     ///< "main", "eps" or "rate"
+  std::string study = "main";     ///< "main", "eps", "rate" or "experiment"
+  std::string experiment;         ///< the experiment's name (study "experiment"), else ""
   std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
   double eps = kNaN;              ///< PSS ε [rad/s]
   std::optional<double> rate_hz;  ///< control rate [Hz]; none in continuous mode
@@ -85,10 +97,26 @@ struct TrialRow {
   std::string tier = "ideal";     ///< "ideal" or "realistic"
   std::string gaf = "exact";      ///< the GAF source the law saw
   double torque_scale = 1;        ///< multiplies the actuators' torque limits
+  std::string mechanics = "compliant";  ///< model::Mechanics: the robot, or a control's
+  std::string start = "touching"; ///< the family's start: touching, standing, equilibrium
+  double kp = kNaN, kd = kNaN;    ///< every joint's K_P, K_D when the configuration set them
+  double stiffness_scale = 1;     ///< x the contact stiffness of the morphology
+  double transition_velocity = kNaN;  ///< the Stribeck transition velocity when set [m/s]
+  std::string variant = "none";   ///< an experiment's variant of the law
   std::string family;             ///< "stance", "drop", ...
   long trial = 0;
   std::uint64_t seed = 0;         ///< the trial's seed, SplitMix64(master, k)
   InitialRecord initial;
+  /// An experiment's claim ("literal" or "gas") and what it must come out as ("holds",
+  /// "fails" or "none"); "none" for the other studies.
+  std::string finding = "literal", expect = "none";
+  /// An experiment's words (suite.hpp Experiment), carried so that a report of merged rows
+  /// needs no suite file: what it isolates, the conclusion if its claim holds or fails.
+  std::string isolates, if_holds, if_fails;
+  /// The start in the law's equilibrium: its solve's largest residual generalized force
+  /// [N or N m] and the feet loaded there (NaN and -1 for the other starts).
+  double start_residual = kNaN;
+  long start_feet_loaded = -1;
 
   // Outcome.
   bool ok = false;                ///< the run finished (status "ok")
@@ -101,7 +129,10 @@ struct TrialRow {
   long integrator_messages = 0;   ///< messages the integrator printed during the trial
   std::map<std::string, CheckResult> checks;  ///< by name (checks.hpp kChecks, and "gas")
   GasResult gas;                  ///< the stability analysis (gas.ran for Lyapunov laws)
+  LinearRecord linear;            ///< the linearization (linear.ran for Lyapunov laws, maps)
   double literal_deficit = kNaN;  ///< [J], >= 0
+  double settle = 0;              ///< the family's settling time [s]
+  double literal_deficit_settled = kNaN;  ///< the literal deficit from `settle` on [J]
   bool blew_up = false;           ///< an energy term exceeded 10 m g h
   double peak_energy = kNaN;      ///< the largest energy term [J]
   double robot_energy = kNaN;     ///< m g h of the robot standing: the scale of the deficits [J]
@@ -127,8 +158,9 @@ struct TrialRow {
 std::string toJsonLine(const TrialRow& row);
 
 /// The configuration a row shares with the other trials of its group (law, mode, PSS, ε,
-/// rate, integrator, accuracy, tier, GAF, torque scale, family), as the row writes it and
-/// in its order: the report groups and names trials by it.
+/// rate, integrator, accuracy, tier, GAF, torque scale, mechanics, start, gains, contact,
+/// variant, experiment, family), as the row writes it and in its order: the report groups
+/// and names trials by it.
 nlohmann::ordered_json rowConfiguration(const TrialRow& row);
 
 /// Parses one line of trials.jsonl.  `where` ("FILE:LINE") starts every error message,

@@ -177,13 +177,22 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const double touching = c.m.foot_in_contact.sum();
     rate.Pi_flight = touching == 0 ? p.P_pi : 0.0;
     rate.Pi_partial = touching > 0 && touching < nf_ ? p.P_pi : 0.0;
-    // V̇ by the work-energy theorem, KE' = P_act + P_c - m g ż_c, and d/dt ½eᵀκK_P e.
+    // Q̇ by the work-energy theorem, KE' = P_act + P_c - m g ż_c, and d/dt ½eᵀκK_P e.
     const control::Measurement& m = c.m;
     const Eigen::VectorXd& K_P = opts_.law.gains.K_P;
     const double e_dot_KP_e = (m.qdot_des - m.qdot).dot(K_P.cwiseProduct(e.e));
     const double Vdot = p.P_act + p.P_c - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
                         0.5 * e.kappa_dot * e.e.dot(K_P.cwiseProduct(e.e));
-    rate.V_up = std::max(0.0, Vdot);
+    // The literal claim's supply rate (docs/theory.md section 4.2): Q̇ ≤ s.
+    const control::Claim& cl = info_.claim;
+    double supply = 0;
+    if (cl.kind == control::Claim::Kind::passivity) {
+      supply = cl.literal_supply == control::Supply::W_c     ? p.P_c
+               : cl.literal_supply == control::Supply::W_rel ? p.P_rel
+                                                             : 0.0;
+      if (cl.literal_minus_W_rot) supply -= p.P_rot;
+    }
+    rate.Q_excess = std::max(0.0, Vdot - supply);
     rate.A_f = e.a_f;
     rate.A_j = e.a_j;
     rate.A_c = e.a_c;

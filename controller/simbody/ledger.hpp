@@ -34,9 +34,11 @@ struct Ledger {
   double Pi_eps_active = 0;        ///< ∫ σ (q̇ᵀv - 1) while the PSS is active
   double Pi_budget_unclamped = 0;  ///< ∫ (σ_applied - σ) q̇ᵀv while |σ| is within the budget
   double U_plus_unexcused = 0;     ///< ∫ max(0, U') while κ could still have paid
-  /// ∫ max(0, V̇), V = KE + ½eᵀK_P e: every increase of the storage, at every instant
-  /// (the paper's Lyapunov claims say V̇ ≤ 0, so this is their literal deficit)
-  double V_up = 0;
+  /// ∫ max(0, Q̇ - s): every instant at which the storage Q = KE + ½eᵀK_P e rose faster
+  /// than the law's literal claim allows, s its supply rate (P_c for (7), P_c - P_rot for
+  /// (24), P_rel - P_rot for (26)) or 0 for the Lyapunov claims (V̇ ≤ 0): the literal
+  /// deficit, which no later dissipation nets out
+  double Q_excess = 0;
 };
 
 /// One ledger term: its name (the CSV column, the trial row's key), where it lives in a
@@ -70,8 +72,9 @@ inline constexpr std::array<LedgerTerm, 20> kLedgerTerms = {{
      "Π_budget's integrand while |σ| is within the budget"},
     {"U_plus_unexcused", &Ledger::U_plus_unexcused,
      "max(0, U') while κ was above κ_min and free to fall at the paying rate"},
-    {"V_up", &Ledger::V_up,
-     "max(0, V̇) with V̇ = P_act + P_c - m g ż_c + ėᵀK_P e + ½κ̇ eᵀK_P,nom e: V's increases"},
+    {"Q_excess", &Ledger::Q_excess,
+     "max(0, Q̇ - s), Q̇ = P_act + P_c - m g ż_c + ėᵀK_P e + ½κ̇ eᵀK_P,nom e, s the literal "
+     "claim's supply rate (0 for V̇ ≤ 0): where the literal claim fails"},
 }};
 
 inline constexpr std::size_t kLedgerSize = kLedgerTerms.size();

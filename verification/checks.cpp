@@ -169,6 +169,13 @@ double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s)
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates) {
   if (samples.size() < 2) throw std::invalid_argument("runChecks: fewer than two samples");
+  if (law.claim.kind != Claim::Kind::none &&
+      opt.law.gains.K_P.size() != static_cast<Eigen::Index>(samples.front().q.size()))
+    throw std::invalid_argument(
+        "runChecks: CheckOptions::law has K_P for " + std::to_string(opt.law.gains.K_P.size()) +
+        " joints, the samples " + std::to_string(samples.front().q.size()) +
+        ": set it to the law as it ran (the host's options().law), whose gains the checks "
+        "recompute the rates and the spring's power with");
   // A built-in law is judged by the paper's claim, not by its own declaration; a registered
   // law has no claim in the paper, and is judged by the one it declares.
   const control::LawEntry& entry = control::lawEntry(law.id);

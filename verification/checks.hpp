@@ -45,7 +45,8 @@ struct CheckOptions {
   double e_tol = 0.02;      ///< GAS: joint error bound [rad]
   double u_tol = 0.05;      ///< GAS (regulation): bound on |u|
   /// The law as it ran (gains, PSS form, ε, budget, (36)'s parameters).  Its id must be the
-  /// LawInfo's.
+  /// LawInfo's; for a law with a claim its gains must be sized for the samples' joints
+  /// (runChecks throws std::invalid_argument otherwise).
   control::LawParams law;
   host::Mode mode = host::Mode::continuous;
   bool torque_limits = false;  ///< actuator limits were on (Π_hold is not zero then)

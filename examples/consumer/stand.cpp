@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) { samples.push_back(s); });
   verify::CheckOptions co;
   co.accuracy = so.accuracy;
+  co.law = simulation.host().options().law;  // the gains the checks recompute rates with
+  co.mode = ho.mode;
   const verify::TrialChecks c = verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false);
   std::cout << robot.name << " under eq22 for " << r.t_end << " s: trunk at "
             << samples.back().trunk_pos[2] << " m; physics balance worst " << c.physics.worst

@@ -300,6 +300,8 @@ int runSimulate(const SimulateArgs& a) {
   co.mode = ho.mode;
   co.torque_limits = ho.torque_limits;
   co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
+  co.plausibility = sim::plausibilityLimits(simulation.host(), simulation.model().standingState(),
+                                            sim::bodyNames(morph));
   const verify::TrialChecks checks =
       samples.size() >= 2
           ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
@@ -313,7 +315,7 @@ int runSimulate(const SimulateArgs& a) {
                   : "BEYOND the estimate (not gated: fixed steps; rerun with rk-merson to check)";
   };
   const char* tol_name = checks.physics.gating ? "tolerance" : "step-doubling estimate";
-  std::cout << "  energy balance KE + PE_g - W_act - W_c: worst drift " << checks.physics.worst
+  std::cout << "  energy balance KE + PE_g - W_act - W_c - W_stop: worst drift " << checks.physics.worst
             << " J, " << tol_name << " " << checks.physics.tol << " J there (margin "
             << std::setprecision(3) << std::fixed << checks.physics.margin << ") "
             << verdict(checks.physics) << "\n";
@@ -324,6 +326,11 @@ int runSimulate(const SimulateArgs& a) {
               << ") " << verdict(checks.closure) << "; Pi = " << std::scientific
               << std::setprecision(3) << last.ledger.Pi << " J, W_rot = " << last.ledger.W_rot
               << " J\n";
+  std::cout << std::fixed << std::setprecision(3)
+            << "  plausible (nothing through the floor, no joint past its limit by more than "
+            << co.plausibility.limit_tolerance << ", no collapse, no foot sliding more than "
+            << co.plausibility.slide << " m in stance): "
+            << (checks.plausible.pass ? "yes" : "NO: " + checks.plausible.detail) << "\n";
   std::cout << std::scientific << std::setprecision(2);
   std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
             << an.contact_books << " J (not gated: docs/theory.md section 5, check 1)\n";
@@ -359,6 +366,10 @@ int runSimulate(const SimulateArgs& a) {
   // The exit status says whether the run finished and its own checks held.
   const bool checks_held = (checks.physics.pass || !checks.physics.gating) &&
                            (!checks.closure.ran || checks.closure.pass || !checks.closure.gating);
+  const bool plausible = !checks.plausible.ran || checks.plausible.pass;
+  if (!plausible)
+    std::cout << "  FAILED: the run is not physically plausible (exit status 1): "
+              << checks.plausible.detail << "\n";
   if (!checks_held)
     std::cout << "  FAILED: "
               << (!checks.physics.pass && checks.closure.ran && !checks.closure.pass
@@ -383,7 +394,7 @@ int runSimulate(const SimulateArgs& a) {
     const int status = apps::animateRun(a.out, a.animate, std::cout);
     if (status != 0) return status;
   }
-  return r.finished && checks_held ? 0 : 1;
+  return r.finished && checks_held && plausible ? 0 : 1;
 }
 
 /// Refuses an output file that is the input file itself (writing it would destroy it).

@@ -1,5 +1,7 @@
 #include <walker/benchmarks/bench_support.hpp>
 
+#include <walker/verification/checks.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -126,17 +128,7 @@ double maxDifference(const control::Measurement& a, const control::Measurement& 
 double closureResidual(control::LawId id, const sim::Sample& s0, const sim::Sample& s) {
   const control::Claim& c = control::lawInfo(id).claim;
   if (c.kind == control::Claim::Kind::none) return std::numeric_limits<double>::quiet_NaN();
-  const host::Ledger& l = s.ledger;
-  const host::Ledger& l0 = s0.ledger;
-  double r = s.storage() - s0.storage() + (l.D_j - l0.D_j) - (l.Pi - l0.Pi);
-  if (c.A_f) r += l.A_f - l0.A_f;
-  if (c.A_j) r += l.A_j - l0.A_j;
-  if (c.A_c) r += l.A_c - l0.A_c;
-  if (c.W_rot) r -= l.W_rot - l0.W_rot;
-  if (c.U) r -= l.U - l0.U;
-  if (c.closure_supply == control::Supply::W_c) r -= l.W_c - l0.W_c;
-  if (c.closure_supply == control::Supply::W_rel) r -= l.W_rel - l0.W_rel;
-  return r;
+  return verify::closureResidual(c, s0, s);
 }
 
 std::string cpuModel() {

@@ -47,6 +47,8 @@ target_precompile_headers(test_law_table REUSE_FROM walker_model)
 # verification/
 walker_test(test_checks SLOW LIBS walker_verification)
 target_precompile_headers(test_checks REUSE_FROM walker_model)
+walker_test(test_checks_known LIBS walker_verification)
+target_precompile_headers(test_checks_known REUSE_FROM walker_model)
 walker_test(test_report LIBS walker_verification)
 walker_test(test_suite LIBS walker_verification)
 target_precompile_headers(test_suite REUSE_FROM walker_model)

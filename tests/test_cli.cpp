@@ -5,6 +5,8 @@
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -19,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kDir = fs::temp_directory_path() / "walker_test_cli";
+const fs::path kDir = fs::temp_directory_path() / ("walker_test_cli_" + std::to_string(::getpid()));
 
 struct Run {
   int status = -1;

@@ -3,6 +3,8 @@
 #define BOOST_TEST_MODULE controller_file
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <sys/stat.h>
 
 #include <filesystem>
@@ -71,7 +73,7 @@ BOOST_AUTO_TEST_CASE(range_errors_name_the_file_and_the_path) {
 }
 
 BOOST_AUTO_TEST_CASE(only_regular_json_files_are_read) {
-  const fs::path fifo = fs::temp_directory_path() / "walker_test_controller_fifo";
+  const fs::path fifo = fs::temp_directory_path() / ("walker_test_controller_fifo_" + std::to_string(::getpid()));
   fs::remove(fifo);
   BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   for (const std::string& path : {fifo.string(), std::string(WALKER_SOURCE_DIR), std::string("/dev/zero")}) {

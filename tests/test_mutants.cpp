@@ -292,3 +292,17 @@ BOOST_AUTO_TEST_CASE(a_negative_control_fails_when_the_finding_comes_out_held) {
                "expectation");
 }
 
+
+BOOST_AUTO_TEST_CASE(a_robot_driven_past_its_joint_limits_fails_plausible) {
+  // A host without its joint stops and a law that pushes a knee past its limit (3 N m
+  // added): the run is physically implausible, whatever its energy books say.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.joint_stops = false;
+    ho.evaluate_override = variant([](const LawParams&, const Measurement&, Evaluation& e) {
+      e.tau[2] += 3.0;
+      e.tau_rest[2] += 3.0;
+    });
+  };
+  expectCaught(verifyWith(control::LawId::eq22, seams, "past_limits"), "plausible");
+}

@@ -5,6 +5,8 @@
 #define BOOST_TEST_MODULE suite
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <sys/stat.h>
 
 #include <filesystem>
@@ -164,7 +166,7 @@ BOOST_AUTO_TEST_CASE(deep_nesting_and_bad_files_are_refused) {
              "bad.json: 1 problem(s) in the suite file:\n  <document>: found <arrays and objects "
              "nested 100000 levels deep (level 65 opens at byte 65)>, expected JSON nested at "
              "most 64 levels deep");
-  const fs::path fifo = fs::temp_directory_path() / "walker_test_suite_fifo";
+  const fs::path fifo = fs::temp_directory_path() / ("walker_test_suite_fifo_" + std::to_string(::getpid()));
   fs::remove(fifo);
   BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   for (const std::string& path :

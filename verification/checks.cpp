@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 #include <sstream>
 #include <stdexcept>
@@ -78,9 +79,83 @@ void note(CheckResult& c, const std::string& what) {
   if (!c.pass && c.detail.empty()) c.detail = what;
 }
 
+std::string at(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, " at t = %.4g s", t);
+  return buf;
+}
+
+/// Check 13, plausibility: every criterion a violation against its own tolerance, the
+/// detail naming the first that failed, what and when.
+CheckResult plausibility(const std::vector<sim::Sample>& samples, const PlausibilityLimits& L) {
+  CheckResult c;
+  c.gating = true;
+  if (!L.known) {
+    c.detail = "not run: no plausibility limits were given (sim::plausibilityLimits)";
+    return c;
+  }
+  const double big = *std::max_element(L.foot_radius.begin(), L.foot_radius.end());
+  std::string first;
+  auto add = [&](double violation, double tol, double t, const std::string& what) {
+    const bool was = c.pass;
+    c.add(violation, tol, t);
+    if (was && !c.pass && first.empty()) first = what + at(t);
+  };
+  const std::size_t nf = L.feet.size();
+  std::vector<std::array<double, 2>> touchdown(nf, {std::nan(""), std::nan("")});
+  double low_start = std::numeric_limits<double>::quiet_NaN();
+  char buf[200];
+  for (const sim::Sample& s : samples) {
+    // A body's origin more than the largest foot radius below the ground.
+    for (std::size_t b = 0; b < L.bodies.size() && 7 * b + 2 < s.body_pose.size(); ++b) {
+      const double depth = L.ground_height - s.body_pose[7 * b + 2];
+      std::snprintf(buf, sizeof buf, "body %s %.3g m below the ground", L.bodies[b].c_str(), depth);
+      add(depth, big, s.t, buf);
+    }
+    // A foot's centre below the ground: sunk past its radius.
+    for (std::size_t i = 0; i < nf && 3 * i + 2 < s.foot_centre.size(); ++i) {
+      const double sunk = L.ground_height + L.foot_radius[i] - s.foot_centre[3 * i + 2];
+      std::snprintf(buf, sizeof buf, "foot %s sunk %.3g m into the ground", L.feet[i].c_str(), sunk);
+      add(sunk, L.foot_radius[i], s.t, buf);
+    }
+    // A joint past its limit by more than the tolerance.
+    for (std::size_t k = 0; k < L.joints.size() && k < s.q.size(); ++k) {
+      const double past = std::max(L.lower[k] - s.q[k], s.q[k] - L.upper[k]);
+      if (!std::isfinite(past)) continue;  // a continuous joint has no limit
+      std::snprintf(buf, sizeof buf, "joint %s at %.3g, past its limit [%.3g, %.3g] by %.3g",
+                    L.joints[k].c_str(), s.q[k], L.lower[k], L.upper[k], past);
+      add(past, L.limit_tolerance, s.t, buf);
+    }
+    // The base below a fraction of its standing height for longer than a fall.
+    const double h = s.trunk_pos[2] - L.ground_height;
+    if (h < L.low_fraction * L.standing_height) {
+      if (std::isnan(low_start)) low_start = s.t;
+      std::snprintf(buf, sizeof buf, "the base at %.3g m, below %.0f %% of its standing height %.3g m for %.3g s",
+                    h, 100 * L.low_fraction, L.standing_height, s.t - low_start);
+      add(s.t - low_start, L.low_time, s.t, buf);
+    } else {
+      low_start = std::numeric_limits<double>::quiet_NaN();
+    }
+    // A foot sliding within one stance phase (it carries load from its touch-down on).
+    for (std::size_t i = 0; i < nf && 3 * i + 2 < s.foot_force.size(); ++i) {
+      const double x = s.foot_centre[3 * i], y = s.foot_centre[3 * i + 1];
+      if (!(s.foot_force[3 * i + 2] > 0)) {
+        touchdown[i] = {std::nan(""), std::nan("")};
+        continue;
+      }
+      if (std::isnan(touchdown[i][0])) touchdown[i] = {x, y};
+      const double slid = std::hypot(x - touchdown[i][0], y - touchdown[i][1]);
+      std::snprintf(buf, sizeof buf, "foot %s slid %.3g m in one stance phase", L.feet[i].c_str(), slid);
+      add(slid, L.slide, s.t, buf);
+    }
+  }
+  if (!c.pass) c.detail = "implausible: " + first;
+  return c;
+}
+
 }  // namespace
 
-const std::array<CheckInfo, 13> kChecks = {{
+const std::array<CheckInfo, 14> kChecks = {{
     {"physics", &TrialChecks::physics,
      "a simulator set-up that loses or invents energy: a force left out of W_act or W_c"},
     {"closure", &TrialChecks::closure,
@@ -106,6 +181,9 @@ const std::array<CheckInfo, 13> kChecks = {{
      "a_c, Q_excess's max(0, Q̇ - s))"},
     {"law36", &TrialChecks::law36,
      "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not"},
+    {"plausible", &TrialChecks::plausible,
+     "a robot that is not physically plausible: a body through the floor, a foot sunk past its "
+     "centre, a joint past its limit, the base collapsed, a foot sliding in stance"},
     {"passivity_literal", &TrialChecks::passivity_literal,
      "the paper's passivity claim as stated (a finding: Π and W_rot explain a failure)"},
     {"passivity_accounted", &TrialChecks::passivity_accounted,
@@ -150,7 +228,8 @@ std::string registeredLawNote(control::LawId id) {
 
 double closureResidual(const Claim& c, const sim::Sample& s0, const sim::Sample& s) {
   const host::Ledger d = since(s0, s);
-  double r = s.storage() - s0.storage() + d.D_j - supplyOf(c.closure_supply, d) - d.Pi;
+  // The joints' stops are the robot's, outside every law's balance: an external supply.
+  double r = s.storage() - s0.storage() + d.D_j - supplyOf(c.closure_supply, d) - d.Pi - d.W_stop;
   if (c.A_f) r += d.A_f;
   if (c.A_j) r += d.A_j;
   if (c.A_c) r += d.A_c;
@@ -161,7 +240,7 @@ double closureResidual(const Claim& c, const sim::Sample& s0, const sim::Sample&
 
 double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s) {
   const host::Ledger d = since(s0, s);
-  return maxAbs({s.storage(), s0.storage(), d.D_j, supplyOf(c.closure_supply, d), d.Pi,
+  return maxAbs({s.storage(), s0.storage(), d.D_j, supplyOf(c.closure_supply, d), d.Pi, d.W_stop,
                  c.A_f ? d.A_f : 0, c.A_j ? d.A_j : 0, c.A_c ? d.A_c : 0,
                  c.W_rot ? d.W_rot : 0, c.U ? d.U : 0});
 }
@@ -247,7 +326,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   };
   for (size_t i = 0; i < samples.size(); ++i) {
     const sim::Sample& s = samples[i];
-    // 1. Physics balance: KE + PE_g - W_act - W_c constant.  Its error is the sum of
+    // 1. Physics balance: KE + PE_g - W_act - W_c - W_stop constant.  Its error is the sum of
     // its terms' errors, each of order accuracy × the term's magnitude.
     const double E = s.physicsEnergy();
     const host::Ledger d = since(s0, s);
@@ -260,7 +339,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
           estimate(s, [&](const sim::Sample& x) { return closureResidual(c, zero, x); });
     }
     const double physics_scale =
-        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c});
+        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c, d.W_stop});
     out.physics.add(std::abs(E - E0),
                     doubling ? step_error_physics +
                                    opt.rounding * std::max(opt.energy_scale, physics_scale)
@@ -339,11 +418,11 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       double supply = 0;
       if (passivity)
         supply = supplyOf(c.literal_supply, rate) - (c.literal_minus_W_rot ? rate.W_rot : 0);
-      const double terms[] = {rate.W_act, rate.W_c, gravity_power, s.kappa_used * ed_K_e,
-                              s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
+      const double terms[] = {rate.W_act, rate.W_c, rate.W_stop, gravity_power,
+                              s.kappa_used * ed_K_e, s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
       for (double x : terms) mag = std::max(mag, std::abs(x));
-      const double Qdot =
-          rate.W_act + rate.W_c - gravity_power + s.kappa_used * ed_K_e + s.U_rate + s.p_s;
+      const double Qdot = rate.W_act + rate.W_c + rate.W_stop - gravity_power +
+                          s.kappa_used * ed_K_e + s.U_rate + s.p_s;
       out.rates.add(std::abs(std::max(0.0, Qdot - supply) - rate.Q_excess),
                     opt.rounding * std::max(mag, 1e-12), s.t);
     }
@@ -376,7 +455,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     }
     if (passivity) {
       // Accounted: ΔQ ≤ supply + Π (implied by closure).
-      const double acc = supplyOf(c.closure_supply, d) + d.Pi;
+      const double acc = supplyOf(c.closure_supply, d) + d.Pi + d.W_stop;
       out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
     }
     if (lyapunov && i > 0) {
@@ -384,9 +463,10 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       const sim::Sample& prev = samples[i - 1];
       const host::Ledger dp = since(s0, prev);
       auto W = [&](const sim::Sample& x, const host::Ledger& l) {
-        return x.storage() - l.Pi - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
+        return x.storage() - l.Pi - l.W_stop - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
       };
-      const double scale_acc = maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus});
+      const double scale_acc =
+          maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus, d.W_stop});
       // Between consecutive samples: the estimate of this output interval alone.
       auto between = [&](double est, double scale) {
         return doubling ? est + opt.rounding * std::max(opt.energy_scale, scale)
@@ -427,6 +507,8 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   note(out.pi_causes, "a part of Π accrued without its cause: " + at(out.pi_causes));
   note(out.rates, "a_f/a_j/a_c or Q_excess's integrand differ from their formulas: " + at(out.rates));
   note(out.law36, "κ out of range or withheld dissipation left unpaid: " + at(out.law36));
+
+  out.plausible = plausibility(samples, opt.plausibility);
 
   // 5. GAS (stability claims only): converged, or why not.
   if (lyapunov) {

@@ -37,6 +37,25 @@
 
 namespace walker::verify {
 
+/// What a physically plausible run of the robot keeps to (docs/theory.md section 5.2, check
+/// 13): filled from the robot (sim::plausibilityLimits); `known` false means the caller gave
+/// none, and the check then says it did not run.
+struct PlausibilityLimits {
+  bool known = false;
+  double ground_height = 0;                 ///< [m]
+  double standing_height = 0;               ///< the base origin's height over the ground standing [m]
+  std::vector<std::string> bodies;          ///< the base, then the body each joint moves
+  std::vector<std::string> joints, feet;
+  std::vector<double> lower, upper;         ///< joint limits, joint order [rad or m]
+  std::vector<double> foot_radius;          ///< [m]
+  double limit_tolerance = 0.05;            ///< beyond a joint limit [rad or m]
+  double low_fraction = 0.5;                ///< the base below this fraction of its standing height...
+  double low_time = 0.1;                    ///< ...for longer than this has collapsed [s]
+  /// a foot sliding this far within one stance phase [m] (sim::plausibilityLimits: half the
+  /// base's standing height)
+  double slide = 0.02;
+};
+
 struct CheckOptions {
   double accuracy = 1e-6;   ///< the integrator accuracy of the run
   double factor = 10.0;     ///< tolerance = factor · accuracy · scale
@@ -56,6 +75,7 @@ struct CheckOptions {
   /// The literal deficit is also measured from the first sample at or after this time, once
   /// the start has settled [s].
   double settle = 0;
+  PlausibilityLimits plausibility;
 };
 
 struct CheckResult {
@@ -72,7 +92,7 @@ struct CheckResult {
 };
 
 struct TrialChecks {
-  CheckResult physics, closure, claims, measurement, replay, pss, pi_causes, rates, law36;
+  CheckResult physics, closure, claims, measurement, replay, pss, pi_causes, rates, law36, plausible;
   CheckResult passivity_literal, passivity_accounted, lyapunov_literal, lyapunov_accounted;
   GasResult gas;
   /// How far the literal claim failed [J]: Q_excess(T) = ∫ max(0, Q̇ - s), every instant at
@@ -98,7 +118,7 @@ struct CheckInfo {
   CheckResult TrialChecks::*member;
   const char* catches;
 };
-extern const std::array<CheckInfo, 13> kChecks;
+extern const std::array<CheckInfo, 14> kChecks;
 
 /// For a registered law, one sentence for a report: whose claim judged it, that `claims`
 /// does not apply, and whether the replay ran; "" for a built-in law.

@@ -17,6 +17,30 @@ Recorder::Recorder(const host::ControllerHost& host, bool replay) : host_(host),
   }
 }
 
+verify::PlausibilityLimits plausibilityLimits(const host::ControllerHost& host,
+                                              const SimTK::State& standing,
+                                              std::vector<std::string> body_names) {
+  const host::LeggedSystem& sys = host.system();
+  verify::PlausibilityLimits L;
+  L.known = true;
+  L.ground_height = sys.ground_height;
+  sys.system.realize(standing, SimTK::Stage::Position);
+  L.standing_height =
+      sys.matter().getMobilizedBody(sys.base).getBodyOriginLocation(standing)[2] - sys.ground_height;
+  L.bodies = std::move(body_names);
+  for (const host::ActuatedJoint& j : sys.joints) {
+    L.joints.push_back(j.name);
+    L.lower.push_back(j.lower);
+    L.upper.push_back(j.upper);
+  }
+  for (const host::Foot& f : sys.feet) {
+    L.feet.push_back(f.name);
+    L.foot_radius.push_back(f.radius);
+  }
+  L.slide = 0.5 * L.standing_height;  // 3.8 cm on the arachnid; the friction's creep stays far below
+  return L;
+}
+
 namespace {
 
 double finiteOrInfinity(double x) {
@@ -101,6 +125,12 @@ Sample Recorder::record(const SimTK::State& s) const {
   for (int i = 0; i < nf; ++i)
     for (int a = 0; a < 3; ++a) out.foot_force[3 * i + a] = meas.foot_force(a, i);
   out.feet_in_contact = static_cast<int>(meas.foot_in_contact.sum());
+  out.foot_centre.resize(3 * nf);
+  for (int i = 0; i < nf; ++i) {
+    const host::Foot& f = sys.feet[i];
+    const SimTK::Vec3 c = matter.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B);
+    for (int a = 0; a < 3; ++a) out.foot_centre[3 * i + a] = c[a];
+  }
   const SimTK::Vec3 pc = matter.calcSystemMassCenterLocationInGround(s);
   for (int a = 0; a < 3; ++a) {
     out.com[a] = pc[a];

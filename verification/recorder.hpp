@@ -14,11 +14,23 @@
 
 #include <Eigen/Core>
 
+#include <string>
+#include <vector>
+
 #include <walker/controller/simbody/host.hpp>
+#include <walker/verification/checks.hpp>
 #include <walker/verification/reference.hpp>
 #include <walker/verification/sample.hpp>
 
 namespace walker::sim {
+
+/// The robot's plausibility limits (verify::PlausibilityLimits, check 13): its ground, the
+/// base's height in `standing` (a State of its System realized to Position at least), its
+/// bodies', joints' and feet's names (bodies: the base, then the body each joint moves, as
+/// Sample::body_pose), its joint limits and foot radii, and the default bounds.
+verify::PlausibilityLimits plausibilityLimits(const host::ControllerHost& host,
+                                              const SimTK::State& standing,
+                                              std::vector<std::string> body_names);
 
 class Recorder {
  public:

@@ -689,7 +689,8 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
   const std::vector<std::pair<const char*, const char*>> cols = {
       {"physics", "physics"},   {"closure", "closure"}, {"claims", "claims"},
       {"measurement", "meas"},  {"replay", "replay"},   {"pss", "pss"},
-      {"pi_causes", "pi-cause"}, {"rates", "rates"},    {"law36", "law36"}};
+      {"pi_causes", "pi-cause"}, {"rates", "rates"},    {"law36", "law36"},
+      {"plausible", "plausib"}};
   char line[512];
   // The family column is as wide as the longest family name ("stance-20s", "basin-0.05").
   int fw = 6;

@@ -462,6 +462,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     co.torque_limits = ho.torque_limits;
     co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
     co.settle = family.settle;
+    co.plausibility = sim::plausibilityLimits(simulation.host(), simulation.model().standingState(),
+                                              sim::bodyNames(morph));
     r = simulation.run([&](const sim::Sample& s) {
       samples.push_back(s);
       if (run.on_sample) run.on_sample(s);

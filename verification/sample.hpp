@@ -14,6 +14,7 @@ struct Sample {
   std::vector<double> q_des, qdot_des;          ///< q_d, q̇_d
   std::vector<double> tau_pss;                  ///< the PSS torque v σ_applied
   std::vector<double> foot_force;               ///< 3 per foot, force on the robot [N]
+  std::vector<double> foot_centre;              ///< 3 per foot, the sphere's centre in Ground [m]
   double com[3] = {0, 0, 0}, com_vel[3] = {0, 0, 0};
   double trunk_pos[3] = {0, 0, 0}, trunk_rpy[3] = {0, 0, 0};
   double trunk_vel[3] = {0, 0, 0}, trunk_omega[3] = {0, 0, 0};
@@ -66,9 +67,9 @@ struct Sample {
   bool has_step_error = false;
   std::vector<EnergyTerms> step_error;
 
-  /// Physics balance E = KE + PE_gravity - W_act - W_c (constant in exact arithmetic).
+  /// Physics balance E = KE + PE_gravity - W_act - W_c - W_stop (constant in exact arithmetic).
   double physicsEnergy() const {
-    return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c;
+    return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c - ledger.W_stop;
   }
   /// Storage Q = KE + ½eᵀK_P e.
   double storage() const { return kinetic_energy + spring_energy; }

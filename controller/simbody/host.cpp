@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace walker::host {
 
@@ -60,7 +61,12 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       : sys_(sys), opts_(std::move(opts)), sub_(sub),
         entry_(control::lawEntry(opts_.law.id)), info_(entry_.info),
         inputs_(opts_.measure_everything ? control::Inputs{true, true, true} : info_.inputs),
-        n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()) {}
+        n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()) {
+    for (const ActuatedJoint& j : sys_.joints)
+      stop_k_.push_back(opts_.stop_stiffness > 0                 ? opts_.stop_stiffness
+                        : std::isfinite(j.torque_limit)          ? 100.0 * j.torque_limit
+                                                                 : 1e3);
+  }
 
   const HostOptions& options() const { return opts_; }
   const LeggedSystem& system() const { return sys_; }
@@ -113,7 +119,19 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   void calcForce(const State& s, SimTK::Vector_<SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobility_forces) const override {
     const HostCache& c = ensureCache(s);
-    for (int k = 0; k < n_; ++k) mobility_forces[u_[k]] += appliedTorque(s, c, k);
+    for (int k = 0; k < n_; ++k)
+      mobility_forces[u_[k]] += appliedTorque(s, c, k) + stopTorque(c.m, k);
+  }
+
+  // The mechanical stop of joint k (HostOptions::joint_stops): zero inside its limits.
+  double stopTorque(const control::Measurement& m, int k) const {
+    if (!opts_.joint_stops) return 0;
+    const ActuatedJoint& j = sys_.joints[k];
+    const double q = m.q[k], qdot = m.qdot[k];
+    const double kstop = stop_k_[k];
+    if (q > j.upper) return -std::max(0.0, kstop * (q - j.upper) * (1 + opts_.stop_dissipation * qdot));
+    if (q < j.lower) return std::max(0.0, kstop * (j.lower - q) * (1 - opts_.stop_dissipation * qdot));
+    return 0;
   }
 
   // The law's torque before the limits: the law's now (continuous) or the held one.
@@ -146,8 +164,11 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   Powers powers(const State& s, const HostCache& c) const {
     const control::Evaluation& e = c.eval;
     Powers p = c.contact_powers;
-    p.P_act = 0;
-    for (int k = 0; k < n_; ++k) p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
+    p.P_act = p.P_stop = 0;
+    for (int k = 0; k < n_; ++k) {
+      p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
+      p.P_stop += c.m.qdot[k] * stopTorque(c.m, k);
+    }
     p.P_pi = p.P_act - (c.m.qdot.dot(e.tau_rest) + e.sigma);
     // Π = σ(q̇ᵀv - 1) + (σ_applied - σ) q̇ᵀv + q̇ᵀ(τ_applied - τ), since τ = τ_rest + v σ_applied.
     const double qv = c.m.qdot.dot(e.v);
@@ -167,6 +188,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     Ledger rate;
     rate.W_act = p.P_act;
     rate.W_c = p.P_c;
+    rate.W_stop = p.P_stop;
     rate.W_rel = p.P_rel;
     rate.W_rot = p.P_rot;
     rate.D_j = e.D_rate;
@@ -177,11 +199,11 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const double touching = c.m.foot_in_contact.sum();
     rate.Pi_flight = touching == 0 ? p.P_pi : 0.0;
     rate.Pi_partial = touching > 0 && touching < nf_ ? p.P_pi : 0.0;
-    // Q̇ by the work-energy theorem, KE' = P_act + P_c - m g ż_c, and d/dt ½eᵀκK_P e.
+    // Q̇ by the work-energy theorem, KE' = P_act + P_c + P_stop - m g ż_c, and d/dt ½eᵀκK_P e.
     const control::Measurement& m = c.m;
     const Eigen::VectorXd& K_P = opts_.law.gains.K_P;
     const double e_dot_KP_e = (m.qdot_des - m.qdot).dot(K_P.cwiseProduct(e.e));
-    const double Vdot = p.P_act + p.P_c - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
+    const double Vdot = p.P_act + p.P_c + p.P_stop - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
                         0.5 * e.kappa_dot * e.e.dot(K_P.cwiseProduct(e.e));
     // The literal claim's supply rate (docs/theory.md section 4.2): Q̇ ≤ s.
     const control::Claim& cl = info_.claim;
@@ -488,6 +510,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   control::Inputs inputs_;  ///< what the law reads: the host measures no more
   const int n_, nf_;
   const double mass_;
+  std::vector<double> stop_k_;  ///< each joint's stop stiffness [N m/rad]
   // Resolved in realizeModel.
   mutable std::vector<SimTK::UIndex> u_;
   mutable std::vector<SimTK::QIndex> q_;

@@ -13,6 +13,7 @@ namespace walker::host {
 struct Ledger {
   double W_act = 0;   ///< ∫ q̇_jᵀτ_applied
   double W_c = 0;     ///< ∫ Σ F_i·v_i
+  double W_stop = 0;  ///< ∫ q̇_jᵀτ_stop, the joints' mechanical stops
   double W_rel = 0;   ///< ∫ Σ F_i·(v_i - v_c)
   double W_rot = 0;   ///< ∫ ω_b · Σ (p_i - p_c) × F_i
   double D_j = 0;     ///< ∫ q̇ᵀK_D q̇
@@ -49,9 +50,10 @@ struct LedgerTerm {
   const char* integrand;
 };
 
-inline constexpr std::array<LedgerTerm, 20> kLedgerTerms = {{
+inline constexpr std::array<LedgerTerm, 21> kLedgerTerms = {{
     {"W_act", &Ledger::W_act, "q̇ᵀτ_applied, power of the actuators"},
     {"W_c", &Ledger::W_c, "Σ F_i·v_i, power of the contact forces on the robot"},
+    {"W_stop", &Ledger::W_stop, "q̇ᵀτ_stop, power of the joints' mechanical stops"},
     {"W_rel", &Ledger::W_rel, "Σ F_i·(v_i - v_c), contact power relative to the CoM"},
     {"W_rot", &Ledger::W_rot, "ω_b·Σ (p_i - p_c) × F_i, the base-rotation residual"},
     {"D_j", &Ledger::D_j, "q̇ᵀK_D q̇, joint damping"},
@@ -88,7 +90,7 @@ inline Ledger difference(const Ledger& a, const Ledger& b) {
 
 /// Instantaneous powers at a State [W].
 struct Powers {
-  double P_act = 0, P_c = 0, P_rel = 0, P_rot = 0, P_pi = 0;
+  double P_act = 0, P_c = 0, P_rel = 0, P_rot = 0, P_pi = 0, P_stop = 0;
   double P_pi_eps = 0, P_pi_budget = 0, P_pi_hold = 0;  ///< P_pi's three parts
 };
 

@@ -1,0 +1,140 @@
+// Known-answer tests of verification/checks.cpp on constructed samples, no simulation (the
+// simulated ones are test_checks.cpp): the plausibility check against each of its
+// criteria, with the sample and the amount by which it is violated known exactly, and the
+// literal claims' deficit on a ledger whose excess is known.
+#define BOOST_TEST_MODULE checks_known
+#include <boost/test/unit_test.hpp>
+
+#include <string>
+#include <vector>
+
+#include <walker/verification/checks.hpp>
+
+using namespace walker;
+
+namespace {
+
+/// A still robot of two joints and two feet standing on the ground at z = 0: base at 0.1 m,
+/// feet (radius 0.01 m) pressed 1 mm in, joints at 0 within [-1, 1].
+verify::PlausibilityLimits limits() {
+  verify::PlausibilityLimits L;
+  L.known = true;
+  L.standing_height = 0.1;
+  L.bodies = {"base", "thigh", "shank"};
+  L.joints = {"hip", "knee"};
+  L.feet = {"left", "right"};
+  L.lower = {-1, -1};
+  L.upper = {1, 1};
+  L.foot_radius = {0.01, 0.01};
+  L.slide = 0.05;
+  return L;
+}
+
+sim::Sample still(double t) {
+  sim::Sample s;
+  s.t = t;
+  s.q = {0, 0};
+  s.qdot = s.q_des = s.qdot_des = s.tau_pss = {0, 0};
+  s.trunk_pos[2] = 0.1;
+  s.body_pose = {0, 0, 0.1, 1, 0, 0, 0, 0, 0, 0.06, 1, 0, 0, 0, 0, 0, 0.03, 1, 0, 0, 0};
+  s.foot_centre = {0.05, 0.05, 0.009, 0.05, -0.05, 0.009};
+  s.foot_force = {0, 0, 5, 0, 0, 5};
+  return s;
+}
+
+std::vector<sim::Sample> trajectory(int n, const std::function<void(sim::Sample&, int)>& change) {
+  std::vector<sim::Sample> v;
+  for (int i = 0; i < n; ++i) {
+    v.push_back(still(0.01 * i));
+    change(v.back(), i);
+  }
+  return v;
+}
+
+verify::CheckOptions options() {
+  verify::CheckOptions o;
+  o.law.id = control::LawId::pd;
+  o.plausibility = limits();
+  return o;
+}
+
+verify::CheckResult plausible(const std::vector<sim::Sample>& s) {
+  return verify::runChecks(control::lawInfo(control::LawId::pd), s, options(), false, false)
+      .plausible;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_robot_standing_still_is_plausible) {
+  const verify::CheckResult c = plausible(trajectory(20, [](sim::Sample&, int) {}));
+  BOOST_TEST(c.ran);
+  BOOST_TEST(c.gating);
+  BOOST_TEST(c.pass, c.detail);
+}
+
+BOOST_AUTO_TEST_CASE(each_criterion_fails_by_the_amount_it_is_violated) {
+  struct Case {
+    const char* what;
+    std::function<void(sim::Sample&, int)> change;
+    double worst, tol;
+    std::string words;
+  };
+  const std::vector<Case> cases = {
+      // The shank's origin 0.03 m below the ground from sample 10: 0.03 against the foot radius.
+      {"a body through the floor", [](sim::Sample& s, int i) { if (i >= 10) s.body_pose[16] = -0.03; },
+       0.03, 0.01, "body shank"},
+      // The left foot's centre 0.004 m below the ground: sunk 0.014 against its radius.
+      {"a foot sunk past its centre", [](sim::Sample& s, int i) { if (i == 5) s.foot_centre[2] = -0.004; },
+       0.014, 0.01, "foot left sunk"},
+      // The knee at 1.2 rad: 0.2 past its limit against 0.05.
+      {"a joint past its limit", [](sim::Sample& s, int i) { if (i == 7) s.q[1] = 1.2; }, 0.2, 0.05,
+       "joint knee"},
+      // The base at 0.04 m (below half of 0.1) from sample 4 to the end, 0.15 s.
+      {"the base collapsed", [](sim::Sample& s, int i) { if (i >= 4) s.trunk_pos[2] = 0.04; },
+       0.15, 0.1, "the base at"},
+      // The right foot dragged 0.008 m a sample while loaded: 0.152 m at sample 19.
+      {"a foot sliding in stance",
+       [](sim::Sample& s, int i) { s.foot_centre[3] += 0.008 * i; }, 0.152, 0.05, "foot right slid"},
+  };
+  for (const Case& c : cases) {
+    BOOST_TEST_CONTEXT(c.what) {
+      const verify::CheckResult r = plausible(trajectory(20, c.change));
+      BOOST_TEST(!r.pass);
+      BOOST_TEST(r.worst == c.worst, boost::test_tools::tolerance(1e-9));
+      BOOST_TEST(r.tol == c.tol);
+      BOOST_TEST(r.margin == (c.tol - c.worst) / c.tol, boost::test_tools::tolerance(1e-9));
+      BOOST_TEST(contains(r.detail, c.words), r.detail);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(what_a_falling_or_stepping_robot_does_is_not_flagged) {
+  // The base low for less than the fall time (0.05 s of 0.1), a foot sliding while
+  // unloaded (swing), a joint just inside its tolerance.
+  BOOST_TEST(plausible(trajectory(20, [](sim::Sample& s, int i) {
+               if (i >= 3 && i <= 7) s.trunk_pos[2] = 0.04;
+             })).pass);
+  BOOST_TEST(plausible(trajectory(20, [](sim::Sample& s, int i) {
+               s.foot_force[5] = 0;
+               s.foot_centre[3] += 0.02 * i;
+             })).pass);
+  BOOST_TEST(plausible(trajectory(20, [](sim::Sample& s, int) { s.q[0] = 1.049; })).pass);
+  // A foot that lifts and lands again starts a new stance phase: 0.03 m each, below 0.05.
+  BOOST_TEST(plausible(trajectory(20, [](sim::Sample& s, int i) {
+               s.foot_centre[0] += 0.003 * (i % 10);
+               if (i == 10) s.foot_force[2] = 0;
+             })).pass);
+}
+
+BOOST_AUTO_TEST_CASE(without_limits_the_check_says_it_did_not_run) {
+  verify::CheckOptions o = options();
+  o.plausibility = {};
+  const verify::CheckResult c =
+      verify::runChecks(control::lawInfo(control::LawId::pd), trajectory(5, [](sim::Sample&, int) {}),
+                        o, false, false)
+          .plausible;
+  BOOST_TEST(!c.ran);
+  BOOST_TEST(contains(c.detail, "not run"), c.detail);
+}

@@ -138,3 +138,38 @@ BOOST_AUTO_TEST_CASE(without_limits_the_check_says_it_did_not_run) {
   BOOST_TEST(!c.ran);
   BOOST_TEST(contains(c.detail, "not run"), c.detail);
 }
+
+// The literal claims on a ledger whose excess is known: Q_excess (every instant at which Q
+// rose faster than the claim allows) jumps to 0.05 J at the first, a middle or the last
+// sample; the check fails by exactly that, there; and a claim exceeded by 1e-8 J holds with
+// the margin its tolerance leaves.
+BOOST_AUTO_TEST_CASE(the_literal_claims_fail_by_their_known_excess) {
+  verify::CheckOptions o = options();
+  o.accuracy = 1e-6;  // tolerance 10 x 1e-6 x 1 J
+  for (control::LawId law : {control::LawId::eq2, control::LawId::eq8}) {
+    o.law.id = law;
+    o.law.gains = control::Gains::defaults(2);
+    for (int jump : {1, 5, 9}) {
+      BOOST_TEST_CONTEXT(control::toString(law) << ", excess from sample " << jump) {
+        const auto s = trajectory(10, [&](sim::Sample& x, int i) {
+          if (i >= jump) x.ledger.Q_excess = 0.05;
+        });
+        const verify::TrialChecks c = verify::runChecks(control::lawInfo(law), s, o, false, false);
+        const verify::CheckResult& lit =
+            law == control::LawId::eq2 ? c.passivity_literal : c.lyapunov_literal;
+        BOOST_TEST(!lit.pass);
+        BOOST_TEST(lit.worst == 0.05);
+        BOOST_TEST(lit.t_worst == s[jump].t);
+        BOOST_TEST(c.literal_deficit == 0.05);
+        BOOST_TEST(lit.margin == (1e-5 - 0.05) / 1e-5, boost::test_tools::tolerance(1e-9));
+      }
+    }
+    const auto held = trajectory(10, [](sim::Sample& x, int i) { x.ledger.Q_excess = 1e-9 * i; });
+    const verify::TrialChecks c = verify::runChecks(control::lawInfo(law), held, o, false, false);
+    const verify::CheckResult& lit =
+        law == control::LawId::eq2 ? c.passivity_literal : c.lyapunov_literal;
+    BOOST_TEST(lit.pass);
+    BOOST_TEST(lit.margin == (1e-5 - 9e-9) / 1e-5, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(c.literal_deficit == 9e-9, boost::test_tools::tolerance(1e-12));
+  }
+}

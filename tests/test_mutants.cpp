@@ -306,3 +306,22 @@ BOOST_AUTO_TEST_CASE(a_robot_driven_past_its_joint_limits_fails_plausible) {
   };
   expectCaught(verifyWith(control::LawId::eq22, seams, "past_limits"), "plausible");
 }
+
+BOOST_AUTO_TEST_CASE(a_kappa_that_rises_faster_than_its_surplus_pays_fails_law36) {
+  // (36) whose κ rises at its maximum rate whenever p_s > 0 (and κ < 1), whatever the
+  // surplus pays: U' = ½κ̇ eᵀK_P,nom e - p_s > 0 where κ could have risen at the paying rate.
+  // Only the tight-budget experiment makes the budget bind, so that κ falls and rises.
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams& p, const Measurement& m, Evaluation& e) {
+      if (!(e.p_s > 0) || e.kappa >= 1) return;
+      const Eigen::VectorXd err = m.q_des - m.q;
+      const double E = err.cwiseAbs2().dot(p.gains.K_P);
+      e.kappa_dot = p.law36.kappa_rise_max;
+      e.U_rate = 0.5 * e.kappa_dot * E - e.p_s;
+    });
+  };
+  const Outcome clean = verifyWith(control::LawId::eq36, {}, "rise_clean", "tight-budget");
+  BOOST_TEST(clean.status == 0, names(clean.failed));
+  expectCaught(verifyWith(control::LawId::eq36, seams, "rise_fast", "tight-budget"), "law36");
+}

@@ -1,0 +1,139 @@
+// verification/gas.cpp on constructed trajectories whose answer is known: exponential
+// convergence at a given rate and time, a limit cycle of given amplitude and frequency, an
+// offset at rest, joints that chatter at rest, drift, flight, energy pumped in; and the
+// bounds themselves (a verifier that judged convergence against looser bounds would call
+// the slow trajectory converged).
+#define BOOST_TEST_MODULE gas
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include <walker/controller/constants.hpp>
+#include <walker/verification/gas.hpp>
+
+using namespace walker;
+
+namespace {
+
+constexpr double kDt = 0.01;
+
+/// n samples 10 ms apart; `f` sets each from its time.  By default a robot at rest on its
+/// feet at the set point: KE 0, V 0, |e| 0, |u| 0, the trunk at 0.1 m, four feet down.
+std::vector<sim::Sample> trajectory(int n, const std::function<void(sim::Sample&)>& f) {
+  std::vector<sim::Sample> v(n);
+  for (int i = 0; i < n; ++i) {
+    sim::Sample& s = v[i];
+    s.t = kDt * i;
+    s.trunk_pos[2] = 0.1;
+    s.feet_in_contact = 4;
+    f(s);
+  }
+  return v;
+}
+
+verify::GasOptions options() {
+  verify::GasOptions o;
+  o.e_tol = 0.02;
+  o.u_tol = 0.05;
+  o.robot_energy = 1.0;  // rest: KE below 1e-4 J
+  return o;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(exponential_convergence_at_a_known_rate_and_time) {
+  // |e| = 0.1 e^{-3 t}: inside 0.02 from t = ln(5)/3 = 0.5365 s; V = 0.5 e^{-6 t} + ... with
+  // V(T) its last value, so the fitted decay rate of V - V(T) is 6 /s.
+  const auto s = trajectory(500, [](sim::Sample& x) {
+    x.e_inf = 0.1 * std::exp(-3 * x.t);
+    x.u_norm = 0.2 * std::exp(-3 * x.t);
+    x.kinetic_energy = 0.25 * std::exp(-6 * x.t);
+    x.spring_energy = 0.25 * std::exp(-6 * x.t);
+  });
+  const verify::GasResult g = verify::analyseGas(s, options());
+  BOOST_TEST(g.converged);
+  BOOST_TEST(g.time == 0.54, boost::test_tools::tolerance(1e-9));  // the first sample inside
+  BOOST_TEST(g.decay_rate == 6.0, boost::test_tools::tolerance(1e-3));
+  BOOST_TEST(g.at_rest);
+  BOOST_TEST(g.cause_kind.empty());
+}
+
+BOOST_AUTO_TEST_CASE(the_bounds_decide_convergence) {
+  // |e| falls to 0.05 and stays: converged under bounds of 0.06, not under the suite's 0.02
+  // (a verifier 100 times looser would say "converged").
+  const auto s = trajectory(300, [](sim::Sample& x) { x.e_inf = 0.05 + 0.05 * std::exp(-5 * x.t); });
+  BOOST_TEST(!verify::analyseGas(s, options()).converged);
+  verify::GasOptions loose = options();
+  loose.e_tol = 0.06;
+  BOOST_TEST(verify::analyseGas(s, loose).converged);
+  // A regulation law must also bring |u| down; a tracking law is judged on |e| alone.
+  const auto moving = trajectory(300, [](sim::Sample& x) { x.u_norm = 0.2; });
+  BOOST_TEST(!verify::analyseGas(moving, options()).converged);
+  verify::GasOptions tracking = options();
+  tracking.tracking = true;
+  BOOST_TEST(verify::analyseGas(moving, tracking).converged);
+}
+
+BOOST_AUTO_TEST_CASE(a_limit_cycle_of_known_amplitude_and_frequency) {
+  // The trunk height 0.1 + 0.002 sin(2π 4 t), KE oscillating well above rest: a 4 Hz cycle of
+  // 2 mm amplitude (half the peak-to-peak over the final window).
+  const auto s = trajectory(500, [](sim::Sample& x) {
+    x.trunk_pos[2] = 0.1 + 0.002 * std::sin(2 * kPi * 4 * x.t + 0.3);
+    x.kinetic_energy = 0.01 * (1 + std::cos(2 * kPi * 8 * x.t));
+    x.e_inf = 0.05;
+  });
+  const verify::GasResult g = verify::analyseGas(s, options());
+  BOOST_TEST(!g.converged);
+  BOOST_TEST(g.limit_cycle);
+  BOOST_TEST(g.cycle_frequency == 4.0, boost::test_tools::tolerance(0.05));
+  BOOST_TEST(g.cycle_amplitude == 0.002, boost::test_tools::tolerance(0.02));
+  BOOST_TEST(g.cause_kind == "limit cycle");
+}
+
+BOOST_AUTO_TEST_CASE(an_offset_at_rest_and_chatter_at_rest) {
+  const auto offset = trajectory(300, [](sim::Sample& x) { x.e_inf = 0.04; });
+  const verify::GasResult a = verify::analyseGas(offset, options());
+  BOOST_TEST(a.at_rest);
+  BOOST_TEST(a.cause_kind == "offset at rest");
+  const auto chatter = trajectory(300, [](sim::Sample& x) { x.u_norm = 0.2; });
+  BOOST_TEST(verify::analyseGas(chatter, options()).cause_kind == "joints chatter at rest");
+}
+
+BOOST_AUTO_TEST_CASE(drift_growth_flight_and_pumping) {
+  // Still moving: KE 0.01 J, V falling slowly.
+  const auto drift = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.spring_energy = 0.5 - 0.01 * x.t;
+  });
+  BOOST_TEST(verify::analyseGas(drift, options()).cause_kind == "still moving");
+  // Energy grows: V doubles.
+  const auto grows = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.spring_energy = 0.1 + 0.1 * x.t / 3;
+  });
+  BOOST_TEST(verify::analyseGas(grows, options()).cause_kind == "energy grows");
+  // Flight: no foot down in the final window.
+  const auto flight = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    if (x.t > 2.5) x.feet_in_contact = 0;
+  });
+  BOOST_TEST(verify::analyseGas(flight, options()).cause_kind == "flight");
+  // Pumped: W_rot feeds 1 J in while the motion goes on, for a law whose balance has it.
+  const auto pumped = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.ledger.W_rot = x.t / 3;
+  });
+  verify::GasOptions rot = options();
+  rot.W_rot_applies = true;
+  const verify::GasResult p = verify::analyseGas(pumped, rot);
+  BOOST_TEST(p.cause_kind == "pumped by W_rot");
+  BOOST_TEST(p.W_rot_rate == 1.0 / 3, boost::test_tools::tolerance(1e-6));
+  // The same W_rot is no cause for a law whose balance has none.
+  BOOST_TEST(verify::analyseGas(pumped, options()).cause_kind != "pumped by W_rot");
+}

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <walker/apps/csv.hpp>
+#include <walker/io/files.hpp>
 #include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/verification/simulation.hpp>
@@ -149,6 +150,7 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   }
   model::Morphology morph;
   try {
+    io::refuseOverwritingInputs(html_path, {csv_path, morph_source}, "");
     morph = model::loadMorphology(morph_source);
   } catch (const model::MorphologyError& e) {
     log << "walker animate: " << e.what() << "\n";
@@ -230,11 +232,10 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   const std::string page = fill(assets::page_html, {{"@THREE_JS@", &three},
                                                     {"@ORBIT_JS@", &orbit},
                                                     {"@RUN_JSON@", &run}});
-  std::ofstream out(html_path, std::ios::binary);
-  out << page;
-  out.close();
-  if (!out) {
-    log << "walker animate: cannot write " << html_path << "\n";
+  try {
+    io::writeFileAtomically(html_path, page);
+  } catch (const io::WriteError& e) {
+    log << "walker animate: " << e.what() << "\n";
     return 2;
   }
   log << "wrote " << html_path << " (" << tab.rows() << " frames, " << bodies.size()

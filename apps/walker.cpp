@@ -210,6 +210,26 @@ std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
   return legs;
 }
 
+// Every output of simulate (the CSV, its morphology file beside it, the animation) must be
+// neither one of its inputs (the morphology or controller files) nor another output.
+void refuseSimulateOverwrites(const SimulateArgs& a, const verify::ReferenceSpec& ref) {
+  if (a.out.empty()) return;
+  std::vector<std::filesystem::path> inputs = {a.controller};
+  if (!ref.reconfigure) inputs.emplace_back(a.morphology);
+  std::vector<std::filesystem::path> outputs = {a.out, apps::morphologyPathFor(a.out)};
+  if (!a.animate.empty()) outputs.emplace_back(a.animate);
+  for (const auto& o : outputs) io::refuseOverwritingInputs(o, inputs, "simulate");
+  if (!a.animate.empty()) {
+    const auto same = [](const std::filesystem::path& x, const std::filesystem::path& y) {
+      std::error_code ec;
+      return std::filesystem::weakly_canonical(x, ec) == std::filesystem::weakly_canonical(y, ec);
+    };
+    if (same(a.animate, a.out) || same(a.animate, apps::morphologyPathFor(a.out)))
+      throw std::invalid_argument("simulate: --animate " + a.animate +
+                                  " is also the CSV or its morphology file; give another file");
+  }
+}
+
 int runSimulate(const SimulateArgs& a) {
   checkSimulateArgs(a, verify::effectiveMode(a.run) == host::Mode::sampled);
   verify::ReferenceSpec ref = a.reference;
@@ -233,16 +253,18 @@ int runSimulate(const SimulateArgs& a) {
     throw std::invalid_argument("--plot needs --out (the plots are drawn from the CSV)");
   if (a.out.empty() && !a.animate.empty())
     throw std::invalid_argument("--animate needs --out (the animation is made from the CSV)");
+  refuseSimulateOverwrites(a, ref);
   sim::Simulation simulation(morph, ho, so, setup.mechanics);
   perturbStart(simulation, a, morph, spec);
 
   // Every input is read: the CSV goes to a temporary file beside --out, renamed into
   // place at the end (io::AtomicFile); a failed write stops the writing, not the run, and
   // is an error once the run is done.
-  std::unique_ptr<io::AtomicFile> csv_file;
+  std::unique_ptr<io::AtomicFile> csv_file, morph_file;
   std::unique_ptr<sim::CsvWriter> csv;
   if (!a.out.empty()) {
     csv_file = std::make_unique<io::AtomicFile>(a.out);
+    morph_file = std::make_unique<io::AtomicFile>(apps::morphologyPathFor(a.out));
     csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model());
   }
   std::vector<sim::Sample> samples;
@@ -360,7 +382,8 @@ int runSimulate(const SimulateArgs& a) {
   if (csv) {
     csv_file->commit();  // throws io::WriteError naming the file
     // The body shapes of the run, for `walker animate` (apps/animate.hpp).
-    io::writeFileAtomically(apps::morphologyPathFor(a.out), model::toJson(morph) + "\n");
+    morph_file->stream() << model::toJson(morph) << "\n";
+    morph_file->commit();
     std::cout << "  wrote " << a.out << " and " << apps::morphologyPathFor(a.out) << "\n";
   }
   // The exit status says whether the run finished and its own checks held.
@@ -395,15 +418,6 @@ int runSimulate(const SimulateArgs& a) {
     if (status != 0) return status;
   }
   return r.finished && checks_held && plausible ? 0 : 1;
-}
-
-/// Refuses an output file that is the input file itself (writing it would destroy it).
-void checkNotInput(const std::string& input, const std::string& output, const char* command) {
-  std::error_code ec;
-  if (std::filesystem::exists(input, ec) && std::filesystem::exists(output, ec) &&
-      std::filesystem::equivalent(input, output, ec))
-    throw std::invalid_argument(std::string(command) + ": the output " + output +
-                                " is the input file " + input + " (give another output file)");
 }
 
 /// Parses a whole number: digits only, no sign, no suffix, at most max.
@@ -522,6 +536,7 @@ int runImportUrdf(ImportArgs a) {
     }
     a.options.posture.emplace_back(item.substr(0, eq), value);
   }
+  io::refuseOverwritingInputs(a.out, {a.urdf}, "import-urdf");
   const model::UrdfImport imported = model::importUrdfFile(a.urdf, a.options);
   const model::Morphology& m = imported.model;
   // The standing height: the robot lowered, level, in its posture, until its lowest foot
@@ -530,10 +545,7 @@ int runImportUrdf(ImportArgs a) {
   wm.finalize();
   const SimTK::State s = wm.standingState();
   const std::vector<double> gaps = wm.footClearances(s);
-  std::ofstream f(a.out);
-  f << model::toJson(m);
-  if (!f) throw std::runtime_error("cannot write '" + a.out + "'");
-  f.close();
+  io::writeFileAtomically(a.out, model::toJson(m) + "\n");
   std::cout << std::setprecision(4) << "walker model import-urdf: " << a.urdf << " -> " << a.out
             << "\n  robot " << m.name << ": " << m.robot->bodies.size() << " bodies, "
             << m.jointCount() << " joints, " << m.footCount() << " feet, total mass "
@@ -594,6 +606,7 @@ void printLaws() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  io::installTemporaryCleanup();  // an interrupted command leaves no temporary file behind
   CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
                "verification"};
   app.require_subcommand(1);
@@ -885,7 +898,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*urdf) {
-      checkNotInput(m_src, m_out, "export-urdf");
+      io::refuseOverwritingInputs(m_out, {m_src}, "export-urdf");
       model::writeUrdf(model::loadMorphology(m_src), m_out);
       std::cout << "wrote " << m_out << "\n";
       return 0;

@@ -3,6 +3,7 @@
 
 #include <system_error>
 
+#include <walker/io/files.hpp>
 #include <walker/io/process.hpp>
 
 namespace walker::io {
@@ -24,16 +25,30 @@ std::string gnuplotString(const std::string& s) {
 
 std::string runGnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& name,
                        const fs::path& shown_dir) {
-  ProgramOptions po;
-  po.working_dir = dir;
-  po.output_file = dir / (name + ".log");
-  po.timeout_seconds = 300;
-  const ProgramResult r = runProgram({gnuplot, name + ".gp"}, po);
-  const fs::path png = dir / (name + ".png");
-  std::error_code ec;
-  if (!r.ok() || !fs::exists(png) || fs::file_size(png, ec) == 0)
-    return "gnuplot failed on " + (shown_dir / (name + ".gp")).string() + " (" + r.describe() +
-           "; see " + (shown_dir / (name + ".log")).string() + ")";
+  // gnuplot opens its output by name and follows whatever is there: it writes into a
+  // private directory (its data files found through the load path), and the PNG and the
+  // log are then renamed into place, like every other output (files.hpp).
+  const std::string failed = "gnuplot failed on " + (shown_dir / (name + ".gp")).string() + " (";
+  const std::string see = "; see " + (shown_dir / (name + ".log")).string() + ")";
+  try {
+    const fs::path script = fs::absolute(dir / (name + ".gp"));
+    const PrivateDirectory work(dir);
+    ProgramOptions po;
+    po.working_dir = work.path();
+    po.output_file = work.path() / (name + ".log");
+    po.timeout_seconds = 300;
+    const ProgramResult r = runProgram(
+        {gnuplot, "-e", "set loadpath " + gnuplotString(fs::absolute(dir).string()), script.string()},
+        po);
+    const fs::path png = work.path() / (name + ".png");
+    std::error_code ec;
+    if (fs::exists(po.output_file, ec)) moveIntoPlace(po.output_file, dir / (name + ".log"));
+    if (!r.ok() || !fs::exists(png, ec) || fs::file_size(png, ec) == 0)
+      return failed + r.describe() + see;
+    moveIntoPlace(png, dir / (name + ".png"));
+  } catch (const WriteError& e) {
+    return failed + e.what() + ")";
+  }
   return "";
 }
 

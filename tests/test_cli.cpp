@@ -44,6 +44,27 @@ Run runWalker(const std::vector<std::string>& args, double timeout = 60) {
   return {r.exit_code, r.output};
 }
 
+/// runWalker under a file-size limit of 4 KiB (prlimit), for writes that fail half-way
+/// like a full disk's.
+Run runLimited(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{"/usr/bin/prlimit", "--fsize=4096", std::string(WALKER_BIN_DIR) + "/walker"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  io::ProgramOptions o;
+  o.working_dir = kDir;
+  o.capture_output = true;
+  o.timeout_seconds = 60;
+  const io::ProgramResult r = io::runProgram(argv, o);
+  BOOST_TEST_REQUIRE(r.started, r.describe());
+  BOOST_TEST(!r.timed_out, "walker hung");
+  BOOST_TEST(r.signal == 0, "walker died of signal " << r.signal << ":\n" << r.output);
+  return {r.exit_code, r.output};
+}
+
+bool isCharacterDevice(const char* path) {
+  struct stat st {};
+  return ::stat(path, &st) == 0 && S_ISCHR(st.st_mode);
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -108,12 +129,18 @@ BOOST_AUTO_TEST_CASE(failed_writes_leave_the_old_file) {
   CHECK_RUN(runWalker({"morphology", "write", "mammal", "my.json"}), 0, "wrote preset mammal to my.json");
   const std::string mine = slurp(kDir / "my.json");
   CHECK_RUN(runWalker({"morphology", "export-urdf", "my.json", "my.json"}), 2,
-            "export-urdf: the output my.json is the input file my.json");
+            "export-urdf: the output my.json is the input my.json");
   BOOST_TEST(slurp(kDir / "my.json") == mine);
   CHECK_RUN(runWalker({"morphology", "export-urdf", "my.json", "my.urdf"}), 0, "wrote my.urdf");
   BOOST_TEST(slurp(kDir / "my.urdf").find("<robot name=\"mammal\"") != std::string::npos);
   CHECK_RUN(runWalker({"morphology", "write", "mammal", "/dev/full"}), 1,
-            "error: cannot write /dev/full: a write failed: No space left on device");
+            "error: cannot write /dev/full: it is a character device, not a regular file");
+  BOOST_TEST(isCharacterDevice("/dev/full"));
+  // A write that fails half-way (a full disk; here the file-size limit, which fails alike)
+  // is an error, and the old file stays.
+  CHECK_RUN(runLimited({"morphology", "write", "mammal", "keep.json"}), 1,
+            "error: cannot write keep.json: a write failed: File too large");
+  BOOST_TEST(slurp(kDir / "keep.json") == "keep");
   CHECK_RUN(runWalker({"morphology", "export-urdf", "mammal", "nodir/x.urdf"}), 1,
             "cannot write nodir/x.urdf: cannot create a file in nodir");
   // Nothing but the files named above: no temporary file is left behind.
@@ -123,9 +150,19 @@ BOOST_AUTO_TEST_CASE(failed_writes_leave_the_old_file) {
 }
 
 BOOST_AUTO_TEST_CASE(simulate_checks_its_writes) {
-  const Run full = runWalker({"simulate", "--duration", "0.05", "--out", "/dev/full"});
-  CHECK_RUN(full, 1, "error: cannot write /dev/full: a write failed: No space left on device");
+  for (const char* device : {"/dev/full", "/dev/null"}) {
+    const Run r = runWalker({"simulate", "--duration", "0.05", "--out", device});
+    CHECK_RUN(r, 1, std::string("error: cannot write ") + device +
+                        ": it is a character device, not a regular file");
+    BOOST_TEST(!contains(r, "wrote"));
+    BOOST_TEST(isCharacterDevice(device));
+    BOOST_TEST(!fs::exists(std::string(device) + ".morphology.json"));
+  }
+  write("old.csv", "old");
+  const Run full = runLimited({"simulate", "--duration", "0.5", "--out", "old.csv"});
+  CHECK_RUN(full, 1, "error: cannot write old.csv: a write failed: File too large");
   BOOST_TEST(!contains(full, "wrote"));
+  BOOST_TEST(slurp(kDir / "old.csv") == "old");
   CHECK_RUN(runWalker({"simulate", "--duration", "0.05", "--out", "nodir/run.csv"}), 1,
             "cannot write nodir/run.csv: cannot create a file in nodir");
   write("run.csv", "old");
@@ -133,6 +170,58 @@ BOOST_AUTO_TEST_CASE(simulate_checks_its_writes) {
   const std::string csv = slurp(kDir / "run.csv");
   BOOST_TEST(csv.rfind("t,q_RR_hip_yaw,", 0) == 0);
   BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 7);  // header, t = 0, 0.01, .., 0.05
+}
+
+// No command writes over one of its own inputs (compared by device and inode: a hard link
+// or a symbolic link to the input is the input), and every input stays as it was.
+BOOST_AUTO_TEST_CASE(outputs_onto_inputs_are_refused) {
+  CHECK_RUN(runWalker({"morphology", "export-urdf", "mammal", "a.urdf"}), 0, "wrote a.urdf");
+  const std::string urdf = slurp(kDir / "a.urdf");
+  const std::string feet = "RR_tibia,FR_tibia,FL_tibia,RL_tibia";
+  CHECK_RUN(runWalker({"model", "import-urdf", "a.urdf", "--feet", feet, "--out", "a.urdf"}), 2,
+            "import-urdf: the output a.urdf is the input a.urdf");
+  fs::create_symlink("a.urdf", kDir / "link.urdf");
+  CHECK_RUN(runWalker({"model", "import-urdf", "a.urdf", "--feet", feet, "--out", "link.urdf"}), 2,
+            "the output link.urdf is the input a.urdf");
+  BOOST_TEST(slurp(kDir / "a.urdf") == urdf);
+
+  CHECK_RUN(runWalker({"morphology", "write", "mammal", "m.json"}), 0, "wrote preset");
+  const std::string morph = slurp(kDir / "m.json");
+  CHECK_RUN(runWalker({"simulate", "--morphology", "m.json", "--duration", "0.02", "--out", "m.json"}),
+            2, "simulate: the output m.json is the input m.json");
+  fs::create_hard_link(kDir / "m.json", kDir / "run.morphology.json");
+  CHECK_RUN(runWalker({"simulate", "--morphology", "m.json", "--duration", "0.02", "--out", "run.csv"}),
+            2, "simulate: the output run.morphology.json is the input m.json");
+  BOOST_TEST(slurp(kDir / "m.json") == morph);
+  BOOST_TEST(!fs::exists(kDir / "run.csv"));
+  fs::remove(kDir / "run.morphology.json");
+
+  write("c.json", "{\"gains\": {\"K_P\": 2}}");
+  CHECK_RUN(runWalker({"simulate", "--controller", "c.json", "--duration", "0.02", "--out", "c.json"}),
+            2, "simulate: the output c.json is the input c.json");
+  BOOST_TEST(slurp(kDir / "c.json") == "{\"gains\": {\"K_P\": 2}}");
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.02", "--out", "s.csv", "--animate", "s.csv"}), 2,
+            "--animate s.csv is also the CSV or its morphology file");
+
+  CHECK_RUN(runWalker({"simulate", "--duration", "0.02", "--out", "run.csv"}), 0, "wrote run.csv");
+  const std::string csv = slurp(kDir / "run.csv");
+  CHECK_RUN(runWalker({"animate", "run.csv", "--out", "run.csv"}), 2,
+            "walker animate: the output run.csv is the input run.csv");
+  CHECK_RUN(runWalker({"animate", "run.csv", "--out", "run.morphology.json"}), 2,
+            "the output run.morphology.json is the input run.morphology.json");
+  BOOST_TEST(slurp(kDir / "run.csv") == csv);
+  CHECK_RUN(runWalker({"animate", "run.csv", "--out", "/dev/full"}), 2,
+            "walker animate: cannot write /dev/full: it is a character device");
+  BOOST_TEST(isCharacterDevice("/dev/full"));
+}
+
+// verify refuses a JUnit target that is no file before it runs anything, and a second run
+// into a directory that a run is writing.
+BOOST_AUTO_TEST_CASE(verify_refuses_devices_before_running) {
+  const Run r = runWalker({"verify", "--suite", "ci", "--junit", "/dev/full", "--out", "v"}, 30);
+  CHECK_RUN(r, 1, "cannot write /dev/full: it is a character device, not a regular file");
+  BOOST_TEST(isCharacterDevice("/dev/full"));
+  BOOST_TEST(!contains(r, "walker verify: suite ci"));  // refused before the first job
 }
 
 BOOST_AUTO_TEST_CASE(simulate_exit_status_follows_its_checks) {

@@ -3,7 +3,11 @@
 #define BOOST_TEST_MODULE io
 #include <boost/test/unit_test.hpp>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <chrono>
 #include <filesystem>
@@ -20,7 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("walker_test_io_" + name);
+  const fs::path p = fs::temp_directory_path() /
+                   ("walker_test_io_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -104,18 +109,27 @@ BOOST_AUTO_TEST_CASE(atomic_file_replaces_the_target_only_on_commit) {
 }
 
 BOOST_AUTO_TEST_CASE(write_errors_name_the_file) {
-  // /dev/full: a device is written in place, and the full disk is an error.
-  try {
-    io::writeFileAtomically("/dev/full", std::string(1 << 16, 'x'));
-    BOOST_FAIL("wrote to /dev/full");
-  } catch (const io::WriteError& e) {
-    BOOST_TEST(std::string(e.what()) ==
-               "cannot write /dev/full: a write failed: No space left on device");
+  // A device is refused, not replaced by the rename (as root it could be) nor written.
+  for (const char* device : {"/dev/full", "/dev/null"}) {
+    BOOST_CHECK_EXCEPTION(io::writeFileAtomically(device, "x"), io::WriteError,
+                          [&](const io::WriteError& e) {
+                            return std::string(e.what()) ==
+                                   std::string("cannot write ") + device +
+                                       ": it is a character device, not a regular file (give "
+                                       "the path of a file to create or replace)";
+                          });
+    struct stat st {};
+    BOOST_TEST((::stat(device, &st) == 0 && S_ISCHR(st.st_mode)), device);
   }
-  // /dev/null is a device too: written in place, not replaced.
-  io::writeFileAtomically("/dev/null", "discarded");
-  struct stat st {};
-  BOOST_TEST((::stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode)));
+  // A FIFO is refused at once (writing it would wait for a reader).
+  const fs::path fifo = scratch("fifo");
+  BOOST_TEST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  BOOST_CHECK_EXCEPTION(io::writeFileAtomically(fifo, "x"), io::WriteError,
+                        [](const io::WriteError& e) {
+                          return std::string(e.what()).find("it is a FIFO (named pipe)") !=
+                                 std::string::npos;
+                        });
+  fs::remove(fifo);
   // A directory, and a directory where nothing can be created (even by root).
   BOOST_CHECK_EXCEPTION(
       io::AtomicFile{fs::temp_directory_path()}, io::WriteError, [](const io::WriteError& e) {
@@ -127,6 +141,114 @@ BOOST_AUTO_TEST_CASE(write_errors_name_the_file) {
                    "cannot write /proc/walker-test.txt: cannot create a file in /proc", 0) == 0;
       });
   BOOST_CHECK_THROW(io::AtomicFile{"/nonexistent-dir/x.txt"}, io::WriteError);
+}
+
+// A write that fails half-way (a full disk; here a file-size limit, which fails the same
+// way with EFBIG) is an error naming the file; the old content stays, no temporary is left.
+BOOST_AUTO_TEST_CASE(a_failed_write_keeps_the_old_file) {
+  const fs::path dir = scratch("limit");
+  fs::create_directories(dir);
+  const fs::path target = dir / "out.txt";
+  std::ofstream(target) << "old";
+  struct rlimit old {};
+  ::getrlimit(RLIMIT_FSIZE, &old);
+  void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = 4096;
+  BOOST_TEST_REQUIRE(::setrlimit(RLIMIT_FSIZE, &small) == 0);
+  std::string message;
+  try {
+    io::writeFileAtomically(target, std::string(1 << 20, 'x'));
+  } catch (const io::WriteError& e) {
+    message = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  BOOST_TEST(message == "cannot write " + target.string() + ": a write failed: File too large");
+  BOOST_TEST(slurp(target) == "old");
+  BOOST_TEST(hiddenFiles(dir) == 0);
+  fs::remove_all(dir);
+}
+
+// Nothing planted beside the target is followed: the temporary name is random and created
+// exclusively, so a symbolic link at any name the old scheme used stays untouched.
+BOOST_AUTO_TEST_CASE(planted_links_are_not_followed) {
+  const fs::path dir = scratch("planted");
+  fs::create_directories(dir);
+  const fs::path victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious";
+  for (const char* name : {"out.txt.tmp", ".out.txt.tmp", ".out.txt.tmp0.0"})
+    fs::create_symlink(victim, dir / name);
+  io::writeFileAtomically(dir / "out.txt", "result");
+  BOOST_TEST(slurp(victim) == "precious");
+  BOOST_TEST(slurp(dir / "out.txt") == "result");
+  BOOST_TEST(!fs::is_symlink(dir / "out.txt"));
+  // A symbolic link at the target itself is replaced by the file, not followed.
+  fs::create_symlink(victim, dir / "link.txt");
+  io::writeFileAtomically(dir / "link.txt", "mine");
+  BOOST_TEST(slurp(victim) == "precious");
+  BOOST_TEST(!fs::is_symlink(dir / "link.txt"));
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(outputs_that_are_inputs_are_refused) {
+  const fs::path dir = scratch("same");
+  fs::create_directories(dir);
+  std::ofstream(dir / "in.json") << "{}";
+  fs::create_hard_link(dir / "in.json", dir / "hard.json");
+  fs::create_symlink(dir / "in.json", dir / "soft.json");
+  BOOST_TEST(io::sameFile(dir / "in.json", dir / "hard.json"));
+  BOOST_TEST(io::sameFile(dir / "in.json", dir / "soft.json"));
+  BOOST_TEST(io::sameFile(dir / "in.json", dir / "." / "in.json"));
+  BOOST_TEST(!io::sameFile(dir / "in.json", dir / "new.json"));  // missing: not the same
+  BOOST_CHECK_EXCEPTION(
+      io::refuseOverwritingInputs(dir / "hard.json", {"", dir / "in.json"}, "cmd"),
+      std::invalid_argument, [&](const std::invalid_argument& e) {
+        return std::string(e.what()) == "cmd: the output " + (dir / "hard.json").string() +
+                                            " is the input " + (dir / "in.json").string() +
+                                            " (give another output file)";
+      });
+  io::refuseOverwritingInputs(dir / "new.json", {dir / "in.json"}, "cmd");  // no throw
+  fs::remove_all(dir);
+}
+
+// Two runs cannot write into one directory: the second is refused at once, naming the
+// first; the lock goes with its holder.
+BOOST_AUTO_TEST_CASE(a_directory_lock_refuses_a_second_holder) {
+  const fs::path dir = scratch("locked");
+  {
+    const io::DirectoryLock first(dir, "walker verify --suite ci");
+    // flock locks belong to the open file description: a second open in this process
+    // conflicts like another process would.
+    BOOST_CHECK_EXCEPTION(io::DirectoryLock(dir, "walker verify --suite full"), io::WriteError,
+                          [&](const io::WriteError& e) {
+                            const std::string m = e.what();
+                            return m.rfind(dir.string() + " is in use: walker verify --suite ci (pid " +
+                                               std::to_string(::getpid()) + ") is writing into it",
+                                           0) == 0;
+                          });
+  }
+  const io::DirectoryLock again(dir, "walker verify merge");  // released with its holder
+  fs::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(a_private_directory_is_removed_with_its_contents) {
+  const fs::path parent = scratch("private");
+  fs::create_directories(parent);
+  fs::path inside;
+  {
+    const io::PrivateDirectory p(parent);
+    inside = p.path();
+    BOOST_TEST(fs::is_directory(inside));
+    BOOST_TEST(((fs::status(inside).permissions() & fs::perms::group_all) == fs::perms::none));
+    std::ofstream(inside / "a.png") << "png";
+    io::moveIntoPlace(inside / "a.png", parent / "a.png");
+    std::ofstream(inside / "left.log") << "log";
+  }
+  BOOST_TEST(!fs::exists(inside));
+  BOOST_TEST(slurp(parent / "a.png") == "png");
+  BOOST_CHECK_THROW(io::moveIntoPlace(parent / "a.png", "/dev/null"), io::WriteError);
+  fs::remove_all(parent);
 }
 
 BOOST_AUTO_TEST_CASE(writable_directories_are_checked_before_the_work) {
@@ -207,16 +329,25 @@ BOOST_AUTO_TEST_CASE(gnuplot_runs_without_a_shell_and_quotes_its_strings) {
 
   const fs::path dir = scratch("gnuplot");
   fs::create_directories(dir);
-  const fs::path fake = dir / "fake-gnuplot";  // writes <script>.png, says what it ran
+  // The fake writes <script>.png into its working directory, as `set output` does, and
+  // says what it ran.
+  const fs::path fake = dir / "fake-gnuplot";
   {
     std::ofstream out(fake);
-    out << "#!/bin/sh\necho plotting \"$1\"\nprintf x > \"${1%.gp}.png\"\n";
+    out << "#!/bin/sh\nfor a; do s=\"$a\"; done\nb=$(basename \"$s\" .gp)\n"
+           "echo plotting \"$b.gp\"\nprintf x > \"$b.png\"\n";
   }
   fs::permissions(fake, fs::perms::owner_all);
   const std::string name = "x; touch pwned";
+  // Links planted where the PNG and the log go are replaced, never followed.
+  std::ofstream(dir / "victim") << "precious";
+  fs::create_symlink(dir / "victim", dir / (name + ".png"));
+  fs::create_symlink(dir / "victim", dir / (name + ".log"));
   BOOST_TEST(io::runGnuplot(fake.string(), dir, name, "plots") == "");
   BOOST_TEST(fs::file_size(dir / (name + ".png")) == 1u);
+  BOOST_TEST(!fs::is_symlink(dir / (name + ".png")));
   BOOST_TEST(slurp(dir / (name + ".log")) == "plotting " + name + ".gp\n");
+  BOOST_TEST(slurp(dir / "victim") == "precious");
   BOOST_TEST(!fs::exists(dir / "pwned"));
 
   BOOST_TEST(io::runGnuplot("false", dir, "fig", "plots") ==

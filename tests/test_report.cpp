@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <boost/test/unit_test.hpp>
+
+#include <sys/stat.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -540,7 +542,15 @@ BOOST_AUTO_TEST_CASE(malformed_rows_name_file_line_and_key) {
   BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "contract"); }), "pass iff margin >= 0"));
 
   BOOST_TEST(
-      contains(errorOf([&] { rep::readTrials(tmp / "nowhere"); }), "no readable trials.jsonl"));
+      contains(errorOf([&] { rep::readTrials(tmp / "nowhere"); }), "no trials.jsonl (is this a run directory?)"));
+  // A FIFO or a device behind a run file is refused at once, not waited on or read for ever.
+  fs::create_directories(tmp / "fifo");
+  BOOST_TEST_REQUIRE(::mkfifo((tmp / "fifo" / "trials.jsonl").c_str(), 0600) == 0);
+  BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "fifo"); }), "it is a FIFO (named pipe)"));
+  writeRows(tmp / "zero", makeRows(referenceSpecs(), Run{}));
+  fs::create_symlink("/dev/zero", tmp / "zero" / "timing.jsonl");
+  BOOST_TEST(contains(errorOf([&] { rep::readTrials(tmp / "zero"); }),
+                      "timing.jsonl: it is a character device, not a regular file"));
 
   // Seeds use all 64 bits.
   const auto parsed = walker::verify::parseRow(line(makeRows(referenceSpecs(), Run{})[5]), "x:1");

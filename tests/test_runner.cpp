@@ -13,6 +13,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+
+#include <walker/io/files.hpp>
 #include <sstream>
 
 #include <walker/verification/report.hpp>
@@ -250,6 +252,38 @@ BOOST_AUTO_TEST_CASE(a_new_run_leaves_nothing_stale_and_refuses_an_unwritable_di
     BOOST_TEST(std::string(e.what()).find("/proc/walker-no-such-dir") != std::string::npos,
                e.what());
   }
+}
+
+// Links planted where the old writer put its temporaries, or at the outputs themselves, are
+// never followed; a second run on a directory in use is refused at once, naming the first.
+BOOST_AUTO_TEST_CASE(planted_links_and_a_second_run_change_nothing_outside) {
+  verify::VerifyOptions o;
+  o.suite = smallSuite();
+  o.progress = false;
+  o.trials = 0;
+  o.convergence = false;
+  const fs::path dir = scratch("planted");
+  fs::create_directories(dir);
+  const fs::path victim = scratch("victim.txt");
+  std::ofstream(victim) << "precious";
+  for (const char* f : {"trials.jsonl.tmp", "summary.json.tmp", "report.md.tmp",
+                        "trials.partial.jsonl.tmp", "trials.jsonl", "report.md"})
+    fs::create_symlink(victim, dir / f);
+  o.junit = (dir / "jx.xml").string();
+  fs::create_symlink(victim, dir / "jx.xml.tmp");
+  runInto(o, dir);
+  BOOST_TEST(readText(victim) == "precious");
+  BOOST_TEST(!fs::is_symlink(dir / "trials.jsonl"));
+  BOOST_TEST(readText(dir / "jx.xml").find("<testsuites") != std::string::npos);
+  {
+    const io::DirectoryLock held(dir, "walker verify --suite other");
+    BOOST_CHECK_EXCEPTION(runInto(o, dir), io::WriteError, [&](const io::WriteError& e) {
+      return std::string(e.what()).rfind(dir.string() + " is in use: walker verify --suite other", 0) == 0;
+    });
+  }
+  runInto(o, dir);  // the lock went with its holder
+  fs::remove_all(dir);
+  fs::remove(victim);
 }
 
 BOOST_AUTO_TEST_CASE(realistic_suite_sweeps_rate_gaf_and_torque_limit) {

@@ -86,7 +86,8 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
   checkNoDuplicateJobs(rows);
   checkNoMissingJobs(rows);
   sortByJob(rows);
-  fs::create_directories(out_dir);
+  io::ensureWritableDirectory(out_dir);
+  const io::DirectoryLock lock(out_dir, "walker verify merge");
   writeTrialsJsonl(rows, out_dir / "trials.jsonl");
   notes.push_back(provenance + ".");
   notes.insert(notes.end(), result.warnings.begin(), result.warnings.end());

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include <thread>
 
 #include <walker/controller/constants.hpp>
+#include <walker/io/files.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
@@ -186,12 +188,18 @@ std::string duration(double seconds) {
 }
 
 // SIGINT/SIGTERM: the first signal stops the suite cleanly (the trials in flight end as
-// "interrupted" and are not written); the handlers are restored when the suite ends.
+// "interrupted" and are not written); a second one ends the process at once, as the signal
+// would, its temporary files removed.  The handlers are restored when the suite ends.
 std::atomic<int> g_signal{0};
 std::atomic<bool> g_cancel{false};
 extern "C" void onSignal(int sig) {
+  if (g_cancel.exchange(true)) {
+    io::removeTemporaries();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
   g_signal.store(sig);
-  g_cancel.store(true);
 }
 
 struct SignalGuard {
@@ -211,54 +219,17 @@ struct SignalGuard {
   }
 };
 
-/// Fails early, naming the directory, if OUT cannot be written.
-void requireWritable(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the output directory " + dir.string() + ": " +
-                             ec.message());
-  const fs::path probe = dir / ".walker-write-test";
-  {
-    std::ofstream f(probe);
-    f << "probe\n";
-    f.flush();
-    if (!f) throw std::runtime_error("cannot write in the output directory " + dir.string());
-  }
-  fs::remove(probe, ec);
-}
-
-/// Writes `text` to `file` through a temporary file in the same directory (flushed,
-/// checked, renamed into place): the file is either the old one or the whole new one.
-void writeAtomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + file.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
-                             ec.message());
-}
-
-/// Rows of an interrupted run of the same suite: every complete line of the partial file
-/// (a line cut short by the interruption is dropped, and said so).
 std::vector<TrialRow> readPartial(const fs::path& file, const TrialRow& identity,
                                   std::vector<std::string>& notes) {
   std::vector<TrialRow> rows;
-  std::ifstream in(file);
-  if (!in) return rows;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(file, ec))) return rows;
   std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);)
-    if (!l.empty()) lines.push_back(l);
+  {
+    std::istringstream in(io::readRegularFile(file.string(), kMaxRunFileBytes));
+    for (std::string l; std::getline(in, l);)
+      if (!l.empty()) lines.push_back(l);
+  }
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::string where = file.string() + ":" + std::to_string(i + 1);
     try {
@@ -592,7 +563,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     if (*opt.job < 0 || *opt.job >= static_cast<long>(all.size()))
       throw std::invalid_argument("--job " + std::to_string(*opt.job) + ": the suite has jobs 0.." +
                                   std::to_string(all.size() - 1));
-    requireWritable(dir);
+    io::ensureWritableDirectory(dir);
+    const io::DirectoryLock lock(dir, "walker verify --job " + std::to_string(*opt.job));
     const Job& job = all[static_cast<std::size_t>(*opt.job)];
     std::ostringstream csv;
     std::unique_ptr<sim::CsvWriter> writer;
@@ -605,8 +577,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     TrialRow row = runJob(suite, morph, job, run);
     stamp(row);
     const std::string stem = "job-" + std::to_string(job.index);
-    writeAtomically(dir / (stem + ".csv"), csv.str());
-    writeAtomically(dir / (stem + ".jsonl"), toJsonLine(row) + "\n");
+    io::writeFileAtomically(dir / (stem + ".csv"), csv.str());
+    io::writeFileAtomically(dir / (stem + ".jsonl"), toJsonLine(row) + "\n");
     out << "job " << job.index << ": " << row.law << ", " << row.study << ", family " << row.family
         << ", trial " << row.trial << ", seed " << row.seed << ": "
         << (row.ok ? "finished" : "ERROR: " + row.error) << "\n";
@@ -624,7 +596,12 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   for (const Job& j : all)
     if (j.index % opt.shards == opt.shard) jobs.push_back(j);
 
-  requireWritable(dir);
+  io::ensureWritableDirectory(dir);
+  const io::DirectoryLock lock(dir, "walker verify --suite " + suite.name);
+  // The JUnit file is opened now, so that a target it cannot be (a device, a directory)
+  // is refused before the suite runs.
+  std::optional<io::AtomicFile> junit_file;
+  if (!opt.junit.empty()) junit_file.emplace(opt.junit);
   const fs::path partial_file = dir / "trials.partial.jsonl";
   std::vector<std::string> notes;
   std::vector<TrialRow> done;
@@ -648,7 +625,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   {
     std::string text;
     for (const TrialRow& r : done) text += r.text + "\n";
-    writeAtomically(partial_file, text);
+    io::writeFileAtomically(partial_file, text);
   }
   std::ofstream partial(partial_file, std::ios::app);
 
@@ -793,8 +770,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
       text += (r.text.empty() ? toJsonLine(r) : r.text) + "\n";
       if (std::isfinite(r.wall_seconds)) timing += timingLine(r) + "\n";
     }
-    writeAtomically(dir / "trials.jsonl", text);
-    writeAtomically(dir / "timing.jsonl", timing);
+    io::writeFileAtomically(dir / "trials.jsonl", text);
+    io::writeFileAtomically(dir / "timing.jsonl", timing);
     std::error_code ec;
     fs::remove(partial_file, ec);
   }
@@ -807,7 +784,10 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     parsed.push_back(std::move(p));
   }
   const report::Json summary = report::writeReport(parsed, dir, ro);
-  if (!opt.junit.empty()) writeAtomically(opt.junit, junitXml(parsed));
+  if (junit_file) {
+    junit_file->stream() << junitXml(parsed);
+    junit_file->commit();
+  }
   report::printSummaryTable(summary, out);
   out << line << "\n";
   if (messages > 0)

@@ -1,6 +1,7 @@
 #include <walker/verification/trial_row.hpp>
 
 #include <walker/controller/law_table.hpp>
+#include <walker/io/files.hpp>
 #include <walker/model/json_reader.hpp>
 #include <walker/verification/suite.hpp>
 
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace walker::verify {
 
@@ -494,9 +496,15 @@ TrialRow parseRow(const std::string& line, const std::string& where) {
 
 std::vector<TrialRow> readTrials(const fs::path& dir) {
   const fs::path file = dir / "trials.jsonl";
-  std::ifstream in(file);
-  if (!in)
-    throw RowError(dir.string() + ": no readable trials.jsonl (is this a run directory?)");
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(file, ec)))
+    throw RowError(dir.string() + ": no trials.jsonl (is this a run directory?)");
+  std::istringstream in;
+  try {
+    in.str(io::readRegularFile(file.string(), kMaxRunFileBytes));
+  } catch (const io::ReadError& e) {
+    throw RowError(e.what());
+  }
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   std::vector<TrialRow> rows;
@@ -512,7 +520,14 @@ std::vector<TrialRow> readTrials(const fs::path& dir) {
     }
   }
   // Timing lives beside the rows (rows of equal runs are byte-identical): read it if there.
-  std::ifstream timing(dir / "timing.jsonl");
+  std::istringstream timing;
+  if (fs::exists(fs::symlink_status(dir / "timing.jsonl", ec))) {
+    try {
+      timing.str(io::readRegularFile((dir / "timing.jsonl").string(), kMaxRunFileBytes));
+    } catch (const io::ReadError& e) {
+      throw RowError(e.what());
+    }
+  }
   std::map<long, double> wall;
   for (std::string line; std::getline(timing, line);) {
     long job = -1;

@@ -171,9 +171,14 @@ TrialRow parseRow(const std::string& line, const std::string& where);
 /// FNV-1a, 64 bits, as 16 lowercase hex digits.
 std::string checksum(const std::string& text);
 
+/// The largest run file read back (trials.jsonl, timing.jsonl, a partial file): about 80
+/// times the rows of the full suite.
+constexpr std::uintmax_t kMaxRunFileBytes = std::uintmax_t(1) << 30;
+
 /// Reads DIR/trials.jsonl (blank lines are skipped) and the wall times of DIR/timing.jsonl
-/// when it is there.  Throws RowError naming the file and line of the first malformed row,
-/// or the directory if it has no trials.jsonl.
+/// when it is there, as regular files of at most kMaxRunFileBytes.  Throws RowError naming
+/// the file and line of the first malformed row, the file that is no regular file or too
+/// large, or the directory if it has no trials.jsonl.
 std::vector<TrialRow> readTrials(const std::filesystem::path& dir);
 /// Reads every directory's trials.jsonl, in the order given.
 std::vector<TrialRow> readTrials(const std::vector<std::filesystem::path>& dirs);

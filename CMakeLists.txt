@@ -11,7 +11,13 @@ if(NOT DEFINED CMAKE_CXX_FLAGS_RELEASE)
       "Flags for Release builds (-DNDEBUG is removed from every build type: Simbody ABI)")
 endif()
 
-project(metamorphic_walker VERSION 0.1.0 LANGUAGES CXX)
+# The version is written once, in controller/version.hpp (a plugin's fingerprint carries it).
+file(STRINGS controller/version.hpp walker_version_line REGEX "^#define WALKER_CONTROL_VERSION ")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" walker_version "${walker_version_line}")
+if(NOT walker_version)
+  message(FATAL_ERROR "controller/version.hpp: no WALKER_CONTROL_VERSION \"X.Y.Z\" line")
+endif()
+project(metamorphic_walker VERSION ${walker_version} LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (default Release)" FORCE)
@@ -98,6 +104,14 @@ add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(verification)
 add_subdirectory(apps)
+
+if(WALKER_BUILD_EXAMPLES)
+  # The example plugin (examples/consumer/my_law.cpp), built here too, so that the tests run
+  # it through the walker command: build/examples/libmy_law.so.
+  add_library(my_law MODULE examples/consumer/my_law.cpp)
+  target_link_libraries(my_law PRIVATE walker_controller)
+  set_target_properties(my_law PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+endif()
 
 walker_install()
 

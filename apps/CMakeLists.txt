@@ -17,9 +17,10 @@ add_custom_command(OUTPUT ${_assets}
   COMMENT "Embedding three.js and the animation page")
 set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
-add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp stability.cpp ${_assets})
+add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp stability.cpp plugins.cpp
+            ${_assets})
 walker_includes(walker_apps)
-target_link_libraries(walker_apps PUBLIC walker_verification)
+target_link_libraries(walker_apps PUBLIC walker_verification ${CMAKE_DL_LIBS})
 target_precompile_headers(walker_apps REUSE_FROM walker_model)
 
 add_executable(walker walker.cpp)

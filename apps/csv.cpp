@@ -80,7 +80,8 @@ Table readCsv(const std::string& path) {
       char* end = nullptr;
       errno = 0;
       const double x = std::strtod(s, &end);
-      if (f[i].empty() || *end != '\0')
+      // The whole field must be the number: a NUL inside it ("1\0 2") is not its end.
+      if (f[i].empty() || end != s + f[i].size())
         throw CsvError(path + ": line " + std::to_string(line_no) + ", column " +
                        t.names[i] + ": " + printable(f[i]) + " is not a number");
       t.cols[i].push_back(x);

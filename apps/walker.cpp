@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <sstream>
 
 #include <walker/apps/animate.hpp>
+#include <walker/apps/plugins.hpp>
 #include <walker/apps/plot.hpp>
 #include <walker/apps/progress.hpp>
 #include <walker/apps/stability.hpp>
@@ -68,6 +70,7 @@ struct SimulateArgs {
   std::string plot_dir;
   std::string animate;          // --animate FILE: the run's HTML animation
   bool quiet = false;           // no progress line
+  SimulateArgs() { run.max_wall_seconds = 3600; }  // --max-wall's default: an hour
 };
 
 // The start: standing (perturbed reproducibly: joint angles by ±perturb rad, joint rates
@@ -165,7 +168,7 @@ void checkRange(const char* option, double x, double lo, double hi, bool lo_incl
 /// (verification/run_limits.hpp), checked before anything is loaded or run.
 void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
   namespace L = verify::limits;
-  checkRange("--duration", a.run.duration, 0, L::kMaxDuration, false, "s");
+  checkRange("--duration", a.run.duration, L::kMinDuration, L::kMaxDuration, true, "s");
   checkRange("--output-interval", a.run.output_interval, 0, L::kMaxDuration, false, "s");
   if (a.run.duration / a.run.output_interval > L::kMaxOutputSamples)
     throw std::invalid_argument("--output-interval " + std::to_string(a.run.output_interval) +
@@ -174,6 +177,7 @@ void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
   checkRange("--accuracy", a.run.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
              "the tolerance of the printed checks is 10 x accuracy x 1 J");
   if (sampled) checkRange("--rate", a.run.rate_hz, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
+  checkRange("--max-wall", a.run.max_wall_seconds, 0, L::kMaxWallSeconds, false, "s, a week");
   checkRange("--perturb", a.perturb, 0, 1, true, "rad");
   checkRange("--drop", a.drop, 0, 1, true, "m");
   if (!a.plot_dir.empty() && a.out.empty())
@@ -613,6 +617,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("walker ") + WALKER_PROJECT_VERSION + " (git " +
                                         WALKER_VERSION + ")");
 
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "load a shared library of laws (controller/plugin.hpp) before the command; "
+                 "repeatable")
+      ->type_name("PATH.so");
+
   SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "Simulate the walker under a control law");
   sim->add_option("--morphology", sa.morphology, "preset name (mammal, arachnid) or JSON file")
@@ -648,6 +658,9 @@ int main(int argc, char** argv) {
                   "rk-merson-fixed: steps per control period (even)")
       ->capture_default_str();
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
+  sim->add_option("--max-wall", sa.run.max_wall_seconds,
+                  "wall-time budget [s]: the run stops there, exit status 1")
+      ->capture_default_str();
   std::string sim_seed = "0";
   sim->add_option("--seed", sim_seed, "seed of the start perturbation")->capture_default_str();
   sim->add_option("--perturb", sa.perturb, "start perturbation: joint angles +-P rad, rates "
@@ -834,6 +847,18 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    for (const std::string& path : plugin_paths) {
+      const apps::LoadedPlugin p = apps::loadPlugin(path);
+      std::cerr << "walker: plugin " << p.name << " " << p.version << " (" << p.path
+                << "): law" << (p.laws.size() > 1 ? "s" : "");
+      for (control::LawId id : p.laws) std::cerr << " " << control::toString(id);
+      std::cerr << "\n";
+    }
+  } catch (const apps::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     if (*sim) {
       if (sa.run.tier == verify::Tier::realistic && !*rate_opt) sa.run.rate_hz = 1000;
       sa.seed = parseSeed("--seed", sim_seed);
@@ -849,7 +874,13 @@ int main(int argc, char** argv) {
     if (*ver) {
       if (!v_laws.empty()) {
         std::stringstream ss(v_laws);
-        for (std::string id; std::getline(ss, id, ',');) vo.laws.push_back(control::parseLawId(id));
+        for (std::string id; std::getline(ss, id, ',');) {
+          const control::LawId law = control::parseLawId(id);
+          if (std::find(vo.laws.begin(), vo.laws.end(), law) != vo.laws.end())
+            throw std::invalid_argument("--laws " + v_laws + ": " + id +
+                                        " is listed twice (each law's trials would count twice)");
+          vo.laws.push_back(law);
+        }
       }
       if (*seed_opt) vo.seed = parseSeed("--seed", v_seed);
       if (v_tier == verify::Tier::realistic && !*suite_opt) vo.suite = "realistic";

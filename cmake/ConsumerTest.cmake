@@ -27,3 +27,5 @@ run("run the pure-law consumer" ${WORK_DIR}/build/pure_law)
 run("run the Simbody consumer" ${WORK_DIR}/build/stand)
 run("run the hand-built robot" ${WORK_DIR}/build/legged_by_hand)
 run("run your own law through a suite" ${WORK_DIR}/build/own_law ${WORK_DIR}/own-law-out)
+run("run the consumer's plugin in the installed walker" ${WORK_DIR}/prefix/bin/walker
+    --plugin ${WORK_DIR}/build/libmy_law.so simulate --law my_law --duration 0.2)

@@ -4,6 +4,9 @@ add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp law_table.
 walker_includes(walker_controller)
 walker_export(walker_controller control)
 target_link_libraries(walker_controller PUBLIC Eigen3::Eigen)
+# Position-independent: plugins (controller/plugin.hpp) and the Python module link it into
+# shared libraries.
+set_target_properties(walker_controller PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The Simbody host: a Force::Custom that measures, calls a law, applies torques and
 # integrates the energy ledger.

@@ -112,8 +112,14 @@ CrawlGait::CrawlGait(GaitGeometry geometry, GaitParams params) : p_(params) {
     throw bad("step_length", p_.step_length, "must be finite and >= 0 [m]");
   if (!std::isfinite(p_.step_height) || p_.step_height < 0)
     throw bad("step_height", p_.step_height, "must be finite and >= 0 [m]");
-  if (!std::isfinite(p_.period) || p_.period <= 0)
-    throw bad("period", p_.period, "must be finite and > 0 [s]");
+  // A cycle of at least 0.1 s: a swing of (1 - duty)·period, 25 ms at the default duty,
+  // is already faster than a servo leg moves; below it the feet's reference rates grow as
+  // 1/period and the integrator crawls (1e-9 s simulated 0.04 s in two minutes).  At most
+  // 1e4 s, the longest run.
+  if (!std::isfinite(p_.period) || p_.period < 0.1 || p_.period > 1e4)
+    throw bad("period", p_.period, "must be in [0.1, 1e4] s");
+  if (p_.step_length > 1) throw bad("step_length", p_.step_length, "must be <= 1 m");
+  if (p_.step_height > 1) throw bad("step_height", p_.step_height, "must be <= 1 m");
   if (!std::isfinite(p_.ramp) || p_.ramp < 0)
     throw bad("ramp", p_.ramp, "must be finite and >= 0 [s]");
   const double duty_min = 1.0 - 1.0 / n;

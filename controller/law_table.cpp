@@ -39,14 +39,6 @@ const std::array<LawEntry, 10>& builtinEntries() {
   return table;
 }
 
-bool safeName(const std::string& s) {
-  if (s.empty() || s.size() > 64 || !std::isalnum(static_cast<unsigned char>(s[0]))) return false;
-  for (char c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-')
-      return false;
-  return true;
-}
-
 [[noreturn]] void refuse(const std::string& name, const std::string& what) {
   throw std::invalid_argument("registerLaw '" + name + "': " + what);
 }
@@ -67,6 +59,14 @@ void prepare(int n, Evaluation& out) {
 }
 
 }  // namespace
+
+bool isSafeName(const std::string& s) {
+  if (s.empty() || s.size() > 64 || !std::isalnum(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-')
+      return false;
+  return true;
+}
 
 bool isBuiltinLaw(LawId id) {
   for (LawId b : allLaws())
@@ -108,8 +108,8 @@ std::vector<std::string> lawNames() {
 }
 
 LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
-                  ReferenceFunction reference) {
-  if (!safeName(name))
+                  ReferenceFunction reference, std::string origin) {
+  if (!isSafeName(name))
     refuse(name, "expected a safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting "
                  "with a letter or a digit");
   if (!evaluate) refuse(name, "the evaluate function is empty");
@@ -163,6 +163,7 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
   };
   e.reference = std::move(reference);
   e.builtin = false;
+  e.origin = origin.empty() ? "registered by the program" : std::move(origin);
   return id;
 }
 

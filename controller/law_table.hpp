@@ -62,6 +62,10 @@ struct LawEntry {
   /// verification's own (verification/reference.hpp), never this.
   ReferenceFunction reference;
   bool builtin = false;         ///< pd or a law of the paper
+  /// Where a registered law comes from: "registered by the program", or "registered by
+  /// plugin NAME VERSION (PATH)" for a plugin's (controller/plugin.hpp).  Empty for the
+  /// built-in laws.  Trial rows carry it.
+  std::string origin;
   // The text of a registered law's LawInfo, owned here.
   std::string kind, sigma, terms, storage, literal, accounted;
 };
@@ -72,8 +76,13 @@ struct LawEntry {
 /// name that is not a safe name (1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a
 /// letter or digit) or is taken, an empty evaluate function, a model-free law that reads G
 /// or h, or a claim that declares a paper equation.
+/// `origin` (LawEntry::origin) defaults to "registered by the program".
 LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
-                  ReferenceFunction reference = {});
+                  ReferenceFunction reference = {}, std::string origin = {});
+
+/// A safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a letter or a digit
+/// (a law's, a plugin's; the names that become CSV columns, file names and labels).
+bool isSafeName(const std::string& s);
 
 /// The entry of a built-in or registered id; throws std::invalid_argument for another.
 const LawEntry& lawEntry(LawId id);

@@ -75,10 +75,14 @@ double pssSigmaBound(double budget, const Eigen::Ref<const Eigen::VectorXd>& v) 
   if (!(vmax > 0)) return inf;  // v = 0: nothing is injected whatever σ is
   // S = budget / max_i |v_i|, rounded down until S·max_i|v_i| <= budget holds in floating
   // point too, so that |v_i σ| <= budget for every joint exactly (rounding is monotone,
-  // so the largest |v_i| gives the largest product).
+  // so the largest |v_i| gives the largest product).  The quotient is correctly rounded,
+  // so its product with vmax is within two ulps of the budget and two or three steps down
+  // reach it; the loop is bounded all the same (a law's evaluation must always end), and
+  // should the bound not be met it returns 0, which injects nothing.
+  constexpr int kMaxSteps = 16;
   double S = budget / vmax;
-  while (S > 0 && S * vmax > budget) S = std::nextafter(S, 0.0);
-  return S;
+  for (int i = 0; i < kMaxSteps && S > 0 && S * vmax > budget; ++i) S = std::nextafter(S, 0.0);
+  return S * vmax <= budget ? S : 0.0;
 }
 
 }  // namespace walker::control

@@ -98,6 +98,28 @@ add_test(NAME slurm_recipe
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_recipe)
 set_tests_properties(slurm_recipe PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)
 
+# apps/plugins.cpp: the example plugin and one broken plugin per way a plugin can be wrong
+# (tests/plugins/test_plugin.cpp).
+if(TARGET my_law)
+  set(_variants not_a_plugin other_version bad_law no_law throws unsafe_name)
+  set(_defs "")
+  set(_plugins "")
+  list(LENGTH _variants _n)
+  math(EXPR _last "${_n} - 1")
+  foreach(i RANGE ${_last})
+    list(GET _variants ${i} v)
+    add_library(test_plugin_${v} MODULE plugins/test_plugin.cpp)
+    target_link_libraries(test_plugin_${v} PRIVATE walker_controller)
+    target_compile_definitions(test_plugin_${v} PRIVATE TEST_PLUGIN_VARIANT=${i})
+    list(APPEND _plugins test_plugin_${v})
+    list(APPEND _defs "TEST_PLUGIN_${v}=\"$<TARGET_FILE:test_plugin_${v}>\"")
+  endforeach()
+  walker_test(test_plugins LIBS walker_apps)
+  target_precompile_headers(test_plugins REUSE_FROM walker_model)
+  target_compile_definitions(test_plugins PRIVATE ${_defs} MY_LAW_PLUGIN="$<TARGET_FILE:my_law>")
+  add_dependencies(test_plugins walker my_law ${_plugins})
+endif()
+
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
 walker_test(test_cli LIBS walker_io)
 add_dependencies(test_cli walker)

@@ -278,6 +278,21 @@ BOOST_AUTO_TEST_CASE(refuses_bad_input) {
   std::ofstream(old) << "t,trunk_x,trunk_y,trunk_z\n0,0,0,0.1\n";
   BOOST_TEST(apps::animateRun(old.string(), (dir / "d.html").string(), log, o) == 2);
   BOOST_TEST(log.str().find("pose_trunk_middle_x") != std::string::npos, log.str());
+  // A NUL byte inside a value: "1\0 2" is not the number 1.
+  {
+    const fs::path nul = dir / "nul.csv";
+    std::ofstream(nul) << "t,trunk_z\n0,0.1\n" << std::string("1\0 2", 4) << ",0.1\n";
+    const std::string msg = [&] {
+      try {
+        apps::readCsv(nul.string());
+      } catch (const apps::CsvError& e) {
+        return std::string(e.what());
+      }
+      return std::string("no error");
+    }();
+    BOOST_TEST(msg.find("line 3, column t") != std::string::npos, msg);
+    BOOST_TEST(msg.find("is not a number") != std::string::npos, msg);
+  }
   // An unwritable output.
   log.str("");
   BOOST_TEST(apps::animateRun(csv.string(), (dir / "no/such/dir/e.html").string(), log, o) == 2);

@@ -16,6 +16,8 @@
 
 #include <walker/io/process.hpp>
 
+#include "support/run_walker.hpp"
+
 namespace io = walker::io;
 namespace fs = std::filesystem;
 
@@ -23,25 +25,11 @@ namespace {
 
 const fs::path kDir = fs::temp_directory_path() / ("walker_test_cli_" + std::to_string(::getpid()));
 
-struct Run {
-  int status = -1;
-  std::string output;  ///< standard output and error
-};
+using walker::test::Run;
 
-/// Runs build/bin/walker with `args` in kDir; a run that takes more than `timeout`
-/// seconds is killed and fails the test.
+/// Runs build/bin/walker with `args` in kDir, killed (and failed) after `timeout` s.
 Run runWalker(const std::vector<std::string>& args, double timeout = 60) {
-  std::vector<std::string> argv{std::string(WALKER_BIN_DIR) + "/walker"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  io::ProgramOptions o;
-  o.working_dir = kDir;
-  o.capture_output = true;
-  o.timeout_seconds = timeout;
-  const io::ProgramResult r = io::runProgram(argv, o);
-  BOOST_TEST_REQUIRE(r.started, r.describe());
-  BOOST_TEST(!r.timed_out, "walker hung: killed after " << timeout << " s");
-  BOOST_TEST(r.signal == 0, "walker died of signal " << r.signal << ":\n" << r.output);
-  return {r.exit_code, r.output};
+  return walker::test::runWalkerIn(kDir, args, timeout);
 }
 
 /// runWalker under a file-size limit of 4 KiB (prlimit), for writes that fail half-way
@@ -238,7 +226,18 @@ BOOST_AUTO_TEST_CASE(absurd_options_are_refused) {
   CHECK_RUN(runWalker({"simulate", "--mode", "sampled", "--rate", "1e12"}), 2,
             "error: --rate 1e+12: expected a number in [1, 1e+06] (Hz)");
   CHECK_RUN(runWalker({"simulate", "--duration", "1e9"}), 2,
-            "error: --duration 1e+09: expected a number in (0, 10000] (s)");
+            "error: --duration 1e+09: expected a number in [0.001, 10000] (s)");
+  CHECK_RUN(runWalker({"simulate", "--duration", "1e-300"}), 2,
+            "error: --duration 1e-300: expected a number in [0.001, 10000] (s)");
+  CHECK_RUN(runWalker({"simulate", "--gait", "crawl", "--period", "1e-9"}), 2,
+            "GaitParams.period = 1e-09: must be in [0.1, 1e4] s");
+  CHECK_RUN(runWalker({"simulate", "--max-wall", "0"}), 2,
+            "error: --max-wall 0: expected a number in (0, 604800] (s, a week)");
+  // The wall budget holds: a 100 s run given half a second stops there, exit status 1.
+  CHECK_RUN(runWalker({"simulate", "--duration", "100", "--max-wall", "0.5", "--quiet"}), 1,
+            "STOPPED: wall-time budget of 0.5");
+  CHECK_RUN(runWalker({"verify", "--laws", "eq22,eq22"}), 2,
+            "error: --laws eq22,eq22: eq22 is listed twice");
   CHECK_RUN(runWalker({"simulate", "--accuracy", "0.9"}), 2, "error: --accuracy 0.9: expected a number in");
   CHECK_RUN(runWalker({"simulate", "--plot", "figs"}), 2, "--plot needs --out");
   CHECK_RUN(runWalker({"verify", "--trials", "-5"}), 2,

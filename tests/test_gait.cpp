@@ -499,6 +499,11 @@ BOOST_AUTO_TEST_CASE(bad_parameters_name_the_field_and_value) {
       {"duty_factor", "1", with([](GaitParams& p) { p.duty_factor = 1.0; })},
       {"period", "0", with([](GaitParams& p) { p.period = 0; })},
       {"period", "nan", with([](GaitParams& p) { p.period = std::nan(""); })},
+      {"period", "1e-09", with([](GaitParams& p) { p.period = 1e-9; })},
+      {"period", "0.099", with([](GaitParams& p) { p.period = 0.099; })},
+      {"period", "20000", with([](GaitParams& p) { p.period = 2e4; })},
+      {"step_length", "1.5", with([](GaitParams& p) { p.step_length = 1.5; })},
+      {"step_height", "2", with([](GaitParams& p) { p.step_height = 2; })},
       {"step_length", "-0.01", with([](GaitParams& p) { p.step_length = -0.01; })},
       {"step_height", "-0.02", with([](GaitParams& p) { p.step_height = -0.02; })},
       {"ramp", "-1", with([](GaitParams& p) { p.ramp = -1; })},
@@ -517,6 +522,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_name_the_field_and_value) {
   BOOST_TEST(contains(msg6, "1 - 1/6"), msg6);
   BOOST_CHECK_NO_THROW(CrawlGait(gaitGeometry(m), with([](GaitParams& p) { p.duty_factor = 0.75; })));
   BOOST_CHECK_NO_THROW(CrawlGait(gaitGeometry(m), with([](GaitParams& p) { p.ramp = 0; })));
+  BOOST_CHECK_NO_THROW(CrawlGait(gaitGeometry(m), with([](GaitParams& p) { p.period = 0.1; })));
 }
 
 BOOST_AUTO_TEST_CASE(impossible_morphologies_and_footprints) {

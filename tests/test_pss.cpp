@@ -280,6 +280,36 @@ BOOST_AUTO_TEST_CASE(sigma_bound_off) {
   BOOST_TEST(pssSigmaBound(std::numeric_limits<double>::infinity(), v) > 1e300);
 }
 
+BOOST_AUTO_TEST_CASE(sigma_bound_is_exact_over_the_whole_range) {
+  // The rounding loop is bounded (16 steps, then 0): across budgets and rates from
+  // subnormal to near overflow, every bound it returns is met in floating point and is the
+  // quotient to within 1e-15 (16 denormals where it is subnormal), so the bounded loop never
+  // gives up where a bound exists.
+  int cases = 0;
+  for (int eb = -300; eb <= 300; eb += 7)
+    for (int ev = -320; ev <= 300; ev += 11)
+      for (double mb : {1.0, 1.1, 3.0, 7.7}) {
+        const double budget = mb * std::pow(10.0, eb);
+        const Eigen::VectorXd v = Eigen::VectorXd::Constant(3, 1.3 * std::pow(10.0, ev));
+        if (!(v[0] > 0)) continue;
+        const double S = pssSigmaBound(budget, v), ref = budget / v[0];
+        ++cases;
+        if (std::isinf(ref)) {
+          BOOST_TEST(S * v[0] <= budget, "budget " << budget << " v " << v[0]);
+          continue;
+        }
+        BOOST_TEST(S * v[0] <= budget, "budget " << budget << " v " << v[0] << ": S " << S);
+        // A subnormal quotient has fewer digits: there each step down is a whole
+        // denormal, and the bound is met within the loop's 16 of them.
+        const double slack = ref < std::numeric_limits<double>::min()
+                                 ? 16 * std::numeric_limits<double>::denorm_min()
+                                 : 0.0;
+        BOOST_TEST(S >= ref * (1 - 1e-15) - slack, "budget " << budget << " v " << v[0] << ": S "
+                                                             << S << " not the bound " << ref);
+      }
+  BOOST_TEST(cases > 10000);
+}
+
 BOOST_AUTO_TEST_CASE(regularized_is_continuous_at_threshold) {
   // Both branches of max(|q̇|², ε²) agree at |q̇| = ε: v is continuous there.
   const double eps = 1e-2;

@@ -94,9 +94,13 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
       {"a study rate of 1e12 Hz", [](Json& j) { j["convergence"]["rates"][1] = 1e12; },
        "/convergence/rates/1: found 1000000000000.0, expected a number in [1, 1e+06] (Hz)"},
       {"duration 1e9 s", [](Json& j) { j["run"]["duration"] = 1e9; },
-       "/run/duration: found 1000000000.0, expected a number in (0, 10000] (s)"},
+       "/run/duration: found 1000000000.0, expected a number in [0.001, 10000] (s)"},
+      {"duration 1e-300 s", [](Json& j) { j["run"]["duration"] = 1e-300; },
+       "/run/duration: found 1e-300, expected a number in [0.001, 10000] (s)"},
+      {"a law twice", [](Json& j) { j["laws"] = {"eq22", "eq25", "eq22"}; },
+       "/laws/2: found \"eq22\", expected each law once (its trials would count twice)"},
       {"a study duration of 1e9 s", [](Json& j) { j["convergence"]["duration"] = 1e9; },
-       "/convergence/duration: found 1000000000.0, expected a number in (0, 10000] (s)"},
+       "/convergence/duration: found 1000000000.0, expected a number in [0.001, 10000] (s)"},
       {"1e8 output samples",
        [](Json& j) {
          j["run"]["duration"] = 1000.0;

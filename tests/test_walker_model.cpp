@@ -362,7 +362,9 @@ BOOST_AUTO_TEST_CASE(absurd_run_options_are_refused) {
   };
   sim::SimOptions so;
   so.duration = 1e9;
-  BOOST_TEST(messageFor(so) == "duration = 1e+09: expected > 0 and <= 1e4 s");
+  BOOST_TEST(messageFor(so) == "duration = 1e+09: expected in [1e-3, 1e4] s");
+  so.duration = 1e-300;
+  BOOST_TEST(messageFor(so) == "duration = 1e-300: expected in [1e-3, 1e4] s");
   so.duration = 1000;
   so.output_interval = 1e-5;
   BOOST_TEST(

@@ -217,7 +217,7 @@ bool TrialChecks::gatingPassed() const {
 std::string registeredLawNote(control::LawId id) {
   const control::LawEntry& e = control::lawEntry(id);
   if (e.builtin) return "";
-  return "Law " + e.name + " is registered by the program (control::registerLaw), not a law of "
+  return "Law " + e.name + " is " + e.origin + " (control::registerLaw), not a law of "
          "the paper: closure and its literal and accounted claims are judged with the claim "
          "declared by the user, not the paper's (" + std::string(e.info.claim.literal) +
          "); the claims check is not applicable (not a law of the paper); " +

@@ -110,21 +110,31 @@ std::string vRatioCell(const Json& w) {
   return w.is_null() ? "n/a" : fmt(w["value"]) + " (seed " + plain(w["seed"]) + ")";
 }
 
-/// Markdown table row; '|' and line breaks inside a cell (an error reason) are escaped.
+/// Text from rows and suite files, as Markdown shows it: no table syntax, no line break,
+/// no HTML.
+std::string text(const std::string& c) {
+  std::string s;
+  for (char ch : c)
+    s += ch == '|'                  ? std::string("\\|")
+         : ch == '\n' || ch == '\r' ? std::string(" ")
+         : ch == '<'                ? std::string("&lt;")
+         : ch == '>'                ? std::string("&gt;")
+         : ch == '&'                ? std::string("&amp;")
+                                    : std::string(1, ch);
+  return s;
+}
+
+/// Text for inside a code span: no backtick to close it, no line break.
+std::string code(const std::string& c) {
+  std::string s;
+  for (char ch : c) s += ch == '`' ? '\'' : ch == '\n' || ch == '\r' ? ' ' : ch;
+  return s;
+}
+
+/// Markdown table row; every cell through text() (an error reason may hold anything).
 std::string tableRow(const std::vector<std::string>& cells) {
   std::string s = "|";
-  for (const auto& c : cells) {
-    s += " ";
-    // Cells carry text from rows and suite files: no table syntax, no HTML.
-    for (char ch : c)
-      s += ch == '|'                  ? std::string("\\|")
-           : ch == '\n' || ch == '\r' ? std::string(" ")
-           : ch == '<'                ? std::string("&lt;")
-           : ch == '>'                ? std::string("&gt;")
-           : ch == '&'                ? std::string("&amp;")
-                                      : std::string(1, ch);
-    s += " |";
-  }
+  for (const auto& c : cells) s += " " + text(c) + " |";
   return s + "\n";
 }
 std::string tableRule(std::size_t n) {
@@ -178,10 +188,11 @@ std::string explanationLine(const Json& g, bool with_integrator) {
   const Json& lit = g["literal"];
   const Json& w = lit["worst"];
   const std::size_t failed = lit["run"].get<std::size_t>() - lit["held"].get<std::size_t>();
-  std::string s = "- **" + g["law"].get<std::string>() + "** (" +
-                  configurationText(g, with_integrator) + "; " + g["family"].get<std::string>() +
-                  "): " + literalName(lit);
-  if (!lit["claim"].get<std::string>().empty()) s += " `" + lit["claim"].get<std::string>() + "`";
+  std::string s = "- **" + text(g["law"].get<std::string>()) + "** (" +
+                  text(configurationText(g, with_integrator)) + "; " +
+                  text(g["family"].get<std::string>()) + "): " + literalName(lit);
+  if (!lit["claim"].get<std::string>().empty())
+    s += " `" + code(lit["claim"].get<std::string>()) + "`";
   s += " failed in " + std::to_string(failed) + "/" + lit["run"].dump() + " trials; worst trial " +
        w["trial"].dump() + " (seed " + plain(w["seed"]) + ", job " + w["job"].dump() +
        "): deficit " + joules(w["deficit"]) + ", ";
@@ -222,12 +233,12 @@ std::string uniformText(const Json& s, const char* name, const char* plural) {
 std::string headerSection(const Json& s, const std::vector<std::string>& notes) {
   std::ostringstream md;
   md << "# Verification report\n\n"
-     << "Suite `" << (s["suite"].is_string() ? s["suite"].get<std::string>() : "n/a")
-     << "`, master seed " << plain(s["master_seed"]) << ", version "
-     << uniformText(s, "version", "versions");
+     << "Suite `" << (s["suite"].is_string() ? code(s["suite"].get<std::string>()) : "n/a")
+     << "`, master seed " << text(plain(s["master_seed"])) << ", version "
+     << text(uniformText(s, "version", "versions"));
   if (s["version"] == "mixed") md << " (**mixed versions**)";
-  md << "; integrator " << uniformText(s, "integrator", "integrators") << ", accuracy "
-     << uniformText(s, "accuracy", "accuracies") << ".\n\n";
+  md << "; integrator " << text(uniformText(s, "integrator", "integrators")) << ", accuracy "
+     << text(uniformText(s, "accuracy", "accuracies")) << ".\n\n";
   if (s["complete"].get<bool>())
     md << "Rows: " << s["rows"].dump() << " of " << s["jobs_total"].dump()
        << " jobs (complete).\n\n";
@@ -247,7 +258,7 @@ std::string headerSection(const Json& s, const std::vector<std::string>& notes) 
        << ". An errored main trial's checks could not be run, so it counts as a gating "
           "failure (a convergence-study run that could not finish is a finding, shown in "
           "its study's table).\n\n";
-  for (const auto& n : notes) md << "> " << n << "\n>\n";
+  for (const auto& n : notes) md << "> " << text(n) << "\n>\n";
   if (!notes.empty()) md << "\n";
   return md.str();
 }
@@ -361,7 +372,7 @@ std::string headlineSection(const Json& s) {
                 "ledger's, not a cause shown by switching one off)";
     md << tableRow({law,
                     (h["equation"].get<int>() ? "(" + h["equation"].dump() + ") " : std::string()) +
-                        "`" + h["claim"].get<std::string>() + "`",
+                        "`" + code(h["claim"].get<std::string>()) + "`",
                     holds,
                     there.empty() ? "-" : there, breaks, decided});
   }
@@ -480,7 +491,7 @@ std::string linearSection(const Json& s, const PlotOutcome& plots) {
   for (const Json& m : s.value("maps", Json::array())) {
     header();
     const std::string law = m["law"].get<std::string>();
-    md << "### Map: " << law << "\n\n";
+    md << "### Map: " << text(law) << "\n\n";
     const auto png = plots.png_by_law.find("map:" + law);
     if (png != plots.png_by_law.end()) md << "![" << law << " stability map](" << png->second << ")\n\n";
     std::vector<double> kds;

@@ -8,6 +8,9 @@ namespace walker::verify::limits {
 
 /// The longest simulated time of one run [s] (almost three hours of walking).
 constexpr double kMaxDuration = 1e4;
+/// The shortest [s]: four control periods at the default 4 kHz.  A shorter run has no
+/// second half for the checks to judge (1e-300 s printed a range of -2e12 mm).
+constexpr double kMinDuration = 1e-3;
 /// The most output samples of one run (duration / output interval).
 constexpr double kMaxOutputSamples = 1e7;
 /// Sampled-mode control rates [Hz]: a servo loop between 1 Hz and 1 MHz.

@@ -377,6 +377,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   row.version = WALKER_VERSION;
   row.study = job.study;
   row.law = control::toString(job.law);
+  row.law_origin = control::lawEntry(job.law).origin;
   row.mode = host::toString(cfg.mode);
   row.pss = control::toString(cfg.pss);
   row.eps = cfg.eps;

@@ -68,8 +68,8 @@ void validate(const SimOptions& o) {
     os << field << " = " << v << ": expected " << expected;
     throw std::invalid_argument(os.str());
   };
-  if (!(o.duration > 0 && o.duration <= verify::limits::kMaxDuration))
-    bad("duration", o.duration, "> 0 and <= 1e4 s");
+  if (!(o.duration >= verify::limits::kMinDuration && o.duration <= verify::limits::kMaxDuration))
+    bad("duration", o.duration, "in [1e-3, 1e4] s");
   if (!(o.output_interval > 0 && std::isfinite(o.output_interval)))
     bad("output interval", o.output_interval, "> 0");
   if (o.duration / o.output_interval > verify::limits::kMaxOutputSamples)

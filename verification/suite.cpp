@@ -42,7 +42,7 @@
 //                  no simulation)}
 //
 // Ranges (verification/run_limits.hpp; every value outside is reported with its JSON
-// path): durations in (0, 1e4] s with at most 1e7 output samples per run; accuracies in
+// path): durations in [1e-3, 1e4] s with at most 1e7 output samples per run; accuracies in
 // [1e-14, 1e-4]; control rates in [1, 1e6] Hz; eps in (0, 1e3] rad/s; budgets at most
 // 1e4 N m; max_steps a whole number in [1, 1e12]; max_wall_seconds in (0, 604800];
 // torque_scale in (0, 100]; trials whole numbers in [0, 100000] and the suite at most 1e6
@@ -122,7 +122,8 @@ struct Range {
 };
 
 namespace L = limits;
-const Range kDuration{0, L::kMaxDuration, false, "s"};
+const Range kDuration{L::kMinDuration, L::kMaxDuration, true, "s"};
+const Range kInterval{0, L::kMaxDuration, false, "s"};
 const Range kAccuracy{L::kMinAccuracy, L::kMaxAccuracy, true,
                       "the gating tolerance 10 x accuracy x 1 J must stay below 1% of the "
                       "walker's m g h, about 0.9 J"};
@@ -211,7 +212,13 @@ std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
     const Json& v = (*a)[i];
     try {
       if (!v.is_string()) throw std::invalid_argument("not a string");
-      out.push_back(control::parseLawId(v.get<std::string>()));
+      const control::LawId law = control::parseLawId(v.get<std::string>());
+      if (std::find(out.begin(), out.end(), law) != out.end()) {
+        r.log().report(json::childPath(r.path(key), i), json::text(v),
+                       "each law once (its trials would count twice)");
+        continue;
+      }
+      out.push_back(law);
     } catch (const std::invalid_argument&) {
       std::string known;
       for (const std::string& name : control::lawNames())
@@ -315,7 +322,7 @@ void readSweep(ObjectReader& root, Suite& s) {
 void readRun(ObjectReader r, Suite& s) {
   RunConfig& c = s.run;
   bounded(r, "duration", c.duration, kDuration);
-  bounded(r, "output_interval", c.output_interval, kDuration);
+  bounded(r, "output_interval", c.output_interval, kInterval);
   outputSamples(r.log(), r.path("output_interval"), c.output_interval, c.duration,
                 r.path("duration"));
   c.integrator = integrator(r, "integrator");

@@ -219,7 +219,19 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.version = in.str("version");
   if (r.version.size() > 200) in.fail("version", "at most 200 characters", Json(r.version));
   r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map"});
-  r.law = in.oneOf("law", lawNames());
+  r.law = in.str("law");
+  r.law_origin = in.present("law_origin") ? in.str("law_origin") : "";
+  if (r.law_origin.size() > 4096) in.fail("law_origin", "at most 4096 characters", Json(r.law_origin));
+  {
+    const std::vector<std::string> known = lawNames();
+    if (std::find(known.begin(), known.end(), r.law) == known.end())
+      in.fail("law",
+              r.law_origin.empty()
+                  ? "a built-in law or one registered in this program"
+                  : "a law registered in this program (the row's law is " + r.law_origin +
+                        ": load it with walker --plugin PATH.so)",
+              Json(r.law));
+  }
   r.mode = in.oneOf("mode", {"continuous", "sampled"});
   r.pss = in.oneOf("pss", {"paper", "min-norm", "regularized"});
   r.eps = in.num("eps");
@@ -389,6 +401,7 @@ std::string toJsonLine(const TrialRow& r) {
          {"version", r.version},
          {"study", r.study}};
   j.update(rowConfiguration(r));
+  if (!r.law_origin.empty()) j["law_origin"] = r.law_origin;
   j["trial"] = r.trial;
   j["seed"] = std::to_string(r.seed);
   j["initial"] = Json{{"q", vec(r.initial.q)},

@@ -90,6 +90,9 @@ struct TrialRow {
   std::string study = "main";     ///< "main", "eps", "rate" or "experiment"
   std::string experiment;         ///< the experiment's name (study "experiment"), else ""
   std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
+  /// A registered law's origin (control::LawEntry::origin: "registered by plugin NAME
+  /// VERSION (PATH)"); empty for the built-in laws.  In the row only when not empty.
+  std::string law_origin;
   double eps = kNaN;              ///< PSS ε [rad/s]
   std::optional<double> rate_hz;  ///< control rate [Hz]; none in continuous mode
   std::string integrator;

@@ -21,3 +21,8 @@ foreach(program stand legged_by_hand own_law)
   target_link_libraries(${program} PRIVATE walker::verification)
   target_compile_features(${program} PRIVATE cxx_std_17)
 endforeach()
+
+# A plugin: the same law as own_law's, for `walker --plugin libmy_law.so <command>`.
+add_library(my_law MODULE my_law.cpp)
+target_link_libraries(my_law PRIVATE walker::control)
+target_compile_features(my_law PRIVATE cxx_std_17)

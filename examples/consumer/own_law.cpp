@@ -1,76 +1,26 @@
 // A law of your own, registered through the public API and verified as the paper's laws
-// are: law (22) with the joint-error dissipation a_j = eᵀK_j e drawn through the PSS,
-//   τ = K_P e - K_D q̇ + v σ,   σ = m g ż_c - a_j.
-// Its claim, declared here (the paper has none for it), follows from the power balance
-// Q' = -q̇ᵀK_D q̇ + σ + Π + P_c - m g ż_c of Q = KE + ½eᵀK_P e (regulation, q̇_d = 0):
-//   closure ΔQ + D_j + A_j - W_c - Π = 0, and passivity ΔQ <= W_c (+ Π).
-// It is registered with a reference function written from that equation (for the torque
-// replay), then run through a small verification suite with verify::runVerify: the host
-// runs it on the arachnid preset and every check that applies judges it.
+// are: the damped-gravity law (damped_gravity.hpp), registered with its reference function
+// (for the torque replay), then run through a small verification suite with
+// verify::runVerify: the host runs it on the arachnid preset and every check that applies
+// judges it.  (my_law.cpp packs the same law as a plugin for the walker command.)
 // Usage: own_law [OUT_DIR]  (default own-law-out).  Exits with runVerify's status.
-#include <walker/controller/law_table.hpp>
-#include <walker/controller/pss.hpp>
+#include "damped_gravity.hpp"
+
 #include <walker/verification/runner.hpp>
 
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 namespace control = walker::control;
 
-// The law, from the building blocks every built-in law uses.
-void dampedGravity(const control::LawParams& p, const control::Measurement& m,
-                   const control::LawState&, control::Evaluation& out) {
-  control::jointPd(p.gains, m, 1.0, out);  // e, τ_rest = K_P e - K_D q̇, ½eᵀK_P e, q̇ᵀK_D q̇
-  out.a_j = out.e.cwiseAbs2().dot(p.gains.K_j);
-  control::applyPss(p.pss, m.mgzdot() - out.a_j, m, out);  // v, σ, τ = τ_rest + v σ
-}
-
-// Its reference for the replay, written from the equation, apart from the law's code.
-control::ReferenceTorque dampedGravityReference(const control::LawParams& p,
-                                                const control::Measurement& m,
-                                                const control::LawState&) {
-  const control::Gains& g = p.gains;
-  const int n = m.jointCount();
-  double a_j = 0, scale = 0;
-  for (int k = 0; k < n; ++k) a_j += g.K_j[k] * (m.q_des[k] - m.q[k]) * (m.q_des[k] - m.q[k]);
-  const double sigma = m.mass * m.g * m.v_c[2] - a_j;
-  Eigen::VectorXd v(n);
-  control::pssVector(p.pss, m.qdot, v);  // the PSS vector of the form the suite asks for
-  const double S = control::pssSigmaBound(p.pss.budget, v);
-  const double sigma_applied = std::max(-S, std::min(S, sigma));
-  control::ReferenceTorque r;
-  r.tau.resize(n);
-  for (int k = 0; k < n; ++k) {
-    const double pd = g.K_P[k] * (m.q_des[k] - m.q[k]), damp = g.K_D[k] * m.qdot[k];
-    r.tau[k] = pd - damp + v[k] * sigma_applied;
-    scale = std::max(scale, std::abs(pd) + std::abs(damp));
-  }
-  r.scale = scale + v.cwiseAbs().maxCoeff() * (std::abs(m.mass * m.g * m.v_c[2]) + a_j);
-  return r;
-}
-
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   const fs::path out = argc > 1 ? argv[1] : "own-law-out";
 
-  control::LawInfo info;
-  info.model_free = true;  // reads q, q̇, m, v_c: no model quantity
-  info.tracking = false;
-  info.has_pss = true;
-  info.kind = "model-free, regulation (your own)";
-  info.sigma = "m g zdot_c - a_j";
-  info.terms = "(none)";
-  info.claim.kind = control::Claim::Kind::passivity;
-  info.claim.closure_supply = control::Supply::W_c;
-  info.claim.A_j = true;
-  info.claim.literal_supply = control::Supply::W_c;
-  info.claim.literal = "dQ <= W_c";
-  info.claim.accounted = "dQ <= W_c + Pi";
   const control::LawId id =
-      control::registerLaw("damped-gravity", info, dampedGravity, dampedGravityReference);
+      control::registerLaw("damped-gravity", damped_gravity::info(), damped_gravity::evaluate,
+                           damped_gravity::reference);
 
   // A small suite naming it: 3 stance trials of 0.5 s, sampled at 4 kHz, as the ci suite runs.
   fs::create_directories(out);

@@ -140,6 +140,38 @@ class PathTracker : public nlohmann::json_sax<Json> {
 
 }  // namespace
 
+void DuplicateKeys::event(Json::parse_event_t e, const Json& parsed) {
+  using E = Json::parse_event_t;
+  switch (e) {
+    case E::object_start:
+    case E::array_start:
+    case E::value:
+      if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
+      if (e != E::value) frames_.push_back({e == E::array_start, 0, "", {}});
+      break;
+    case E::object_end:
+    case E::array_end:
+      if (!frames_.empty()) frames_.pop_back();
+      break;
+    case E::key: {
+      if (frames_.empty() || frames_.back().array) break;
+      Frame& f = frames_.back();
+      f.key = parsed.is_string() ? parsed.get<std::string>() : std::string();
+      if (f.keys.insert(f.key).second || first_) break;
+      // The path of the object (each enclosing array's current element, each enclosing
+      // object's current key), then the key.
+      std::string path;
+      for (std::size_t i = 0; i + 1 < frames_.size(); ++i)
+        path = frames_[i].array ? childPath(path, frames_[i].count - 1)
+                                : childPath(path, frames_[i].key);
+      first_ = JsonIssue{childPath(path, f.key), "<a second " + text(f.key) + ">",
+                         "each key once in an object (duplicate key " + text(f.key) +
+                             "; the file would mean only its last value)"};
+      break;
+    }
+  }
+}
+
 std::string bound(double x) {
   std::ostringstream s;
   s << x;
@@ -164,7 +196,15 @@ std::optional<JsonIssue> parse(const std::string& text, Json& out) {
                          " opens at byte " + std::to_string(at) + ")>",
                      "JSON nested at most " + std::to_string(kMaxDepth) + " levels deep"};
   try {
-    out = Json::parse(text);
+    DuplicateKeys duplicates;
+    out = Json::parse(text, [&duplicates](int, Json::parse_event_t e, Json& parsed) {
+      duplicates.event(e, parsed);
+      return true;
+    });
+    if (duplicates.first()) {
+      out = Json();
+      return duplicates.first();
+    }
     return std::nullopt;
   } catch (const Json::parse_error& e) {
     std::string message = e.what();  // "[json.exception.parse_error.101] parse error at ..."
@@ -208,6 +248,60 @@ std::string describeIssues(const std::vector<JsonIssue>& issues, const std::stri
 void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what) {
   if (log.count() == 0) return;
   throw std::invalid_argument(source + ": " + describeIssues(log.issues(), what));
+}
+
+namespace {
+
+/// The length of the valid UTF-8 sequence starting at s[i], or 0 when none does.
+std::size_t utf8Sequence(const std::string& s, std::size_t i) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const unsigned c = p[i];
+  std::size_t len;
+  unsigned cp;
+  if (c < 0x80) return 1;
+  if ((c & 0xE0) == 0xC0)
+    len = 2, cp = c & 0x1F;
+  else if ((c & 0xF0) == 0xE0)
+    len = 3, cp = c & 0x0F;
+  else if ((c & 0xF8) == 0xF0)
+    len = 4, cp = c & 0x07;
+  else
+    return 0;
+  if (i + len > s.size()) return 0;
+  for (std::size_t k = 1; k < len; ++k) {
+    if ((p[i + k] & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (p[i + k] & 0x3F);
+  }
+  static constexpr unsigned kMin[5] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < kMin[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return len;
+}
+
+}  // namespace
+
+bool isValidUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t len = utf8Sequence(s, i);
+    if (len == 0) return false;
+    i += len;
+  }
+  return true;
+}
+
+std::string replaceInvalidUtf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t len = utf8Sequence(s, i);
+    if (len == 0) {
+      out += "\xEF\xBF\xBD";  // U+FFFD, the replacement character
+      ++i;
+    } else {
+      out.append(s, i, len);
+      i += len;
+    }
+  }
+  return out;
 }
 
 bool isSafeName(const std::string& name) {

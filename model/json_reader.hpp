@@ -6,7 +6,8 @@
 // Input is bounded before it is parsed: a file must be a regular file of at most
 // kMaxInputBytes, and arrays and objects may nest at most kMaxDepth levels deep, so that
 // no recursive walk of a parsed value (dumping, copying, comparing) can overflow the
-// stack.  Values quoted in messages are abbreviated without serialising them whole.
+// stack.  Values quoted in messages are abbreviated without serialising them whole.  A key
+// given twice in one object is refused (nlohmann would keep the last value silently).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -68,7 +69,14 @@ inline std::string text(double x) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   return Json(x).dump();
 }
-inline std::string text(const std::string& s) { return Json(s).dump(); }
+/// Whether `s` is valid UTF-8 (shortest forms only, no surrogates, at most U+10FFFF).
+bool isValidUtf8(const std::string& s);
+/// `s` with each byte that is not part of valid UTF-8 replaced by U+FFFD.
+std::string replaceInvalidUtf8(const std::string& s);
+/// A string as JSON text; invalid UTF-8 bytes are shown as U+FFFD (the message never throws).
+inline std::string text(const std::string& s) {
+  return Json(isValidUtf8(s) ? s : replaceInvalidUtf8(s)).dump();
+}
 /// A bound for a message, in 6 significant digits: 10, 0.0001, 1e+06, 6.28319.
 std::string bound(double x);
 inline std::string text(const char* s) { return text(std::string(s)); }
@@ -234,10 +242,29 @@ class ObjectReader {
   std::set<std::string> seen_;
 };
 
+/// Finds keys given twice in one object while nlohmann's parser runs: feed it every event
+/// of Json::parse's parser callback.  first() is the first repeated key, named by its JSON
+/// path (e.g. "/bodies/2/mass", value "<a second \"mass\">").
+class DuplicateKeys {
+ public:
+  void event(Json::parse_event_t e, const Json& parsed);
+  const std::optional<JsonIssue>& first() const { return first_; }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t count;           ///< array elements started so far
+    std::string key;             ///< last object key
+    std::set<std::string> keys;  ///< an object's keys so far
+  };
+  std::vector<Frame> frames_;
+  std::optional<JsonIssue> first_;
+};
 
 /// Parses JSON text into `out`; a problem that stops the parser is returned: text longer
 /// than kMaxInputBytes, nesting deeper than kMaxDepth (both checked before parsing), a
-/// syntax error with its byte, or a number overflowing a double with its path.
+/// syntax error with its byte, a number overflowing a double with its path, or the first
+/// key repeated in an object with its path.
 std::optional<JsonIssue> parse(const std::string& text, Json& out);
 
 /// Reads the JSON input file at `path` into `out` (a regular file of at most

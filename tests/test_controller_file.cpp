@@ -94,3 +94,12 @@ BOOST_AUTO_TEST_CASE(only_regular_json_files_are_read) {
   BOOST_TEST(errorOf(std::string(70, '[') + std::string(70, ']')).find("nested 70 levels deep") !=
              std::string::npos);
 }
+
+// A second K_P would silently win (nlohmann keeps the last): refused, naming its path.
+BOOST_AUTO_TEST_CASE(duplicate_keys_are_refused) {
+  const std::string msg = errorOf(R"({"gains": {"K_P": 2, "K_D": 0.1, "K_P": 9999}})");
+  BOOST_TEST(msg == kHeader +
+                        "/gains/K_P: found <a second \"K_P\">, expected each key once in an "
+                        "object (duplicate key \"K_P\"; the file would mean only its last value)",
+             msg);
+}

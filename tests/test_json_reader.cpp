@@ -1,6 +1,6 @@
 // Tests of model/json_reader.cpp: the limits every JSON loader shares (input size,
-// nesting depth), the bounded value text of messages, safe names, tainting and the
-// listing of problems.
+// nesting depth, duplicate keys), the bounded value text of messages, safe names, UTF-8,
+// tainting and the listing of problems.
 #define BOOST_TEST_MODULE json_reader
 #include <boost/test/unit_test.hpp>
 
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <walker/model/json_reader.hpp>
+#include <walker/model/morphology.hpp>
 
 using namespace walker;
 using json::Json;
@@ -106,4 +107,67 @@ BOOST_AUTO_TEST_CASE(many_problems_are_counted_but_listed_up_to_a_limit) {
     BOOST_TEST(msg.find("/a/50:") == std::string::npos);
     BOOST_TEST(msg.substr(msg.size() - 19) == "\n  ... and 950 more");
   }
+}
+
+// nlohmann keeps the last of two equal keys without a word: a file with "mass": 1 and then
+// "mass": 501 would mean a 501 kg body.  The reader refuses the second, naming its path.
+BOOST_AUTO_TEST_CASE(duplicate_keys_are_refused_with_their_path) {
+  Json out;
+  auto d =
+      json::parse(R"({"bodies":[{"mass":1},{"name":"a"},{"com":[1,2],"mass":1,"mass":501}]})", out);
+  BOOST_TEST_REQUIRE(d.has_value());
+  BOOST_TEST(d->path == "/bodies/2/mass");
+  BOOST_TEST(d->value == "<a second \"mass\">");
+  BOOST_TEST(d->expected.find("each key once in an object") == 0u, d->expected);
+  BOOST_TEST(out.is_null());  // nothing half-read is handed on
+  d = json::parse(R"({"trials": 10, "K_P": 2, "trials": 100000})", out);
+  BOOST_TEST_REQUIRE(d.has_value());
+  BOOST_TEST(d->str() ==
+             "/trials: found <a second \"trials\">, expected each key once in an object "
+             "(duplicate key \"trials\"; the file would mean only its last value)");
+  // Arrays in arrays, and keys escaped as in a JSON pointer.
+  d = json::parse(R"([[{"x":1}],[0,{"x":1,"a/b":{"k":1,"k":2}}]])", out);
+  BOOST_TEST_REQUIRE(d.has_value());
+  BOOST_TEST(d->path == "/1/1/a~1b/k");
+  // The same key in different objects, and an object after a finished one, are fine.
+  BOOST_TEST(
+      !json::parse(R"({"a":{"k":1},"b":{"k":2},"k":[{"k":1},{"k":2,"j":{"k":3}}],"z":{}})", out));
+  BOOST_TEST(out["k"][1]["j"]["k"] == 3);
+}
+
+BOOST_AUTO_TEST_CASE(morphology_files_refuse_duplicate_keys) {
+  std::string text = model::presetJson("arachnid");
+  BOOST_TEST_REQUIRE(model::parseMorphology(text, "ok").legs.size() == 4u);
+  const std::string at = "\"mass\": ";
+  const std::size_t second = text.find(at, text.find(at) + 1);  // the middle segment's
+  BOOST_TEST_REQUIRE(second != std::string::npos);
+  text.insert(second, "\"mass\": 501, ");
+  try {
+    model::parseMorphology(text, "dup.json");
+    BOOST_FAIL("accepted a duplicate key");
+  } catch (const model::MorphologyError& e) {
+    BOOST_TEST_REQUIRE(e.issues().size() == 1u);
+    BOOST_TEST(e.issues()[0].path == "/trunk/segments/middle/mass", e.what());
+    BOOST_TEST(std::string(e.what()).find("duplicate key \"mass\"") != std::string::npos, e.what());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(utf8) {
+  const std::vector<std::string> good{
+      "", "abc", "caf\xc3\xa9", "\xe2\x82\xac", "\xf0\x9f\x98\x80", "\xf4\x8f\xbf\xbf"};
+  for (const std::string& s : good) BOOST_TEST(json::isValidUtf8(s), s);
+  const std::vector<std::string> bad{"\xff",
+                                     "a\xc3",
+                                     "\xc0\xaf" /* overlong '/' */,
+                                     "\xe0\x80\xaf",
+                                     "\xed\xa0\x80" /* a surrogate */,
+                                     "\xf4\x90\x80\x80" /* > U+10FFFF */,
+                                     "\x80",
+                                     "\xc3\x28"};
+  for (const std::string& s : bad) BOOST_TEST(!json::isValidUtf8(s), s);
+  // Messages quote such text without throwing.
+  BOOST_TEST(json::text(std::string("a\xff"
+                                    "b")) ==
+             "\"a\xef\xbf\xbd"
+             "b\"");
 }

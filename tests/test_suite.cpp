@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <walker/verification/suite.hpp>
+#include <walker/verification/trial_row.hpp>
 
 using namespace walker;
 using Json = nlohmann::ordered_json;
@@ -260,4 +261,24 @@ BOOST_AUTO_TEST_CASE(experiments_and_maps_are_read_and_refused_where_wrong) {
   j["experiments"][0]["run"]["gains"] = 1;
   const std::string e = errorOf(j.dump());
   BOOST_TEST(e.find("/experiments/0/run/gains: found 1, expected no such key") != std::string::npos, e);
+}
+
+// Duplicate keys: a second "trials" would silently win in a suite, a second value in a
+// trial row (even one whose checksum matches its text).
+BOOST_AUTO_TEST_CASE(duplicate_keys_are_refused) {
+  std::string text = verify::loadSuiteText("ci");
+  const std::size_t at = text.find("\"trials\":");
+  BOOST_TEST_REQUIRE(at != std::string::npos);
+  text.insert(at, "\"trials\": 100000, ");
+  const std::string msg = errorOf(text);
+  BOOST_TEST(msg.find("duplicate key \"trials\"") != std::string::npos, msg);
+  const std::string row = R"({"job":1,"law":"pd","job":2)";
+  const std::string line = row + ",\"checksum\":\"" + verify::checksum(row + "}") + "\"}";
+  try {
+    verify::parseRow(line, "rows:1");
+    BOOST_FAIL("accepted a row with a duplicate key");
+  } catch (const verify::RowError& e) {
+    const std::string what = e.what();
+    BOOST_TEST(what.find("rows:1: /job: found <a second \"job\">") == 0u, what);
+  }
 }

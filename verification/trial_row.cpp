@@ -477,8 +477,11 @@ TrialRow parseRow(const std::string& line, const std::string& where) {
                    actual + "): the row was edited or corrupted");
   Json raw;
   try {
-    raw = Json::parse(r.text, [](int depth, Json::parse_event_t, Json&) {
+    json::DuplicateKeys duplicates;
+    raw = Json::parse(r.text, [&duplicates](int depth, Json::parse_event_t e, Json& parsed) {
       if (depth > kMaxDepth) throw RowError("nested deeper than " + std::to_string(kMaxDepth));
+      duplicates.event(e, parsed);
+      if (const auto& d = duplicates.first()) throw RowError(d->str());
       return true;
     });
   } catch (const RowError& e) {

@@ -1,5 +1,6 @@
 #include <walker/model/json_model.hpp>
 
+#include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -14,6 +15,10 @@ using json::Json;
 using json::ObjectReader;
 using json::ReadLog;
 using json::text;
+
+double hertzPenetration(double force, double radius, double stiffness) {
+  return std::pow(3.0 * force / (4.0 * stiffness * std::sqrt(radius)), 2.0 / 3.0);
+}
 
 std::string text(const Vec3& v) {
   return "[" + text(v[0]) + "," + text(v[1]) + "," + text(v[2]) + "]";
@@ -278,6 +283,50 @@ void Rules::limits(const std::string& limitsPath, double lower, double upper) {
   if (lowerFinite && upperFinite && !(lower < upper))
     report(limitsPath, "[" + text(lower) + "," + text(upper) + "]",
            "limits [lower, upper] with lower < upper");
+}
+
+void Rules::jointLimits(const std::string& limitsPath, double lower, double upper, double max,
+                        const char* unit) {
+  limits(limitsPath, lower, upper);
+  if (std::isfinite(lower) && std::isfinite(upper) && lower < upper)
+    for (std::size_t k = 0; k < 2; ++k)
+      within(childPath(limitsPath, k), k == 0 ? lower : upper, max, unit);
+}
+
+void Rules::origin(const std::string& path, const Origin& o) {
+  position(childPath(path, "xyz"), o.xyz);
+  for (std::size_t k = 0; k < 3; ++k)
+    within(childPath(childPath(path, "rpy"), k), o.rpy[k], model::limits::kMaxAngle, "rad: 2 pi");
+}
+
+void Rules::utf8(const std::string& path, const std::string& s) {
+  if (!json::isValidUtf8(s)) report(path, text(s), "valid UTF-8 text");
+}
+
+void Rules::footPenetration(const std::string& radiusPath, double radius, double mass,
+                            double stiffness) {
+  namespace L = model::limits;
+  if (!(radius > 0 && radius <= L::kMaxLength && mass > 0 && mass <= L::kMaxTotalMass &&
+        stiffness > 0 && stiffness <= L::kMaxStiffness))
+    return;
+  const double weight = mass * walker::kGravity;
+  const double d = hertzPenetration(weight, radius, stiffness);
+  const double bound = L::kMaxFootPenetration * radius;
+  if (d < bound) return;
+  report(radiusPath, text(radius),
+         "a foot radius R and a contact stiffness E* (/contact/stiffness " + text(stiffness) +
+             " Pa) for which the whole weight on this one foot, m g = " + json::bound(mass) +
+             " kg x g = " + json::bound(weight) + " N, presses it in by less than " +
+             json::bound(L::kMaxFootPenetration) + " R = " + json::bound(bound) +
+             " m: Hertz's d = (3 m g / (4 E* sqrt(R)))^(2/3) = " + json::bound(d) +
+             " m (a larger radius or a stiffer contact)",
+         {"/contact/stiffness"});
+}
+
+void Rules::totalMass(double total, bool usable) {
+  if (usable && total > model::limits::kMaxTotalMass)
+    report("", "<total mass " + text(total) + " kg>",
+           "a total mass of at most " + json::bound(model::limits::kMaxTotalMass) + " kg");
 }
 
 void Rules::actuator(const std::string& path, const JointSpec& j) {

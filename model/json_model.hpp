@@ -20,6 +20,10 @@ constexpr double kUnitAxisTolerance = 1e-12;  ///< | |axis| - 1 | allowed for a 
 constexpr double kInertiaTolerance = 1e-9;    ///< relative, for the triangle inequality
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
+/// The static Hertz penetration [m] of a sphere of radius `radius` pressed onto a plane
+/// by `force` with the effective modulus `stiffness`: (3 F / (4 E* sqrt(R)))^(2/3).
+double hertzPenetration(double force, double radius, double stiffness);
+
 std::string text(const Vec3& v);
 std::string text(const Inertia& i);
 /// "a", "b" for messages.
@@ -93,6 +97,22 @@ class Rules {
   void body(const std::string& path, const BodySpec& b);
   /// Finite limits with lower < upper at `limitsPath` ([lower, upper]).
   void limits(const std::string& limitsPath, double lower, double upper);
+  /// limits(), and then each within ±max (limits::kMaxAngle for an angle, kMaxLength for
+  /// a prismatic joint's travel); `unit` names the bound.
+  void jointLimits(const std::string& limitsPath, double lower, double upper, double max,
+                   const char* unit);
+  /// A robot joint's frame: path/xyz within ±kMaxLength, path/rpy within ±kMaxAngle.
+  void origin(const std::string& path, const Origin& o);
+  /// Valid UTF-8 text (a description: JSON text must be).
+  void utf8(const std::string& path, const std::string& s);
+  /// The whole weight on one foot of radius `radius` presses it in by less than
+  /// limits::kMaxFootPenetration × radius (Hertz, with the effective modulus
+  /// `stiffness`, at /contact/stiffness).  Skipped unless mass, radius and stiffness are
+  /// in range.
+  void footPenetration(const std::string& radiusPath, double radius, double mass, double stiffness);
+  /// The derived total mass at most limits::kMaxTotalMass (when every body's mass is in
+  /// range: `usable`).
+  void totalMass(double total, bool usable);
   /// torque_limit in (0, kMaxTorque] and speed_limit in (0, kMaxSpeed] at
   /// path/torque_limit, path/speed_limit.
   void actuator(const std::string& path, const JointSpec& j);

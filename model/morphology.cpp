@@ -49,7 +49,9 @@
 // ±mass × (10 m)²; |ground height| <= 1000 m; joint limits and mount yaw within ±2π;
 // torque limits <= 1e5 N m, speed limits <= 1e4 rad/s; contact stiffness <= 1e13 Pa,
 // dissipation and viscous friction <= 1e4 s/m, friction coefficients <= 10, transition
-// velocity <= 100 m/s.  Names are safe names (json::isSafeName).
+// velocity <= 100 m/s.  Names are safe names (json::isSafeName).  The foot radius and the
+// contact stiffness must hold the whole weight on one foot with a static Hertz penetration
+// below limits::kMaxFootPenetration (0.5) of the radius.
 //
 // Validation runs in two stages that share one list of issues:
 //  1. Reading (JSON -> Morphology): syntax, missing / unknown keys, wrong types.
@@ -243,18 +245,14 @@ class Validator : public Rules {
   /// Axis, limits and actuator limits of a joint whose JSON object is at `path`.
   void joint(const std::string& path, const JointSpec& j) {
     unitAxis(childPath(path, "axis"), j.axis);
-    const std::string limitsPath = childPath(path, "limits");
-    limits(limitsPath, j.lower, j.upper);
-    if (std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower < j.upper)
-      for (std::size_t k = 0; k < 2; ++k)
-        within(childPath(limitsPath, k), k == 0 ? j.lower : j.upper, limits::kMaxAngle,
-               "rad: 2 pi");
+    jointLimits(childPath(path, "limits"), j.lower, j.upper, limits::kMaxAngle, "rad: 2 pi");
     actuator(path, j);
   }
 
   std::vector<MorphologyIssue> run(const Morphology& m) {
     if (m.schema_version != 1) report("/schema_version", std::to_string(m.schema_version), "1");
     name("/name", m.name);
+    utf8("/description", m.description);
     segments(m);
     trunkJoints(m);
     legs(m);
@@ -264,7 +262,10 @@ class Validator : public Rules {
     posture(m.posture, m.joints(), limitsPaths);
     contact(m.contact);
     within("/ground/height", m.ground.height, limits::kMaxGroundHeight, "m");
-    totalMass(m);
+    const bool massUsable = massesUsable(m);
+    totalMass(m.totalMass(), massUsable);
+    if (massUsable)
+      footPenetration("/foot/radius", m.foot_radius, m.totalMass(), m.contact.stiffness);
     return std::move(issues());
   }
 
@@ -360,21 +361,18 @@ class Validator : public Rules {
     return childPath(joint, "limits");
   }
 
-  /// The derived total mass, when every body's mass is in range: at most kMaxTotalMass
-  /// (each body's bound alone allows 64 legs x 3 links x 1000 kg).
-  void totalMass(const Morphology& m) {
+  /// Whether every body's mass is in range, so that the total mass means something (it is
+  /// checked against kMaxTotalMass: each body's bound alone allows 64 legs x 3 links x
+  /// 1000 kg).
+  static bool massesUsable(const Morphology& m) {
     auto usable = [](const BodySpec& b) { return b.mass > 0 && b.mass <= limits::kMaxBodyMass; };
     for (const TrunkSegment& seg : m.segments)
-      if (!usable(seg.body)) return;
+      if (!usable(seg.body)) return false;
     for (const Leg& leg : m.legs)
       for (const Link& link : leg.links)
-        if (!usable(link.body)) return;
-    const double total = m.totalMass();
-    if (total > limits::kMaxTotalMass)
-      report("", "<total mass " + text(total) + " kg>",
-             "a total mass of at most " + json::bound(limits::kMaxTotalMass) + " kg");
+        if (!usable(link.body)) return false;
+    return true;
   }
-
 };
 
 // ---------------------------------------------------------------------------------

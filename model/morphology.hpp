@@ -124,6 +124,17 @@ constexpr double kMaxStiffness = 1e13;    ///< effective Hertz modulus [Pa] (dia
 constexpr double kMaxDamping = 1e4;       ///< dissipation and viscous friction [s/m]
 constexpr double kMaxFriction = 10;       ///< friction coefficients
 constexpr double kMaxTransitionVelocity = 100;  ///< [m/s]
+/// The largest model [joints]: a robot file's, an imported URDF's (its <joint> elements), a
+/// walker's (3 per leg + 2: 64 legs make 194).  Every loader refuses more before it walks
+/// the model.
+constexpr int kMaxJoints = 256;
+/// The most bodies (the floating base and one per joint; a URDF's <link> elements).
+constexpr int kMaxBodies = kMaxJoints + 1;
+/// The static Hertz penetration of a foot carrying the whole weight m g alone, as a
+/// fraction of its radius, must stay below this: d = (3 m g / (4 E* sqrt(R)))^(2/3) <
+/// 0.5 R.  Hertz's law is a small-penetration law; a foot sunk deeper than half its radius
+/// (a tiny radius, a soft ground) is outside it, and the simulation diverges.
+constexpr double kMaxFootPenetration = 0.5;
 }  // namespace limits
 // An inertia's components are bounded by mass × kMaxLength² (a radius of gyration of at
 // most kMaxLength).  Names (of the morphology, legs and trunk joints) are safe names:

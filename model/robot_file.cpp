@@ -21,6 +21,14 @@
 //
 // The frames are model/robot.hpp's: the body frame of a body on a joint is the joint frame J
 // (unless child_origin says otherwise), as in URDF.
+//
+// The rules are the walker morphology's (model/json_model.hpp's Rules, the ranges of
+// morphology.hpp's limits): the robot's, bodies', joints' and feet's names are safe names;
+// coordinates (origins, centres of mass, foot centres) within ±10 m, rpy and revolute
+// limits within ±2π, a prismatic joint's travel within ±10 m, masses, inertias, actuator
+// limits, contact and ground as for the walker; at most limits::kMaxBodies bodies and feet
+// (refused before they are read); every foot carries the whole weight with a Hertz
+// penetration below limits::kMaxFootPenetration of its radius.
 #include <walker/model/robot_file.hpp>
 
 #include <algorithm>
@@ -93,6 +101,13 @@ void readJoint(ObjectReader& body, const std::vector<RobotBody>& earlier, RobotB
 void readBodies(ObjectReader& root, Robot& robot) {
   const Json* bodies = root.array("bodies", "an array of bodies");
   if (!bodies) return;
+  if (bodies->size() > static_cast<std::size_t>(limits::kMaxBodies)) {
+    // Refused before anything is read: each body looks its parent up among the earlier.
+    root.log().report(root.path("bodies"), "<" + std::to_string(bodies->size()) + " bodies>",
+                      "at most " + std::to_string(limits::kMaxBodies) + " bodies (" +
+                          std::to_string(limits::kMaxJoints) + " joints)");
+    return;
+  }
   for (std::size_t i = 0; i < bodies->size(); ++i) {
     ObjectReader r(&(*bodies)[i], childPath(root.path("bodies"), i), root.log());
     RobotBody b;
@@ -155,6 +170,11 @@ void readJointOrder(ObjectReader& root, Robot& robot, bool namesKnown) {
 void readFeet(ObjectReader& root, Robot& robot) {
   const Json* feet = root.array("feet", "an array of feet");
   if (!feet) return;
+  if (feet->size() > static_cast<std::size_t>(limits::kMaxBodies)) {
+    root.log().report(root.path("feet"), "<" + std::to_string(feet->size()) + " feet>",
+                      "at most " + std::to_string(limits::kMaxBodies) + " feet");
+    return;
+  }
   std::vector<std::string> names;
   for (const RobotBody& b : robot.bodies) names.push_back(b.name);
   for (std::size_t i = 0; i < feet->size(); ++i) {
@@ -187,11 +207,16 @@ class RobotRules : public Rules {
 
   std::vector<JsonIssue> run(const Morphology& m) {
     if (m.schema_version != 1) report("/schema_version", std::to_string(m.schema_version), "1");
-    nonEmpty("/name", m.name);
+    name("/name", m.name);
+    utf8("/description", m.description);
     const Robot& r = *m.robot;
     if (r.bodies.size() < 2)
       report("/bodies", "<" + std::to_string(r.bodies.size()) + " bodies>",
              "at least 2 bodies: the floating base and one on a joint");
+    if (r.bodies.size() > static_cast<std::size_t>(limits::kMaxBodies))
+      report("/bodies", "<" + std::to_string(r.bodies.size()) + " bodies>",
+             "at most " + std::to_string(limits::kMaxBodies) + " bodies (" +
+                 std::to_string(limits::kMaxJoints) + " joints)");
     for (std::size_t i = 0; i < r.bodies.size(); ++i) bodyRules(r, i);
     const bool orderValid = jointOrder(r);
     feet(r);
@@ -201,7 +226,15 @@ class RobotRules : public Rules {
       posture(m.posture, m.joints(), limitsPaths);
     }
     contact(m.contact);
-    finite("/ground/height", m.ground.height);
+    within("/ground/height", m.ground.height, limits::kMaxGroundHeight, "m");
+    bool massUsable = !r.bodies.empty();
+    for (const RobotBody& b : r.bodies)
+      massUsable = massUsable && b.inertial.mass > 0 && b.inertial.mass <= limits::kMaxBodyMass;
+    totalMass(r.totalMass(), massUsable);
+    if (massUsable)
+      for (std::size_t i = 0; i < r.feet.size(); ++i)
+        footPenetration(childPath(childPath("/feet", i), "radius"), r.feet[i].radius, r.totalMass(),
+                        m.contact.stiffness);
     return std::move(issues());
   }
 
@@ -209,15 +242,10 @@ class RobotRules : public Rules {
   static std::string bodyPath(std::size_t i) { return childPath("/bodies", i); }
   static std::string jointPath(std::size_t i) { return childPath(bodyPath(i), "joint"); }
 
-  void origin(const std::string& path, const Origin& o) {
-    finite(childPath(path, "xyz"), o.xyz);
-    finite(childPath(path, "rpy"), o.rpy);
-  }
-
   void bodyRules(const Robot& r, std::size_t i) {
     const RobotBody& b = r.bodies[i];
     const std::string path = bodyPath(i);
-    nonEmpty(childPath(path, "name"), b.name);
+    name(childPath(path, "name"), b.name);
     for (std::size_t o = 0; o < i; ++o)
       if (r.bodies[o].name == b.name && !b.name.empty()) {
         report(childPath(path, "name"), text(b.name),
@@ -236,7 +264,7 @@ class RobotRules : public Rules {
       report(childPath(jp, "parent"), "<body " + std::to_string(b.parent) + ">",
              "a body listed before this one");
     const RobotJoint& j = b.joint;
-    nonEmpty(childPath(jp, "name"), j.spec.name);
+    name(childPath(jp, "name"), j.spec.name);
     for (std::size_t o = 1; o < i; ++o)
       if (r.bodies[o].joint.spec.name == j.spec.name && !j.spec.name.empty()) {
         report(childPath(jp, "name"), text(j.spec.name),
@@ -250,8 +278,12 @@ class RobotRules : public Rules {
       if (!(j.spec.lower == -kInf && j.spec.upper == kInf))
         report(childPath(jp, "limits"), "[" + text(j.spec.lower) + "," + text(j.spec.upper) + "]",
                "no limits (-inf, inf): a continuous joint turns freely");
+    } else if (j.type == JointType::prismatic) {
+      jointLimits(childPath(jp, "limits"), j.spec.lower, j.spec.upper, limits::kMaxLength,
+                  "m: a prismatic joint's travel");
     } else {
-      limits(childPath(jp, "limits"), j.spec.lower, j.spec.upper);
+      jointLimits(childPath(jp, "limits"), j.spec.lower, j.spec.upper, limits::kMaxAngle,
+                  "rad: 2 pi");
     }
     actuator(jp, j.spec);
   }
@@ -275,7 +307,7 @@ class RobotRules : public Rules {
     for (std::size_t i = 0; i < r.feet.size(); ++i) {
       const RobotFoot& f = r.feet[i];
       const std::string path = childPath("/feet", i);
-      nonEmpty(childPath(path, "name"), f.name);
+      name(childPath(path, "name"), f.name);
       for (std::size_t o = 0; o < i; ++o)
         if (r.feet[o].name == f.name && !f.name.empty()) {
           report(childPath(path, "name"), text(f.name),
@@ -283,9 +315,10 @@ class RobotRules : public Rules {
           break;
         }
       if (!(f.body >= 0 && static_cast<std::size_t>(f.body) < r.bodies.size()))
-        report(childPath(path, "body"), "<body " + std::to_string(f.body) + ">", "a body");
-      finite(childPath(path, "centre"), f.centre);
-      positive(childPath(path, "radius"), f.radius);
+        report(childPath(path, "body"), "<body " + std::to_string(f.body) + ">", "a body",
+               {"/bodies"});
+      position(childPath(path, "centre"), f.centre);
+      positive(childPath(path, "radius"), f.radius, limits::kMaxLength, "m");
     }
   }
 };

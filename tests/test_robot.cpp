@@ -1,11 +1,16 @@
 // Tests of the general robot description (model/robot.hpp), its file kind
 // (model/robot_file.cpp) and the walker compiled into it (toRobot): the builder makes the
-// same System from a walker and from its Robot description stored as a robot file.
+// same System from a walker and from its Robot description stored as a robot file.  A robot
+// file is held to the morphology's rules: safe names, the same ranges, the model size limit,
+// the foot penetration rule.
 #define BOOST_TEST_MODULE robot
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <functional>
+#include <map>
 #include <random>
+#include <set>
 #include <string>
 
 #include <walker/controller/gait.hpp>
@@ -227,4 +232,190 @@ BOOST_AUTO_TEST_CASE(code_built_robot_is_checked) {
   paths.clear();
   for (const auto& i : model::validateMorphology(m)) paths.insert(i.path);
   BOOST_TEST(paths.count("/posture/extend") == 1u);
+}
+
+namespace {
+
+/// The problems of m by path (validateMorphology, and the loader on its JSON text).
+std::map<std::string, std::string> problems(const Morphology& m) {
+  std::map<std::string, std::string> byPath;
+  for (const auto& i : model::validateMorphology(m)) byPath[i.path] = i.str();
+  try {
+    model::parseMorphology(model::toJson(m), "file");
+    BOOST_TEST(byPath.empty(), "the loader accepted what validateMorphology refused");
+  } catch (const model::MorphologyError& e) {
+    std::map<std::string, std::string> loaded;
+    for (const auto& i : e.issues()) loaded[i.path] = i.str();
+    BOOST_TEST(loaded.size() == byPath.size(), e.what());
+    for (const auto& [path, text] : byPath) BOOST_TEST(loaded.count(path) == 1u, path);
+  }
+  return byPath;
+}
+
+std::string listed(const std::map<std::string, std::string>& p) {
+  std::string s;
+  for (const auto& [path, text] : p) s += "\n  " + text;
+  return s;
+}
+
+/// Hertz: the static penetration of a sphere of radius R under F on a plane, modulus E.
+double hertz(double F, double R, double E) {
+  return std::pow(3 * F / (4 * E * std::sqrt(R)), 2.0 / 3.0);
+}
+
+}  // namespace
+
+// Names become CSV columns (simulate's header), file names and plot labels: a robot's, its
+// bodies', joints' and feet's names are safe names, as a morphology's are.
+BOOST_AUTO_TEST_CASE(robot_file_names_are_safe_names) {
+  const std::vector<std::pair<std::string, std::string>> bad{{"r,1", "/name"},
+                                                             {"a\nb", "/bodies/1/name"},
+                                                             {"../x", "/bodies/2/joint/name"},
+                                                             {"<script>", "/feet/0/name"},
+                                                             {"k\x01", "/bodies/3/joint/name"},
+                                                             {"q\"uote", "/bodies/0/name"}};
+  for (const auto& [name, path] : bad) {
+    Morphology m = smallRobot();
+    model::Robot& r = *m.robot;
+    if (path == "/name") m.name = name;
+    if (path == "/bodies/1/name") r.bodies[1].name = name;
+    if (path == "/bodies/0/name") r.bodies[0].name = name;
+    if (path == "/bodies/2/joint/name") r.bodies[2].joint.spec.name = name;
+    if (path == "/bodies/3/joint/name") r.bodies[3].joint.spec.name = name;
+    if (path == "/feet/0/name") r.feet[0].name = name;
+    const auto p = problems(m);
+    BOOST_TEST(p.size() == 1u, name << ":" << listed(p));
+    BOOST_TEST_REQUIRE(p.count(path) == 1u, name << ":" << listed(p));
+    BOOST_TEST(p.at(path).find("a name of 1 to 64 characters") != std::string::npos, p.at(path));
+  }
+  // Invalid UTF-8 in a name built in code: refused, and quoted without throwing.
+  Morphology m = smallRobot();
+  m.robot->bodies[1].name = "caf\xe9";
+  const auto issues = model::validateMorphology(m);
+  BOOST_TEST_REQUIRE(issues.size() == 1u);
+  BOOST_TEST(issues[0].path == "/bodies/1/name");
+  m = smallRobot();
+  m.description = "bad \xff text";
+  BOOST_TEST_REQUIRE(model::validateMorphology(m).size() == 1u);
+  BOOST_TEST(model::validateMorphology(m)[0].path == "/description");
+}
+
+// The ranges of morphology.cpp apply: coordinates within ±10 m, angles (rpy, revolute
+// limits) within ±2π, a prismatic joint's travel within ±10 m, masses, inertias, the
+// ground height, the foot centre and radius.
+BOOST_AUTO_TEST_CASE(robot_file_values_lie_in_the_morphology_ranges) {
+  struct Case {
+    std::function<void(model::Robot&, Morphology&)> edit;
+    std::string path, expected;
+  };
+  const std::vector<Case> cases{
+      {[](model::Robot& r, Morphology&) { r.bodies[1].joint.parent_frame.xyz[0] = 1e308; },
+       "/bodies/1/joint/origin/xyz/0", "a number in [-10, 10] (m)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[2].joint.parent_frame.xyz[2] = -11; },
+       "/bodies/2/joint/origin/xyz/2", "a number in [-10, 10] (m)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[1].joint.parent_frame.rpy[2] = 7; },
+       "/bodies/1/joint/origin/rpy/2", "a number in [-6.28319, 6.28319] (rad: 2 pi)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[3].joint.child_frame.xyz[1] = 11; },
+       "/bodies/3/joint/child_origin/xyz/1", "a number in [-10, 10] (m)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[3].joint.spec.upper = 7; },
+       "/bodies/3/joint/limits/1", "a number in [-6.28319, 6.28319] (rad: 2 pi)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[2].joint.spec.lower = -11; },
+       "/bodies/2/joint/limits/0", "a number in [-10, 10] (m: a prismatic joint's travel)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[1].inertial.mass = 1001; }, "/bodies/1/mass",
+       "a number <= 1000 (kg per body)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[0].inertial.com[1] = 10.5; }, "/bodies/0/com/1",
+       "a number in [-10, 10] (m)"},
+      {[](model::Robot& r, Morphology&) { r.feet[1].centre[0] = 1e300; }, "/feet/1/centre/0",
+       "a number in [-10, 10] (m)"},
+      {[](model::Robot& r, Morphology&) { r.feet[1].radius = 11; }, "/feet/1/radius",
+       "a number <= 10 (m)"},
+      {[](model::Robot&, Morphology& m) { m.ground.height = 1e4; }, "/ground/height",
+       "a number in [-1000, 1000] (m)"},
+  };
+  for (const Case& c : cases) {
+    Morphology m = smallRobot();
+    c.edit(*m.robot, m);
+    const auto p = problems(m);
+    BOOST_TEST(p.size() == 1u, c.path << ":" << listed(p));
+    BOOST_TEST_REQUIRE(p.count(c.path) == 1u, c.path << ":" << listed(p));
+    BOOST_TEST(p.at(c.path).find("expected " + c.expected) != std::string::npos, p.at(c.path));
+  }
+}
+
+// The whole weight on one foot must press it in by less than half its radius (Hertz):
+// a tiny radius or a soft contact is refused, naming the foot, the stiffness, the
+// penetration and the bound; the presets pass with a margin of 2.
+BOOST_AUTO_TEST_CASE(feet_must_carry_the_weight_within_hertz) {
+  for (const std::string& name : model::presetNames()) {
+    const Morphology w = model::preset(name);
+    const double ratio =
+        hertz(w.totalMass() * kGravity, w.foot_radius, w.contact.stiffness) / w.foot_radius;
+    BOOST_TEST(ratio < 0.25, name << ": d/R = " << ratio);
+    BOOST_TEST(model::validateMorphology(asRobotFile(w)).empty());
+  }
+  Morphology m = smallRobot();
+  const double weight = m.totalMass() * kGravity;
+  const double R = m.robot->feet[0].radius;
+  // The stiffness for which d = 0.5 R exactly, and a little either side of it.
+  const double E = 3 * weight / (4 * std::sqrt(R) * std::pow(0.5 * R, 1.5));
+  // The larger foot (radius 0.05) holds at any of these stiffnesses.
+  BOOST_TEST_REQUIRE(hertz(weight, m.robot->feet[1].radius, E) < 0.25 * m.robot->feet[1].radius);
+  m.contact.stiffness = E * 1.001;
+  BOOST_TEST(problems(m).empty(), listed(problems(m)));
+  m.contact.stiffness = E * 0.999;
+  auto p = problems(m);
+  BOOST_TEST_REQUIRE(p.size() == 1u, listed(p));
+  BOOST_TEST_REQUIRE(p.count("/feet/0/radius") == 1u, listed(p));
+  const std::string msg = p.at("/feet/0/radius");
+  for (const std::string& part : {std::string("found 0.015,"), std::string("/contact/stiffness"),
+                                  std::string("0.5 R = 0.0075 m"), std::string("= 0.0075")})
+    BOOST_TEST(msg.find(part) != std::string::npos, part << " in " << msg);
+  // A radius of a micrometre, a stiffness of 1 Pa.
+  m = smallRobot();
+  m.robot->feet[0].radius = 1e-6;
+  p = problems(m);
+  BOOST_TEST(p.size() == 1u, listed(p));
+  BOOST_TEST(p.count("/feet/0/radius") == 1u, listed(p));
+  m = smallRobot();
+  m.contact.stiffness = 1;
+  p = problems(m);
+  BOOST_TEST(p.size() == 2u, listed(p));
+  BOOST_TEST(p.count("/feet/1/radius") == 1u, listed(p));
+  // The walker's own foot radius too.
+  Morphology w = model::preset("arachnid");
+  w.foot_radius = 1e-5;
+  const auto issues = model::validateMorphology(w);
+  BOOST_TEST_REQUIRE(issues.size() == 1u);
+  BOOST_TEST(issues[0].path == "/foot/radius", issues[0].str());
+  BOOST_TEST(issues[0].str().find("Hertz") != std::string::npos, issues[0].str());
+}
+
+// At most limits::kMaxBodies bodies: refused before the bodies are read (each looks its
+// parent up among those before it).
+BOOST_AUTO_TEST_CASE(robot_files_have_a_size_limit) {
+  auto chain = [](int bodies) {
+    Morphology m = smallRobot();
+    model::Robot& r = *m.robot;
+    r.bodies.resize(1);
+    r.joint_bodies.clear();
+    m.posture.clear();
+    for (int i = 1; i < bodies; ++i) {
+      model::RobotBody b = smallRobot().robot->bodies[3];
+      b.name = "b" + std::to_string(i);
+      b.joint.spec.name = "j" + std::to_string(i);
+      b.parent = i - 1;
+      b.inertial.mass = 0.01;
+      r.bodies.push_back(b);
+      r.joint_bodies.push_back(i);
+      m.posture.push_back(0);
+    }
+    r.feet = {{"sole", bodies - 1, {0, 0, 0}, 0.015}};
+    return m;
+  };
+  BOOST_TEST(problems(chain(model::limits::kMaxBodies)).empty());
+  const Morphology big = chain(model::limits::kMaxBodies + 1);
+  const auto p = problems(big);
+  BOOST_TEST_REQUIRE(p.count("/bodies") == 1u, listed(p));
+  BOOST_TEST(p.at("/bodies").find("at most 257 bodies (256 joints)") != std::string::npos,
+             p.at("/bodies"));
 }

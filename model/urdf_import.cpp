@@ -9,17 +9,18 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 
+#include <walker/io/files.hpp>
 #include <walker/model/json_model.hpp>
 
 namespace walker::model {
@@ -57,6 +58,79 @@ std::optional<std::vector<double>> numbers(const TiXmlElement* e, const char* na
   return out;
 }
 
+/// How deep the elements of XML text nest, found by a scan that does not parse it, for a
+/// limit that must hold before TinyXML (whose parser recurses once per level) sees the text.
+/// An element's opening tag ('<' and a letter, '_' or a byte >= 0x7F, as TinyXML tells
+/// one) goes a level down unless it ends in "/>", "</" up; comments (to "-->"), CDATA (to
+/// "]]>") and quoted attribute values are skipped, as TinyXML skips them; anything else
+/// after '<' ("<!DOCTYPE", "<?pi", "<1") ends at its first '>', where TinyXML ends it.  The
+/// one construct TinyXML reads differently, an XML declaration (its quoted values may hold
+/// '>'), is refused inside an element.  So the count is at least the depth TinyXML reaches.
+struct XmlScan {
+  int deepest = 0;
+  int first_too_deep = 0;  ///< the line where level kMaxUrdfDepth + 1 opens, or 0
+  int declaration = 0;     ///< the line of a "<?xml" inside an element, or 0
+};
+
+XmlScan xmlDepth(const std::string& t) {
+  XmlScan scan;
+  int depth = 0, line = 1;
+  const std::size_t n = t.size();
+  auto skipTo = [&](std::size_t from, const char* end) {  // the index after `end`, or n
+    const std::size_t at = t.find(end, from);
+    const std::size_t stop = at == std::string::npos ? n : at + std::strlen(end);
+    line += static_cast<int>(std::count(t.begin() + from, t.begin() + stop, '\n'));
+    return stop;
+  };
+  auto startsElement = [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || u == '_' || u >= 0x7F;
+  };
+  for (std::size_t i = 0; i < n;) {
+    if (t[i] != '<') {
+      if (t[i] == '\n') ++line;
+      ++i;
+      continue;
+    }
+    if (t.compare(i, 4, "<!--") == 0) {
+      i = skipTo(i, "-->");
+    } else if (t.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipTo(i, "]]>");
+    } else if (t.compare(i, 2, "</") == 0) {
+      if (depth > 0) --depth;
+      i = skipTo(i, ">");
+    } else if (i + 1 < n && startsElement(t[i + 1])) {
+      const int at_line = line;
+      std::size_t j = i + 1;
+      char quote = 0;
+      for (; j < n; ++j) {
+        const char c = t[j];
+        if (c == '\n') ++line;
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (!(j < n && t[j - 1] == '/')) {
+        scan.deepest = std::max(scan.deepest, ++depth);
+        if (depth == kMaxUrdfDepth + 1 && scan.first_too_deep == 0) scan.first_too_deep = at_line;
+      }
+      i = j + 1;
+    } else {
+      if (depth > 0 && scan.declaration == 0 && i + 5 <= n && t.compare(i, 2, "<?") == 0 &&
+          std::tolower(static_cast<unsigned char>(t[i + 2])) == 'x' &&
+          std::tolower(static_cast<unsigned char>(t[i + 3])) == 'm' &&
+          std::tolower(static_cast<unsigned char>(t[i + 4])) == 'l')
+        scan.declaration = line;
+      i = skipTo(i, ">");
+    }
+  }
+  return scan;
+}
+
 struct XmlJoint {
   std::string name, type, parent, child;
   const TiXmlElement* element;
@@ -92,6 +166,19 @@ class Importer {
       : opt_(opt), source_(std::move(source)) {}
 
   UrdfImport run(const std::string& text) {
+    if (text.size() > kMaxUrdfBytes)
+      fail("<document>", "<" + std::to_string(text.size()) + " bytes of text>",
+           "at most " + std::to_string(kMaxUrdfBytes) + " bytes of URDF");
+    const XmlScan scan = xmlDepth(text);
+    if (scan.deepest > kMaxUrdfDepth)
+      fail("line " + std::to_string(scan.first_too_deep),
+           "<elements nested " + std::to_string(scan.deepest) + " levels deep (level " +
+               std::to_string(kMaxUrdfDepth + 1) + " opens on this line)>",
+           "XML elements nested at most " + std::to_string(kMaxUrdfDepth) + " levels deep");
+    if (scan.declaration)
+      fail("line " + std::to_string(scan.declaration),
+           "<an <?xml ...?> declaration inside an element>",
+           "an XML declaration only before the <robot> element");
     TiXmlDocument doc;
     doc.Parse(text.c_str());
     if (doc.Error())
@@ -101,6 +188,7 @@ class Importer {
     if (!robot || std::strcmp(robot->Value(), "robot") != 0)
       fail("<document>", robot ? "<" + std::string(robot->Value()) + ">" : "<empty>",
            "a <robot> element");
+    checkSize(robot);
     readXml(robot);
     checkTree();
     for (const XmlJoint& j : joints_) checkJoint(j);
@@ -117,6 +205,9 @@ class Importer {
     out.model.name = !opt_.name.empty() ? opt_.name
                      : robot->Attribute("name") && *robot->Attribute("name") ? robot->Attribute("name")
                                                                               : "imported";
+    if (!json::isSafeName(out.model.name))
+      fail(opt_.name.empty() ? "<robot name>" : "--name", quote(out.model.name),
+           std::string("a name of ") + json::kSafeNameRule);
     Robot& r = out.model.robot.emplace();
     build(*model, r);
     feet(*model, r);
@@ -146,6 +237,24 @@ class Importer {
   // -------------------------------------------------------------------------------
   // The XML: names, file order, presence of what urdfdom would default
 
+  /// At most limits::kMaxBodies links and kMaxJoints joints, before anything walks them.
+  void checkSize(const TiXmlElement* robot) {
+    std::size_t links = 0, joints = 0;
+    for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
+         e = e->NextSiblingElement("link"))
+      ++links;
+    for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
+         e = e->NextSiblingElement("joint"))
+      ++joints;
+    if (links > static_cast<std::size_t>(limits::kMaxBodies))
+      report("<robot>", "<" + std::to_string(links) + " links>",
+             "at most " + std::to_string(limits::kMaxBodies) + " <link> elements");
+    if (joints > static_cast<std::size_t>(limits::kMaxJoints))
+      report("<robot>", "<" + std::to_string(joints) + " joints>",
+             "at most " + std::to_string(limits::kMaxJoints) + " <joint> elements");
+    throwIfIssues();
+  }
+
   void readXml(const TiXmlElement* robot) {
     int k = 0;
     for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
@@ -153,6 +262,9 @@ class Importer {
       const char* name = e->Attribute("name");
       if (!name || !*name)
         report("link #" + std::to_string(k + 1), attributeText(e, "name"), "a name");
+      else if (!json::isSafeName(name))
+        report("link #" + std::to_string(k + 1) + " name", quote(name),
+               std::string("a name of ") + json::kSafeNameRule);
       else if (links_.count(name))
         report(linkPath(name), "<a second link of that name>", "unique link names");
       else {
@@ -168,6 +280,9 @@ class Importer {
                  e->Attribute("type") ? e->Attribute("type") : "", "", "", e};
       const std::string path = j.name.empty() ? "joint #" + std::to_string(k + 1) : jointPath(j.name);
       if (j.name.empty()) report(path, attributeText(e, "name"), "a name");
+      else if (!json::isSafeName(j.name))
+        report("joint #" + std::to_string(k + 1) + " name", quote(j.name),
+               std::string("a name of ") + json::kSafeNameRule);
       else if (!names.insert(j.name).second)
         report(path, "<a second joint of that name>", "unique joint names");
       const TiXmlElement* parent = e->FirstChildElement("parent");
@@ -357,11 +472,22 @@ class Importer {
     }
   }
 
-  void visit(const urdf::ModelInterface& model, Robot& r, const std::string& link) {
-    const int body = body_of_.at(link);
-    const Isometry X_BL = frame_in_body_.at(link);
-    for (const XmlJoint& xj : joints_) {
-      if (xj.parent != link) continue;
+  /// Depth-first from `root`, the children of a link in file order, with a stack of the
+  /// joints still to visit (no recursion: a chain of links is as long as the file allows).
+  void visit(const urdf::ModelInterface& model, Robot& r, const std::string& root) {
+    std::map<std::string, std::vector<const XmlJoint*>> children;  // of a link, file order
+    for (const XmlJoint& xj : joints_) children[xj.parent].push_back(&xj);
+    std::vector<const XmlJoint*> stack;
+    auto pushChildren = [&](const std::string& link) {
+      const auto it = children.find(link);
+      if (it != children.end()) stack.insert(stack.end(), it->second.rbegin(), it->second.rend());
+    };
+    pushChildren(root);
+    while (!stack.empty()) {
+      const XmlJoint& xj = *stack.back();
+      stack.pop_back();
+      const int body = body_of_.at(xj.parent);
+      const Isometry X_BL = frame_in_body_.at(xj.parent);
       const urdf::JointConstSharedPtr j = model.getJoint(xj.name);
       const Isometry X_BJ = X_BL * toIsometry(j->parent_to_joint_origin_transform);
       if (j->type == urdf::Joint::FIXED) {
@@ -372,7 +498,7 @@ class Importer {
         const int child = addBody(r, xj.child, body, j.get(), X_BJ);
         placeLink(model, xj.child, child, Isometry::Identity());
       }
-      visit(model, r, xj.child);
+      pushChildren(xj.child);
     }
   }
 
@@ -508,8 +634,8 @@ class Importer {
 
   std::string description() const {
     std::ostringstream d;
-    d << "Imported by walker model import-urdf from " << source_ << ": " << links_.size()
-      << " links, " << joints_.size() << " joints";
+    d << "Imported by walker model import-urdf from " << json::replaceInvalidUtf8(source_) << ": "
+      << links_.size() << " links, " << joints_.size() << " joints";
     if (!merged_.empty()) {
       d << "; fixed joints merged into their parents:";
       for (const std::string& j : merged_) d << " " << j;
@@ -563,13 +689,18 @@ UrdfImport importUrdf(const std::string& urdf_text, const UrdfImportOptions& opt
 }
 
 UrdfImport importUrdfFile(const std::string& path, const UrdfImportOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw MorphologyError(path, {{"", "<cannot read the file: " + std::string(std::strerror(errno)) + ">",
-                                  "a readable URDF file"}});
-  std::ostringstream text;
-  text << in.rdbuf();
-  return importUrdf(text.str(), options, path);
+  std::string text;
+  try {
+    text = io::readRegularFile(path, kMaxUrdfBytes);
+  } catch (const io::ReadError& e) {
+    if (e.kind() == io::ReadError::Kind::too_large)
+      throw MorphologyError(
+          path, {{"", "<a file of " + std::to_string(e.size()) + " bytes>",
+                  "a URDF file of at most " + std::to_string(kMaxUrdfBytes) + " bytes"}});
+    throw MorphologyError(path, {{"", "<cannot read the file: " + e.why() + ">",
+                                  "a readable URDF file (a regular file)"}});
+  }
+  return importUrdf(text, options, path);
 }
 
 }  // namespace walker::model

@@ -25,8 +25,16 @@
 //    omit <inertial> (frames for sensors or feet).
 // Problems are collected, not just the first, each named by its element (e.g. joint
 // "FL_knee" <axis>) and thrown as one MorphologyError.
+//
+// Limits, checked before the text is parsed or the tree walked: the file is a regular
+// file of at most kMaxUrdfBytes; elements nest at most kMaxUrdfDepth deep (counted by a
+// scan of the text before TinyXML, whose parser recurses once per level, sees it); at most
+// limits::kMaxBodies <link> and limits::kMaxJoints <joint> elements; link, joint and robot
+// names are safe names (json::isSafeName: they become CSV columns).  The tree is walked
+// without recursion.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +42,12 @@
 #include <walker/model/morphology.hpp>
 
 namespace walker::model {
+
+/// The largest URDF file read [bytes]: 16 MiB (a URDF of 257 links with inline meshes
+/// is far smaller).
+constexpr std::uintmax_t kMaxUrdfBytes = std::uintmax_t(16) << 20;
+/// The deepest element nesting accepted (<robot><link><visual><geometry><mesh> is 5).
+constexpr int kMaxUrdfDepth = 64;
 
 struct UrdfImportOptions {
   std::vector<std::string> feet;    ///< link names, in foot order (at least one)

@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -630,4 +631,181 @@ BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot) {
   } catch (const std::invalid_argument& e) {
     BOOST_TEST(contains(e.what(), "at least two feet"), e.what());
   }
+}
+
+namespace {
+
+/// A chain of `links` links (the base and links - 1 on revolute joints), the foot on the
+/// last.
+std::string chainXml(int links) {
+  std::string s = linkXml("l0", inertial(1.0));
+  for (int i = 1; i < links; ++i) {
+    s += linkXml("l" + std::to_string(i), inertial(0.01));
+    s += jointXml("j" + std::to_string(i), "revolute", "l" + std::to_string(i - 1),
+                  "l" + std::to_string(i), "0 0 -0.001", "0 0 0", "0 1 0");
+  }
+  return robotXml(s);
+}
+
+/// The content, inode and modification time of a file: equal before and after a command
+/// that must not have written it.
+std::string fingerprint(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string content((std::istreambuf_iterator<char>(in)), {});
+  struct stat st {};
+  BOOST_TEST_REQUIRE(::stat(p.c_str(), &st) == 0);
+  return std::to_string(std::hash<std::string>()(content)) + ":" + std::to_string(content.size()) +
+         ":" + std::to_string(st.st_ino) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+}  // namespace
+
+// The URDF is read like every other input: a regular file of at most kMaxUrdfBytes (a FIFO
+// is not waited on, /dev/zero not read until memory runs out).
+BOOST_AUTO_TEST_CASE(urdf_files_are_bounded_regular_files) {
+  const auto o = options({"L_shin", "R_shin"}, 0.02);
+  auto errorOf = [&](const std::string& path) -> std::string {
+    try {
+      model::importUrdfFile(path, o);
+    } catch (const model::MorphologyError& e) {
+      return e.what();
+    }
+    return "<accepted>";
+  };
+  BOOST_TEST(errorOf(writeFile("ok.urdf", twoLegs())) == "<accepted>");
+  const std::filesystem::path fifo = kTmp / "fifo.urdf";
+  BOOST_TEST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  BOOST_TEST(contains(errorOf(fifo.string()), "FIFO"), errorOf(fifo.string()));
+  BOOST_TEST(contains(errorOf("/dev/zero"), "not a regular file"), errorOf("/dev/zero"));
+  const std::filesystem::path big = kTmp / "big.urdf";
+  std::ofstream(big) << twoLegs();
+  std::filesystem::resize_file(big, model::kMaxUrdfBytes + 1);  // sparse
+  BOOST_TEST(
+      contains(errorOf(big.string()),
+               "found <a file of 16777217 bytes>, expected a URDF file of at most 16777216 bytes"),
+      errorOf(big.string()));
+  std::string out;
+  BOOST_TEST(runCli("model import-urdf " + fifo.string() + " --feet L_shin --out " +
+                        (kTmp / "fifo.json").string(),
+                    out) == 2,
+             out);
+  BOOST_TEST(contains(out, "FIFO"), out);
+  BOOST_TEST(
+      runCli("model import-urdf /dev/zero --feet L_shin --out " + (kTmp / "zero.json").string(),
+             out) == 2,
+      out);
+  BOOST_TEST(contains(out, "/dev/zero"), out);
+}
+
+// TinyXML's parser recurses once per level of nesting: 1e5 levels overflow its stack.  The
+// depth is counted before it sees the text, skipping what it does not nest (comments, CDATA,
+// quoted attribute values); a processing instruction ends at its first '>', as in TinyXML.
+BOOST_AUTO_TEST_CASE(xml_nesting_is_bounded_before_parsing) {
+  const auto o = options({"L_shin", "R_shin"}, 0.02);
+  const std::string legs = twoLegs();
+  const std::size_t end = legs.rfind("</robot>");
+  auto withExtra = [&](const std::string& extra) {
+    return legs.substr(0, end) + extra + legs.substr(end);
+  };
+  auto nested = [](int levels) {  // inside <robot>: levels + 1 deep in all
+    std::string s;
+    for (int i = 0; i < levels; ++i) s += "<g>";
+    for (int i = 0; i < levels; ++i) s += "</g>";
+    return s;
+  };
+  BOOST_TEST(problems(withExtra(nested(model::kMaxUrdfDepth - 1)), o) == "<accepted>");
+  const std::string deep = problems(withExtra("\n" + nested(model::kMaxUrdfDepth)), o);
+  BOOST_TEST(deep ==
+                 "line 12: found <elements nested 65 levels deep (level 65 opens on this line)>, "
+                 "expected XML elements nested at most 64 levels deep\n",
+             deep);
+  const std::string crash = problems(withExtra(nested(100000)), o);
+  BOOST_TEST(contains(crash, "found <elements nested 100001 levels deep"), crash);
+  const std::string lts = problems(std::string(100000, '<') + "robot>", o);
+  BOOST_TEST(lts == "<document>: found <empty>, expected a <robot> element\n", lts);
+  // Not nesting: comments, CDATA, quoted attribute values, self-closed elements.
+  std::string hidden = "<!-- " + nested(100000) + " --><g a=\"" + nested(1000) + "\" b='<g>'>" +
+                       "<![CDATA[" + nested(1000) + "]]>";
+  for (int i = 0; i < 1000; ++i) hidden += "<g/>";
+  BOOST_TEST(problems(withExtra(hidden + "</g>"), o) == "<accepted>");
+  // What TinyXML would nest is counted: elements after "<?x >", "<!x >" or "<1 '>".
+  for (const char* opener : {"<?x >", "<!x >", "<1 '>"})
+    BOOST_TEST(contains(problems(withExtra(opener + nested(100) + "'?>"), o), "levels deep"),
+               opener);
+  // An XML declaration, whose quoted values TinyXML reads across '>', only before <robot>.
+  BOOST_TEST(problems("<?xml version=\"1.0\"?>\n" + legs, o) == "<accepted>");
+  const std::string decl = problems(withExtra("<g><?xml version=\"></g>\"?></g>"), o);
+  BOOST_TEST(decl ==
+                 "line 11: found <an <?xml ...?> declaration inside an element>, expected an XML "
+                 "declaration only before the <robot> element\n",
+             decl);
+}
+
+// At most limits::kMaxBodies links and kMaxJoints joints: a 20000-link chain (which once
+// overflowed the stack of the recursive tree walk) is refused at once; 257 are imported.
+BOOST_AUTO_TEST_CASE(urdf_models_have_a_size_limit) {
+  const auto o = options({"l256"}, 0.02);
+  const Morphology m = import(chainXml(model::limits::kMaxBodies), o);
+  BOOST_TEST(m.jointCount() == model::limits::kMaxJoints);
+  BOOST_TEST(m.robot->feet.front().body == model::limits::kMaxJoints);
+  const std::string more = problems(chainXml(model::limits::kMaxBodies + 1), o);
+  BOOST_TEST(more ==
+                 "<robot>: found <258 links>, expected at most 257 <link> elements\n"
+                 "<robot>: found <257 joints>, expected at most 256 <joint> elements\n",
+             more);
+  const std::string huge = problems(chainXml(20000), options({"l19999"}, 0.02));
+  BOOST_TEST(contains(huge, "found <20000 links>"), huge);
+}
+
+// Names become CSV columns: link, joint and robot names are safe names.  Invalid UTF-8 is
+// refused and quoted without an exception; an existing --out file is left as it was.
+BOOST_AUTO_TEST_CASE(urdf_names_are_safe_names) {
+  auto renamed = [](std::string urdf, const std::string& from, const std::string& to) {
+    for (std::size_t at = urdf.find(from); at != std::string::npos;
+         at = urdf.find(from, at + to.size()))
+      urdf.replace(at, from.size(), to);
+    return urdf;
+  };
+  const auto o = options({"L_shin", "R_shin"}, 0.02);
+  const std::string legs = twoLegs();
+  std::string msg = problems(renamed(legs, "\"R_hip\"", "\"R,hip\""), o);
+  BOOST_TEST(contains(msg, "joint #3 name: found \"R,hip\", expected a name of 1 to 64 characters"),
+             msg);
+  msg = problems(renamed(legs, "\"base\"", "\"../base\""), o);
+  BOOST_TEST(contains(msg, "link #1 name: found \"../base\", expected a name of"), msg);
+  msg = problems(renamed(legs, "<robot name=\"t\">", "<robot name=\"&lt;script&gt;\">"), o);
+  BOOST_TEST(msg ==
+                 "<robot name>: found \"<script>\", expected a name of 1 to 64 characters from "
+                 "A-Z a-z 0-9 _ . - starting with a letter or a digit\n",
+             msg);
+  auto withName = o;
+  withName.name = "a\nb";
+  BOOST_TEST(contains(problems(legs, withName), "--name: found \"a\\nb\""));
+  const std::string bad = renamed(legs, "L_thigh",
+                                  "L_th\xff"
+                                  "igh");
+  msg = problems(bad, o);
+  BOOST_TEST(contains(msg, "link #2 name: found \"L_th\xef\xbf\xbdigh\""), msg);
+
+  // Through the CLI: status 2, the link named, the existing output and the input untouched.
+  const std::string urdf = writeFile("utf8.urdf", bad);
+  const std::filesystem::path json = kTmp / "existing.json";
+  std::ofstream(json) << "{\"an\": \"earlier model\"}\n";
+  const std::string before = fingerprint(json), input = fingerprint(urdf);
+  std::string out;
+  BOOST_TEST(runCli("model import-urdf " + urdf +
+                        " --feet L_shin,R_shin --foot-radius 0.02 --out " + json.string(),
+                    out) == 2,
+             out);
+  BOOST_TEST(contains(out, "link #2 name"), out);
+  BOOST_TEST(!contains(out, "json.exception"), out);
+  BOOST_TEST(fingerprint(json) == before);
+  BOOST_TEST(fingerprint(urdf) == input);
+  // The good file writes it (the fingerprint sees a write).
+  BOOST_TEST(runCli("model import-urdf " + writeFile("good.urdf", legs) +
+                        " --feet L_shin,R_shin --foot-radius 0.02 --out " + json.string(),
+                    out) == 0,
+             out);
+  BOOST_TEST(fingerprint(json) != before);
 }

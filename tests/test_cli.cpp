@@ -282,4 +282,35 @@ BOOST_AUTO_TEST_CASE(plot_labels_from_a_csv_cannot_run_commands) {
   BOOST_TEST(fs::exists(kDir / "figs" / "fig05_grf_right.gp"));
 }
 
+// A robot model file (here minipup.urdf imported) is held to the morphology's rules: a joint
+// named "FL,knee" would split simulate's CSV header, a foot of a micrometre would sink the
+// robot to 1e99 m under the ground, a second "mass" would silently win.  Each exits 2 naming
+// the path, and simulate leaves an existing --out CSV as it was.
+BOOST_AUTO_TEST_CASE(robot_files_follow_the_morphology_rules) {
+  CHECK_RUN(runWalker({"model", "import-urdf", std::string(WALKER_SOURCE_DIR) + "/tests/data/minipup.urdf",
+                       "--feet", "FL_foot,FR_foot,RR_foot,RL_foot", "--out", "pup.json"}),
+            0, "robot minipup: 13 bodies, 12 joints");
+  const std::string good = slurp(kDir / "pup.json");
+  CHECK_RUN(runWalker({"morphology", "validate", "pup.json"}), 0, "pup.json: valid");
+  auto edited = [&](const std::string& from, const std::string& to, bool all) {
+    std::string text = good;
+    for (std::size_t at = text.find(from); at != std::string::npos; at = all ? text.find(from, at + to.size()) : std::string::npos)
+      text.replace(at, from.size(), to);
+    BOOST_TEST(text != good, from);
+    return text;
+  };
+  write("comma.json", edited("\"FL_knee\"", "\"FL,knee\"", true));
+  CHECK_RUN(runWalker({"morphology", "validate", "comma.json"}), 2,
+            "/bodies/3/joint/name: found \"FL,knee\", expected a name of 1 to 64 characters");
+  write("run.csv", "t,earlier\n");
+  CHECK_RUN(runWalker({"simulate", "--morphology", "comma.json", "--duration", "0.1", "--out", "run.csv"}), 2,
+            "FL,knee");
+  BOOST_TEST(slurp(kDir / "run.csv") == "t,earlier\n");
+  write("tiny.json", edited("\"radius\": 0.012", "\"radius\": 1e-06", false));
+  CHECK_RUN(runWalker({"morphology", "validate", "tiny.json"}), 2, "/feet/0/radius: found 1e-06, expected a foot radius R");
+  CHECK_RUN(runWalker({"morphology", "validate", "tiny.json"}), 2, "Hertz's d = (3 m g / (4 E* sqrt(R)))^(2/3) = ");
+  write("dup.json", edited("\"mass\": ", "\"mass\": 501, \"mass\": ", false));
+  CHECK_RUN(runWalker({"morphology", "validate", "dup.json"}), 2, "/bodies/0/mass: found <a second \"mass\">");
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -679,9 +679,10 @@ Morphology withLegCount(const Morphology& base, int legs) {
     << "total mass " << m.totalMass() << " kg (the base's " << base.totalMass()
     << " kg: nothing is rescaled). " << base.description;
   m.description = d.str();
+  // Nothing is rescaled, so enough legs outweigh the base's feet (the penetration rule).
   if (std::vector<MorphologyIssue> issues = validateMorphology(m); !issues.empty())
-    throw std::logic_error("withLegCount produced an invalid morphology: " +
-                           errorMessage(m.name, issues));
+    throw MorphologyError("withLegCount(" + text(base.name) + ", " + std::to_string(legs) + ")",
+                          std::move(issues));
   return m;
 }
 

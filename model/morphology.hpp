@@ -218,7 +218,10 @@ Morphology loadMorphology(const std::string& preset_or_path);
 /// "RR", "MR", "FR", "FL", "ML", "RL"; k > 3 pairs "P1R" (rear) .. "PkR", "PkL" .. "P1L".
 ///
 /// Nothing is rescaled: the total mass grows with the legs (trunk plus legs x one leg's
-/// mass), and so does the load the trunk joints carry.  Legs of close stations may overlap
+/// mass), and so does the load the trunk joints carry.  The feet stay the base's, so with
+/// enough legs the whole weight on one foot presses it in deeper than the penetration rule
+/// allows (limits::kMaxFootPenetration; the presets: beyond 22 legs), and the result is
+/// refused with a MorphologyError naming /foot/radius.  Legs of close stations may overlap
 /// in space; feet never collide with each other in the model, so that is harmless.
 Morphology withLegCount(const Morphology& base, int legs);
 

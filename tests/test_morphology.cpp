@@ -1082,4 +1082,14 @@ BOOST_AUTO_TEST_CASE(with_leg_count_rejects_odd_and_small_counts) {
   Morphology broken = base;
   broken.legs[0].links[1].body.mass = -1;
   BOOST_CHECK_THROW(withLegCount(broken, 6), MorphologyError);
+  // The feet are the base's: 22 legs (4.62 kg) press one foot in by 0.49 R, 24 legs
+  // (5.0 kg) by 0.51 R, beyond the penetration rule's R/2.
+  BOOST_TEST(validateMorphology(withLegCount(base, 22)).empty());
+  try {
+    withLegCount(base, 24);
+    BOOST_FAIL("accepted 24 legs on the preset's feet");
+  } catch (const MorphologyError& e) {
+    BOOST_TEST_REQUIRE(e.issues().size() == 1u, e.what());
+    BOOST_TEST(e.issues()[0].path == "/foot/radius", e.what());
+  }
 }

@@ -28,6 +28,10 @@ walker_fuzzer(fuzz_suite LIBS walker_verification
               SEEDS ${PROJECT_SOURCE_DIR}/verification/suites)
 walker_fuzzer(fuzz_trial_rows LIBS walker_verification
               SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/rows)
+walker_fuzzer(fuzz_urdf LIBS walker_morphology
+              SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/urdf)
+walker_fuzzer(fuzz_robot_file LIBS walker_morphology
+              SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/robot)
 
 get_property(_fuzzers GLOBAL PROPERTY WALKER_FUZZ_TARGETS)
 add_custom_target(walker_fuzzers DEPENDS ${_fuzzers})

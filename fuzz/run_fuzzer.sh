@@ -1,6 +1,6 @@
 #!/bin/sh
 # Runs one libFuzzer harness: first every seed once, whole (a regression run of the
-# corpus, including the 100000-level nesting case generated here), then fuzzing for
+# corpus, including the 100000-level nesting cases generated here), then fuzzing for
 # SECONDS from those seeds.  A crash, a leak, an uncaught exception, an input taking
 # more than 10 s or a sanitizer report fails; the input is saved in the current
 # directory as crash-*, leak-*, timeout-* (rerun it: HARNESS FILE).
@@ -18,6 +18,9 @@ mkdir "$work/corpus" "$work/generated"
 # The reproduction of a stack overflow found earlier in every loader: 100000 nested arrays.
 head -c 100000 /dev/zero | tr '\0' '[' > "$work/generated/nesting-100000.json"
 head -c 100000 /dev/zero | tr '\0' ']' >> "$work/generated/nesting-100000.json"
+# And the one of the URDF importer's XML parser (TinyXML): 100000 nested elements.
+{ printf '<robot name="deep">'; head -c 100000 /dev/zero | sed 's/\x0/<a>/g'; } \
+  > "$work/generated/nesting-100000.urdf"
 
 echo "== $(basename "$harness"): every seed once"
 find "$@" "$work/generated" -type f | sort > "$work/seeds.txt"

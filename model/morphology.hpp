@@ -124,6 +124,17 @@ constexpr double kMaxStiffness = 1e13;    ///< effective Hertz modulus [Pa] (dia
 constexpr double kMaxDamping = 1e4;       ///< dissipation and viscous friction [s/m]
 constexpr double kMaxFriction = 10;       ///< friction coefficients
 constexpr double kMaxTransitionVelocity = 100;  ///< [m/s]
+/// The largest model [joints]: a robot file's, an imported URDF's (its <joint> elements), a
+/// walker's (3 per leg + 2: 64 legs make 194).  Every loader refuses more before it walks
+/// the model.
+constexpr int kMaxJoints = 256;
+/// The most bodies (the floating base and one per joint; a URDF's <link> elements).
+constexpr int kMaxBodies = kMaxJoints + 1;
+/// The static Hertz penetration of a foot carrying the whole weight m g alone, as a
+/// fraction of its radius, must stay below this: d = (3 m g / (4 E* sqrt(R)))^(2/3) <
+/// 0.5 R.  Hertz's law is a small-penetration law; a foot sunk deeper than half its radius
+/// (a tiny radius, a soft ground) is outside it, and the simulation diverges.
+constexpr double kMaxFootPenetration = 0.5;
 }  // namespace limits
 // An inertia's components are bounded by mass × kMaxLength² (a radius of gyration of at
 // most kMaxLength).  Names (of the morphology, legs and trunk joints) are safe names:
@@ -207,7 +218,10 @@ Morphology loadMorphology(const std::string& preset_or_path);
 /// "RR", "MR", "FR", "FL", "ML", "RL"; k > 3 pairs "P1R" (rear) .. "PkR", "PkL" .. "P1L".
 ///
 /// Nothing is rescaled: the total mass grows with the legs (trunk plus legs x one leg's
-/// mass), and so does the load the trunk joints carry.  Legs of close stations may overlap
+/// mass), and so does the load the trunk joints carry.  The feet stay the base's, so with
+/// enough legs the whole weight on one foot presses it in deeper than the penetration rule
+/// allows (limits::kMaxFootPenetration; the presets: beyond 22 legs), and the result is
+/// refused with a MorphologyError naming /foot/radius.  Legs of close stations may overlap
 /// in space; feet never collide with each other in the model, so that is harmless.
 Morphology withLegCount(const Morphology& base, int legs);
 

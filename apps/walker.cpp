@@ -817,14 +817,14 @@ int main(int argc, char** argv) {
                                   "rerun job N of the suite alone and write its trajectory "
                                   "(OUT/job-N.csv) and row (OUT/job-N.jsonl)");
   ver->add_flag("--resume", vo.resume,
-                "run only the jobs missing from an interrupted run in OUT (same suite, seed "
-                "and version)");
+                "run only the jobs missing from an earlier run in OUT (same options: its "
+                "plan.json and rows are checked against this run's plan first)");
   ver->add_flag("--quiet", v_quiet, "no progress lines");
   ver->add_flag("--verbose", vo.verbose, "show the integrators' own messages as they come");
   ver->add_option("--junit", vo.junit, "also write JUnit XML (a test case per trial and check)");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
-  auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses duplicates and gaps)");
+  auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses rows off the plan, duplicates and gaps)");
   merge->add_option("dirs", merge_dirs, "shard output directories")->required();
   merge->add_option("--out", merge_out, "output directory")->required();
 

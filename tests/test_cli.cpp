@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -280,6 +282,141 @@ BOOST_AUTO_TEST_CASE(plot_labels_from_a_csv_cannot_run_commands) {
     BOOST_TEST(fs::file_size(kDir / "figs" / "fig03_tracking_rear_right.png") > 0u);
   }
   BOOST_TEST(fs::exists(kDir / "figs" / "fig05_grf_right.gp"));
+}
+
+// A suite of 4 short jobs: laws eq22 and eq25, 2 trials each (jobs 0, 1: eq22; 2, 3: eq25).
+const char* kTinySuite = R"({
+  "name": "cli-tiny", "master_seed": 7, "morphology": "arachnid", "laws": ["eq22", "eq25"],
+  "run": {"duration": 0.03, "output_interval": 0.01, "integrator": "rk-merson",
+          "accuracy": 1e-06, "mode": "sampled", "rate_hz": 4000, "pss": "regularized",
+          "eps": 0.01, "pss_budget": 0, "law36_budget": 1.5, "max_steps": 2000000,
+          "max_wall_seconds": 60},
+  "families": [{"name": "stance", "trials": 2, "joint_range": 0.05, "tilt_deg": 3,
+                "base_speed": 0.1, "base_rate": 0.3, "joint_rate": 1.0, "lift": [0, 0]}],
+  "tracking": {"amplitude": 0.05, "frequency": [0.5, 1.5]},
+  "gas": {"e_tol": 0.02, "u_tol": 0.05},
+  "expect": {"literal": [], "gas": []},
+  "convergence": {"laws": [], "trials": 1, "duration": 0.03, "eps": [0.01],
+                  "eps_integrator": "cpodes", "eps_accuracy": 1e-08, "rates": [4000],
+                  "rate_pss": "paper", "rate_integrator": "rk-merson", "rate_accuracy": 1e-06}
+})";
+
+Run verifyTiny(std::vector<std::string> args) {
+  std::vector<std::string> argv{"verify", "--suite", "tiny.json", "--threads", "1", "--quiet"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return runWalker(argv, 120);
+}
+
+/// A row's text re-signed after an edit, as anyone can: FNV-1a 64 of the text before the
+/// checksum key, closed by its brace.
+std::string resign(const std::string& row) {
+  std::string text = row.substr(0, row.rfind(",\"checksum\":\""));
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text + "}") h = (h ^ c) * 1099511628211ULL;
+  char sum[17];
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(h));
+  return text + ",\"checksum\":\"" + sum + "\"}";
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  BOOST_TEST_REQUIRE(at != std::string::npos, from << " not in " << s);
+  return s.replace(at, from.size(), to);
+}
+
+// Shards run with other options than each other are refused by merge (exit 2), naming the
+// shard, the file, the row and the option; shards of one plan merge.
+BOOST_AUTO_TEST_CASE(merge_refuses_shards_of_different_plans) {
+  write("tiny.json", kTinySuite);
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "0/2", "--out", "s0"}), 0, "Wrote s0/trials.jsonl");
+  BOOST_TEST(fs::exists(kDir / "s0" / "plan.json"));
+  CHECK_RUN(verifyTiny({"--laws", "eq25", "--shard", "1/2", "--out", "s1"}), 0, "Wrote s1");
+  const Run laws = runWalker({"verify", "merge", "s0", "s1", "--out", "m"});
+  CHECK_RUN(laws, 2, "shard 1/2 (s1/trials.jsonl) row 1: law eq25, but the plan's job 1 is law eq22");
+  BOOST_TEST(contains(laws, "the shards were run with different --laws"), laws.output);
+  BOOST_TEST(!fs::exists(kDir / "m" / "trials.jsonl"));
+
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--morphology", "mammal", "--shard", "1/2", "--out", "s2"}),
+            0, "Wrote s2");
+  const Run morph = runWalker({"verify", "merge", "s0", "s2", "--out", "m"});
+  CHECK_RUN(morph, 2, "shard 1/2 (s2/trials.jsonl) row 1: plan ");
+  BOOST_TEST(contains(morph, "the shards were run with different --morphology"), morph.output);
+  BOOST_TEST(!fs::exists(kDir / "m" / "trials.jsonl"));
+
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "1/2", "--out", "s3"}), 0, "Wrote s3");
+  CHECK_RUN(runWalker({"verify", "merge", "s0", "s3", "--out", "m"}), 0, "merged 2 rows into m");
+  BOOST_TEST(fs::exists(kDir / "m" / "plan.json"));
+}
+
+// --resume checks the plan and the rows before any job runs: another shard, other options,
+// a job given twice and a forged row (re-signed: the checksum is no signature) are refused
+// with exit 2 and the files left as they were; a finished run is left alone.
+BOOST_AUTO_TEST_CASE(resume_checks_the_plan_before_running) {
+  write("tiny.json", kTinySuite);
+  CHECK_RUN(verifyTiny({"--out", "r"}), 0, "Wrote r/trials.jsonl");
+  const std::string rows = slurp(kDir / "r" / "trials.jsonl");
+  const std::string timing = slurp(kDir / "r" / "timing.jsonl");
+  BOOST_TEST_REQUIRE(lines(rows).size() == 4u);
+
+  const Run done = verifyTiny({"--resume", "--out", "r"});
+  CHECK_RUN(done, 0, "nothing to resume: all 4 jobs are done (r/trials.jsonl)");
+  BOOST_TEST(!contains(done, "walker verify: suite"));
+  BOOST_TEST(slurp(kDir / "r" / "trials.jsonl") == rows);
+  BOOST_TEST(slurp(kDir / "r" / "timing.jsonl") == timing);
+
+  CHECK_RUN(verifyTiny({"--resume", "--shard", "1/2", "--out", "r"}), 2,
+            "--resume --shard 1/2: r/plan.json is the plan of shard 0/1");
+  CHECK_RUN(verifyTiny({"--resume", "--laws", "eq22", "--out", "r"}), 2,
+            "r/plan.json is another plan");
+  BOOST_TEST(slurp(kDir / "r" / "trials.jsonl") == rows);
+
+  // An interrupted run's partial file with jobs 0 and 2, then job 0 again.
+  const auto row = lines(rows);
+  fs::remove(kDir / "r" / "trials.jsonl");
+  const std::string dup = row[0] + "\n" + row[2] + "\n" + row[0] + "\n";
+  write("r/trials.partial.jsonl", dup);
+  const Run twice = verifyTiny({"--resume", "--out", "r"});
+  CHECK_RUN(twice, 2, "job 0 twice: r/trials.partial.jsonl:1 and r/trials.partial.jsonl:3");
+  BOOST_TEST(!contains(twice, "walker verify: suite"));  // before the first job
+  BOOST_TEST(slurp(kDir / "r" / "trials.partial.jsonl") == dup);
+  BOOST_TEST(!fs::exists(kDir / "r" / "trials.jsonl"));
+
+  const std::vector<std::pair<std::string, std::string>> forged{
+      {resign(replaced(row[2], "\"law\":\"eq25\"", "\"law\":\"pd\"")),
+       "r/trials.partial.jsonl:2: law pd, but the plan's job 2 is law eq25"},
+      {resign(replaced(row[2], "\"trial\":0", "\"trial\":1")),
+       "r/trials.partial.jsonl:2: trial 1, but the plan's job 2 is trial 0"},
+      {resign(replaced(row[2], "\"integrator\":\"rk-merson\"", "\"integrator\":\"rk-merson-fixed\"")),
+       "integrator rk-merson-fixed, but the plan's job 2 is integrator rk-merson"},
+      {resign(replaced(row[2], "\"accuracy\":1e-06", "\"accuracy\":1.0")),
+       "accuracy 1.0, but the plan's job 2 is accuracy 1e-06"},
+      {resign(replaced(row[2], "\"study\":\"main\"", "\"study\":\"eps\"")),
+       "study eps, but the plan's job 2 is study main"},
+      {resign(replaced(row[2], "{\"job\":2,", "{\"job\":2,\"extra\":1,")),
+       "r/trials.partial.jsonl:2: key \"extra\" is not one the runner writes here"},
+      {resign(replaced(row[2], "{\"job\":2,", "{\"job\":2,\"law\":\"eq22\",")),
+       "r/trials.partial.jsonl:2: key \"law\" given twice in one object"},
+  };
+  for (const auto& [text, expected] : forged) {
+    const std::string partial = row[0] + "\n" + text + "\n" + row[1] + "\n";
+    write("r/trials.partial.jsonl", partial);
+    const Run r = verifyTiny({"--resume", "--out", "r"});
+    CHECK_RUN(r, 2, expected);
+    BOOST_TEST(!contains(r, "walker verify: suite"));
+    BOOST_TEST(slurp(kDir / "r" / "trials.partial.jsonl") == partial);
+  }
+
+  // The rows of jobs 0 and 2 kept, jobs 1 and 3 run: the rows of the whole run again.
+  write("r/trials.partial.jsonl", row[0] + "\n" + row[2] + "\n");
+  CHECK_RUN(verifyTiny({"--resume", "--out", "r"}), 0, "walker verify: suite cli-tiny, 2 jobs");
+  BOOST_TEST(slurp(kDir / "r" / "trials.jsonl") == rows);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

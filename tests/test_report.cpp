@@ -11,11 +11,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <walker/verification/plan.hpp>
 #include <walker/verification/report.hpp>
 
 namespace fs = std::filesystem;
@@ -91,6 +94,7 @@ Json makeRow(const Spec& s, const Run& run) {
          {"suite", run.suite},
          {"master_seed", std::to_string(run.master_seed)},
          {"version", run.version},
+         {"plan", "0123456789abcdef"},
          {"study", s.study},
          {"law", s.law},
          {"mode", s.mode},
@@ -271,8 +275,40 @@ struct TempDir {
   fs::path operator/(const std::string& s) const { return path / s; }
 };
 
-void writeRows(const fs::path& dir, const std::vector<Json>& rows) {
+/// The plan of a run whose jobs are `all` (jobs 0..n-1 in any order), as the runner would
+/// write it; nullopt when `all` is no such set or a row of it does not parse.
+std::optional<walker::verify::Plan> planOf(std::vector<Json> all) {
+  std::sort(all.begin(), all.end(),
+            [](const Json& a, const Json& b) { return a["job"].get<long>() < b["job"].get<long>(); });
+  walker::verify::Plan plan;
+  try {
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i]["job"].get<long>() != static_cast<long>(i)) return std::nullopt;
+      const auto row = walker::verify::parseRow(line(all[i]), "plan:" + std::to_string(i));
+      plan.suite = row.suite;
+      plan.master_seed = row.master_seed;
+      plan.jobs.push_back(walker::verify::planEntry(row));
+    }
+  } catch (const ReportError&) {
+    return std::nullopt;
+  }
+  plan.morphology = "arachnid";
+  plan.morphology_digest = "00000000000000aa";
+  plan.digest = plan.computeDigest();
+  return plan;
+}
+
+/// Writes DIR/trials.jsonl and, when `all` (default: the rows) makes a plan, DIR/plan.json
+/// with the rows carrying its digest.
+void writeRows(const fs::path& dir, std::vector<Json> rows, const std::vector<Json>& all = {},
+               int shard = 0, int shards = 1) {
   fs::create_directories(dir);
+  if (auto plan = planOf(all.empty() ? rows : all)) {
+    plan->shard = shard;
+    plan->shards = shards;
+    for (Json& r : rows) r["plan"] = plan->digest;
+    walker::verify::writePlan(*plan, dir / "plan.json");
+  }
   std::ofstream out(dir / "trials.jsonl");
   for (const auto& r : rows) out << line(r) << "\n";
 }
@@ -564,7 +600,7 @@ BOOST_AUTO_TEST_CASE(merge_refuses_a_duplicate_job) {
   TempDir tmp;
   const auto rows = makeRows(referenceSpecs(), Run{});
   writeRows(tmp / "a", rows);
-  writeRows(tmp / "b", {rows[3]});
+  writeRows(tmp / "b", {rows[3]}, rows);
   const std::string msg = errorOf([&] {
     rep::mergeShards({tmp / "a", tmp / "b"}, tmp / "out", {}, noPlots());
   });
@@ -581,7 +617,7 @@ BOOST_AUTO_TEST_CASE(merge_refuses_gaps) {
   const std::size_t total = rows.size();
   rows.erase(rows.begin() + 7);
   rows.erase(rows.begin() + 4);
-  writeRows(tmp / "a", rows);
+  writeRows(tmp / "a", rows, makeRows(referenceSpecs(), Run{}));
   const std::string msg =
       errorOf([&] { rep::mergeShards({tmp / "a"}, tmp / "out", {}, noPlots()); });
   BOOST_TEST(contains(msg, "2 of " + std::to_string(total) + " jobs missing (job 4, 7)"), msg);
@@ -604,20 +640,23 @@ BOOST_AUTO_TEST_CASE(merge_refuses_mixed_runs_and_by_default_mixed_versions) {
     for (const auto& s : part) rows.push_back(makeRow(s, run));
     return rows;
   };
-  writeRows(tmp / "even", shard(even, Run{}));
-  writeRows(tmp / "odd_suite", shard(odd, other_suite));
-  writeRows(tmp / "odd_seed", shard(odd, other_seed));
-  writeRows(tmp / "odd_version", shard(odd, other_version));
+  writeRows(tmp / "even", shard(even, Run{}), makeRows(specs, Run{}), 0, 2);
+  writeRows(tmp / "odd_suite", shard(odd, other_suite), makeRows(specs, other_suite), 1, 2);
+  writeRows(tmp / "odd_seed", shard(odd, other_seed), makeRows(specs, other_seed), 1, 2);
+  writeRows(tmp / "odd_version", shard(odd, other_version), makeRows(specs, other_version), 1, 2);
+  // Each row is checked against the first shard's plan, naming the shard, its file and line.
   const std::string suite_msg = errorOf([&] {
     rep::mergeShards({tmp / "even", tmp / "odd_suite"}, tmp / "out", {}, noPlots());
   });
-  BOOST_TEST(contains(suite_msg, "suite \"ci\""), suite_msg);
-  BOOST_TEST(contains(suite_msg, "\"full\""), suite_msg);
+  BOOST_TEST(contains(suite_msg, "shard 1/2 (" + (tmp / "odd_suite" / "trials.jsonl").string() +
+                                     ") row 1: suite full, but the plan's is ci"),
+             suite_msg);
+  BOOST_TEST(contains(suite_msg, "the shards' plans differ"), suite_msg);
   BOOST_TEST(
       contains(errorOf([&] {
                  rep::mergeShards({tmp / "even", tmp / "odd_seed"}, tmp / "out", {}, noPlots());
                }),
-               "master seed 1"));
+               "master seed 2, but the plan's is 1"));
   const std::string version_msg = errorOf([&] {
     rep::mergeShards({tmp / "even", tmp / "odd_version"}, tmp / "out", {}, noPlots());
   });
@@ -642,6 +681,83 @@ BOOST_AUTO_TEST_CASE(merge_refuses_mixed_runs_and_by_default_mixed_versions) {
                "is one of the shard directories"));
 }
 
+/// `text` (a row's JSON, its checksum key removed) signed as the runner signs a row.
+std::string resign(std::string text) {
+  const auto at = text.rfind(",\"checksum\"");
+  if (at != std::string::npos) text = text.substr(0, at) + "}";
+  text.pop_back();
+  return text + ",\"checksum\":\"" + walker::verify::checksum(text + "}") + "\"}";
+}
+
+// Rows re-signed after an edit pass the checksum (anyone can recompute it) but not the
+// plan: each kind of forgery is refused, naming the shard, the line and the first mismatch.
+BOOST_AUTO_TEST_CASE(merge_refuses_rows_that_are_not_the_plans_jobs) {
+  TempDir tmp;
+  const auto rows = makeRows(referenceSpecs(), Run{});
+  writeRows(tmp / "run", rows);
+  BOOST_TEST_REQUIRE(fs::exists(tmp / "run" / "plan.json"));
+  rep::mergeShards({tmp / "run"}, tmp / "ok", {}, noPlots());  // the unforged run merges
+  BOOST_TEST(fs::exists(tmp / "ok" / "plan.json"));
+  const std::string text = readFile(tmp / "run" / "trials.jsonl");
+  const std::string first = text.substr(0, text.find('\n'));
+  const std::string rest = text.substr(text.find('\n'));
+  auto edited = [&](const std::function<void(Json&)>& edit) {
+    Json j = Json::parse(first);
+    j.erase("checksum");
+    edit(j);
+    return resign(j.dump());
+  };
+  struct Forgery {
+    std::string name, row, expected;
+  };
+  const std::vector<Forgery> forgeries{
+      {"law", edited([](Json& j) { j["law"] = "pd"; }),
+       "row 1: law pd, but the plan's job 0 is law eq22"},
+      {"study", edited([](Json& j) { j["study"] = "eps"; }),
+       "row 1: study eps, but the plan's job 0 is study main"},
+      {"seed", edited([](Json& j) { j["seed"] = "12345"; }),
+       "row 1: seed 12345, but the plan's job 0 is seed " + std::to_string(seedOf(0))},
+      {"trial", edited([](Json& j) { j["trial"] = 5; }),
+       "row 1: trial 5, but the plan's job 0 is trial 0"},
+      {"integrator", edited([](Json& j) { j["integrator"] = "rk-merson-fixed"; }),
+       "row 1: integrator rk-merson-fixed, but the plan's job 0 is integrator cpodes"},
+      {"accuracy", edited([](Json& j) { j["accuracy"] = 1.0; }),
+       "row 1: accuracy 1.0, but the plan's job 0 is accuracy 1e-08"},
+      {"job", edited([](Json& j) { j["job"] = 9999; }), ":1: key \"job\": expected an integer in"},
+      {"plan", edited([](Json& j) { j["plan"] = "00000000000000ff"; }),
+       "row 1: plan 00000000000000ff, but the plan's digest is "},
+      {"unknown key", edited([](Json& j) { j["bogus"] = 1; }),
+       ":1: key \"bogus\" is not one the runner writes here"},
+      {"unknown nested key", edited([](Json& j) { j["final"]["extra"] = 0.5; }),
+       ":1: key \"final.extra\" is not one the runner writes here"},
+      {"key of another kind of row", edited([](Json& j) { j["isolates"] = "x"; }),
+       ":1: key \"isolates\" is not one the runner writes here"},
+      {"duplicate key", resign("{\"law\":\"eq25\"," + first.substr(1)),
+       ":1: key \"law\" given twice in one object"},
+  };
+  for (const Forgery& f : forgeries) {
+    std::ofstream(tmp / "run" / "trials.jsonl", std::ios::trunc) << f.row << rest;
+    const std::string msg =
+        errorOf([&] { rep::mergeShards({tmp / "run"}, tmp / "out", {}, noPlots()); });
+    BOOST_TEST(contains(msg, f.expected), f.name << ": " << msg);
+    BOOST_TEST(!fs::exists(tmp / "out" / "trials.jsonl"), f.name);
+  }
+  // A row in the wrong shard, and a plan file edited after it was written.
+  std::vector<Json> odd;
+  for (const auto& r : rows)
+    if (r["job"].get<long>() % 2) odd.push_back(r);
+  odd.push_back(rows[0]);
+  writeRows(tmp / "odd", odd, rows, 1, 2);
+  BOOST_TEST(contains(errorOf([&] { rep::mergeShards({tmp / "odd"}, tmp / "out", {}, noPlots()); }),
+                      "row " + std::to_string(odd.size()) +
+                          ": job 0, but shard 1/2 runs the jobs k with k mod 2 = 1"));
+  std::string plan = readFile(tmp / "run" / "plan.json");
+  plan.replace(plan.find("\"eq22\""), 6, "\"eq25\"");
+  std::ofstream(tmp / "run" / "plan.json", std::ios::trunc) << plan;
+  BOOST_TEST(contains(errorOf([&] { rep::mergeShards({tmp / "run"}, tmp / "out", {}, noPlots()); }),
+                      "plan.json: plan digest"));
+}
+
 BOOST_AUTO_TEST_CASE(merging_even_and_odd_shards_equals_the_unsharded_set) {
   TempDir tmp;
   auto rows = makeRows(referenceSpecs(), Run{});
@@ -651,8 +767,8 @@ BOOST_AUTO_TEST_CASE(merging_even_and_odd_shards_equals_the_unsharded_set) {
   std::vector<Json> even, odd;
   for (const auto& r : rows) (r["job"].get<long>() % 2 ? odd : even).push_back(r);
   writeRows(tmp / "all", rows);
-  writeRows(tmp / "even", even);
-  writeRows(tmp / "odd", odd);
+  writeRows(tmp / "even", even, rows, 0, 2);
+  writeRows(tmp / "odd", odd, rows, 1, 2);
   const auto whole = rep::mergeShards({tmp / "all"}, tmp / "out_all", {}, noPlots());
   const auto parts =
       rep::mergeShards({tmp / "odd", tmp / "even"}, tmp / "out_parts", {}, noPlots());

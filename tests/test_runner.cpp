@@ -201,6 +201,7 @@ BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
   // A partial file cut short in its last line: that line is dropped and its job rerun.
   const fs::path cut = scratch("cut");
   fs::create_directories(cut);
+  fs::copy_file(full / "plan.json", cut / "plan.json");
   {
     std::ofstream f(cut / "trials.partial.jsonl");
     f << rows[0] << "\n" << rows[1] << "\n" << rows[2].substr(0, rows[2].size() / 2);
@@ -212,6 +213,7 @@ BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
   // Rows of another run are refused, naming the file and line.
   const fs::path foreign = scratch("foreign");
   fs::create_directories(foreign);
+  fs::copy_file(full / "plan.json", foreign / "plan.json");
   {
     verify::VerifyOptions other = o;
     other.resume = false;
@@ -226,7 +228,8 @@ BOOST_AUTO_TEST_CASE(an_interrupted_run_resumed_equals_an_uninterrupted_one) {
     BOOST_FAIL("resumed from another run's rows");
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    BOOST_TEST(msg.find("trials.partial.jsonl:1 is a row of another run") != std::string::npos,
+    BOOST_TEST(msg.find("trials.partial.jsonl:1: master seed 99, but the plan's is ") !=
+                   std::string::npos,
                msg);
   }
 }

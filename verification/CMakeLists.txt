@@ -6,7 +6,7 @@ walker_embed_json(${_suites} walker::verify::detail embeddedSuites
                   ${CMAKE_CURRENT_SOURCE_DIR}/suites ci full realistic)
 
 add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp paper_claims.cpp checks.cpp gas.cpp
-            trial_row.cpp messages.cpp junit.cpp suite.cpp runner.cpp
+            trial_row.cpp plan.cpp messages.cpp junit.cpp suite.cpp runner.cpp
             controller_file.cpp run_spec.cpp run_analysis.cpp run_reference.cpp equilibrium.cpp
             stability.cpp stability_study.cpp
             ${_suites})

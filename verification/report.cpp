@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include <walker/io/files.hpp>
+#include <walker/verification/plan.hpp>
 #include <walker/verification/report_internal.hpp>
 
 namespace walker::report {
@@ -74,9 +75,47 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
   std::vector<std::string> notes = report_options.notes;
   std::string provenance = "Merged from " + std::to_string(dirs.size()) + " shard director" +
                            (dirs.size() == 1 ? "y" : "ies") + ":";
+  // Every shard's plan, and every row against the first shard's plan: a row must be the
+  // job the plan has at its index, in its own shard, of the plan's digest.
+  std::vector<verify::Plan> plans;
   for (const auto& d : dirs) {
-    auto part = readTrials(d);
-    provenance += " " + d.string() + " (" + std::to_string(part.size()) + " rows)";
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(d / "plan.json", ec))) {
+      readTrials(d);  // no trials.jsonl either: it says so
+      throw ReportError("merge: " + d.string() + " has no plan.json (a shard of an older "
+                        "version?): its rows cannot be checked against a plan; rerun the shard");
+    }
+    plans.push_back(verify::readPlan(d / "plan.json"));
+  }
+  const verify::Plan& first = plans.front();
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const verify::Plan& own = plans[k];
+    const std::string shard = "shard " + std::to_string(own.shard) + "/" +
+                              std::to_string(own.shards) + " (" +
+                              (dirs[k] / "trials.jsonl").string() + ")";
+    const std::string option = verify::differingOption(own, first);
+    const std::string cause =
+        !option.empty() ? "the shards were run with different " + option + " (" +
+                              verify::planDifference(own, first) + ")"
+        : own.digest != first.digest ? "the shards' plans differ (digest " + own.digest + " in " +
+                                           own.where + ", " + first.digest + " in " + first.where +
+                                           ")"
+                                     : "the row does not belong to its run's plan";
+    verify::Plan expected = first;
+    expected.shard = own.shard;
+    expected.shards = own.shards;
+    auto part = readTrials(dirs[k]);
+    for (const TrialRow& r : part) {
+      const std::string m = verify::planMismatch(r, expected);
+      if (!m.empty()) {
+        const std::size_t colon = r.where.rfind(':');
+        throw ReportError(shard + " row " + r.where.substr(colon + 1) + ": " + m + " — " + cause);
+      }
+    }
+    if (own.digest != first.digest)
+      throw ReportError(shard + ": plan " + own.digest + " (" + own.where + "), but " +
+                        first.where + " is plan " + first.digest + " — " + cause);
+    provenance += " " + dirs[k].string() + " (" + std::to_string(part.size()) + " rows)";
     rows.insert(rows.end(), std::make_move_iterator(part.begin()),
                 std::make_move_iterator(part.end()));
   }
@@ -89,6 +128,16 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
   io::ensureWritableDirectory(out_dir);
   const io::DirectoryLock lock(out_dir, "walker verify merge");
   writeTrialsJsonl(rows, out_dir / "trials.jsonl");
+  {
+    verify::Plan merged = first;  // the whole run's: shard 0/1
+    merged.shard = 0;
+    merged.shards = 1;
+    try {
+      verify::writePlan(merged, out_dir / "plan.json");
+    } catch (const io::WriteError& e) {
+      throw ReportError(e.what());
+    }
+  }
   notes.push_back(provenance + ".");
   notes.insert(notes.end(), result.warnings.begin(), result.warnings.end());
   result.rows = rows.size();

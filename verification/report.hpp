@@ -16,6 +16,10 @@
 //   version mismatch (shards built from different code) is refused too unless
 //   MergeOptions::allow_version_mismatch; then it is a warning, summary.json says
 //   "version": "mixed" and lists every version, and report.md says so at the top.
+// - Merging checks every row against the plan (plan.hpp): each shard's DIR/plan.json must
+//   be the first shard's plan, and each row the plan's job at its index, in its own shard,
+//   with the plan's digest; the first mismatch is refused, naming the shard, file, line and
+//   the option by which the shards' plans differ.  A shard without plan.json is refused.
 // - Merging refuses a job index that appears twice (naming the job and both files) and
 //   jobs missing from 0..jobs_total-1 (listing the first few).  Summarising one directory
 //   refuses duplicates but not gaps (a shard may be summarised on its own); summary.json
@@ -162,8 +166,9 @@ struct MergeResult {
   Json summary;
 };
 
-/// `walker verify merge DIR... --out OUT`: reads DIR/trials.jsonl of every shard, refuses
-/// mixed runs, duplicate jobs and gaps, and writes OUT/trials.jsonl (sorted by job),
+/// `walker verify merge DIR... --out OUT`: reads DIR/plan.json and DIR/trials.jsonl of
+/// every shard, refuses rows off the first shard's plan, mixed runs, duplicate jobs and
+/// gaps, and writes OUT/plan.json (shard 0/1), OUT/trials.jsonl (sorted by job),
 /// OUT/summary.json, OUT/report.md and OUT/plots/.  OUT must not be one of the DIRs.
 MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_dir,
                         const MergeOptions& merge_options = {},

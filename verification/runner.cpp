@@ -219,36 +219,78 @@ struct SignalGuard {
   }
 };
 
-std::vector<TrialRow> readPartial(const fs::path& file, const TrialRow& identity,
-                                  std::vector<std::string>& notes) {
+/// The rows an earlier run in `dir` has done, for --resume: OUT/trials.partial.jsonl (an
+/// interrupted run), else OUT/trials.jsonl (a finished one: `complete` is set).  Every row
+/// must belong to `plan` (plan.hpp planMismatch) and to this version, and no job may come
+/// twice; OUT/plan.json must be this plan, of this shard.  Throws std::invalid_argument
+/// naming the file, the line and the first mismatch, before any job runs.
+std::vector<TrialRow> readDone(const fs::path& dir, const Plan& plan, bool& complete,
+                               std::vector<std::string>& notes) {
+  complete = false;
   std::vector<TrialRow> rows;
   std::error_code ec;
-  if (!fs::exists(fs::symlink_status(file, ec))) return rows;
+  auto exists = [&](const fs::path& p) { return fs::exists(fs::symlink_status(p, ec)); };
+  const fs::path partial = dir / "trials.partial.jsonl", finished = dir / "trials.jsonl",
+                 plan_file = dir / "plan.json";
+  const bool have_partial = exists(partial);
+  if (!have_partial && !exists(finished)) return rows;
+  const fs::path file = have_partial ? partial : finished;
+  const std::string shard = std::to_string(plan.shard) + "/" + std::to_string(plan.shards);
+  if (!exists(plan_file))
+    throw std::invalid_argument("--resume: " + file.string() + " has no " + plan_file.string() +
+                                " beside it (a run of an older version?): its rows cannot be "
+                                "checked against a plan; rerun without --resume");
+  Plan old;
+  try {
+    old = readPlan(plan_file);
+  } catch (const RowError& e) {
+    throw std::invalid_argument(std::string("--resume: ") + e.what());
+  }
+  if (old.shard != plan.shard || old.shards != plan.shards)
+    throw std::invalid_argument(
+        "--resume --shard " + shard + ": " + plan_file.string() + " is the plan of shard " +
+        std::to_string(old.shard) + "/" + std::to_string(old.shards) + " (resume it with --shard " +
+        std::to_string(old.shard) + "/" + std::to_string(old.shards) + ", or give another --out)");
+  if (old.digest != plan.digest) {
+    const std::string why = planDifference(plan, old);
+    throw std::invalid_argument("--resume: " + plan_file.string() + " is another plan (digest " +
+                                old.digest + "; this run's is " + plan.digest + "): " +
+                                (why.empty() ? "the suite's jobs differ" : why));
+  }
   std::vector<std::string> lines;
   {
     std::istringstream in(io::readRegularFile(file.string(), kMaxRunFileBytes));
-    for (std::string l; std::getline(in, l);)
-      if (!l.empty()) lines.push_back(l);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
   }
   for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
     const std::string where = file.string() + ":" + std::to_string(i + 1);
+    TrialRow r;
     try {
-      TrialRow r = parseRow(lines[i], where);
-      if (r.suite != identity.suite || r.master_seed != identity.master_seed ||
-          r.version != identity.version || r.jobs_total != identity.jobs_total)
-        throw std::invalid_argument(
-            "--resume: " + where + " is a row of another run (suite " + r.suite + ", seed " +
-            std::to_string(r.master_seed) + ", version " + r.version + ", " +
-            std::to_string(r.jobs_total) + " jobs; this run: " + identity.suite + ", " +
-            std::to_string(identity.master_seed) + ", " + identity.version + ", " +
-            std::to_string(identity.jobs_total) + ")");
-      rows.push_back(std::move(r));
+      r = parseRow(lines[i], where);
     } catch (const RowError& e) {
-      if (i + 1 != lines.size()) throw std::invalid_argument(std::string("--resume: ") + e.what());
+      if (!have_partial || i + 1 != lines.size())
+        throw std::invalid_argument(std::string("--resume: ") + e.what());
       notes.push_back(std::string("dropped the partial file's last line, cut short by the "
                                   "interruption: ") + e.what());
+      continue;
     }
+    if (r.version != WALKER_VERSION)
+      throw std::invalid_argument("--resume: " + where + ": version " + r.version +
+                                  ", but this is version " + WALKER_VERSION +
+                                  " (rows of other code are not resumed)");
+    const std::string m = planMismatch(r, plan);
+    if (!m.empty())
+      throw std::invalid_argument("--resume: " + where + ": " + m +
+                                  " (the row does not belong to this run's plan)");
+    rows.push_back(std::move(r));
   }
+  try {
+    refuseDuplicateRows(rows);
+  } catch (const RowError& e) {
+    throw std::invalid_argument(std::string("--resume: ") + e.what());
+  }
+  complete = !have_partial;
   return rows;
 }
 
@@ -354,22 +396,18 @@ TrialRow mapRow(const Suite& suite, const model::Morphology& morph, const Job& j
   return row;
 }
 
-TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const Job& job,
-                const JobRun& run) {
-  control::LawInfo info = control::lawInfo(job.law);
-  if (run.law_seam) run.law_seam(info);
-  const RunConfig& cfg = job.config;
+const Family& jobFamily(const Suite& suite, const Job& job) {
   static const Family kMapFamily = [] {
     Family f;
     f.name = "map";
     return f;
   }();
-  const Family& family = job.study == "map" ? kMapFamily : findFamily(suite, job.family);
-  const Experiment* experiment =
-      job.experiment >= 0 ? &suite.experiments.at(static_cast<std::size_t>(job.experiment)) : nullptr;
-  const model::Morphology morph = configuredMorphology(suite_morph, cfg);
-  SplitMix64 rng(job.seed);
-  InitialState x0 = drawInitialState(family, morph, rng);
+  return job.study == "map" ? kMapFamily : findFamily(suite, job.family);
+}
+
+TrialRow plannedRow(const Suite& suite, const Job& job) {
+  const RunConfig& cfg = job.config;
+  const Family& family = jobFamily(suite, job);
   TrialRow row;
   row.job = job.index;
   row.suite = suite.name;
@@ -397,15 +435,54 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   row.trial = job.trial;
   row.seed = job.seed;
   row.settle = family.settle;
-  if (job.study == "map") return mapRow(suite, morph, job, row);
-  if (experiment) {
-    row.experiment = experiment->name;
-    row.finding = enumToString(experiment->claim);
-    row.expect = enumToString(experiment->expect);
-    row.isolates = experiment->isolates;
-    row.if_holds = experiment->if_holds;
-    row.if_fails = experiment->if_fails;
+  if (job.study != "map" && job.experiment >= 0) {
+    const Experiment& x = suite.experiments.at(static_cast<std::size_t>(job.experiment));
+    row.experiment = x.name;
+    row.finding = enumToString(x.claim);
+    row.expect = enumToString(x.expect);
+    row.isolates = x.isolates;
+    row.if_holds = x.if_holds;
+    row.if_fails = x.if_fails;
   }
+  return row;
+}
+
+Plan makePlan(const Suite& suite, const model::Morphology& morph, const std::vector<Job>& jobs,
+              const VerifyOptions& opt) {
+  Plan p;
+  p.suite = suite.name;
+  p.master_seed = suite.master_seed;
+  p.morphology = morph.name;
+  p.morphology_digest = checksum(model::toJson(morph));
+  p.shard = opt.shard;
+  p.shards = opt.shards;
+  nlohmann::ordered_json laws = nlohmann::ordered_json::array();
+  for (control::LawId id : opt.laws) laws.push_back(control::toString(id));
+  p.options = {{"suite", opt.suite},
+               {"laws", laws},
+               {"morphology", opt.morphology},
+               {"trials", opt.trials},
+               {"seed", opt.seed ? nlohmann::ordered_json(std::to_string(*opt.seed))
+                                 : nlohmann::ordered_json(nullptr)},
+               {"convergence", opt.convergence}};
+  for (const Job& j : jobs) p.jobs.push_back(planEntry(plannedRow(suite, j)));
+  p.digest = p.computeDigest();
+  return p;
+}
+
+TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const Job& job,
+                const JobRun& run) {
+  control::LawInfo info = control::lawInfo(job.law);
+  if (run.law_seam) run.law_seam(info);
+  const RunConfig& cfg = job.config;
+  const Family& family = jobFamily(suite, job);
+  const Experiment* experiment =
+      job.experiment >= 0 ? &suite.experiments.at(static_cast<std::size_t>(job.experiment)) : nullptr;
+  const model::Morphology morph = configuredMorphology(suite_morph, cfg);
+  SplitMix64 rng(job.seed);
+  InitialState x0 = drawInitialState(family, morph, rng);
+  TrialRow row = plannedRow(suite, job);
+  if (job.study == "map") return mapRow(suite, morph, job, row);
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
@@ -556,7 +633,11 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   identity.master_seed = suite.master_seed;
   identity.version = WALKER_VERSION;
   identity.jobs_total = static_cast<long>(all.size());
-  auto stamp = [&](TrialRow& r) { r.jobs_total = identity.jobs_total; };
+  const Plan plan = makePlan(suite, morph, all, opt);
+  auto stamp = [&](TrialRow& r) {
+    r.jobs_total = identity.jobs_total;
+    r.plan = plan.digest;
+  };
 
   // One job again, with its trajectory: the worst trial of a report can be looked at.
   if (opt.job) {
@@ -606,16 +687,25 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   std::vector<std::string> notes;
   std::vector<TrialRow> done;
   if (opt.resume) {
-    done = readPartial(partial_file, identity, notes);
+    bool complete = false;
+    done = readDone(dir, plan, complete, notes);
     std::set<long> have;
     for (const TrialRow& r : done) have.insert(r.job);
     std::vector<Job> rest;
     for (const Job& j : jobs)
       if (!have.count(j.index)) rest.push_back(j);
+    if (complete && rest.empty()) {
+      out << "nothing to resume: " << (jobs.size() == 1 ? "the " : "all ") << jobs.size()
+          << (jobs.size() == 1 ? " job is" : " jobs are") << " done ("
+          << (dir / "trials.jsonl").string() << ")\n";
+      return 0;
+    }
     jobs = rest;
-    notes.push_back("resumed: " + std::to_string(done.size()) + " rows from an interrupted run, " +
+    notes.push_back("resumed: " + std::to_string(done.size()) + " rows from an earlier run, " +
                     std::to_string(jobs.size()) + " jobs run now");
   }
+  // The plan first: merge and a later --resume check every row against it.
+  writePlan(plan, dir / "plan.json");
   // Nothing of an older run may stand beside the new rows.
   for (const char* stale : {"summary.json", "report.md", "trials.jsonl", "timing.jsonl"}) {
     std::error_code ec;

@@ -8,6 +8,8 @@
 //   trials.partial.jsonl  rows as they finish (any order), while the suite runs; kept when
 //                         the run is interrupted or the disk fills, and read by --resume
 //   trials.jsonl          every row, in job order, when the run is complete
+//   plan.json             the jobs and the options that produced them (plan.hpp), written
+//                         before the first job; merge and --resume check the rows by it
 //   timing.jsonl          {"job", "wall_seconds"} per row (timing is kept out of the rows,
 //                         so that equal runs give byte-identical rows)
 //   summary.json, report.md, plots/   (verification/report.hpp)
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include <walker/model/morphology.hpp>
+#include <walker/verification/plan.hpp>
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/suite.hpp>
 #include <walker/verification/trial_row.hpp>
@@ -67,6 +70,17 @@ struct JobRun {
 TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
                 const JobRun& run = {});
 
+/// A job's row before it runs: its identity (job, suite, master seed, version, study, law,
+/// configuration, family, trial, seed, an experiment's words), as the plan fixes it.
+TrialRow plannedRow(const Suite& suite, const Job& job);
+
+struct VerifyOptions;
+
+/// The plan of a run (plan.hpp): every job of `jobs` (the whole suite, not the shard), the
+/// options that produced it and its digest.
+Plan makePlan(const Suite& suite, const model::Morphology& morph, const std::vector<Job>& jobs,
+              const VerifyOptions& opt);
+
 struct VerifyOptions {
   std::string suite = "ci";
   std::string morphology;                 ///< a preset or model file (empty: the suite's)
@@ -91,6 +105,11 @@ Suite effectiveSuite(const VerifyOptions& opt);
 /// Runs the suite; writes OUT as described above and prints the summary table to `out`.
 /// Returns the exit status: 0 when every gating check passed, 1 otherwise, 130 when
 /// interrupted (SIGINT or SIGTERM: the rows so far are kept and summarised as partial).
+/// OUT/plan.json is written before the first job.  --resume reads OUT/plan.json and the
+/// rows done (OUT/trials.partial.jsonl, else OUT/trials.jsonl), and refuses
+/// (std::invalid_argument, before any job runs) another plan or shard, a row that does
+/// not match the plan's job and a job given twice; with every job done it returns 0 and
+/// changes nothing.
 /// Throws std::invalid_argument for bad options and std::runtime_error when OUT cannot
 /// be written (before any trial runs).
 int runVerify(const VerifyOptions& opt, std::ostream& out);

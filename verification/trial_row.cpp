@@ -218,6 +218,11 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.master_seed = in.seed("master_seed");
   r.version = in.str("version");
   if (r.version.size() > 200) in.fail("version", "at most 200 characters", Json(r.version));
+  r.plan = in.str("plan");
+  if (r.plan.size() != 16 || !std::all_of(r.plan.begin(), r.plan.end(), [](char c) {
+        return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+      }))
+    in.fail("plan", "16 lowercase hex digits (the plan's digest)", Json(r.plan));
   r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map"});
   r.law = in.oneOf("law", lawNames());
   r.mode = in.oneOf("mode", {"continuous", "sampled"});
@@ -331,6 +336,37 @@ std::string trimmed(const std::string& s) {
 
 const char* kChecksumKey = ",\"checksum\":\"";
 
+/// The first place where the row as read (`raw`) and the row as the runner would write it
+/// back (`canon`) differ: a key the runner does not write there, or a value that does not
+/// read back as written.  "" when they agree (key order aside).
+std::string firstDifference(const Json& raw, const Json& canon, const std::string& path) {
+  if (raw.is_object() && canon.is_object()) {
+    for (const auto& [key, value] : raw.items()) {
+      const std::string name = path.empty() ? key : path + "." + key;
+      if (key == "checksum" && path.empty()) continue;
+      if (!canon.contains(key))
+        return "key \"" + name + "\" is not one the runner writes here (an unknown key, or one "
+               "that does not belong to this row)";
+      const std::string d = firstDifference(value, canon.at(key), name);
+      if (!d.empty()) return d;
+    }
+    for (const auto& [key, value] : canon.items())
+      if (!raw.contains(key) && !(key == "checksum" && path.empty()))
+        return "missing key \"" + (path.empty() ? key : path + "." + key) + "\"";
+    return "";
+  }
+  if (raw.is_array() && canon.is_array() && raw.size() == canon.size()) {
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const std::string d = firstDifference(raw[i], canon[i], path + "[" + std::to_string(i) + "]");
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (raw == canon) return "";
+  return "key \"" + path + "\": " + shortDump(raw) + " does not read back as written (" +
+         shortDump(canon) + ")";
+}
+
 }  // namespace
 
 std::string checksum(const std::string& text) {
@@ -387,6 +423,7 @@ std::string toJsonLine(const TrialRow& r) {
          {"suite", r.suite},
          {"master_seed", std::to_string(r.master_seed)},
          {"version", r.version},
+         {"plan", r.plan},
          {"study", r.study}};
   j.update(rowConfiguration(r));
   j["trial"] = r.trial;
@@ -476,9 +513,19 @@ TrialRow parseRow(const std::string& line, const std::string& where) {
     throw RowError(where + ": checksum " + written + " does not match the row's content (" +
                    actual + "): the row was edited or corrupted");
   Json raw;
+  // The keys of each open object, to refuse a key given twice (the parser keeps one).
+  std::vector<std::vector<std::string>> keys;
   try {
-    raw = Json::parse(r.text, [](int depth, Json::parse_event_t, Json&) {
+    raw = Json::parse(r.text, [&keys](int depth, Json::parse_event_t event, Json& parsed) {
       if (depth > kMaxDepth) throw RowError("nested deeper than " + std::to_string(kMaxDepth));
+      if (event == Json::parse_event_t::object_start) keys.emplace_back();
+      if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+      if (event == Json::parse_event_t::key && !keys.empty()) {
+        const std::string k = parsed.get<std::string>();
+        if (std::find(keys.back().begin(), keys.back().end(), k) != keys.back().end())
+          throw RowError("key \"" + k + "\" given twice in one object");
+        keys.back().push_back(k);
+      }
       return true;
     });
   } catch (const RowError& e) {
@@ -491,6 +538,14 @@ TrialRow parseRow(const std::string& line, const std::string& where) {
   const Fields in(raw, where);
   readIdentity(in, r);
   readOutcome(in, r);
+  // The row read back must be the row as written: nothing the reader skipped.
+  std::string difference;
+  try {
+    difference = firstDifference(raw, Json::parse(toJsonLine(r)), "");
+  } catch (const Json::exception& e) {
+    difference = std::string("cannot be written back: ") + e.what();
+  }
+  if (!difference.empty()) throw RowError(where + ": " + difference);
   return r;
 }
 

@@ -5,9 +5,12 @@
 // The JSON form: an object per line with the keys of TrialRow below (nested objects for
 // initial, checks, gas, explain, final, ledger).  64-bit seeds are written as decimal
 // strings (most JSON readers keep only 53 bits of a number).  NaN and infinities are
-// written as null and read back as NaN.  The last key, "checksum", is the FNV-1a 64-bit
-// hash (16 hex digits) of the line's text before it; a row whose checksum does not match
-// its content was edited or corrupted and is refused.
+// written as null and read back as NaN.  "plan" is the digest of the run's plan
+// (verification/plan.hpp) that the row belongs to.  The last key, "checksum", is the
+// FNV-1a 64-bit hash (16 hex digits) of the line's text before it, so it covers the row and
+// its plan digest; a row whose checksum does not match its content was edited or corrupted
+// and is refused.  It is an integrity check, not a signature: anyone can recompute it.  A
+// row is also refused when it has a key twice or a key the runner does not write there.
 #pragma once
 
 #include <cstdint>
@@ -87,6 +90,7 @@ struct TrialRow {
   std::string suite;
   std::uint64_t master_seed = 0;
   std::string version;            ///< git describe of the code that ran
+  std::string plan;               ///< the digest of the run's plan (plan.hpp), 16 hex digits
   std::string study = "main";     ///< "main", "eps", "rate" or "experiment"
   std::string experiment;         ///< the experiment's name (study "experiment"), else ""
   std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
@@ -165,7 +169,8 @@ nlohmann::ordered_json rowConfiguration(const TrialRow& row);
 
 /// Parses one line of trials.jsonl.  `where` ("FILE:LINE") starts every error message,
 /// which then names the key and what was expected.  Refuses a row whose checksum does
-/// not match.
+/// not match, a key given twice in one object, and a key the runner would not write there
+/// (the row read back must be the row as written, apart from key order).
 TrialRow parseRow(const std::string& line, const std::string& where);
 
 /// FNV-1a, 64 bits, as 16 lowercase hex digits.

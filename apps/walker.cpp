@@ -607,6 +607,22 @@ void printLaws() {
 
 int main(int argc, char** argv) {
   io::installTemporaryCleanup();  // an interrupted command leaves no temporary file behind
+  // `walker verify-worker ARGS`: one job of `walker verify`, run in a process of its own
+  // (verify::runWorker; not for use by hand, so not in --help).
+  if (argc >= 2 && std::string(argv[1]) == "verify-worker") {
+    try {
+      return verify::runWorker(std::vector<std::string>(argv + 2, argv + argc));
+    } catch (const model::MorphologyError& e) {
+      std::cerr << e.what() << "\n";
+      return 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    }
+  }
   CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
                "verification"};
   app.require_subcommand(1);
@@ -807,7 +823,8 @@ int main(int argc, char** argv) {
       ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
   auto* threads_opt =
-      ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
+      ver->add_option("--threads", vo.threads,
+                      "jobs at once, each in its own process (default: the number of cores)");
   auto* shard_opt = ver->add_option("--shard", v_shard,
                                     "run only shard i of K, as i/K (jobs k with k mod K == i)");
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
@@ -871,6 +888,11 @@ int main(int argc, char** argv) {
            << " jobs: expected at most 1e6 (fewer --trials or --laws)";
         throw std::invalid_argument(os.str());
       }
+      // Each job in a process of its own (this program, `walker verify-worker`), killed at
+      // its wall budget and on interrupt.
+      std::error_code ec;
+      const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      if (!ec && !self.empty()) vo.worker = {self.string(), "verify-worker"};
       return verify::runVerify(vo, std::cout);
     }
     if (*laws) return printLaws(), 0;

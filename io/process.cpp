@@ -64,6 +64,7 @@ bool isExecutableFile(const std::string& path) {
 std::string ProgramResult::describe() const {
   if (!started) return "cannot start: " + error;
   if (timed_out) return "timed out (killed)";
+  if (cancelled) return "cancelled (killed)";
   if (signal) return "killed by signal " + std::to_string(signal);
   return "exit status " + std::to_string(exit_code);
 }
@@ -121,8 +122,9 @@ ProgramResult runProgram(const std::vector<std::string>& argv, const ProgramOpti
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   int status = 0;
+  const bool poll = options.timeout_seconds > 0 || options.cancel;
   for (;;) {
-    const pid_t w = ::waitpid(pid, &status, options.timeout_seconds > 0 ? WNOHANG : 0);
+    const pid_t w = ::waitpid(pid, &status, poll ? WNOHANG : 0);
     if (w == pid) break;
     if (w < 0 && errno != EINTR) {
       r.error = std::string("waitpid: ") + std::strerror(errno);
@@ -131,16 +133,20 @@ ProgramResult runProgram(const std::vector<std::string>& argv, const ProgramOpti
     }
     if (w == 0) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-      if (elapsed > options.timeout_seconds) {
+      const bool late = options.timeout_seconds > 0 && elapsed > options.timeout_seconds;
+      const bool cancelled = options.cancel && options.cancel->load();
+      if (late || cancelled) {
         ::kill(pid, SIGKILL);
         while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
         }
-        r.timed_out = true;
+        r.timed_out = late;
+        r.cancelled = !late;
         break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
   if (captured) {

@@ -3,6 +3,7 @@
 // a file) is ever parsed by a shell.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -22,11 +23,16 @@ struct ProgramOptions {
   bool capture_output = false;
   /// > 0: the program is killed (SIGKILL) once it has run this long [s].
   double timeout_seconds = 0;
+  /// Set (from another thread or a signal handler): the program is killed (SIGKILL) within
+  /// about 5 ms.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct ProgramResult {
   bool started = false;    ///< false: it could not be started (`error` says why)
   bool timed_out = false;  ///< killed at the timeout
+  bool cancelled = false;  ///< killed because ProgramOptions::cancel was set
+  double wall_seconds = 0; ///< how long it ran
   int exit_code = -1;      ///< its exit status, when it exited
   int signal = 0;          ///< the signal that ended it, if one did
   std::string error;       ///< why it could not be started
@@ -34,6 +40,7 @@ struct ProgramResult {
   /// Started, exited by itself with status 0.
   bool ok() const { return started && !timed_out && signal == 0 && exit_code == 0; }
   /// "exit status 0", "exit status 3", "killed by signal 11", "timed out (killed)",
+  /// "cancelled (killed)",
   /// "cannot start: No such file or directory (gnuplot)".
   std::string describe() const;
 };

@@ -57,6 +57,8 @@ walker_test(test_controller_file LIBS walker_verification)
 target_precompile_headers(test_controller_file REUSE_FROM walker_model)
 walker_test(test_runner SLOW LIBS walker_verification)
 target_precompile_headers(test_runner REUSE_FROM walker_model)
+walker_test(test_worker LIBS walker_verification)  # runs itself as the suite's workers
+target_precompile_headers(test_worker REUSE_FROM walker_model)
 walker_test(test_gait LIBS walker_controller walker_morphology walker_alloc_count)
 walker_test(test_sensors LIBS walker_controller)
 walker_test(test_reference SLOW LIBS walker_verification)

@@ -1,5 +1,6 @@
 // The verification runner: plans a suite's jobs, runs them on a thread pool (one System
-// per trial, so one per thread at a time), checks each trial and writes one row per trial
+// per trial, so one per thread at a time; with VerifyOptions::worker each job in a process
+// of its own, which the thread waits on and kills at the job's wall budget), checks each trial and writes one row per trial
 // (verification/trial_row.hpp).  Results do not depend on the thread count or on sharding:
 // every trial is seeded from the master seed and its index alone, and rows are written in
 // job order.
@@ -97,7 +98,29 @@ struct VerifyOptions {
   bool verbose = false;                   ///< pass the integrators' messages through
   std::string junit;                      ///< also write JUnit XML here
   JobRun seams;                           ///< test seams only (JobRun::host_seam, law_seam)
+  /// Run each job in a process of its own: this command (program and leading arguments,
+  /// e.g. {"/path/to/walker", "verify-worker"}) followed by workerArguments.  Such a job
+  /// is killed at its wall budget (jobWallBudget) and on interrupt, and then ends as an
+  /// error row.  The program must know the laws the suite names (a registered law is
+  /// registered by the worker program too).  Empty: the jobs run on threads of this
+  /// process, where nothing stops a job that does not stop itself.  Not with the seams.
+  std::vector<std::string> worker;
 };
+
+/// A job's wall budget in a worker process: twice the suite's max_wall_seconds (where the
+/// simulation stops itself) plus 2 s, for the set-up, linearization and checks [s].
+double jobWallBudget(const Suite& suite);
+
+/// The arguments after VerifyOptions::worker that run job `job` of the run `opt` describes
+/// and write its row to `row_file`: --suite, --laws, --morphology, --trials, --seed,
+/// --no-convergence as given, --job N, --row FILE.
+std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
+                                         const std::string& row_file);
+
+/// The worker's side (`walker verify-worker ARGS`): parses workerArguments, runs the job
+/// and writes its row (its run identity and plan digest filled) to the --row file.
+/// Returns 0 once the row is written.  Throws std::invalid_argument for bad arguments.
+int runWorker(const std::vector<std::string>& args);
 
 /// The suite as the options change it (laws, trials, seed, morphology).
 Suite effectiveSuite(const VerifyOptions& opt);

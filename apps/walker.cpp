@@ -858,7 +858,9 @@ int main(int argc, char** argv) {
     }
     if (*merge) {
       std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
-      const auto r = report::mergeShards(dirs, merge_out);
+      report::MergeOptions mo;
+      mo.recompute_plan = verify::recomputePlan;
+      const auto r = report::mergeShards(dirs, merge_out, mo);
       for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
       std::cout << "merged " << r.rows << " rows into " << merge_out << "\n";
       return r.summary.value("gating_passed", false) ? 0 : 1;

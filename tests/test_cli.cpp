@@ -353,6 +353,18 @@ BOOST_AUTO_TEST_CASE(merge_refuses_shards_of_different_plans) {
   CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "1/2", "--out", "s3"}), 0, "Wrote s3");
   CHECK_RUN(runWalker({"verify", "merge", "s0", "s3", "--out", "m"}), 0, "merged 2 rows into m");
   BOOST_TEST(fs::exists(kDir / "m" / "plan.json"));
+
+  // The plan is recomputed from the suite: a suite changed since the shards ran is refused;
+  // a suite that is not there to load is a warning.
+  write("tiny.json", replaced(kTinySuite, "\"rate_hz\": 4000, \"pss\"", "\"rate_hz\": 2000, \"pss\""));
+  const Run changed = runWalker({"verify", "merge", "s0", "s3", "--out", "m2"});
+  CHECK_RUN(changed, 2, "but the plan recomputed from its suite and options is ");
+  BOOST_TEST(contains(changed, "(job 0's rate_hz is 2000.0, not 4000.0)"), changed.output);
+  BOOST_TEST(!fs::exists(kDir / "m2" / "trials.jsonl"));
+  fs::remove(kDir / "tiny.json");
+  const Run moved = runWalker({"verify", "merge", "s0", "s3", "--out", "m2"});
+  CHECK_RUN(moved, 0, "warning: the plan was not recomputed from its suite (");
+  BOOST_TEST(contains(moved, "merged 2 rows into m2"), moved.output);
 }
 
 // --resume checks the plan and the rows before any job runs: another shard, other options,

@@ -88,6 +88,40 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
     plans.push_back(verify::readPlan(d / "plan.json"));
   }
   const verify::Plan& first = plans.front();
+  MergeResult result;
+  if (merge_options.recompute_plan) {
+    std::string why;
+    const std::optional<verify::Plan> again = merge_options.recompute_plan(first, why);
+    if (!again) {
+      result.warnings.push_back("the plan was not recomputed from its suite (" + why +
+                                "): the rows are checked against " + first.where + " only");
+    } else if (again->digest != first.digest) {
+      std::string diff = "its content";
+      if (again->jobs.size() != first.jobs.size()) {
+        diff = std::to_string(again->jobs.size()) + " jobs, not " +
+               std::to_string(first.jobs.size());
+      } else {
+        for (std::size_t j = 0; j < first.jobs.size() && diff == "its content"; ++j)
+          for (const auto& [key, value] : again->jobs[j].items())
+            if (!first.jobs[j].contains(key) || first.jobs[j].at(key) != value) {
+              const auto shown = [](const Json& v) {
+                return v.is_string() ? v.get<std::string>() : v.dump();
+              };
+              diff = "job " + std::to_string(j) + "'s " + key + " is " + shown(value) + ", not " +
+                     (first.jobs[j].contains(key) ? shown(first.jobs[j].at(key)) : "absent");
+              break;
+            }
+        if (diff == "its content" && again->morphology_digest != first.morphology_digest)
+          diff = "the robot " + again->morphology + " is digest " + again->morphology_digest +
+                 ", not " + first.morphology_digest;
+      }
+      throw ReportError("merge: " + first.where + " is plan " + first.digest +
+                        ", but the plan recomputed from its suite and options is " +
+                        again->digest + " (" + diff +
+                        "): the suite or the robot changed since the shards ran, or the plan "
+                        "was edited; rerun the shards");
+    }
+  }
   for (std::size_t k = 0; k < dirs.size(); ++k) {
     const verify::Plan& own = plans[k];
     const std::string shard = "shard " + std::to_string(own.shard) + "/" +
@@ -120,8 +154,7 @@ MergeResult mergeShards(const std::vector<fs::path>& dirs, const fs::path& out_d
                 std::make_move_iterator(part.end()));
   }
   if (rows.empty()) throw ReportError("merge: no rows in any shard directory");
-  MergeResult result;
-  result.warnings = checkSameRun(rows, merge_options);
+  for (std::string& w : checkSameRun(rows, merge_options)) result.warnings.push_back(std::move(w));
   checkNoDuplicateJobs(rows);
   checkNoMissingJobs(rows);
   sortByJob(rows);

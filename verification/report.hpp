@@ -20,6 +20,9 @@
 //   be the first shard's plan, and each row the plan's job at its index, in its own shard,
 //   with the plan's digest; the first mismatch is refused, naming the shard, file, line and
 //   the option by which the shards' plans differ.  A shard without plan.json is refused.
+//   With MergeOptions::recompute_plan the first shard's plan is recomputed from its suite
+//   and options and must be the same (a changed suite or robot, an edited plan); a suite
+//   that cannot be loaded here is a warning.
 // - Merging refuses a job index that appears twice (naming the job and both files) and
 //   jobs missing from 0..jobs_total-1 (listing the first few).  Summarising one directory
 //   refuses duplicates but not gaps (a shard may be summarised on its own); summary.json
@@ -31,6 +34,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -40,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include <walker/verification/plan.hpp>
 #include <walker/verification/trial_row.hpp>
 
 namespace walker::report {
@@ -66,6 +71,11 @@ using verify::readTrials;
 struct MergeOptions {
   /// Merge shards built from different code (a warning instead of an error).
   bool allow_version_mismatch = false;
+  /// Recomputes a plan from the suite and options it records (verify::recomputePlan: the
+  /// report runs no suite code itself); nullopt, with `why` set, when the suite cannot be
+  /// loaded here.  Empty: the shards' plan.json files are checked against each other only.
+  std::function<std::optional<verify::Plan>(const verify::Plan&, std::string& why)>
+      recompute_plan;
 };
 
 /// Checks that all rows come from one run: same suite, master seed and jobs_total, and

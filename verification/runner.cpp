@@ -614,6 +614,27 @@ Suite effectiveSuite(const VerifyOptions& opt) {
   return s;
 }
 
+std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why) {
+  try {
+    const nlohmann::ordered_json& o = recorded.options;
+    VerifyOptions opt;
+    opt.suite = o.at("suite").get<std::string>();
+    for (const auto& id : o.at("laws")) opt.laws.push_back(control::parseLawId(id.get<std::string>()));
+    opt.morphology = o.at("morphology").get<std::string>();
+    opt.trials = o.at("trials").get<int>();
+    if (!o.at("seed").is_null()) opt.seed = std::stoull(o.at("seed").get<std::string>());
+    opt.convergence = o.at("convergence").get<bool>();
+    opt.shard = recorded.shard;
+    opt.shards = recorded.shards;
+    const Suite suite = effectiveSuite(opt);
+    const model::Morphology morph = model::loadMorphology(suite.morphology);
+    return makePlan(suite, morph, planJobs(suite), opt);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
 double jobWallBudget(const Suite& suite) { return 2 * suite.max_wall_seconds + 2; }
 
 std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,

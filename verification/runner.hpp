@@ -107,6 +107,11 @@ struct VerifyOptions {
   std::vector<std::string> worker;
 };
 
+/// The plan `recorded` (a shard's plan.json) recomputed from the suite and options it
+/// records, for its shard; nullopt with `why` set when they cannot be loaded here (a suite
+/// file elsewhere, a law not registered in this program).
+std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why);
+
 /// A job's wall budget in a worker process: twice the suite's max_wall_seconds (where the
 /// simulation stops itself) plus 2 s, for the set-up, linearization and checks [s].
 double jobWallBudget(const Suite& suite);

@@ -8,6 +8,7 @@
 // registered laws would.
 #define BOOST_TEST_MODULE worker
 #define BOOST_TEST_NO_MAIN
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <boost/test/unit_test.hpp>
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -138,6 +140,55 @@ BOOST_AUTO_TEST_CASE(an_interrupt_kills_the_workers) {
   BOOST_TEST(status == 130, out.str());
   BOOST_TEST(since(t0) < 2.5);  // before the budget would have killed it
   BOOST_TEST(!fs::exists(d.path / "int" / "trials.jsonl"));
+}
+
+/// The processes whose command line holds `word` and `also`.
+std::vector<pid_t> processesWith(const std::string& word, const std::string& also) {
+  std::vector<pid_t> found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(e.path() / "cmdline", std::ios::binary);
+    const std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (cmd.find(word) != std::string::npos && cmd.find(also) != std::string::npos)
+      found.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return found;
+}
+
+// A runner killed outright (SIGKILL: no handler runs) takes its workers with it, even the
+// one whose job never returns.
+BOOST_AUTO_TEST_CASE(workers_die_with_their_runner) {
+  Dir d;
+  const fs::path out = d.path / "orphan";
+  const pid_t runner = ::fork();
+  BOOST_TEST_REQUIRE(runner >= 0);
+  if (runner == 0) {
+    std::ostringstream sink;
+    try {
+      verify::runVerify(options(d, "orphan"), sink);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  const fs::path partial = out / "trials.partial.jsonl";
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  while (!(fs::exists(partial) && fs::file_size(partial, ec) > 0) && since(t0) < 10)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::vector<pid_t> before = processesWith("verify-worker", out.string());
+  ::kill(runner, SIGKILL);
+  ::waitpid(runner, nullptr, 0);
+  std::vector<pid_t> after;
+  for (int k = 0; k < 50; ++k) {  // up to 1 s for the kernel to deliver it
+    after = processesWith("verify-worker", out.string());
+    if (after.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  BOOST_TEST(before.size() == 1u);  // the job that never returns, in its worker
+  BOOST_TEST(after.empty());
+  for (pid_t p : after) ::kill(p, SIGKILL);  // leave nothing behind if the test failed
 }
 
 BOOST_AUTO_TEST_CASE(a_worker_refuses_bad_arguments) {

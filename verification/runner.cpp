@@ -1,5 +1,6 @@
 #include <walker/verification/runner.hpp>
 
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -654,6 +655,9 @@ std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
 }
 
 int runWorker(const std::vector<std::string>& args) {
+  // A worker does not outlive the runner that started it: a runner killed (SIGKILL, a
+  // second interrupt, a crash) takes its jobs with it.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   VerifyOptions opt;
   std::optional<long> job;
   std::string row_file;

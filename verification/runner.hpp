@@ -125,6 +125,7 @@ std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
 /// The worker's side (`walker verify-worker ARGS`): parses workerArguments, runs the job
 /// and writes its row (its run identity and plan digest filled) to the --row file.
 /// Returns 0 once the row is written.  Throws std::invalid_argument for bad arguments.
+/// The process is killed (SIGKILL) when the process that started it dies.
 int runWorker(const std::vector<std::string>& args);
 
 /// The suite as the options change it (laws, trials, seed, morphology).

@@ -611,6 +611,33 @@ void printLaws() {
 
 int main(int argc, char** argv) {
   io::installTemporaryCleanup();  // an interrupted command leaves no temporary file behind
+  // `walker [--plugin PATH]... verify-worker ARGS`: one job of `walker verify`, run in a
+  // process of its own (verify::runWorker; not for use by hand, so not in --help), with the
+  // plugins of the `verify` that started it.
+  int first = 1;
+  std::vector<std::string> worker_plugins;
+  while (first + 1 < argc && std::string(argv[first]) == "--plugin") {
+    worker_plugins.emplace_back(argv[first + 1]);
+    first += 2;
+  }
+  if (first < argc && std::string(argv[first]) == "verify-worker") {
+    try {
+      for (const std::string& path : worker_plugins) apps::loadPlugin(path);
+      return verify::runWorker(std::vector<std::string>(argv + first + 1, argv + argc));
+    } catch (const apps::PluginError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const model::MorphologyError& e) {
+      std::cerr << e.what() << "\n";
+      return 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    }
+  }
   CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
                "verification"};
   app.require_subcommand(1);
@@ -820,7 +847,8 @@ int main(int argc, char** argv) {
       ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");
   auto* threads_opt =
-      ver->add_option("--threads", vo.threads, "worker threads (default: the number of cores)");
+      ver->add_option("--threads", vo.threads,
+                      "jobs at once, each in its own process (default: the number of cores)");
   auto* shard_opt = ver->add_option("--shard", v_shard,
                                     "run only shard i of K, as i/K (jobs k with k mod K == i)");
   ver->add_option("--out", vo.out_dir, "output directory")->capture_default_str();
@@ -830,14 +858,14 @@ int main(int argc, char** argv) {
                                   "rerun job N of the suite alone and write its trajectory "
                                   "(OUT/job-N.csv) and row (OUT/job-N.jsonl)");
   ver->add_flag("--resume", vo.resume,
-                "run only the jobs missing from an interrupted run in OUT (same suite, seed "
-                "and version)");
+                "run only the jobs missing from an earlier run in OUT (same options: its "
+                "plan.json and rows are checked against this run's plan first)");
   ver->add_flag("--quiet", v_quiet, "no progress lines");
   ver->add_flag("--verbose", vo.verbose, "show the integrators' own messages as they come");
   ver->add_option("--junit", vo.junit, "also write JUnit XML (a test case per trial and check)");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
-  auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses duplicates and gaps)");
+  auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses rows off the plan, duplicates and gaps)");
   merge->add_option("dirs", merge_dirs, "shard output directories")->required();
   merge->add_option("--out", merge_out, "output directory")->required();
 
@@ -866,7 +894,9 @@ int main(int argc, char** argv) {
     }
     if (*merge) {
       std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
-      const auto r = report::mergeShards(dirs, merge_out);
+      report::MergeOptions mo;
+      mo.recompute_plan = verify::recomputePlan;
+      const auto r = report::mergeShards(dirs, merge_out, mo);
       for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
       std::cout << "merged " << r.rows << " rows into " << merge_out << "\n";
       return r.summary.value("gating_passed", false) ? 0 : 1;
@@ -901,6 +931,15 @@ int main(int argc, char** argv) {
         os << "the suite with these options plans " << jobs
            << " jobs: expected at most 1e6 (fewer --trials or --laws)";
         throw std::invalid_argument(os.str());
+      }
+      // Each job in a process of its own (this program, `walker verify-worker`), killed at
+      // its wall budget and on interrupt.
+      std::error_code ec;
+      const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      if (!ec && !self.empty()) {
+        vo.worker = {self.string()};
+        for (const std::string& path : plugin_paths) vo.worker.insert(vo.worker.end(), {"--plugin", path});
+        vo.worker.emplace_back("verify-worker");
       }
       return verify::runVerify(vo, std::cout);
     }

@@ -1,5 +1,6 @@
 #include <walker/verification/runner.hpp>
 
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 
 #include <walker/controller/constants.hpp>
 #include <walker/io/files.hpp>
+#include <walker/io/process.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
@@ -219,36 +221,78 @@ struct SignalGuard {
   }
 };
 
-std::vector<TrialRow> readPartial(const fs::path& file, const TrialRow& identity,
-                                  std::vector<std::string>& notes) {
+/// The rows an earlier run in `dir` has done, for --resume: OUT/trials.partial.jsonl (an
+/// interrupted run), else OUT/trials.jsonl (a finished one: `complete` is set).  Every row
+/// must belong to `plan` (plan.hpp planMismatch) and to this version, and no job may come
+/// twice; OUT/plan.json must be this plan, of this shard.  Throws std::invalid_argument
+/// naming the file, the line and the first mismatch, before any job runs.
+std::vector<TrialRow> readDone(const fs::path& dir, const Plan& plan, bool& complete,
+                               std::vector<std::string>& notes) {
+  complete = false;
   std::vector<TrialRow> rows;
   std::error_code ec;
-  if (!fs::exists(fs::symlink_status(file, ec))) return rows;
+  auto exists = [&](const fs::path& p) { return fs::exists(fs::symlink_status(p, ec)); };
+  const fs::path partial = dir / "trials.partial.jsonl", finished = dir / "trials.jsonl",
+                 plan_file = dir / "plan.json";
+  const bool have_partial = exists(partial);
+  if (!have_partial && !exists(finished)) return rows;
+  const fs::path file = have_partial ? partial : finished;
+  const std::string shard = std::to_string(plan.shard) + "/" + std::to_string(plan.shards);
+  if (!exists(plan_file))
+    throw std::invalid_argument("--resume: " + file.string() + " has no " + plan_file.string() +
+                                " beside it (a run of an older version?): its rows cannot be "
+                                "checked against a plan; rerun without --resume");
+  Plan old;
+  try {
+    old = readPlan(plan_file);
+  } catch (const RowError& e) {
+    throw std::invalid_argument(std::string("--resume: ") + e.what());
+  }
+  if (old.shard != plan.shard || old.shards != plan.shards)
+    throw std::invalid_argument(
+        "--resume --shard " + shard + ": " + plan_file.string() + " is the plan of shard " +
+        std::to_string(old.shard) + "/" + std::to_string(old.shards) + " (resume it with --shard " +
+        std::to_string(old.shard) + "/" + std::to_string(old.shards) + ", or give another --out)");
+  if (old.digest != plan.digest) {
+    const std::string why = planDifference(plan, old);
+    throw std::invalid_argument("--resume: " + plan_file.string() + " is another plan (digest " +
+                                old.digest + "; this run's is " + plan.digest + "): " +
+                                (why.empty() ? "the suite's jobs differ" : why));
+  }
   std::vector<std::string> lines;
   {
     std::istringstream in(io::readRegularFile(file.string(), kMaxRunFileBytes));
-    for (std::string l; std::getline(in, l);)
-      if (!l.empty()) lines.push_back(l);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
   }
   for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
     const std::string where = file.string() + ":" + std::to_string(i + 1);
+    TrialRow r;
     try {
-      TrialRow r = parseRow(lines[i], where);
-      if (r.suite != identity.suite || r.master_seed != identity.master_seed ||
-          r.version != identity.version || r.jobs_total != identity.jobs_total)
-        throw std::invalid_argument(
-            "--resume: " + where + " is a row of another run (suite " + r.suite + ", seed " +
-            std::to_string(r.master_seed) + ", version " + r.version + ", " +
-            std::to_string(r.jobs_total) + " jobs; this run: " + identity.suite + ", " +
-            std::to_string(identity.master_seed) + ", " + identity.version + ", " +
-            std::to_string(identity.jobs_total) + ")");
-      rows.push_back(std::move(r));
+      r = parseRow(lines[i], where);
     } catch (const RowError& e) {
-      if (i + 1 != lines.size()) throw std::invalid_argument(std::string("--resume: ") + e.what());
+      if (!have_partial || i + 1 != lines.size())
+        throw std::invalid_argument(std::string("--resume: ") + e.what());
       notes.push_back(std::string("dropped the partial file's last line, cut short by the "
                                   "interruption: ") + e.what());
+      continue;
     }
+    if (r.version != WALKER_VERSION)
+      throw std::invalid_argument("--resume: " + where + ": version " + r.version +
+                                  ", but this is version " + WALKER_VERSION +
+                                  " (rows of other code are not resumed)");
+    const std::string m = planMismatch(r, plan);
+    if (!m.empty())
+      throw std::invalid_argument("--resume: " + where + ": " + m +
+                                  " (the row does not belong to this run's plan)");
+    rows.push_back(std::move(r));
   }
+  try {
+    refuseDuplicateRows(rows);
+  } catch (const RowError& e) {
+    throw std::invalid_argument(std::string("--resume: ") + e.what());
+  }
+  complete = !have_partial;
   return rows;
 }
 
@@ -354,22 +398,18 @@ TrialRow mapRow(const Suite& suite, const model::Morphology& morph, const Job& j
   return row;
 }
 
-TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const Job& job,
-                const JobRun& run) {
-  control::LawInfo info = control::lawInfo(job.law);
-  if (run.law_seam) run.law_seam(info);
-  const RunConfig& cfg = job.config;
+const Family& jobFamily(const Suite& suite, const Job& job) {
   static const Family kMapFamily = [] {
     Family f;
     f.name = "map";
     return f;
   }();
-  const Family& family = job.study == "map" ? kMapFamily : findFamily(suite, job.family);
-  const Experiment* experiment =
-      job.experiment >= 0 ? &suite.experiments.at(static_cast<std::size_t>(job.experiment)) : nullptr;
-  const model::Morphology morph = configuredMorphology(suite_morph, cfg);
-  SplitMix64 rng(job.seed);
-  InitialState x0 = drawInitialState(family, morph, rng);
+  return job.study == "map" ? kMapFamily : findFamily(suite, job.family);
+}
+
+TrialRow plannedRow(const Suite& suite, const Job& job) {
+  const RunConfig& cfg = job.config;
+  const Family& family = jobFamily(suite, job);
   TrialRow row;
   row.job = job.index;
   row.suite = suite.name;
@@ -398,15 +438,54 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   row.trial = job.trial;
   row.seed = job.seed;
   row.settle = family.settle;
-  if (job.study == "map") return mapRow(suite, morph, job, row);
-  if (experiment) {
-    row.experiment = experiment->name;
-    row.finding = enumToString(experiment->claim);
-    row.expect = enumToString(experiment->expect);
-    row.isolates = experiment->isolates;
-    row.if_holds = experiment->if_holds;
-    row.if_fails = experiment->if_fails;
+  if (job.study != "map" && job.experiment >= 0) {
+    const Experiment& x = suite.experiments.at(static_cast<std::size_t>(job.experiment));
+    row.experiment = x.name;
+    row.finding = enumToString(x.claim);
+    row.expect = enumToString(x.expect);
+    row.isolates = x.isolates;
+    row.if_holds = x.if_holds;
+    row.if_fails = x.if_fails;
   }
+  return row;
+}
+
+Plan makePlan(const Suite& suite, const model::Morphology& morph, const std::vector<Job>& jobs,
+              const VerifyOptions& opt) {
+  Plan p;
+  p.suite = suite.name;
+  p.master_seed = suite.master_seed;
+  p.morphology = morph.name;
+  p.morphology_digest = checksum(model::toJson(morph));
+  p.shard = opt.shard;
+  p.shards = opt.shards;
+  nlohmann::ordered_json laws = nlohmann::ordered_json::array();
+  for (control::LawId id : opt.laws) laws.push_back(control::toString(id));
+  p.options = {{"suite", opt.suite},
+               {"laws", laws},
+               {"morphology", opt.morphology},
+               {"trials", opt.trials},
+               {"seed", opt.seed ? nlohmann::ordered_json(std::to_string(*opt.seed))
+                                 : nlohmann::ordered_json(nullptr)},
+               {"convergence", opt.convergence}};
+  for (const Job& j : jobs) p.jobs.push_back(planEntry(plannedRow(suite, j)));
+  p.digest = p.computeDigest();
+  return p;
+}
+
+TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const Job& job,
+                const JobRun& run) {
+  control::LawInfo info = control::lawInfo(job.law);
+  if (run.law_seam) run.law_seam(info);
+  const RunConfig& cfg = job.config;
+  const Family& family = jobFamily(suite, job);
+  const Experiment* experiment =
+      job.experiment >= 0 ? &suite.experiments.at(static_cast<std::size_t>(job.experiment)) : nullptr;
+  const model::Morphology morph = configuredMorphology(suite_morph, cfg);
+  SplitMix64 rng(job.seed);
+  InitialState x0 = drawInitialState(family, morph, rng);
+  TrialRow row = plannedRow(suite, job);
+  if (job.study == "map") return mapRow(suite, morph, job, row);
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
@@ -537,6 +616,118 @@ Suite effectiveSuite(const VerifyOptions& opt) {
   return s;
 }
 
+std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why) {
+  try {
+    const nlohmann::ordered_json& o = recorded.options;
+    VerifyOptions opt;
+    opt.suite = o.at("suite").get<std::string>();
+    for (const auto& id : o.at("laws")) opt.laws.push_back(control::parseLawId(id.get<std::string>()));
+    opt.morphology = o.at("morphology").get<std::string>();
+    opt.trials = o.at("trials").get<int>();
+    if (!o.at("seed").is_null()) opt.seed = std::stoull(o.at("seed").get<std::string>());
+    opt.convergence = o.at("convergence").get<bool>();
+    opt.shard = recorded.shard;
+    opt.shards = recorded.shards;
+    const Suite suite = effectiveSuite(opt);
+    const model::Morphology morph = model::loadMorphology(suite.morphology);
+    return makePlan(suite, morph, planJobs(suite), opt);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+double jobWallBudget(const Suite& suite) { return 2 * suite.max_wall_seconds + 2; }
+
+std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
+                                         const std::string& row_file) {
+  std::vector<std::string> a{"--suite", opt.suite};
+  if (!opt.laws.empty()) {
+    std::string list;
+    for (control::LawId id : opt.laws) list += std::string(list.empty() ? "" : ",") + control::toString(id);
+    a.insert(a.end(), {"--laws", list});
+  }
+  if (!opt.morphology.empty()) a.insert(a.end(), {"--morphology", opt.morphology});
+  if (opt.trials >= 0) a.insert(a.end(), {"--trials", std::to_string(opt.trials)});
+  if (opt.seed) a.insert(a.end(), {"--seed", std::to_string(*opt.seed)});
+  if (!opt.convergence) a.push_back("--no-convergence");
+  a.insert(a.end(), {"--job", std::to_string(job), "--row", row_file});
+  return a;
+}
+
+int runWorker(const std::vector<std::string>& args) {
+  // A worker does not outlive the runner that started it: a runner killed (SIGKILL, a
+  // second interrupt, a crash) takes its jobs with it.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  VerifyOptions opt;
+  std::optional<long> job;
+  std::string row_file;
+  auto whole = [](const std::string& key, const std::string& v, long long lo) {
+    long long x = 0;
+    std::size_t used = 0;
+    try {
+      x = std::stoll(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.size() || v.empty() || x < lo)
+      throw std::invalid_argument("verify-worker: " + key + " '" + v +
+                                  "': expected a whole number >= " + std::to_string(lo));
+    return x;
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& key = args[i];
+    if (key == "--no-convergence") {
+      opt.convergence = false;
+      continue;
+    }
+    if (i + 1 >= args.size())
+      throw std::invalid_argument("verify-worker: " + key + " needs a value (or is unknown)");
+    const std::string& v = args[++i];
+    if (key == "--suite") {
+      opt.suite = v;
+    } else if (key == "--laws") {
+      std::stringstream ss(v);
+      for (std::string id; std::getline(ss, id, ',');) opt.laws.push_back(control::parseLawId(id));
+    } else if (key == "--morphology") {
+      opt.morphology = v;
+    } else if (key == "--trials") {
+      opt.trials = static_cast<int>(whole(key, v, 0));
+    } else if (key == "--seed") {
+      std::size_t used = 0;
+      try {
+        opt.seed = std::stoull(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || v.empty() || v[0] == '-')
+        throw std::invalid_argument("verify-worker: --seed '" + v +
+                                    "': expected a whole number in [0, 2^64)");
+    } else if (key == "--job") {
+      job = whole(key, v, 0);
+    } else if (key == "--row") {
+      row_file = v;
+    } else {
+      throw std::invalid_argument("verify-worker: unknown argument '" + key + "'");
+    }
+  }
+  if (!job || row_file.empty())
+    throw std::invalid_argument("verify-worker: --job N and --row FILE are required");
+  const Suite suite = effectiveSuite(opt);
+  const model::Morphology morph = model::loadMorphology(suite.morphology);
+  requireSuiteRobot(morph);
+  const std::vector<Job> all = planJobs(suite);
+  if (*job >= static_cast<long>(all.size()))
+    throw std::invalid_argument("verify-worker: --job " + std::to_string(*job) +
+                                ": the suite has jobs 0.." + std::to_string(all.size() - 1));
+  const Plan plan = makePlan(suite, morph, all, opt);
+  TrialRow row = runJob(suite, morph, all[static_cast<std::size_t>(*job)]);
+  row.jobs_total = static_cast<long>(all.size());
+  row.plan = plan.digest;
+  io::writeFileAtomically(row_file, toJsonLine(row) + "\n");
+  return 0;
+}
+
 int runVerify(const VerifyOptions& opt, std::ostream& out) {
   if (opt.shards < 1 || opt.shard < 0 || opt.shard >= opt.shards)
     throw std::invalid_argument("shard " + std::to_string(opt.shard) + "/" +
@@ -545,6 +736,9 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     throw std::invalid_argument("threads = " + std::to_string(opt.threads) + ": expected >= 0");
   if (opt.job && opt.resume)
     throw std::invalid_argument("--job and --resume: rerun one job, or resume a run, not both");
+  if (!opt.worker.empty() && (opt.seams.host_seam || opt.seams.law_seam))
+    throw std::invalid_argument("worker processes and the test seams: the seams run in this "
+                                "process only");
   const Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
   requireSuiteRobot(morph);
@@ -557,7 +751,11 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   identity.master_seed = suite.master_seed;
   identity.version = WALKER_VERSION;
   identity.jobs_total = static_cast<long>(all.size());
-  auto stamp = [&](TrialRow& r) { r.jobs_total = identity.jobs_total; };
+  const Plan plan = makePlan(suite, morph, all, opt);
+  auto stamp = [&](TrialRow& r) {
+    r.jobs_total = identity.jobs_total;
+    r.plan = plan.digest;
+  };
 
   // One job again, with its trajectory: the worst trial of a report can be looked at.
   if (opt.job) {
@@ -607,16 +805,25 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   std::vector<std::string> notes;
   std::vector<TrialRow> done;
   if (opt.resume) {
-    done = readPartial(partial_file, identity, notes);
+    bool complete = false;
+    done = readDone(dir, plan, complete, notes);
     std::set<long> have;
     for (const TrialRow& r : done) have.insert(r.job);
     std::vector<Job> rest;
     for (const Job& j : jobs)
       if (!have.count(j.index)) rest.push_back(j);
+    if (complete && rest.empty()) {
+      out << "nothing to resume: " << (jobs.size() == 1 ? "the " : "all ") << jobs.size()
+          << (jobs.size() == 1 ? " job is" : " jobs are") << " done ("
+          << (dir / "trials.jsonl").string() << ")\n";
+      return 0;
+    }
     jobs = rest;
-    notes.push_back("resumed: " + std::to_string(done.size()) + " rows from an interrupted run, " +
+    notes.push_back("resumed: " + std::to_string(done.size()) + " rows from an earlier run, " +
                     std::to_string(jobs.size()) + " jobs run now");
   }
+  // The plan first: merge and a later --resume check every row against it.
+  writePlan(plan, dir / "plan.json");
   // Nothing of an older run may stand beside the new rows.
   for (const char* stale : {"summary.json", "report.md", "trials.jsonl", "timing.jsonl"}) {
     std::error_code ec;
@@ -690,13 +897,81 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
       }
     });
   }
+  // A job in a process of its own (VerifyOptions::worker): its row, or nothing when the
+  // run was interrupted (not a result).
+  const double budget = jobWallBudget(suite);
+  auto inWorker = [&](const Job& job) -> std::optional<TrialRow> {
+    const fs::path row_file = dir / (".worker-job-" + std::to_string(job.index) + ".jsonl");
+    std::vector<std::string> argv = opt.worker;
+    for (std::string& a : workerArguments(opt, job.index, row_file.string()))
+      argv.push_back(std::move(a));
+    io::ProgramOptions po;
+    po.capture_output = true;
+    po.timeout_seconds = budget;
+    po.cancel = &g_cancel;
+    const io::ProgramResult pr = io::runProgram(argv, po);
+    std::error_code ec;
+    std::string text;
+    if (pr.ok()) {
+      try {
+        text = io::readRegularFile(row_file.string(), kMaxRunFileBytes);
+      } catch (const std::exception& e) {
+        text.clear();
+      }
+    }
+    fs::remove(row_file, ec);
+    if (opt.verbose && !pr.output.empty()) capture.write(pr.output);
+    // Killed on interrupt, or by the terminal's SIGINT that reached this process too.
+    if (pr.cancelled) return std::nullopt;
+    if (pr.signal == SIGINT || pr.signal == SIGTERM) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (g_cancel) return std::nullopt;
+    }
+    TrialRow row;
+    std::string failure;
+    if (pr.ok()) {
+      try {
+        row = parseRow(text, "the row of job " + std::to_string(job.index) + "'s worker");
+        const std::string m = planMismatch(row, plan);
+        if (!m.empty()) failure = "the worker's row is not the job's: " + m;
+      } catch (const RowError& e) {
+        failure = std::string("the worker's row: ") + e.what();
+      }
+    } else if (pr.timed_out) {
+      failure = "killed at its wall budget (" + fixed(budget, 1) +
+                " s: twice the suite's max_wall_seconds plus 2 s)";
+    } else {
+      std::string last = pr.output;
+      while (!last.empty() && last.back() == '\n') last.pop_back();
+      if (const auto nl = last.rfind('\n'); nl != std::string::npos) last = last.substr(nl + 1);
+      failure = "its worker process ended with " + pr.describe() +
+                (last.empty() ? "" : ": " + last.substr(0, 300));
+    }
+    if (!failure.empty()) {
+      row = plannedRow(suite, job);
+      stamp(row);
+      row.ok = false;
+      row.error = failure;
+      row.gating_passed = false;
+      row.text.clear();
+    }
+    row.wall_seconds = pr.wall_seconds;
+    return row;
+  };
   auto worker = [&] {
     for (std::size_t i = next++; i < jobs.size() && !g_cancel; i = next++) {
-      JobRun run = opt.seams;
-      run.cancel = &g_cancel;
-      TrialRow row = runJob(suite, morph, jobs[i], run);
-      stamp(row);
-      if (g_cancel && !row.ok && row.error == "interrupted") break;  // not a result
+      TrialRow row;
+      if (!opt.worker.empty()) {
+        std::optional<TrialRow> r = inWorker(jobs[i]);
+        if (!r) break;  // interrupted: not a result
+        row = std::move(*r);
+      } else {
+        JobRun run = opt.seams;
+        run.cancel = &g_cancel;
+        row = runJob(suite, morph, jobs[i], run);
+        stamp(row);
+        if (g_cancel && !row.ok && row.error == "interrupted") break;  // not a result
+      }
       std::lock_guard<std::mutex> lock(io);
       partial << toJsonLine(row) << "\n" << std::flush;
       if (!partial) {

@@ -1,5 +1,6 @@
 // The verification runner: plans a suite's jobs, runs them on a thread pool (one System
-// per trial, so one per thread at a time), checks each trial and writes one row per trial
+// per trial, so one per thread at a time; with VerifyOptions::worker each job in a process
+// of its own, which the thread waits on and kills at the job's wall budget), checks each trial and writes one row per trial
 // (verification/trial_row.hpp).  Results do not depend on the thread count or on sharding:
 // every trial is seeded from the master seed and its index alone, and rows are written in
 // job order.
@@ -8,6 +9,8 @@
 //   trials.partial.jsonl  rows as they finish (any order), while the suite runs; kept when
 //                         the run is interrupted or the disk fills, and read by --resume
 //   trials.jsonl          every row, in job order, when the run is complete
+//   plan.json             the jobs and the options that produced them (plan.hpp), written
+//                         before the first job; merge and --resume check the rows by it
 //   timing.jsonl          {"job", "wall_seconds"} per row (timing is kept out of the rows,
 //                         so that equal runs give byte-identical rows)
 //   summary.json, report.md, plots/   (verification/report.hpp)
@@ -24,6 +27,7 @@
 #include <vector>
 
 #include <walker/model/morphology.hpp>
+#include <walker/verification/plan.hpp>
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/suite.hpp>
 #include <walker/verification/trial_row.hpp>
@@ -67,6 +71,17 @@ struct JobRun {
 TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& job,
                 const JobRun& run = {});
 
+/// A job's row before it runs: its identity (job, suite, master seed, version, study, law,
+/// configuration, family, trial, seed, an experiment's words), as the plan fixes it.
+TrialRow plannedRow(const Suite& suite, const Job& job);
+
+struct VerifyOptions;
+
+/// The plan of a run (plan.hpp): every job of `jobs` (the whole suite, not the shard), the
+/// options that produced it and its digest.
+Plan makePlan(const Suite& suite, const model::Morphology& morph, const std::vector<Job>& jobs,
+              const VerifyOptions& opt);
+
 struct VerifyOptions {
   std::string suite = "ci";
   std::string morphology;                 ///< a preset or model file (empty: the suite's)
@@ -83,7 +98,35 @@ struct VerifyOptions {
   bool verbose = false;                   ///< pass the integrators' messages through
   std::string junit;                      ///< also write JUnit XML here
   JobRun seams;                           ///< test seams only (JobRun::host_seam, law_seam)
+  /// Run each job in a process of its own: this command (program and leading arguments,
+  /// e.g. {"/path/to/walker", "verify-worker"}) followed by workerArguments.  Such a job
+  /// is killed at its wall budget (jobWallBudget) and on interrupt, and then ends as an
+  /// error row.  The program must know the laws the suite names (a registered law is
+  /// registered by the worker program too).  Empty: the jobs run on threads of this
+  /// process, where nothing stops a job that does not stop itself.  Not with the seams.
+  std::vector<std::string> worker;
 };
+
+/// The plan `recorded` (a shard's plan.json) recomputed from the suite and options it
+/// records, for its shard; nullopt with `why` set when they cannot be loaded here (a suite
+/// file elsewhere, a law not registered in this program).
+std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why);
+
+/// A job's wall budget in a worker process: twice the suite's max_wall_seconds (where the
+/// simulation stops itself) plus 2 s, for the set-up, linearization and checks [s].
+double jobWallBudget(const Suite& suite);
+
+/// The arguments after VerifyOptions::worker that run job `job` of the run `opt` describes
+/// and write its row to `row_file`: --suite, --laws, --morphology, --trials, --seed,
+/// --no-convergence as given, --job N, --row FILE.
+std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
+                                         const std::string& row_file);
+
+/// The worker's side (`walker verify-worker ARGS`): parses workerArguments, runs the job
+/// and writes its row (its run identity and plan digest filled) to the --row file.
+/// Returns 0 once the row is written.  Throws std::invalid_argument for bad arguments.
+/// The process is killed (SIGKILL) when the process that started it dies.
+int runWorker(const std::vector<std::string>& args);
 
 /// The suite as the options change it (laws, trials, seed, morphology).
 Suite effectiveSuite(const VerifyOptions& opt);
@@ -91,6 +134,11 @@ Suite effectiveSuite(const VerifyOptions& opt);
 /// Runs the suite; writes OUT as described above and prints the summary table to `out`.
 /// Returns the exit status: 0 when every gating check passed, 1 otherwise, 130 when
 /// interrupted (SIGINT or SIGTERM: the rows so far are kept and summarised as partial).
+/// OUT/plan.json is written before the first job.  --resume reads OUT/plan.json and the
+/// rows done (OUT/trials.partial.jsonl, else OUT/trials.jsonl), and refuses
+/// (std::invalid_argument, before any job runs) another plan or shard, a row that does
+/// not match the plan's job and a job given twice; with every job done it returns 0 and
+/// changes nothing.
 /// Throws std::invalid_argument for bad options and std::runtime_error when OUT cannot
 /// be written (before any trial runs).
 int runVerify(const VerifyOptions& opt, std::ostream& out);

@@ -314,7 +314,8 @@ void Rules::footPenetration(const std::string& radiusPath, double radius, double
   const double bound = L::kMaxFootPenetration * radius;
   if (d < bound) return;
   report(radiusPath, text(radius),
-         "a foot radius R and a contact stiffness E* (/contact/stiffness " + text(stiffness) +
+         "a foot radius R and a contact stiffness E* (/contact/stiffness " +
+             json::bound(stiffness) +
              " Pa) for which the whole weight on this one foot, m g = " + json::bound(mass) +
              " kg x g = " + json::bound(weight) + " N, presses it in by less than " +
              json::bound(L::kMaxFootPenetration) + " R = " + json::bound(bound) +

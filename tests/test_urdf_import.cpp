@@ -809,3 +809,23 @@ BOOST_AUTO_TEST_CASE(urdf_names_are_safe_names) {
              out);
   BOOST_TEST(fingerprint(json) != before);
 }
+
+// The penetration rule holds for an imported robot too, named by its --feet link: a
+// --foot-radius of a micrometre, or a --stiffness of 1 Pa, cannot carry the robot.
+BOOST_AUTO_TEST_CASE(imported_feet_must_carry_the_weight) {
+  BOOST_TEST(problems(twoLegs(), options({"L_shin", "R_shin"}, 0.02)) == "<accepted>");
+  const std::string tiny = problems(twoLegs(), options({"L_shin", "R_shin"}, 1e-6));
+  BOOST_TEST(contains(tiny,
+                      "--feet \"L_shin\": found 1e-06, expected a foot radius R and a contact "
+                      "stiffness E* (/contact/stiffness 1e+06 Pa)"),
+             tiny);
+  BOOST_TEST(contains(tiny, "--feet \"R_shin\": found 1e-06"), tiny);
+  auto soft = options({"L_shin", "R_shin"}, 0.02);
+  soft.contact.stiffness = 1;
+  const std::string msg = problems(twoLegs(), soft);
+  BOOST_TEST(contains(msg,
+                      "--feet \"L_shin\": found 0.02, expected a foot radius R and a contact "
+                      "stiffness E* (/contact/stiffness 1 Pa)"),
+             msg);
+  BOOST_TEST(contains(msg, "m g = 1.6 kg x g = 15.696 N"), msg);
+}

@@ -1,5 +1,6 @@
 #include <walker/apps/animate.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,10 +10,14 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
 #include <walker/apps/csv.hpp>
 #include <walker/io/files.hpp>
 #include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
+#include <walker/model/robot.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::apps {
@@ -106,6 +111,111 @@ std::map<std::string, Shape> shapes(const model::Morphology& m) {
   return out;
 }
 
+std::string vec3(const Eigen::Vector3d& v) { return vec3(model::Vec3{v.x(), v.y(), v.z()}); }
+
+/// The box of uniform density with the body's mass and inertia about its centre of mass,
+/// along the inertia's principal axes: side a_i = sqrt(6 (I_j + I_k - I_i) / m), at least
+/// 0.1 mm (a rod's inertia has a zero side).  A body without mass has no box (nothing to
+/// draw but its links).
+std::string inertiaBox(const model::BodySpec& b, const char* colour) {
+  if (!(b.mass > 0)) return "";
+  const model::Inertia& i = b.inertia;
+  Eigen::Matrix3d I;
+  I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  if (eig.info() != Eigen::Success) return "";
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);
+  const Eigen::Vector3d p = eig.eigenvalues();
+  Eigen::Vector3d size;
+  for (int a = 0; a < 3; ++a)
+    size[a] = std::max(std::sqrt(std::max(6 * (p.sum() - 2 * p[a]) / b.mass, 0.0)), 1e-4);
+  const Eigen::Quaterniond q(R);
+  std::string out = "{\"kind\":\"box\",\"size\":" + vec3(size) +
+                    ",\"pos\":" + vec3(b.com) + ",\"quat\":[";
+  for (double x : {q.w(), q.x(), q.y(), q.z()}) {
+    if (out.back() != '[') out += ',';
+    appendNumber(out, x, 8);
+  }
+  return out + "],\"colour\":\"" + colour + "\"}";
+}
+
+/// A rod from `from` to `to` in the body frame.
+std::string rod(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radius,
+                const char* colour) {
+  std::string out = "{\"kind\":\"rod\",\"from\":" + vec3(from) + ",\"to\":" + vec3(to) +
+                    ",\"radius\":";
+  appendNumber(out, radius, 6);
+  return out + ",\"colour\":\"" + colour + "\"}";
+}
+
+/// Every body of a general robot, by name: the box of its inertia, and rods from its frame's
+/// origin to each child's joint and to each foot it carries (the robot's skeleton), coloured
+/// by the foot whose chain it is on (the base grey-blue).
+std::map<std::string, Shape> robotShapes(const model::Robot& r) {
+  const std::size_t n = r.bodies.size();
+  std::vector<int> colour(n, -1);  // the foot index whose chain the body is on
+  for (std::size_t f = 0; f < r.feet.size(); ++f)
+    for (int b = r.feet[f].body; b > 0; b = r.bodies[b].parent)
+      if (colour[b] < 0) colour[b] = static_cast<int>(f);
+  // The robot's size, for the rods' thickness: its largest joint offset.
+  double reach = 0;
+  for (std::size_t b = 1; b < n; ++b) {
+    const model::Vec3& x = r.bodies[b].joint.parent_frame.xyz;
+    reach = std::max(reach, std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+  }
+  const double radius = std::max(0.08 * reach, 1e-3);
+  std::vector<std::vector<std::string>> parts(n);
+  auto colourOf = [&](int b) { return b == 0 || colour[b] < 0 ? "#8da0b6" : kLegColours[colour[b] % 8]; };
+  for (std::size_t b = 0; b < n; ++b) {
+    const std::string box = inertiaBox(r.bodies[b].inertial, colourOf(static_cast<int>(b)));
+    if (!box.empty()) parts[b].push_back(box);
+  }
+  for (std::size_t b = 1; b < n; ++b) {
+    const int p = r.bodies[b].parent;
+    const model::Vec3& x = r.bodies[b].joint.parent_frame.xyz;
+    parts[p].push_back(rod(Eigen::Vector3d::Zero(), Eigen::Vector3d(x[0], x[1], x[2]), radius,
+                           colourOf(static_cast<int>(b))));
+  }
+  for (const model::RobotFoot& f : r.feet)
+    parts[f.body].push_back(rod(Eigen::Vector3d::Zero(),
+                                Eigen::Vector3d(f.centre[0], f.centre[1], f.centre[2]), radius,
+                                colourOf(f.body)));
+  std::map<std::string, Shape> out;
+  for (std::size_t b = 0; b < n; ++b) {
+    std::string json = "\"parts\":[";
+    for (std::size_t k = 0; k < parts[b].size(); ++k) json += (k ? "," : "") + parts[b][k];
+    out[r.bodies[b].name] = {json + "]", false, 0};
+  }
+  return out;
+}
+
+/// The feet as the page draws them: the body (an index into `bodies`), the sphere's centre
+/// in its frame, its radius, and the CSV name of its force columns (F_<name>_x, ...).
+struct FootDrawing {
+  std::string name;
+  int body = -1;
+  model::Vec3 centre{0, 0, 0};
+  double radius = 0;
+};
+
+std::vector<FootDrawing> feetOf(const model::Morphology& m, const std::vector<std::string>& bodies) {
+  auto index = [&](const std::string& name) {
+    const auto it = std::find(bodies.begin(), bodies.end(), name);
+    return it == bodies.end() ? -1 : static_cast<int>(it - bodies.begin());
+  };
+  std::vector<FootDrawing> out;
+  if (m.isRobot()) {
+    for (const model::RobotFoot& f : m.robot->feet)
+      out.push_back({f.name, index(m.robot->bodies.at(f.body).name), f.centre, f.radius});
+    return out;
+  }
+  for (const model::Leg& leg : m.legs)
+    out.push_back({leg.name, index(leg.name + "_tibia"), {leg.links[2].length, 0, 0},
+                   m.foot_radius});
+  return out;
+}
+
 /// Writes `page` with its placeholders replaced in order; the replacements themselves are
 /// never searched.
 std::string fill(std::string_view page,
@@ -160,19 +270,13 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
     return 2;
   }
 
-  if (morph.isRobot()) {
-    log << "walker animate: " << morph.name << " (" << morph_source << ") is a general robot "
-        << "(a model file of kind \"robot\", e.g. from `walker model import-urdf`): the page "
-        << "draws the walker's boxes, links and feet only; the run's every body pose is in the "
-        << "CSV's pose_<body>_* columns\n";
-    return 2;
-  }
   const std::vector<std::string> bodies = sim::bodyNames(morph);
+  const std::vector<FootDrawing> feet = feetOf(morph, bodies);
   std::vector<std::string> wanted = {"t", "trunk_x", "trunk_y", "trunk_z"};
   for (const std::string& b : bodies)
     for (const char* a : kPoseAxes) wanted.push_back("pose_" + b + "_" + a);
-  for (const model::Leg& leg : morph.legs)
-    for (const char* a : {"x", "y", "z"}) wanted.push_back("F_" + leg.name + "_" + a);
+  for (const FootDrawing& f : feet)
+    for (const char* a : {"x", "y", "z"}) wanted.push_back("F_" + f.name + "_" + a);
   const std::vector<std::string> missing = missingColumns(tab, wanted);
   if (!missing.empty()) {
     std::string list;
@@ -186,30 +290,27 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   }
 
   // The run, as one JSON object (RUN in the page).
-  const std::map<std::string, Shape> shape = shapes(morph);
+  const std::map<std::string, Shape> shape =
+      morph.isRobot() ? robotShapes(*morph.robot) : shapes(morph);
   std::string run = "{\"title\":" + jsonString(fs::path(csv_path).filename().string() + " (" +
                                                morph.name + ")");
   run += ",\"ground_height\":";
   appendNumber(run, morph.ground.height, 8);
   // Arrows: the static load of one foot, m g / feet, is drawn 5 cm long.
   run += ",\"force_scale\":";
-  appendNumber(run, 0.05 / (morph.totalMass() * kGravity / morph.legs.size()), 6);
+  appendNumber(run, 0.05 / (morph.totalMass() * kGravity / static_cast<double>(feet.size())), 6);
   run += ",\"t\":" + interleaved(tab, {"t"}, 8);
   run += ",\"bodies\":[";
-  std::vector<int> foot_body(morph.legs.size(), -1);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const Shape& s = shape.at(bodies[b]);
     run += (b ? ",{" : "{") + std::string("\"name\":") + jsonString(bodies[b]) + "," + s.json + "}";
-    for (std::size_t l = 0; l < morph.legs.size(); ++l)
-      if (bodies[b] == morph.legs[l].name + "_tibia") foot_body[l] = static_cast<int>(b);
   }
   run += "],\"feet\":[";
-  for (std::size_t l = 0; l < morph.legs.size(); ++l) {
+  for (std::size_t l = 0; l < feet.size(); ++l) {
     run += l ? ",{" : "{";
-    run += "\"leg\":" + jsonString(morph.legs[l].name) +
-           ",\"body\":" + std::to_string(foot_body[l]) +
-           ",\"centre\":" + vec3({morph.legs[l].links[2].length, 0, 0}) + ",\"radius\":";
-    appendNumber(run, morph.foot_radius, 8);
+    run += "\"leg\":" + jsonString(feet[l].name) + ",\"body\":" + std::to_string(feet[l].body) +
+           ",\"centre\":" + vec3(feet[l].centre) + ",\"radius\":";
+    appendNumber(run, feet[l].radius, 8);
     run += "}";
   }
   run += "],\"pose\":[";
@@ -219,9 +320,9 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
     run += (b ? "," : "") + interleaved(tab, cols, 6);
   }
   run += "],\"force\":[";
-  for (std::size_t l = 0; l < morph.legs.size(); ++l) {
+  for (std::size_t l = 0; l < feet.size(); ++l) {
     std::vector<std::string> cols;
-    for (const char* a : {"x", "y", "z"}) cols.push_back("F_" + morph.legs[l].name + "_" + a);
+    for (const char* a : {"x", "y", "z"}) cols.push_back("F_" + feet[l].name + "_" + a);
     run += (l ? "," : "") + interleaved(tab, cols, 5);
   }
   run += "],\"trunk\":" + interleaved(tab, {"trunk_x", "trunk_y", "trunk_z"}, 6);

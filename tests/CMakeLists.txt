@@ -83,10 +83,15 @@ target_precompile_headers(test_animate REUSE_FROM walker_model)
 # The animation page in headless Chromium (Debian's chromium), and the check's own
 # self-test on broken input (tests/browser/check_animation.py; /usr/bin/python3, no PyPI).
 find_program(WALKER_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(kind page self_test)
+# `robot`: an imported robot's run (tests/data/minipup.urdf, legs nearly straight).
+foreach(kind page self_test robot)
   set(_args --walker $<TARGET_FILE:walker> --work ${CMAKE_CURRENT_BINARY_DIR}/browser_${kind})
   if(kind STREQUAL self_test)
     list(APPEND _args --self-test)
+  elseif(kind STREQUAL robot)
+    list(APPEND _args --urdf ${PROJECT_SOURCE_DIR}/tests/data/minipup.urdf
+         --feet FL_foot,FR_foot,RR_foot,RL_foot
+         --posture FL_hip_roll=-0.19,RL_hip_roll=-0.19,FR_hip_roll=0.19,RR_hip_roll=0.19,FL_hip_pitch=0.15,FR_hip_pitch=0.15,RL_hip_pitch=0.15,RR_hip_pitch=0.15,FL_knee=-0.3,FR_knee=-0.3,RL_knee=-0.3,RR_knee=-0.3)
   endif()
   add_test(NAME browser_animation_${kind}
            COMMAND ${WALKER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_animation.py ${_args})

@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +18,8 @@
 
 #include <walker/apps/animate.hpp>
 #include <walker/apps/csv.hpp>
+#include <walker/controller/constants.hpp>
+#include <walker/model/urdf_import.hpp>
 #include <walker/verification/simulation.hpp>
 
 using namespace walker;
@@ -41,9 +46,8 @@ fs::path scratch(const std::string& name) {
 
 /// A short run of `preset` under law pd written as simulate does: run.csv and
 /// run.morphology.json.  `lift` > 0 starts it in the air.
-fs::path writeRun(const fs::path& dir, const std::string& preset, double lift = 0,
+fs::path writeRun(const fs::path& dir, const model::Morphology& morph, double lift = 0,
                   host::Mode mode = host::Mode::continuous) {
-  const model::Morphology morph = model::preset(preset);
   host::HostOptions ho;
   ho.law.id = control::LawId::pd;
   ho.law.gains = control::Gains::defaults(morph.jointCount());
@@ -63,6 +67,11 @@ fs::path writeRun(const fs::path& dir, const std::string& preset, double lift = 
   out.close();
   std::ofstream(apps::morphologyPathFor(csv.string())) << model::toJson(morph);
   return csv;
+}
+
+fs::path writeRun(const fs::path& dir, const std::string& preset, double lift = 0,
+                  host::Mode mode = host::Mode::continuous) {
+  return writeRun(dir, model::preset(preset), lift, mode);
 }
 
 /// The RUN object inlined into a page.
@@ -297,4 +306,72 @@ BOOST_AUTO_TEST_CASE(refuses_bad_input) {
   log.str("");
   BOOST_TEST(apps::animateRun(csv.string(), (dir / "no/such/dir/e.html").string(), log, o) == 2);
   BOOST_TEST(log.str().find("cannot write") != std::string::npos, log.str());
+}
+
+// An imported robot is drawn: every body as the box of its inertia (the box's own inertia,
+// turned back by its quaternion, is the body's), rods from the base to each hip joint and
+// from each foot's body to its sphere, the feet and their force columns by foot name.
+BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
+  model::UrdfImportOptions o;
+  o.feet = {"FL_foot", "FR_foot", "RR_foot", "RL_foot"};
+  o.contact = model::preset("arachnid").contact;
+  for (const char* leg : {"FL", "FR", "RL", "RR"}) {
+    o.posture.emplace_back(std::string(leg) + "_hip_roll", leg[1] == 'L' ? -0.19 : 0.19);
+    o.posture.emplace_back(std::string(leg) + "_hip_pitch", 0.15);
+    o.posture.emplace_back(std::string(leg) + "_knee", -0.3);
+  }
+  model::Morphology pup =
+      model::importUrdfFile(std::string(WALKER_SOURCE_DIR) + "/tests/data/minipup.urdf", o).model;
+  const fs::path dir = scratch("robot");
+  const fs::path csv = writeRun(dir, pup);
+  // The drawing only: the base's inertia replaced by a 0.3 x 0.2 x 0.1 m box's of 2 kg,
+  // turned by 30 degrees about z (so the principal axes are not the body's).
+  const double m = 2, a = 0.3, b = 0.2, c = 0.1, th = kPi / 6;
+  Eigen::Matrix3d Ibox = Eigen::Vector3d(m / 12 * (b * b + c * c), m / 12 * (a * a + c * c),
+                                         m / 12 * (a * a + b * b)).asDiagonal();
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d I = Rz * Ibox * Rz.transpose();
+  model::RobotBody& base = pup.robot->bodies[0];
+  base.inertial.mass = m;
+  base.inertial.inertia = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
+  std::ofstream(apps::morphologyPathFor(csv.string()), std::ios::trunc) << model::toJson(pup);
+  std::ostringstream log;
+  const fs::path html = dir / "run.html";
+  BOOST_TEST_REQUIRE(apps::animateRun(csv.string(), html.string(), log) == 0, log.str());
+  const nlohmann::json run = runOf(slurp(html));
+
+  BOOST_TEST_REQUIRE(run["bodies"].size() == pup.robot->bodies.size());
+  const nlohmann::json& parts = run["bodies"][0]["parts"];
+  BOOST_TEST_REQUIRE(parts.size() == 5u, parts.dump());  // its box and 4 rods to the hips
+  const nlohmann::json& box = parts[0];
+  BOOST_TEST(box["kind"] == "box");
+  const Eigen::Vector3d size(box["size"][0], box["size"][1], box["size"][2]);
+  const Eigen::Quaterniond q(box["quat"][0], box["quat"][1], box["quat"][2], box["quat"][3]);
+  Eigen::Matrix3d Iown = Eigen::Vector3d(m / 12 * (size[1] * size[1] + size[2] * size[2]),
+                                         m / 12 * (size[0] * size[0] + size[2] * size[2]),
+                                         m / 12 * (size[0] * size[0] + size[1] * size[1]))
+                             .asDiagonal();
+  const Eigen::Matrix3d back = q.toRotationMatrix() * Iown * q.toRotationMatrix().transpose();
+  BOOST_TEST((back - I).norm() < 1e-5 * I.norm(), "box " << size.transpose() << " gives\n"
+                                                           << back << "\nnot\n" << I);
+  std::vector<double> sides{size[0], size[1], size[2]};
+  std::sort(sides.begin(), sides.end());
+  BOOST_TEST(std::fabs(sides[0] - c) < 2e-4);
+  BOOST_TEST(std::fabs(sides[2] - a) < 2e-4);
+  for (std::size_t k = 1; k < parts.size(); ++k) BOOST_TEST(parts[k]["kind"] == "rod");
+
+  BOOST_TEST_REQUIRE(run["feet"].size() == 4u);
+  for (std::size_t f = 0; f < 4; ++f) {
+    const nlohmann::json& foot = run["feet"][f];
+    BOOST_TEST(foot["leg"] == pup.robot->feet[f].name);
+    BOOST_TEST(foot["radius"].get<double>() == pup.robot->feet[f].radius);
+    const int body = foot["body"];
+    BOOST_TEST_REQUIRE(body > 0);
+    BOOST_TEST(run["bodies"][body]["name"] == pup.robot->bodies[pup.robot->feet[f].body].name);
+    // The foot body's rods end at its sphere's centre.
+    bool reaches = false;
+    for (const auto& p : run["bodies"][body]["parts"])
+      if (p["kind"] == "rod" && p["to"] == foot["centre"]) reaches = true;
+    BOOST_TEST(reaches, "no rod of " << run["bodies"][body]["name"] << " reaches its foot");
+  }
 }

@@ -2,6 +2,7 @@
 """The animation test (CTest label `browser`): `walker animate`'s page in headless Chromium.
 
     check_animation.py --walker build/bin/walker --work DIR [--chromium chromium] [--self-test]
+                       [--urdf ROBOT.urdf --feet LINK,... [--posture JOINT=VALUE,...]]
 
 Writes a short run and its page (`walker simulate --out run.csv --animate run.html`), opens
 the page in headless Chromium and checks
@@ -14,6 +15,10 @@ the page in headless Chromium and checks
      pixels are saturated colours: the legs are drawn in saturated colours, everything
      else in greys) with its contact-force arrows (at least MIN_ARROW_FRACTION of the
      pixels are the arrows' magenta, #cc00cc; the run stands, so its feet are loaded).
+
+With --urdf the run is of that robot, imported first (`walker model import-urdf`): the page
+draws a general robot's bodies as the boxes of their inertia and the rods of its skeleton,
+in the same colours, so the same checks apply.
 
 --self-test shows that both checks can fail: a copy of the page with a JavaScript error
 injected must be reported as an error, and a blank page's screenshot (and a uniform PNG
@@ -35,6 +40,7 @@ MIN_FRAMES = 5
 MIN_STDDEV = 8.0           # grey levels, 0-255
 MIN_LEG_FRACTION = 0.002   # of the pixels
 MIN_ARROW_FRACTION = 0.0001
+TOOLBAR_ROWS = 40          # of the 1200x800 screenshot
 BUDGET_MS = 3000           # virtual time the page runs before the DOM / screenshot is taken
 
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -123,17 +129,19 @@ def check_png(data):
     if channels < 3:
         return ["screenshot is grey-scale (colour type without RGB)"]
     n, s, s2, saturated, magenta = 0, 0.0, 0.0, 0, 0
-    for line in rows:
+    # The scene only: the page's toolbar (its blue slider is saturated too) is the top
+    # TOOLBAR_ROWS rows.
+    for line in rows[TOOLBAR_ROWS:]:
         for i in range(0, len(line), channels):
             r, g, b = line[i], line[i + 1], line[i + 2]
             grey = 0.299 * r + 0.587 * g + 0.114 * b
             n += 1
             s += grey
             s2 += grey * grey
-            if max(r, g, b) - min(r, g, b) > 80:
-                saturated += 1
             if abs(r - 204) < 40 and g < 60 and abs(b - 204) < 40:
-                magenta += 1
+                magenta += 1  # the arrows; not counted as the robot's saturated colours
+            elif max(r, g, b) - min(r, g, b) > 80:
+                saturated += 1
     mean = s / n
     stddev = max(0.0, s2 / n - mean * mean) ** 0.5
     problems = []
@@ -180,6 +188,9 @@ def main():
     ap.add_argument("--chromium", default="chromium")
     ap.add_argument("--work", required=True)
     ap.add_argument("--self-test", action="store_true")
+    ap.add_argument("--urdf", help="animate this robot, imported, instead of the walker")
+    ap.add_argument("--feet", help="--urdf: the foot links")
+    ap.add_argument("--posture", help="--urdf: its standing posture, JOINT=VALUE,...")
     a = ap.parse_args()
     if shutil.which(a.chromium) is None:
         print("FAIL: %s not found (Debian: apt-get install chromium; tools/bootstrap.sh does)"
@@ -189,16 +200,23 @@ def main():
     csv = os.path.join(a.work, "run.csv")
     html = os.path.join(a.work, "run.html")
     t0 = time.time()
-    # A perturbed stance: the walker moves, its feet stay loaded (the arrows show).
+    morphology = []
+    if a.urdf:
+        model = os.path.join(a.work, "robot.json")
+        subprocess.run([a.walker, "model", "import-urdf", a.urdf, "--feet", a.feet, "--out", model]
+                       + (["--posture", a.posture] if a.posture else []),
+                       check=True, stdout=subprocess.DEVNULL)
+        morphology = ["--morphology", model]
+    # A perturbed stance: the robot moves, its feet stay loaded (the arrows show).
     subprocess.run([a.walker, "simulate", "--law", "pd", "--duration", "1", "--perturb", "0.05",
-                    "--seed", "2", "--quiet",
-                    "--out", csv, "--animate", html], check=True, stdout=subprocess.DEVNULL)
+                    "--seed", "2", "--quiet"] + morphology +
+                   ["--out", csv, "--animate", html], check=True, stdout=subprocess.DEVNULL)
     ok = True
     if not a.self_test:
         ok &= report("page renders frames without JavaScript errors",
                      check_dom(chromium(a.chromium, "file://" + os.path.abspath(html), "--dump-dom")))
         shot = os.path.join(a.work, "screenshot.png")
-        ok &= report("screenshot %s shows the walker" % shot,
+        ok &= report("screenshot %s shows the %s" % (shot, "robot" if a.urdf else "walker"),
                      check_png(screenshot(a.chromium, "file://" + os.path.abspath(html), shot)))
     else:
         # The checks must fail on wrong input.
@@ -211,6 +229,14 @@ def main():
         problems = check_dom(dom)
         ok &= report("a page with a JavaScript error is refused (%s)" % "; ".join(problems),
                      [] if problems and "error" in problems[0] else ["the broken page passed"])
+        # The same page with every body grey (the trunk's colour): no robot in the colours.
+        grey = os.path.join(a.work, "grey.html")
+        with open(grey, "w", encoding="utf-8") as f:
+            f.write(re.sub(r'"colour":"#[0-9a-f]{6}"', '"colour":"#8da0b6"', page))
+        problems = check_png(screenshot(a.chromium, "file://" + os.path.abspath(grey),
+                                        os.path.join(a.work, "grey.png")))
+        ok &= report("a page whose bodies are all grey is refused (%s)" % "; ".join(problems),
+                     [] if any("no walker" in p for p in problems) else ["the grey page passed"])
         blank = os.path.join(a.work, "blank.html")
         with open(blank, "w") as f:
             f.write("<!DOCTYPE html><html><body style='background:#f4f4f4'></body></html>")

@@ -933,11 +933,12 @@ int main(int argc, char** argv) {
         throw std::invalid_argument(os.str());
       }
       // Each job in a process of its own (this program, `walker verify-worker`), killed at
-      // its wall budget and on interrupt.
+      // its wall budget and on interrupt.  Started as /proc/self/exe, the very program that
+      // runs, so that a walker rebuilt or reinstalled during a run does not end its jobs
+      // ("cannot start: Permission denied" while the linker rewrote it).
       std::error_code ec;
-      const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-      if (!ec && !self.empty()) {
-        vo.worker = {self.string()};
+      if (std::filesystem::exists("/proc/self/exe", ec)) {
+        vo.worker = {"/proc/self/exe"};
         for (const std::string& path : plugin_paths) vo.worker.insert(vo.worker.end(), {"--plugin", path});
         vo.worker.emplace_back("verify-worker");
       }

@@ -304,6 +304,9 @@ class RobotRules : public Rules {
 
   void feet(const Robot& r) {
     if (r.feet.empty()) report("/feet", "[]", "at least one foot");
+    if (r.feet.size() > static_cast<std::size_t>(limits::kMaxBodies))
+      report("/feet", "<" + std::to_string(r.feet.size()) + " feet>",
+             "at most " + std::to_string(limits::kMaxBodies) + " feet");
     for (std::size_t i = 0; i < r.feet.size(); ++i) {
       const RobotFoot& f = r.feet[i];
       const std::string path = childPath("/feet", i);

@@ -418,4 +418,12 @@ BOOST_AUTO_TEST_CASE(robot_files_have_a_size_limit) {
   BOOST_TEST_REQUIRE(p.count("/bodies") == 1u, listed(p));
   BOOST_TEST(p.at("/bodies").find("at most 257 bodies (256 joints)") != std::string::npos,
              p.at("/bodies"));
+  // And as many feet (each is a column triple of the CSV).
+  Morphology feet = chain(3);
+  feet.robot->feet.assign(model::limits::kMaxBodies + 1, feet.robot->feet.front());
+  for (std::size_t i = 0; i < feet.robot->feet.size(); ++i)
+    feet.robot->feet[i].name = "f" + std::to_string(i);
+  const auto f = problems(feet);
+  BOOST_TEST_REQUIRE(f.count("/feet") == 1u, listed(f));
+  BOOST_TEST(f.at("/feet").find("at most 257 feet") != std::string::npos, f.at("/feet"));
 }

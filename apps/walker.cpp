@@ -868,6 +868,9 @@ int main(int argc, char** argv) {
   auto* merge = ver->add_subcommand("merge", "Combine shard outputs (refuses rows off the plan, duplicates and gaps)");
   merge->add_option("dirs", merge_dirs, "shard output directories")->required();
   merge->add_option("--out", merge_out, "output directory")->required();
+  bool merge_any_version = false;
+  merge->add_flag("--allow-version-mismatch", merge_any_version,
+                  "merge rows of different builds (a warning, and summary.json lists the versions)");
 
   try {
     app.parse(argc, argv);
@@ -896,6 +899,7 @@ int main(int argc, char** argv) {
       std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
       report::MergeOptions mo;
       mo.recompute_plan = verify::recomputePlan;
+      mo.allow_version_mismatch = merge_any_version;
       const auto r = report::mergeShards(dirs, merge_out, mo);
       for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
       std::cout << "merged " << r.rows << " rows into " << merge_out << "\n";

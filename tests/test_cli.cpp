@@ -240,6 +240,9 @@ BOOST_AUTO_TEST_CASE(absurd_options_are_refused) {
             "STOPPED: wall-time budget of 0.5");
   CHECK_RUN(runWalker({"verify", "--laws", "eq22,eq22"}), 2,
             "error: --laws eq22,eq22: eq22 is listed twice");
+  // The option the version-mismatch message advises exists (here it gets to the directories).
+  CHECK_RUN(runWalker({"verify", "merge", "nodir1", "nodir2", "--out", "m", "--allow-version-mismatch"}),
+            2, "error: nodir1: no trials.jsonl (is this a run directory?)");
   CHECK_RUN(runWalker({"simulate", "--accuracy", "0.9"}), 2, "error: --accuracy 0.9: expected a number in");
   CHECK_RUN(runWalker({"simulate", "--plot", "figs"}), 2, "--plot needs --out");
   CHECK_RUN(runWalker({"verify", "--trials", "-5"}), 2,

@@ -99,6 +99,21 @@ target_include_directories(walker_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${S
 target_compile_options(walker_simbody INTERFACE -UNDEBUG)  # the Simbody ABI, see above
 walker_export(walker_simbody simtk)
 
+# The Python module (python/: pybind11) links the static libraries into a shared object, so
+# they are all position-independent when it is built: -fPIC on every translation unit, the
+# executables' too, so that the precompiled header the targets share (REUSE_FROM
+# walker_model) is built and used with the same flags (POSITION_INDEPENDENT_CODE would give
+# the executables -fPIE, and gcc then ignores the header).
+if(WALKER_SANITIZE)
+  set(_python_default OFF)  # an ASan library cannot be loaded into a plain python3
+else()
+  set(_python_default ON)
+endif()
+option(WALKER_BUILD_PYTHON "Build the Python module walker (pybind11-dev)" ${_python_default})
+if(WALKER_BUILD_PYTHON)
+  add_compile_options(-fPIC)
+endif()
+
 add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(controller)
@@ -130,6 +145,10 @@ endif()
 if(WALKER_BUILD_TESTS)
   find_package(Boost 1.70 REQUIRED COMPONENTS unit_test_framework)
   add_subdirectory(tests)
+endif()
+
+if(WALKER_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(WALKER_BUILD_FUZZERS)

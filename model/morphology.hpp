@@ -118,6 +118,9 @@ constexpr double kMaxTotalMass = 1e4;     ///< every body together [kg]
 constexpr double kMaxLength = 10;         ///< sizes, lengths, radii, |coordinates| [m]
 constexpr double kMaxGroundHeight = 1e3;  ///< |ground height| [m]
 constexpr double kMaxAngle = 6.283185307179586;  ///< |joint limits|, |mount yaw|: 2π [rad]
+/// |revolute joint limits| of a robot file or an imported URDF: 4π [rad].  A multi-turn
+/// drive's joint may turn more than once either way (ANYbotics' ANYmal URDFs give ±3π).
+constexpr double kMaxRevoluteLimit = 12.566370614359172;
 constexpr double kMaxTorque = 1e5;        ///< actuator torque limit [N m]
 constexpr double kMaxSpeed = 1e4;         ///< actuator speed limit [rad/s]
 constexpr double kMaxStiffness = 1e13;    ///< effective Hertz modulus [Pa] (diamond: 1e12)

@@ -24,8 +24,9 @@
 //
 // The rules are the walker morphology's (model/json_model.hpp's Rules, the ranges of
 // morphology.hpp's limits): the robot's, bodies', joints' and feet's names are safe names;
-// coordinates (origins, centres of mass, foot centres) within ±10 m, rpy and revolute
-// limits within ±2π, a prismatic joint's travel within ±10 m, masses, inertias, actuator
+// coordinates (origins, centres of mass, foot centres) within ±10 m, rpy within ±2π,
+// revolute limits within ±4π (limits::kMaxRevoluteLimit: multi-turn drives, as ANYmal's),
+// a prismatic joint's travel within ±10 m, masses, inertias, actuator
 // limits, contact and ground as for the walker; at most limits::kMaxBodies bodies and feet
 // (refused before they are read); every foot carries the whole weight with a Hertz
 // penetration below limits::kMaxFootPenetration of its radius.
@@ -282,8 +283,8 @@ class RobotRules : public Rules {
       jointLimits(childPath(jp, "limits"), j.spec.lower, j.spec.upper, limits::kMaxLength,
                   "m: a prismatic joint's travel");
     } else {
-      jointLimits(childPath(jp, "limits"), j.spec.lower, j.spec.upper, limits::kMaxAngle,
-                  "rad: 2 pi");
+      jointLimits(childPath(jp, "limits"), j.spec.lower, j.spec.upper, limits::kMaxRevoluteLimit,
+                  "rad: 4 pi");
     }
     actuator(jp, j.spec);
   }

@@ -300,9 +300,9 @@ BOOST_AUTO_TEST_CASE(robot_file_names_are_safe_names) {
   BOOST_TEST(model::validateMorphology(m)[0].path == "/description");
 }
 
-// The ranges of morphology.cpp apply: coordinates within ±10 m, angles (rpy, revolute
-// limits) within ±2π, a prismatic joint's travel within ±10 m, masses, inertias, the
-// ground height, the foot centre and radius.
+// The ranges of morphology.cpp apply: coordinates within ±10 m, angles (rpy) within ±2π,
+// revolute limits within ±4π (multi-turn drives), a prismatic joint's travel within ±10 m,
+// masses, inertias, the ground height, the foot centre and radius.
 BOOST_AUTO_TEST_CASE(robot_file_values_lie_in_the_morphology_ranges) {
   struct Case {
     std::function<void(model::Robot&, Morphology&)> edit;
@@ -317,8 +317,8 @@ BOOST_AUTO_TEST_CASE(robot_file_values_lie_in_the_morphology_ranges) {
        "/bodies/1/joint/origin/rpy/2", "a number in [-6.28319, 6.28319] (rad: 2 pi)"},
       {[](model::Robot& r, Morphology&) { r.bodies[3].joint.child_frame.xyz[1] = 11; },
        "/bodies/3/joint/child_origin/xyz/1", "a number in [-10, 10] (m)"},
-      {[](model::Robot& r, Morphology&) { r.bodies[3].joint.spec.upper = 7; },
-       "/bodies/3/joint/limits/1", "a number in [-6.28319, 6.28319] (rad: 2 pi)"},
+      {[](model::Robot& r, Morphology&) { r.bodies[3].joint.spec.upper = 13; },
+       "/bodies/3/joint/limits/1", "a number in [-12.5664, 12.5664] (rad: 4 pi)"},
       {[](model::Robot& r, Morphology&) { r.bodies[2].joint.spec.lower = -11; },
        "/bodies/2/joint/limits/0", "a number in [-10, 10] (m: a prismatic joint's travel)"},
       {[](model::Robot& r, Morphology&) { r.bodies[1].inertial.mass = 1001; }, "/bodies/1/mass",

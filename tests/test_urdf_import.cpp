@@ -504,6 +504,24 @@ BOOST_AUTO_TEST_CASE(bad_urdfs_name_the_element) {
   BOOST_TEST(problems(robotXml(base + good_joint), options({"leg"}, 0.01)) == "<accepted>");
 }
 
+// A multi-turn drive's revolute joint may turn more than once either way: ANYmal B's and
+// C's URDFs (tests/data/anymal_b) limit every joint to ±9.42 rad (3π), which the ±2π of a
+// walker's morphology once refused.  Beyond ±4π is refused, naming the bound.
+BOOST_AUTO_TEST_CASE(multi_turn_revolute_limits_are_accepted) {
+  const std::string base = linkXml("base", inertial(1.0)) + linkXml("leg", inertial(0.2));
+  auto hip = [&](const std::string& lower, const std::string& upper) {
+    return robotXml(base + jointXml("hip", "revolute", "base", "leg", "0 0 0", "0 0 0", "0 1 0",
+                                    "<limit lower=\"" + lower + "\" upper=\"" + upper +
+                                        "\" effort=\"80\" velocity=\"15\"/>"));
+  };
+  const Morphology m = import(hip("-9.42", "9.42"), options({"leg"}, 0.01));
+  BOOST_TEST(m.robot->bodies[1].joint.spec.lower == -9.42);
+  BOOST_TEST(m.robot->bodies[1].joint.spec.upper == 9.42);
+  const std::string msg = problems(hip("-9.42", "13"), options({"leg"}, 0.01));
+  BOOST_TEST(contains(msg, "joint \"hip\"/limits/1: found 13"), msg);
+  BOOST_TEST(contains(msg, "expected a number in [-12.5664, 12.5664] (rad: 4 pi)"), msg);
+}
+
 // A quadruped written by hand in another style (fixed joints, offsets, turned origins,
 // meshes): imported and standing under pd for 3 s.
 BOOST_AUTO_TEST_CASE(hand_written_quadruped_stands_under_pd) {

@@ -130,6 +130,9 @@ endif()
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
 walker_test(test_cli LIBS walker_io)
 add_dependencies(test_cli walker)
+# Unitree's A1 and Go1, ANYbotics' ANYmal B (tests/data/<robot>/) imported, standing, animated.
+walker_test(test_real_robots LIBS walker_io)
+add_dependencies(test_real_robots walker)
 
 # `cmake --build build --target walker_fast_tests` builds what `ctest -L fast` runs and
 # nothing else (the sanitizer build of .ci/run).

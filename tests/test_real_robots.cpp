@@ -1,0 +1,175 @@
+// Real robots in the tests (issue 19 item 7): three quadrupeds' URDFs as their makers
+// publish them (tests/data/<robot>/: Unitree's A1 and Go1, ANYbotics' ANYmal B; meshes
+// removed, licences and a README beside them) run through the commands as a user would:
+// `walker model import-urdf` in a standing posture, `walker simulate --law pd` for 3 s,
+// `walker animate` of the run.  Each must import with every foot on the ground, stand
+// with the trunk sagging less than 5 % of its leg length and the plausibility check
+// passing, and animate.
+//
+// The gains (tests/data/<robot>/controller.json): the default K_P = 2 N m/rad is the
+// 1.2 kg walker's.  A robot of mass m on n feet with legs of length l loads each leg's
+// joints with torques of about m g l / n (the foot's share of the weight times a lever
+// of the order of l), so a joint sags by an angle of about m g l / (n K_P).  For a sag
+// angle of 0.05 rad (a sag of the trunk of a few per cent of l at most):
+//   K_P = 20 m g l / n,
+// rounded; K_D = 0.4 sqrt(K_P I) with I = (m / n) l², the leg's share of the body seen
+// from a hip, a damping ratio of about 0.2.  With the numbers:
+//   A1:       m = 13.74 kg, l = 0.4 m (thigh 0.2 + calf 0.2):           K_P = 270, K_D = 5;
+//   Go1:      m = 13.10 kg, l = 0.426 m (thigh 0.213 + calf 0.213):     K_P = 275, K_D = 5;
+//   ANYmal B: m = 30.42 kg, l = 0.586 m (thigh 0.25 + shank to foot 0.336): K_P = 875, K_D = 19.
+// The import's posture puts each foot about under its hip with the knee bent moderately.
+#define BOOST_TEST_MODULE real_robots
+#include <boost/test/unit_test.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/run_walker.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / ("walker_test_real_robots_" + std::to_string(::getpid()));
+const fs::path kData = fs::path(WALKER_SOURCE_DIR) / "tests" / "data";
+
+struct Robot {
+  std::string name;     ///< tests/data/<name>/<name>.urdf
+  std::string feet;     ///< --feet
+  std::string posture;  ///< --posture
+  double leg_length;    ///< hip pitch to foot centre [m]
+};
+
+/// LF=0.6 style lists: every leg's hip pitch and knee.
+std::string posture(const std::vector<std::string>& legs, const std::string& hip, double hip_value,
+                    const std::string& knee, double knee_value) {
+  std::string s;
+  for (const std::string& leg : legs)
+    s += (s.empty() ? "" : ",") + leg + hip + "=" + std::to_string(hip_value) + "," + leg + knee + "=" +
+         std::to_string(knee_value);
+  return s;
+}
+
+/// ANYmal's hind legs bend the other way ("xx": knees inwards): the front legs' angles negated.
+std::string anymalPosture() {
+  return posture({"LF", "RF"}, "_HFE", 0.6, "_KFE", -0.73) + "," +
+         posture({"LH", "RH"}, "_HFE", -0.6, "_KFE", 0.73);
+}
+
+const std::vector<Robot> kRobots{
+    // Equal thigh and calf: calf = -2 thigh puts the foot under the hip.
+    {"a1", "FL_foot,FR_foot,RR_foot,RL_foot",
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.4},
+    {"go1", "FL_foot,FR_foot,RR_foot,RL_foot",
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.426},
+    // The shank's foot is 0.1 m ahead of its axis (front legs; behind on the hind legs):
+    // HFE 0.6, KFE -0.73 puts it under the hip (0.25 sin 0.6 = 0.336 cos(0.6 - 0.73 + 1.269)).
+    {"anymal_b", "LF_FOOT,RF_FOOT,LH_FOOT,RH_FOOT", anymalPosture(), 0.586},
+};
+
+struct Fixture {
+  Fixture() { fs::create_directories(kDir); }
+  ~Fixture() {
+    std::error_code ec;
+    fs::remove_all(kDir, ec);
+  }
+};
+
+/// The number after `label` in `text` (the first one); the test fails if there is none.
+double numberAfter(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  BOOST_TEST_REQUIRE(at != std::string::npos, "no \"" << label << "\" in:\n" << text);
+  return std::stod(text.substr(at + label.size()));
+}
+
+void importSimulateAnimate(const Robot& r) {
+  const fs::path dir = kDir / r.name;
+  fs::create_directories(dir);
+  const fs::path data = kData / r.name;
+  const fs::path model = dir / (r.name + ".json");
+
+  const auto imported = walker::test::runWalkerIn(
+      dir,
+      {"model", "import-urdf", (data / (r.name + ".urdf")).string(), "--feet", r.feet, "--posture", r.posture,
+       "--out", model.string()},
+      30);
+  BOOST_TEST_REQUIRE(imported.status == 0, imported.output);
+  BOOST_TEST(imported.output.find("4 of 4 feet within 1 mm of the ground in the standing posture") !=
+                 std::string::npos,
+             imported.output);
+
+  const auto run = walker::test::runWalkerIn(
+      dir,
+      {"simulate", "--morphology", model.string(), "--law", "pd", "--duration", "3", "--controller",
+       (data / "controller.json").string(), "--out", "run.csv"},
+      60);
+  BOOST_TEST_REQUIRE(run.status == 0, run.output);
+  BOOST_TEST(run.output.find("STOPPED") == std::string::npos, run.output);
+  BOOST_TEST(run.output.find("  plausible (") != std::string::npos, run.output);
+  BOOST_TEST(std::regex_search(run.output, std::regex("\\n  plausible \\([^\\n]*\\): yes\\n")), run.output);
+  BOOST_TEST(run.output.find("feet in contact 4/4") != std::string::npos, run.output);
+  const double z_start = numberAfter(run.output, "trunk height: start ");
+  const double z_end = numberAfter(run.output, " m, end ");
+  const double sag = z_start - z_end;
+  BOOST_TEST_MESSAGE(r.name << ": trunk height " << z_start << " -> " << z_end << " m, sag " << sag * 1000
+                            << " mm = " << 100 * sag / r.leg_length << " % of the leg");
+  BOOST_TEST(z_start > 0.5 * r.leg_length, "standing at " << z_start << " m on legs of " << r.leg_length << " m");
+  BOOST_TEST(sag < 0.05 * r.leg_length, r.name << " sagged " << sag << " m:\n" << run.output);
+  BOOST_TEST(sag > -0.01 * r.leg_length, r.name << " rose " << -sag << " m:\n" << run.output);
+  // Level at the end: the weight shared by both ends, not tipping on one pair of legs.
+  const std::size_t at = run.output.find("trunk roll/pitch at end: ");
+  BOOST_TEST_REQUIRE(at != std::string::npos, run.output);
+  std::istringstream rp(run.output.substr(at + 25));
+  double roll = 0, pitch = 0;
+  std::string slash;
+  rp >> roll >> slash >> pitch;
+  BOOST_TEST(std::abs(roll) < 2.0, run.output);
+  BOOST_TEST(std::abs(pitch) < 2.0, run.output);
+
+  const auto anim = walker::test::runWalkerIn(dir, {"animate", "run.csv", "--out", "run.html"}, 60);
+  BOOST_TEST_REQUIRE(anim.status == 0, anim.output);
+  BOOST_TEST_REQUIRE(fs::exists(dir / "run.html"));
+  std::ifstream html(dir / "run.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  BOOST_TEST(page.size() > 100000u);
+  const std::string foot = r.feet.substr(0, r.feet.find(','));
+  BOOST_TEST(page.find(foot) != std::string::npos, "the page does not name foot " << foot);
+}
+
+}  // namespace
+
+BOOST_GLOBAL_FIXTURE(Fixture);
+
+BOOST_AUTO_TEST_CASE(unitree_a1_stands) { importSimulateAnimate(kRobots[0]); }
+BOOST_AUTO_TEST_CASE(unitree_go1_stands) { importSimulateAnimate(kRobots[1]); }
+BOOST_AUTO_TEST_CASE(anymal_b_stands) { importSimulateAnimate(kRobots[2]); }
+
+// The gains matter: with the default K_P = 2 N m/rad (the 1.2 kg walker's) the A1 does
+// not stand (m g l / (n K_P) = 6.7 rad): it collapses within 0.3 s, which simulate's
+// plausibility check reports with exit status 1, so the tests above would fail without
+// their controller files.
+BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
+  const Robot& r = kRobots[0];
+  const fs::path dir = kDir / "a1_soft";
+  fs::create_directories(dir);
+  const fs::path model = dir / "a1.json";
+  const auto imported = walker::test::runWalkerIn(
+      dir,
+      {"model", "import-urdf", (kData / "a1" / "a1.urdf").string(), "--feet", r.feet, "--posture", r.posture,
+       "--out", model.string()},
+      30);
+  BOOST_TEST_REQUIRE(imported.status == 0, imported.output);
+  const auto run = walker::test::runWalkerIn(
+      dir, {"simulate", "--morphology", model.string(), "--law", "pd", "--duration", "1", "--out", "run.csv"}, 60);
+  BOOST_TEST(run.status == 1, run.output);
+  BOOST_TEST(run.output.find("FAILED: the run is not physically plausible") != std::string::npos, run.output);
+  BOOST_TEST(run.output.find("below 50 % of its standing height") != std::string::npos, run.output);
+}

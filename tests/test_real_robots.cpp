@@ -16,13 +16,14 @@
 // from a hip, a damping ratio of about 0.2.  With the numbers:
 //   A1:       m = 13.74 kg, l = 0.4 m (thigh 0.2 + calf 0.2):           K_P = 270, K_D = 5;
 //   Go1:      m = 13.10 kg, l = 0.426 m (thigh 0.213 + calf 0.213):     K_P = 275, K_D = 5;
-//   ANYmal B: m = 30.42 kg, l = 0.586 m (thigh 0.25 + shank to foot 0.336): K_P = 875, K_D = 19.
-// The import's posture puts each foot about under its hip with the knee bent moderately.
+//   ANYmal B: m = 30.42 kg, l = 0.564 m (thigh 0.25 + knee to foot 0.314): K_P = 840, K_D = 18.
+// The import's posture puts each foot under its hip (checked) with the knee bent moderately.
 #define BOOST_TEST_MODULE real_robots
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -45,7 +46,8 @@ struct Robot {
   std::string name;     ///< tests/data/<name>/<name>.urdf
   std::string feet;     ///< --feet
   std::string posture;  ///< --posture
-  double leg_length;    ///< hip pitch to foot centre [m]
+  double leg_length;    ///< hip pitch to knee to foot centre [m]
+  std::string hip;      ///< the body on each leg's hip pitch joint: "{leg}" is the foot's first 2 letters
 };
 
 /// LF=0.6 style lists: every leg's hip pitch and knee.
@@ -67,12 +69,14 @@ std::string anymalPosture() {
 const std::vector<Robot> kRobots{
     // Equal thigh and calf: calf = -2 thigh puts the foot under the hip.
     {"a1", "FL_foot,FR_foot,RR_foot,RL_foot",
-     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.4},
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.4, "{leg}_thigh"},
     {"go1", "FL_foot,FR_foot,RR_foot,RL_foot",
-     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.426},
-    // The shank's foot is 0.1 m ahead of its axis (front legs; behind on the hind legs):
-    // HFE 0.6, KFE -0.73 puts it under the hip (0.25 sin 0.6 = 0.336 cos(0.6 - 0.73 + 1.269)).
-    {"anymal_b", "LF_FOOT,RF_FOOT,LH_FOOT,RH_FOOT", anymalPosture(), 0.586},
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.426, "{leg}_thigh"},
+    // The foot centre is (0.1, 0, -0.298) m from the knee on the front shanks (-0.1 on the
+    // hind ones): 0.314 m at 0.32 rad forward of the shank's axis, so HFE 0.6 with KFE -0.73
+    // puts it under the hip: 0.25 sin 0.6 = 0.141 m back to the knee, 0.314 cos(1.247 + 0.6
+    // - 0.73) = 0.138 m forward to the foot.
+    {"anymal_b", "LF_FOOT,RF_FOOT,LH_FOOT,RH_FOOT", anymalPosture(), 0.564, "{leg}_THIGH"},
 };
 
 struct Fixture {
@@ -88,6 +92,52 @@ double numberAfter(const std::string& text, const std::string& label) {
   const std::size_t at = text.find(label);
   BOOST_TEST_REQUIRE(at != std::string::npos, "no \"" << label << "\" in:\n" << text);
   return std::stod(text.substr(at + label.size()));
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(s);
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+
+/// The feet in the standing posture (the CSV's first row: the bodies' poses) lie under the
+/// hip pitch axes: each foot centre (its body's pose applied to the centre `morphology
+/// show` prints) within 2 % of the leg length of its hip body's origin, fore and aft.
+void feetUnderHips(const Robot& r, const fs::path& dir, const fs::path& model) {
+  const auto shown = walker::test::runWalkerIn(dir, {"morphology", "show", model.string()}, 30);
+  BOOST_TEST_REQUIRE(shown.status == 0, shown.output);
+  std::ifstream in(dir / "run.csv");
+  std::string header, row;
+  BOOST_TEST_REQUIRE(static_cast<bool>(std::getline(in, header)));
+  BOOST_TEST_REQUIRE(static_cast<bool>(std::getline(in, row)));
+  const std::vector<std::string> names = split(header, ','), values = split(row, ',');
+  BOOST_TEST_REQUIRE(names.size() == values.size());
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    BOOST_TEST_REQUIRE((it != names.end()), "no column " << name);
+    return std::stod(values[it - names.begin()]);
+  };
+  for (const std::string& foot : split(r.feet, ',')) {
+    BOOST_TEST_CONTEXT(r.name << " " << foot) {
+      std::smatch m;
+      const std::regex line("\\n    " + foot + "  radius \\S+ m on (\\S+) at \\(([^,]+), ([^,]+), ([^)]+)\\) m\\n");
+      BOOST_TEST_REQUIRE(std::regex_search(shown.output, m, line), shown.output);
+      const std::string body = m[1];
+      const double c[3] = {std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
+      const double w = column("pose_" + body + "_qw"), x = column("pose_" + body + "_qx"),
+                   y = column("pose_" + body + "_qy"), z = column("pose_" + body + "_qz");
+      // The x row of the body's rotation matrix, from its unit quaternion.
+      const double foot_x = column("pose_" + body + "_x") + (1 - 2 * (y * y + z * z)) * c[0] +
+                            2 * (x * y - w * z) * c[1] + 2 * (x * z + w * y) * c[2];
+      std::string hip = r.hip;
+      hip.replace(hip.find("{leg}"), 5, foot.substr(0, 2));
+      const double hip_x = column("pose_" + hip + "_x");
+      BOOST_TEST(std::abs(foot_x - hip_x) < 0.02 * r.leg_length,
+                 foot << " at x = " << foot_x << " m, its hip " << hip << " at " << hip_x << " m");
+    }
+  }
 }
 
 void importSimulateAnimate(const Robot& r) {
@@ -133,6 +183,7 @@ void importSimulateAnimate(const Robot& r) {
   rp >> roll >> slash >> pitch;
   BOOST_TEST(std::abs(roll) < 2.0, run.output);
   BOOST_TEST(std::abs(pitch) < 2.0, run.output);
+  feetUnderHips(r, dir, model);
 
   const auto anim = walker::test::runWalkerIn(dir, {"animate", "run.csv", "--out", "run.html"}, 60);
   BOOST_TEST_REQUIRE(anim.status == 0, anim.output);

@@ -39,7 +39,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kDir = fs::temp_directory_path() / ("walker_test_real_robots_" + std::to_string(::getpid()));
+const fs::path kDir =
+    fs::temp_directory_path() / ("walker_test_real_robots_" + std::to_string(::getpid()));
 const fs::path kData = fs::path(WALKER_SOURCE_DIR) / "tests" / "data";
 
 struct Robot {
@@ -47,7 +48,8 @@ struct Robot {
   std::string feet;     ///< --feet
   std::string posture;  ///< --posture
   double leg_length;    ///< hip pitch to knee to foot centre [m]
-  std::string hip;      ///< the body on each leg's hip pitch joint: "{leg}" is the foot's first 2 letters
+  std::string
+      hip;  ///< the body on each leg's hip pitch joint: "{leg}" is the foot's first 2 letters
 };
 
 /// LF=0.6 style lists: every leg's hip pitch and knee.
@@ -55,8 +57,8 @@ std::string posture(const std::vector<std::string>& legs, const std::string& hip
                     const std::string& knee, double knee_value) {
   std::string s;
   for (const std::string& leg : legs)
-    s += (s.empty() ? "" : ",") + leg + hip + "=" + std::to_string(hip_value) + "," + leg + knee + "=" +
-         std::to_string(knee_value);
+    s += (s.empty() ? "" : ",") + leg + hip + "=" + std::to_string(hip_value) + "," + leg + knee +
+         "=" + std::to_string(knee_value);
   return s;
 }
 
@@ -69,9 +71,11 @@ std::string anymalPosture() {
 const std::vector<Robot> kRobots{
     // Equal thigh and calf: calf = -2 thigh puts the foot under the hip.
     {"a1", "FL_foot,FR_foot,RR_foot,RL_foot",
-     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.4, "{leg}_thigh"},
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.4,
+     "{leg}_thigh"},
     {"go1", "FL_foot,FR_foot,RR_foot,RL_foot",
-     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.426, "{leg}_thigh"},
+     posture({"FR", "FL", "RR", "RL"}, "_thigh_joint", 0.75, "_calf_joint", -1.5), 0.426,
+     "{leg}_thigh"},
     // The foot centre is (0.1, 0, -0.298) m from the knee on the front shanks (-0.1 on the
     // hind ones): 0.314 m at 0.32 rad forward of the shank's axis, so HFE 0.6 with KFE -0.73
     // puts it under the hip: 0.25 sin 0.6 = 0.141 m back to the knee, 0.314 cos(1.247 + 0.6
@@ -122,7 +126,8 @@ void feetUnderHips(const Robot& r, const fs::path& dir, const fs::path& model) {
   for (const std::string& foot : split(r.feet, ',')) {
     BOOST_TEST_CONTEXT(r.name << " " << foot) {
       std::smatch m;
-      const std::regex line("\\n    " + foot + "  radius \\S+ m on (\\S+) at \\(([^,]+), ([^,]+), ([^)]+)\\) m\\n");
+      const std::regex line("\\n    " + foot +
+                            "  radius \\S+ m on (\\S+) at \\(([^,]+), ([^,]+), ([^)]+)\\) m\\n");
       BOOST_TEST_REQUIRE(std::regex_search(shown.output, m, line), shown.output);
       const std::string body = m[1];
       const double c[3] = {std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
@@ -146,15 +151,16 @@ void importSimulateAnimate(const Robot& r) {
   const fs::path data = kData / r.name;
   const fs::path model = dir / (r.name + ".json");
 
-  const auto imported = walker::test::runWalkerIn(
-      dir,
-      {"model", "import-urdf", (data / (r.name + ".urdf")).string(), "--feet", r.feet, "--posture", r.posture,
-       "--out", model.string()},
-      30);
+  const auto imported =
+      walker::test::runWalkerIn(dir,
+                                {"model", "import-urdf", (data / (r.name + ".urdf")).string(),
+                                 "--feet", r.feet, "--posture", r.posture, "--out", model.string()},
+                                30);
   BOOST_TEST_REQUIRE(imported.status == 0, imported.output);
-  BOOST_TEST(imported.output.find("4 of 4 feet within 1 mm of the ground in the standing posture") !=
-                 std::string::npos,
-             imported.output);
+  BOOST_TEST(
+      imported.output.find("4 of 4 feet within 1 mm of the ground in the standing posture") !=
+          std::string::npos,
+      imported.output);
 
   const auto run = walker::test::runWalkerIn(
       dir,
@@ -164,14 +170,17 @@ void importSimulateAnimate(const Robot& r) {
   BOOST_TEST_REQUIRE(run.status == 0, run.output);
   BOOST_TEST(run.output.find("STOPPED") == std::string::npos, run.output);
   BOOST_TEST(run.output.find("  plausible (") != std::string::npos, run.output);
-  BOOST_TEST(std::regex_search(run.output, std::regex("\\n  plausible \\([^\\n]*\\): yes\\n")), run.output);
+  BOOST_TEST(std::regex_search(run.output, std::regex("\\n  plausible \\([^\\n]*\\): yes\\n")),
+             run.output);
   BOOST_TEST(run.output.find("feet in contact 4/4") != std::string::npos, run.output);
   const double z_start = numberAfter(run.output, "trunk height: start ");
   const double z_end = numberAfter(run.output, " m, end ");
   const double sag = z_start - z_end;
-  BOOST_TEST_MESSAGE(r.name << ": trunk height " << z_start << " -> " << z_end << " m, sag " << sag * 1000
-                            << " mm = " << 100 * sag / r.leg_length << " % of the leg");
-  BOOST_TEST(z_start > 0.5 * r.leg_length, "standing at " << z_start << " m on legs of " << r.leg_length << " m");
+  BOOST_TEST_MESSAGE(r.name << ": trunk height " << z_start << " -> " << z_end << " m, sag "
+                            << sag * 1000 << " mm = " << 100 * sag / r.leg_length
+                            << " % of the leg");
+  BOOST_TEST(z_start > 0.5 * r.leg_length,
+             "standing at " << z_start << " m on legs of " << r.leg_length << " m");
   BOOST_TEST(sag < 0.05 * r.leg_length, r.name << " sagged " << sag << " m:\n" << run.output);
   BOOST_TEST(sag > -0.01 * r.leg_length, r.name << " rose " << -sag << " m:\n" << run.output);
   // Level at the end: the weight shared by both ends, not tipping on one pair of legs.
@@ -212,15 +221,18 @@ BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
   const fs::path dir = kDir / "a1_soft";
   fs::create_directories(dir);
   const fs::path model = dir / "a1.json";
-  const auto imported = walker::test::runWalkerIn(
-      dir,
-      {"model", "import-urdf", (kData / "a1" / "a1.urdf").string(), "--feet", r.feet, "--posture", r.posture,
-       "--out", model.string()},
-      30);
+  const auto imported =
+      walker::test::runWalkerIn(dir,
+                                {"model", "import-urdf", (kData / "a1" / "a1.urdf").string(),
+                                 "--feet", r.feet, "--posture", r.posture, "--out", model.string()},
+                                30);
   BOOST_TEST_REQUIRE(imported.status == 0, imported.output);
-  const auto run = walker::test::runWalkerIn(
-      dir, {"simulate", "--morphology", model.string(), "--law", "pd", "--duration", "1", "--out", "run.csv"}, 60);
+  const auto run = walker::test::runWalkerIn(dir,
+                                             {"simulate", "--morphology", model.string(), "--law",
+                                              "pd", "--duration", "1", "--out", "run.csv"},
+                                             60);
   BOOST_TEST(run.status == 1, run.output);
-  BOOST_TEST(run.output.find("FAILED: the run is not physically plausible") != std::string::npos, run.output);
+  BOOST_TEST(run.output.find("FAILED: the run is not physically plausible") != std::string::npos,
+             run.output);
   BOOST_TEST(run.output.find("below 50 % of its standing height") != std::string::npos, run.output);
 }

@@ -843,6 +843,9 @@ int main(int argc, char** argv) {
   ver->add_option("--morphology", vo.morphology,
                   "preset name or model file, e.g. from model import-urdf (default: the suite's)");
   ver->add_option("--laws", v_laws, "comma-separated law ids (default: the suite's)");
+  ver->add_option("--controller", vo.controller,
+                  "controller JSON file, as simulate takes: the gains and law (36)'s parameters "
+                  "of every job (default: the suite's \"controller\", else the robot's)");
   auto* trials_opt =
       ver->add_option("--trials", vo.trials, "trials per family (default: the suite's)");
   auto* seed_opt = ver->add_option("--seed", v_seed, "master seed (default: the suite's)");

@@ -461,4 +461,74 @@ BOOST_AUTO_TEST_CASE(resume_checks_the_plan_before_running) {
   BOOST_TEST(slurp(kDir / "r" / "trials.jsonl") == rows);
 }
 
+// verify --controller: the gains of every job, written in every row, the summary and
+// report.md and part of the plan (a merge of shards run with other gains is refused,
+// naming --controller); a bad controller file is refused before any job runs, naming the
+// field.  The suite's "controller" key does the same, by a path relative to the suite
+// file or inline.
+BOOST_AUTO_TEST_CASE(verify_controller_sets_the_gains_of_every_job) {
+  write("tiny.json", kTinySuite);
+  write("stiff.json", R"({"gains": {"K_P": 3.5, "K_D": 0.25}})");
+  const Run stiff = verifyTiny({"--laws", "eq22", "--controller", "stiff.json", "--out", "g1"});
+  CHECK_RUN(stiff, 0, "gains: K_P 3.5, K_D 0.25, K_j 0.001, K_F 0.001, K_c 0.001");
+  for (const std::string& row : lines(slurp(kDir / "g1" / "trials.jsonl")))
+    BOOST_TEST(row.find("\"gains\":\"K_P 3.5, K_D 0.25, K_j 0.001,") != std::string::npos, row);
+  BOOST_TEST(slurp(kDir / "g1" / "report.md").find("Gains: K_P 3.5, K_D 0.25,") != std::string::npos);
+  BOOST_TEST(slurp(kDir / "g1" / "summary.json").find("\"gains\": \"K_P 3.5, K_D 0.25,") !=
+             std::string::npos);
+  BOOST_TEST(slurp(kDir / "g1" / "plan.json").find("\"gains\":\"K_P 3.5, K_D 0.25,") !=
+             std::string::npos);
+  const Run plain = verifyTiny({"--laws", "eq22", "--out", "g0"});
+  CHECK_RUN(plain, 0, "gains: K_P 2.0, K_D 0.05, K_j 0.001, K_F 0.001, K_c 0.001");
+
+  // Shards with and without the controller file: refused, naming --controller.
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "0/2", "--out", "h0"}), 0, "Wrote h0");
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "1/2", "--controller", "stiff.json", "--out", "h1"}),
+            0, "Wrote h1");
+  const Run merged = runWalker({"verify", "merge", "h0", "h1", "--out", "hm"});
+  CHECK_RUN(merged, 2, "the shards were run with different --controller");
+  BOOST_TEST(contains(merged, "gains K_P 3.5, K_D 0.25"), merged.output);
+  BOOST_TEST(!fs::exists(kDir / "hm" / "trials.jsonl"));
+  // --resume with other gains is another plan.
+  CHECK_RUN(verifyTiny({"--laws", "eq22", "--resume", "--controller", "stiff.json", "--out", "g0"}), 2,
+            "g0/plan.json is another plan");
+
+  // A bad controller file: exit 2, the field and the value named, nothing run.
+  write("bad.json", R"({"gains": {"K_P": -1}})");
+  const Run bad = verifyTiny({"--controller", "bad.json", "--out", "gb"});
+  CHECK_RUN(bad, 2, "bad.json: 1 problem(s) in the controller file");
+  BOOST_TEST(contains(bad, "/gains/K_P: found -1.0, expected a number > 0"), bad.output);
+  BOOST_TEST(!contains(bad, "walker verify: suite"));
+  write("twelve.json", R"({"gains": {"K_D": [1, 2]}})");
+  CHECK_RUN(verifyTiny({"--controller", "twelve.json", "--out", "gb"}), 2,
+            "/gains/K_D: found [1,2], expected a number or an array of 14 numbers");
+  CHECK_RUN(verifyTiny({"--controller", "nothing.json", "--out", "gb"}), 2, "nothing.json");
+
+  // The suite's "controller": a path relative to the suite file, or inline.
+  fs::create_directories(kDir / "suites");
+  write("suites/gains.json", R"({"gains": {"K_P": 4}})");
+  write("suites/rel.json", replaced(kTinySuite, "\"laws\": [\"eq22\", \"eq25\"],",
+                                    "\"laws\": [\"eq22\"], \"controller\": \"gains.json\","));
+  CHECK_RUN(runWalker({"verify", "--suite", "suites/rel.json", "--threads", "1", "--quiet", "--out", "g2"}, 120),
+            0, "gains: K_P 4.0, K_D 0.05,");
+  write("inline.json", replaced(kTinySuite, "\"laws\": [\"eq22\", \"eq25\"],",
+                                "\"laws\": [\"eq22\"], \"controller\": {\"gains\": {\"K_D\": 0.08}},"));
+  CHECK_RUN(runWalker({"verify", "--suite", "inline.json", "--threads", "1", "--quiet", "--out", "g3"}, 120),
+            0, "gains: K_P 2.0, K_D 0.08,");
+  // --controller replaces the suite's.
+  CHECK_RUN(runWalker({"verify", "--suite", "inline.json", "--controller", "stiff.json", "--threads", "1",
+                       "--quiet", "--out", "g4"}, 120),
+            0, "gains: K_P 3.5, K_D 0.25,");
+  write("inline-bad.json", replaced(kTinySuite, "\"laws\": [\"eq22\", \"eq25\"],",
+                                    "\"laws\": [\"eq22\"], \"controller\": {\"gains\": {\"K_Q\": 1}},"));
+  CHECK_RUN(runWalker({"verify", "--suite", "inline-bad.json", "--out", "g5"}), 2,
+            "inline-bad.json /controller: 1 problem(s) in the controller file:\n  /gains/K_Q: found 1");
+  write("nofile.json", replaced(kTinySuite, "\"laws\": [\"eq22\", \"eq25\"],",
+                                "\"laws\": [\"eq22\"], \"controller\": \"missing.json\","));
+  CHECK_RUN(runWalker({"verify", "--suite", "nofile.json", "--out", "g6"}), 2, "/controller: found \"missing.json\"");
+  write("num.json", replaced(kTinySuite, "\"laws\": [\"eq22\", \"eq25\"],",
+                             "\"laws\": [\"eq22\"], \"controller\": 5,"));
+  CHECK_RUN(runWalker({"verify", "--suite", "num.json", "--out", "g7"}), 2, "/controller: found 5");
+}
+
 BOOST_AUTO_TEST_SUITE_END()

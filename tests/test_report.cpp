@@ -110,6 +110,7 @@ Json makeRow(const Spec& s, const Run& run) {
          {"start", "equilibrium"},
          {"kp", nullptr},
          {"kd", nullptr},
+         {"gains", "K_P 2.0, K_D 0.05, K_j 0.001, K_F 0.001, K_c 0.001"},
          {"stiffness_scale", 1.0},
          {"transition_velocity", nullptr},
          {"variant", "none"},

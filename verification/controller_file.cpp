@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <walker/model/json_reader.hpp>
+#include <walker/model/morphology.hpp>
 
 namespace walker::verify {
 namespace {
@@ -113,6 +114,38 @@ ControllerFile loadControllerFile(const std::string& path, int n) {
     json::throwIfIssues(log, path, "controller file");
   }
   return parseControllerFile(text, n, path);
+}
+
+ControllerFile defaultController(const model::Morphology& m) {
+  ControllerFile cf;
+  cf.gains = control::Gains::defaults(m.jointCount());
+  return cf;
+}
+
+namespace {
+
+/// One gain vector: one number when its entries are equal, else [a, b, ...].
+template <typename Vec>
+std::string vectorText(const Vec& v) {
+  bool equal = v.size() > 0;
+  for (int i = 1; i < v.size(); ++i) equal = equal && v[i] == v[0];
+  if (equal) return json::text(v[0]);
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json::text(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+std::string gainsText(const control::Gains& g, const control::Law36Params& l) {
+  std::string s = "K_P " + vectorText(g.K_P) + ", K_D " + vectorText(g.K_D) + ", K_j " +
+                  vectorText(g.K_j) + ", K_F " + vectorText(g.K_F) + ", K_c " + vectorText(g.K_c);
+  const control::Law36Params d;
+  if (l.kappa_min != d.kappa_min || l.kappa_rate_max != d.kappa_rate_max ||
+      l.kappa_rise_max != d.kappa_rise_max)
+    s += "; law36 kappa_min " + json::text(l.kappa_min) + ", kappa_rate_max " +
+         json::text(l.kappa_rate_max) + ", kappa_rise_max " + json::text(l.kappa_rise_max);
+  return s;
 }
 
 }  // namespace walker::verify

@@ -17,6 +17,10 @@
 
 #include <walker/controller/laws.hpp>
 
+namespace walker::model {
+struct Morphology;
+}
+
 namespace walker::verify {
 
 struct ControllerFile {
@@ -28,5 +32,15 @@ struct ControllerFile {
 /// problem with its JSON path ("<source>: N problem(s) in the controller file: ...").
 ControllerFile parseControllerFile(const std::string& json_text, int n, const std::string& source);
 ControllerFile loadControllerFile(const std::string& path, int n);
+
+/// The gains a robot runs with when no controller file gives them:
+/// control::Gains::defaults(n) and the default law (36) parameters.
+ControllerFile defaultController(const model::Morphology& m);
+
+/// The gains as rows, summaries and reports write them: "K_P 60, K_D 1.5, K_j 0.001,
+/// K_F 0.001, K_c 0.001", a vector whose entries are all equal as one number, another as
+/// [a, b, ...], every number in its shortest exact form; then "; law36 kappa_min 0.3, ..."
+/// when law (36)'s parameters are not the defaults.
+std::string gainsText(const control::Gains& g, const control::Law36Params& law36 = {});
 
 }  // namespace walker::verify

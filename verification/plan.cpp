@@ -34,8 +34,8 @@ std::string optionText(const Json& options, const char* key) {
   return shown(v);
 }
 
-constexpr const char* kOptionKeys[] = {"suite",  "laws", "morphology",
-                                       "trials", "seed", "convergence"};
+constexpr const char* kOptionKeys[] = {"suite", "laws",        "morphology", "trials",
+                                       "seed",  "convergence", "controller"};
 
 std::string optionFlag(const std::string& key) {
   return key == "convergence" ? "--no-convergence" : "--" + key;

@@ -7,7 +7,8 @@
 // OUT/plan.json:
 //   {"plan": DIGEST, "suite": NAME, "master_seed": "S", "morphology": NAME,
 //    "morphology_digest": HEX, "shard": i, "shards": K,
-//    "options": {"suite", "laws", "morphology", "trials", "seed", "convergence"} as given,
+//    "options": {"suite", "laws", "morphology", "trials", "seed", "convergence",
+//                "controller"} as given,
 //    "jobs": [{"job", "study", <the row's configuration>, "trial", "seed"}, ...]}
 // The digest is FNV-1a 64 (trial_row.hpp checksum) of the suite's name, master seed, the
 // morphology's digest and every job's entry.  It leaves out the version (merge has its own

@@ -239,6 +239,13 @@ std::string headerSection(const Json& s, const std::vector<std::string>& notes) 
   if (s["version"] == "mixed") md << " (**mixed versions**)";
   md << "; integrator " << text(uniformText(s, "integrator", "integrators")) << ", accuracy "
      << text(uniformText(s, "accuracy", "accuracies")) << ".\n\n";
+  if (s.contains("gains_all") && !s["gains_all"].empty()) {
+    md << (s["gains"] == "mixed" ? "Gains (mixed: the configurations set their own):\n\n"
+                                 : "Gains:");
+    for (const auto& g : s["gains_all"])
+      md << (s["gains"] == "mixed" ? "- " : " ") << text(plain(g)) << (s["gains"] == "mixed" ? "\n" : ".\n");
+    md << "\n";
+  }
   if (s["complete"].get<bool>())
     md << "Rows: " << s["rows"].dump() << " of " << s["jobs_total"].dump()
        << " jobs (complete).\n\n";

@@ -648,6 +648,11 @@ Json summarise(std::vector<TrialRow> rows) {
   uniformField(s, "version", "versions", versions);
   uniformField(s, "integrator", "integrators", integrators);
   uniformField(s, "accuracy", "accuracies", accuracies);
+  // The gains (README.md, "Gains that fit the robot"); the maps' points are their own grid.
+  std::vector<Json> gains;
+  for (const auto& r : rows)
+    if (r.study != "map") gains.emplace_back(r.gains);
+  uniformField(s, "gains", "gains_all", gains);
   const auto missing = missingJobs(rows);
   s["jobs_total"] = rows.empty() ? 0 : rows.front().jobs_total;
   s["rows"] = rows.size();
@@ -757,6 +762,9 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
       out << line << (e["conclusion"].is_string() ? e["conclusion"].get<std::string>() : "") << "\n";
     }
   }
+  if (summary.contains("gains_all"))
+    for (const auto& g : summary["gains_all"])
+      if (g.is_string() && !g.get<std::string>().empty()) out << "gains: " << g.get<std::string>() << "\n";
   out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
                                                 : "GATING FAILURES: see report.md.\n");
 }

@@ -22,6 +22,7 @@
 #include <walker/controller/constants.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/process.hpp>
+#include <walker/model/json_reader.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
@@ -343,12 +344,8 @@ RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
   spec.max_steps = suite.max_steps;
   spec.max_wall_seconds = suite.max_wall_seconds;
   spec.mechanics = c.mechanics;
-  if (c.kp || c.kd) {
-    control::Gains g = control::Gains::defaults(m.jointCount());
-    if (c.kp) g.K_P.setConstant(*c.kp);
-    if (c.kd) g.K_D.setConstant(*c.kd);
-    spec.gains = g;
-  }
+  spec.gains = configGains(suite, m, c);
+  spec.law36 = suiteController(suite, m).law36;
   if (control::lawInfo(job.law).tracking) {
     // q_d = posture + a (sin(2π f t + φ) - sin φ), f and φ drawn per joint from the trial's
     // stream: the reference starts at the posture (where an equilibrium start stands every
@@ -407,7 +404,7 @@ const Family& jobFamily(const Suite& suite, const Job& job) {
   return job.study == "map" ? kMapFamily : findFamily(suite, job.family);
 }
 
-TrialRow plannedRow(const Suite& suite, const Job& job) {
+TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Job& job) {
   const RunConfig& cfg = job.config;
   const Family& family = jobFamily(suite, job);
   TrialRow row;
@@ -431,6 +428,7 @@ TrialRow plannedRow(const Suite& suite, const Job& job) {
   row.start = toString(family.start);
   row.kp = cfg.kp ? *cfg.kp : kNaN;
   row.kd = cfg.kd ? *cfg.kd : kNaN;
+  row.gains = gainsText(configGains(suite, morph, cfg), suiteController(suite, morph).law36);
   row.stiffness_scale = cfg.stiffness_scale;
   row.transition_velocity = cfg.transition_velocity ? *cfg.transition_velocity : kNaN;
   row.variant = toString(cfg.variant);
@@ -467,8 +465,9 @@ Plan makePlan(const Suite& suite, const model::Morphology& morph, const std::vec
                {"trials", opt.trials},
                {"seed", opt.seed ? nlohmann::ordered_json(std::to_string(*opt.seed))
                                  : nlohmann::ordered_json(nullptr)},
-               {"convergence", opt.convergence}};
-  for (const Job& j : jobs) p.jobs.push_back(planEntry(plannedRow(suite, j)));
+               {"convergence", opt.convergence},
+               {"controller", opt.controller}};
+  for (const Job& j : jobs) p.jobs.push_back(planEntry(plannedRow(suite, morph, j)));
   p.digest = p.computeDigest();
   return p;
 }
@@ -484,7 +483,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   const model::Morphology morph = configuredMorphology(suite_morph, cfg);
   SplitMix64 rng(job.seed);
   InitialState x0 = drawInitialState(family, morph, rng);
-  TrialRow row = plannedRow(suite, job);
+  TrialRow row = plannedRow(suite, morph, job);
   if (job.study == "map") return mapRow(suite, morph, job, row);
 
   std::vector<sim::Sample> samples;
@@ -612,6 +611,19 @@ Suite effectiveSuite(const VerifyOptions& opt) {
   }
   if (opt.seed) s.master_seed = *opt.seed;
   if (!opt.morphology.empty()) s.morphology = opt.morphology;
+  if (!opt.controller.empty()) {
+    // verify --controller replaces the suite's controller (parsed for the robot later:
+    // resolveController).
+    s.controller_source = opt.controller;
+    s.controller_text.clear();
+    s.controller.reset();
+    if (auto problem = json::readFile(opt.controller, "a readable controller JSON file",
+                                      s.controller_text)) {
+      json::ReadLog log;
+      log.report(problem->path, problem->value, problem->expected);
+      json::throwIfIssues(log, opt.controller, "controller file");
+    }
+  }
   if (!opt.convergence) s.convergence.laws.clear();
   return s;
 }
@@ -626,10 +638,12 @@ std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why) {
     opt.trials = o.at("trials").get<int>();
     if (!o.at("seed").is_null()) opt.seed = std::stoull(o.at("seed").get<std::string>());
     opt.convergence = o.at("convergence").get<bool>();
+    opt.controller = o.value("controller", "");
     opt.shard = recorded.shard;
     opt.shards = recorded.shards;
-    const Suite suite = effectiveSuite(opt);
+    Suite suite = effectiveSuite(opt);
     const model::Morphology morph = model::loadMorphology(suite.morphology);
+    resolveController(suite, morph);
     return makePlan(suite, morph, planJobs(suite), opt);
   } catch (const std::exception& e) {
     why = e.what();
@@ -651,6 +665,7 @@ std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
   if (opt.trials >= 0) a.insert(a.end(), {"--trials", std::to_string(opt.trials)});
   if (opt.seed) a.insert(a.end(), {"--seed", std::to_string(*opt.seed)});
   if (!opt.convergence) a.push_back("--no-convergence");
+  if (!opt.controller.empty()) a.insert(a.end(), {"--controller", opt.controller});
   a.insert(a.end(), {"--job", std::to_string(job), "--row", row_file});
   return a;
 }
@@ -691,6 +706,8 @@ int runWorker(const std::vector<std::string>& args) {
       for (std::string id; std::getline(ss, id, ',');) opt.laws.push_back(control::parseLawId(id));
     } else if (key == "--morphology") {
       opt.morphology = v;
+    } else if (key == "--controller") {
+      opt.controller = v;
     } else if (key == "--trials") {
       opt.trials = static_cast<int>(whole(key, v, 0));
     } else if (key == "--seed") {
@@ -713,9 +730,10 @@ int runWorker(const std::vector<std::string>& args) {
   }
   if (!job || row_file.empty())
     throw std::invalid_argument("verify-worker: --job N and --row FILE are required");
-  const Suite suite = effectiveSuite(opt);
+  Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
   requireSuiteRobot(morph);
+  resolveController(suite, morph);
   const std::vector<Job> all = planJobs(suite);
   if (*job >= static_cast<long>(all.size()))
     throw std::invalid_argument("verify-worker: --job " + std::to_string(*job) +
@@ -739,9 +757,10 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   if (!opt.worker.empty() && (opt.seams.host_seam || opt.seams.law_seam))
     throw std::invalid_argument("worker processes and the test seams: the seams run in this "
                                 "process only");
-  const Suite suite = effectiveSuite(opt);
+  Suite suite = effectiveSuite(opt);
   const model::Morphology morph = model::loadMorphology(suite.morphology);
   requireSuiteRobot(morph);
+  resolveController(suite, morph);
   const std::vector<Job> all = planJobs(suite);
   for (const Job& j : all)  // bad suites fail before running
     if (j.study != "map") findFamily(suite, j.family);
@@ -948,7 +967,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
                 (last.empty() ? "" : ": " + last.substr(0, 300));
     }
     if (!failure.empty()) {
-      row = plannedRow(suite, job);
+      row = plannedRow(suite, morph, job);
       stamp(row);
       row.ok = false;
       row.error = failure;

@@ -73,7 +73,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& morph, const Job& j
 
 /// A job's row before it runs: its identity (job, suite, master seed, version, study, law,
 /// configuration, family, trial, seed, an experiment's words), as the plan fixes it.
-TrialRow plannedRow(const Suite& suite, const Job& job);
+/// Its gains are the suite's controller's for `morph` (configGains).
+TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Job& job);
 
 struct VerifyOptions;
 
@@ -89,6 +90,9 @@ struct VerifyOptions {
   int trials = -1;                        ///< override every family's trial count
   bool convergence = true;                ///< run the suite's convergence studies
   std::optional<std::uint64_t> seed;      ///< override the master seed
+  /// A controller file (verification/controller_file.hpp) replacing the suite's
+  /// "controller" (empty: the suite's, else the robot's default gains).
+  std::string controller;
   int threads = 0;                        ///< 0: the number of cores (capped at the jobs)
   int shard = 0, shards = 1;              ///< run jobs k with k mod shards == shard
   std::string out_dir = "verify-out";
@@ -118,7 +122,7 @@ double jobWallBudget(const Suite& suite);
 
 /// The arguments after VerifyOptions::worker that run job `job` of the run `opt` describes
 /// and write its row to `row_file`: --suite, --laws, --morphology, --trials, --seed,
-/// --no-convergence as given, --job N, --row FILE.
+/// --no-convergence, --controller as given, --job N, --row FILE.
 std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
                                          const std::string& row_file);
 
@@ -128,7 +132,8 @@ std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
 /// The process is killed (SIGKILL) when the process that started it dies.
 int runWorker(const std::vector<std::string>& args);
 
-/// The suite as the options change it (laws, trials, seed, morphology).
+/// The suite as the options change it (laws, trials, seed, morphology, controller: read
+/// here, parsed for the robot by resolveController).
 Suite effectiveSuite(const VerifyOptions& opt);
 
 /// Runs the suite; writes OUT as described above and prints the summary table to `out`.

@@ -39,7 +39,10 @@
 //                  "isolates": text, "if_holds": text, "if_fails": text}, ...],
 //    optional "maps": [{"laws": [...], "kp": [lo, hi, n], "kd": [lo, hi, n]}] (log-spaced
 //                  grids of every joint's gains, n in 1..50; the eigenvalues at each point,
-//                  no simulation)}
+//                  no simulation),
+//    optional "controller": "FILE" (a controller file, verification/controller_file.hpp,
+//                  relative to the suite file) or {...} (one inline; parsed for the robot
+//                  by resolveController, when its joint count is known)}
 //
 // Ranges (verification/run_limits.hpp; every value outside is reported with its JSON
 // path): durations in [1e-3, 1e4] s with at most 1e7 output samples per run; accuracies in
@@ -57,6 +60,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
@@ -508,6 +512,19 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     readConvergence(root.object("convergence"), s);
     readExperiments(root, s);
     readMaps(root, s);
+    if (root.has("controller")) {
+      const Json* c = root.get("controller", "a path or a controller object");
+      if (c->is_string() && !c->get<std::string>().empty()) {
+        s.controller_source = c->get<std::string>();  // a path: loadSuite reads it
+      } else if (c->is_object()) {
+        s.controller_text = c->dump();
+        s.controller_source = source + " /controller";
+      } else {
+        log.report("/controller", json::text(*c),
+                   "a controller file's path (relative to the suite file) or an inline "
+                   "controller object (README.md, controller files)");
+      }
+    }
     root.finish();
     if (log.count() == 0 && plannedJobCount(s) > L::kMaxJobs)
       log.report("", "<a plan of " + json::bound(plannedJobCount(s)) + " jobs>",
@@ -567,7 +584,42 @@ Suite loadSuite(const std::string& name_or_path) {
     log.report(problem->path, problem->value, problem->expected);
     json::throwIfIssues(log, name_or_path, "suite file");
   }
-  return parseSuite(text, name_or_path);
+  Suite s = parseSuite(text, name_or_path);
+  if (s.controller_text.empty() && !s.controller_source.empty()) {
+    // A path in the suite: relative to the suite file's directory.
+    std::filesystem::path p = s.controller_source;
+    if (p.is_relative()) p = std::filesystem::path(name_or_path).parent_path() / p;
+    s.controller_source = p.string();
+    if (auto problem = json::readFile(s.controller_source, "a readable controller JSON file",
+                                      s.controller_text)) {
+      json::ReadLog log;
+      log.report("/controller", json::text(s.controller_source),
+                 problem->expected + " (" + problem->value + ")");
+      json::throwIfIssues(log, name_or_path, "suite file");
+    }
+  }
+  return s;
+}
+
+void resolveController(Suite& suite, const model::Morphology& m) {
+  suite.controller = suite.controller_text.empty()
+                         ? defaultController(m)
+                         : parseControllerFile(suite.controller_text, m.jointCount(),
+                                               suite.controller_source);
+}
+
+ControllerFile suiteController(const Suite& suite, const model::Morphology& m) {
+  if (suite.controller) return *suite.controller;
+  Suite s = suite;
+  resolveController(s, m);
+  return *s.controller;
+}
+
+control::Gains configGains(const Suite& suite, const model::Morphology& m, const RunConfig& c) {
+  control::Gains g = suite.controller ? suite.controller->gains : suiteController(suite, m).gains;
+  if (c.kp) g.K_P.setConstant(*c.kp);
+  if (c.kd) g.K_D.setConstant(*c.kd);
+  return g;
 }
 
 std::vector<Job> planJobs(const Suite& suite) {

@@ -16,6 +16,7 @@
 
 #include <walker/controller/laws.hpp>
 #include <walker/controller/simbody/host.hpp>
+#include <walker/verification/controller_file.hpp>
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/simulation.hpp>
 #include <walker/verification/split_mix64.hpp>
@@ -168,7 +169,24 @@ struct Suite {
   Convergence convergence;
   std::vector<Experiment> experiments;
   std::vector<StabilityMap> maps;
+  /// The controller file (verification/controller_file.hpp) every job runs with, as JSON
+  /// text, and where it came from (for messages): the suite's "controller" key (a path
+  /// relative to the suite file, or an inline object) or verify --controller.  Empty: the
+  /// robot's default gains (defaultController).  A job's "kp"/"kd" replace its K_P/K_D.
+  std::string controller_text, controller_source;
+  /// The controller parsed for the suite's robot (resolveController); none: not yet.
+  std::optional<ControllerFile> controller;
 };
+
+/// Parses the suite's controller for robot `m` (its joint count) into suite.controller:
+/// controller_text, else defaultController(m).  Throws std::invalid_argument naming the
+/// source and every bad field's JSON path.
+void resolveController(Suite& suite, const model::Morphology& m);
+/// The suite's controller for `m`: suite.controller when resolved, else as resolveController.
+ControllerFile suiteController(const Suite& suite, const model::Morphology& m);
+/// The gains of a job with configuration `c`: the suite's controller's, with the
+/// configuration's kp and kd (every joint) when it sets them.
+control::Gains configGains(const Suite& suite, const model::Morphology& m, const RunConfig& c);
 
 /// Parses a suite file's JSON text; throws std::invalid_argument listing every problem
 /// with its JSON path.

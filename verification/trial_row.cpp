@@ -253,6 +253,8 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.start = in.oneOf("start", enumNameList<Start>());
   r.kp = in.num("kp");
   r.kd = in.num("kd");
+  r.gains = in.str("gains");
+  if (r.gains.size() > 20000) in.fail("gains", "at most 20000 characters", Json(r.gains));
   r.stiffness_scale = in.num("stiffness_scale");
   r.transition_velocity = in.num("transition_velocity");
   r.variant = in.oneOf("variant", enumNameList<Variant>());
@@ -422,6 +424,7 @@ Json rowConfiguration(const TrialRow& r) {
          {"start", r.start},
          {"kp", number(r.kp)},
          {"kd", number(r.kd)},
+         {"gains", r.gains},
          {"stiffness_scale", number(r.stiffness_scale)},
          {"transition_velocity", number(r.transition_velocity)},
          {"variant", r.variant},

@@ -107,6 +107,8 @@ struct TrialRow {
   std::string mechanics = "compliant";  ///< model::Mechanics: the robot, or a control's
   std::string start = "touching"; ///< the family's start: touching, standing, equilibrium
   double kp = kNaN, kd = kNaN;    ///< every joint's K_P, K_D when the configuration set them
+  /// The gains the job ran with, as verify::gainsText writes them ("K_P 60, K_D 1.5, ...").
+  std::string gains;
   double stiffness_scale = 1;     ///< x the contact stiffness of the morphology
   double transition_velocity = kNaN;  ///< the Stribeck transition velocity when set [m/s]
   std::string variant = "none";   ///< an experiment's variant of the law
@@ -165,7 +167,7 @@ struct TrialRow {
 std::string toJsonLine(const TrialRow& row);
 
 /// The configuration a row shares with the other trials of its group (law, mode, PSS, ε,
-/// rate, integrator, accuracy, tier, GAF, torque scale, mechanics, start, gains, contact,
+/// rate, integrator, accuracy, tier, GAF, torque scale, mechanics, start, kp, kd, gains, contact,
 /// variant, experiment, family), as the row writes it and in its order: the report groups
 /// and names trials by it.
 nlohmann::ordered_json rowConfiguration(const TrialRow& row);

@@ -95,11 +95,11 @@ int runStability(const StabilityArgs& a, std::ostream& out) {
   const model::Morphology morph = model::loadMorphology(a.morphology);
   verify::RunSpec spec = a.run;
   spec.law = control::parseLawId(a.law);
-  if (!a.controller.empty()) {
-    const verify::ControllerFile cf = verify::loadControllerFile(a.controller, morph.jointCount());
-    spec.gains = cf.gains;
-    spec.law36 = cf.law36;
-  }
+  const verify::ControllerFile cf = a.controller.empty()
+                                        ? verify::defaultController(morph)
+                                        : verify::loadControllerFile(a.controller, morph.jointCount());
+  spec.gains = cf.gains;
+  spec.law36 = cf.law36;
   const control::Gains g = spec.gains ? *spec.gains : control::Gains::defaults(morph.jointCount());
   out << "walker stability: " << morph.name << ", law " << a.law << ", continuous, mechanics "
       << model::toString(spec.mechanics) << ", PSS " << control::toString(spec.pss) << " eps "

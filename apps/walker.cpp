@@ -243,11 +243,12 @@ int runSimulate(const SimulateArgs& a) {
   verify::RunSpec spec = a.run;
   spec.reference = verify::runReference(morph, ref);
   spec.law = control::parseLawId(a.law);
-  if (!a.controller.empty()) {
-    const verify::ControllerFile cf = verify::loadControllerFile(a.controller, morph.jointCount());
-    spec.gains = cf.gains;
-    spec.law36 = cf.law36;
-  }
+  // The controller file's gains, else the robot's (verify::defaultController).
+  const verify::ControllerFile cf = a.controller.empty()
+                                        ? verify::defaultController(morph)
+                                        : verify::loadControllerFile(a.controller, morph.jointCount());
+  spec.gains = cf.gains;
+  spec.law36 = cf.law36;
   const control::GafSource gaf = spec.gaf;
   const verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
   const host::HostOptions& ho = setup.host;
@@ -303,6 +304,11 @@ int runSimulate(const SimulateArgs& a) {
   else
     std::cout << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
               << std::fixed << std::setprecision(4) << "\n";
+  std::cout << "  gains: " << verify::gainsText(cf.gains, cf.law36)
+            << (a.controller.empty() ? (morph.isRobot() ? " (the robot's, from its weight and legs)"
+                                                        : " (the walker's defaults)")
+                                     : " (" + a.controller + ")")
+            << "\n";
   std::cout << std::fixed << std::setprecision(4);
   std::cout << "  simulated " << r.t_end << " s in " << r.wall_seconds << " s wall ("
             << std::setprecision(2) << r.realTimeFactor() << "x real time, " << r.steps

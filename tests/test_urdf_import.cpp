@@ -26,6 +26,7 @@
 #include <walker/model/urdf_import.hpp>
 #include <walker/model/walker_model.hpp>
 #include <walker/verification/checks.hpp>
+#include <walker/verification/controller_file.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
 
@@ -828,4 +829,97 @@ BOOST_AUTO_TEST_CASE(imported_feet_must_carry_the_weight) {
                       "stiffness E* (/contact/stiffness 1 Pa)"),
              msg);
   BOOST_TEST(contains(msg, "m g = 1.6 kg x g = 15.696 N"), msg);
+}
+
+// The default gains of an imported robot come from its weight and legs (docs/theory.md
+// section 4.1): minipup's by the rule, a robot three times heavier three times stiffer and
+// damped; the walker keeps the paper's.
+BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot) {
+  const Morphology m = minipup().model;
+  const verify::GainRule g = verify::gainRule(m);
+  BOOST_TEST_MESSAGE("minipup's gain rule: m " << g.mass << " kg, " << g.feet << " feet, leg "
+                     << g.leg_length << " m and " << g.leg_mass << " kg: K_P " << g.K_P
+                     << " N m/rad, K_D " << g.K_D.transpose() << " N m s/rad; inertias "
+                     << g.inertia.transpose() << " kg m^2");
+  BOOST_TEST(g.mass == 2.05, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(g.feet == 4);
+  // Hip roll axis to the foot: 0.03 m sideways to the hip pitch, then thigh and calf
+  // (0.08 m each) with the knee at -0.3 rad: a chord of 2 x 0.08 cos(0.15).
+  const double chord = 2 * 0.08 * std::cos(0.15);
+  BOOST_TEST(g.leg_length == std::sqrt(0.03 * 0.03 + chord * chord), boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(g.leg_mass == 0.06 + 0.12 + 0.06 + 0.01, boost::test_tools::tolerance(1e-12));
+  const double kp = 2.05 * 9.81 * g.leg_length / (4 * 0.02);
+  BOOST_TEST(g.K_P == kp, boost::test_tools::tolerance(1e-12));
+  // The knee (about y) moves the calf (0.06 kg at 0.035 m, iyy 4.2e-5) and the foot merged
+  // into it (0.01 kg at 0.08 m, iyy 5.76e-7).
+  const int knee = m.jointIndex("FL_knee"), pitch = m.jointIndex("FL_hip_pitch");
+  const double i_knee = 0.06 * 0.035 * 0.035 + 4.2e-5 + 0.01 * 0.08 * 0.08 + 5.76e-7;
+  BOOST_TEST(g.inertia[knee] == i_knee, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(g.inertia[pitch] > g.inertia[knee] + 0.12 * 0.04 * 0.04);
+  for (int k = 0; k < m.jointCount(); ++k)
+    BOOST_TEST(g.K_D[k] == 2 * std::sqrt(kp * g.inertia[k]), boost::test_tools::tolerance(1e-12));
+  const verify::ControllerFile cf = verify::defaultController(m);
+  BOOST_TEST(cf.gains.K_P.size() == 12);
+  BOOST_TEST(cf.gains.K_P.minCoeff() == cf.gains.K_P.maxCoeff());
+  BOOST_TEST(cf.gains.K_P[0] == 40.5);  // 3 significant digits
+  BOOST_TEST(cf.gains.K_D[knee] == g.K_D[knee], boost::test_tools::tolerance(5e-3));
+  BOOST_TEST(cf.gains.K_j.maxCoeff() == 1e-3);  // the energy-shaping gains stay
+
+  Morphology heavy = m;
+  for (model::RobotBody& b : heavy.robot->bodies) {
+    b.inertial.mass *= 3;
+    for (double* x : {&b.inertial.inertia.ixx, &b.inertial.inertia.iyy, &b.inertial.inertia.izz,
+                      &b.inertial.inertia.ixy, &b.inertial.inertia.ixz, &b.inertial.inertia.iyz})
+      *x *= 3;
+  }
+  const verify::GainRule h = verify::gainRule(heavy);
+  BOOST_TEST(h.K_P == 3 * g.K_P, boost::test_tools::tolerance(1e-12));
+  for (int k = 0; k < m.jointCount(); ++k)
+    BOOST_TEST(h.K_D[k] == 3 * g.K_D[k], boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(verify::defaultController(heavy).gains.K_P[0] == 121.0);  // 3 x 40.48, rounded
+
+  // Crouched (hip pitch 0.6, knee -1.2), minipup sinks under eq22 at the walker's K_P = 2;
+  // at the rule's gains it stands.
+  model::UrdfImportOptions o = options({"FL_foot", "FR_foot", "RR_foot", "RL_foot"});
+  for (const char* leg : {"FL", "FR", "RL", "RR"}) {
+    o.posture.emplace_back(std::string(leg) + "_hip_roll", leg[1] == 'L' ? -0.19 : 0.19);
+    o.posture.emplace_back(std::string(leg) + "_hip_pitch", 0.6);
+    o.posture.emplace_back(std::string(leg) + "_knee", -1.2);
+  }
+  const Morphology crouched =
+      model::importUrdfFile(std::string(WALKER_SOURCE_DIR) + "/tests/data/minipup.urdf", o).model;
+  auto sag = [&](const control::Gains& gains) {
+    host::HostOptions ho;
+    ho.law.id = control::LawId::eq22;
+    ho.law.gains = gains;
+    sim::SimOptions so;
+    so.duration = 1.5;
+    so.accuracy = 1e-6;
+    sim::Simulation simulation(crouched, ho, so);
+    double z0 = NAN, worst = 0;
+    const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
+      if (std::isnan(z0)) z0 = s.trunk_pos[2];
+      worst = std::max(worst, z0 - s.trunk_pos[2]);
+    });
+    BOOST_TEST(r.finished, r.stop_reason);
+    return worst;
+  };
+  const double soft = sag(control::Gains::defaults(12)),
+               fitted = sag(verify::defaultController(crouched).gains);
+  BOOST_TEST_MESSAGE("crouched minipup under eq22 for 1.5 s sinks " << soft * 1000
+                     << " mm at K_P 2, " << fitted * 1000 << " mm at the rule's gains");
+  BOOST_TEST(soft > 0.004);
+  BOOST_TEST(fitted < 0.001);
+
+  // The walker: the paper's K_P = 2, K_D = 0.05, whatever the rule would say.
+  for (const std::string& name : model::presetNames()) {
+    const Morphology w = model::loadMorphology(name);
+    const verify::GainRule r = verify::gainRule(w);
+    BOOST_TEST_MESSAGE(name << ": the rule would give K_P " << r.K_P << ", K_D "
+                            << r.K_D.minCoeff() << ".." << r.K_D.maxCoeff() << " (m " << r.mass << " kg, leg " << r.leg_length << " m, "
+                            << r.leg_mass << " kg)");
+    const verify::ControllerFile d = verify::defaultController(w);
+    BOOST_TEST(d.gains.K_P.maxCoeff() == 2.0);
+    BOOST_TEST(d.gains.K_D.maxCoeff() == 0.05);
+  }
 }

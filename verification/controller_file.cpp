@@ -1,10 +1,14 @@
 #include <walker/verification/controller_file.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <walker/model/json_reader.hpp>
+#include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
+#include <walker/model/robot.hpp>
 
 namespace walker::verify {
 namespace {
@@ -116,9 +120,84 @@ ControllerFile loadControllerFile(const std::string& path, int n) {
   return parseControllerFile(text, n, path);
 }
 
+GainRule gainRule(const model::Morphology& m) {
+  GainRule g;
+  const model::Robot r = model::toRobot(m);
+  g.mass = r.totalMass();
+  g.feet = static_cast<int>(r.feet.size());
+  if (g.feet == 0) return g;
+  const std::vector<Eigen::Isometry3d> pose = model::bodyPoses(r, m.posture);
+  std::vector<std::vector<int>> chains;
+  std::vector<int> shared(r.jointCount(), 0);
+  for (int f = 0; f < g.feet; ++f) {
+    chains.push_back(model::footChain(r, f));
+    for (int k : chains.back()) ++shared[k];
+  }
+  for (int f = 0; f < g.feet; ++f) {
+    std::vector<int> leg;
+    for (int k : chains[f])
+      if (shared[k] == 1) leg.push_back(k);
+    if (leg.empty()) leg = chains[f];
+    if (leg.empty()) continue;  // a foot on the base: no leg
+    const int hip_body = r.joint_bodies[leg.front()];
+    const model::RobotBody& b = r.bodies[hip_body];
+    const Eigen::Vector3d hip =
+        (pose[b.parent] * model::transform(b.joint.parent_frame)).translation();
+    const model::RobotFoot& foot = r.feet[f];
+    const Eigen::Vector3d c(foot.centre[0], foot.centre[1], foot.centre[2]);
+    g.leg_length += (pose[foot.body] * c - hip).norm() / g.feet;
+    for (int k : leg) g.leg_mass += r.bodies[r.joint_bodies[k]].inertial.mass / g.feet;
+  }
+  g.K_P = g.mass * kGravity * g.leg_length / (g.feet * kGainRuleSag);
+  // Each joint's reflected inertia, from every body beyond it.
+  const int n = r.jointCount();
+  g.inertia = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n; ++k) {
+    const int jb = r.joint_bodies[k];
+    const model::RobotJoint& j = r.bodies[jb].joint;
+    const Eigen::Isometry3d J = pose[r.bodies[jb].parent] * model::transform(j.parent_frame);
+    const Eigen::Vector3d axis = J.rotation() * Eigen::Vector3d(j.spec.axis[0], j.spec.axis[1],
+                                                                j.spec.axis[2]).normalized();
+    for (int b = 0; b < static_cast<int>(r.bodies.size()); ++b) {
+      int a = b;
+      while (a > 0 && a != jb) a = r.bodies[a].parent;
+      if (a != jb) continue;  // not beyond joint k
+      const model::BodySpec& body = r.bodies[b].inertial;
+      if (j.type == model::JointType::prismatic) {
+        g.inertia[k] += body.mass;
+        continue;
+      }
+      const Eigen::Vector3d com =
+          pose[b] * Eigen::Vector3d(body.com[0], body.com[1], body.com[2]) - J.translation();
+      const Eigen::Vector3d perp = com - com.dot(axis) * axis;
+      const model::Inertia& i = body.inertia;
+      Eigen::Matrix3d I;
+      I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+      const Eigen::Vector3d a_b = pose[b].rotation().transpose() * axis;
+      g.inertia[k] += body.mass * perp.squaredNorm() + a_b.dot(I * a_b);
+    }
+  }
+  g.K_D = (2 * kGainRuleDamping * (g.K_P * g.inertia.array()).sqrt()).matrix();
+  return g;
+}
+
 ControllerFile defaultController(const model::Morphology& m) {
   ControllerFile cf;
   cf.gains = control::Gains::defaults(m.jointCount());
+  if (m.isRobot()) {
+    const GainRule g = gainRule(m);
+    // A robot without legs to stand on (no foot, or every foot on the base) keeps them.
+    // Rounded to 3 significant digits, for the rows and summaries that print them.
+    auto round3 = [](double x) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.3g", x);
+      return std::strtod(buf, nullptr);
+    };
+    if (g.K_P > 0 && g.K_D.size() == m.jointCount() && g.K_D.minCoeff() > 0) {
+      cf.gains.K_P.setConstant(round3(g.K_P));
+      for (int k = 0; k < m.jointCount(); ++k) cf.gains.K_D[k] = round3(g.K_D[k]);
+    }
+  }
   return cf;
 }
 

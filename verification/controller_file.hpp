@@ -33,8 +33,32 @@ struct ControllerFile {
 ControllerFile parseControllerFile(const std::string& json_text, int n, const std::string& source);
 ControllerFile loadControllerFile(const std::string& path, int n);
 
-/// The gains a robot runs with when no controller file gives them:
-/// control::Gains::defaults(n) and the default law (36) parameters.
+/// What the default gains of a general robot are computed from (docs/theory.md section
+/// 4.1): its mass, feet, leg length and leg mass.
+struct GainRule {
+  double mass = 0;       ///< m, every body [kg]
+  int feet = 0;          ///< n
+  double leg_length = 0; ///< l: hip to foot centre at the posture, mean over the feet [m]
+  double leg_mass = 0;   ///< the bodies of one leg, mean over the feet [kg]
+  double K_P = 0;        ///< m g l / (n sag), every joint [N m/rad]
+  /// Each joint's reflected inertia: what it moves (the bodies beyond it) about its axis at
+  /// the posture, each body's own inertia plus its mass at its centre's distance from the
+  /// axis [kg m^2] (a prismatic joint: their mass [kg]).
+  Eigen::VectorXd inertia;
+  Eigen::VectorXd K_D;   ///< 2 zeta sqrt(K_P inertia_j), per joint [N m s/rad]
+};
+/// The largest static sag angle the rule allows [rad] and the damping ratio it gives.
+constexpr double kGainRuleSag = 0.02;
+constexpr double kGainRuleDamping = 1.0;
+/// The rule for `m`: a leg is the joints of a foot's chain (model::footChain) that no
+/// other foot's chain shares (a trunk joint is not a leg's), its hip the first of them.
+/// K_P is 0 for a robot without a leg (no foot, or every foot on the base).
+GainRule gainRule(const model::Morphology& m);
+
+/// The gains a robot runs with when no controller file gives them: for the walker (a
+/// preset or a walker model file) control::Gains::defaults(n), the paper's numbers; for a
+/// general robot (model import-urdf's) K_P and K_D of gainRule, K_j, K_F, K_c the
+/// defaults.  Law (36)'s parameters are the defaults.
 ControllerFile defaultController(const model::Morphology& m);
 
 /// The gains as rows, summaries and reports write them: "K_P 60, K_D 1.5, K_j 0.001,

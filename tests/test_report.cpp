@@ -478,6 +478,58 @@ BOOST_AUTO_TEST_CASE(gating_fails_on_a_gating_check_and_on_an_error_row) {
 // =========================================================================================
 // Convergence trends
 
+// The terminal table shows every failing row, the convergence studies' included, and a
+// failed energy balance or closure that missed its tolerance by a little prints the
+// accuracy that would have given margin.
+BOOST_AUTO_TEST_CASE(table_shows_every_failing_row_and_the_accuracy_to_rerun_with) {
+  std::vector<Spec> specs = referenceSpecs();
+  BOOST_TEST_REQUIRE(specs[6].study == "eps");
+  specs[6].closure = -0.23;  // an ε-study row: 1.23e-9 J against 1e-9 J at accuracy 1e-8
+  const Json s = rep::summarise(parseAll(makeRows(specs, Run{})));
+  std::ostringstream table;
+  rep::printSummaryTable(s, table);
+  const std::string t = table.str();
+  BOOST_TEST(contains(t, "failing rows (3):"), t);
+  BOOST_TEST(contains(t, "  job 1 main eq22 stance trial 1 seed " + std::to_string(seedOf(1)) +
+                             ": closure margin -0.5: closure missed its tolerance by 50 % "
+                             "(1.5e-09 J against 1e-09 J at accuracy 1e-08): rerun with "
+                             "accuracy 1e-09 (the suite's run \"accuracy\")"),
+             t);
+  BOOST_TEST(contains(t, "  job 2 main eq22 stance trial 2 seed " + std::to_string(seedOf(2)) +
+                             ": ERROR integrator failed"),
+             t);
+  BOOST_TEST(contains(t, "  job 6 eps eq22 stance trial 0 seed " + std::to_string(seedOf(6)) +
+                             ": closure margin -0.23: closure missed its tolerance by 23 % "
+                             "(1.23e-09 J against 1e-09 J at accuracy 1e-08): rerun with "
+                             "accuracy 1e-09 (the suite's convergence \"eps_accuracy\")"),
+             t);
+  // The studies' settings, with the failing one counted.
+  BOOST_TEST(contains(t, "convergence study  law   setting"), t);
+  BOOST_TEST(contains(t, "eps (continuous)   eq22  eps 0.1             2      0             1      0/2"), t);
+  BOOST_TEST(contains(t, "GATING FAILURES"), t);
+  const Json& f = s["gating_failures"];
+  BOOST_TEST(std::any_of(f.begin(), f.end(), [](const Json& x) {
+    return x.value("job", -1L) == 6 && x.contains("hint") && x["worst"].get<double>() == 1.23e-9;
+  }));
+
+  // The hint: only for the energy balances, only on a failure, and not when the miss is
+  // too large for the accuracy to explain.
+  BOOST_TEST(rep::accuracyHint("closure", 1.23e-5, 1e-5, 1e-6, "main") ==
+             "closure missed its tolerance by 23 % (1.23e-05 J against 1e-05 J at accuracy "
+             "1e-06): rerun with accuracy 1e-07 (the suite's run \"accuracy\")");
+  BOOST_TEST(contains(rep::accuracyHint("physics", 9e-6, 1e-6, 1e-6, "rate"),
+                      "by 800 % (9e-06 J against 1e-06 J at accuracy 1e-06): rerun with accuracy "
+                      "1e-07 (the suite's convergence \"rate_accuracy\")"));
+  BOOST_TEST(contains(rep::accuracyHint("physics", 2e-6, 1e-6, 1e-6, "experiment"),
+                      "rerun with accuracy 1e-07 (the experiment's run \"accuracy\")"));
+  BOOST_TEST(rep::accuracyHint("closure", 5e-4, 1e-5, 1e-6, "main") ==
+             "closure missed its tolerance by a factor 50 (0.0005 J against 1e-05 J): too much "
+             "for the accuracy (1e-06) to explain: a law, ledger or set-up error");
+  BOOST_TEST(rep::accuracyHint("closure", 0.5e-5, 1e-5, 1e-6, "main").empty());
+  BOOST_TEST(rep::accuracyHint("replay", 1.23e-5, 1e-5, 1e-6, "main").empty());
+  BOOST_TEST(rep::accuracyHint("closure", NAN, 1e-5, 1e-6, "main").empty());
+}
+
 BOOST_AUTO_TEST_CASE(trend_words) {
   using K = rep::Trend::Kind;
   const auto falling = rep::classifyTrend({1.0, 0.4, 0.1, 0.05}, 0.05, 0.0, true);

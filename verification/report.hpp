@@ -167,8 +167,22 @@ Json writeReport(std::vector<TrialRow> rows, const fs::path& out_dir,
                  const ReportOptions& options = {});
 
 /// The summary table on a terminal: one line per law, configuration and family, with a
-/// column per check (passed/run), and the verdict line.
+/// column per check (passed/run); the experiments; a line per convergence-study setting;
+/// every gating failure (job, study, law, family, trial, check, margin, and the hint of
+/// accuracyHint); and the verdict line.
 void printSummaryTable(const Json& summary, std::ostream& out);
+
+/// The fix the numbers of a failed energy balance ("physics") or "closure" suggest: its
+/// tolerance is 10 accuracy max(1 J, terms), so an error that missed it by a factor
+/// f = worst/tol <= 10 is an integration error: "closure missed its tolerance by 23 %
+/// (1.23e-05 J against 1e-05 J at accuracy 1e-06): rerun with accuracy 1e-07 (SETTING)",
+/// the accuracy divided by f rounded down to a power of ten, SETTING the suite key that
+/// sets it for `study` (run "accuracy", convergence "eps_accuracy" or "rate_accuracy", the
+/// experiment's run "accuracy").  f > 10: not the accuracy ("... by a factor 1e+03: too
+/// much for the accuracy (1e-06) to explain: a law, ledger or set-up error").  "" for
+/// another check, a check that passed, or numbers that are not finite and positive.
+std::string accuracyHint(const std::string& check, double worst, double tol, double accuracy,
+                         const std::string& study);
 
 struct MergeResult {
   std::size_t rows = 0;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -582,6 +583,12 @@ std::string gatingSection(const Json& s) {
   if (failures.size() > 50)
     md << "\n... and " << failures.size() - 50 << " more (see summary.json).\n";
   md << "\nMargins are in units of the tolerance: (tol - violation)/tol.\n\n";
+  // What the numbers of the energy balances suggest (report::accuracyHint).
+  std::set<std::string> hints;
+  for (const auto& f : failures)
+    if (f.contains("hint")) hints.insert(f["hint"].get<std::string>());
+  for (const std::string& h : hints) md << "- " << text(h) << "\n";
+  if (!hints.empty()) md << "\n";
   return md.str();
 }
 

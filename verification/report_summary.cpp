@@ -385,9 +385,10 @@ double variedSetting(const TrialRow& r) { return r.study == "eps" ? r.eps : *r.r
 Json studyPoint(const Rows& rows) {
   const TrialRow& first = *rows.front();
   const char* setting = first.study == "eps" ? "eps" : "rate_hz";
-  std::size_t errors = 0, blew_up = 0, run = 0, held = 0;
+  std::size_t errors = 0, blew_up = 0, run = 0, held = 0, failed = 0;
   for (const auto* r : rows) {
     errors += !r->ok;
+    failed += r->ok && !r->gating_passed;
     blew_up += r->ok && r->blew_up;
     if (const CheckResult* c = r->literalCheck(); c && r->ok && !r->blew_up) run++, held += c->pass;
   }
@@ -398,6 +399,7 @@ Json studyPoint(const Rows& rows) {
       {"blew_up", blew_up},
       {"literal_run", run},
       {"literal_held", held},
+      {"gating_failed", failed},
       {"mean_literal_deficit",
        number(meanOf(rows, [](const TrialRow& r) { return r.literal_deficit; }))},
       {"mean_Pi", number(meanOf(rows, [](const TrialRow& r) { return r.explain.Pi; }))},
@@ -581,6 +583,10 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
       Json f = id;
       f["check"] = name;
       f["margin"] = number(c.margin);
+      f["worst"] = number(c.worst);
+      f["tol"] = number(c.tol);
+      const std::string hint = accuracyHint(name, c.worst, c.tol, r.accuracy, r.study);
+      if (!hint.empty()) f["hint"] = hint;
       out.push_back(f);
     }
   }
@@ -597,7 +603,47 @@ void uniformField(Json& s, const std::string& name, const std::string& plural,
   s[plural] = seen;
 }
 
+/// "1e-07": a power of ten as the suites write it.
+std::string powerOfTen(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0e", x);
+  return buf;
+}
+
 }  // namespace
+
+std::string accuracyHint(const std::string& check, double worst, double tol, double accuracy,
+                         const std::string& study) {
+  if (check != "physics" && check != "closure") return "";
+  if (!(worst > tol) || !(tol > 0) || !std::isfinite(worst) || !(accuracy > 0)) return "";
+  const double f = worst / tol;
+  char buf[400];
+  if (f > 10) {
+    std::snprintf(buf, sizeof buf,
+                  "%s missed its tolerance by a factor %.2g (%.3g J against %.3g J): too much "
+                  "for the accuracy (%s) to explain: a law, ledger or set-up error",
+                  check.c_str(), f, worst, tol, powerOfTen(accuracy).c_str());
+    return buf;
+  }
+  // The accuracy that would have given margin: divided by f, rounded down to a power of
+  // ten (at least one decade finer).
+  double suggested = std::pow(10.0, std::floor(std::log10(accuracy / f) + 1e-9));
+  if (suggested >= accuracy) suggested = accuracy / 10;
+  const char* setting = study == "eps"    ? "the suite's convergence \"eps_accuracy\""
+                        : study == "rate" ? "the suite's convergence \"rate_accuracy\""
+                        : study == "experiment"
+                            ? "the experiment's run \"accuracy\""
+                            : "the suite's run \"accuracy\"";
+  const double percent = 100 * (f - 1);
+  char by[32];
+  std::snprintf(by, sizeof by, percent >= 10 ? "%.0f" : "%.2g", percent);
+  std::snprintf(buf, sizeof buf,
+                "%s missed its tolerance by %s %% (%.3g J against %.3g J at accuracy %s): "
+                "rerun with accuracy %s (%s)",
+                check.c_str(), by, worst, tol, powerOfTen(accuracy).c_str(),
+                powerOfTen(suggested).c_str(), setting);
+  return buf;
+}
 
 Trend classifyTrend(const std::vector<double>& deficit, double Pi_finest, double W_rot_finest,
                     bool W_rot_applies) {
@@ -760,6 +806,45 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
                     e.value("trials", 0), e.value("claim_held", 0), e.value("claim_run", 0),
                     expect.c_str(), met.c_str());
       out << line << (e["conclusion"].is_string() ? e["conclusion"].get<std::string>() : "") << "\n";
+    }
+  }
+  const Json studies = summary.value("studies", Json::array());
+  if (!studies.empty()) {
+    out << "\nconvergence study  law   setting        trials errors gating-failed literal-held\n";
+    for (const auto& st : studies) {
+      const bool eps = st.value("study", "") == "eps";
+      for (const auto& p : st.value("points", Json::array())) {
+        char setting[64];
+        if (eps)
+          std::snprintf(setting, sizeof setting, "eps %g", jsonNumber(p["eps"]));
+        else
+          std::snprintf(setting, sizeof setting, "%g Hz", jsonNumber(p["rate_hz"]));
+        std::snprintf(line, sizeof line, "%-18s %-5s %-14s %6d %6d %13d %6d/%-5d\n",
+                      eps ? "eps (continuous)" : "rate (sampled)", st.value("law", "").c_str(),
+                      setting, p.value("trials", 0), p.value("errors", 0),
+                      p.value("gating_failed", 0), p.value("literal_held", 0),
+                      p.value("literal_run", 0));
+        out << line;
+      }
+    }
+  }
+  const Json failures = summary.value("gating_failures", Json::array());
+  if (!failures.empty()) {
+    out << "\nfailing rows (" << failures.size() << "):\n";
+    for (const auto& f : failures) {
+      const bool error = f["check"].is_null();
+      out << "  job " << f.value("job", 0L) << " " << f.value("study", "") << " "
+          << f.value("law", "") << " " << f.value("family", "") << " trial "
+          << f.value("trial", 0L) << " seed " << f.value("seed", "") << ": ";
+      if (error) {
+        out << "ERROR " << f.value("error", "") << "\n";
+        continue;
+      }
+      char m[64];
+      std::snprintf(m, sizeof m, "%.3g", jsonNumber(f["margin"]));
+      out << f.value("check", "") << " margin " << m;
+      if (f.contains("hint")) out << ": " << f["hint"].get<std::string>();
+      out << "\n";
     }
   }
   if (summary.contains("gains_all"))

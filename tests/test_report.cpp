@@ -507,10 +507,21 @@ BOOST_AUTO_TEST_CASE(table_shows_every_failing_row_and_the_accuracy_to_rerun_wit
   BOOST_TEST(contains(t, "convergence study  law   setting"), t);
   BOOST_TEST(contains(t, "eps (continuous)   eq22  eps 0.1             2      0             1      0/2"), t);
   BOOST_TEST(contains(t, "GATING FAILURES"), t);
+  BOOST_TEST(contains(t, "\ngains: K_P 2.0, K_D 0.05, K_j 0.001, K_F 0.001, K_c 0.001\n"), t);
   const Json& f = s["gating_failures"];
   BOOST_TEST(std::any_of(f.begin(), f.end(), [](const Json& x) {
     return x.value("job", -1L) == 6 && x.contains("hint") && x["worst"].get<double>() == 1.23e-9;
   }));
+
+  // Rows of other gains: every set listed, under "mixed".
+  std::vector<Json> rows = makeRows(specs, Run{});
+  rows[3]["gains"] = "K_P 3.0, K_D 0.05, K_j 0.001, K_F 0.001, K_c 0.001";
+  std::ostringstream mixed;
+  rep::printSummaryTable(rep::summarise(parseAll(rows)), mixed);
+  BOOST_TEST(contains(mixed.str(), "gains (mixed: a configuration's kp/kd replaces K_P/K_D):\n"
+                                   "  K_P 2.0, K_D 0.05, K_j 0.001, K_F 0.001, K_c 0.001\n"
+                                   "  K_P 3.0, K_D 0.05,"),
+             mixed.str());
 
   // The hint: only for the energy balances, only on a failure, and not when the miss is
   // too large for the accuracy to explain.

@@ -847,9 +847,13 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
       out << "\n";
     }
   }
-  if (summary.contains("gains_all"))
+  if (summary.contains("gains_all")) {
+    const bool mixed = summary.value("gains", Json()) == "mixed";
+    if (mixed) out << "gains (mixed: a configuration's kp/kd replaces K_P/K_D):\n";
     for (const auto& g : summary["gains_all"])
-      if (g.is_string() && !g.get<std::string>().empty()) out << "gains: " << g.get<std::string>() << "\n";
+      if (g.is_string() && !g.get<std::string>().empty())
+        out << (mixed ? "  " : "gains: ") << g.get<std::string>() << "\n";
+  }
   out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
                                                 : "GATING FAILURES: see report.md.\n");
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -239,6 +240,13 @@ std::string headerSection(const Json& s, const std::vector<std::string>& notes) 
   if (s["version"] == "mixed") md << " (**mixed versions**)";
   md << "; integrator " << text(uniformText(s, "integrator", "integrators")) << ", accuracy "
      << text(uniformText(s, "accuracy", "accuracies")) << ".\n\n";
+  if (s.contains("gains_all") && !s["gains_all"].empty()) {
+    md << (s["gains"] == "mixed" ? "Gains (mixed: the configurations set their own):\n\n"
+                                 : "Gains:");
+    for (const auto& g : s["gains_all"])
+      md << (s["gains"] == "mixed" ? "- " : " ") << text(plain(g)) << (s["gains"] == "mixed" ? "\n" : ".\n");
+    md << "\n";
+  }
   if (s["complete"].get<bool>())
     md << "Rows: " << s["rows"].dump() << " of " << s["jobs_total"].dump()
        << " jobs (complete).\n\n";
@@ -575,6 +583,12 @@ std::string gatingSection(const Json& s) {
   if (failures.size() > 50)
     md << "\n... and " << failures.size() - 50 << " more (see summary.json).\n";
   md << "\nMargins are in units of the tolerance: (tol - violation)/tol.\n\n";
+  // What the numbers of the energy balances suggest (report::accuracyHint).
+  std::set<std::string> hints;
+  for (const auto& f : failures)
+    if (f.contains("hint")) hints.insert(f["hint"].get<std::string>());
+  for (const std::string& h : hints) md << "- " << text(h) << "\n";
+  if (!hints.empty()) md << "\n";
   return md.str();
 }
 

@@ -145,8 +145,10 @@ void feetUnderHips(const Robot& r, const fs::path& dir, const fs::path& model) {
   }
 }
 
-void importSimulateAnimate(const Robot& r) {
-  const fs::path dir = kDir / r.name;
+/// `fitted`: with the default gains a general robot gets (fitted to its weight and legs,
+/// docs/theory.md section 4.4) instead of its controller file.
+void importSimulateAnimate(const Robot& r, bool fitted = false) {
+  const fs::path dir = kDir / (r.name + (fitted ? "_fitted" : ""));
   fs::create_directories(dir);
   const fs::path data = kData / r.name;
   const fs::path model = dir / (r.name + ".json");
@@ -162,11 +164,13 @@ void importSimulateAnimate(const Robot& r) {
           std::string::npos,
       imported.output);
 
-  const auto run = walker::test::runWalkerIn(
-      dir,
-      {"simulate", "--morphology", model.string(), "--law", "pd", "--duration", "3", "--controller",
-       (data / "controller.json").string(), "--out", "run.csv"},
-      60);
+  std::vector<std::string> args{"simulate", "--morphology", model.string(), "--law", "pd",
+                                "--duration", "3", "--out", "run.csv"};
+  if (!fitted) args.insert(args.end(), {"--controller", (data / "controller.json").string()});
+  const auto run = walker::test::runWalkerIn(dir, args, 60);
+  BOOST_TEST(run.output.find(fitted ? "(the robot's, from its weight and legs)" : "gains: K_P") !=
+                 std::string::npos,
+             run.output);
   BOOST_TEST_REQUIRE(run.status == 0, run.output);
   BOOST_TEST(run.output.find("STOPPED") == std::string::npos, run.output);
   BOOST_TEST(run.output.find("  plausible (") != std::string::npos, run.output);
@@ -211,11 +215,20 @@ BOOST_GLOBAL_FIXTURE(Fixture);
 BOOST_AUTO_TEST_CASE(unitree_a1_stands) { importSimulateAnimate(kRobots[0]); }
 BOOST_AUTO_TEST_CASE(unitree_go1_stands) { importSimulateAnimate(kRobots[1]); }
 BOOST_AUTO_TEST_CASE(anymal_b_stands) { importSimulateAnimate(kRobots[2]); }
+BOOST_AUTO_TEST_CASE(unitree_a1_stands_with_its_fitted_default_gains) {
+  importSimulateAnimate(kRobots[0], true);
+}
+BOOST_AUTO_TEST_CASE(unitree_go1_stands_with_its_fitted_default_gains) {
+  importSimulateAnimate(kRobots[1], true);
+}
+BOOST_AUTO_TEST_CASE(anymal_b_stands_with_its_fitted_default_gains) {
+  importSimulateAnimate(kRobots[2], true);
+}
 
-// The gains matter: with the default K_P = 2 N m/rad (the 1.2 kg walker's) the A1 does
-// not stand (m g l / (n K_P) = 6.7 rad): it collapses within 0.3 s, which simulate's
-// plausibility check reports with exit status 1, so the tests above would fail without
-// their controller files.
+// The gains matter: with the walker's K_P = 2 N m/rad, K_D = 0.05 (given in a controller
+// file: a general robot's defaults are fitted to it) the A1 does not stand (m g l / (n K_P)
+// = 6.7 rad): it collapses within 0.3 s, which simulate's plausibility check reports with
+// exit status 1, so the tests above would fail without their gains.
 BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
   const Robot& r = kRobots[0];
   const fs::path dir = kDir / "a1_soft";
@@ -227,10 +240,12 @@ BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
                                  "--feet", r.feet, "--posture", r.posture, "--out", model.string()},
                                 30);
   BOOST_TEST_REQUIRE(imported.status == 0, imported.output);
-  const auto run = walker::test::runWalkerIn(dir,
-                                             {"simulate", "--morphology", model.string(), "--law",
-                                              "pd", "--duration", "1", "--out", "run.csv"},
-                                             60);
+  std::ofstream(dir / "walker_gains.json") << R"({"gains": {"K_P": 2, "K_D": 0.05}})";
+  const auto run = walker::test::runWalkerIn(
+      dir,
+      {"simulate", "--morphology", model.string(), "--law", "pd", "--duration", "1", "--controller",
+       (dir / "walker_gains.json").string(), "--out", "run.csv"},
+      60);
   BOOST_TEST(run.status == 1, run.output);
   BOOST_TEST(run.output.find("FAILED: the run is not physically plausible") != std::string::npos,
              run.output);

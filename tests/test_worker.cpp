@@ -51,14 +51,15 @@ void registerTestLaws() {
 }
 
 // Two laws, one trial each: job 0 is eq22, job 1 the law that never returns.  The
-// simulation's budget is 0.25 s, so a worker is killed at 2 x 0.25 + 2 = 2.5 s.
+// simulation's budget is 2 s (the eq22 job needs more than 0.25 s under the sanitizers), so
+// a worker is killed at 2 x 2 + 2 = 6 s.
 const char* kSuite = R"({
   "name": "worker-tiny", "master_seed": 3, "morphology": "arachnid",
   "laws": ["eq22", "test-hang"],
   "run": {"duration": 0.03, "output_interval": 0.01, "integrator": "rk-merson",
           "accuracy": 1e-06, "mode": "sampled", "rate_hz": 4000, "pss": "regularized",
           "eps": 0.01, "pss_budget": 0, "law36_budget": 1.5, "max_steps": 2000000,
-          "max_wall_seconds": 0.25},
+          "max_wall_seconds": 2},
   "families": [{"name": "stance", "trials": 1, "joint_range": 0.05, "tilt_deg": 3,
                 "base_speed": 0.1, "base_rate": 0.3, "joint_rate": 1.0, "lift": [0, 0]}],
   "tracking": {"amplitude": 0.05, "frequency": [0.5, 1.5]},
@@ -105,7 +106,7 @@ BOOST_AUTO_TEST_CASE(a_job_that_never_returns_is_killed_at_its_wall_budget) {
   const int status = verify::runVerify(options(d, "out"), out);
   const double wall = since(t0);
   BOOST_TEST(status == 1, out.str());  // the killed job is an error row: gating fails
-  BOOST_TEST(wall >= 2.5);
+  BOOST_TEST(wall >= 6.0);
   BOOST_TEST(wall < 30.0);
   const std::vector<verify::TrialRow> rows = verify::readTrials(d.path / "out");
   BOOST_TEST_REQUIRE(rows.size() == 2u);
@@ -114,9 +115,9 @@ BOOST_AUTO_TEST_CASE(a_job_that_never_returns_is_killed_at_its_wall_budget) {
   BOOST_TEST(rows[0].gating_passed);
   BOOST_TEST(rows[1].law == "test-hang");
   BOOST_TEST(!rows[1].ok);
-  BOOST_TEST(rows[1].error.find("killed at its wall budget (2.5 s") != std::string::npos,
+  BOOST_TEST(rows[1].error.find("killed at its wall budget (6.0 s") != std::string::npos,
              rows[1].error);
-  BOOST_TEST(rows[1].wall_seconds >= 2.5);
+  BOOST_TEST(rows[1].wall_seconds >= 6.0);
   // No worker's row file is left behind.
   for (const auto& e : fs::directory_iterator(d.path / "out"))
     BOOST_TEST(e.path().filename().string().rfind(".worker-", 0) != 0, e.path());
@@ -138,7 +139,7 @@ BOOST_AUTO_TEST_CASE(an_interrupt_kills_the_workers) {
   std::raise(SIGINT);
   run.join();
   BOOST_TEST(status == 130, out.str());
-  BOOST_TEST(since(t0) < 2.5);  // before the budget would have killed it
+  BOOST_TEST(since(t0) < 6.0);  // before the budget would have killed it
   BOOST_TEST(!fs::exists(d.path / "int" / "trials.jsonl"));
 }
 

@@ -7,12 +7,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <csignal>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
@@ -303,6 +305,25 @@ BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {
   BOOST_TEST(slow.timed_out);
   BOOST_TEST(slow.describe() == "timed out (killed)");
   BOOST_TEST(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10);
+  BOOST_TEST(slow.wall_seconds >= 0.5);
+
+  // Cancelled from another thread: killed at once, not at the timeout.
+  std::atomic<bool> cancel{false};
+  o.timeout_seconds = 30;
+  o.cancel = &cancel;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    cancel = true;
+  });
+  const io::ProgramResult stopped = io::runProgram({"sleep", "30"}, o);
+  canceller.join();
+  BOOST_TEST(stopped.cancelled);
+  BOOST_TEST(!stopped.timed_out);
+  BOOST_TEST(!stopped.ok());
+  BOOST_TEST(stopped.describe() == "cancelled (killed)");
+  BOOST_TEST(stopped.wall_seconds >= 0.2);
+  BOOST_TEST(stopped.wall_seconds < 5);
+  o.cancel = nullptr;
 
   // Working directory and an output file.
   const fs::path dir = scratch("cwd");

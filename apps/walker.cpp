@@ -613,6 +613,30 @@ void printLaws() {
   }
 }
 
+/// The message and exit status of the exception in flight (call from a catch block): bad
+/// input (a refused plugin, report, model file or argument) exits 2, anything else 1.  One
+/// place for the commands and the verify worker alike.
+int reportError() {
+  try {
+    throw;
+  } catch (const model::MorphologyError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const apps::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const report::ReportError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -630,18 +654,8 @@ int main(int argc, char** argv) {
     try {
       for (const std::string& path : worker_plugins) apps::loadPlugin(path);
       return verify::runWorker(std::vector<std::string>(argv + first + 1, argv + argc));
-    } catch (const apps::PluginError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 2;
-    } catch (const model::MorphologyError& e) {
-      std::cerr << e.what() << "\n";
-      return 2;
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 1;
+    } catch (...) {
+      return reportError();
     }
   }
   CLI::App app{"Metamorphic Walker: the paper's controllers on a Simbody model, and their "
@@ -987,18 +1001,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << m_out << "\n";
       return 0;
     }
-  } catch (const report::ReportError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const model::MorphologyError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+  } catch (...) {
+    return reportError();
   }
   return 0;
 }

@@ -234,6 +234,15 @@ void refuseSimulateOverwrites(const SimulateArgs& a, const verify::ReferenceSpec
   }
 }
 
+/// "; K_D x 0.46 for the 1000 Hz loop" when the default gains were fitted to a sampled loop.
+std::string kdScaleText(const verify::ControllerFile& cf, const verify::RunSpec& spec) {
+  if (cf.kd_scale == 1) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "; K_D x %.2g for the %g Hz loop, docs/theory.md section 4.4",
+                cf.kd_scale, spec.rate_hz);
+  return buf;
+}
+
 int runSimulate(const SimulateArgs& a) {
   checkSimulateArgs(a, verify::effectiveMode(a.run) == host::Mode::sampled);
   verify::ReferenceSpec ref = a.reference;
@@ -243,9 +252,10 @@ int runSimulate(const SimulateArgs& a) {
   verify::RunSpec spec = a.run;
   spec.reference = verify::runReference(morph, ref);
   spec.law = control::parseLawId(a.law);
-  // The controller file's gains, else the robot's (verify::defaultController).
+  // The controller file's gains, else the robot's, fitted to its control loop
+  // (verify::defaultController).
   const verify::ControllerFile cf = a.controller.empty()
-                                        ? verify::defaultController(morph)
+                                        ? verify::defaultController(morph, verify::controlPeriod(spec))
                                         : verify::loadControllerFile(a.controller, morph.jointCount());
   spec.gains = cf.gains;
   spec.law36 = cf.law36;
@@ -305,7 +315,8 @@ int runSimulate(const SimulateArgs& a) {
     std::cout << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
               << std::fixed << std::setprecision(4) << "\n";
   std::cout << "  gains: " << verify::gainsText(cf.gains, cf.law36)
-            << (a.controller.empty() ? (morph.isRobot() ? " (the robot's, from its weight and legs)"
+            << (a.controller.empty() ? (morph.isRobot() ? " (the robot's, from its weight and legs"
+                                                          + kdScaleText(cf, spec) + ")"
                                                         : " (the walker's defaults)")
                                      : " (" + a.controller + ")")
             << "\n";
@@ -411,6 +422,12 @@ int runSimulate(const SimulateArgs& a) {
                                          : "the closure of the law's balance")
               << " EXCEEDED the tolerance (exit status 1): "
               << (!checks.physics.pass ? checks.physics.detail : checks.closure.detail) << "\n";
+  if (!checks_held)
+    for (const auto& [name, c] : {std::pair{"physics", &checks.physics}, {"closure", &checks.closure}})
+      if (c->ran && c->gating && !c->pass)
+        if (const std::string hint = report::accuracyHint(name, c->worst, c->tol, a.run.accuracy, "simulate");
+            !hint.empty())
+          std::cout << "  hint: " << hint << "\n";
   if (!a.plot_dir.empty()) {
     apps::PlotOptions po;
     po.right_legs = plotLegs(morph);

@@ -74,6 +74,8 @@ py::dict simulate(const std::string& morphology, const std::string& law, double 
     const verify::ControllerFile cf = verify::loadControllerFile(controller, morph.jointCount());
     spec.gains = cf.gains;
     spec.law36 = cf.law36;
+  } else {
+    spec.gains = verify::defaultController(morph, verify::controlPeriod(spec)).gains;
   }
   const verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
   sim::Simulation simulation(morph, setup.host, setup.sim, setup.mechanics);

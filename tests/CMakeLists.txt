@@ -29,6 +29,7 @@ walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
 walker_test(test_urdf_import LIBS walker_verification)
+walker_test(test_held_damping SLOW LIBS walker_verification)
 target_precompile_headers(test_urdf_import REUSE_FROM walker_model)
 add_dependencies(test_urdf_import walker)  # runs the CLI
 walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology

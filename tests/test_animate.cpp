@@ -22,6 +22,8 @@
 #include <walker/model/urdf_import.hpp>
 #include <walker/verification/simulation.hpp>
 
+#include "support/minipup.hpp"
+
 using namespace walker;
 namespace fs = std::filesystem;
 
@@ -312,16 +314,7 @@ BOOST_AUTO_TEST_CASE(refuses_bad_input) {
 // turned back by its quaternion, is the body's), rods from the base to each hip joint and
 // from each foot's body to its sphere, the feet and their force columns by foot name.
 BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
-  model::UrdfImportOptions o;
-  o.feet = {"FL_foot", "FR_foot", "RR_foot", "RL_foot"};
-  o.contact = model::preset("arachnid").contact;
-  for (const char* leg : {"FL", "FR", "RL", "RR"}) {
-    o.posture.emplace_back(std::string(leg) + "_hip_roll", leg[1] == 'L' ? -0.19 : 0.19);
-    o.posture.emplace_back(std::string(leg) + "_hip_pitch", 0.15);
-    o.posture.emplace_back(std::string(leg) + "_knee", -0.3);
-  }
-  model::Morphology pup =
-      model::importUrdfFile(std::string(WALKER_SOURCE_DIR) + "/tests/data/minipup.urdf", o).model;
+  model::Morphology pup = test::minipup();
   const fs::path dir = scratch("robot");
   const fs::path csv = writeRun(dir, pup);
   // The drawing only: the base's inertia replaced by a 0.3 x 0.2 x 0.1 m box's of 2 kg,

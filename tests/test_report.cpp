@@ -533,6 +533,8 @@ BOOST_AUTO_TEST_CASE(table_shows_every_failing_row_and_the_accuracy_to_rerun_wit
                       "1e-07 (the suite's convergence \"rate_accuracy\")"));
   BOOST_TEST(contains(rep::accuracyHint("physics", 2e-6, 1e-6, 1e-6, "experiment"),
                       "rerun with accuracy 1e-07 (the experiment's run \"accuracy\")"));
+  BOOST_TEST(contains(rep::accuracyHint("closure", 1.5e-5, 1e-5, 1e-6, "simulate"),
+                      "rerun with accuracy 1e-07 (walker simulate --accuracy)"));
   BOOST_TEST(rep::accuracyHint("closure", 5e-4, 1e-5, 1e-6, "main") ==
              "closure missed its tolerance by a factor 50 (0.0005 J against 1e-05 J): too much "
              "for the accuracy (1e-06) to explain: a law, ledger or set-up error");

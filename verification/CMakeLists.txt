@@ -8,7 +8,7 @@ walker_embed_json(${_suites} walker::verify::detail embeddedSuites
 add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp paper_claims.cpp checks.cpp gas.cpp
             trial_row.cpp plan.cpp messages.cpp junit.cpp suite.cpp runner.cpp
             controller_file.cpp run_spec.cpp run_analysis.cpp run_reference.cpp equilibrium.cpp
-            stability.cpp stability_study.cpp
+            stability.cpp stability_study.cpp held_damping.cpp
             ${_suites})
 walker_includes(walker_verification)
 walker_export(walker_verification verification)

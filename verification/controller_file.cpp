@@ -1,4 +1,5 @@
 #include <walker/verification/controller_file.hpp>
+#include <walker/verification/held_damping.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -181,7 +182,7 @@ GainRule gainRule(const model::Morphology& m) {
   return g;
 }
 
-ControllerFile defaultController(const model::Morphology& m) {
+ControllerFile defaultController(const model::Morphology& m, double control_period) {
   ControllerFile cf;
   cf.gains = control::Gains::defaults(m.jointCount());
   if (m.isRobot()) {
@@ -194,8 +195,12 @@ ControllerFile defaultController(const model::Morphology& m) {
       return std::strtod(buf, nullptr);
     };
     if (g.K_P > 0 && g.K_D.size() == m.jointCount() && g.K_D.minCoeff() > 0) {
+      if (control_period > 0) {
+        const double radius = heldDampingRadius(m, g.K_D, control_period, true);
+        if (radius > kHeldDampingBound) cf.kd_scale = kHeldDampingBound / radius;
+      }
       cf.gains.K_P.setConstant(round3(g.K_P));
-      for (int k = 0; k < m.jointCount(); ++k) cf.gains.K_D[k] = round3(g.K_D[k]);
+      for (int k = 0; k < m.jointCount(); ++k) cf.gains.K_D[k] = round3(cf.kd_scale * g.K_D[k]);
     }
   }
   return cf;

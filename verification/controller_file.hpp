@@ -26,6 +26,9 @@ namespace walker::verify {
 struct ControllerFile {
   control::Gains gains;
   control::Law36Params law36;
+  /// defaultController only: the factor the sampled loop's bound put on a general robot's
+  /// K_D (1: none).
+  double kd_scale = 1;
 };
 
 /// Parses controller JSON for n joints; throws std::invalid_argument listing every
@@ -58,8 +61,13 @@ GainRule gainRule(const model::Morphology& m);
 /// The gains a robot runs with when no controller file gives them: for the walker (a
 /// preset or a walker model file) control::Gains::defaults(n), the paper's numbers; for a
 /// general robot (model import-urdf's) K_P and K_D of gainRule, K_j, K_F, K_c the
-/// defaults.  Law (36)'s parameters are the defaults.
-ControllerFile defaultController(const model::Morphology& m);
+/// defaults.  Law (36)'s parameters are the defaults.  For a control loop sampled every
+/// `control_period` seconds (0: continuous), a general robot's K_D is scaled down, every
+/// joint alike, until the held damper with the feet held moves the joint rates by at most
+/// kHeldDampingBound per period (heldDampingRadius(m, K_D, T, true) <= 1, before rounding;
+/// docs/theory.md section 4.4); ControllerFile::kd_scale says by how much.
+ControllerFile defaultController(const model::Morphology& m, double control_period = 0);
+constexpr double kHeldDampingBound = 1.0;
 
 /// The gains as rows, summaries and reports write them: "K_P 60, K_D 1.5, K_j 0.001,
 /// K_F 0.001, K_c 0.001", a vector whose entries are all equal as one number, another as

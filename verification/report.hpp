@@ -178,7 +178,7 @@ void printSummaryTable(const Json& summary, std::ostream& out);
 /// (1.23e-05 J against 1e-05 J at accuracy 1e-06): rerun with accuracy 1e-07 (SETTING)",
 /// the accuracy divided by f rounded down to a power of ten, SETTING the suite key that
 /// sets it for `study` (run "accuracy", convergence "eps_accuracy" or "rate_accuracy", the
-/// experiment's run "accuracy").  f > 10: not the accuracy ("... by a factor 1e+03: too
+/// experiment's run "accuracy"; "simulate": `walker simulate --accuracy`).  f > 10: not the accuracy ("... by a factor 1e+03: too
 /// much for the accuracy (1e-06) to explain: a law, ledger or set-up error").  "" for
 /// another check, a check that passed, or numbers that are not finite and positive.
 std::string accuracyHint(const std::string& check, double worst, double tol, double accuracy,

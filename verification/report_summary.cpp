@@ -629,7 +629,8 @@ std::string accuracyHint(const std::string& check, double worst, double tol, dou
   // ten (at least one decade finer).
   double suggested = std::pow(10.0, std::floor(std::log10(accuracy / f) + 1e-9));
   if (suggested >= accuracy) suggested = accuracy / 10;
-  const char* setting = study == "eps"    ? "the suite's convergence \"eps_accuracy\""
+  const char* setting = study == "simulate" ? "walker simulate --accuracy"
+                        : study == "eps"    ? "the suite's convergence \"eps_accuracy\""
                         : study == "rate" ? "the suite's convergence \"rate_accuracy\""
                         : study == "experiment"
                             ? "the experiment's run \"accuracy\""

@@ -8,6 +8,10 @@ host::Mode effectiveMode(const RunSpec& spec) {
   return spec.tier == Tier::realistic ? host::Mode::sampled : spec.mode;
 }
 
+double controlPeriod(const RunSpec& spec) {
+  return effectiveMode(spec) == host::Mode::sampled ? 1 / spec.rate_hz : 0;
+}
+
 sim::IntegratorKind effectiveIntegrator(const RunSpec& spec) {
   if (spec.integrator) return *spec.integrator;
   return effectiveMode(spec) == host::Mode::sampled ? sim::IntegratorKind::rk_merson

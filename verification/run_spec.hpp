@@ -102,6 +102,8 @@ struct RunSetup {
 
 /// The mode the run has: sampled in the realistic tier, the spec's otherwise.
 host::Mode effectiveMode(const RunSpec& spec);
+/// The period of the control loop: 1/rate_hz in sampled mode, 0 in continuous mode [s].
+double controlPeriod(const RunSpec& spec);
 /// The integrator the run uses: the spec's, or the default of its effective mode.
 sim::IntegratorKind effectiveIntegrator(const RunSpec& spec);
 /// The host's and the integrator's options of a run on a robot with `joint_count` joints.

@@ -15,8 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string text(reinterpret_cast<const char*>(data), size);
   for (const bool sign : {false, true}) {
     std::string line = text;
-    if (sign && !text.empty() && text.back() == '}') {
-      std::string body = text.substr(0, text.size() - 1);
+    const std::size_t close = text.rfind('}');
+    if (sign && close != std::string::npos) {
+      std::string body = text.substr(0, close);
       line = body + ",\"checksum\":\"" + v::checksum(body + "}") + "\"}";
     }
     try {

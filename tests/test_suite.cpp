@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -285,4 +286,31 @@ BOOST_AUTO_TEST_CASE(duplicate_keys_are_refused) {
     const std::string what = e.what();
     BOOST_TEST(what.find("rows:1: /job: found <a second \"job\">") == 0u, what);
   }
+}
+
+// The trial-row fuzzer's seeds (fuzz/seeds/rows) are rows the reader accepts once signed
+// the way the harness signs them (the text up to its last '}'), so that the fuzzer starts
+// behind the checksum and the schema; number-overflow.json is refused on purpose.
+BOOST_AUTO_TEST_CASE(the_row_fuzzers_seeds_are_rows_the_reader_accepts) {
+  const std::filesystem::path dir = std::filesystem::path(WALKER_SOURCE_DIR) / "fuzz/seeds/rows";
+  int seeds = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string body = text.substr(0, text.rfind('}'));
+    const std::string line = body + ",\"checksum\":\"" + verify::checksum(body + "}") + "\"}";
+    BOOST_TEST_CONTEXT(entry.path().filename().string()) {
+      if (entry.path().filename() == "number-overflow.json") {
+        BOOST_CHECK_THROW(verify::parseRow(line, "seed:1"), verify::RowError);
+        continue;
+      }
+      ++seeds;
+      try {
+        verify::parseRow(line, "seed:1");
+      } catch (const verify::RowError& e) {
+        BOOST_ERROR(e.what());
+      }
+    }
+  }
+  BOOST_TEST(seeds >= 7);
 }

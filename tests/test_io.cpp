@@ -321,7 +321,10 @@ BOOST_AUTO_TEST_CASE(programs_run_without_a_shell) {
   BOOST_TEST(!stopped.timed_out);
   BOOST_TEST(!stopped.ok());
   BOOST_TEST(stopped.describe() == "cancelled (killed)");
-  BOOST_TEST(stopped.wall_seconds >= 0.2);
+  // The cancel comes 0.2 s after the canceller starts, which is before runProgram starts
+  // its clock (on a loaded machine by tens of ms), so only "at once, not at the timeout"
+  // is a fact about runProgram.
+  BOOST_TEST(stopped.wall_seconds > 0);
   BOOST_TEST(stopped.wall_seconds < 5);
   o.cancel = nullptr;
 

@@ -140,6 +140,28 @@ std::string inertiaBox(const model::BodySpec& b, const char* colour) {
   return out + "],\"colour\":\"" + colour + "\"}";
 }
 
+/// A shape of the model file (a URDF primitive), placed and turned in the body frame.
+std::string modelShape(const model::BodyShape& s, const char* colour) {
+  std::string out = std::string("{\"kind\":\"") + model::toString(s.kind) + "\"";
+  if (s.kind == model::ShapeKind::box) {
+    out += ",\"size\":" + vec3(s.size);
+  } else {
+    out += ",\"radius\":";
+    appendNumber(out, s.radius, 8);
+    if (s.kind == model::ShapeKind::cylinder) {
+      out += ",\"length\":";
+      appendNumber(out, s.length, 8);
+    }
+  }
+  const Eigen::Quaterniond q(model::rotation(s.origin.rpy));
+  out += ",\"pos\":" + vec3(s.origin.xyz) + ",\"quat\":[";
+  for (double x : {q.w(), q.x(), q.y(), q.z()}) {
+    if (out.back() != '[') out += ',';
+    appendNumber(out, x, 8);
+  }
+  return out + "],\"colour\":\"" + colour + "\"}";
+}
+
 /// A rod from `from` to `to` in the body frame.
 std::string rod(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radius,
                 const char* colour) {
@@ -149,7 +171,8 @@ std::string rod(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r
   return out + ",\"colour\":\"" + colour + "\"}";
 }
 
-/// Every body of a general robot, by name: the box of its inertia, and rods from its frame's
+/// Every body of a general robot, by name: its shapes from the model file (URDF primitives),
+/// else the box of its inertia, and rods from its frame's
 /// origin to each child's joint and to each foot it carries (the robot's skeleton), coloured
 /// by the foot whose chain it is on (the base grey-blue).
 std::map<std::string, Shape> robotShapes(const model::Robot& r) {
@@ -168,6 +191,9 @@ std::map<std::string, Shape> robotShapes(const model::Robot& r) {
   std::vector<std::vector<std::string>> parts(n);
   auto colourOf = [&](int b) { return b == 0 || colour[b] < 0 ? "#8da0b6" : kLegColours[colour[b] % 8]; };
   for (std::size_t b = 0; b < n; ++b) {
+    for (const model::BodyShape& s : r.bodies[b].shapes)
+      parts[b].push_back(modelShape(s, colourOf(static_cast<int>(b))));
+    if (!r.bodies[b].shapes.empty()) continue;
     const std::string box = inertiaBox(r.bodies[b].inertial, colourOf(static_cast<int>(b)));
     if (!box.empty()) parts[b].push_back(box);
   }

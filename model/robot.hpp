@@ -98,11 +98,28 @@ struct RobotJoint {
   Origin child_frame;        ///< J in the child body frame (URDF: identity)
 };
 
+/// A body's drawn shape: a URDF <collision> (or <visual>) box, cylinder or sphere, for the
+/// animation and the URDF export; the dynamics do not see it.
+enum class ShapeKind { box, cylinder, sphere };
+constexpr EnumNames<ShapeKind, 3> enumNames(ShapeKind) {
+  return {"shape kind",
+          {{{ShapeKind::box, "box"}, {ShapeKind::cylinder, "cylinder"}, {ShapeKind::sphere, "sphere"}}}};
+}
+inline const char* toString(ShapeKind k) { return enumToString(k); }
+struct BodyShape {
+  ShapeKind kind = ShapeKind::box;
+  Vec3 size{0, 0, 0};        ///< box: its sides [m]
+  double radius = 0;         ///< cylinder and sphere [m]
+  double length = 0;         ///< cylinder, along the shape frame's z [m]
+  Origin origin;             ///< the shape frame in the body frame
+};
+
 struct RobotBody {
   std::string name;
   BodySpec inertial;         ///< mass, centre of mass, inertia about it (body frame)
   int parent = -1;           ///< index into Robot::bodies; -1 for the floating base only
   RobotJoint joint;          ///< to the parent; unused for the floating base
+  std::vector<BodyShape> shapes;  ///< drawn shapes; none: drawn as the box of its inertia
 };
 
 /// A sphere foot.

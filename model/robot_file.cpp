@@ -13,6 +13,10 @@
 //                 "axis": [x, y, z],                         // in J; normalised on load
 //                 "limits": [lower, upper],                  // not for a continuous joint
 //                 "torque_limit": N m (prismatic: N), "speed_limit": rad/s (prismatic: m/s)}},
+//       optional "shapes": [{"kind": "box", "size": [x, y, z]}   // drawn only (animate,
+//                           | {"kind": "cylinder", "radius": m, "length": m}   // URDF
+//                           | {"kind": "sphere", "radius": m},  // export), at most 64,
+//                           each with an optional "origin" (a cylinder along its z)]},
 //      ...],
 //    "joint_order": ["FL_hip", ...],      // the joint numbering: every joint exactly once
 //    "feet": [{"name": "FL", "body": "<a body>", "centre": [x, y, z], "radius": m}, ...],
@@ -49,6 +53,7 @@ using json::ReadLog;
 using json::text;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxShapesPerBody = 64;
 
 bool isIdentity(const Origin& o) {
   return o.xyz == Vec3{0, 0, 0} && o.rpy == Vec3{0, 0, 0};
@@ -99,6 +104,41 @@ void readJoint(ObjectReader& body, const std::vector<RobotBody>& earlier, RobotB
   readActuator(r, j.spec);
 }
 
+/// A body's optional "shapes": [{"kind": "box", "size": [x, y, z]} | {"kind": "cylinder",
+/// "radius": r, "length": l} | {"kind": "sphere", "radius": r}, each with an optional
+/// "origin" (the shape frame in the body frame; a cylinder lies along its z)].
+void readShapes(ObjectReader& body, std::vector<BodyShape>& shapes) {
+  if (!body.has("shapes")) return;
+  const Json* list = body.array("shapes", "an array of shapes");
+  if (!list) return;
+  if (list->size() > kMaxShapesPerBody) {
+    body.log().report(body.path("shapes"), "<" + std::to_string(list->size()) + " shapes>",
+                      "at most " + std::to_string(kMaxShapesPerBody) + " shapes per body");
+    return;
+  }
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    ObjectReader r(&(*list)[i], childPath(body.path("shapes"), i), body.log());
+    BodyShape s;
+    std::string kind;
+    r.string("kind", kind);
+    if (r.log().isTainted(r.path("kind"))) continue;
+    try {
+      s.kind = enumParse<ShapeKind>(kind);
+    } catch (const std::invalid_argument&) {
+      r.log().report(r.path("kind"), text(kind), "\"box\", \"cylinder\" or \"sphere\"");
+      continue;
+    }
+    if (s.kind == ShapeKind::box) {
+      r.vec3("size", s.size);
+    } else {
+      r.number("radius", s.radius);
+      if (s.kind == ShapeKind::cylinder) r.number("length", s.length);
+    }
+    if (r.has("origin")) readOrigin(r, "origin", s.origin);
+    shapes.push_back(s);
+  }
+}
+
 void readBodies(ObjectReader& root, Robot& robot) {
   const Json* bodies = root.array("bodies", "an array of bodies");
   if (!bodies) return;
@@ -114,6 +154,7 @@ void readBodies(ObjectReader& root, Robot& robot) {
     RobotBody b;
     r.string("name", b.name);
     readBody(r, b.inertial);
+    readShapes(r, b.shapes);
     if (i > 0)
       readJoint(r, robot.bodies, b);
     else if (r.has("joint"))
@@ -254,6 +295,20 @@ class RobotRules : public Rules {
         break;
       }
     body(path, b.inertial);
+    for (std::size_t k = 0; k < b.shapes.size(); ++k) {
+      const BodyShape& s = b.shapes[k];
+      const std::string sp = childPath(childPath(path, "shapes"), k);
+      if (s.kind == ShapeKind::box) {
+        for (int a = 0; a < 3; ++a)
+          positive(childPath(childPath(sp, "size"), static_cast<std::size_t>(a)), s.size[a],
+                   limits::kMaxLength, "m");
+      } else {
+        positive(childPath(sp, "radius"), s.radius, limits::kMaxLength, "m");
+        if (s.kind == ShapeKind::cylinder)
+          positive(childPath(sp, "length"), s.length, limits::kMaxLength, "m");
+      }
+      origin(childPath(sp, "origin"), s.origin);
+    }
     if (i == 0) {
       if (b.parent != -1)
         report(childPath(path, "joint"), "<parent " + std::to_string(b.parent) + ">",
@@ -352,6 +407,21 @@ void writeRobot(Json& j, const Morphology& m) {
     Json body = Json::object();
     body["name"] = b.name;
     writeBody(body, b.inertial);
+    if (!b.shapes.empty()) {
+      Json shapes = Json::array();
+      for (const BodyShape& s : b.shapes) {
+        Json shape = {{"kind", toString(s.kind)}};
+        if (s.kind == ShapeKind::box) {
+          shape["size"] = toJsonValue(s.size);
+        } else {
+          shape["radius"] = s.radius;
+          if (s.kind == ShapeKind::cylinder) shape["length"] = s.length;
+        }
+        if (!isIdentity(s.origin)) shape["origin"] = originJson(s.origin);
+        shapes.push_back(shape);
+      }
+      body["shapes"] = shapes;
+    }
     if (i > 0) {
       const RobotJoint& rj = b.joint;
       Json joint = Json::object();

@@ -170,6 +170,17 @@ std::string toUrdf(const Morphology& m) {
   Robot r = toRobot(m);
   std::vector<std::vector<Shape>> shapes(r.bodies.size());
   if (!m.robot) walkerVisuals(m, shapes);
+  // A robot's shapes as it was imported with them, visual and collision alike.
+  for (std::size_t b = 0; b < r.bodies.size(); ++b)
+    for (const BodyShape& s : r.bodies[b].shapes) {
+      const std::string geometry =
+          s.kind == ShapeKind::box        ? "<box size=\"" + vec(s.size) + "\"/>"
+          : s.kind == ShapeKind::cylinder ? "<cylinder radius=\"" + num(s.radius) + "\" length=\"" +
+                                                num(s.length) + "\"/>"
+                                          : "<sphere radius=\"" + num(s.radius) + "\"/>";
+      shapes[b].push_back({"visual", s.origin, geometry});
+      shapes[b].push_back({"collision", s.origin, geometry});
+    }
   for (const RobotFoot& f : r.feet) {
     const std::string sphere = "<sphere radius=\"" + num(f.radius) + "\"/>";
     shapes[f.body].push_back({"visual", Origin{f.centre, {0, 0, 0}}, sphere});

@@ -443,6 +443,7 @@ class Importer {
     addBody(r, root_, -1, nullptr, Isometry::Identity());
     placeLink(model, root_, 0, Isometry::Identity());
     visit(model, r, root_);  // depth-first, the children of a link in file order
+    for (std::size_t b = 0; b < r.bodies.size(); ++b) r.bodies[b].shapes = shapes_[b];
     // Mass properties of the merged bodies.
     for (std::size_t b = 0; b < r.bodies.size(); ++b) {
       const std::vector<Part>& parts = parts_[b];
@@ -532,6 +533,7 @@ class Importer {
     const int index = static_cast<int>(r.bodies.size()) - 1;
     if (j) r.joint_bodies.push_back(index);
     parts_.emplace_back();
+    shapes_.emplace_back();
     body_links_.push_back({link});
     return index;
   }
@@ -542,6 +544,7 @@ class Importer {
     body_of_[link] = body;
     frame_in_body_[link] = X_BL;
     const urdf::LinkConstSharedPtr l = model.getLink(link);
+    placeShapes(*l, body, X_BL);
     if (!l->inertial || !(l->inertial->mass > 0)) return;
     const urdf::Inertial& in = *l->inertial;
     Eigen::Matrix3d I;
@@ -553,6 +556,37 @@ class Importer {
     const Isometry X_BI = X_BL * toIsometry(in.origin);
     parts_[body].push_back(
         {in.mass, X_BI.translation(), X_BI.linear() * I * X_BI.linear().transpose()});
+  }
+
+  /// The link's primitives (its <collision> elements, or its <visual> ones when it has no
+  /// collision) in its body's frame; meshes are counted, not kept.
+  void placeShapes(const urdf::Link& l, int body, const Isometry& X_BL) {
+    std::vector<std::pair<urdf::Pose, urdf::GeometrySharedPtr>> found;
+    for (const urdf::CollisionSharedPtr& c : l.collision_array)
+      if (c && c->geometry) found.emplace_back(c->origin, c->geometry);
+    if (found.empty())
+      for (const urdf::VisualSharedPtr& v : l.visual_array)
+        if (v && v->geometry) found.emplace_back(v->origin, v->geometry);
+    for (const auto& [pose, g] : found) {
+      BodyShape s;
+      if (const auto box = std::dynamic_pointer_cast<urdf::Box>(g)) {
+        s.kind = ShapeKind::box;
+        s.size = {box->dim.x, box->dim.y, box->dim.z};
+      } else if (const auto cyl = std::dynamic_pointer_cast<urdf::Cylinder>(g)) {
+        s.kind = ShapeKind::cylinder;
+        s.radius = cyl->radius;
+        s.length = cyl->length;
+      } else if (const auto sphere = std::dynamic_pointer_cast<urdf::Sphere>(g)) {
+        s.kind = ShapeKind::sphere;
+        s.radius = sphere->radius;
+      } else {
+        ++meshes_;
+        continue;
+      }
+      const Isometry X_BS = X_BL * toIsometry(pose);
+      s.origin = toOrigin(X_BS);
+      shapes_[body].push_back(s);
+    }
   }
 
   void feet(const urdf::ModelInterface& model, Robot& r) {
@@ -640,6 +674,10 @@ class Importer {
       d << "; fixed joints merged into their parents:";
       for (const std::string& j : merged_) d << " " << j;
     }
+    int shapes = 0;
+    for (const auto& s : shapes_) shapes += static_cast<int>(s.size());
+    d << "; " << shapes << " box, cylinder and sphere shapes kept";
+    if (meshes_ > 0) d << ", " << meshes_ << " meshes left out";
     d << ".";
     return d.str();
   }
@@ -677,6 +715,8 @@ class Importer {
   std::map<std::string, int> body_of_;
   std::map<std::string, Isometry> frame_in_body_;
   std::vector<std::vector<Part>> parts_;
+  std::vector<std::vector<BodyShape>> shapes_;  // per body, in its frame
+  int meshes_ = 0;                                // meshes seen (not kept)
   std::vector<std::vector<std::string>> body_links_;
   std::vector<std::string> merged_, clamped_;
 };

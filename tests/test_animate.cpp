@@ -310,9 +310,10 @@ BOOST_AUTO_TEST_CASE(refuses_bad_input) {
   BOOST_TEST(log.str().find("cannot write") != std::string::npos, log.str());
 }
 
-// An imported robot is drawn: every body as the box of its inertia (the box's own inertia,
-// turned back by its quaternion, is the body's), rods from the base to each hip joint and
-// from each foot's body to its sphere, the feet and their force columns by foot name.
+// An imported robot is drawn: a body without shapes as the box of its inertia (the box's own
+// inertia, turned back by its quaternion, is the body's), a body with shapes (the URDF's
+// primitives) as those, rods from the base to each hip joint and from each foot's body to
+// its sphere, the feet and their force columns by foot name.
 BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   model::Morphology pup = test::minipup();
   const fs::path dir = scratch("robot");
@@ -325,6 +326,15 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Matrix3d I = Rz * Ibox * Rz.transpose();
   model::RobotBody& base = pup.robot->bodies[0];
+  base.shapes.clear();  // drawn from its inertia
+  // A body with shapes: a cylinder turned 90 degrees about x, off its frame's origin.
+  model::RobotBody& thigh = pup.robot->bodies.at(pup.robot->bodyIndex("FL_thigh"));
+  model::BodyShape cyl;
+  cyl.kind = model::ShapeKind::cylinder;
+  cyl.radius = 0.012;
+  cyl.length = 0.08;
+  cyl.origin = {{0, 0, -0.04}, {kPi / 2, 0, 0}};
+  thigh.shapes = {cyl};
   base.inertial.mass = m;
   base.inertial.inertia = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
   std::ofstream(apps::morphologyPathFor(csv.string()), std::ios::trunc) << model::toJson(pup);
@@ -352,6 +362,16 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   BOOST_TEST(std::fabs(sides[0] - c) < 2e-4);
   BOOST_TEST(std::fabs(sides[2] - a) < 2e-4);
   for (std::size_t k = 1; k < parts.size(); ++k) BOOST_TEST(parts[k]["kind"] == "rod");
+  // The thigh: its cylinder, no inertia box, then its rods.
+  const nlohmann::json& tparts = run["bodies"][pup.robot->bodyIndex("FL_thigh")]["parts"];
+  BOOST_TEST_REQUIRE(tparts.size() >= 2u, tparts.dump());
+  BOOST_TEST(tparts[0]["kind"] == "cylinder");
+  BOOST_TEST(tparts[0]["radius"].get<double>() == 0.012);
+  BOOST_TEST(tparts[0]["length"].get<double>() == 0.08);
+  BOOST_TEST(tparts[0]["pos"][2].get<double>() == -0.04);
+  BOOST_TEST(tparts[0]["quat"][0].get<double>() == std::cos(kPi / 4), boost::test_tools::tolerance(1e-7));
+  BOOST_TEST(tparts[0]["quat"][1].get<double>() == std::sin(kPi / 4), boost::test_tools::tolerance(1e-7));
+  for (std::size_t k = 1; k < tparts.size(); ++k) BOOST_TEST(tparts[k]["kind"] == "rod");
 
   BOOST_TEST_REQUIRE(run["feet"].size() == 4u);
   for (std::size_t f = 0; f < 4; ++f) {

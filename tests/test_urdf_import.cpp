@@ -941,3 +941,86 @@ BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot) {
     BOOST_TEST(d.gains.K_D.maxCoeff() == 0.05);
   }
 }
+
+// Import keeps each link's box, cylinder and sphere (its <collision>, or its <visual> when
+// it has none) in its body's frame, through merged fixed links; meshes are counted and
+// left out.  The shapes survive the model file and the URDF export.
+BOOST_AUTO_TEST_CASE(primitives_are_kept_in_the_body_frames) {
+  const std::string geo_box = "<geometry><box size=\"0.3 0.2 0.1\"/></geometry>";
+  std::string s = linkXml("base", inertial(1.0) + "<collision><origin xyz=\"0.01 0 0\" rpy=\"0 0 0.5\"/>" +
+                                       geo_box + "</collision><visual><geometry><cylinder radius=\"1\" "
+                                       "length=\"1\"/></geometry></visual>");
+  for (const char* side : {"L", "R"}) {
+    const std::string y = std::string(side) == "L" ? "0.1" : "-0.1";
+    const std::string thigh_visual =
+        std::string(side) == "L"
+            ? "<visual><origin xyz=\"0 0 -0.05\"/><geometry><cylinder radius=\"0.01\" length=\"0.1\"/></geometry></visual>"
+            : "<visual><geometry><mesh filename=\"thigh.stl\"/></geometry></visual>";
+    s += linkXml(std::string(side) + "_thigh", inertial(0.2, "0 0 -0.05") + thigh_visual);
+    s += linkXml(std::string(side) + "_shin", inertial(0.1, "0 0 0.05"));
+    s += linkXml(std::string(side) + "_toe",
+                 "<collision><origin xyz=\"0 0 -0.01\"/><geometry><sphere radius=\"0.02\"/></geometry></collision>");
+    s += jointXml(std::string(side) + "_hip", "revolute", "base", std::string(side) + "_thigh",
+                  "0 " + y + " -0.02", "0 0 0", "0 1 0");
+    s += jointXml(std::string(side) + "_knee", "revolute", std::string(side) + "_thigh",
+                  std::string(side) + "_shin", "0 0 -0.1", "0 0 0", "0 1 0");
+    s += jointXml(std::string(side) + "_toe_fixed", "fixed", std::string(side) + "_shin",
+                  std::string(side) + "_toe", "0 0 -0.1", "0 0.3 0", "");
+  }
+  const model::UrdfImport imported = model::importUrdf(robotXml(s), options({"L_toe", "R_toe"}, 0.02), "t");
+  const model::Robot& r = *imported.model.robot;
+  const auto& base = r.bodies.at(r.bodyIndex("base")).shapes;
+  BOOST_TEST_REQUIRE(base.size() == 1u);  // the collision box, not the visual cylinder
+  BOOST_TEST((base[0].kind == model::ShapeKind::box));
+  BOOST_TEST(base[0].size[0] == 0.3);
+  BOOST_TEST(base[0].size[2] == 0.1);
+  BOOST_TEST(base[0].origin.xyz[0] == 0.01, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(base[0].origin.rpy[2] == 0.5, boost::test_tools::tolerance(1e-12));
+  const auto& thigh = r.bodies.at(r.bodyIndex("L_thigh")).shapes;
+  BOOST_TEST_REQUIRE(thigh.size() == 1u);  // its visual: it has no collision
+  BOOST_TEST((thigh[0].kind == model::ShapeKind::cylinder));
+  BOOST_TEST(thigh[0].radius == 0.01);
+  BOOST_TEST(thigh[0].length == 0.1);
+  BOOST_TEST(r.bodies.at(r.bodyIndex("R_thigh")).shapes.empty());  // a mesh
+  // The toe's sphere on the shin: the fixed joint's origin (0, 0, -0.1), turned 0.3 about
+  // y, then the collision's (0, 0, -0.01) in the toe: (-0.01 sin 0.3, 0, -0.1 - 0.01 cos 0.3).
+  const auto& shin = r.bodies.at(r.bodyIndex("L_shin")).shapes;
+  BOOST_TEST_REQUIRE(shin.size() == 1u);
+  BOOST_TEST((shin[0].kind == model::ShapeKind::sphere));
+  BOOST_TEST(shin[0].radius == 0.02);
+  BOOST_TEST(shin[0].origin.xyz[0] == -0.01 * std::sin(0.3), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(shin[0].origin.xyz[2] == -0.1 - 0.01 * std::cos(0.3), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(contains(imported.model.description, "4 box, cylinder and sphere shapes kept, 1 meshes left out"),
+             imported.model.description);
+
+  // The model file keeps them, and so does the URDF export (as visuals).
+  const std::string json = model::toJson(imported.model);
+  BOOST_TEST(model::toJson(model::parseMorphology(json, "t")) == json);
+  const model::UrdfImport again = model::importUrdf(model::toUrdf(imported.model), options({"L_shin", "R_shin"}), "t2");
+  const auto& shin2 = again.model.robot->bodies.at(again.model.robot->bodyIndex("L_shin")).shapes;
+  BOOST_TEST_REQUIRE(shin2.size() >= 1u);
+  BOOST_TEST(shin2[0].origin.xyz[2] == shin[0].origin.xyz[2], boost::test_tools::tolerance(1e-9));
+
+  // A bad shape in a model file is refused with its path.
+  std::string bad = json;
+  const std::size_t at = bad.find("\"kind\": \"box\"");
+  BOOST_TEST_REQUIRE(at != std::string::npos, json.substr(0, 800));
+  bad.replace(at, 13, "\"kind\": \"cone\"");
+  try {
+    model::parseMorphology(bad, "bad");
+    BOOST_FAIL("accepted a cone");
+  } catch (const model::MorphologyError& e) {
+    BOOST_TEST(contains(e.what(), "/bodies/0/shapes/0/kind"), e.what());
+    BOOST_TEST(contains(e.what(), "\"box\", \"cylinder\" or \"sphere\""), e.what());
+  }
+  std::string negative = json;
+  const std::size_t r_at = negative.find("\"radius\": 0.01");
+  BOOST_TEST_REQUIRE(r_at != std::string::npos);
+  negative.replace(r_at, 14, "\"radius\": -0.01");
+  try {
+    model::parseMorphology(negative, "negative");
+    BOOST_FAIL("accepted a negative radius");
+  } catch (const model::MorphologyError& e) {
+    BOOST_TEST(contains(e.what(), "shapes/0/radius"), e.what());
+  }
+}

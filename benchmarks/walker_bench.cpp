@@ -35,6 +35,7 @@
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/benchmarks/bench_support.hpp>
+#include <walker/benchmarks/work_precision.hpp>
 
 using namespace walker;
 using bench::Walker;
@@ -952,6 +953,9 @@ bool allocCounterWorks() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The work-precision study (benchmarks/work_precision.cpp) is not a Google Benchmark run.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--work-precision") return bench::workPrecisionMain(argc, argv);
   if (!allocCounterWorks()) {
     std::cerr << "walker-bench: the allocation counter does not see malloc / operator new\n";
     return 1;

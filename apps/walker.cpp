@@ -70,8 +70,31 @@ struct SimulateArgs {
   std::string plot_dir;
   std::string animate;          // --animate FILE: the run's HTML animation
   bool quiet = false;           // no progress line
+  bool fast = false;            // --fast: the preset below was applied
   SimulateArgs() { run.max_wall_seconds = 3600; }  // --max-wall's default: an hour
 };
+
+/// `--fast`: the cheapest integrator and setting that keep the trunk within 1e-3 m of the
+/// finest run over 1 s of pd and eq22 stance sampled at 1 kHz (benchmarks/README.md,
+/// "Work-precision"), for gait and gain iteration.  Its energy checks report and do not
+/// gate (fixed steps, or an accuracy above the gating range).
+struct FastPreset {
+  sim::IntegratorKind integrator;
+  double accuracy;
+  int substeps;
+  double rate_hz;
+};
+constexpr FastPreset kFast{sim::IntegratorKind::rk_merson, 1e-2, 4, 1000};
+
+std::string fastText() {
+  std::ostringstream os;
+  os << "sampled at " << kFast.rate_hz << " Hz, " << sim::toString(kFast.integrator);
+  if (kFast.integrator == sim::IntegratorKind::rk_merson_fixed)
+    os << " with " << kFast.substeps << " steps per sample";
+  else
+    os << " at accuracy " << std::scientific << std::setprecision(0) << kFast.accuracy;
+  return os.str();
+}
 
 // The start: standing (perturbed reproducibly: joint angles by ±perturb rad, joint rates
 // by ±10·perturb rad/s; lifted by `drop` metres), or the law's equilibrium (its joints
@@ -174,8 +197,9 @@ void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
     throw std::invalid_argument("--output-interval " + std::to_string(a.run.output_interval) +
                                 ": expected at least --duration / 1e7 (at most 1e7 output "
                                 "samples; they are kept in memory for the checks)");
-  checkRange("--accuracy", a.run.accuracy, L::kMinAccuracy, L::kMaxAccuracy, true,
-             "the tolerance of the printed checks is 10 x accuracy x 1 J");
+  checkRange("--accuracy", a.run.accuracy, L::kMinAccuracy, L::kMaxExploratoryAccuracy, true,
+             "the tolerance of the printed checks is 10 x accuracy x 1 J; above 1e-4 they "
+             "report and do not gate");
   if (sampled) checkRange("--rate", a.run.rate_hz, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
   checkRange("--max-wall", a.run.max_wall_seconds, 0, L::kMaxWallSeconds, false, "s, a week");
   checkRange("--perturb", a.perturb, 0, 1, true, "rad");
@@ -304,6 +328,10 @@ int runSimulate(const SimulateArgs& a) {
   else
     std::cout << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
               << std::fixed << std::setprecision(4) << "\n";
+  if (a.fast)
+    std::cout << "  preset --fast: " << fastText()
+              << " (the cheapest to 1e-3 m of trunk position over 1 s of pd and eq22 stance, "
+                 "benchmarks/README.md); its energy checks report and do not gate\n";
   std::cout << "  gains: " << verify::gainsText(cf.gains, cf.law36)
             << (a.controller.empty() ? (morph.isRobot() ? " (the robot's, from its weight and legs)"
                                                         : " (the walker's defaults)")
@@ -334,19 +362,29 @@ int runSimulate(const SimulateArgs& a) {
   co.robot_energy = simulation.model().gravityPotential(simulation.model().standingState());
   co.plausibility = sim::plausibilityLimits(simulation.host(), simulation.model().standingState(),
                                             sim::bodyNames(morph));
-  const verify::TrialChecks checks =
+  verify::TrialChecks checks =
       samples.size() >= 2
           ? verify::runChecks(control::lawInfo(ho.law.id), samples, co, false, false)
           : verify::TrialChecks{};
+  // An exploratory accuracy (looser than the suites' 1e-4): the energy checks are printed
+  // against 10 x accuracy x 1 J but do not gate, as under fixed steps.
+  const bool loose = a.run.accuracy > verify::limits::kMaxAccuracy &&
+                     so.integrator != sim::IntegratorKind::rk_merson_fixed;
+  if (loose) verify::ungateEnergyChecks(checks);
   std::cout << std::scientific << std::setprecision(2);
   // Fixed steps: the tolerance is the run's step-doubling estimate, which is not a bound,
   // so the verdict is "within" or "beyond" it and does not set the exit status.
-  auto verdict = [](const verify::CheckResult& r) {
+  auto verdict = [loose](const verify::CheckResult& r) -> std::string {
     if (r.gating) return r.pass ? "ok" : "EXCEEDED";
+    if (loose)
+      return std::string(r.pass ? "within" : "BEYOND") +
+             " the tolerance (not gated: accuracy above the gating range 1e-4; rerun with "
+             "--accuracy 1e-6 to check)";
     return r.pass ? "within the estimate (not gated: fixed steps)"
                   : "BEYOND the estimate (not gated: fixed steps; rerun with rk-merson to check)";
   };
-  const char* tol_name = checks.physics.gating ? "tolerance" : "step-doubling estimate";
+  const char* tol_name =
+      so.integrator == sim::IntegratorKind::rk_merson_fixed ? "step-doubling estimate" : "tolerance";
   std::cout << "  energy balance KE + PE_g - W_act - W_c - W_stop: worst drift " << checks.physics.worst
             << " J, " << tol_name << " " << checks.physics.tol << " J there (margin "
             << std::setprecision(3) << std::fixed << checks.physics.margin << ") "
@@ -358,6 +396,10 @@ int runSimulate(const SimulateArgs& a) {
               << ") " << verdict(checks.closure) << "; Pi = " << std::scientific
               << std::setprecision(3) << last.ledger.Pi << " J, W_rot = " << last.ledger.W_rot
               << " J\n";
+  if (a.fast)
+    std::cout << std::setprecision(3) << std::defaultfloat << "  --fast: " << r.realTimeFactor()
+              << "x real time at an energy residual of " << std::scientific << std::setprecision(2)
+              << checks.physics.worst << " J (KE + PE_g - W_act - W_c - W_stop)\n";
   std::cout << std::fixed << std::setprecision(3)
             << "  plausible (nothing through the floor, no joint past its limit by more than "
             << co.plausibility.limit_tolerance << ", no collapse, no foot sliding more than "
@@ -676,7 +718,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
                                    "eq25, eq27, eq36")->capture_default_str();
-  addEnumOption(sim, "--mode", sa.run.mode, "continuous or sampled");
+  auto* mode_opt = addEnumOption(sim, "--mode", sa.run.mode, "continuous or sampled");
   addEnumOption(sim, "--start", sa.start,
                 "standing (feet pressed in by the static load, at the posture), touching (the "
                 "lowest foot just touching), equilibrium (the law's own static equilibrium)");
@@ -697,13 +739,22 @@ int main(int argc, char** argv) {
   sim->add_option("--duration", sa.run.duration, "simulated time [s]")->capture_default_str();
   sim->add_option("--output-interval", sa.run.output_interval, "CSV row spacing [s]")
       ->capture_default_str();
-  sim->add_option("--accuracy", sa.run.accuracy, "integrator accuracy")->capture_default_str();
-  addEnumOption(sim, "--integrator", sa.run.integrator,
-                "default: cpodes in continuous mode, rk-merson in sampled mode; rk-merson-fixed "
-                "(sampled): fixed steps with a step-doubling error estimate");
-  sim->add_option("--substeps", sa.run.substeps,
-                  "rk-merson-fixed: steps per control period (even)")
-      ->capture_default_str();
+  auto* accuracy_opt =
+      sim->add_option("--accuracy", sa.run.accuracy,
+                      "integrator accuracy (up to 1e-4 the energy checks gate; up to 1e-2 for "
+                      "exploratory runs, where they report only)")
+          ->capture_default_str();
+  auto* integrator_opt = addEnumOption(
+      sim, "--integrator", sa.run.integrator,
+      "default: cpodes in continuous mode, rk-merson in sampled mode; rk-merson-fixed "
+      "(sampled): fixed steps with a step-doubling error estimate");
+  auto* substeps_opt = sim->add_option("--substeps", sa.run.substeps,
+                                       "rk-merson-fixed: steps per control period (even)")
+                           ->capture_default_str();
+  sim->add_flag("--fast", sa.fast,
+                "preset for gait and gain iteration: " + fastText() +
+                    ", the cheapest to 1e-3 m over 1 s of stance (benchmarks/README.md); energy "
+                    "checks report, not gate");
   sim->add_option("--out", sa.out, "CSV file of the trajectory (columns: README.md)");
   sim->add_option("--max-wall", sa.run.max_wall_seconds,
                   "wall-time budget [s]: the run stops there, exit status 1")
@@ -914,6 +965,22 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) {
+      if (sa.fast) {
+        for (const auto& [opt, name] : {std::pair{accuracy_opt, "--accuracy"},
+                                        {integrator_opt, "--integrator"},
+                                        {substeps_opt, "--substeps"}, {rate_opt, "--rate"}})
+          if (opt->count() > 0)
+            throw std::invalid_argument(std::string("--fast sets ") + name +
+                                        " (its preset: " + fastText() + "): give one or the other");
+        if (sa.run.mode != host::Mode::sampled && mode_opt->count() > 0)
+          throw std::invalid_argument("--fast with --mode continuous: the preset is " + fastText() +
+                                      "; leave out --mode");
+        sa.run.mode = host::Mode::sampled;
+        sa.run.rate_hz = kFast.rate_hz;
+        sa.run.integrator = kFast.integrator;
+        sa.run.accuracy = kFast.accuracy;
+        sa.run.substeps = kFast.substeps;
+      }
       if (sa.run.tier == verify::Tier::realistic && !*rate_opt) sa.run.rate_hz = 1000;
       sa.seed = parseSeed("--seed", sim_seed);
       return runSimulate(sa);

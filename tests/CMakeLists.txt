@@ -130,6 +130,10 @@ endif()
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
 walker_test(test_cli LIBS walker_io)
 add_dependencies(test_cli walker)
+# Issue 22: simulate's exploratory accuracies and --fast (runs the CLI; ungateEnergyChecks).
+walker_test(test_fast LIBS walker_verification)
+target_precompile_headers(test_fast REUSE_FROM walker_model)
+add_dependencies(test_fast walker)
 # Unitree's A1 and Go1, ANYbotics' ANYmal B (tests/data/<robot>/) imported, standing, animated.
 walker_test(test_real_robots LIBS walker_io)
 add_dependencies(test_real_robots walker)

@@ -118,6 +118,9 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
        "at most)"},
       {"accuracy 0.9", [](Json& j) { j["run"]["accuracy"] = 0.9; },
        "/run/accuracy: found 0.9, expected " + kAccuracy},
+      // walker simulate accepts up to 1e-2 for exploratory runs; a suite gates, and keeps 1e-4.
+      {"accuracy 1e-2", [](Json& j) { j["run"]["accuracy"] = 1e-2; },
+       "/run/accuracy: found 0.01, expected " + kAccuracy},
       {"a study accuracy of 1e-3", [](Json& j) { j["convergence"]["eps_accuracy"] = 1e-3; },
        "/convergence/eps_accuracy: found 0.001, expected " + kAccuracy},
       {"trials -1", [](Json& j) { j["families"][0]["trials"] = -1; },

@@ -206,6 +206,12 @@ void CheckResult::add(double violation, double tolerance, double t) {
   pass = margin >= 0;
 }
 
+void ungateEnergyChecks(TrialChecks& c) {
+  for (CheckResult* r : {&c.physics, &c.closure, &c.pi_causes, &c.law36,
+                         &c.passivity_accounted, &c.lyapunov_accounted})
+    r->gating = false;
+}
+
 bool TrialChecks::gatingPassed() const {
   for (const CheckInfo& c : kChecks) {
     const CheckResult& r = this->*c.member;
@@ -495,10 +501,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     os << "worst " << r.worst << " against tolerance " << r.tol << " at t = " << r.t_worst << " s";
     return os.str();
   };
-  if (doubling)  // an estimate, not a bound: reported, never gating
-    for (CheckResult* r : {&out.physics, &out.closure, &out.pi_causes, &out.law36,
-                           &out.passivity_accounted, &out.lyapunov_accounted})
-      r->gating = false;
+  if (doubling) ungateEnergyChecks(out);  // an estimate, not a bound: reported, never gating
   note(out.physics, "energy balance drifted: " + at(out.physics));
   note(out.closure, "the law's balance did not close: " + at(out.closure));
   note(out.measurement, "host measurement differs from the dense one: " + at(out.measurement));

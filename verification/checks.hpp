@@ -112,6 +112,13 @@ struct TrialChecks {
   bool gatingPassed() const;
 };
 
+/// Makes the checks whose tolerance comes from the integrator's error (the energy
+/// balances: physics, closure, Π by cause, (36)'s, the accounted claims) report without
+/// gating: under fixed steps (the tolerance is an estimate) and in `walker simulate`'s
+/// exploratory runs at an accuracy above limits::kMaxAccuracy.  The checks of recomputed
+/// quantities (replay, measurement, PSS, rates, claims, plausibility) keep gating.
+void ungateEnergyChecks(TrialChecks& c);
+
 /// Every check of a TrialChecks, in report order, with what kind of error it catches.
 struct CheckInfo {
   const char* name;

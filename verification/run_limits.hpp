@@ -21,6 +21,11 @@ constexpr double kMaxRateHz = 1e6;
 /// high (0.88 J), so even the loosest accepted accuracy keeps the tolerance below 1 % of
 /// the robot's potential energy; 0.9 would allow 9 J, ten times the energy in play.
 constexpr double kMaxAccuracy = 1e-4;
+/// The loosest accuracy `walker simulate` accepts for an exploratory run (gait and gain
+/// iteration; `--fast`).  Above kMaxAccuracy its energy checks are printed against their
+/// tolerance but do not gate (the exit status does not depend on them); the suites keep
+/// kMaxAccuracy, which gates.
+constexpr double kMaxExploratoryAccuracy = 1e-2;
 /// Tighter than this is below what double precision can deliver over a run.
 constexpr double kMinAccuracy = 1e-14;
 /// A step budget larger than this is no budget (and would not fit the counters' range).

@@ -1,0 +1,101 @@
+// Tests of the exploratory end of `walker simulate` (issue 22): accuracies up to 1e-2 are
+// accepted and their energy checks report without gating; `--fast` applies its preset
+// (benchmarks/README.md, "Work-precision"), refuses the options it sets, and its run
+// stays plausible; ungateEnergyChecks leaves the other checks gating.
+#define BOOST_TEST_MODULE fast
+#include <boost/test/unit_test.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include <walker/verification/checks.hpp>
+
+#include "support/run_walker.hpp"
+
+namespace fs = std::filesystem;
+using walker::test::Run;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / ("walker_test_fast_" + std::to_string(::getpid()));
+
+struct Scratch {
+  Scratch() {
+    fs::remove_all(kDir);
+    fs::create_directories(kDir);
+  }
+  ~Scratch() { fs::remove_all(kDir); }
+};
+
+Run runWalker(const std::vector<std::string>& args) { return walker::test::runWalkerIn(kDir, args, 60); }
+
+bool contains(const Run& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
+
+#define CHECK_RUN(run, expected_status, text)                                             \
+  do {                                                                                    \
+    const Run& r_ = (run);                                                                \
+    BOOST_TEST(r_.status == (expected_status), r_.output);                                \
+    BOOST_TEST(contains(r_, text), "expected \"" << (text) << "\" in:\n" << r_.output);   \
+  } while (0)
+
+}  // namespace
+
+BOOST_FIXTURE_TEST_SUITE(fast, Scratch)
+
+BOOST_AUTO_TEST_CASE(exploratory_accuracy_is_accepted_and_does_not_gate) {
+  const Run r = runWalker({"simulate", "--law", "eq22", "--mode", "sampled", "--rate", "1000",
+                           "--accuracy", "1e-2", "--duration", "0.3", "--perturb", "0.02",
+                           "--seed", "1", "--quiet"});
+  CHECK_RUN(r, 0, "accuracy 1.0e-02");
+  BOOST_TEST(contains(r, "the tolerance (not gated: accuracy above the gating range 1e-4"), r.output);
+  BOOST_TEST(!contains(r, "FAILED"), r.output);
+  // The bound moved to 1e-2, not further; 1e-4 itself still gates.
+  CHECK_RUN(runWalker({"simulate", "--accuracy", "0.02"}), 2,
+            "error: --accuracy 0.02: expected a number in [1e-14, 0.01]");
+  const Run g = runWalker({"simulate", "--law", "pd", "--accuracy", "1e-4", "--duration", "0.1", "--quiet"});
+  BOOST_TEST(g.status == 0, g.output);
+  BOOST_TEST(!contains(g, "gating range"), g.output);
+  BOOST_TEST(contains(g, ") ok"), g.output);
+}
+
+BOOST_AUTO_TEST_CASE(fast_applies_its_preset_and_stays_plausible) {
+  for (const char* law : {"pd", "eq22"}) {
+    const Run r = runWalker({"simulate", "--fast", "--law", law, "--duration", "0.5", "--perturb",
+                             "0.02", "--seed", "1", "--quiet"});
+    CHECK_RUN(r, 0, "preset --fast: sampled at 1000 Hz, rk-merson at accuracy 1e-02");
+    BOOST_TEST(contains(r, "sampled at 1000 Hz, ideal tier"), r.output);  // the header: the run's mode
+    BOOST_TEST(contains(r, "--fast: "), r.output);                   // speed and residual
+    BOOST_TEST(contains(r, "x real time at an energy residual of"), r.output);
+    BOOST_TEST(contains(r, "(not gated: "), r.output);
+    BOOST_TEST(contains(r, "): yes"), r.output);  // plausible
+  }
+}
+
+BOOST_AUTO_TEST_CASE(fast_refuses_the_options_it_sets) {
+  CHECK_RUN(runWalker({"simulate", "--fast", "--integrator", "cpodes"}), 2,
+            "error: --fast sets --integrator");
+  CHECK_RUN(runWalker({"simulate", "--fast", "--accuracy", "1e-6"}), 2, "error: --fast sets --accuracy");
+  CHECK_RUN(runWalker({"simulate", "--fast", "--rate", "4000"}), 2, "error: --fast sets --rate");
+  CHECK_RUN(runWalker({"simulate", "--fast", "--mode", "continuous"}), 2,
+            "error: --fast with --mode continuous");
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The non-gating of the energy checks must not reach the checks of recomputed quantities:
+// a failed replay still fails the trial, a failed energy balance no longer does.
+BOOST_AUTO_TEST_CASE(ungating_keeps_the_recomputed_checks_gating) {
+  walker::verify::TrialChecks c;
+  c.physics.ran = c.physics.gating = true;
+  c.physics.add(2.0, 1.0, 0.5);  // an energy balance beyond its tolerance
+  BOOST_TEST(!c.physics.pass);
+  BOOST_TEST(!c.gatingPassed());
+  walker::verify::ungateEnergyChecks(c);
+  BOOST_TEST(c.gatingPassed());
+  c.replay.ran = c.replay.gating = true;
+  c.replay.add(2.0, 1.0, 0.5);  // a torque that differs from the law's equation
+  walker::verify::ungateEnergyChecks(c);
+  BOOST_TEST(!c.gatingPassed());
+}

@@ -174,6 +174,7 @@ WpOutcome mjRun(const model::Morphology& morph, const WpCase& c, const WpSetting
   const long every = std::lround(c.interval / period);
   const long sub = std::lround(period / st.step);
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = bench::cpuSeconds();
   auto record = [&](double t) {
     o.t.push_back(t);
     const mjtNum* x = d->xpos + 3 * w->root_body;
@@ -219,6 +220,7 @@ WpOutcome mjRun(const model::Morphology& morph, const WpCase& c, const WpSetting
     }
   }
   o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  o.cpu = bench::cpuSeconds() - cpu0;
   mj_deleteData(d);
   return o;
 }

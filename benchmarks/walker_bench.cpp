@@ -496,6 +496,38 @@ void standCase(benchmark::State& st) {
   st.SetLabel(label);
 }
 
+// Issue 22's `walker simulate --fast --law <id> --duration 1`: sampled at 1 kHz, RK-Merson
+// at accuracy 1e-2 (the preset of apps/walker.cpp, chosen from the work-precision study),
+// default gains, from the perturbed stance start of the other sim/ cases; 1 run.
+void fastCase(benchmark::State& st, control::LawId law) {
+  const model::Morphology morph = model::preset("arachnid");
+  verify::RunSpec spec;
+  spec.law = law;
+  spec.mode = host::Mode::sampled;
+  spec.rate_hz = 1000;
+  spec.integrator = sim::IntegratorKind::rk_merson;
+  spec.accuracy = 1e-2;
+  spec.duration = 1;
+  verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
+  setup.sim.max_wall_seconds = kSimWallCap;
+  sim::RunResult r;
+  Residuals res(spec.law);
+  for (auto _ : st) {
+    sim::Simulation simulation(morph, setup.host, setup.sim);
+    bench::perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
+    res = Residuals(spec.law);
+    r = simulation.run([&](const sim::Sample& s) { res.add(s); });
+    st.SetIterationTime(r.wall_seconds);
+  }
+  st.counters["sim_s_per_wall_s"] = r.realTimeFactor();
+  st.counters["finished"] = r.finished ? 1 : 0;
+  st.counters["steps"] = static_cast<double>(r.steps);
+  res.report(st, setup.sim.accuracy);
+  std::string label = "walker simulate --fast (sampled 1 kHz, rk-merson 1e-2), perturbed stance, 1 s";
+  if (!r.finished) label += ", STOPPED at t = " + std::to_string(r.t_end) + ": " + r.stop_reason;
+  st.SetLabel(label);
+}
+
 // Realistic-tier walking: law (36) on the crawl gait, sampled at 1 kHz, sensors with the
 // encoder-only GAF, actuator limits, the walking gains; 1 s from the posture.
 void walkCase(benchmark::State& st, sim::IntegratorKind ik) {
@@ -638,6 +670,10 @@ void registerAll() {
   // Issue 22's guard (benchmarks/compare.py): walker simulate's 20 s pd stand.
   RegisterBenchmark("sim/pd/ideal/cpodes/stand-20s", standCase)
       ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
+  for (control::LawId id : {control::LawId::pd, control::LawId::eq22})
+    RegisterBenchmark((std::string("sim/") + control::toString(id) + "/fast").c_str(),
+                      [id](benchmark::State& st) { fastCase(st, id); })
+        ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1)->Repetitions(1);
   for (sim::IntegratorKind ik : {sim::IntegratorKind::rk_merson, sim::IntegratorKind::rk_merson_fixed})
     benchmark::RegisterBenchmark(
         (std::string("sim/eq36/realistic-walk/") + sim::toString(ik)).c_str(),

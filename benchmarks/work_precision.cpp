@@ -3,14 +3,17 @@
 // its trajectory error: the maximum over the output instants of the trunk position's
 // distance (and of the largest joint angle difference) from the project's own finest run
 // of the same case.  Every run is `walker simulate`'s (verify::runSetup, sim::Simulation,
-// the arachnid's default gains, the start of `--perturb 0.02 --seed 1`), without the
+// the arachnid's default gains, the perturbed stance start of walker-bench's sim/ cases:
+// bench::perturbStance, ±0.02 rad, ±0.2 rad/s, seed 1), without the
 // torque replay (a check, not the integration).  Timing: every setting of a case once per
-// round, rounds repeated (--reps), the median wall time reported with min and max.
+// round, rounds repeated (--reps), the median CPU time of the process reported with min and
+// max (on a shared machine wall time counts the other jobs), the median wall time beside it.
 #include <walker/benchmarks/work_precision.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -57,11 +60,13 @@ Outcome runProject(const model::Morphology& morph, const Case& c, const Setting&
   spec.max_wall_seconds = max_wall;
   verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
   setup.sim.replay = false;
+  if (st.step > 0) setup.sim.fixed_step = st.step;
   sim::Simulation simulation(morph, setup.host, setup.sim, setup.mechanics);
   perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
   Outcome o;
   o.physics = 0;
   double e0 = 0;
+  const double cpu0 = cpuSeconds();
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) {
     if (o.t.empty()) e0 = s.physicsEnergy();
     o.physics = std::max(o.physics, std::abs(s.physicsEnergy() - e0));
@@ -69,6 +74,7 @@ Outcome runProject(const model::Morphology& morph, const Case& c, const Setting&
     o.p.push_back({s.body_pose[0], s.body_pose[1], s.body_pose[2]});
     o.q.push_back(s.q);
   });
+  o.cpu = cpuSeconds() - cpu0;
   o.finished = r.finished;
   o.stop = r.stop_reason;
   o.wall = r.wall_seconds;
@@ -114,6 +120,10 @@ std::vector<Setting> settingsFor(const Case& c) {
   for (double a : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8}) s.push_back({"rk-merson", a});
   if (c.mode == host::Mode::sampled)
     for (int S : {2, 4, 8, 16}) s.push_back({"rk-merson-fixed", 1e-6, S});
+  // The cheaper explicit ones walker simulate also offers: RK3 (error-controlled) and
+  // SemiExplicitEuler2 (its fixed 0.25 ms step).
+  for (double a : {1e-2, 1e-3, 1e-4}) s.push_back({"rk3", a});
+  if (c.mode == host::Mode::sampled) s.push_back({"semi-explicit-euler2", 1e-6, 4, 2.5e-4});
   // CPodes restarts at every sample (benchmarks/README.md): three settings in sampled mode.
   if (c.mode == host::Mode::sampled)
     for (double a : {1e-2, 1e-4, 1e-6}) s.push_back({"cpodes", a});
@@ -164,6 +174,12 @@ double parseNumber(const std::string& opt, const std::string& v, double lo, doub
 
 }  // namespace
 
+double cpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 std::string WpSetting::label() const {
   std::ostringstream os;
   if (integrator == "rk-merson-fixed")
@@ -208,47 +224,51 @@ struct Row {
   std::string simulator;
   Setting setting;
   Outcome first;
-  std::vector<double> walls;
+  std::vector<double> walls, cpus;
   double ep = 0, eq = 0;
-  double med() const { return median(walls); }
+  /// The figure of merit: the median CPU time (wall time on a loaded machine counts other
+  /// processes' time slices; the wall medians are printed beside it).
+  double med() const { return median(cpus); }
 };
 
 /// The table of one simulator's rows of a case, the cheapest setting to each threshold,
 /// and the TSV rows.
 std::map<double, const Row*> report(const Case& c, const std::string& simulator,
                                     const std::vector<Row>& rows, std::ofstream& tsv) {
-  std::printf("| integrator | setting | wall [s] median (min-max) | sim s / wall s | steps | "
-              "trunk error [m] | joint error [rad] | physics residual [J] |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf("| integrator | setting | CPU [s] median (min-max) | wall [s] median | sim s / CPU s "
+              "| steps | trunk error [m] | joint error [rad] | physics residual [J] |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
   std::map<double, const Row*> cheapest{{1e-3, nullptr}, {1e-5, nullptr}};
   for (const Row& r : rows) {
     if (r.simulator != simulator) continue;
     const Outcome& o = r.first;
     const double med = r.med();
-    const double lo = *std::min_element(r.walls.begin(), r.walls.end());
-    const double hi = *std::max_element(r.walls.begin(), r.walls.end());
+    const double lo = *std::min_element(r.cpus.begin(), r.cpus.end());
+    const double hi = *std::max_element(r.cpus.begin(), r.cpus.end());
+    const double wall = median(r.walls);
     const char* name = r.setting.integrator.c_str();
     char phys[32] = "n/a";
     if (o.physics >= 0) std::snprintf(phys, sizeof phys, "%.2e", o.physics);
     if (o.finished) {
-      std::printf("| %s | %s | %.3g (%.3g-%.3g) | %.3g | %ld | %.2e | %.2e | %s |\n", name,
-                  r.setting.label().c_str(), med, lo, hi, c.duration / med, o.steps, r.ep, r.eq, phys);
+      std::printf("| %s | %s | %.3g (%.3g-%.3g) | %.3g | %.3g | %ld | %.2e | %.2e | %s |\n", name,
+                  r.setting.label().c_str(), med, lo, hi, wall, c.duration / med, o.steps, r.ep,
+                  r.eq, phys);
       for (auto& [th, best] : cheapest)
         if (r.ep <= th && (!best || med < best->med())) best = &r;
     } else {
-      std::printf("| %s | %s | stopped at t = %.3g s after %.3g s: %s | | %ld | | | |\n", name,
+      std::printf("| %s | %s | stopped at t = %.3g s after %.3g s wall: %s | | | %ld | | | |\n", name,
                   r.setting.label().c_str(), o.t.empty() ? 0.0 : o.t.back(), o.wall, o.stop.c_str(),
                   o.steps);
     }
     if (tsv)
       tsv << simulator << "\t" << c.name << "\t" << name << "\t" << r.setting.label() << "\t" << med
-          << "\t" << lo << "\t" << hi << "\t" << o.steps << "\t" << r.ep << "\t" << r.eq << "\t"
+          << "\t" << lo << "\t" << hi << "\t" << wall << "\t" << o.steps << "\t" << r.ep << "\t" << r.eq << "\t"
           << o.physics << "\t" << (o.finished ? 1 : 0) << "\n";
   }
   std::printf("\n");
   for (const auto& [th, best] : cheapest) {
     if (best)
-      std::printf("%s, cheapest to %.0e m: %s %s, %.3g s (physics residual %s)\n", simulator.c_str(),
+      std::printf("%s, cheapest to %.0e m: %s %s, %.3g s CPU (physics residual %s)\n", simulator.c_str(),
                   th, best->setting.integrator.c_str(), best->setting.label().c_str(), best->med(),
                   best->first.physics >= 0 ? (std::to_string(best->first.physics) + " J").c_str() : "n/a");
     else
@@ -307,10 +327,10 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
       std::cerr << "walker-bench --work-precision: --data " << data << ": cannot write\n";
       return 2;
     }
-    tsv << "simulator\tcase\tintegrator\tsetting\twall_median_s\twall_min_s\twall_max_s\tsteps"
+    tsv << "simulator\tcase\tintegrator\tsetting\tcpu_median_s\tcpu_min_s\tcpu_max_s\twall_median_s\tsteps"
            "\ttrunk_error_m\tjoint_error_rad\tphysics_J\tfinished\n";
   }
-  std::printf("work-precision: arachnid, default gains, start --perturb 0.02 --seed 1, %d rounds, "
+  std::printf("work-precision: arachnid, default gains, walker-bench's perturbed stance start, %d rounds, "
               "wall budget %.3g s per run, the project's finest run at accuracy %.0e%s\n",
               reps, max_wall, ref_acc, extra ? (", with " + extra->name).c_str() : "");
   for (const Case& c : cases) {
@@ -327,9 +347,9 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
         return false;
       }
       const auto [fp, fq] = errors(near, ref);
-      std::printf("%s finest: %s %s, %.3g s wall, %ld steps; %s differs from it by %.2e m, "
+      std::printf("%s finest: %s %s, %.3g s CPU, %ld steps; %s differs from it by %.2e m, "
                   "%.2e rad (the floor of its errors)\n",
-                  simulator.c_str(), fine.integrator.c_str(), fine.label().c_str(), ref.wall,
+                  simulator.c_str(), fine.integrator.c_str(), fine.label().c_str(), ref.cpu,
                   ref.steps, next.label().c_str(), fp, fq);
       refs[simulator] = std::move(ref);
       return true;
@@ -348,6 +368,7 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
         Outcome o = isProject(row.setting) ? runProject(morph, c, row.setting, max_wall)
                                            : extra->run(morph, c, row.setting, max_wall);
         row.walls.push_back(o.wall);
+        row.cpus.push_back(o.cpu);
         if (r == 0) {
           row.first = std::move(o);
           std::tie(row.ep, row.eq) = errors(row.first, refs.at(row.simulator));
@@ -359,7 +380,7 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
       const auto theirs = report(c, extra->name, rows, tsv);
       for (const auto& [th, best] : theirs)
         if (best && mine.count(th) && mine.at(th))
-          std::printf("to %.0e m: project / %s = %.3g / %.3g s = %.2fx\n", th, extra->name.c_str(),
+          std::printf("to %.0e m: project / %s = %.3g / %.3g s CPU = %.2fx\n", th, extra->name.c_str(),
                       mine.at(th)->med(), best->med(), mine.at(th)->med() / best->med());
     }
     std::fflush(stdout);

@@ -38,6 +38,7 @@ struct WpOutcome {
   bool finished = false;
   std::string stop;
   double wall = 0;
+  double cpu = 0;  ///< the process's CPU time over the run [s] (the machine is shared)
   long steps = 0;
   double physics = -1;  ///< max_t |E(t) - E(0)| [J]; negative: not measured
   std::vector<double> t;
@@ -55,7 +56,8 @@ struct WpSimulator {
   WpOutcome (*run)(const model::Morphology&, const WpCase&, const WpSetting&, double max_wall);
 };
 
-/// The start of every case, as `walker simulate --perturb 0.02 --seed 1`: joint angles
+/// The start of every case, walker-bench's perturbed stance (bench::perturbStance: ±0.02
+/// rad, ±0.2 rad/s, seed 1; not walker simulate's generator): joint angles
 /// and rates (the robot's order) and the base's pose and velocity ([ω; v] in Ground).
 struct WpStart {
   std::vector<double> q, u;
@@ -64,6 +66,9 @@ struct WpStart {
   std::array<double, 6> base_u;
 };
 WpStart wpStart(const model::Morphology& m);
+
+/// The process's CPU time [s] (CLOCK_PROCESS_CPUTIME_ID; every run is single-threaded).
+double cpuSeconds();
 
 /// The law's parameters as `walker simulate` sets them for the case (default gains).
 control::LawParams wpLawParams(const model::Morphology& m, const WpCase& c);

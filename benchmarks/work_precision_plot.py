@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Log-log work-precision plot of the rows `walker-bench --work-precision --data` (or
-`walker-mujoco-bench --data`) writes: one panel per case, wall time (median) against the
+`walker-mujoco-bench --data`) writes: one panel per case, CPU time (median) against the
 trunk position error, one line per simulator and integrator.  Python 3 standard library
 and gnuplot (pngcairo); the gnuplot data and script are written beside the PNG.
 
@@ -29,7 +29,7 @@ def main():
                     err = max(float(row["trunk_error_m"]), 1e-12)  # the finest run itself: 0
                     key = row["simulator"] + " " + row["integrator"]
                     series.setdefault(row["case"], collections.OrderedDict()).setdefault(key, []).append(
-                        (err, float(row["wall_median_s"]), row["setting"]))
+                        (err, float(row["cpu_median_s"]), row["setting"]))
         except (OSError, KeyError, ValueError) as e:
             print(f"work_precision_plot.py: {path}: {e}", file=sys.stderr)
             return 2
@@ -49,22 +49,26 @@ def main():
                 f.write("\n\n")
                 blocks.append((case, key))
     cases = list(series)
+    colour = {}
+    for _, key in blocks:
+        colour.setdefault(key, len(colour) + 1)
     cols = 2 if len(cases) > 1 else 1
     rows = (len(cases) + cols - 1) // cols
     with open(script, "w") as g:
-        g.write(f"set terminal pngcairo size {560 * cols},{420 * rows} noenhanced font ',9'\n")
-        g.write(f"set output '{args.out}'\n")
+        g.write(f"set terminal pngcairo size {640 * cols},{480 * rows} noenhanced font ',9'\n")
+        g.write(f"set output '{os.path.basename(args.out)}'\n")
         g.write(f"set multiplot layout {rows},{cols}\n")
         g.write("set logscale xy\nset format x '1e%T'\nset format y '%g'\nset grid\n")
-        g.write("set xlabel 'max_t |trunk position - finest run| [m]'\nset ylabel 'wall time [s]'\n")
-        g.write("set key outside right top vertical\n")
+        g.write("set xlabel 'max_t |trunk position - finest run| [m]'\nset ylabel 'CPU time [s], median'\n")
+        g.write("set key below font ',8' maxrows 3\nset xtics 100\n")
         for case in cases:
             g.write(f"set title '{case}'\n")
             plots = []
             for i, (c, key) in enumerate(blocks):
                 if c == case:
                     dash = "dt 2" if key.startswith("mujoco") else "dt 1"
-                    plots.append(f"'{os.path.basename(data)}' index {i} using 1:2 with linespoints {dash} title '{key}'")
+                    style = f"lc {colour[key]} pt {colour[key]}"  # one colour per series everywhere
+                    plots.append(f"'{os.path.basename(data)}' index {i} using 1:2 with linespoints {dash} {style} title '{key}'")
             g.write("plot " + ", ".join(plots) + "\n")
         g.write("unset multiplot\n")
     r = subprocess.run(["gnuplot", os.path.basename(script)], cwd=os.path.dirname(os.path.abspath(script)))

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -138,6 +139,7 @@ int main(int argc, char** argv) {
   };
 
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // the process's CPU time (the machine is shared)
   std::string stop;
   double physics = 0, worst_closure = 0, scale = 1;
   long evals_outside = 0;
@@ -162,6 +164,7 @@ int main(int argc, char** argv) {
     stop = e.what();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double t_end = integ->getTime();
   const long steps = integ->getNumStepsTaken();
   const long evals = force_evals - evals_outside;
@@ -183,7 +186,8 @@ int main(int argc, char** argv) {
             << " per step; integrator realizations " << integ->getNumRealizations()
             << ", Newton iterations " << integ->getNumIterations() << ", projections "
             << integ->getNumProjections() << "), " << (evals ? wall / evals * 1e6 : 0)
-            << " us wall per evaluation\n";
+            << " us wall, " << (evals ? cpu / evals * 1e6 : 0) << " us CPU per evaluation ("
+            << cpu << " s CPU)\n";
   std::cout << "  physics residual " << physics << " J, tolerance " << tol << " J";
   if (claim.kind != control::Claim::Kind::none)
     std::cout << "; closure residual " << worst_closure << " J (" << worst_closure / tol

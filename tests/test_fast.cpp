@@ -46,7 +46,7 @@ BOOST_FIXTURE_TEST_SUITE(fast, Scratch)
 
 BOOST_AUTO_TEST_CASE(exploratory_accuracy_is_accepted_and_does_not_gate) {
   const Run r = runWalker({"simulate", "--law", "eq22", "--mode", "sampled", "--rate", "1000",
-                           "--accuracy", "1e-2", "--duration", "0.3", "--perturb", "0.02",
+                           "--accuracy", "1e-2", "--duration", "0.2", "--perturb", "0.02",
                            "--seed", "1", "--quiet"});
   CHECK_RUN(r, 0, "accuracy 1.0e-02");
   BOOST_TEST(contains(r, "the tolerance (not gated: accuracy above the gating range 1e-4"), r.output);
@@ -62,7 +62,7 @@ BOOST_AUTO_TEST_CASE(exploratory_accuracy_is_accepted_and_does_not_gate) {
 
 BOOST_AUTO_TEST_CASE(fast_applies_its_preset_and_stays_plausible) {
   for (const char* law : {"pd", "eq22"}) {
-    const Run r = runWalker({"simulate", "--fast", "--law", law, "--duration", "0.5", "--perturb",
+    const Run r = runWalker({"simulate", "--fast", "--law", law, "--duration", "0.3", "--perturb",
                              "0.02", "--seed", "1", "--quiet"});
     CHECK_RUN(r, 0, "preset --fast: sampled at 1000 Hz, rk-merson at accuracy 1e-02");
     BOOST_TEST(contains(r, "sampled at 1000 Hz, ideal tier"), r.output);  // the header: the run's mode

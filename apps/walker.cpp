@@ -682,7 +682,9 @@ int main(int argc, char** argv) {
                 "lowest foot just touching), equilibrium (the law's own static equilibrium)");
   addEnumOption(sim, "--mechanics", sa.run.mechanics,
                 "the robot (compliant), or a referee's control: fixed-base (base locked, no "
-                "ground), rotation-locked (base orientation held, compliant feet)");
+                "ground), rotation-locked (base orientation held, compliant feet), "
+                "rigid-feet (each foot's sphere centre held by a constraint, no compliant "
+                "contact; the laws that feed contact forces back run sampled only)");
   auto* rate_opt = sim->add_option("--rate", sa.run.rate_hz,
                                    "sampled mode control rate [Hz] (default 4000; 1000 in the "
                                    "realistic tier)");

@@ -103,8 +103,14 @@ void WalkerModel::build() {
   }
 
   // Fixed base: no ground to touch.  Rotation locked: the base's orientation held at the
-  // identity by a non-working constraint torque.
+  // identity by a non-working constraint torque.  Rigid feet: each foot's ground point held
+  // by a Ball (placed by applyMechanics), and no ground to touch either.
   if (mechanics_ == Mechanics::fixed_base) return;
+  if (mechanics_ == Mechanics::rigid_feet) {
+    for (const RobotFoot& f : r.feet)
+      foot_balls_.emplace_back(matter_.updGround(), SimTK::Vec3(0), mobod[f.body], toVec3(f.centre));
+    return;
+  }
   if (mechanics_ == Mechanics::rotation_locked)
     SimTK::Constraint::ConstantOrientation(matter_.updGround(), SimTK::Rotation(), base_,
                                            SimTK::Rotation());
@@ -121,6 +127,8 @@ host::LeggedSystem WalkerModel::legged() {
     d.joints.push_back({j.name, j.body, j.lower, j.upper, j.torque_limit, j.speed_limit});
   for (const FootInfo& f : feet_) d.feet.push_back({f.leg, f.body, f.centre_B, f.radius});
   for (const BodyMass& b : body_masses_) d.bodies.push_back({b.body, b.mass, b.com_B});
+  for (const SimTK::Constraint::Ball& b : foot_balls_)
+    d.foot_constraints.push_back(b.getConstraintIndex());
   d.posture = morph_.posture;
   d.gravity = kGravity;
   d.ground_height = morph_.ground.height;
@@ -197,11 +205,30 @@ double WalkerModel::staticPenetration() const {
 SimTK::State WalkerModel::standingState() const {
   if (!finalized_) throw std::logic_error("WalkerModel::standingState() before finalize()");
   SimTK::State s = default_state_;
-  setPose(s, morph_.posture, 0, 0, 0, 0, staticPenetration());
+  // Rigid feet: no ground to press into; the feet touch it.
+  setPose(s, morph_.posture, 0, 0, 0, 0,
+          mechanics_ == Mechanics::rigid_feet ? 0.0 : staticPenetration());
   return s;
 }
 
 void WalkerModel::applyMechanics(SimTK::State& s) const {
+  if (mechanics_ == Mechanics::rigid_feet) {
+    // Each Ball holds its foot sphere's centre where it is now (satisfied exactly at this
+    // pose), then the speeds are projected onto the constraints (the centres at rest), to
+    // well below any integrator's tolerance.  The centre, not the touching point: the
+    // centre is the same material point at every pose, so an equilibrium solved on these
+    // constraints is still one when they are placed again at its pose.
+    system_.realize(s, SimTK::Stage::Position);
+    std::vector<SimTK::Vec3> centres;  // all first: placing a Ball invalidates the positions
+    for (const FootInfo& f : feet_)
+      centres.push_back(matter_.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B));
+    for (std::size_t i = 0; i < foot_balls_.size(); ++i)
+      foot_balls_[i].setPointOnBody1(s, centres[i]);
+    system_.realize(s, SimTK::Stage::Position);
+    system_.projectU(s, 1e-12);
+    system_.realize(s, SimTK::Stage::Velocity);
+    return;
+  }
   if (mechanics_ != Mechanics::fixed_base) return;
   base_.lock(s, SimTK::Motion::Position);
   system_.realize(s, SimTK::Stage::Position);

@@ -40,13 +40,19 @@ using walker::kGravity;  // controller/constants.hpp
 ///    motion of the base at all) and no ground: the legs move in the air;
 ///  - rotation_locked: the floating base kept at the identity orientation by a Simbody
 ///    ConstantOrientation constraint (ω_b = 0, so the base-rotation residual P_rot is 0),
-///    compliant feet as usual.
-enum class Mechanics { compliant, fixed_base, rotation_locked };
-constexpr EnumNames<Mechanics, 3> enumNames(Mechanics) {
+///    compliant feet as usual;
+///  - rigid_feet: every foot held by a Simbody Constraint::Ball that fixes its sphere's
+///    centre where the State given to applyMechanics has it (the feet touching the ground
+///    in the standing State), and no ground half-space (no compliant contact force
+///    anywhere): an ideal constraint at a fixed point, whose reaction does no work
+///    (docs/theory.md section 8.2).  Every foot is a stance foot.
+enum class Mechanics { compliant, fixed_base, rotation_locked, rigid_feet };
+constexpr EnumNames<Mechanics, 4> enumNames(Mechanics) {
   return {"mechanics",
           {{{Mechanics::compliant, "compliant"},
             {Mechanics::fixed_base, "fixed-base"},
-            {Mechanics::rotation_locked, "rotation-locked"}}}};
+            {Mechanics::rotation_locked, "rotation-locked"},
+            {Mechanics::rigid_feet, "rigid-feet"}}}};
 }
 inline const char* toString(Mechanics m) { return enumToString(m); }
 
@@ -127,11 +133,13 @@ class WalkerModel {
                double pitch = 0, double yaw = 0, double clearance = 0,
                double penetration = 0) const;
   /// The standing State: posture, level trunk, feet pressed into the ground by the
-  /// static Hertz penetration of m g shared equally by the feet.
+  /// static Hertz penetration of m g shared equally by the feet (rigid feet: touching).
   SimTK::State standingState() const;
   /// Puts the mechanics into a State whose pose and speeds are set: under fixed_base the
-  /// base's mobilizer is locked at its pose (its speeds become zero).  Call last, after
-  /// the pose; harmless for the other mechanics.
+  /// base's mobilizer is locked at its pose (its speeds become zero); under rigid_feet each
+  /// foot's Ball is put where the foot's sphere centre is and the speeds are projected
+  /// onto the constraints (System::projectU: the nearest u, in the mass-weighted norm, with
+  /// every centre at rest).  Call last, after the pose; harmless for the other mechanics.
   void applyMechanics(SimTK::State& s) const;
   /// Height of each foot sphere's lowest point over the ground plane at `s` (realized to
   /// Position) [m], in foot order: negative when pressed in.
@@ -167,6 +175,7 @@ class WalkerModel {
   SimTK::MobilizedBody::Free base_;
   std::vector<JointInfo> joints_;
   std::vector<FootInfo> feet_;
+  std::vector<SimTK::Constraint::Ball> foot_balls_;  ///< rigid_feet: one per foot
   std::vector<BodyMass> body_masses_;
   double mass_ = 0;
   int base_u_ = -1;

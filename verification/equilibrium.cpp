@@ -252,9 +252,84 @@ RunSetup equilibriumSetup(const RunSpec& spec, int joint_count) {
   return setup;
 }
 
+namespace {
+
+// max |M u̇| at the State with u = 0 (the generalized-force residual of a rest), rigid feet:
+// u̇ is the constrained one, the reactions in it.
+double restResidual(const host::ControllerHost& host, const State& x) {
+  const host::LeggedSystem& sys = host.system();
+  sys.system.realize(x, Stage::Acceleration);
+  SimTK::Vector f;
+  sys.matter().multiplyByM(x, x.getUDot(), f);
+  double r = 0;
+  for (int i = 0; i < f.size(); ++i) r = std::max(r, std::abs(f[i]));
+  return r;
+}
+
+}  // namespace
+
+EquilibriumResult rigidFeetEquilibrium(const model::Morphology& morph, const RunSpec& spec,
+                                       State& s, const EquilibriumOptions& options) {
+  EquilibriumResult r;
+  const double tol = options.tolerance * morph.totalMass() * kGravity;
+  if (host::feedsContactForces(spec.law)) {
+    // The set point, at rest: with the least-norm static reactions the host starts from,
+    // K_P e = 0 balances every row (docs/theory.md section 8.1).  Its residual from the
+    // law itself, sampled (the only mode it runs in on rigid feet).
+    RunSpec sampled = equilibriumSpec(spec);
+    sampled.mode = host::Mode::sampled;
+    const RunSetup setup = runSetup(sampled, morph.jointCount());
+    sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
+    State x = sim.initialState();
+    sim.model().applyMechanics(x);
+    sim.host().initialize(x);
+    r.residual = restResidual(sim.host(), x);
+    s.updQ() = x.getQ();
+    s.updU() = 0;
+  } else {
+    // The law's own joint terms settle, with the joint damping raised to 0.2 N m s/rad
+    // (near critical for these legs on pinned feet; at rest the damping is no term of the
+    // balance, so the rest is the law's), continuous, CPodes at 1e-10, until every speed is
+    // below 1e-11 (at most 8 s); then u = 0.
+    RunSetup setup = equilibriumSetup(spec, morph.jointCount());
+    setup.host.law.gains.K_D = setup.host.law.gains.K_D.cwiseMax(0.2);
+    sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
+    State x = sim.initialState();
+    sim.model().applyMechanics(x);
+    sim.host().initialize(x);
+    SimTK::CPodesIntegrator integ(sim.model().system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+    integ.setAccuracy(1e-10);
+    integ.setConstraintTolerance(1e-12);
+    SimTK::TimeStepper ts(sim.model().system(), integ);
+    ts.initialize(x);
+    double t = 0;
+    for (; t < 8; t += 0.25) {
+      while (integ.getTime() < t + 0.25) ts.stepTo(t + 0.25);
+      if (integ.getState().getU().normInf() < 1e-11) break;
+    }
+    x = integ.getState();
+    x.updU() = 0;
+    r.iterations = static_cast<int>(std::lround(t / 0.25)) + 1;
+    r.residual = restResidual(sim.host(), x);
+    s.updQ() = x.getQ();
+    s.updU() = 0;
+  }
+  r.converged = r.residual < tol;
+  if (!r.converged)
+    r.message = "rigid feet: the rest's residual " + std::to_string(r.residual) +
+                " N is above " + std::to_string(tol) + " N";
+  r.feet_loaded = morph.footCount();  // held: a Ball carries any load
+  r.min_foot_load = 0;
+  return r;
+}
+
 EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec& spec,
                                    const std::vector<double>& joint_offsets, State& s,
                                    const EquilibriumOptions& options) {
+  // Rigid feet: joint offsets would break the constraints; only speeds perturb (projected
+  // onto the constraints when the run starts).
+  if (spec.mechanics == model::Mechanics::rigid_feet)
+    return rigidFeetEquilibrium(morph, spec, s, options);
   const RunSetup setup = equilibriumSetup(spec, morph.jointCount());
   sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
   State x = sim.initialState();

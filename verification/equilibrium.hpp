@@ -78,4 +78,12 @@ EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec
                                    const std::vector<double>& joint_offsets, SimTK::State& s,
                                    const EquilibriumOptions& options = {});
 
+/// Rigid feet (model::Mechanics::rigid_feet; equilibriumStart comes here): the law's rest
+/// on its held feet, written into `s` (a State of a model of `morph` with rigid feet) with
+/// u = 0.  For a law that feeds contact forces back, the set point (the standing State);
+/// for the others, where the law's joint terms settle with extra damping.  `residual`:
+/// max |M u̇| there [N, N m]; converged below options.tolerance m g.
+EquilibriumResult rigidFeetEquilibrium(const model::Morphology& morph, const RunSpec& spec,
+                                       SimTK::State& s, const EquilibriumOptions& options = {});
+
 }  // namespace walker::verify

@@ -9,6 +9,7 @@ Recorder::Recorder(const host::ControllerHost& host, bool replay) : host_(host),
   const host::LeggedSystem& sys = host.system();
   const int n = sys.jointCount();
   dense_m_ = control::Measurement(n, sys.footCount());
+  seen_m_ = dense_m_;
   torque_limit_.resize(n);
   speed_limit_.resize(n);
   for (int k = 0; k < n; ++k) {
@@ -66,7 +67,15 @@ void Recorder::replay(const SimTK::State& s, Sample& out) const {
   out.replayed = (entry.builtin || entry.reference) &&
                  (!sampled || host_.heldSampleTime(s) == s.getTime());
   if (!out.replayed) return;
-  const control::Measurement& input = ho.sensing ? host_.sampledMeasurement(s) : dense_m_;
+  // Rigid feet, sampled: the law read the reactions stored at the sample; the dense
+  // measurement again with those forces (h and J_cᵀf_g from them the dense way).
+  const bool rigid_sampled = sampled && !host_.system().foot_constraints.empty();
+  if (rigid_sampled) {
+    const Eigen::Matrix3Xd seen_forces = host_.sampledMeasurement(s).foot_force;
+    verify::denseMeasurement(host_.system(), ho.reference.get(), s, seen_m_, dense_, &seen_forces);
+  }
+  const control::Measurement& input =
+      ho.sensing ? host_.sampledMeasurement(s) : rigid_sampled ? seen_m_ : dense_m_;
   Eigen::VectorXd ref_tau;
   if (entry.builtin) {
     const verify::ReferenceCommand ref = verify::referenceCommand(ho.law, input, host_.kappa(s));

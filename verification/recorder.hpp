@@ -53,6 +53,7 @@ class Recorder {
   bool replay_;
   mutable verify::DenseScratch dense_;
   mutable control::Measurement dense_m_;
+  mutable control::Measurement seen_m_;  ///< rigid feet, sampled: what the law read, densely
   Eigen::VectorXd torque_limit_, speed_limit_;
 };
 

@@ -12,7 +12,8 @@ using SimTK::State;
 using SimTK::Vec3;
 
 void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
-                      const State& s, control::Measurement& m, DenseScratch& w) {
+                      const State& s, control::Measurement& m, DenseScratch& w,
+                      const Eigen::Matrix3Xd* foot_forces) {
   const SimTK::SimbodyMatterSubsystem& matter = sys.matter();
   const int n = sys.jointCount();
   const int nu = s.getNU();
@@ -77,7 +78,28 @@ void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* r
   for (int i = 0; i < nf; ++i)
     p[i] = matter.getMobilizedBody(feet[i].body).findStationLocationInGround(s, feet[i].centre_B) -
            Vec3(0, 0, feet[i].radius);
-  for (int k = 0; k < contact.getNumContactForces(s); ++k) {
+  const bool rigid = !sys.foot_constraints.empty();
+  for (int i = 0; rigid && i < nf; ++i) {
+    const auto& ball = SimTK::Constraint::Ball::downcast(matter.getConstraint(sys.foot_constraints[i]));
+    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    p[i] = b.findStationLocationInGround(s, ball.getPointOnBody2(s));
+    m.foot_in_contact[i] = 1;
+    if (foot_forces) {
+      m.foot_force.col(i) = foot_forces->col(i);
+      continue;
+    }
+    // The constraint's forces on its bodies (Ground and the foot), in Ground, as Simbody
+    // books them: on the left-hand side of M u̇ = f - Gᵀλ, so the force applied is minus.
+    SimTK::Vector_<SimTK::SpatialVec> body_forces;
+    SimTK::Vector mobility_forces;
+    ball.getConstraintForcesAsVectors(s, body_forces, mobility_forces);
+    for (SimTK::ConstrainedBodyIndex c(0); c < ball.getNumConstrainedBodies(); ++c)
+      if (ball.getMobilizedBodyFromConstrainedBody(c).getMobilizedBodyIndex() == feet[i].body) {
+        const Vec3 F = -body_forces[c][1];
+        m.foot_force.col(i) = Eigen::Vector3d(F[0], F[1], F[2]);
+      }
+  }
+  for (int k = 0; !rigid && k < contact.getNumContactForces(s); ++k) {
     const SimTK::ContactForce& cf = contact.getContactForce(s, k);
     const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
     MobilizedBodyIndex b1 = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();

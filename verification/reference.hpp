@@ -31,8 +31,13 @@ struct DenseScratch {
 /// and v_c.  Every field is filled, whatever the law reads.  q_d and q̇_d come from
 /// `reference` (the posture when null).  Any legged system (the walker's: model.legged());
 /// the mobilizers' indices come from the State.  The State must be realized to Velocity.
+/// Rigid feet (sys.foot_constraints): the forces are the Balls' reactions, read through
+/// Constraint::getConstraintForcesAsVectors (the State realized to Acceleration), at their
+/// points on the feet, every foot in contact; or `foot_forces` (3 x feet, on the robot,
+/// in Ground) when given: what a sampled law read.
 void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
-                      const SimTK::State& s, control::Measurement& m, DenseScratch& scratch);
+                      const SimTK::State& s, control::Measurement& m, DenseScratch& scratch,
+                      const Eigen::Matrix3Xd* foot_forces = nullptr);
 
 /// Largest absolute difference of `a` from the dense `ref` over the fields a law with
 /// `inputs` reads (G, h, J_cᵀf_g as declared; always q, q̇, q_d, q̇_d, v_c, u_b, f_g and

@@ -1,5 +1,7 @@
 #include <walker/verification/stability_study.hpp>
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -61,6 +63,10 @@ double displacement(const sim::Sample& s, const sim::Sample& eq) {
 double StabilityPoint::maxGrowth() const { return linear ? linear->dominant().growth_rate : kNaN; }
 
 StabilityPoint analyseStability(const model::Morphology& morph, const RunSpec& spec) {
+  if (spec.mechanics == model::Mechanics::rigid_feet)
+    throw std::invalid_argument(
+        "mechanics 'rigid-feet': the linearization is over independent coordinates and "
+        "does not handle the feet's constraints; use compliant, fixed-base or rotation-locked");
   const RunSpec eq = equilibriumSpec(spec);
   EquilibriumRun run(morph, equilibriumSetup(spec, morph.jointCount()), eq);
   StabilityPoint p;

@@ -61,7 +61,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
       : sys_(sys), opts_(std::move(opts)), sub_(sub),
         entry_(control::lawEntry(opts_.law.id)), info_(entry_.info),
         inputs_(opts_.measure_everything ? control::Inputs{true, true, true} : info_.inputs),
-        n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()) {
+        n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()),
+        rigid_(!sys_.foot_constraints.empty()) {
     for (const ActuatedJoint& j : sys_.joints)
       stop_k_.push_back(opts_.stop_stiffness > 0                 ? opts_.stop_stiffness
                         : std::isfinite(j.torque_limit)          ? 100.0 * j.torque_limit
@@ -89,6 +90,16 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
         sub_, Stage::Report, new SimTK::Value<control::Measurement>(control::Measurement(n, nf)));
     cache_ = s.allocateLazyCacheEntry(
         sub_, Stage::Velocity,
+        new SimTK::Value<HostCache>(HostCache(n, nf, sys_.matter().getNumBodies())));
+    // Rigid feet: the reaction forces the law reads (the last sample's, stored there; the
+    // law's cache is marked stale by hand when they change), and the exact evaluation with
+    // the reactions now, which exist once the matter subsystem has realized Acceleration
+    // (computed in realizeAcceleration or on demand after realizing it; it depends on
+    // Dynamics: the forces applied).
+    reaction_ = s.allocateDiscreteVariable(
+        sub_, Stage::Dynamics, new SimTK::Value<Eigen::Matrix3Xd>(Eigen::Matrix3Xd::Zero(3, nf)));
+    exact_ = s.allocateLazyCacheEntry(
+        sub_, Stage::Dynamics,
         new SimTK::Value<HostCache>(HostCache(n, nf, sys_.matter().getNumBodies())));
   }
 
@@ -161,9 +172,12 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
 
   // All powers at the State: the contact ones from the cache, the actuator power and
   // Π = q̇ᵀτ_applied - (q̇ᵀτ_rest + σ) from the torque applied now.
-  Powers powers(const State& s, const HostCache& c) const {
-    const control::Evaluation& e = c.eval;
-    Powers p = c.contact_powers;
+  Powers powers(const State& s, const HostCache& c) const { return powers(s, c, c); }
+  // Rigid feet: the torque applied from the law's cache `c`, everything else (the law's
+  // exact evaluation, the contact powers) from `x`.
+  Powers powers(const State& s, const HostCache& c, const HostCache& x) const {
+    const control::Evaluation& e = x.eval;
+    Powers p = x.contact_powers;
     p.P_act = p.P_stop = 0;
     for (int k = 0; k < n_; ++k) {
       p.P_act += c.m.qdot[k] * appliedTorque(s, c, k);
@@ -180,11 +194,20 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
 
   SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
 
-  // The ledger's integrands: zdot may be written once Velocity is realized.
+  // The ledger's integrands: zdot may be written once Velocity is realized; on rigid feet
+  // once the reactions exist, at Acceleration.
   void realizeDynamics(const State& s) const override {
-    const HostCache& c = ensureCache(s);
-    const control::Evaluation& e = c.eval;
-    const Powers p = powers(s, c);
+    if (!rigid_) writeRates(s, ensureCache(s), ensureCache(s));
+  }
+  void realizeAcceleration(const State& s) const override {
+    if (rigid_) writeRates(s, ensureCache(s), ensureExact(s));
+  }
+
+  // `c`: the law's cache (the torque applied); `x`: the exact evaluation (c itself on
+  // compliant feet).
+  void writeRates(const State& s, const HostCache& c, const HostCache& x) const {
+    const control::Evaluation& e = x.eval;
+    const Powers p = powers(s, c, x);
     Ledger rate;
     rate.W_act = p.P_act;
     rate.W_c = p.P_c;
@@ -228,7 +251,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const double S = pss.budget > 0 && vmax > 0 ? pss.budget / vmax
                                                 : std::numeric_limits<double>::infinity();
     if (has_pss && std::abs(e.sigma) <= S) rate.Pi_budget_unclamped = p.P_pi_budget;
-    if (opts_.law.id == control::LawId::eq36 && e.U_rate > 0 && kappaCouldPay(s, c))
+    if (opts_.law.id == control::LawId::eq36 && e.U_rate > 0 && kappaCouldPay(s, x))
       rate.U_plus_unexcused = e.U_rate;
     SimTK::Vector& zdot = s.updZDot(sub_);
     for (std::size_t i = 0; i < kLedgerSize; ++i) zdot[z0_ + int(i)] = rate.*kLedgerTerms[i].member;
@@ -248,11 +271,57 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     return 2.0 * c.eval.p_s / E >= -k.kappa_rate_max;
   }
 
+  // The law's view: on rigid feet with the stored reactions.
   const HostCache& ensureCache(const State& s) const {
     if (s.isCacheValueRealized(sub_, cache_))
       return SimTK::Value<HostCache>::downcast(s.getCacheEntry(sub_, cache_));
     HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, cache_));
-    fill(s, c);
+    fillInto(s, c.m, c.F_bodies, c.gen, c.Ms, rigid_ ? &storedReactions(s) : nullptr);
+    evaluate(s, c);
+    s.markCacheValueRealized(sub_, cache_);
+    return c;
+  }
+
+  // Rigid feet: the exact measurement and evaluation, with the reactions now (the matter
+  // subsystem realized to Acceleration).
+  const HostCache& ensureExact(const State& s) const {
+    if (s.isCacheValueRealized(sub_, exact_))
+      return SimTK::Value<HostCache>::downcast(s.getCacheEntry(sub_, exact_));
+    HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, exact_));
+    Eigen::Matrix3Xd F(3, nf_);
+    reactions(s, F);
+    fillInto(s, c.m, c.F_bodies, c.gen, c.Ms, &F);
+    evaluate(s, c);
+    s.markCacheValueRealized(sub_, exact_);
+    return c;
+  }
+  // What the public accessors read: the exact one (rigid feet: realizing Acceleration).
+  const HostCache& ensurePublic(const State& s) const {
+    if (!rigid_) return ensureCache(s);
+    sys_.system.realize(s, Stage::Acceleration);
+    return ensureExact(s);
+  }
+
+  const Eigen::Matrix3Xd& storedReactions(const State& s) const {
+    return SimTK::Value<Eigen::Matrix3Xd>::downcast(s.getDiscreteVariable(sub_, reaction_)).get();
+  }
+  const SimTK::Constraint::Ball& ball(int i) const {
+    return SimTK::Constraint::Ball::downcast(sys_.matter().getConstraint(sys_.foot_constraints[i]));
+  }
+  // Each Ball's reaction on its foot, at its point on the foot, in Ground (the matter
+  // subsystem realized to Acceleration).  getBallReactionForceOnBody2 returns the
+  // multipliers, which are the constraint force on the left-hand side of M u̇ = f - Gᵀλ:
+  // the force applied is minus that (measured: a standing robot's feet get -m g/4 from it).
+  void reactions(const State& s, Eigen::Matrix3Xd& F) const {
+    for (int i = 0; i < nf_; ++i) {
+      const Vec3 f = -(sys_.matter().getMobilizedBody(sys_.feet[i].body).getBodyRotation(s) *
+                       ball(i).getBallReactionForceOnBody2(s));
+      F.col(i) = Eigen::Vector3d(f[0], f[1], f[2]);
+    }
+  }
+
+  // The law's evaluation and the contact powers of the measurement in `c`.
+  void evaluate(const State& s, HostCache& c) const {
     control::LawState ls;
     ls.kappa = s.getZ(sub_)[z0_ + kKappa];
     evaluateLaw(c.m, ls, c.eval);
@@ -272,15 +341,13 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     }
     p.P_c = p.P_rel + F_total.dot(m.v_c);
     p.P_rot = m.u_b[0] * moment[0] + m.u_b[1] * moment[1] + m.u_b[2] * moment[2];
-    s.markCacheValueRealized(sub_, cache_);
-    return c;
   }
 
-  // The measurement of docs/theory.md section 2, exactly, with O(n) operators.
-  void fill(const State& s, HostCache& c) const { fillInto(s, c.m, c.F_bodies, c.gen, c.Ms); }
-
+  // The measurement of docs/theory.md section 2, exactly, with O(n) operators.  Rigid
+  // feet: the contact forces `rigid` (per foot, on the robot, in Ground) at the Balls'
+  // points, every foot in contact; compliant feet (rigid null): the contact subsystem's.
   void fillInto(const State& s, control::Measurement& m, SimTK::Vector_<SpatialVec>& F_bodies,
-                SimTK::Vector& gen, SimTK::Vector& Ms) const {
+                SimTK::Vector& gen, SimTK::Vector& Ms, const Eigen::Matrix3Xd* rigid) const {
     const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
     const int n = n_;
     const SimTK::Vector& u = s.getU();
@@ -329,8 +396,16 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
           b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
       m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
     }
+    if (rigid)
+      for (int i = 0; i < nf; ++i) {
+        const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+        const Vec3 p = b.findStationLocationInGround(s, ball(i).getPointOnBody2(s));
+        m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
+        m.foot_force.col(i) = rigid->col(i);
+        m.foot_in_contact[i] = 1;
+      }
     const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
-    const int nc = contact.getNumContactForces(s);
+    const int nc = rigid ? 0 : contact.getNumContactForces(s);
     const SimTK::ContactSnapshot& active = tracker.getActiveContacts(s);
     for (int k = 0; k < nc; ++k) {
       const SimTK::ContactForce& cf = contact.getContactForce(s, k);
@@ -428,8 +503,18 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
 
   // Evaluates the law and holds its torque; once per sample instant (a second call at
   // the same time, from the event handler after a driver already sampled, does nothing).
-  void sample(State& s) const {
+  void sample(State& s) const { sample(s, true); }
+  // measure_reaction (rigid feet): store the reactions now, under the torque held until
+  // now, as the ones the law reads (false at initialize: the stored estimate stays).
+  void sample(State& s, bool measure_reaction) const {
     if (heldTime(s) == s.getTime()) return;
+    if (rigid_ && measure_reaction) {
+      sys_.system.realize(s, Stage::Acceleration);
+      Eigen::Matrix3Xd F(3, nf_);
+      reactions(s, F);
+      SimTK::Value<Eigen::Matrix3Xd>::updDowncast(s.updDiscreteVariable(sub_, reaction_)) = F;
+      s.markCacheValueNotRealized(sub_, cache_);
+    }
     ensureCache(s);
     // The cache entry is this State's own: its scratch (sensed record, Jacobian buffers)
     // is written through updCacheEntry, which leaves the entry realized.
@@ -482,8 +567,40 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     z[z0_ + kKappa] = 1.0;
     SimTK::Value<double>::updDowncast(s.updDiscreteVariable(sub_, held_t_)) =
         std::numeric_limits<double>::quiet_NaN();
+    if (rigid_) {
+      SimTK::Value<Eigen::Matrix3Xd>::updDowncast(s.updDiscreteVariable(sub_, reaction_)) =
+          staticReactions(s);
+      s.markCacheValueNotRealized(sub_, cache_);
+    }
     sys_.system.realize(s, Stage::Velocity);
-    if (opts_.mode == Mode::sampled) sample(s);
+    if (opts_.mode == Mode::sampled) sample(s, false);
+  }
+
+  // Rigid feet, the reactions the law reads before any was measured: the least-norm
+  // forces at the Balls' points that carry the robot's weight statically (the base's
+  // rows of the balance at rest, J_bᵀF = G_b).  At a set point they make the rest an
+  // exact equilibrium of the laws that cancel them (docs/theory.md section 8.6).
+  Eigen::Matrix3Xd staticReactions(const State& s) const {
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    sys_.system.realize(s, Stage::Position);
+    SimTK::Array_<SimTK::MobilizedBodyIndex> bodies;
+    SimTK::Array_<Vec3> stations;
+    for (int i = 0; i < nf_; ++i) {
+      bodies.push_back(sys_.feet[i].body);
+      stations.push_back(ball(i).getPointOnBody2(s));
+    }
+    SimTK::Matrix J;
+    matter.calcStationJacobian(s, bodies, stations, J);  // 3 nf x nu
+    SimTK::Vector Ms;
+    matter.multiplyByM(s, s_z_, Ms);
+    Eigen::MatrixXd A(6, 3 * nf_);  // J_bᵀ
+    Eigen::VectorXd G_b(6);
+    for (int r = 0; r < 6; ++r) {
+      G_b[r] = sys_.gravity * Ms[base_u_ + r];
+      for (int c = 0; c < 3 * nf_; ++c) A(r, c) = J(c, base_u_ + r);
+    }
+    const Eigen::VectorXd F = A.transpose() * (A * A.transpose()).ldlt().solve(G_b);
+    return Eigen::Map<const Eigen::Matrix3Xd>(F.data(), 3, nf_);
   }
 
   Ledger ledger(const State& s) const {
@@ -493,7 +610,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     return l;
   }
   Ledger ledgerRates(const State& s) const {
-    sys_.system.realize(s, Stage::Dynamics);  // the integrands are written there
+    // The integrands are written there.
+    sys_.system.realize(s, rigid_ ? Stage::Acceleration : Stage::Dynamics);
     const SimTK::Vector& zdot = s.getZDot(sub_);
     Ledger l;
     for (std::size_t i = 0; i < kLedgerSize; ++i) l.*kLedgerTerms[i].member = zdot[z0_ + int(i)];
@@ -510,6 +628,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   control::Inputs inputs_;  ///< what the law reads: the host measures no more
   const int n_, nf_;
   const double mass_;
+  const bool rigid_;  ///< rigid feet: the contact forces are the foot Balls' reactions
   std::vector<double> stop_k_;  ///< each joint's stop stiffness [N m/rad]
   // Resolved in realizeModel.
   mutable std::vector<SimTK::UIndex> u_;
@@ -518,8 +637,8 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   mutable SimTK::Vector s_z_;
   // State indices, written once in realizeTopology.
   mutable SimTK::ZIndex z0_;
-  mutable SimTK::DiscreteVariableIndex held_, held_t_, sensor_, seen_;
-  mutable SimTK::CacheEntryIndex cache_;
+  mutable SimTK::DiscreteVariableIndex held_, held_t_, sensor_, seen_, reaction_;
+  mutable SimTK::CacheEntryIndex cache_, exact_;
 };
 
 namespace {
@@ -545,6 +664,17 @@ class SampleHandler : public SimTK::ScheduledEventHandler {
 };
 
 }  // namespace
+
+const char* contactFeedback(control::LawId id) {
+  const control::LawInfo& info = control::lawInfo(id);
+  if (info.inputs.h) return "-h_j in its torque, u_b^T h_b in sigma";
+  if (info.inputs.JcT_fg) return "J_c^T f_g in its torque, v_c . f_g in sigma";
+  if (id == control::LawId::eq25) return "v_c . f_g in sigma";
+  if (!control::isBuiltinLaw(id)) return "a registered law may read any measured field";
+  return "";
+}
+
+bool feedsContactForces(control::LawId id) { return contactFeedback(id)[0] != '\0'; }
 
 namespace {
 
@@ -589,6 +719,16 @@ ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
   if (options.mode == Mode::sampled && !(options.rate_hz > 0 && std::isfinite(options.rate_hz)))
     throw std::invalid_argument("rate " + std::to_string(options.rate_hz) +
                                 " Hz: expected a finite control rate > 0");
+  if (!sys.foot_constraints.empty() && options.mode == Mode::continuous &&
+      feedsContactForces(options.law.id))
+    throw std::invalid_argument(
+        std::string("law '") + control::toString(options.law.id) +
+        "' in continuous mode on rigid feet: it feeds the contact forces back (" +
+        contactFeedback(options.law.id) +
+        "), and on rigid feet those are the constraints' reactions, which depend on the "
+        "torque: an algebraic loop that has in general no solution with four point feet "
+        "(docs/theory.md section 8.6); use --mode sampled (the law reads the reactions "
+        "measured at each sample, under the torque held until then)");
   const bool sampled = options.mode == Mode::sampled;
   const double rate = options.rate_hz;
   impl_ = new Impl(sys, std::move(options), sys.forces.getMySubsystemIndex());
@@ -603,10 +743,10 @@ const LeggedSystem& ControllerHost::system() const { return impl_->system(); }
 const control::LawInfo& ControllerHost::law() const { return impl_->law(); }
 void ControllerHost::initialize(State& s) const { impl_->initialize(s); }
 const control::Measurement& ControllerHost::measurement(const State& s) const {
-  return impl_->ensureCache(s).m;
+  return impl_->ensurePublic(s).m;
 }
 const control::Evaluation& ControllerHost::evaluation(const State& s) const {
-  return impl_->ensureCache(s).eval;
+  return impl_->ensurePublic(s).eval;
 }
 Eigen::VectorXd ControllerHost::appliedTorque(const State& s) const {
   const int n = system().jointCount();
@@ -627,7 +767,8 @@ double ControllerHost::heldSampleTime(const State& s) const {
                                          : std::numeric_limits<double>::quiet_NaN();
 }
 Powers ControllerHost::powers(const State& s) const {
-  return impl_->powers(s, impl_->ensureCache(s));
+  const auto& x = impl_->ensurePublic(s);
+  return impl_->powers(s, impl_->ensureCache(s), x);
 }
 Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
 Ledger ControllerHost::ledgerRates(const State& s) const { return impl_->ledgerRates(s); }
@@ -640,7 +781,11 @@ const control::Measurement& ControllerHost::sampledMeasurement(const State& s) c
 void ControllerHost::fillMeasurement(const State& s, control::Measurement& m) const {
   SimTK::Vector_<SpatialVec> F(system().matter().getNumBodies());
   SimTK::Vector gen(s.getNU()), Ms(s.getNU());
-  impl_->fillInto(s, m, F, gen, Ms);
+  if (system().foot_constraints.empty()) return impl_->fillInto(s, m, F, gen, Ms, nullptr);
+  system().system.realize(s, SimTK::Stage::Acceleration);
+  Eigen::Matrix3Xd R(3, system().footCount());
+  impl_->reactions(s, R);
+  impl_->fillInto(s, m, F, gen, Ms, &R);
 }
 
 }  // namespace walker::host

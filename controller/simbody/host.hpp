@@ -98,6 +98,13 @@ struct HostOptions {
   std::function<void(Eigen::VectorXd& tau)> hold_override;
 };
 
+/// Whether a law feeds the measured contact forces back into its torque (h in (8), (10),
+/// (15); J_cᵀf_g and v_c·f_g in (27), (36); v_c·f_g in (25)'s σ; a registered law, which
+/// may read any field, counts as one), and how: "" for the laws that read none.  On rigid
+/// feet these run in sampled mode only (docs/theory.md section 8.6).
+const char* contactFeedback(control::LawId id);
+bool feedsContactForces(control::LawId id);
+
 class ControllerHost {
  public:
   /// Adds the host Force to the system's force subsystem (and, in sampled mode, the

@@ -74,6 +74,23 @@ void validate(const LeggedSystem& s) {
     if (!(s.feet[i].radius > 0 && std::isfinite(s.feet[i].radius)))
       reject(f + ".radius", str(s.feet[i].radius), "> 0");
   }
+  if (!s.foot_constraints.empty() && s.foot_constraints.size() != s.feet.size())
+    reject("foot_constraints size", std::to_string(s.foot_constraints.size()),
+           "0 (compliant feet) or one per foot: " + std::to_string(s.feet.size()));
+  for (std::size_t i = 0; i < s.foot_constraints.size(); ++i) {
+    const std::string f = "foot_constraints[" + std::to_string(i) + "]";
+    const SimTK::ConstraintIndex c = s.foot_constraints[i];
+    if (!c.isValid() || c >= matter.getNumConstraints())
+      reject(f, c.isValid() ? std::to_string(int(c)) : "invalid", "a constraint of the system");
+    const SimTK::Constraint& con = matter.getConstraint(c);
+    if (!SimTK::Constraint::Ball::isInstanceOf(con))
+      reject(f, std::to_string(int(c)), "a Constraint::Ball");
+    const auto& ball = SimTK::Constraint::Ball::downcast(con);
+    if (ball.getBody1MobilizedBodyIndex() != SimTK::GroundIndex ||
+        ball.getBody2MobilizedBodyIndex() != s.feet[i].body)
+      reject(f, std::to_string(int(c)), "a Ball from Ground (body 1) to feet[" +
+                                            std::to_string(i) + "]'s body (body 2)");
+  }
   std::set<int> listed;
   for (std::size_t i = 0; i < s.bodies.size(); ++i) {
     const std::string f = "bodies[" + std::to_string(i) + "]";

@@ -62,6 +62,12 @@ struct LeggedSystem {
   SimTK::MobilizedBodyIndex base;            ///< a MobilizedBody::Free on Ground
   std::vector<ActuatedJoint> joints;         ///< the law's joint order
   std::vector<Foot> feet;
+  /// Rigid feet (docs/theory.md section 8.2): one Constraint::Ball per foot, in foot order,
+  /// Ground its body 1 and the foot's body its body 2, holding the foot's point on the
+  /// ground.  Then the contact forces are these constraints' reactions (at their point on
+  /// the foot), every foot is in contact, and the contact subsystem is not read.  Empty:
+  /// compliant feet through `contact`.
+  std::vector<SimTK::ConstraintIndex> foot_constraints;
   std::vector<BodyMass> bodies;              ///< every moving body once (movingBodies())
   std::vector<double> posture;               ///< the set point q_d when no reference is given
   double gravity = kGravity;                 ///< [m/s^2], along -z

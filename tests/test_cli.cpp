@@ -214,6 +214,18 @@ BOOST_AUTO_TEST_CASE(verify_refuses_devices_before_running) {
   BOOST_TEST(!contains(r, "walker verify: suite ci"));  // refused before the first job
 }
 
+BOOST_AUTO_TEST_CASE(a_contact_feedback_law_on_rigid_feet_is_refused_in_continuous_mode) {
+  // (8) cancels h_j: on rigid feet the reactions depend on its torque (docs/theory.md
+  // section 8.6).  Refused by name with exit 2 before anything runs; sampled, it runs.
+  CHECK_RUN(runWalker({"simulate", "--law", "eq8", "--mechanics", "rigid-feet", "--duration", "0.01"}),
+            2, "law 'eq8' in continuous mode on rigid feet: it feeds the contact forces back");
+  CHECK_RUN(runWalker({"simulate", "--law", "eq27", "--mode", "continuous", "--mechanics",
+                       "rigid-feet", "--duration", "0.01"}),
+            2, "law 'eq27' in continuous mode on rigid feet");
+  CHECK_RUN(runWalker({"simulate", "--law", "eq2", "--mechanics", "rigid-feet", "--duration", "0.05"}),
+            0, "energy balance");
+}
+
 BOOST_AUTO_TEST_CASE(simulate_exit_status_follows_its_checks) {
   // The fixed-step integrator does not follow --accuracy, so at 1e-12 its energy drift
   // exceeds the tolerance 10 x accuracy x 1 J that the summary prints.

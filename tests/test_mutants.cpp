@@ -266,6 +266,26 @@ BOOST_AUTO_TEST_CASE(a_law_without_its_gravity_term_fails_the_fixed_base_control
                "expectation");
 }
 
+BOOST_AUTO_TEST_CASE(a_law_with_its_damping_flipped_fails_the_rigid_feet_control) {
+  // (2) with -K_D in its torque (the law's D_j as the paper's: so closure also fails, and
+  // the expectation, which is what this test asks about): Q̇ = +q̇ᵀK_D q̇ on the drawn
+  // rates, 11 mJ in 0.5 s against the control's 1e-5 J.  ((2) without +G_j is not caught
+  // by this control: on pinned feet its deficit stayed 0 (measured); closure and replay
+  // catch it.)
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams& p, const Measurement& m, Evaluation& e) {
+      const Eigen::VectorXd d = 2 * p.gains.K_D.cwiseProduct(m.qdot);
+      e.tau_rest += d;
+      e.tau += d;
+    });
+  };
+  const Outcome clean = verifyWith(control::LawId::eq2, {}, "rf_clean", "rigid-feet-passivity");
+  BOOST_TEST(clean.status == 0, names(clean.failed));
+  expectCaught(verifyWith(control::LawId::eq2, seams, "rf_antidamped", "rigid-feet-passivity"),
+               "expectation");
+}
+
 BOOST_AUTO_TEST_CASE(a_law_with_its_gravity_term_flipped_fails_the_fixed_base_gas_control) {
   // (10) with -G_j for +G_j, where the suite expects GAS: the legs come to rest where
   // K_P e = 2 G_j, away from the set point.

@@ -287,30 +287,73 @@ EquilibriumResult rigidFeetEquilibrium(const model::Morphology& morph, const Run
     s.updQ() = x.getQ();
     s.updU() = 0;
   } else {
-    // The law's own joint terms settle, with the joint damping raised to 0.2 N m s/rad
-    // (near critical for these legs on pinned feet; at rest the damping is no term of the
-    // balance, so the rest is the law's), continuous, CPodes at 1e-10, until every speed is
-    // below 1e-11 (at most 8 s); then u = 0.
-    RunSetup setup = equilibriumSetup(spec, morph.jointCount());
-    setup.host.law.gains.K_D = setup.host.law.gains.K_D.cwiseMax(0.2);
+    // Newton's method on the constraint manifold: at u = 0 the constrained u̇(q) must
+    // vanish.  The moves are the null space of the Balls' 3k x n_u velocity Jacobian
+    // (the speeds that keep every centre still), mapped to q̇ by N and put back on the
+    // manifold by System::projectQ; the Jacobian of u̇ over them by forward differences,
+    // solved in the least-squares sense, with backtracking on max |M u̇|.
+    const RunSetup setup = equilibriumSetup(spec, morph.jointCount());
     sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
     State x = sim.initialState();
     sim.model().applyMechanics(x);
     sim.host().initialize(x);
-    SimTK::CPodesIntegrator integ(sim.model().system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
-    integ.setAccuracy(1e-10);
-    integ.setConstraintTolerance(1e-12);
-    SimTK::TimeStepper ts(sim.model().system(), integ);
-    ts.initialize(x);
-    double t = 0;
-    for (; t < 8; t += 0.25) {
-      while (integ.getTime() < t + 0.25) ts.stepTo(t + 0.25);
-      if (integ.getState().getU().normInf() < 1e-11) break;
-    }
-    x = integ.getState();
-    x.updU() = 0;
-    r.iterations = static_cast<int>(std::lround(t / 0.25)) + 1;
+    const SimTK::MultibodySystem& system = sim.model().system();
+    const SimTK::SimbodyMatterSubsystem& matter = sim.model().matter();
+    const int nu = x.getNU();
+    auto udot = [&](const State& y) {
+      system.realize(y, Stage::Acceleration);
+      const SimTK::Vector& a = y.getUDot();
+      Eigen::VectorXd v(nu);
+      for (int i = 0; i < nu; ++i) v[i] = a[i];
+      return v;
+    };
+    auto move = [&](State& y, const Eigen::VectorXd& du) {
+      SimTK::Vector u(nu), qdot;
+      for (int i = 0; i < nu; ++i) u[i] = du[i];
+      system.realize(y, Stage::Position);
+      matter.multiplyByN(y, false, u, qdot);
+      y.updQ() += qdot;
+      system.realize(y, Stage::Time);
+      system.projectQ(y, 1e-10);
+      system.realize(y, Stage::Velocity);
+    };
     r.residual = restResidual(sim.host(), x);
+    for (r.iterations = 0; r.iterations < options.max_iterations && !(r.residual < tol);
+         ++r.iterations) {
+      system.realize(x, Stage::Position);
+      SimTK::Array_<SimTK::MobilizedBodyIndex> bodies;
+      SimTK::Array_<SimTK::Vec3> stations;
+      for (const auto& f : sim.model().feet()) bodies.push_back(f.body), stations.push_back(f.centre_B);
+      SimTK::Matrix Js;
+      matter.calcStationJacobian(x, bodies, stations, Js);
+      Eigen::MatrixXd J(Js.nrow(), nu);
+      for (int a = 0; a < Js.nrow(); ++a)
+        for (int b = 0; b < nu; ++b) J(a, b) = Js(a, b);
+      const Eigen::MatrixXd T = Eigen::FullPivLU<Eigen::MatrixXd>(J).kernel();
+      const Eigen::VectorXd a0 = udot(x);
+      Eigen::MatrixXd A(nu, T.cols());
+      for (int c = 0; c < T.cols(); ++c) {  // central differences
+        State y = x, z = x;
+        move(y, options.step * T.col(c));
+        move(z, -options.step * T.col(c));
+        A.col(c) = (udot(y) - udot(z)) / (2 * options.step);
+      }
+      const Eigen::VectorXd dx = A.colPivHouseholderQr().solve(-a0);
+      const State before = x;
+      const double r0 = r.residual, n0 = a0.norm();
+      for (double lambda = 1; lambda > 1e-4; lambda /= 2) {
+        x = before;
+        move(x, lambda * (T * dx));
+        x.updU() = 0;
+        r.residual = restResidual(sim.host(), x);
+        if (udot(x).norm() < n0) break;
+      }
+      if (!(udot(x).norm() < n0)) {
+        x = before;
+        r.residual = r0;
+        break;
+      }
+    }
     s.updQ() = x.getQ();
     s.updU() = 0;
   }

@@ -81,7 +81,8 @@ EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec
 /// Rigid feet (model::Mechanics::rigid_feet; equilibriumStart comes here): the law's rest
 /// on its held feet, written into `s` (a State of a model of `morph` with rigid feet) with
 /// u = 0.  For a law that feeds contact forces back, the set point (the standing State);
-/// for the others, where the law's joint terms settle with extra damping.  `residual`:
+/// for the others, by Newton's method on the constraint manifold (moves in the null space
+/// of the Balls' velocity Jacobian, projected back by System::projectQ).  `residual`:
 /// max |M u̇| there [N, N m]; converged below options.tolerance m g.
 EquilibriumResult rigidFeetEquilibrium(const model::Morphology& morph, const RunSpec& spec,
                                        SimTK::State& s, const EquilibriumOptions& options = {});

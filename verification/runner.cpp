@@ -491,9 +491,10 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   CheckOptions co;
   try {
     const RunSpec spec = jobSpec(suite, morph, job, rng);
-    // (A variant's law is not the spec's: its linearization would be the unchanged law's.)
+    // (A variant's law is not the spec's: its linearization would be the unchanged law's;
+    // rigid feet have none: the linearization does not handle constraints.)
     if (info.claim.kind == control::Claim::Kind::lyapunov && cfg.tier == Tier::ideal &&
-        cfg.variant == Variant::none)
+        cfg.variant == Variant::none && cfg.mechanics != model::Mechanics::rigid_feet)
       row.linear = linearRecord(morph, spec);
     RunSetup setup = runSetup(spec, morph.jointCount());
     host::HostOptions& ho = setup.host;

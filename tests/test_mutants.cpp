@@ -269,7 +269,7 @@ BOOST_AUTO_TEST_CASE(a_law_without_its_gravity_term_fails_the_fixed_base_control
 BOOST_AUTO_TEST_CASE(a_law_with_its_damping_flipped_fails_the_rigid_feet_control) {
   // (2) with -K_D in its torque (the law's D_j as the paper's: so closure also fails, and
   // the expectation, which is what this test asks about): Q̇ = +q̇ᵀK_D q̇ on the drawn
-  // rates, 11 mJ in 0.5 s against the control's 1e-5 J.  ((2) without +G_j is not caught
+  // rates, 11 mJ in 0.5 s against the control's 6e-5 J.  ((2) without +G_j is not caught
   // by this control: on pinned feet its deficit stayed 0 (measured); closure and replay
   // catch it.)
   verify::JobRun seams;

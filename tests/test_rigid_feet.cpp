@@ -65,8 +65,8 @@ BOOST_AUTO_TEST_CASE(a_rigid_feet_run_of_law_2_closes_its_ledger_and_holds_7) {
   BOOST_TEST(physics < 1e-7);  // the check's tolerance at accuracy 1e-8: 10 · 1e-8 · 1 J
   BOOST_TEST(closure < 1e-7);
   // (7), literally: ΔQ ≤ W_c, the deficit ∫max(0, Q̇ - P_c) at most c ε T (section 8.4:
-  // c ≤ 0.2 W s/rad on the arachnid, T = 0.2 s): 4e-6 J; and it is all Π_eps's.
-  BOOST_TEST(b.ledger.Q_excess < 0.2 * 1e-4 * 0.2);
+  // c ≈ m g ℓ = 1.2 W s/rad on the arachnid, T = 0.2 s): 2.4e-5 J; and it is all Π_eps's.
+  BOOST_TEST(b.ledger.Q_excess < 1.2 * 1e-4 * 0.2);
   BOOST_TEST(b.ledger.Q_excess <= b.ledger.Pi_eps + 1e-9);
 }
 

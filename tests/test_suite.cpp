@@ -159,7 +159,7 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
            j["families"][f].erase("laws");  // every law of the suite in both
          }
        },
-       "<document>: found <a plan of 1.8002e+06 jobs>, expected a suite of at most 1e6 jobs "
+       "<document>: found <a plan of 1.80021e+06 jobs>, expected a suite of at most 1e6 jobs "
        "(configurations x laws x trials, the convergence studies, the experiments and the "
        "maps)"},
   };

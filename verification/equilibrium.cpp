@@ -252,9 +252,127 @@ RunSetup equilibriumSetup(const RunSpec& spec, int joint_count) {
   return setup;
 }
 
+namespace {
+
+// max |M u̇| at the State with u = 0 (the generalized-force residual of a rest), rigid feet:
+// u̇ is the constrained one, the reactions in it.
+double restResidual(const host::ControllerHost& host, const State& x) {
+  const host::LeggedSystem& sys = host.system();
+  sys.system.realize(x, Stage::Acceleration);
+  SimTK::Vector f;
+  sys.matter().multiplyByM(x, x.getUDot(), f);
+  double r = 0;
+  for (int i = 0; i < f.size(); ++i) r = std::max(r, std::abs(f[i]));
+  return r;
+}
+
+}  // namespace
+
+EquilibriumResult rigidFeetEquilibrium(const model::Morphology& morph, const RunSpec& spec,
+                                       State& s, const EquilibriumOptions& options) {
+  EquilibriumResult r;
+  const double tol = options.tolerance * morph.totalMass() * kGravity;
+  if (host::feedsContactForces(spec.law)) {
+    // The set point, at rest: with the least-norm static reactions the host starts from,
+    // K_P e = 0 balances every row (docs/theory.md section 8.1).  Its residual from the
+    // law itself, sampled (the only mode it runs in on rigid feet).
+    RunSpec sampled = equilibriumSpec(spec);
+    sampled.mode = host::Mode::sampled;
+    const RunSetup setup = runSetup(sampled, morph.jointCount());
+    sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
+    State x = sim.initialState();
+    sim.model().applyMechanics(x);
+    sim.host().initialize(x);
+    r.residual = restResidual(sim.host(), x);
+    s.updQ() = x.getQ();
+    s.updU() = 0;
+  } else {
+    // Newton's method on the constraint manifold: at u = 0 the constrained u̇(q) must
+    // vanish.  The moves are the null space of the Balls' 3k x n_u velocity Jacobian
+    // (the speeds that keep every centre still), mapped to q̇ by N and put back on the
+    // manifold by System::projectQ; the Jacobian of u̇ over them by forward differences,
+    // solved in the least-squares sense, with backtracking on max |M u̇|.
+    const RunSetup setup = equilibriumSetup(spec, morph.jointCount());
+    sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
+    State x = sim.initialState();
+    sim.model().applyMechanics(x);
+    sim.host().initialize(x);
+    const SimTK::MultibodySystem& system = sim.model().system();
+    const SimTK::SimbodyMatterSubsystem& matter = sim.model().matter();
+    const int nu = x.getNU();
+    auto udot = [&](const State& y) {
+      system.realize(y, Stage::Acceleration);
+      const SimTK::Vector& a = y.getUDot();
+      Eigen::VectorXd v(nu);
+      for (int i = 0; i < nu; ++i) v[i] = a[i];
+      return v;
+    };
+    auto move = [&](State& y, const Eigen::VectorXd& du) {
+      SimTK::Vector u(nu), qdot;
+      for (int i = 0; i < nu; ++i) u[i] = du[i];
+      system.realize(y, Stage::Position);
+      matter.multiplyByN(y, false, u, qdot);
+      y.updQ() += qdot;
+      system.realize(y, Stage::Time);
+      system.projectQ(y, 1e-10);
+      system.realize(y, Stage::Velocity);
+    };
+    r.residual = restResidual(sim.host(), x);
+    for (r.iterations = 0; r.iterations < options.max_iterations && !(r.residual < tol);
+         ++r.iterations) {
+      system.realize(x, Stage::Position);
+      SimTK::Array_<SimTK::MobilizedBodyIndex> bodies;
+      SimTK::Array_<SimTK::Vec3> stations;
+      for (const auto& f : sim.model().feet()) bodies.push_back(f.body), stations.push_back(f.centre_B);
+      SimTK::Matrix Js;
+      matter.calcStationJacobian(x, bodies, stations, Js);
+      Eigen::MatrixXd J(Js.nrow(), nu);
+      for (int a = 0; a < Js.nrow(); ++a)
+        for (int b = 0; b < nu; ++b) J(a, b) = Js(a, b);
+      const Eigen::MatrixXd T = Eigen::FullPivLU<Eigen::MatrixXd>(J).kernel();
+      const Eigen::VectorXd a0 = udot(x);
+      Eigen::MatrixXd A(nu, T.cols());
+      for (int c = 0; c < T.cols(); ++c) {  // central differences
+        State y = x, z = x;
+        move(y, options.step * T.col(c));
+        move(z, -options.step * T.col(c));
+        A.col(c) = (udot(y) - udot(z)) / (2 * options.step);
+      }
+      const Eigen::VectorXd dx = A.colPivHouseholderQr().solve(-a0);
+      const State before = x;
+      const double r0 = r.residual, n0 = a0.norm();
+      for (double lambda = 1; lambda > 1e-4; lambda /= 2) {
+        x = before;
+        move(x, lambda * (T * dx));
+        x.updU() = 0;
+        r.residual = restResidual(sim.host(), x);
+        if (udot(x).norm() < n0) break;
+      }
+      if (!(udot(x).norm() < n0)) {
+        x = before;
+        r.residual = r0;
+        break;
+      }
+    }
+    s.updQ() = x.getQ();
+    s.updU() = 0;
+  }
+  r.converged = r.residual < tol;
+  if (!r.converged)
+    r.message = "rigid feet: the rest's residual " + std::to_string(r.residual) +
+                " N is above " + std::to_string(tol) + " N";
+  r.feet_loaded = morph.footCount();  // held: a Ball carries any load
+  r.min_foot_load = 0;
+  return r;
+}
+
 EquilibriumResult equilibriumStart(const model::Morphology& morph, const RunSpec& spec,
                                    const std::vector<double>& joint_offsets, State& s,
                                    const EquilibriumOptions& options) {
+  // Rigid feet: joint offsets would break the constraints; only speeds perturb (projected
+  // onto the constraints when the run starts).
+  if (spec.mechanics == model::Mechanics::rigid_feet)
+    return rigidFeetEquilibrium(morph, spec, s, options);
   const RunSetup setup = equilibriumSetup(spec, morph.jointCount());
   sim::Simulation sim(morph, setup.host, setup.sim, setup.mechanics);
   State x = sim.initialState();

@@ -173,3 +173,73 @@ BOOST_AUTO_TEST_CASE(the_literal_claims_fail_by_their_known_excess) {
     BOOST_TEST(c.literal_deficit == 9e-9, boost::test_tools::tolerance(1e-12));
   }
 }
+
+// The accounted claims on a ledger whose shortfall is known.  Passivity: ΔQ ≤ W_c + Π +
+// W_stop, the storage rising by 0.05 J more than its supply from the first, a middle or the
+// last sample on; Lyapunov: V - Π - W_stop [- W_rot] [- U⁺] non-increasing between
+// consecutive samples, V jumping by 0.05 J over one interval.  Each fails by exactly the
+// jump, there; a shortfall of 4e-6 J holds with the margin (1e-5 - 4e-6)/1e-5 = 0.6 its
+// tolerance leaves; and a rise the claim's own terms pay for holds.
+BOOST_AUTO_TEST_CASE(the_accounted_claims_fail_by_their_known_shortfall) {
+  verify::CheckOptions o = options();
+  o.accuracy = 1e-6;  // tolerance 10 x 1e-6 x 1 J
+  for (control::LawId law : {control::LawId::eq2, control::LawId::eq8}) {
+    o.law.id = law;
+    o.law.gains = control::Gains::defaults(2);
+    const bool passivity = law == control::LawId::eq2;
+    auto accounted = [&](const verify::TrialChecks& c) {
+      return passivity ? c.passivity_accounted : c.lyapunov_accounted;
+    };
+    for (int jump : {1, 5, 9}) {
+      BOOST_TEST_CONTEXT(control::toString(law) << ", storage up 0.05 J from sample " << jump) {
+        // W_c pays for 0.01 J of it, Π for 0.01 J (passivity: the supply; Lyapunov: Π only).
+        const auto s = trajectory(10, [&](sim::Sample& x, int i) {
+          if (i < jump) return;
+          x.kinetic_energy = passivity ? 0.07 : 0.06;
+          x.ledger.W_c = passivity ? 0.01 : 0;
+          x.ledger.Pi = 0.01;
+        });
+        const verify::CheckResult r =
+            accounted(verify::runChecks(control::lawInfo(law), s, o, false, false));
+        BOOST_TEST(r.ran);
+        BOOST_TEST(r.gating);
+        BOOST_TEST(!r.pass);
+        BOOST_TEST(r.worst == 0.05, boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(r.t_worst == s[jump].t);
+        BOOST_TEST(r.margin == (1e-5 - 0.05) / 1e-5, boost::test_tools::tolerance(1e-9));
+      }
+    }
+    BOOST_TEST_CONTEXT(control::toString(law) << ", a shortfall within the tolerance") {
+      const auto s = trajectory(10, [](sim::Sample& x, int i) { if (i >= 5) x.kinetic_energy = 4e-6; });
+      const verify::CheckResult r =
+          accounted(verify::runChecks(control::lawInfo(law), s, o, false, false));
+      BOOST_TEST(r.pass);
+      BOOST_TEST(r.worst == 4e-6, boost::test_tools::tolerance(1e-9));
+      BOOST_TEST(r.margin == 0.6, boost::test_tools::tolerance(1e-9));
+    }
+  }
+  // (36): a rise of V that U⁺ and W_rot pay for holds; the same rise with U⁺ unbooked fails
+  // by the part U⁺ paid.
+  o.law.id = control::LawId::eq36;
+  o.law.gains = control::Gains::defaults(2);
+  o.law.pss.budget = 1.0;
+  for (bool booked : {true, false}) {
+    BOOST_TEST_CONTEXT("eq36, U+ " << (booked ? "booked" : "not booked")) {
+      const auto s = trajectory(10, [&](sim::Sample& x, int i) {
+        if (i < 4) return;
+        x.kinetic_energy = 0.03;
+        x.ledger.W_rot = 0.01;
+        x.ledger.U_plus = booked ? 0.02 : 0;
+        x.ledger.U = x.ledger.U_plus;
+      });
+      const verify::CheckResult r =
+          verify::runChecks(control::lawInfo(control::LawId::eq36), s, o, false, false)
+              .lyapunov_accounted;
+      BOOST_TEST(r.pass == booked);
+      if (!booked) {
+        BOOST_TEST(r.worst == 0.02, boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(r.t_worst == s[4].t);
+      }
+    }
+  }
+}

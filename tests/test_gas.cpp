@@ -137,3 +137,62 @@ BOOST_AUTO_TEST_CASE(drift_growth_flight_and_pumping) {
   // The same W_rot is no cause for a law whose balance has none.
   BOOST_TEST(verify::analyseGas(pumped, options()).cause_kind != "pumped by W_rot");
 }
+
+BOOST_AUTO_TEST_CASE(the_cause_names_its_numbers_and_the_largest_pumping_term) {
+  // An offset at rest of 0.04 rad against the bound 0.02, in its words.
+  const auto offset = trajectory(300, [](sim::Sample& x) { x.e_inf = 0.04; });
+  const verify::GasResult a = verify::analyseGas(offset, options());
+  BOOST_TEST(!a.converged);
+  BOOST_TEST(a.e_inf_end == 0.04);
+  BOOST_TEST(a.cause.find("|e|inf = 0.04 rad (bound 0.02)") != std::string::npos, a.cause);
+  // The limit cycle's words: 1.99 mm (the sampled peaks of the 2 mm sine) at 4.04 Hz (8 mean
+  // crossings over the final window's 0.99 s).
+  const auto cycle = trajectory(500, [](sim::Sample& x) {
+    x.trunk_pos[2] = 0.1 + 0.002 * std::sin(2 * kPi * 4 * x.t + 0.3);
+    x.kinetic_energy = 0.01 * (1 + std::cos(2 * kPi * 8 * x.t));
+    x.e_inf = 0.05;
+  });
+  const verify::GasResult c = verify::analyseGas(cycle, options());
+  BOOST_TEST(c.cause.find("1.99 mm amplitude at 4.04 Hz") != std::string::npos, c.cause);
+  // Π_hold 0.3 J and Π_eps 0.2 J fed in while the motion went on: the larger is the cause,
+  // with its joules and its mean power over the 2.99 s.
+  const auto pumped = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.ledger.Pi_hold = 0.1 * x.t;
+    x.ledger.Pi_eps = 0.2 * x.t / 2.99;
+  });
+  const verify::GasResult p = verify::analyseGas(pumped, options());
+  BOOST_TEST(p.cause_kind == "pumped by Pi_hold");
+  BOOST_TEST(p.cause.find("0.299 J in 2.99 s (0.1 W)") != std::string::npos, p.cause);
+  const auto eps = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.ledger.Pi_eps = 0.2 * x.t / 2.99;
+  });
+  BOOST_TEST(verify::analyseGas(eps, options()).cause_kind == "pumped by Pi_eps");
+  // Below the rest threshold (1e-4 J) a pumping term is no cause.
+  const auto little = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.01;
+    x.ledger.Pi_hold = 5e-5 * x.t / 2.99;
+  });
+  BOOST_TEST(verify::analyseGas(little, options()).cause_kind == "still moving");
+}
+
+BOOST_AUTO_TEST_CASE(each_bound_alone_keeps_a_trajectory_out) {
+  // |e| just inside (0.0199) with |u| just outside (0.0501), and the reverse: neither has
+  // converged; both just inside has, from the first sample.
+  const auto u_out = trajectory(100, [](sim::Sample& x) { x.e_inf = 0.0199; x.u_norm = 0.0501; });
+  const auto e_out = trajectory(100, [](sim::Sample& x) { x.e_inf = 0.0201; x.u_norm = 0.0499; });
+  const auto both = trajectory(100, [](sim::Sample& x) { x.e_inf = 0.0199; x.u_norm = 0.0499; });
+  BOOST_TEST(!verify::analyseGas(u_out, options()).converged);
+  BOOST_TEST(!verify::analyseGas(e_out, options()).converged);
+  const verify::GasResult g = verify::analyseGas(both, options());
+  BOOST_TEST(g.converged);
+  BOOST_TEST(g.time == 0.0);
+  // Leaving the bounds at the last sample undoes it.
+  auto late = both;
+  late.back().e_inf = 0.03;
+  BOOST_TEST(!verify::analyseGas(late, options()).converged);
+}

@@ -79,6 +79,16 @@ if(WALKER_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Coverage of the law core (tools/coverage.sh, docs/dev.md): the target walker-cov, the law
+# core (controller/, controller/simbody/) compiled again with gcov instrumentation and linked
+# with the build's other objects, so that the simulations it measures run at full speed and
+# the build compiles only the core again.  GCC only (gcovr reads gcc's gcov).
+option(WALKER_COVERAGE "The target walker-cov: walker with controller/ and controller/simbody/ instrumented for gcov (tools/coverage.sh)" OFF)
+if(WALKER_COVERAGE AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(FATAL_ERROR "WALKER_COVERAGE needs GCC (gcov and gcovr): configure with CXX=g++, "
+                      "not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
 # The project version from git describe, for reports.
 execute_process(COMMAND git describe --always --dirty --tags
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE WALKER_GIT_DESCRIBE

@@ -27,3 +27,15 @@ add_executable(walker walker.cpp)
 target_link_libraries(walker PRIVATE walker_apps CLI11::CLI11)
 target_compile_definitions(walker PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
 target_precompile_headers(walker REUSE_FROM walker_model)
+
+# -DWALKER_COVERAGE=ON: walker-cov, `walker` with the law core instrumented for gcov
+# (controller/CMakeLists.txt; tools/coverage.sh runs the ci suite with it).  Its core objects
+# come first, so the linker takes nothing of walker_controller and walker_host.
+if(WALKER_COVERAGE)
+  add_executable(walker_cov EXCLUDE_FROM_ALL walker.cpp $<TARGET_OBJECTS:walker_core_cov>)
+  target_link_libraries(walker_cov PRIVATE walker_apps CLI11::CLI11)
+  target_link_options(walker_cov PRIVATE --coverage)
+  target_compile_definitions(walker_cov PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
+  target_precompile_headers(walker_cov REUSE_FROM walker_model)
+  set_target_properties(walker_cov PROPERTIES OUTPUT_NAME walker-cov)
+endif()

@@ -14,3 +14,15 @@ add_library(walker_host STATIC simbody/host.cpp simbody/legged_system.cpp)
 target_link_libraries(walker_host PUBLIC walker_controller walker_model)
 target_precompile_headers(walker_host REUSE_FROM walker_model)
 walker_export(walker_host simbody)
+
+# -DWALKER_COVERAGE=ON (tools/coverage.sh): the law core's sources compiled once more, for
+# gcov (at -O1, so that its lines and branches stay close to the source; atomic counters, so
+# that a process's threads count exactly), into `walker-cov` (apps/CMakeLists.txt), which
+# links them ahead of the uninstrumented libraries: every other object is the build's own.
+if(WALKER_COVERAGE)
+  add_library(walker_core_cov OBJECT EXCLUDE_FROM_ALL measurement.cpp pss.cpp laws.cpp
+              law_table.cpp reference.cpp sensors.cpp gait.cpp simbody/host.cpp
+              simbody/legged_system.cpp)
+  target_link_libraries(walker_core_cov PRIVATE walker_controller walker_model)  # their includes
+  target_compile_options(walker_core_cov PRIVATE --coverage -O1 -fprofile-update=atomic)
+endif()

@@ -12,9 +12,11 @@ names a line with no unreached branch any more is reported as a note.
 
 FLOOR_FILE: lines "<file or group> line|branch <percent>" (# comments); a group is
 "controller/" (the pure core, controller/simbody/ excluded) or "controller/simbody/".
-REASONS_FILE: lines "<file>: <the line's source text, stripped> :: <reason>" (# comments).
+REASONS_FILE: lines "<file>: <the line's source text, stripped> :: <reason>", or
+"<file>:<first>-<last> :: <reason>" for every unreached line in that range (# comments).
 """
 import json
+import re
 import sys
 
 REQUIRED = ("controller/laws.cpp", "controller/pss.cpp")
@@ -104,15 +106,21 @@ def main(argv):
               f"{pct(bh, bt):5.1f} %")
 
     reasons = {}  # (file, text) -> reason
+    ranges = []  # [file, first line, last line, reason, used]
     for k, raw in enumerate(read_lines(argv[3]), 1):
         s = raw.strip()
         if not s or s.startswith("#"):
             continue
         head, sep, reason = s.partition(" :: ")
+        rng = re.fullmatch(r"(\S+):(\d+)-(\d+)", head)
+        if sep and rng and reason.strip():
+            ranges.append([rng.group(1), int(rng.group(2)), int(rng.group(3)), reason.strip(),
+                           False])
+            continue
         fname, sep2, text = head.partition(": ")
         if not sep or not sep2 or not reason.strip():
-            fail_input(f"{argv[3]}:{k}: expected '<file>: <source line> :: <reason>', "
-                       f"found '{s}'")
+            fail_input(f"{argv[3]}:{k}: expected '<file>: <source line> :: <reason>' or "
+                       f"'<file>:<first>-<last> :: <reason>', found '{s}'")
         reasons[(fname, text.strip())] = reason.strip()
 
     used = set()
@@ -124,7 +132,12 @@ def main(argv):
             reason = reasons.get((name, text))
             if reason:
                 used.add((name, text))
-            elif name in REQUIRED:
+            else:
+                for r in ranges:
+                    if r[0] == name and r[1] <= n <= r[2]:
+                        reason, r[4] = r[3], True
+                        break
+            if not reason and name in REQUIRED:
                 problems.append(f"{name}:{n}: branch never taken and no reason given in "
                                 f"{argv[3]}: {text}")
             print(f"  {n:4}  {missed}/{total} not taken  {text}")
@@ -133,6 +146,11 @@ def main(argv):
         if key not in used:
             print(f"coverage: note: {argv[3]}: the reason for {key[0]} '{key[1]}' names no "
                   "line with a branch never taken (reached now, or the line changed)")
+
+    for r in ranges:
+        if not r[4]:
+            print(f"coverage: note: {argv[3]}: the reason for {r[0]}:{r[1]}-{r[2]} names no "
+                  "line with a branch never taken (reached now, or the lines moved)")
 
     for k, raw in enumerate(read_lines(argv[2]), 1):
         s = raw.split("#", 1)[0].strip()

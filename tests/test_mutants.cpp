@@ -325,3 +325,40 @@ BOOST_AUTO_TEST_CASE(a_kappa_that_rises_faster_than_its_surplus_pays_fails_law36
   BOOST_TEST(clean.status == 0, names(clean.failed));
   expectCaught(verifyWith(control::LawId::eq36, seams, "rise_fast", "tight-budget"), "law36");
 }
+
+// The verifier's own findings, wrong.  GAS judged against bounds 100 times looser than the
+// suite's (the bug planted in verification/gas.cpp): the gravity-flipped (10) above, at rest
+// on the fixed base an offset K_P e = 2 G_j away from its set point, then comes out as GAS,
+// so the case above fails (planted by hand: "failed: closure, lyapunov_accounted, replay;
+// expected expectation").  Shown here through the suite's own bounds: 100 times looser, the
+// wrong law meets the positive control it fails with the suite's bounds (closure and replay,
+// which do not read the bounds, still catch it).
+BOOST_AUTO_TEST_CASE(gas_bounds_100_times_looser_pass_the_gravity_flipped_law) {
+  verify::JobRun seams;
+  seams.host_seam = [](host::HostOptions& ho) {
+    ho.evaluate_override = variant([](const LawParams&, const Measurement& m, Evaluation& e) {
+      e.tau_rest -= 2 * m.G_j;
+      e.tau -= 2 * m.G_j;
+    });
+  };
+  const std::string file = suiteWithExperiment(control::LawId::eq10, "fixed-base-gas");
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  j["gas"]["e_tol"] = 100 * j["gas"]["e_tol"].get<double>();
+  j["gas"]["u_tol"] = 100 * j["gas"]["u_tol"].get<double>();
+  std::ofstream(file) << j.dump(2);
+  verify::VerifyOptions o;
+  o.suite = file;
+  o.threads = 1;
+  o.progress = false;
+  o.seams = seams;
+  o.out_dir = scratch("gas_bounds_loose").string();
+  std::ostringstream out;
+  BOOST_TEST(verify::runVerify(o, out) == 1);
+  std::ifstream f(fs::path(o.out_dir) / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(f);
+  std::set<std::string> failed;
+  for (const auto& g : summary["gating_failures"])
+    if (g["check"].is_string()) failed.insert(g["check"].get<std::string>());
+  BOOST_TEST(failed.count("expectation") == 0, "failed: " << names(failed));
+  BOOST_TEST(failed.count("closure") == 1, "failed: " << names(failed));
+}

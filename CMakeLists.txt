@@ -42,6 +42,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)  # URDF import (model/urdf_import.cpp); tests read exports back
 find_package(Threads REQUIRED)
+# walker falsify's search: NLopt's C++ interface (Debian: libnlopt-cxx-dev, whose config is in
+# cmake/nlopt_cxx; the C library's cmake/nlopt has another target)
+find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx NLopt
+             HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -39,6 +39,7 @@
 #include <walker/verification/checks.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/equilibrium.hpp>
+#include <walker/verification/falsify.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/run_limits.hpp>
 #include <walker/verification/run_analysis.hpp>
@@ -613,6 +614,19 @@ void printLaws() {
   }
 }
 
+/// walker simulate --initial ROW: the start walker falsify found, replayed.
+int replayRow(const std::string& row_file, const std::string& csv) {
+  const verify::Replay r = verify::replayFalsified(row_file, csv);
+  std::cout << "replayed " << row_file << ": " << r.row.law << " on " << r.row.family << ", "
+            << (r.row.ok ? "finished" : "did not finish: " + r.row.error) << " at t = "
+            << r.row.t_end << " s; gating " << (r.row.gating_passed ? "passed" : "failed")
+            << "\n  robustness (" << r.claim << "): recorded " << std::setprecision(17)
+            << r.recorded << ", replayed " << r.replayed << std::setprecision(6) << " ("
+            << (r.reproduced ? "reproduced to the row's digits" : "NOT reproduced") << ")\n";
+  if (!csv.empty()) std::cout << "Wrote " << csv << "\n";
+  return r.reproduced ? 0 : 1;
+}
+
 /// The message and exit status of the exception in flight (call from a catch block): bad
 /// input (a refused plugin, report, model file or argument) exits 2, anything else 1.  One
 /// place for the commands and the verify worker alike.
@@ -748,6 +762,11 @@ int main(int argc, char** argv) {
   sim->add_option("--plot", sa.plot_dir, "also draw the paper's figures from --out into DIR");
   sim->add_option("--animate", sa.animate, "also write the run's 3-D animation (HTML) to FILE");
   sim->add_flag("--quiet", sa.quiet, "no progress line on stderr");
+  std::string sim_initial;
+  sim->add_option("--initial", sim_initial,
+                  "replay a start written by walker falsify (OUT/worst.json): its suite, law, "
+                  "run and State; only --out applies; exit 1 unless the row's robustness is "
+                  "reproduced");
   sim->add_option("--controller", sa.controller,
                   "controller JSON file: gains and law (36) parameters (README.md)");
 
@@ -819,6 +838,28 @@ int main(int argc, char** argv) {
   stab->add_option("--map-kp", st.map_kp, "a map over K_P: LO:HI:N, log-spaced (with --map-kd)");
   stab->add_option("--map-kd", st.map_kd, "and over K_D: LO:HI:N");
   stab->add_option("--out", st.out, "directory for the map (stability_map.csv, .png)");
+
+  verify::FalsifyOptions fo;
+  std::string f_seed = "1";
+  bool f_no_random = false;
+  auto* fals = app.add_subcommand(
+      "falsify", "Search a suite family's box of starts for the one that breaks a claim, "
+                 "beside random sampling at the same budget (verification/falsify.hpp)");
+  fals->add_option("--law", fo.law, "control law id")->required();
+  fals->add_option("--claim", fo.claim, "literal or gas")->capture_default_str();
+  fals->add_option("--family", fo.family, "the suite family whose box of starts is searched");
+  fals->add_option("--experiment", fo.experiment,
+                   "an experiment of the suite: its run configuration and its family");
+  fals->add_option("--suite", fo.suite, "compiled-in suite (ci, full, realistic) or suite file")
+      ->capture_default_str();
+  fals->add_option("--budget", fo.budget, "simulations per method")->capture_default_str();
+  fals->add_option("--threads", fo.threads,
+                   "threads (2 or more: random sampling beside the search)")
+      ->capture_default_str();
+  fals->add_option("--seed", f_seed, "seed of the search and of random sampling")
+      ->capture_default_str();
+  fals->add_option("--out", fo.out_dir, "output directory")->capture_default_str();
+  fals->add_flag("--no-random", f_no_random, "skip the random-sampling baseline");
 
   std::string plot_csv, plot_out;
   apps::PlotOptions plot_opts;
@@ -913,6 +954,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (*sim && !sim_initial.empty()) return replayRow(sim_initial, sa.out);
+    if (*fals) {
+      fo.seed = parseSeed("--seed", f_seed);
+      fo.random = !f_no_random;
+      return verify::runFalsify(fo, std::cout);
+    }
     if (*sim) {
       if (sa.run.tier == verify::Tier::realistic && !*rate_opt) sa.run.rate_hz = 1000;
       sa.seed = parseSeed("--seed", sim_seed);

@@ -155,3 +155,10 @@ add_test(NAME default_build_type_keeps_ndebug_off
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/default-build-test
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckDefaultBuild.cmake)
+
+# walker falsify (verification/falsify_search.hpp, falsify.hpp)
+walker_test(test_falsify_search LIBS walker_verification)
+target_precompile_headers(test_falsify_search REUSE_FROM walker_model)
+walker_test(test_falsify LIBS walker_verification)
+target_precompile_headers(test_falsify REUSE_FROM walker_model)
+add_dependencies(test_falsify walker)

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include <walker/verification/checks.hpp>
+#include <walker/verification/robustness.hpp>
+
+#include <cmath>
 
 using namespace walker;
 
@@ -172,4 +175,57 @@ BOOST_AUTO_TEST_CASE(the_literal_claims_fail_by_their_known_excess) {
     BOOST_TEST(lit.margin == (1e-5 - 9e-9) / 1e-5, boost::test_tools::tolerance(1e-9));
     BOOST_TEST(c.literal_deficit == 9e-9, boost::test_tools::tolerance(1e-12));
   }
+}
+
+// Robustness (verification/robustness.hpp, docs/theory.md section 5.6) on constructed
+// ledgers: the literal claim's is its margin, tolerance minus the known excess in units of
+// the tolerance; the accounted claim's likewise for a known shortfall of the supply; GAS's
+// the least of the final |e|∞ and |u| against their bounds and V's decay.
+BOOST_AUTO_TEST_CASE(robustness_is_the_margin_by_which_each_claim_held) {
+  verify::CheckOptions o = options();
+  o.accuracy = 1e-6;  // tolerance 10 x 1e-6 x 1 J
+  o.law.id = control::LawId::eq2;
+  o.law.gains = control::Gains::defaults(2);
+  const auto failed = trajectory(10, [](sim::Sample& x, int i) {
+    if (i >= 4) x.ledger.Q_excess = 0.05;  // the literal claim exceeded by 0.05 J
+    if (i >= 6) x.ledger.Pi = -0.02;       // the accounted supply short by 0.02 J
+  });
+  verify::TrialChecks c = verify::runChecks(control::lawInfo(control::LawId::eq2), failed, o,
+                                            false, false);
+  verify::Robustness r = verify::robustnessOf(c, 0.02, 0, 0.05, false, 0, 0);
+  BOOST_TEST(r.literal == (1e-5 - 0.05) / 1e-5, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(r.accounted == (1e-5 - 0.02) / 1e-5, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(std::isnan(r.gas));  // (2) claims passivity, not GAS
+  const auto held = trajectory(10, [](sim::Sample& x, int i) { x.ledger.Q_excess = 1e-6 * i; });
+  c = verify::runChecks(control::lawInfo(control::LawId::eq2), held, o, false, false);
+  r = verify::robustnessOf(c, 0.02, 0, 0.05, false, 0, 0);
+  BOOST_TEST(r.literal == (1e-5 - 9e-6) / 1e-5, boost::test_tools::tolerance(1e-9));  // 0.1
+  BOOST_TEST(r.accounted == 1.0);  // ΔQ = 0 against a supply of 0: the whole tolerance
+
+  // GAS: a regulation law ending at |e|∞ = 0.015 rad (bound 0.02), |u| = 0.01 (bound 0.05).
+  o.law.id = control::LawId::eq8;
+  for (double e_end : {0.015, 0.025}) {
+    BOOST_TEST_CONTEXT("|e| at the end " << e_end) {
+      const auto s = trajectory(50, [&](sim::Sample& x, int i) {
+        x.e_inf = i == 49 ? e_end : 0.1;
+        x.u_norm = 0.01;
+      });
+      c = verify::runChecks(control::lawInfo(control::LawId::eq8), s, o, false, false);
+      r = verify::robustnessOf(c, 0.02, s.back().u_norm, 0.05, false, 0, 0);
+      BOOST_TEST(r.gas == (0.02 - e_end) / 0.02, boost::test_tools::tolerance(1e-12));
+      BOOST_TEST((r.gas > 0) == c.gas.converged);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(gas_robustness_takes_the_least_of_its_terms) {
+  using verify::gasRobustness;
+  auto close = boost::test_tools::tolerance(1e-12);
+  BOOST_TEST(gasRobustness(0.01, 0.02, 0.04, 0.05, false, 0, 0) == 0.2, close);  // |u|
+  BOOST_TEST(gasRobustness(0.01, 0.02, 0.04, 0.05, true, 0, 0) == 0.5, close);   // tracking: |e|
+  BOOST_TEST(gasRobustness(0.01, 0.02, 0.0, 0.05, false, 1.0, 0.9) == 0.1, close);  // V fell 10 %
+  BOOST_TEST(gasRobustness(0.01, 0.02, 0.0, 0.05, false, 1.0, 1.5) == -0.5, close); // V grew
+  BOOST_TEST(gasRobustness(0.03, 0.02, 0.0, 0.05, false, 1.0, 0.0) == -0.5, close); // |e| out
+  BOOST_TEST(std::isinf(gasRobustness(std::nan(""), 0.02, 0, 0.05, false, 1, 0)));
+  BOOST_TEST(gasRobustness(std::nan(""), 0.02, 0, 0.05, false, 1, 0) < 0);
 }

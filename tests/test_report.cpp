@@ -144,6 +144,9 @@ Json makeRow(const Spec& s, const Run& run) {
   r["peak_energy"] = 1.0;
   r["robot_energy"] = 0.88;
   r["peak_tau_pss"] = 12.5;
+  r["robustness"] = {{"literal", s.literal},
+                     {"accounted", s.accounted},
+                     {"gas", kind == "lyapunov" ? Json(s.converged ? 0.5 : -0.5) : Json(nullptr)}};
   r["explain"] = {{"Pi", s.Pi},           {"Pi_flight", s.Pi_flight}, {"Pi_partial", 0.0},
                   {"Pi_budget", s.Pi_budget},
                   {"Pi_eps", nullptr},    {"Pi_hold", nullptr},       {"W_rot", s.W_rot},
@@ -891,6 +894,13 @@ BOOST_AUTO_TEST_CASE(report_explains_the_literal_failure_by_W_rot) {
   BOOST_TEST(contains(md, "integrator failed at t = 0.37 s"));
   BOOST_TEST(contains(md, std::to_string(seedOf(2))));
   BOOST_TEST(contains(md, "Plots were not requested."));
+  // Robustness: eq27's worst literal -5 and GAS -0.5 in job 5; eq22's closure failure (job
+  // 1) kept out of the worst, its error row (job 2) not a trial with checks.
+  BOOST_TEST(contains(md, "## Robustness"));
+  const std::string s5 = " (job 5, seed " + std::to_string(seedOf(5)) + ")";
+  BOOST_TEST(contains(md, "| eq27 | stance | continuous | 3 | 0 | -5" + s5), md);
+  BOOST_TEST(contains(md, "| -0.5" + s5 + " |"), md);
+  BOOST_TEST(contains(md, "| eq22 | stance | continuous | 2 | 1 |"), md);
 }
 
 BOOST_AUTO_TEST_CASE(report_names_the_pi_part_that_dominates) {

@@ -25,9 +25,10 @@ esac
 # slurm-wlm (slurmctld, slurmd and the client commands; it pulls in munge, which the test's
 # auth/none set-up does not start).  The browser and Slurm tests' scripts: python3.
 # The Python module and its tests: python3-dev, pybind11-dev, python3-numpy, python3-pytest.
+# walker falsify's search: libnlopt-cxx-dev (NLopt's C++ interface).
 # The sanitizer build: clang and its runtimes.
 packages=(cmake g++ make libsimbody-dev libeigen3-dev libboost-test-dev nlohmann-json3-dev
-          libcli11-dev liburdfdom-dev libbenchmark-dev gnuplot-nox libjs-three chromium
+          libcli11-dev liburdfdom-dev libnlopt-cxx-dev libbenchmark-dev gnuplot-nox libjs-three chromium
           slurm-wlm python3 python3-dev pybind11-dev python3-numpy python3-pytest)
 if $sanitizers; then packages+=(clang libclang-rt-14-dev); fi
 build=build

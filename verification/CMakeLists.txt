@@ -8,13 +8,15 @@ walker_embed_json(${_suites} walker::verify::detail embeddedSuites
 add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp paper_claims.cpp checks.cpp gas.cpp
             trial_row.cpp plan.cpp messages.cpp junit.cpp suite.cpp runner.cpp
             controller_file.cpp run_spec.cpp run_analysis.cpp run_reference.cpp equilibrium.cpp
-            stability.cpp stability_study.cpp
+            stability.cpp stability_study.cpp robustness.cpp falsify.cpp falsify_search.cpp
             ${_suites})
 walker_includes(walker_verification)
 walker_export(walker_verification verification)
 target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::Threads)
+# walker falsify's search (falsify_search.cpp): NLopt's CRS2 and BOBYQA (Debian: libnlopt-cxx-dev)
+target_link_libraries(walker_verification PRIVATE NLopt::nlopt_cxx)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
 # The report, one job a file (report_internal.hpp lists them).
 target_sources(walker_verification PRIVATE report.cpp report_merge.cpp report_summary.cpp
-               report_markdown.cpp report_plots.cpp)
+               report_markdown.cpp report_plots.cpp report_robustness.cpp)

@@ -5,6 +5,7 @@
 //   report_summary.cpp   summary.json (groups, studies, the headline) from the rows, what
 //                        each law claims, and the terminal summary table
 //   report_markdown.cpp  report.md from a summary
+//   report_robustness.cpp  the section "Robustness" from the rows
 //   report_plots.cpp     OUT/plots/: gnuplot data and scripts, run through io/gnuplot.hpp
 //   report.cpp           writing the files: writeReport, mergeShards, trials.jsonl
 // Rows are read and written by trial_row.hpp alone.
@@ -12,6 +13,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <walker/verification/report.hpp>
 
@@ -32,6 +34,9 @@ ClaimTerms claimTerms(const std::string& law);
 
 /// A JSON number as a double; anything else (null) is NaN (report_summary.cpp).
 double jsonNumber(const Json& v);
+
+/// report.md's section "Robustness" from the rows (report_robustness.cpp).
+std::string robustnessSection(const std::vector<TrialRow>& rows);
 
 /// Writes `file` atomically (io/files.hpp); a failure is a ReportError naming the file
 /// (report.cpp).

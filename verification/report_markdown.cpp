@@ -722,7 +722,8 @@ std::string renderReport(const Json& summary, const std::vector<TrialRow>& rows,
   return headerSection(summary, notes) + glossarySection() + headlineSection(summary) +
          gatingSection(summary) + summarySection(summary) + checksSection() + gasSection(summary) +
          experimentsSection(summary) + linearSection(summary, plots) + errorSection(summary) +
-         explanationSection(summary) + studiesSection(summary, plots) + timingSection(rows);
+         explanationSection(summary) + detail::robustnessSection(rows) +
+         studiesSection(summary, plots) + timingSection(rows);
 }
 
 }  // namespace walker::report

@@ -483,6 +483,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   const model::Morphology morph = configuredMorphology(suite_morph, cfg);
   SplitMix64 rng(job.seed);
   InitialState x0 = drawInitialState(family, morph, rng);
+  if (run.initial) x0 = *run.initial;
   TrialRow row = plannedRow(suite, morph, job);
   if (job.study == "map") return mapRow(suite, morph, job, row);
 
@@ -501,8 +502,27 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     if (run.host_seam) run.host_seam(ho);
     sim::Simulation simulation(morph, ho, setup.sim, setup.mechanics);
     simulation.setCancel(run.cancel);
-    const EquilibriumResult eq = applyInitialState(simulation, morph, family, spec, x0);
-    if (family.start == Start::equilibrium) {
+    EquilibriumResult eq;
+    eq.converged = true;
+    if (run.exact_start) {
+      SimTK::State& s0 = simulation.initialState();
+      const auto& [q, u] = *run.exact_start;
+      if (static_cast<int>(q.size()) != s0.getNQ() || static_cast<int>(u.size()) != s0.getNU())
+        throw std::invalid_argument("the start state has " + std::to_string(q.size()) + " q and " +
+                                    std::to_string(u.size()) + " u; the model " +
+                                    std::to_string(s0.getNQ()) + " and " +
+                                    std::to_string(s0.getNU()));
+      for (int i = 0; i < s0.getNQ(); ++i) s0.updQ()[i] = q[static_cast<std::size_t>(i)];
+      for (int i = 0; i < s0.getNU(); ++i) s0.updU()[i] = u[static_cast<std::size_t>(i)];
+    } else {
+      eq = applyInitialState(simulation, morph, family, spec, x0);
+    }
+    if (run.on_start) {
+      const SimTK::State& s0 = simulation.initialState();
+      run.on_start(std::vector<double>(&s0.getQ()[0], &s0.getQ()[0] + s0.getNQ()),
+                   std::vector<double>(&s0.getU()[0], &s0.getU()[0] + s0.getNU()));
+    }
+    if (family.start == Start::equilibrium && !run.exact_start) {
       row.start_residual = eq.residual;
       row.start_feet_loaded = eq.feet_loaded;
       if (!eq.converged) throw std::runtime_error("the equilibrium start failed: " + eq.message);
@@ -583,6 +603,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     row.peak_energy = c.peak_energy;
     row.robot_energy = co.robot_energy;
     explain(samples, row);
+    row.robustness = robustnessOf(c, suite.e_tol, row.final.u_norm, suite.u_tol, info.tracking,
+                                  row.final.V0, row.final.VT);
     row.gating_passed = r.finished && c.gatingPassed() && expected;
   }
   return row;

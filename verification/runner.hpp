@@ -23,6 +23,7 @@
 #include <functional>
 #include <iosfwd>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,17 @@ struct JobRun {
   std::function<void(const sim::Sample&)> on_sample;
   /// Set from another thread to stop the trial (it then ends as an error row).
   const std::atomic<bool>* cancel = nullptr;
+  /// The start to run instead of the family's random draw (walker falsify: a point of the
+  /// family's box).  The trial's generator is still advanced by the draw, so that a
+  /// tracking law's reference is the job's.  Applied as the family's start applies a draw
+  /// (an equilibrium start re-solves the base on the offsets).
+  std::optional<InitialState> initial;
+  /// The start as the State itself (every generalized coordinate and speed of the model,
+  /// Simbody's order): set instead of applying any start, so that a recorded start is
+  /// replayed exactly (walker simulate --initial).  `initial` then only names it in the row.
+  std::optional<std::pair<std::vector<double>, std::vector<double>>> exact_start;
+  /// Called with the State's q and u once the start is applied, before the run.
+  std::function<void(const std::vector<double>& q, const std::vector<double>& u)> on_start;
   /// Seams for tests only (not reachable from the command line): change the host's
   /// options (e.g. a wrong law through evaluate_override) or the law's description of
   /// itself (e.g. a wrong claim) before the trial runs.

@@ -50,6 +50,12 @@ Json gasJson(const GasResult& g) {
               {"cause", g.cause}};
 }
 
+/// A robustness: NaN as null, an infinity (a claim that constrained nothing) as ±1e300, as
+/// a check's margin is written.
+Json robustnessNumber(double v) {
+  return std::isnan(v) ? Json(nullptr) : std::isinf(v) ? Json(v > 0 ? 1e300 : -1e300) : Json(v);
+}
+
 Json vec(const std::vector<double>& v) {
   Json a = Json::array();
   for (double x : v) a.push_back(number(x));
@@ -317,6 +323,10 @@ void readOutcome(const Fields& in, TrialRow& r) {
   r.peak_energy = in.num("peak_energy");
   r.robot_energy = in.num("robot_energy");
   r.peak_tau_pss = in.num("peak_tau_pss");
+  const Fields rob = in.object("robustness");
+  r.robustness.literal = rob.num("literal");
+  r.robustness.accounted = rob.num("accounted");
+  r.robustness.gas = rob.num("gas");
   const Fields e = in.object("explain");
   Explain& x = r.explain;
   x.Pi = e.num("Pi");
@@ -484,6 +494,9 @@ std::string toJsonLine(const TrialRow& r) {
     j["peak_energy"] = number(r.peak_energy);
     j["robot_energy"] = number(r.robot_energy);
     j["peak_tau_pss"] = number(r.peak_tau_pss);
+    j["robustness"] = Json{{"literal", robustnessNumber(r.robustness.literal)},
+                           {"accounted", robustnessNumber(r.robustness.accounted)},
+                           {"gas", robustnessNumber(r.robustness.gas)}};
     const Explain& x = r.explain;
     j["explain"] = Json{{"Pi", number(x.Pi)},           {"Pi_flight", number(x.Pi_flight)},
                         {"Pi_partial", number(x.Pi_partial)},

@@ -3,7 +3,7 @@
 // runner builds rows, merge and the report read them.
 //
 // The JSON form: an object per line with the keys of TrialRow below (nested objects for
-// initial, checks, gas, explain, final, ledger).  64-bit seeds are written as decimal
+// initial, checks, gas, robustness, explain, final, ledger).  64-bit seeds are written as decimal
 // strings (most JSON readers keep only 53 bits of a number).  NaN and infinities are
 // written as null and read back as NaN.  "plan" is the digest of the run's plan
 // (verification/plan.hpp) that the row belongs to.  The last key, "checksum", is the
@@ -26,6 +26,7 @@
 
 #include <walker/controller/simbody/ledger.hpp>
 #include <walker/verification/checks.hpp>
+#include <walker/verification/robustness.hpp>
 
 namespace walker::verify {
 
@@ -150,6 +151,9 @@ struct TrialRow {
   host::Ledger ledger;            ///< at the end
   double peak_tau_pss = kNaN;     ///< [N m]
   bool gating_passed = false;
+  /// Each claim's robustness (robustness.hpp): the literal and accounted checks' margins,
+  /// GAS's from the final state; NaN where the claim does not apply.
+  Robustness robustness;
 
   // Where a row that was read came from (not part of the JSON form).
   std::string where;  ///< "FILE:LINE"

@@ -5,6 +5,7 @@
 #define BOOST_TEST_MODULE falsify
 #include <boost/test/unit_test.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,7 @@
 
 #include <walker/io/files.hpp>
 #include <walker/verification/falsify.hpp>
+#include <walker/verification/runner.hpp>
 #include <walker/verification/suite.hpp>
 
 #include "support/run_walker.hpp"
@@ -149,4 +151,63 @@ BOOST_AUTO_TEST_CASE(bad_options_are_refused_naming_them) {
     BOOST_TEST(r.status == 2, r.output);
     BOOST_TEST(r.output.find(part) != std::string::npos, r.output);
   }
+}
+
+// A suite's "falsify" section (suite.hpp FalsifySearch): a job of study "falsify" whose row
+// is the search's worst trial with both methods' outcome, read back, reported under "Worst
+// cases found" and resumed like any job; and the section's bad values refused by path.
+BOOST_AUTO_TEST_CASE(a_suite_runs_its_falsify_section_as_a_job) {
+  const Scratch s;
+  Json suite = Json::parse(verify::loadSuiteText("ci"));
+  suite["name"] = "falsify-only";
+  suite["laws"] = {"eq22"};
+  suite["run"]["duration"] = 0.05;
+  for (Json& f : suite["families"]) f["trials"] = 0;
+  suite["convergence"]["laws"] = Json::array();
+  suite.erase("experiments");
+  suite.erase("maps");
+  suite["falsify"] = {{{"law", "eq22"}, {"claim", "literal"}, {"family", "stance"}, {"budget", 2}}};
+  std::ofstream(s.dir / "f.json") << suite.dump(1);
+  verify::VerifyOptions o;
+  o.suite = (s.dir / "f.json").string();
+  o.out_dir = (s.dir / "run").string();
+  o.threads = 1;
+  o.progress = false;
+  std::ostringstream out;
+  BOOST_TEST(verify::runVerify(o, out) == 0, out.str());
+  const auto rows = verify::readTrials(s.dir / "run");
+  BOOST_REQUIRE(rows.size() == 1u);
+  const verify::TrialRow& r = rows.front();
+  BOOST_TEST(r.study == "falsify");
+  BOOST_TEST(r.finding == "literal");
+  BOOST_TEST(r.falsify.ran);
+  BOOST_TEST(r.falsify.budget == 2);
+  BOOST_TEST(r.falsify.q.size() == 21u);
+  BOOST_TEST(r.falsify.search_worst == r.robustness.literal);
+  BOOST_TEST(!std::isnan(r.falsify.random_worst));
+  const std::string md = slurp(s.dir / "run" / "report.md");
+  BOOST_TEST(md.find("## Worst cases found") != std::string::npos, md);
+  BOOST_TEST(md.find("| eq22 | literal | stance | the suite's | 2 |") != std::string::npos, md);
+  // Resumed with every job done: nothing runs, nothing changes.
+  const std::string before = slurp(s.dir / "run" / "trials.jsonl");
+  o.resume = true;
+  BOOST_TEST(verify::runVerify(o, out) == 0);
+  BOOST_TEST(slurp(s.dir / "run" / "trials.jsonl") == before);
+
+  auto refused = [&](const std::function<void(Json&)>& change, const std::string& part) {
+    Json bad = suite;
+    change(bad["falsify"][0]);
+    try {
+      verify::parseSuite(bad.dump(), "bad");
+    } catch (const std::invalid_argument& e) {
+      BOOST_TEST_MESSAGE(e.what());
+      return std::string(e.what()).find(part) != std::string::npos;
+    }
+    return false;
+  };
+  BOOST_TEST(refused([](Json& f) { f["budget"] = 0; }, "/falsify/0/budget"));
+  BOOST_TEST(refused([](Json& f) { f["family"] = "nowhere"; }, "/falsify/0/family"));
+  BOOST_TEST(refused([](Json& f) { f["law"] = "eq99"; }, "/falsify/0/law"));
+  BOOST_TEST(refused([](Json& f) { f["claim"] = "maybe"; }, "/falsify/0/claim"));
+  BOOST_TEST(refused([](Json& f) { f["extra"] = 1; }, "/falsify/0/extra"));
 }

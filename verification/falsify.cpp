@@ -62,13 +62,12 @@ std::string lawList(const std::vector<control::LawId>& laws) {
   return s;
 }
 
-Target makeTarget(const std::string& suite_name, const std::string& law_name,
-                  const std::string& claim, const std::string& family,
-                  const std::string& experiment) {
+/// The target in `suite` (loaded, its controller resolved for `morph`, or not yet).
+Target targetOf(Suite suite, const model::Morphology* morph, const std::string& law_name,
+                const std::string& claim, const std::string& family,
+                const std::string& experiment) {
   Target t;
-  t.suite_source = suite_name;
-  t.suite_text = suiteText(suite_name);
-  t.suite = loadSuite(suite_name);
+  t.suite = std::move(suite);
   control::LawId law;
   try {
     law = control::parseLawId(law_name);
@@ -130,8 +129,17 @@ Target makeTarget(const std::string& suite_name, const std::string& law_name,
   }
   j.family = family_name;
   j.seed = trialSeed(streamSeed(t.suite.master_seed, stream), 0);
-  t.morph = model::loadMorphology(t.suite.morphology);
-  resolveController(t.suite, t.morph);
+  t.morph = morph ? *morph : model::loadMorphology(t.suite.morphology);
+  if (!t.suite.controller) resolveController(t.suite, t.morph);
+  return t;
+}
+
+Target makeTarget(const std::string& suite_name, const std::string& law_name,
+                  const std::string& claim, const std::string& family,
+                  const std::string& experiment) {
+  Target t = targetOf(loadSuite(suite_name), nullptr, law_name, claim, family, experiment);
+  t.suite_source = suite_name;
+  t.suite_text = suiteText(suite_name);
   return t;
 }
 
@@ -389,6 +397,88 @@ int runFalsify(const FalsifyOptions& opt, std::ostream& out) {
       << "summary.json\n";
   if (!plot_problem.empty()) out << "note: " << plot_problem << "\n";
   return found.best >= 0 ? 0 : 1;
+}
+
+TrialRow falsifyJobRow(const Suite& suite, const model::Morphology& morph, const Job& job,
+                       TrialRow planned) {
+  const FalsifySearch& f = suite.falsify.at(static_cast<std::size_t>(job.falsify));
+  const Target t = targetOf(suite, &morph, control::toString(f.law), enumToString(f.claim),
+                            f.experiment.empty() ? f.family : "", f.experiment);
+  const SearchBox box = familyBox(t.family, t.morph);
+  const std::size_t n = static_cast<std::size_t>(t.morph.jointCount());
+  // Both methods on this thread, one trial after the other: the runner runs jobs in
+  // parallel.  Their rows in evaluation order.
+  std::vector<TrialRow> rows;
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> starts;
+  const Objective objective = [&](const std::vector<double>& x) {
+    JobRun run;
+    run.initial = pointState(x, n);
+    std::pair<std::vector<double>, std::vector<double>> start;
+    run.on_start = [&](const std::vector<double>& q, const std::vector<double>& u) {
+      start = {q, u};
+    };
+    rows.push_back(runJob(t.suite, t.morph, t.job, run));
+    starts.push_back(start);
+    Evaluation e;
+    e.gating_passed = gatingExceptClaim(rows.back(), e.note);
+    e.robustness = claimRobustness(rows.back(), t.claim);
+    return e;
+  };
+  SearchOptions so;
+  so.budget = f.budget;
+  so.seed = job.seed;
+  const SearchResult found = search(box, objective, so);
+  const std::size_t searched = rows.size();
+  const SearchResult random = randomSampling(box, objective, f.budget, job.seed, 1);
+  const std::size_t pick = found.best >= 0 ? static_cast<std::size_t>(found.best) : 0;
+  const TrialRow& w = rows.at(pick);
+  TrialRow row = std::move(planned);
+  row.ok = w.ok;
+  row.error = w.error;
+  row.t_end = w.t_end;
+  row.steps = w.steps;
+  row.wall_seconds = 0;
+  for (const TrialRow& r : rows) row.wall_seconds += r.wall_seconds;
+  row.integrator_messages = w.integrator_messages;
+  row.initial = w.initial;
+  row.start_residual = w.start_residual;
+  row.start_feet_loaded = w.start_feet_loaded;
+  row.checks = w.checks;
+  row.gas = w.gas;
+  row.linear = w.linear;
+  row.literal_deficit = w.literal_deficit;
+  row.literal_deficit_settled = w.literal_deficit_settled;
+  row.blew_up = w.blew_up;
+  row.peak_energy = w.peak_energy;
+  row.robot_energy = w.robot_energy;
+  row.explain = w.explain;
+  row.final = w.final;
+  row.ledger = w.ledger;
+  row.peak_tau_pss = w.peak_tau_pss;
+  row.robustness = w.robustness;
+  FalsifyRecord& x = row.falsify;
+  x.ran = true;
+  x.budget = f.budget;
+  x.search_worst = found.worst();
+  x.random_worst = random.worst();
+  x.search_worst_at = found.best;
+  x.random_worst_at = random.best;
+  x.search_first_violation = found.first_violation;
+  x.random_first_violation = random.first_violation;
+  x.search_gating_failures = found.gating_failures;
+  x.random_gating_failures = random.gating_failures;
+  x.q = starts.at(pick).first;
+  x.u = starts.at(pick).second;
+  (void)searched;
+  // A finding: it fails the suite only when no trial of the search passed gating (then
+  // the row is its first trial's, whose gating failure names the problem).
+  row.gating_passed = found.best >= 0;
+  if (found.best < 0 && row.ok) {
+    row.ok = false;
+    row.error = "falsify: no trial of the search passed gating (first: " +
+                found.evaluations.front().e.note + ")";
+  }
+  return row;
 }
 
 Replay replayFalsified(const std::string& row_file, const std::string& csv_file) {

@@ -29,6 +29,7 @@
 #include <optional>
 #include <string>
 
+#include <walker/model/morphology.hpp>
 #include <walker/verification/trial_row.hpp>
 
 namespace walker::verify {
@@ -55,6 +56,16 @@ struct FalsifyOptions {
 /// family or experiment the suite does not have or that does not run the law, a law
 /// without the claim.
 int runFalsify(const FalsifyOptions& opt, std::ostream& out);
+
+struct Job;
+struct Suite;
+
+/// A suite's falsification search as a job (study "falsify", suite.hpp FalsifySearch):
+/// both methods on this thread, and the row `planned` (plannedRow) filled with the
+/// search's worst trial and the outcome of both (TrialRow::falsify).  Its gating passes
+/// when some trial of the search passed gating.
+TrialRow falsifyJobRow(const Suite& suite, const model::Morphology& morph, const Job& job,
+                       TrialRow planned);
 
 struct Replay {
   TrialRow row;         ///< the trial run again

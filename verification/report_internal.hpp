@@ -37,6 +37,8 @@ double jsonNumber(const Json& v);
 
 /// report.md's section "Robustness" from the rows (report_robustness.cpp).
 std::string robustnessSection(const std::vector<TrialRow>& rows);
+/// report.md's section "Worst cases found": the suite's falsification searches (report_robustness.cpp).
+std::string falsifySection(const std::vector<TrialRow>& rows);
 
 /// Writes `file` atomically (io/files.hpp); a failure is a ReportError naming the file
 /// (report.cpp).

@@ -723,6 +723,7 @@ std::string renderReport(const Json& summary, const std::vector<TrialRow>& rows,
          gatingSection(summary) + summarySection(summary) + checksSection() + gasSection(summary) +
          experimentsSection(summary) + linearSection(summary, plots) + errorSection(summary) +
          explanationSection(summary) + detail::robustnessSection(rows) +
+         detail::falsifySection(rows) +
          studiesSection(summary, plots) + timingSection(rows);
 }
 

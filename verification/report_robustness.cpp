@@ -80,4 +80,37 @@ std::string robustnessSection(const std::vector<TrialRow>& rows) {
   return md.str() + "\n";
 }
 
+std::string falsifySection(const std::vector<TrialRow>& rows) {
+  std::ostringstream md;
+  std::size_t n = 0;
+  auto num = [](double v) {
+    if (std::isnan(v)) return std::string("none");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return std::string(buf);
+  };
+  auto at = [](long i) { return i >= 0 ? std::to_string(i + 1) : std::string("none"); };
+  for (const TrialRow& r : rows) {
+    if (r.study != "falsify") continue;
+    if (n++ == 0)
+      md << "## Worst cases found\n\nThe suite's falsification searches (`walker falsify` as "
+            "jobs: docs/theory.md section 5.7): the least robustness of the claim that "
+            "CRS2 + BOBYQA found in the family's box of starts, beside uniform random "
+            "sampling's at the same budget; a negative value is a start where the claim "
+            "fails. The worst start's State is the row's `falsify.q` and `falsify.u`.\n\n"
+         << "| law | claim | family | run | budget | search: worst (simulation) | random: "
+            "worst (simulation) | first violation: search / random | gating failures: "
+            "search / random |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    const verify::FalsifyRecord& x = r.falsify;
+    md << "| " << r.law << " | " << r.finding << " | " << r.family << " | "
+       << (r.experiment.empty() ? "the suite's" : "experiment " + r.experiment) << " | " << x.budget
+       << " | " << num(x.search_worst) << " (" << at(x.search_worst_at) << ") | "
+       << num(x.random_worst) << " (" << at(x.random_worst_at) << ") | "
+       << at(x.search_first_violation) << " / " << at(x.random_first_violation) << " | "
+       << x.search_gating_failures << " / " << x.random_gating_failures << " |\n";
+    if (!r.ok) md << "\n" << r.law << ": " << r.error << "\n\n";
+  }
+  return n ? md.str() + "\n" : "";
+}
+
 }  // namespace walker::report::detail

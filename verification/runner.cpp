@@ -27,6 +27,7 @@
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
 #include <walker/verification/messages.hpp>
+#include <walker/verification/falsify.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/simulation.hpp>
 #include <walker/verification/stability_study.hpp>
@@ -436,6 +437,11 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
   row.trial = job.trial;
   row.seed = job.seed;
   row.settle = family.settle;
+  if (job.falsify >= 0) {
+    const FalsifySearch& f = suite.falsify.at(static_cast<std::size_t>(job.falsify));
+    row.finding = enumToString(f.claim);
+    row.experiment = f.experiment;
+  }
   if (job.study != "map" && job.experiment >= 0) {
     const Experiment& x = suite.experiments.at(static_cast<std::size_t>(job.experiment));
     row.experiment = x.name;
@@ -486,6 +492,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   if (run.initial) x0 = *run.initial;
   TrialRow row = plannedRow(suite, morph, job);
   if (job.study == "map") return mapRow(suite, morph, job, row);
+  if (job.study == "falsify") return falsifyJobRow(suite, suite_morph, job, row);
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
@@ -673,7 +680,12 @@ std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why) {
   }
 }
 
-double jobWallBudget(const Suite& suite) { return 2 * suite.max_wall_seconds + 2; }
+double jobWallBudget(const Suite& suite, const Job& job) {
+  const double trial = 2 * suite.max_wall_seconds + 2;
+  if (job.falsify < 0) return trial;
+  // A falsification search: its two methods' trials one after the other.
+  return 2.0 * suite.falsify.at(static_cast<std::size_t>(job.falsify)).budget * trial;
+}
 
 std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
                                          const std::string& row_file) {
@@ -940,8 +952,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   }
   // A job in a process of its own (VerifyOptions::worker): its row, or nothing when the
   // run was interrupted (not a result).
-  const double budget = jobWallBudget(suite);
   auto inWorker = [&](const Job& job) -> std::optional<TrialRow> {
+    const double budget = jobWallBudget(suite, job);
     const fs::path row_file = dir / (".worker-job-" + std::to_string(job.index) + ".jsonl");
     std::vector<std::string> argv = opt.worker;
     for (std::string& a : workerArguments(opt, job.index, row_file.string()))

@@ -129,8 +129,9 @@ struct VerifyOptions {
 std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why);
 
 /// A job's wall budget in a worker process: twice the suite's max_wall_seconds (where the
-/// simulation stops itself) plus 2 s, for the set-up, linearization and checks [s].
-double jobWallBudget(const Suite& suite);
+/// simulation stops itself) plus 2 s, for the set-up, linearization and checks [s]; for a
+/// falsification search, that for each of its 2 x budget trials.
+double jobWallBudget(const Suite& suite, const Job& job);
 
 /// The arguments after VerifyOptions::worker that run job `job` of the run `opt` describes
 /// and write its row to `row_file`: --suite, --laws, --morphology, --trials, --seed,

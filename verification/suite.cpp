@@ -40,6 +40,9 @@
 //    optional "maps": [{"laws": [...], "kp": [lo, hi, n], "kd": [lo, hi, n]}] (log-spaced
 //                  grids of every joint's gains, n in 1..50; the eigenvalues at each point,
 //                  no simulation),
+//    optional "falsify": [{"law": "eq22", "claim": "literal"|"gas", "family": "stance" or
+//                  "experiment": "damped-regulation" (its run and family), "budget": n}]
+//                  (walker falsify as a job of the suite: verification/falsify.hpp),
 //    optional "controller": "FILE" (a controller file, verification/controller_file.hpp,
 //                  relative to the suite file) or {...} (one inline; parsed for the robot
 //                  by resolveController, when its joint count is known)}
@@ -472,6 +475,45 @@ void readMaps(ObjectReader& root, Suite& s) {
   }
 }
 
+void readFalsify(ObjectReader& root, Suite& s) {
+  if (!root.has("falsify")) return;
+  const Json* a = root.array("falsify", "an array of falsification searches");
+  if (!a) return;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    ObjectReader r(&(*a)[i], json::childPath(root.path("falsify"), i), root.log());
+    FalsifySearch f;
+    std::string law;
+    r.string("law", law);
+    try {
+      f.law = control::parseLawId(law);
+    } catch (const std::invalid_argument&) {
+      r.log().report(r.path("law"), json::text(law), "a law id (walker laws)");
+    }
+    f.claim = readEnum(r, "claim", Finding::literal);
+    if (r.has("experiment")) {
+      r.string("experiment", f.experiment);
+      const auto x = std::find_if(s.experiments.begin(), s.experiments.end(),
+                                  [&](const Experiment& e) { return e.name == f.experiment; });
+      if (x == s.experiments.end())
+        r.log().report(r.path("experiment"), json::text(f.experiment),
+                       "the name of one of the suite's experiments");
+      else
+        f.family = x->family;
+    } else {
+      r.string("family", f.family);
+      if (std::none_of(s.families.begin(), s.families.end(),
+                       [&](const Family& x) { return x.name == f.family; }))
+        r.log().report(r.path("family"), json::text(f.family),
+                       "the name of one of the suite's families");
+    }
+    trialCount(r, "budget", f.budget);
+    if (f.budget < 1)
+      r.log().report(r.path("budget"), std::to_string(f.budget), "at least 1 simulation");
+    r.finish();
+    s.falsify.push_back(f);
+  }
+}
+
 }  // namespace
 
 Suite parseSuite(const std::string& json_text, const std::string& source) {
@@ -512,6 +554,7 @@ Suite parseSuite(const std::string& json_text, const std::string& source) {
     readConvergence(root.object("convergence"), s);
     readExperiments(root, s);
     readMaps(root, s);
+    readFalsify(root, s);
     if (root.has("controller")) {
       const Json* c = root.get("controller", "a path or a controller object");
       if (c->is_string() && !c->get<std::string>().empty()) {
@@ -545,6 +588,7 @@ double plannedJobCount(const Suite& s) {
   double experiments = 0;
   for (const Experiment& e : s.experiments) experiments += 1.0 * e.laws.size() * e.trials;
   for (const StabilityMap& m : s.maps) experiments += 1.0 * m.kp_n * m.kd_n;
+  experiments += static_cast<double>(s.falsify.size());
   return (1.0 + s.sweep.size()) * per_config +
          1.0 * c.laws.size() * (c.eps.size() + c.rates.size()) * c.trials + experiments;
 }
@@ -693,6 +737,17 @@ std::vector<Job> planJobs(const Suite& suite) {
         cfg.kd = d;
         add("map", m.law, cfg, "map", k++);
       }
+  }
+  for (std::size_t k = 0; k < suite.falsify.size(); ++k) {
+    const FalsifySearch& f = suite.falsify[k];
+    RunConfig cfg = suite.run;
+    for (const Experiment& x : suite.experiments)
+      if (x.name == f.experiment) cfg = x.run;
+    for (const Family& fam : suite.families)
+      if (fam.name == f.family && fam.duration > 0 && f.experiment.empty())
+        cfg.duration = fam.duration;
+    add("falsify", f.law, cfg, f.family, static_cast<int>(k));
+    jobs.back().falsify = static_cast<int>(k);
   }
   return jobs;
 }

@@ -135,6 +135,18 @@ struct Experiment {
   std::string if_holds, if_fails; ///< the conclusion in each case, in words
 };
 
+/// A search of `walker falsify` run as a job of the suite (study "falsify"): the start in
+/// a family's box (or an experiment's run and family) that minimises a law's claim's
+/// robustness, at `budget` simulations, beside random sampling at the same budget
+/// (verification/falsify.hpp).  Seeded from the job's stream "falsify/<family>".
+struct FalsifySearch {
+  control::LawId law = control::LawId::eq22;
+  Finding claim = Finding::literal;
+  std::string family;      ///< the family's box (the experiment's family with one)
+  std::string experiment;  ///< "" : the suite's run; else that experiment's run
+  int budget = 200;        ///< simulations per method
+};
+
 struct Convergence {
   std::vector<control::LawId> laws;  ///< empty: none
   int trials = 1;
@@ -169,6 +181,7 @@ struct Suite {
   Convergence convergence;
   std::vector<Experiment> experiments;
   std::vector<StabilityMap> maps;
+  std::vector<FalsifySearch> falsify;
   /// The controller file (verification/controller_file.hpp) every job runs with, as JSON
   /// text, and where it came from (for messages): the suite's "controller" key (a path
   /// relative to the suite file, or an inline object) or verify --controller.  Empty: the
@@ -203,8 +216,9 @@ std::string loadSuiteText(const std::string& name);
 /// One unit of work: a law on one initial state under one configuration.
 struct Job {
   int index = 0;              ///< position in the plan (the global job number)
-  std::string study;          ///< "main", "eps", "rate", "experiment" or "map"
+  std::string study;          ///< "main", "eps", "rate", "experiment", "map" or "falsify"
   int experiment = -1;        ///< index into Suite::experiments (study "experiment")
+  int falsify = -1;           ///< index into Suite::falsify (study "falsify")
   control::LawId law = control::LawId::eq22;
   RunConfig config;
   std::string family;
@@ -214,7 +228,8 @@ struct Job {
 
 /// Every job of the suite, in a fixed order: main trials (configuration, law, family,
 /// trial), then the convergence studies (law, ε ..., rate ..., trial), then the experiments
-/// (experiment, law, trial), then the maps (map, K_P, K_D: the gains in the job's config).
+/// (experiment, law, trial), then the maps (map, K_P, K_D: the gains in the job's config),
+/// then the falsification searches (one job each).
 std::vector<Job> planJobs(const Suite& suite);
 
 }  // namespace walker::verify

@@ -229,7 +229,7 @@ void readIdentity(const Fields& in, TrialRow& r) {
         return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
       }))
     in.fail("plan", "16 lowercase hex digits (the plan's digest)", Json(r.plan));
-  r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map"});
+  r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map", "falsify"});
   r.law = in.str("law");
   r.law_origin = in.present("law_origin") ? in.str("law_origin") : "";
   if (r.law_origin.size() > 4096) in.fail("law_origin", "at most 4096 characters", Json(r.law_origin));
@@ -323,6 +323,23 @@ void readOutcome(const Fields& in, TrialRow& r) {
   r.peak_energy = in.num("peak_energy");
   r.robot_energy = in.num("robot_energy");
   r.peak_tau_pss = in.num("peak_tau_pss");
+  if (r.study == "falsify") {
+    const Fields f = in.object("falsify");
+    FalsifyRecord& x = r.falsify;
+    x.ran = true;
+    const long big = std::numeric_limits<long>::max();
+    x.budget = f.integer("budget", 1, big);
+    x.search_worst = f.num("search_worst");
+    x.random_worst = f.num("random_worst");
+    x.search_worst_at = f.integer("search_worst_at", -1, big);
+    x.random_worst_at = f.integer("random_worst_at", -1, big);
+    x.search_first_violation = f.integer("search_first_violation", -1, big);
+    x.random_first_violation = f.integer("random_first_violation", -1, big);
+    x.search_gating_failures = f.integer("search_gating_failures", 0, big);
+    x.random_gating_failures = f.integer("random_gating_failures", 0, big);
+    x.q = f.numbers("q", 10'000);
+    x.u = f.numbers("u", 10'000);
+  }
   const Fields rob = in.object("robustness");
   r.robustness.literal = rob.num("literal");
   r.robustness.accounted = rob.num("accounted");
@@ -494,6 +511,20 @@ std::string toJsonLine(const TrialRow& r) {
     j["peak_energy"] = number(r.peak_energy);
     j["robot_energy"] = number(r.robot_energy);
     j["peak_tau_pss"] = number(r.peak_tau_pss);
+    if (r.study == "falsify") {
+      const FalsifyRecord& x = r.falsify;
+      j["falsify"] = Json{{"budget", x.budget},
+                          {"search_worst", robustnessNumber(x.search_worst)},
+                          {"random_worst", robustnessNumber(x.random_worst)},
+                          {"search_worst_at", x.search_worst_at},
+                          {"random_worst_at", x.random_worst_at},
+                          {"search_first_violation", x.search_first_violation},
+                          {"random_first_violation", x.random_first_violation},
+                          {"search_gating_failures", x.search_gating_failures},
+                          {"random_gating_failures", x.random_gating_failures},
+                          {"q", vec(x.q)},
+                          {"u", vec(x.u)}};
+    }
     j["robustness"] = Json{{"literal", robustnessNumber(r.robustness.literal)},
                            {"accounted", robustnessNumber(r.robustness.accounted)},
                            {"gas", robustnessNumber(r.robustness.gas)}};

@@ -85,6 +85,18 @@ struct InitialRecord {
   double lift = 0;          ///< lowest foot above touching [m]
 };
 
+/// A suite's falsification search (study "falsify", verification/falsify.hpp): the row is
+/// the search's worst trial, and this its outcome beside random sampling's.
+struct FalsifyRecord {
+  bool ran = false;
+  long budget = 0;                       ///< simulations per method
+  double search_worst = kNaN, random_worst = kNaN;  ///< the least robustness of each
+  long search_worst_at = -1, random_worst_at = -1;  ///< its simulation (0-based; -1: none)
+  long search_first_violation = -1, random_first_violation = -1;
+  long search_gating_failures = 0, random_gating_failures = 0;
+  std::vector<double> q, u;              ///< the worst start as the State (Simbody's order)
+};
+
 struct TrialRow {
   // Identity: which job of which run, and its configuration.
   long job = 0, jobs_total = 0;
@@ -92,7 +104,7 @@ struct TrialRow {
   std::uint64_t master_seed = 0;
   std::string version;            ///< git describe of the code that ran
   std::string plan;               ///< the digest of the run's plan (plan.hpp), 16 hex digits
-  std::string study = "main";     ///< "main", "eps", "rate" or "experiment"
+  std::string study = "main";     ///< "main", "eps", "rate", "experiment", "map" or "falsify"
   std::string experiment;         ///< the experiment's name (study "experiment"), else ""
   std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
   /// A registered law's origin (control::LawEntry::origin: "registered by plugin NAME
@@ -154,6 +166,7 @@ struct TrialRow {
   /// Each claim's robustness (robustness.hpp): the literal and accounted checks' margins,
   /// GAS's from the final state; NaN where the claim does not apply.
   Robustness robustness;
+  FalsifyRecord falsify;          ///< study "falsify" only
 
   // Where a row that was read came from (not part of the JSON form).
   std::string where;  ///< "FILE:LINE"

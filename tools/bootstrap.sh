@@ -27,10 +27,11 @@ esac
 # The Python module and its tests: python3-dev, pybind11-dev, python3-numpy, python3-pytest.
 # The sanitizer build: clang and its runtimes.  walker-mujoco-bench (benchmarks/, optional:
 # built when found): libmujoco-dev.  The coverage of the law core (tools/coverage.sh): gcovr.
+# walker falsify's search: libnlopt-cxx-dev (NLopt's C++ interface).
 packages=(cmake g++ make libsimbody-dev libeigen3-dev libboost-test-dev nlohmann-json3-dev
-          libcli11-dev liburdfdom-dev libbenchmark-dev gnuplot-nox libjs-three chromium
-          slurm-wlm python3 python3-dev pybind11-dev python3-numpy python3-pytest libmujoco-dev
-          gcovr)
+          libcli11-dev liburdfdom-dev libnlopt-cxx-dev libbenchmark-dev gnuplot-nox libjs-three
+          chromium slurm-wlm python3 python3-dev pybind11-dev python3-numpy python3-pytest
+          libmujoco-dev gcovr)
 if $sanitizers; then packages+=(clang libclang-rt-14-dev); fi
 build=build
 log=build.log

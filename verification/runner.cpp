@@ -27,6 +27,7 @@
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>
 #include <walker/verification/messages.hpp>
+#include <walker/verification/falsify.hpp>
 #include <walker/verification/report.hpp>
 #include <walker/verification/simulation.hpp>
 #include <walker/verification/stability_study.hpp>
@@ -436,6 +437,11 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
   row.trial = job.trial;
   row.seed = job.seed;
   row.settle = family.settle;
+  if (job.falsify >= 0) {
+    const FalsifySearch& f = suite.falsify.at(static_cast<std::size_t>(job.falsify));
+    row.finding = enumToString(f.claim);
+    row.experiment = f.experiment;
+  }
   if (job.study != "map" && job.experiment >= 0) {
     const Experiment& x = suite.experiments.at(static_cast<std::size_t>(job.experiment));
     row.experiment = x.name;
@@ -483,8 +489,10 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   const model::Morphology morph = configuredMorphology(suite_morph, cfg);
   SplitMix64 rng(job.seed);
   InitialState x0 = drawInitialState(family, morph, rng);
+  if (run.initial) x0 = *run.initial;
   TrialRow row = plannedRow(suite, morph, job);
   if (job.study == "map") return mapRow(suite, morph, job, row);
+  if (job.study == "falsify") return falsifyJobRow(suite, suite_morph, job, row);
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
@@ -502,8 +510,27 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     if (run.host_seam) run.host_seam(ho);
     sim::Simulation simulation(morph, ho, setup.sim, setup.mechanics);
     simulation.setCancel(run.cancel);
-    const EquilibriumResult eq = applyInitialState(simulation, morph, family, spec, x0);
-    if (family.start == Start::equilibrium) {
+    EquilibriumResult eq;
+    eq.converged = true;
+    if (run.exact_start) {
+      SimTK::State& s0 = simulation.initialState();
+      const auto& [q, u] = *run.exact_start;
+      if (static_cast<int>(q.size()) != s0.getNQ() || static_cast<int>(u.size()) != s0.getNU())
+        throw std::invalid_argument("the start state has " + std::to_string(q.size()) + " q and " +
+                                    std::to_string(u.size()) + " u; the model " +
+                                    std::to_string(s0.getNQ()) + " and " +
+                                    std::to_string(s0.getNU()));
+      for (int i = 0; i < s0.getNQ(); ++i) s0.updQ()[i] = q[static_cast<std::size_t>(i)];
+      for (int i = 0; i < s0.getNU(); ++i) s0.updU()[i] = u[static_cast<std::size_t>(i)];
+    } else {
+      eq = applyInitialState(simulation, morph, family, spec, x0);
+    }
+    if (run.on_start) {
+      const SimTK::State& s0 = simulation.initialState();
+      run.on_start(std::vector<double>(&s0.getQ()[0], &s0.getQ()[0] + s0.getNQ()),
+                   std::vector<double>(&s0.getU()[0], &s0.getU()[0] + s0.getNU()));
+    }
+    if (family.start == Start::equilibrium && !run.exact_start) {
       row.start_residual = eq.residual;
       row.start_feet_loaded = eq.feet_loaded;
       if (!eq.converged) throw std::runtime_error("the equilibrium start failed: " + eq.message);
@@ -584,6 +611,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     row.peak_energy = c.peak_energy;
     row.robot_energy = co.robot_energy;
     explain(samples, row);
+    row.robustness = robustnessOf(c, suite.e_tol, row.final.u_norm, suite.u_tol, info.tracking,
+                                  row.final.V0, row.final.VT);
     row.gating_passed = r.finished && c.gatingPassed() && expected;
   }
   return row;
@@ -652,7 +681,12 @@ std::optional<Plan> recomputePlan(const Plan& recorded, std::string& why) {
   }
 }
 
-double jobWallBudget(const Suite& suite) { return 2 * suite.max_wall_seconds + 2; }
+double jobWallBudget(const Suite& suite, const Job& job) {
+  const double trial = 2 * suite.max_wall_seconds + 2;
+  if (job.falsify < 0) return trial;
+  // A falsification search: its two methods' trials one after the other.
+  return 2.0 * suite.falsify.at(static_cast<std::size_t>(job.falsify)).budget * trial;
+}
 
 std::vector<std::string> workerArguments(const VerifyOptions& opt, long job,
                                          const std::string& row_file) {
@@ -919,8 +953,8 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   }
   // A job in a process of its own (VerifyOptions::worker): its row, or nothing when the
   // run was interrupted (not a result).
-  const double budget = jobWallBudget(suite);
   auto inWorker = [&](const Job& job) -> std::optional<TrialRow> {
+    const double budget = jobWallBudget(suite, job);
     const fs::path row_file = dir / (".worker-job-" + std::to_string(job.index) + ".jsonl");
     std::vector<std::string> argv = opt.worker;
     for (std::string& a : workerArguments(opt, job.index, row_file.string()))

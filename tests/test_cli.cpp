@@ -322,7 +322,12 @@ BOOST_AUTO_TEST_CASE(robot_files_follow_the_morphology_rules) {
   CHECK_RUN(runWalker({"simulate", "--morphology", "comma.json", "--duration", "0.1", "--out", "run.csv"}), 2,
             "FL,knee");
   BOOST_TEST(slurp(kDir / "run.csv") == "t,earlier\n");
-  write("tiny.json", edited("\"radius\": 0.012", "\"radius\": 1e-06", false));
+  // The first foot's radius (the bodies' shapes, which come before the feet, have radii too).
+  std::string tiny = good;
+  const std::size_t foot = tiny.find("\"radius\": 0.012", tiny.find("\"feet\""));
+  BOOST_TEST_REQUIRE(foot != std::string::npos);
+  tiny.replace(foot, 15, "\"radius\": 1e-06");
+  write("tiny.json", tiny);
   CHECK_RUN(runWalker({"morphology", "validate", "tiny.json"}), 2, "/feet/0/radius: found 1e-06, expected a foot radius R");
   CHECK_RUN(runWalker({"morphology", "validate", "tiny.json"}), 2, "Hertz's d = (3 m g / (4 E* sqrt(R)))^(2/3) = ");
   write("dup.json", edited("\"mass\": ", "\"mass\": 501, \"mass\": ", false));

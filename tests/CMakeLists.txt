@@ -141,7 +141,14 @@ add_dependencies(test_fast walker)
 walker_test(test_real_robots LIBS walker_io)
 add_dependencies(test_real_robots walker)
 
-# `cmake --build build --target walker_fast_tests` builds what `ctest -L fast` runs and
+# walker falsify (verification/falsify_search.hpp, falsify.hpp)
+walker_test(test_falsify_search LIBS walker_verification)
+target_precompile_headers(test_falsify_search REUSE_FROM walker_model)
+walker_test(test_falsify LIBS walker_verification)
+target_precompile_headers(test_falsify REUSE_FROM walker_model)
+add_dependencies(test_falsify walker)
+
+# Last of the tests: `cmake --build build --target walker_fast_tests` builds what `ctest -L fast` runs and
 # nothing else (the sanitizer build of .ci/run).
 get_property(_fast GLOBAL PROPERTY WALKER_TEST_TARGETS_FALSE)
 add_custom_target(walker_fast_tests DEPENDS ${_fast} walker)
@@ -162,10 +169,3 @@ add_test(NAME default_build_type_keeps_ndebug_off
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/default-build-test
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckDefaultBuild.cmake)
-
-# walker falsify (verification/falsify_search.hpp, falsify.hpp)
-walker_test(test_falsify_search LIBS walker_verification)
-target_precompile_headers(test_falsify_search REUSE_FROM walker_model)
-walker_test(test_falsify LIBS walker_verification)
-target_precompile_headers(test_falsify REUSE_FROM walker_model)
-add_dependencies(test_falsify walker)

@@ -113,26 +113,13 @@ std::map<std::string, Shape> shapes(const model::Morphology& m) {
 
 std::string vec3(const Eigen::Vector3d& v) { return vec3(model::Vec3{v.x(), v.y(), v.z()}); }
 
-/// The box of uniform density with the body's mass and inertia about its centre of mass,
-/// along the inertia's principal axes: side a_i = sqrt(6 (I_j + I_k - I_i) / m), at least
-/// 0.1 mm (a rod's inertia has a zero side).  A body without mass has no box (nothing to
-/// draw but its links).
+/// The box of a body's inertia (model::inertiaBox), drawn; none for a body without mass.
 std::string inertiaBox(const model::BodySpec& b, const char* colour) {
-  if (!(b.mass > 0)) return "";
-  const model::Inertia& i = b.inertia;
-  Eigen::Matrix3d I;
-  I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
-  if (eig.info() != Eigen::Success) return "";
-  Eigen::Matrix3d R = eig.eigenvectors();
-  if (R.determinant() < 0) R.col(2) = -R.col(2);
-  const Eigen::Vector3d p = eig.eigenvalues();
-  Eigen::Vector3d size;
-  for (int a = 0; a < 3; ++a)
-    size[a] = std::max(std::sqrt(std::max(6 * (p.sum() - 2 * p[a]) / b.mass, 0.0)), 1e-4);
-  const Eigen::Quaterniond q(R);
-  std::string out = "{\"kind\":\"box\",\"size\":" + vec3(size) +
-                    ",\"pos\":" + vec3(b.com) + ",\"quat\":[";
+  const model::InertiaBox box = model::inertiaBox(b);
+  if (!box.valid) return "";
+  const Eigen::Quaterniond q(box.pose.linear());
+  std::string out = "{\"kind\":\"box\",\"size\":" + vec3(box.size) +
+                    ",\"pos\":" + vec3(Eigen::Vector3d(box.pose.translation())) + ",\"quat\":[";
   for (double x : {q.w(), q.x(), q.y(), q.z()}) {
     if (out.back() != '[') out += ',';
     appendNumber(out, x, 8);

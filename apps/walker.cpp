@@ -397,7 +397,7 @@ int runSimulate(const SimulateArgs& a) {
   };
   const char* tol_name =
       so.integrator == sim::IntegratorKind::rk_merson_fixed ? "step-doubling estimate" : "tolerance";
-  std::cout << "  energy balance KE + PE_g - W_act - W_c - W_stop: worst drift " << checks.physics.worst
+  std::cout << "  energy balance KE + PE_g - W_act - W_c - W_stop - W_body: worst drift " << checks.physics.worst
             << " J, " << tol_name << " " << checks.physics.tol << " J there (margin "
             << std::setprecision(3) << std::fixed << checks.physics.margin << ") "
             << verdict(checks.physics) << "\n";
@@ -411,14 +411,14 @@ int runSimulate(const SimulateArgs& a) {
   if (a.fast)
     std::cout << std::setprecision(3) << std::defaultfloat << "  --fast: " << r.realTimeFactor()
               << "x real time at an energy residual of " << std::scientific << std::setprecision(2)
-              << checks.physics.worst << " J (KE + PE_g - W_act - W_c - W_stop)\n";
+              << checks.physics.worst << " J (KE + PE_g - W_act - W_c - W_stop - W_body)\n";
   std::cout << std::fixed << std::setprecision(3)
             << "  plausible (nothing through the floor, no joint past its limit by more than "
             << co.plausibility.limit_tolerance << ", no collapse, no foot sliding more than "
             << co.plausibility.slide << " m in stance): "
             << (checks.plausible.pass ? "yes" : "NO: " + checks.plausible.detail) << "\n";
   std::cout << std::scientific << std::setprecision(2);
-  std::cout << "  contact subsystem bookkeeping W_c + dPE_contact + E_dissipated: "
+  std::cout << "  contact subsystem bookkeeping W_c + W_body + dPE_contact + E_dissipated: "
             << an.contact_books << " J (not gated: docs/theory.md section 5, check 1)\n";
   if (an.walking) {
     const verify::WalkingAnalysis& w = *an.walking;

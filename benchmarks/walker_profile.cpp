@@ -114,20 +114,20 @@ int main(int argc, char** argv) {
   SimTK::TimeStepper ts(wm.system(), *integ);
   const double duration = std::stod(a["duration"]), dt = std::stod(a["interval"]);
 
-  // E = KE + PE_g - W_act - W_c - W_stop; Q = KE + ½eᵀK_P e; closure from the law's claim.
+  // E = KE + PE_g - W_act - W_c - W_ext (stops, bodies); Q = KE + ½eᵀK_P e; closure from the law's claim.
   struct Snap { double E, Q; host::Ledger l; };
   auto snap = [&](const SimTK::State& s) {
     wm.system().realize(s, SimTK::Stage::Acceleration);
     const double ke = wm.matter().calcKineticEnergy(s);
     Snap x;
     x.l = host.ledger(s);
-    x.E = ke + wm.gravityPotential(s) - x.l.W_act - x.l.W_c - x.l.W_stop;
+    x.E = ke + wm.gravityPotential(s) - x.l.W_act - x.l.W_c - x.l.W_ext();
     x.Q = ke + host.evaluation(s).spring_energy;
     return x;
   };
   const control::Claim& claim = control::lawInfo(id).claim;
   auto closure = [&](const Snap& f, const Snap& x) {
-    double r = x.Q - f.Q + (x.l.D_j - f.l.D_j) - (x.l.Pi - f.l.Pi) - (x.l.W_stop - f.l.W_stop);
+    double r = x.Q - f.Q + (x.l.D_j - f.l.D_j) - (x.l.Pi - f.l.Pi) - (x.l.W_ext() - f.l.W_ext());
     if (claim.A_f) r += x.l.A_f - f.l.A_f;
     if (claim.A_j) r += x.l.A_j - f.l.A_j;
     if (claim.A_c) r += x.l.A_c - f.l.A_c;

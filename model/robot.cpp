@@ -1,5 +1,7 @@
 #include <walker/model/robot.hpp>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -87,6 +89,76 @@ std::vector<Eigen::Isometry3d> bodyPoses(const Robot& r, const std::vector<doubl
            transform(b.joint.child_frame).inverse();
   }
   return X;
+}
+
+InertiaBox inertiaBox(const BodySpec& b) {
+  InertiaBox box;
+  if (!(b.mass > 0)) return box;
+  const Inertia& i = b.inertia;
+  Eigen::Matrix3d I;
+  I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  if (eig.info() != Eigen::Success || !I.allFinite()) return box;
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);
+  const Eigen::Vector3d p = eig.eigenvalues();
+  for (int a = 0; a < 3; ++a)
+    box.size[a] = std::max(std::sqrt(std::max(6 * (p.sum() - 2 * p[a]) / b.mass, 0.0)), 1e-4);
+  box.pose.linear() = R;
+  box.pose.translation() = Eigen::Vector3d(b.com[0], b.com[1], b.com[2]);
+  box.valid = true;
+  return box;
+}
+
+namespace {
+
+// The spheres of a box of half-sides `half` placed by `pose` in the body frame: radius the
+// smallest half-side, one in each distinct corner inset by it.
+void boxSpheres(int body, const Eigen::Vector3d& half, const Eigen::Isometry3d& pose,
+                std::vector<ContactSphere>& out) {
+  const double r = half.minCoeff();
+  if (!(r > 0)) return;
+  const Eigen::Vector3d inset = half - Eigen::Vector3d::Constant(r);
+  for (int corner = 0; corner < 8; ++corner) {
+    Eigen::Vector3d c;
+    bool duplicate = false;
+    for (int a = 0; a < 3; ++a) {
+      const bool minus = (corner >> a) & 1;
+      if (minus && !(inset[a] > 0)) duplicate = true;  // the + corner's twin
+      c[a] = minus ? -inset[a] : inset[a];
+    }
+    if (!duplicate) out.push_back({body, pose * c, r});
+  }
+}
+
+}  // namespace
+
+std::vector<ContactSphere> groundContactSpheres(const Robot& r) {
+  std::vector<bool> has_foot(r.bodies.size(), false);
+  for (const RobotFoot& f : r.feet)
+    if (f.body >= 0 && f.body < static_cast<int>(r.bodies.size())) has_foot[f.body] = true;
+  std::vector<ContactSphere> out;
+  for (std::size_t b = 0; b < r.bodies.size(); ++b) {
+    if (has_foot[b]) continue;
+    const RobotBody& body = r.bodies[b];
+    const int i = static_cast<int>(b);
+    for (const BodyShape& s : body.shapes) {
+      const Eigen::Isometry3d pose = transform(s.origin);
+      switch (s.kind) {
+        case ShapeKind::sphere: out.push_back({i, pose.translation(), s.radius}); break;
+        case ShapeKind::box:
+          boxSpheres(i, 0.5 * Eigen::Vector3d(s.size[0], s.size[1], s.size[2]), pose, out);
+          break;
+        case ShapeKind::cylinder:
+          boxSpheres(i, Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length), pose, out);
+          break;
+      }
+    }
+    if (!body.shapes.empty()) continue;
+    const InertiaBox box = inertiaBox(body.inertial);
+    if (box.valid) boxSpheres(i, 0.5 * box.size, box.pose, out);
+  }
+  return out;
 }
 
 }  // namespace walker::model

@@ -158,6 +158,36 @@ Vec3 rpyOf(const Eigen::Matrix3d& R);
 /// translation along, its axis.
 Eigen::Isometry3d jointMotion(const RobotJoint& j, double q);
 
+/// The box of uniform density with a body's mass and inertia about its centre of mass,
+/// along the inertia's principal axes: side a_i = sqrt(6 (I_j + I_k - I_i) / m), at least
+/// 0.1 mm (a rod's inertia has a zero side).  `valid` is false for a body without mass or
+/// with an inertia that has no eigen-decomposition.
+struct InertiaBox {
+  bool valid = false;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< its sides [m]
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< the box frame in the body frame
+};
+InertiaBox inertiaBox(const BodySpec& b);
+
+/// A sphere that touches the ground (model/walker_model.cpp turns it into a Hertz contact
+/// surface with the feet's material, like a foot, but outside the measurement and the law).
+struct ContactSphere {
+  int body = 0;              ///< index into Robot::bodies
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< in the body frame [m]
+  double radius = 0;         ///< [m]
+};
+/// The ground contact of every body that carries no foot (a foot's body touches through its
+/// sphere alone), as spheres: a sphere shape as itself; a box as the spheres of radius r =
+/// its smallest half-side in its corners, inset by r so that they touch its faces (corners
+/// that coincide counted once: a rod's box is two spheres); a cylinder as its bounding box;
+/// a body without shapes as the box of its inertia (none for a body without mass).
+/// Spheres, not bricks: Simbody's brick-half-space penalty contact resting flat chattered
+/// (CPodes at 1e-6 took 50 000 steps for 1.5 s of a trunk at rest and drifted 4x its energy
+/// tolerance), while a Hertz sphere is the feet's own well-behaved contact.  Whole-body
+/// contact: a robot that falls lands on its trunk and thighs instead of passing through
+/// the floor.
+std::vector<ContactSphere> groundContactSpheres(const Robot& r);
+
 /// The joints between the floating base and foot `foot` (joint numbers, the base's first).
 std::vector<int> footChain(const Robot& r, int foot);
 

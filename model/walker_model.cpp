@@ -93,11 +93,12 @@ void WalkerModel::build() {
                        js.speed_limit});
   }
 
-  // Sphere feet, which never collide with each other.
-  const SimTK::ContactCliqueId feet_clique = SimTK::ContactSurface::createNewContactClique();
+  // Sphere feet, which never collide with each other (nor with the bodies' solids below:
+  // the robot's surfaces share one clique, so only the ground touches them).
+  const SimTK::ContactCliqueId robot_clique = SimTK::ContactSurface::createNewContactClique();
   for (const RobotFoot& f : r.feet) {
     SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(f.radius), material);
-    surface.joinClique(feet_clique);
+    surface.joinClique(robot_clique);
     mobod[f.body].updBody().addContactSurface(SimTK::Transform(toVec3(f.centre)), surface);
     feet_.push_back({f.name, mobod[f.body].getMobilizedBodyIndex(), toVec3(f.centre), f.radius});
   }
@@ -114,6 +115,15 @@ void WalkerModel::build() {
   if (mechanics_ == Mechanics::rotation_locked)
     SimTK::Constraint::ConstantOrientation(matter_.updGround(), SimTK::Rotation(), base_,
                                            SimTK::Rotation());
+  // Whole-body contact: every body without a foot touches the ground with Hertz spheres
+  // (groundContactSpheres: its shapes, or the box of its inertia), with the feet's
+  // material; the host books the ground's work on them as W_body.
+  for (const ContactSphere& c : groundContactSpheres(r)) {
+    SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(c.radius), material);
+    surface.joinClique(robot_clique);
+    mobod[c.body].updBody().addContactSurface(
+        SimTK::Transform(SimTK::Vec3(c.centre.x(), c.centre.y(), c.centre.z())), surface);
+  }
   // Ground half-space: its outward normal is -x of its own frame; turn it to +z.
   matter_.Ground().updBody().addContactSurface(
       SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),

@@ -227,8 +227,8 @@ BOOST_AUTO_TEST_CASE(anymal_b_stands_with_its_fitted_default_gains) {
 
 // The gains matter: with the walker's K_P = 2 N m/rad, K_D = 0.05 (given in a controller
 // file: a general robot's defaults are fitted to it) the A1 does not stand (m g l / (n K_P)
-// = 6.7 rad): it collapses within 0.3 s, which simulate's plausibility check reports with
-// exit status 1, so the tests above would fail without their gains.
+// = 6.7 rad): it collapses onto its trunk within 0.3 s, which simulate's plausibility check
+// reports with exit status 1, so the tests above would fail without their gains.
 BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
   const Robot& r = kRobots[0];
   const fs::path dir = kDir / "a1_soft";
@@ -249,5 +249,7 @@ BOOST_AUTO_TEST_CASE(a1_collapses_with_the_walkers_gains) {
   BOOST_TEST(run.status == 1, run.output);
   BOOST_TEST(run.output.find("FAILED: the run is not physically plausible") != std::string::npos,
              run.output);
-  BOOST_TEST(run.output.find("below 50 % of its standing height") != std::string::npos, run.output);
+  // It lands on its trunk (whole-body contact): the first criterion it fails.
+  BOOST_TEST(run.output.find("implausible: body base on the ground, carrying") != std::string::npos,
+             run.output);
 }

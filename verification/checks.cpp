@@ -112,6 +112,14 @@ CheckResult plausibility(const std::vector<sim::Sample>& samples, const Plausibi
       std::snprintf(buf, sizeof buf, "body %s %.3g m below the ground", L.bodies[b].c_str(), depth);
       add(depth, big, s.t, buf);
     }
+    // A body that carries no foot resting on the ground (whole-body contact).
+    for (std::size_t b = 0; b < L.bodies.size() && b < s.body_ground_force.size(); ++b) {
+      if (!(s.weight > 0)) break;
+      const double share = s.body_ground_force[b] / s.weight;
+      std::snprintf(buf, sizeof buf, "body %s on the ground, carrying %.3g %% of the weight",
+                    L.bodies[b].c_str(), 100 * share);
+      add(share, L.body_touch, s.t, buf);
+    }
     // A foot's centre below the ground: sunk past its radius.
     for (std::size_t i = 0; i < nf && 3 * i + 2 < s.foot_centre.size(); ++i) {
       const double sunk = L.ground_height + L.foot_radius[i] - s.foot_centre[3 * i + 2];
@@ -234,8 +242,9 @@ std::string registeredLawNote(control::LawId id) {
 
 double closureResidual(const Claim& c, const sim::Sample& s0, const sim::Sample& s) {
   const host::Ledger d = since(s0, s);
-  // The joints' stops are the robot's, outside every law's balance: an external supply.
-  double r = s.storage() - s0.storage() + d.D_j - supplyOf(c.closure_supply, d) - d.Pi - d.W_stop;
+  // The joints' stops and the bodies' ground contact are the robot's, outside every law's
+  // balance: external supplies (W_ext).
+  double r = s.storage() - s0.storage() + d.D_j - supplyOf(c.closure_supply, d) - d.Pi - d.W_ext();
   if (c.A_f) r += d.A_f;
   if (c.A_j) r += d.A_j;
   if (c.A_c) r += d.A_c;
@@ -246,7 +255,7 @@ double closureResidual(const Claim& c, const sim::Sample& s0, const sim::Sample&
 
 double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s) {
   const host::Ledger d = since(s0, s);
-  return maxAbs({s.storage(), s0.storage(), d.D_j, supplyOf(c.closure_supply, d), d.Pi, d.W_stop,
+  return maxAbs({s.storage(), s0.storage(), d.D_j, supplyOf(c.closure_supply, d), d.Pi, d.W_ext(),
                  c.A_f ? d.A_f : 0, c.A_j ? d.A_j : 0, c.A_c ? d.A_c : 0,
                  c.W_rot ? d.W_rot : 0, c.U ? d.U : 0});
 }
@@ -332,7 +341,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   };
   for (size_t i = 0; i < samples.size(); ++i) {
     const sim::Sample& s = samples[i];
-    // 1. Physics balance: KE + PE_g - W_act - W_c - W_stop constant.  Its error is the sum of
+    // 1. Physics balance: KE + PE_g - W_act - W_c - W_stop - W_body constant.  Its error is the sum of
     // its terms' errors, each of order accuracy × the term's magnitude.
     const double E = s.physicsEnergy();
     const host::Ledger d = since(s0, s);
@@ -345,7 +354,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
           estimate(s, [&](const sim::Sample& x) { return closureResidual(c, zero, x); });
     }
     const double physics_scale =
-        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c, d.W_stop});
+        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c, d.W_stop, d.W_body});
     out.physics.add(std::abs(E - E0),
                     doubling ? step_error_physics +
                                    opt.rounding * std::max(opt.energy_scale, physics_scale)
@@ -424,10 +433,10 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       double supply = 0;
       if (passivity)
         supply = supplyOf(c.literal_supply, rate) - (c.literal_minus_W_rot ? rate.W_rot : 0);
-      const double terms[] = {rate.W_act, rate.W_c, rate.W_stop, gravity_power,
+      const double terms[] = {rate.W_act, rate.W_c, rate.W_stop, rate.W_body, gravity_power,
                               s.kappa_used * ed_K_e, s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
       for (double x : terms) mag = std::max(mag, std::abs(x));
-      const double Qdot = rate.W_act + rate.W_c + rate.W_stop - gravity_power +
+      const double Qdot = rate.W_act + rate.W_c + rate.W_ext() - gravity_power +
                           s.kappa_used * ed_K_e + s.U_rate + s.p_s;
       out.rates.add(std::abs(std::max(0.0, Qdot - supply) - rate.Q_excess),
                     opt.rounding * std::max(mag, 1e-12), s.t);
@@ -461,7 +470,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
     }
     if (passivity) {
       // Accounted: ΔQ ≤ supply + Π (implied by closure).
-      const double acc = supplyOf(c.closure_supply, d) + d.Pi + d.W_stop;
+      const double acc = supplyOf(c.closure_supply, d) + d.Pi + d.W_ext();
       out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
     }
     if (lyapunov && i > 0) {
@@ -469,10 +478,10 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
       const sim::Sample& prev = samples[i - 1];
       const host::Ledger dp = since(s0, prev);
       auto W = [&](const sim::Sample& x, const host::Ledger& l) {
-        return x.storage() - l.Pi - l.W_stop - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
+        return x.storage() - l.Pi - l.W_ext() - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
       };
       const double scale_acc =
-          maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus, d.W_stop});
+          maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus, d.W_ext()});
       // Between consecutive samples: the estimate of this output interval alone.
       auto between = [&](double est, double scale) {
         return doubling ? est + opt.rounding * std::max(opt.energy_scale, scale)

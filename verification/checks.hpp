@@ -54,6 +54,9 @@ struct PlausibilityLimits {
   /// a foot sliding this far within one stance phase [m] (sim::plausibilityLimits: half the
   /// base's standing height)
   double slide = 0.02;
+  /// a body that carries no foot pressed on the ground by more than this fraction of the
+  /// robot's weight has fallen on it (whole-body contact: the trunk, a thigh)
+  double body_touch = 0.05;
 };
 
 struct CheckOptions {

@@ -195,6 +195,10 @@ Sample Recorder::record(const SimTK::State& s) const {
   out.body_pose.reserve(7 * (sys.jointCount() + 1));
   pose(base);
   for (const host::ActuatedJoint& j : sys.joints) pose(matter.getMobilizedBody(j.body));
+  out.body_ground_force.reserve(sys.jointCount() + 1);
+  out.body_ground_force.push_back(host_.bodyGroundForce(s, sys.base));
+  for (const host::ActuatedJoint& j : sys.joints)
+    out.body_ground_force.push_back(host_.bodyGroundForce(s, j.body));
   const control::Measurement& seen =
       host_.options().mode == host::Mode::sampled ? host_.sampledMeasurement(s) : meas;
   for (int a = 0; a < 3; ++a) out.seen_com_vel[a] = seen.v_c[a];

@@ -104,6 +104,7 @@ RunAnalysis analyseRun(const std::vector<sim::Sample>& samples, double duration,
   }
   a.feet_in_contact_end = last.feet_in_contact;
   a.contact_books = (last.ledger.W_c - first.ledger.W_c) +
+                    (last.ledger.W_body - first.ledger.W_body) +
                     (last.potential_contact - first.potential_contact) +
                     (last.dissipated_contact - first.dissipated_contact);
   if (walking) a.walking = analyseWalking(samples, t_end, *walking);

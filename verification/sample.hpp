@@ -49,6 +49,9 @@ struct Sample {
   /// 7 per body: origin position [m] and orientation quaternion (w, x, y, z) in Ground;
   /// bodies in bodyNames() order: the base, then the body each joint moves, paper order.
   std::vector<double> body_pose;
+  /// Per body, in body_pose's order: the ground's vertical force on it [N] (whole-body
+  /// contact; zero on the bodies that carry a foot, which touch through their sphere).
+  std::vector<double> body_ground_force;
   double seen_com_vel[3] = {0, 0, 0};  ///< CoM velocity the law saw at the last sample [m/s]
   std::vector<double> seen_foot_fz;    ///< per foot, the vertical force the law saw [N]
 
@@ -67,9 +70,11 @@ struct Sample {
   bool has_step_error = false;
   std::vector<EnergyTerms> step_error;
 
-  /// Physics balance E = KE + PE_gravity - W_act - W_c - W_stop (constant in exact arithmetic).
+  /// Physics balance E = KE + PE_gravity - W_act - W_c - W_stop - W_body (constant in
+  /// exact arithmetic).
   double physicsEnergy() const {
-    return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c - ledger.W_stop;
+    return kinetic_energy + potential_gravity - ledger.W_act - ledger.W_c - ledger.W_stop -
+           ledger.W_body;
   }
   /// Storage Q = KE + ½eᵀK_P e.
   double storage() const { return kinetic_energy + spring_energy; }

@@ -24,10 +24,13 @@ struct HostCache {
   HostCache() = default;
   HostCache(int n, int n_feet, int n_bodies)
       : m(n, n_feet), eval(n), sensed(n, n_feet), sensed_eval(n),
-        F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
+        body_fz(n_bodies, 0.0), F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
   control::Measurement m;
   control::Evaluation eval;
   Powers contact_powers;
+  // Whole-body contact: the ground's vertical force on each body that is not a foot's,
+  // indexed by MobilizedBodyIndex (zero for the feet's bodies and for Ground).
+  std::vector<double> body_fz;
   // Scratch of sample(): the sensed measurement and the law's evaluation of it.
   control::Measurement sensed;
   // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
@@ -212,6 +215,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     rate.W_act = p.P_act;
     rate.W_c = p.P_c;
     rate.W_stop = p.P_stop;
+    rate.W_body = p.P_body;
     rate.W_rel = p.P_rel;
     rate.W_rot = p.P_rot;
     rate.D_j = e.D_rate;
@@ -222,11 +226,12 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const double touching = c.m.foot_in_contact.sum();
     rate.Pi_flight = touching == 0 ? p.P_pi : 0.0;
     rate.Pi_partial = touching > 0 && touching < nf_ ? p.P_pi : 0.0;
-    // Q̇ by the work-energy theorem, KE' = P_act + P_c + P_stop - m g ż_c, and d/dt ½eᵀκK_P e.
+    // Q̇ by the work-energy theorem, KE' = P_act + P_c + P_stop + P_body - m g ż_c, and
+    // d/dt ½eᵀκK_P e.
     const control::Measurement& m = c.m;
     const Eigen::VectorXd& K_P = opts_.law.gains.K_P;
     const double e_dot_KP_e = (m.qdot_des - m.qdot).dot(K_P.cwiseProduct(e.e));
-    const double Vdot = p.P_act + p.P_c + p.P_stop - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
+    const double Vdot = p.P_act + p.P_c + p.P_stop + p.P_body - m.mass * m.g * m.v_c[2] + e.kappa * e_dot_KP_e +
                         0.5 * e.kappa_dot * e.e.dot(K_P.cwiseProduct(e.e));
     // The literal claim's supply rate (docs/theory.md section 4.2): Q̇ ≤ s.
     const control::Claim& cl = info_.claim;
@@ -278,6 +283,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, cache_));
     fillInto(s, c.m, c.F_bodies, c.gen, c.Ms, rigid_ ? &storedReactions(s) : nullptr);
     evaluate(s, c);
+    if (!rigid_) bodyContacts(s, c);
     s.markCacheValueRealized(sub_, cache_);
     return c;
   }
@@ -404,23 +410,14 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
         m.foot_force.col(i) = rigid->col(i);
         m.foot_in_contact[i] = 1;
       }
-    const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
     const int nc = rigid ? 0 : contact.getNumContactForces(s);
-    const SimTK::ContactSnapshot& active = tracker.getActiveContacts(s);
     for (int k = 0; k < nc; ++k) {
       const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-      const SimTK::Contact& ct = active.getContactById(cf.getContactId());
-      // The force is reported on surface 2; the ground half-space is normally surface 1.
       double sign = 1;
-      SimTK::MobilizedBodyIndex foot_body =
-          tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
-      if (foot_body == SimTK::GroundIndex) {
-        sign = -1;
-        foot_body = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
-      }
+      const SimTK::MobilizedBodyIndex foot_body = robotSide(s, cf, sign);
       int i = 0;
       while (i < nf && feet[i].body != foot_body) ++i;
-      if (i == nf) continue;  // feet are the only moving contact surfaces
+      if (i == nf) continue;  // a body's contact (bodyContacts), not a foot's
       const Vec3 F = sign * cf.getForceOnSurface2()[1];
       m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
       m.foot_in_contact[i] = 1;
@@ -439,6 +436,50 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     }
     m.f_g = -m.foot_force.rowwise().sum();
     contactTerms(s, p_c, m, F_bodies, gen);
+  }
+
+  // Whole-body contact: the ground's forces on the bodies that are not a foot's (outside
+  // the measurement, the law and Π), their power P_body = Σ (M·ω + F·v_p), F and M the
+  // force and the moment about the contact point p that the contact subsystem reports, v_p
+  // the body's material velocity there, and each body's vertical force.
+  void bodyContacts(const State& s, HostCache& c) const {
+    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
+    const SimTK::CompliantContactSubsystem& contact = sys_.contact;
+    std::fill(c.body_fz.begin(), c.body_fz.end(), 0.0);
+    double P = 0;
+    const int nc = contact.getNumContactForces(s);
+    for (int k = 0; k < nc; ++k) {
+      const SimTK::ContactForce& cf = contact.getContactForce(s, k);
+      double sign = 1;
+      const SimTK::MobilizedBodyIndex body = robotSide(s, cf, sign);
+      if (isFootBody(body)) continue;
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(body);
+      const SpatialVec F = sign * cf.getForceOnSurface2();
+      const Vec3& p = cf.getContactPoint();
+      const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p));
+      P += ~F[0] * b.getBodyAngularVelocity(s) + ~F[1] * v;
+      c.body_fz[body] += F[1][2];
+    }
+    c.contact_powers.P_body = P;
+  }
+  // The robot's body of a contact with the ground, and the sign that turns the force the
+  // subsystem reports (on surface 2) into the force on it: the ground half-space is
+  // normally surface 1.
+  SimTK::MobilizedBodyIndex robotSide(const State& s, const SimTK::ContactForce& cf,
+                                      double& sign) const {
+    const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
+    const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
+    const SimTK::MobilizedBodyIndex b2 =
+        tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
+    sign = b2 == SimTK::GroundIndex ? -1.0 : 1.0;
+    return b2 != SimTK::GroundIndex
+               ? b2
+               : tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+  }
+  bool isFootBody(SimTK::MobilizedBodyIndex b) const {
+    for (const Foot& f : sys_.feet)
+      if (f.body == b) return true;
+    return false;
   }
 
   // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's
@@ -773,6 +814,10 @@ Powers ControllerHost::powers(const State& s) const {
 Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
 Ledger ControllerHost::ledgerRates(const State& s) const { return impl_->ledgerRates(s); }
 double ControllerHost::kappa(const State& s) const { return impl_->kappa(s); }
+double ControllerHost::bodyGroundForce(const State& s, SimTK::MobilizedBodyIndex b) const {
+  const auto& fz = impl_->ensureCache(s).body_fz;
+  return b >= 0 && b < static_cast<int>(fz.size()) ? fz[b] : 0.0;
+}
 void ControllerHost::sample(State& s) const { impl_->sample(s); }
 const control::Measurement& ControllerHost::sampledMeasurement(const State& s) const {
   return impl_->seen(s);

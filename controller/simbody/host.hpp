@@ -147,6 +147,9 @@ class ControllerHost {
   /// The ledger's integrands at the State: what the host integrates there [W].
   Ledger ledgerRates(const SimTK::State& s) const;
   double kappa(const SimTK::State& s) const;
+  /// Whole-body contact: the ground's vertical force on body b [N] (zero on a foot's body,
+  /// whose contact is the measurement's; zero on rigid feet, which have no ground).
+  double bodyGroundForce(const SimTK::State& s, SimTK::MobilizedBodyIndex b) const;
 
   /// Fills a measurement exactly from a State realized to Velocity (q_d, q̇_d from the
   /// reference).  Also used by tests and benchmarks.

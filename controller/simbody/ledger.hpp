@@ -14,6 +14,7 @@ struct Ledger {
   double W_act = 0;   ///< ∫ q̇_jᵀτ_applied
   double W_c = 0;     ///< ∫ Σ F_i·v_i
   double W_stop = 0;  ///< ∫ q̇_jᵀτ_stop, the joints' mechanical stops
+  double W_body = 0;  ///< ∫ Σ (M·ω + F·v_p), the ground's contact on bodies other than feet
   double W_rel = 0;   ///< ∫ Σ F_i·(v_i - v_c)
   double W_rot = 0;   ///< ∫ ω_b · Σ (p_i - p_c) × F_i
   double D_j = 0;     ///< ∫ q̇ᵀK_D q̇
@@ -40,6 +41,10 @@ struct Ledger {
   /// (24), P_rel - P_rot for (26)) or 0 for the Lyapunov claims (V̇ ≤ 0): the literal
   /// deficit, which no later dissipation nets out
   double Q_excess = 0;
+
+  /// The external supplies outside every law's balance: the joints' stops and the ground's
+  /// contact on bodies that carry no foot (both the robot's, not the law's).
+  double W_ext() const { return W_stop + W_body; }
 };
 
 /// One ledger term: its name (the CSV column, the trial row's key), where it lives in a
@@ -50,10 +55,12 @@ struct LedgerTerm {
   const char* integrand;
 };
 
-inline constexpr std::array<LedgerTerm, 21> kLedgerTerms = {{
+inline constexpr std::array<LedgerTerm, 22> kLedgerTerms = {{
     {"W_act", &Ledger::W_act, "q̇ᵀτ_applied, power of the actuators"},
     {"W_c", &Ledger::W_c, "Σ F_i·v_i, power of the contact forces on the robot"},
     {"W_stop", &Ledger::W_stop, "q̇ᵀτ_stop, power of the joints' mechanical stops"},
+    {"W_body", &Ledger::W_body,
+     "Σ (M·ω + F·v_p), power of the ground's contact forces on the bodies that carry no foot"},
     {"W_rel", &Ledger::W_rel, "Σ F_i·(v_i - v_c), contact power relative to the CoM"},
     {"W_rot", &Ledger::W_rot, "ω_b·Σ (p_i - p_c) × F_i, the base-rotation residual"},
     {"D_j", &Ledger::D_j, "q̇ᵀK_D q̇, joint damping"},
@@ -91,6 +98,7 @@ inline Ledger difference(const Ledger& a, const Ledger& b) {
 /// Instantaneous powers at a State [W].
 struct Powers {
   double P_act = 0, P_c = 0, P_rel = 0, P_rot = 0, P_pi = 0, P_stop = 0;
+  double P_body = 0;  ///< the ground's contact on the bodies that carry no foot
   double P_pi_eps = 0, P_pi_budget = 0, P_pi_hold = 0;  ///< P_pi's three parts
 };
 

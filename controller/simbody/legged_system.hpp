@@ -10,7 +10,9 @@
 //  - the base is a MobilizedBody::Free on Ground, u_b = [ω; v] in Ground;
 //  - gravity of magnitude `gravity` acts along -z of Ground;
 //  - each foot is a sphere on its body that touches the ground through the
-//    CompliantContactSubsystem, and feet are the only moving contact surfaces;
+//    CompliantContactSubsystem; any other moving contact surface (whole-body contact, on
+//    a body that carries no foot) is outside the measurement and the law, and the host
+//    books the ground's work on it as W_body;
 //  - every other moving body is in `bodies` (the host's centre of mass is theirs).
 // The references must outlive the host and every State in use.
 #pragma once

@@ -1,6 +1,15 @@
+# The laws, one file each (laws/law_file.hpp), taken from the one list that names them.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/laws/list.hpp walker_law_lines REGEX "^WALKER_LAW\\(")
+set(WALKER_LAW_SOURCES laws/replay_kit.cpp)
+foreach(line ${walker_law_lines})
+  string(REGEX REPLACE "^WALKER_LAW\\(([A-Za-z0-9_]+),.*" "\\1" law "${line}")
+  list(APPEND WALKER_LAW_SOURCES laws/${law}.cpp)
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS laws/list.hpp)
+
 # The pure controller core: Eigen only, no Simbody (it could run on the robot).
 add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp law_table.cpp reference.cpp sensors.cpp
-            gait.cpp)
+            gait.cpp ${WALKER_LAW_SOURCES})
 walker_includes(walker_controller)
 walker_export(walker_controller control)
 target_link_libraries(walker_controller PUBLIC Eigen3::Eigen)
@@ -21,7 +30,7 @@ walker_export(walker_host simbody)
 # links them ahead of the uninstrumented libraries: every other object is the build's own.
 if(WALKER_COVERAGE)
   add_library(walker_core_cov OBJECT EXCLUDE_FROM_ALL measurement.cpp pss.cpp laws.cpp
-              law_table.cpp reference.cpp sensors.cpp gait.cpp simbody/host.cpp
+              law_table.cpp ${WALKER_LAW_SOURCES} reference.cpp sensors.cpp gait.cpp simbody/host.cpp
               simbody/legged_system.cpp)
   target_link_libraries(walker_core_cov PRIVATE walker_controller walker_model)  # their includes
   target_compile_options(walker_core_cov PRIVATE --coverage -O1 -fprofile-update=atomic)

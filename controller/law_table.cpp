@@ -1,14 +1,51 @@
 #include <walker/controller/law_table.hpp>
 
 #include <array>
+#include <type_traits>
 #include <cctype>
 #include <deque>
 #include <mutex>
 #include <shared_mutex>
 #include <stdexcept>
 
+#include <walker/controller/laws/law_file.hpp>
+
 namespace walker::control {
+
+// Each built-in law's file defines its row (WALKER_DEFINE_LAW); naming them here, from the
+// list, is what links every file into a program, from the static library too.
+namespace laws {
+#define WALKER_LAW(name, equation) const LawDefinition& lawDefinition_##name();
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+}  // namespace laws
+
 namespace {
+
+// The list and the enum agree: ids 0, 1, ... in the list's order, pd first, names unique.
+constexpr int kListIndex[] = {
+#define WALKER_LAW(name, equation) static_cast<int>(LawId::name),
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+};
+constexpr const char* kListNames[] = {
+#define WALKER_LAW(name, equation) #name,
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+};
+static_assert(std::extent_v<decltype(kListIndex)> == kBuiltinLawCount);
+static_assert(kPaperLawCount + 1 == kBuiltinLawCount, "one built-in law is not the paper's: pd");
+static_assert(static_cast<int>(LawId::pd) == 0 && listedEquation("pd") == 0,
+              "pd comes first and is not a law of the paper");
+constexpr bool listIsWellFormed() {
+  for (std::size_t i = 0; i < kBuiltinLawCount; ++i) {
+    if (kListIndex[i] != static_cast<int>(i)) return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (detail::sameText(kListNames[i], kListNames[j])) return false;
+  }
+  return true;
+}
+static_assert(listIsWellFormed(), "laws/list.hpp: ids out of order or a name twice");
 
 // Registered ids start here, well past the built-in ones.
 constexpr int kFirstRegistered = 1000;
@@ -23,13 +60,27 @@ Registry& registry() {
   return r;
 }
 
-const std::array<LawEntry, 10>& builtinEntries() {
-  static const std::array<LawEntry, 10> table = [] {
-    std::array<LawEntry, 10> t;
-    for (std::size_t i = 0; i < allLaws().size(); ++i) {
-      const LawId id = allLaws()[i];
-      t[i].name = toString(id);
-      t[i].info = lawInfo(id);
+/// The entry of a law file's row (the built-in laws' and registerLaw(definition)'s alike).
+void fill(LawEntry& e, const LawDefinition& d) {
+  e.name = d.name;
+  e.info = d.info;
+  e.state = d.state;
+  e.help = d.help ? d.help : "";
+  if (d.reference) e.reference = d.reference;
+}
+
+const std::array<LawEntry, kBuiltinLawCount>& builtinEntries() {
+  static const std::array<LawEntry, kBuiltinLawCount> table = [] {
+    const std::array<const LawDefinition*, kBuiltinLawCount> rows = {{
+#define WALKER_LAW(name, equation) &laws::lawDefinition_##name(),
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+    }};
+    std::array<LawEntry, kBuiltinLawCount> t;
+    for (std::size_t i = 0; i < kBuiltinLawCount; ++i) {
+      fill(t[i], *rows[i]);
+      t[i].info.id = allLaws()[i];
+      t[i].function = rows[i]->evaluate;
       t[i].evaluate = [](const LawParams& p, const Measurement& m, const LawState& s,
                          Evaluation& out) { evaluate(p, m, s, out); };
       t[i].builtin = true;
@@ -69,14 +120,11 @@ bool isSafeName(const std::string& s) {
 }
 
 bool isBuiltinLaw(LawId id) {
-  for (LawId b : allLaws())
-    if (b == id) return true;
-  return false;
+  return static_cast<int>(id) >= 0 && static_cast<int>(id) < static_cast<int>(kBuiltinLawCount);
 }
 
 const LawEntry* findLawEntry(LawId id) {
-  for (const LawEntry& e : builtinEntries())
-    if (e.info.id == id) return &e;
+  if (isBuiltinLaw(id)) return &builtinEntries()[static_cast<std::size_t>(id)];
   const int k = static_cast<int>(id) - kFirstRegistered;
   Registry& r = registry();
   std::shared_lock<std::shared_mutex> lock(r.mutex);
@@ -98,9 +146,15 @@ std::vector<LawId> registeredLaws() {
   return ids;
 }
 
+std::vector<LawId> lawIds() {
+  std::vector<LawId> ids(allLaws().begin(), allLaws().end());
+  for (LawId id : registeredLaws()) ids.push_back(id);
+  return ids;
+}
+
 std::vector<std::string> lawNames() {
   std::vector<std::string> names;
-  for (LawId id : allLaws()) names.emplace_back(toString(id));
+  for (const LawEntry& e : builtinEntries()) names.push_back(e.name);
   Registry& r = registry();
   std::shared_lock<std::shared_mutex> lock(r.mutex);
   for (const LawEntry& e : r.entries) names.push_back(e.name);
@@ -130,8 +184,8 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
 
   Registry& r = registry();
   std::unique_lock<std::shared_mutex> lock(r.mutex);
-  for (LawId id : allLaws())
-    if (name == toString(id)) refuse(name, "the name of a built-in law");
+  for (const LawEntry& b : builtinEntries())
+    if (name == b.name) refuse(name, "the name of a built-in law");
   for (const LawEntry& e : r.entries)
     if (e.name == name) refuse(name, "a law of that name is already registered");
   const LawId id = static_cast<LawId>(kFirstRegistered + static_cast<int>(r.entries.size()));
@@ -164,6 +218,20 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
   e.reference = std::move(reference);
   e.builtin = false;
   e.origin = origin.empty() ? "registered by the program" : std::move(origin);
+  return id;
+}
+
+LawId registerLaw(const LawDefinition& d, std::string origin) {
+  const std::string name = d.name ? d.name : "";
+  if (!d.evaluate) refuse(name, "the evaluate function is empty");
+  ReferenceFunction reference;
+  if (d.reference) reference = d.reference;
+  const LawId id = registerLaw(name, d.info, d.evaluate, std::move(reference), std::move(origin));
+  Registry& r = registry();
+  std::unique_lock<std::shared_mutex> lock(r.mutex);
+  LawEntry& e = r.entries[static_cast<std::size_t>(static_cast<int>(id) - kFirstRegistered)];
+  e.state = d.state;
+  e.help = d.help ? d.help : "";
   return id;
 }
 

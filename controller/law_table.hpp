@@ -1,5 +1,6 @@
-// The law table: the built-in laws (pd and the paper's nine, controller/laws.hpp) and the
-// laws a program registers at run time, each with its description (LawInfo: the claim it
+// The law table: the built-in laws (pd and the paper's nine, one file each in
+// controller/laws/, named once in controller/laws/list.hpp) and the laws a program
+// registers at run time, each with its description (LawInfo: the claim it
 // declares, the measurement fields it reads) and its evaluation.  A registered law gets a
 // LawId of its own, past the built-in ones, that every part of the project takes where it
 // takes a built-in id: the host (HostOptions::law.id), the suites' "laws" (by name, through
@@ -41,6 +42,8 @@ namespace walker::control {
 /// It must not allocate in the control loop and must not resize `out`.
 using EvaluateFunction =
     std::function<void(const LawParams&, const Measurement&, const LawState&, Evaluation&)>;
+/// The same as a plain function: a law file's evaluation (controller/laws/law_file.hpp).
+using LawFunction = void (*)(const LawParams&, const Measurement&, const LawState&, Evaluation&);
 
 /// The replay's reference for a registered law: its torque τ (before any actuator limit)
 /// written from its equation, independently of the evaluate function, on the measurement
@@ -52,15 +55,26 @@ struct ReferenceTorque {
 };
 using ReferenceFunction =
     std::function<ReferenceTorque(const LawParams&, const Measurement&, const LawState&)>;
+/// The same as a plain function: a law file's reference.
+using ReferenceLawFunction = ReferenceTorque (*)(const LawParams&, const Measurement&,
+                                                 const LawState&);
+
+struct LawDefinition;  // a law's file, as one row (controller/laws/law_file.hpp)
 
 /// One row of the table.
 struct LawEntry {
   std::string name;             ///< toString(id)
   LawInfo info;                 ///< info.id is the law's id; its text points into this entry
   EvaluateFunction evaluate;    ///< the evaluation (built-in laws: control::evaluate)
-  /// A registered law's reference (empty: none given).  The built-in laws' reference is the
-  /// verification's own (verification/reference.hpp), never this.
+  /// A built-in law's evaluation, called directly by control::evaluate (nullptr for a
+  /// registered law, which runs through `evaluate` and its checks).
+  LawFunction function = nullptr;
+  /// The torque replay's reference (empty: none given, and the law is not replayed).  A
+  /// built-in law's is the one its file writes from the equation, apart from its evaluation
+  /// (controller/laws/law_file.hpp, the replay kit).
   ReferenceFunction reference;
+  LawStateUse state;            ///< the state it integrates (κ) and whether it needs a budget
+  std::string help;             ///< a paragraph for `walker laws` (may be empty)
   bool builtin = false;         ///< pd or a law of the paper
   /// Where a registered law comes from: "registered by the program", or "registered by
   /// plugin NAME VERSION (PATH)" for a plugin's (controller/plugin.hpp).  Empty for the
@@ -80,6 +94,12 @@ struct LawEntry {
 LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
                   ReferenceFunction reference = {}, std::string origin = {});
 
+/// Registers the law a law file defines (law_file.hpp, WALKER_DEFINE_LAW) under its name:
+/// the row the built-in laws' files define, installed the way the table installs
+/// theirs, with the contract and the errors of the registerLaw above; its state and help
+/// text join its entry.
+LawId registerLaw(const LawDefinition& definition, std::string origin = {});
+
 /// A safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a letter or a digit
 /// (a law's, a plugin's; the names that become CSV columns, file names and labels).
 bool isSafeName(const std::string& s);
@@ -94,5 +114,7 @@ bool isBuiltinLaw(LawId id);
 std::vector<LawId> registeredLaws();
 /// Every law's name: allLaws() in order, then the registered ones.
 std::vector<std::string> lawNames();
+/// Every law's id, in the same order.
+std::vector<LawId> lawIds();
 
 }  // namespace walker::control

@@ -24,12 +24,15 @@
 // (storage, supply, closure terms, literal claim) so that the verification reads
 // them instead of re-deriving them.
 //
-// A program may add laws of its own at run time (controller/law_table.hpp): they get ids
-// past eq36, and toString, parseLawId, lawInfo, validate and evaluate know them.
+// Each law is one file, controller/laws/<name>.cpp (controller/laws/law_file.hpp), named
+// once in controller/laws/list.hpp.  A program may add laws of its own at run time
+// (controller/law_table.hpp): they get ids past the built-in ones, and toString, parseLawId,
+// lawInfo, validate and evaluate know them.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <string>
 
 #include <walker/controller/measurement.hpp>
@@ -37,14 +40,30 @@
 
 namespace walker::control {
 
-/// The built-in laws.  An id past eq36 is a law registered at run time (registerLaw in
-/// controller/law_table.hpp; isBuiltinLaw tells them apart).
-enum class LawId { pd, eq2, eq8, eq10, eq12, eq15, eq22, eq25, eq27, eq36 };
+/// The built-in laws, from controller/laws/list.hpp.  An id past the last is a law registered
+/// at run time (registerLaw in controller/law_table.hpp; isBuiltinLaw tells them apart).
+enum class LawId {
+#define WALKER_LAW(name, equation) name,
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+};
 
-/// The built-in law ids, in the paper's order (pd first).
-const std::array<LawId, 10>& allLaws();
-/// The nine laws of the paper (no pd).
-const std::array<LawId, 9>& paperLaws();
+/// How many built-in laws there are, and how many of them are the paper's (equation != 0).
+constexpr std::size_t kBuiltinLawCount = 0
+#define WALKER_LAW(name, equation) +1
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+    ;
+constexpr std::size_t kPaperLawCount = 0
+#define WALKER_LAW(name, equation) +((equation) != 0 ? 1 : 0)
+#include <walker/controller/laws/list.hpp>
+#undef WALKER_LAW
+    ;
+
+/// The built-in law ids, in the list's order (the paper's, pd first).
+const std::array<LawId, kBuiltinLawCount>& allLaws();
+/// The laws of the paper (the built-in ones with an equation: all but pd).
+const std::array<LawId, kPaperLawCount>& paperLaws();
 /// "pd", "eq2", ..., "eq36", or a registered law's name ("?" for an unknown id)
 const char* toString(LawId id);
 /// Parses the names above and the registered laws' names; throws std::invalid_argument
@@ -84,6 +103,15 @@ struct Inputs {
   bool G = false;        ///< G_b, G_j: one multiplyByM
   bool h = false;        ///< h_b, h_j: one Jacobian-transpose product
   bool JcT_fg = false;   ///< J_cᵀf_g: one Jacobian-transpose product and the CoM spread
+  /// f_g in σ (always measured): declared so that the host knows the law feeds the
+  /// contact forces back (host::contactFeedback).
+  bool f_g = false;
+};
+
+/// The state a law integrates beyond the robot's, and what that needs (its file declares it).
+struct LawStateUse {
+  bool kappa = false;         ///< integrates LawState::kappa from Evaluation::kappa_dot ((36))
+  bool needs_budget = false;  ///< its feasibility needs a PSS budget: validate refuses 0
 };
 
 struct LawInfo {

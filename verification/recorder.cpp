@@ -50,8 +50,8 @@ double finiteOrInfinity(double x) {
 
 }  // namespace
 
-// The torque replay: the law recomputed from its equation (verification/reference.hpp) or
-// by its registered reference, on the dense measurement (ideal tier) or on what the law
+// The torque replay: the law recomputed by its reference from the law table (a built-in
+// law's file writes it from the equation, a registered law brings its own), on the dense measurement (ideal tier) or on what the law
 // saw at this sample (realistic tier: the sensed record; its model-based fields are still
 // checked against the dense ones through the exact record), compared with the torque the
 // robot received.
@@ -64,7 +64,7 @@ void Recorder::replay(const SimTK::State& s, Sample& out) const {
   out.measure_scale = d.scale;
   const control::LawEntry& entry = control::lawEntry(ho.law.id);
   const bool sampled = ho.mode == host::Mode::sampled;
-  out.replayed = (entry.builtin || entry.reference) &&
+  out.replayed = static_cast<bool>(entry.reference) &&
                  (!sampled || host_.heldSampleTime(s) == s.getTime());
   if (!out.replayed) return;
   // Rigid feet, sampled: the law read the reactions stored at the sample; the dense
@@ -76,18 +76,11 @@ void Recorder::replay(const SimTK::State& s, Sample& out) const {
   }
   const control::Measurement& input =
       ho.sensing ? host_.sampledMeasurement(s) : rigid_sampled ? seen_m_ : dense_m_;
-  Eigen::VectorXd ref_tau;
-  if (entry.builtin) {
-    const verify::ReferenceCommand ref = verify::referenceCommand(ho.law, input, host_.kappa(s));
-    ref_tau = ref.tau;
-    out.replay_scale = ref.scale;
-  } else {
-    control::LawState ls;
-    ls.kappa = host_.kappa(s);
-    const control::ReferenceTorque ref = entry.reference(ho.law, input, ls);
-    ref_tau = ref.tau;
-    out.replay_scale = std::max(1.0, ref.scale);
-  }
+  control::LawState ls;
+  ls.kappa = host_.kappa(s);
+  const control::ReferenceTorque ref = entry.reference(ho.law, input, ls);
+  const Eigen::VectorXd& ref_tau = ref.tau;
+  out.replay_scale = std::max(1.0, ref.scale);
   const Eigen::VectorXd law = host_.lawTorque(s), applied = host_.appliedTorque(s);
   if (ref_tau.size() != law.size()) {  // a reference of the wrong size replays nothing right
     out.replay_error = out.replay_applied_error = std::numeric_limits<double>::infinity();

@@ -4,10 +4,10 @@
 // walker's runs with it; a program that builds and integrates a System of its own
 // records its States with it and gives the samples to verify::runChecks.
 //
-// The replay: a built-in law is recomputed from its equation (referenceCommand); a
-// registered law through the reference function given at registration
-// (controller/law_table.hpp); a registered law without one is not replayed
-// (Sample::replayed false, and the replay check says why).
+// The replay: every law is recomputed by its reference in the law table
+// (controller/law_table.hpp): a built-in law's file writes it from the equation, apart from
+// its evaluation; a registered law brings its own at registration, and one without is not
+// replayed (Sample::replayed false, and the replay check says why).
 #pragma once
 
 #include <Simbody.h>

@@ -1,9 +1,11 @@
-// The verification's own reference for what a law should have commanded: the measurement
-// the dense way (calcM, dense station Jacobians) and every law of the paper written from
-// its equation (docs/theory.md section 4), independent of the host's O(n) operators and
-// of controller/laws.cpp and controller/pss.cpp.  The torque replay check (checks.hpp)
-// compares it with the torque the walker actually received.  Slow on purpose: it runs at
-// output samples, never in the control loop.
+// The verification's own measurement for the torque replay: the measurement the dense way
+// (calcM, dense station Jacobians), independent of the host's O(n) operators, and the
+// actuators' limits.  What a law should have commanded on it is the law's reference,
+// found through the law table (LawEntry::reference: each law's file writes it from its
+// equation, apart from its evaluation, with the replay kit of
+// controller/laws/law_file.hpp).  The torque replay check (checks.hpp) compares it with
+// the torque the walker actually received.  Slow on purpose: it runs at output samples,
+// never in the control loop.
 #pragma once
 
 #include <Simbody.h>
@@ -48,19 +50,6 @@ struct Difference {
 };
 Difference measurementDifference(const control::Measurement& a, const control::Measurement& ref,
                                  const control::Inputs& inputs);
-
-/// A law's command written from its equation: τ = K_P e - K_D q̇ + terms + v σ_applied.
-struct ReferenceCommand {
-  Eigen::VectorXd tau, tau_rest, tau_pss, v;
-  double sigma = 0;          ///< the law's request (for (36): f_v - p_s)
-  double sigma_applied = 0;  ///< after the budget
-  bool active = false;       ///< the PSS form's activity rule
-  double scale = 1;          ///< magnitude of the terms, for a relative tolerance [N m]
-};
-
-/// `kappa` is (36)'s stiffness state (read clamped to [κ_min, 1]; ignored by the others).
-ReferenceCommand referenceCommand(const control::LawParams& p, const control::Measurement& m,
-                                  double kappa);
 
 /// The actuators: |τ| ≤ limit, and torque in the direction of motion falling linearly to
 /// zero at the speed limit.

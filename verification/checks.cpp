@@ -317,7 +317,7 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
                         "says what torque it should have commanded";
 
   const control::LawParams& p = opt.law;
-  const bool is36 = law.id == control::LawId::eq36;
+  const bool is36 = entry.state.kappa;  // (36)'s κ: the law36 check
   const bool rates_apply = c.A_f || c.A_j || c.A_c;
   const bool sampled = opt.mode == host::Mode::sampled;
   int replayed = 0;

@@ -335,7 +335,7 @@ RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
   spec.rate_hz = c.rate_hz;
   spec.pss = c.pss;
   spec.eps = c.eps;
-  spec.pss_budget = job.law == control::LawId::eq36 ? c.law36_budget : c.pss_budget;
+  spec.pss_budget = control::lawEntry(job.law).state.needs_budget ? c.law36_budget : c.pss_budget;
   spec.gaf = c.gaf;
   spec.torque_scale = c.torque_scale;
   spec.integrator = c.integrator;

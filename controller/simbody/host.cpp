@@ -251,7 +251,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     const double S = pss.budget > 0 && vmax > 0 ? pss.budget / vmax
                                                 : std::numeric_limits<double>::infinity();
     if (has_pss && std::abs(e.sigma) <= S) rate.Pi_budget_unclamped = p.P_pi_budget;
-    if (opts_.law.id == control::LawId::eq36 && e.U_rate > 0 && kappaCouldPay(s, x))
+    if (entry_.state.kappa && e.U_rate > 0 && kappaCouldPay(s, x))
       rate.U_plus_unexcused = e.U_rate;
     SimTK::Vector& zdot = s.updZDot(sub_);
     for (std::size_t i = 0; i < kLedgerSize; ++i) zdot[z0_ + int(i)] = rate.*kLedgerTerms[i].member;
@@ -669,7 +669,7 @@ const char* contactFeedback(control::LawId id) {
   const control::LawInfo& info = control::lawInfo(id);
   if (info.inputs.h) return "-h_j in its torque, u_b^T h_b in sigma";
   if (info.inputs.JcT_fg) return "J_c^T f_g in its torque, v_c . f_g in sigma";
-  if (id == control::LawId::eq25) return "v_c . f_g in sigma";
+  if (info.inputs.f_g) return "v_c . f_g in sigma";
   if (!control::isBuiltinLaw(id)) return "a registered law may read any measured field";
   return "";
 }
@@ -693,7 +693,7 @@ ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
   validate(sys);
   const int n = sys.jointCount();
   const control::LawInfo& info = control::lawInfo(options.law.id);  // an unknown id throws
-  if (options.torque_limits && options.law.id == control::LawId::eq36 &&
+  if (options.torque_limits && control::lawEntry(options.law.id).state.kappa &&
       options.law.law36.torque_limits.size() == 0) {
     // Law (36) on real actuators: its PSS budget includes the torque headroom left.
     options.law.law36.torque_limits.resize(n);

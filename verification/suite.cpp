@@ -2,7 +2,8 @@
 // errors):
 //
 //   {"name": "ci", "master_seed": 1, "morphology": "arachnid",
-//    "laws": ["eq2", ...],
+//    "laws": ["eq2", ...],   (a law id, or a selector from the law table: "paper:all"
+//                           every law of the paper, "paper:passivity", "paper:lyapunov")
 //    "run": {"duration": s, "output_interval": s, "integrator": "cpodes",
 //            "accuracy": 1e-8, "mode": "continuous"|"sampled", "rate_hz": Hz,
 //            "pss": "regularized"|"min-norm"|"paper", "eps": rad/s,
@@ -64,6 +65,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -211,6 +213,21 @@ void outputSamples(json::ReadLog& log, const std::string& interval_path, double 
                    duration_path + " / 1e7: at most 1e7 output samples per run)");
 }
 
+/// The laws a selector names, from the law table: "paper:all" every law of the paper,
+/// "paper:passivity" and "paper:lyapunov" those whose claim is of that kind, in the list's
+/// order (controller/laws/list.hpp); nullopt for a string that is no selector.
+std::optional<std::vector<control::LawId>> lawSelector(const std::string& s) {
+  using Kind = control::Claim::Kind;
+  std::optional<Kind> kind;
+  if (s == "paper:passivity") kind = Kind::passivity;
+  else if (s == "paper:lyapunov") kind = Kind::lyapunov;
+  else if (s != "paper:all") return std::nullopt;
+  std::vector<control::LawId> out;
+  for (control::LawId id : control::paperLaws())
+    if (!kind || control::lawInfo(id).claim.kind == *kind) out.push_back(id);
+  return out;
+}
+
 std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
   std::vector<control::LawId> out;
   const Json* a = r.array(key, "an array of law ids");
@@ -219,19 +236,24 @@ std::vector<control::LawId> lawList(ObjectReader& r, const std::string& key) {
     const Json& v = (*a)[i];
     try {
       if (!v.is_string()) throw std::invalid_argument("not a string");
-      const control::LawId law = control::parseLawId(v.get<std::string>());
-      if (std::find(out.begin(), out.end(), law) != out.end()) {
-        r.log().report(json::childPath(r.path(key), i), json::text(v),
-                       "each law once (its trials would count twice)");
-        continue;
+      const std::string name = v.get<std::string>();
+      const auto selected = lawSelector(name);
+      for (const control::LawId law :
+           selected ? *selected : std::vector<control::LawId>{control::parseLawId(name)}) {
+        if (std::find(out.begin(), out.end(), law) != out.end()) {
+          r.log().report(json::childPath(r.path(key), i), json::text(v),
+                         "each law once (its trials would count twice)");
+          continue;
+        }
+        out.push_back(law);
       }
-      out.push_back(law);
     } catch (const std::invalid_argument&) {
       std::string known;
       for (const std::string& name : control::lawNames())
         known += (known.empty() ? "" : ", ") + name;
       r.log().report(json::childPath(r.path(key), i), json::text(v),
-                     "a law id (built in or registered): " + known);
+                     "a law id (built in or registered): " + known +
+                         ", or paper:all, paper:passivity, paper:lyapunov");
     }
   }
   return out;

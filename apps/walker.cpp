@@ -30,6 +30,7 @@
 #include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/controller/laws.hpp>
+#include <walker/controller/law_table.hpp>
 #include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
@@ -645,20 +646,23 @@ int runImportUrdf(ImportArgs a) {
 
 void printLaws() {
   // Columns sized to their widest entry; the torque on a second line, indented.
+  // Every law of the table (controller/laws/list.hpp, then any a plugin registered), with
+  // the help text its file gives.
   struct Row {
-    std::string id, eq, kind, literal, accounted, torque;
+    std::string id, eq, kind, literal, accounted, torque, help;
   };
-  std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", ""}};
-  for (control::LawId id : control::allLaws()) {
-    const control::LawInfo& L = control::lawInfo(id);
+  std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", "", ""}};
+  for (control::LawId id : control::lawIds()) {
+    const control::LawEntry& entry = control::lawEntry(id);
+    const control::LawInfo& L = entry.info;
     std::string terms = L.terms;
     if (terms == "(none)") terms.clear();
     else if (terms.size() > 1 && (terms[0] == '+' || terms[0] == '-') && terms[1] != ' ')
       terms.insert(1, " ");
     std::string torque = "tau = K_P e - K_D qdot" + (terms.empty() ? "" : " " + terms);
     if (L.has_pss) torque += std::string(" + v sigma, sigma = ") + L.sigma;
-    rows.push_back({control::toString(id), L.equation ? std::to_string(L.equation) : "-", L.kind,
-                    L.claim.literal, L.claim.accounted, torque});
+    rows.push_back({entry.name, L.equation ? std::to_string(L.equation) : "-", L.kind,
+                    L.claim.literal, L.claim.accounted, torque, entry.help});
   }
   std::size_t w[4] = {0, 0, 0, 0};
   for (const Row& r : rows)
@@ -670,7 +674,15 @@ void printLaws() {
               << std::setw(w[2] + 2) << r.kind << std::setw(w[3] + 2) << r.literal << r.accounted
               << std::right << "\n";
     if (!r.torque.empty()) std::cout << std::string(w[0] + 2, ' ') << r.torque << "\n";
+    if (!r.help.empty()) std::cout << std::string(w[0] + 2, ' ') << r.help << "\n";
   }
+}
+
+/// "pd, eq2, ...": the laws of the table, for the options' help.
+std::string lawList() {
+  std::string s;
+  for (const std::string& name : control::lawNames()) s += (s.empty() ? "" : ", ") + name;
+  return s;
 }
 
 /// walker simulate --initial ROW: the start walker falsify found, replayed.
@@ -747,8 +759,7 @@ int main(int argc, char** argv) {
   auto* sim = app.add_subcommand("simulate", "Simulate the walker under a control law");
   sim->add_option("--morphology", sa.morphology, "preset name (mammal, arachnid) or JSON file")
       ->capture_default_str();
-  sim->add_option("--law", sa.law, "control law id: pd, eq2, eq8, eq10, eq12, eq15, eq22, "
-                                   "eq25, eq27, eq36")->capture_default_str();
+  sim->add_option("--law", sa.law, "control law id: " + lawList())->capture_default_str();
   auto* mode_opt = addEnumOption(sim, "--mode", sa.run.mode, "continuous or sampled");
   addEnumOption(sim, "--start", sa.start,
                 "standing (feet pressed in by the static load, at the posture), touching (the "

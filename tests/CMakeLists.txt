@@ -130,6 +130,19 @@ if(TARGET my_law)
   add_dependencies(test_plugins walker my_law ${_plugins})
 endif()
 
+# A tenth law added the way the paper's are: one law file (tests/laws/toy.cpp) and its test,
+# which installs it from its row, runs it through the host and the checks, and loads the
+# same file as a plugin into the CLI (walker --plugin ... laws / verify --laws toy).
+if(TARGET my_law)
+  add_library(toy_law MODULE laws/toy.cpp)
+  target_link_libraries(toy_law PRIVATE walker_controller)
+  walker_test(test_toy_law LIBS walker_verification)
+  target_sources(test_toy_law PRIVATE laws/toy.cpp)
+  target_precompile_headers(test_toy_law REUSE_FROM walker_model)
+  target_compile_definitions(test_toy_law PRIVATE TOY_LAW_PLUGIN="$<TARGET_FILE:toy_law>")
+  add_dependencies(test_toy_law walker toy_law)
+endif()
+
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
 walker_test(test_cli LIBS walker_io)
 add_dependencies(test_cli walker)

@@ -16,6 +16,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include <walker/controller/laws.hpp>
 #include <walker/verification/suite.hpp>
 #include <walker/verification/trial_row.hpp>
 
@@ -316,4 +317,52 @@ BOOST_AUTO_TEST_CASE(the_row_fuzzers_seeds_are_rows_the_reader_accepts) {
     }
   }
   BOOST_TEST(seeds >= 7);
+}
+
+BOOST_AUTO_TEST_CASE(a_law_selector_is_the_laws_it_names_from_the_table) {
+  // ci names its laws by selector; the same suite with every selector replaced by the laws
+  // the table gives it (the paper's laws of that claim kind, in the list's order) plans the
+  // same jobs, seeds and all.
+  using Kind = control::Claim::Kind;
+  auto named = [](const std::string& selector) {
+    Json ids = Json::array();
+    for (control::LawId id : control::paperLaws()) {
+      const Kind k = control::lawInfo(id).claim.kind;
+      if (selector == "paper:all" || (selector == "paper:passivity" && k == Kind::passivity) ||
+          (selector == "paper:lyapunov" && k == Kind::lyapunov))
+        ids.push_back(control::toString(id));
+    }
+    return ids;
+  };
+  int selectors = 0;
+  std::function<void(Json&)> expand = [&](Json& j) {
+    if (j.is_object()) {
+      for (auto& [key, value] : j.items()) {
+        if (key == "laws" && value.is_array() && value.size() == 1 && value[0].is_string() &&
+            value[0].get<std::string>().rfind("paper:", 0) == 0) {
+          value = named(value[0].get<std::string>());
+          ++selectors;
+        } else {
+          expand(value);
+        }
+      }
+    } else if (j.is_array()) {
+      for (Json& x : j) expand(x);
+    }
+  };
+  Json explicit_ci = ciDocument();
+  expand(explicit_ci);
+  BOOST_TEST(selectors >= 3);  // the suite's, the stance families', the convergence study's
+  const std::vector<verify::Job> a = verify::planJobs(verify::parseSuite(ciDocument().dump(), "ci"));
+  const std::vector<verify::Job> b = verify::planJobs(verify::parseSuite(explicit_ci.dump(), "x"));
+  BOOST_TEST_REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    BOOST_TEST((a[i].law == b[i].law), i);
+    BOOST_TEST(a[i].family == b[i].family, i);
+    BOOST_TEST(a[i].seed == b[i].seed, i);
+  }
+  // The kinds split the paper's laws as the ci suite's families always have.
+  BOOST_TEST(named("paper:passivity").dump() == R"(["eq2","eq12","eq22","eq25"])");
+  BOOST_TEST(named("paper:lyapunov").dump() == R"(["eq8","eq10","eq15","eq27","eq36"])");
+  BOOST_TEST(named("paper:all").size() == control::kPaperLawCount);
 }

@@ -4,10 +4,11 @@
     coverage_report.py GCOVR_JSON FLOOR_FILE REASONS_FILE
 
 Prints line and branch coverage of every file of controller/ and controller/simbody/ and of
-the two groups; then every line of controller/laws.cpp and controller/pss.cpp (and
-controller/simbody/host.cpp, for information) with a branch the run never took, with the
-reason REASONS_FILE gives for it.  Exit status 1 if a figure of FLOOR_FILE is not met or an
-unreached branch of laws.cpp or pss.cpp has no reason; 2 on unreadable input.  A reason that
+the two groups; then every line of controller/laws.cpp, controller/pss.cpp and the law
+files controller/laws/*.cpp (and controller/simbody/host.cpp, for information) with a
+branch the run never took, with the reason REASONS_FILE gives for it.  Exit status 1 if a
+figure of FLOOR_FILE is not met or an unreached branch of laws.cpp, pss.cpp or a law file
+has no reason; 2 on unreadable input.  A reason that
 names a line with no unreached branch any more is reported as a note.
 
 FLOOR_FILE: lines "<file or group> line|branch <percent>" (# comments); a group is
@@ -20,7 +21,14 @@ import re
 import sys
 
 REQUIRED = ("controller/laws.cpp", "controller/pss.cpp")
+# One file per law (controller/laws/<id>.cpp, and the replay kit beside them): each is held
+# to the rule laws.cpp is, with no list to keep here.
+REQUIRED_DIR = "controller/laws/"
 LISTED = REQUIRED + ("controller/simbody/host.cpp",)
+
+
+def is_required(name):
+    return name in REQUIRED or name.startswith(REQUIRED_DIR)
 
 
 def fail_input(what):
@@ -124,7 +132,8 @@ def main(argv):
         reasons[(fname, text.strip())] = reason.strip()
 
     used = set()
-    for name in LISTED:
+    listed = list(LISTED) + sorted(n for n in figures if n.startswith(REQUIRED_DIR))
+    for name in listed:
         rows = unreached.get(name, [])
         print(f"{name}: {len(rows)} line(s) with a branch never taken"
               + (":" if rows else ""))
@@ -137,7 +146,7 @@ def main(argv):
                     if r[0] == name and r[1] <= n <= r[2]:
                         reason, r[4] = r[3], True
                         break
-            if not reason and name in REQUIRED:
+            if not reason and is_required(name):
                 problems.append(f"{name}:{n}: branch never taken and no reason given in "
                                 f"{argv[3]}: {text}")
             print(f"  {n:4}  {missed}/{total} not taken  {text}")

@@ -43,6 +43,19 @@ struct PssParams {
 bool pssVector(const PssParams& p, const Eigen::Ref<const Eigen::VectorXd>& qdot,
                Eigen::Ref<Eigen::VectorXd> v);
 
+/// Whether the PSS is active, decided from q̇ and ε alone (the form's own rule,
+/// docs/theory.md section 3), not from what the law reports: the paper form when some
+/// |q̇_i| > ε, min-norm when |q̇| > ε, regularized when |q̇| >= ε.  The host integrates Π_ε
+/// where it is active, the checks test the PSS identity there: both ask this.
+inline bool pssActive(const PssParams& p, const Eigen::Ref<const Eigen::VectorXd>& qdot) {
+  switch (p.form) {
+    case PssForm::paper: return (qdot.array().abs() > p.eps).any();
+    case PssForm::min_norm: return qdot.squaredNorm() > p.eps * p.eps;
+    case PssForm::regularized: return qdot.squaredNorm() >= p.eps * p.eps;
+  }
+  return false;
+}
+
 /// The largest |σ| the budget allows for this v: budget / max_i |v_i|; +inf when the
 /// budget is off or v = 0.
 double pssSigmaBound(double budget, const Eigen::Ref<const Eigen::VectorXd>& v);

@@ -41,18 +41,6 @@ struct HostCache {
 constexpr int kKappa = static_cast<int>(kLedgerSize);
 constexpr int kSlots = kKappa + 1;
 
-/// Whether the PSS is active, decided from q̇ and ε alone (the form's own rule), not from
-/// what the law reports: the paper form when some |q̇_i| > ε, min-norm when |q̇| > ε,
-/// regularized when |q̇| >= ε.
-bool pssActive(const control::PssParams& p, const Eigen::VectorXd& qdot) {
-  switch (p.form) {
-    case control::PssForm::paper: return qdot.cwiseAbs().maxCoeff() > p.eps;
-    case control::PssForm::min_norm: return qdot.squaredNorm() > p.eps * p.eps;
-    case control::PssForm::regularized: return qdot.squaredNorm() >= p.eps * p.eps;
-  }
-  return false;
-}
-
 }  // namespace
 
 class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
@@ -246,7 +234,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     // Each cause's part where the host finds that cause absent (zero for a right law).
     const control::PssParams& pss = opts_.law.pss;
     const bool has_pss = info_.has_pss;
-    if (has_pss && pssActive(pss, c.m.qdot)) rate.Pi_eps_active = p.P_pi_eps;
+    if (has_pss && control::pssActive(pss, c.m.qdot)) rate.Pi_eps_active = p.P_pi_eps;
     const double vmax = e.v.cwiseAbs().maxCoeff();
     const double S = pss.budget > 0 && vmax > 0 ? pss.budget / vmax
                                                 : std::numeric_limits<double>::infinity();

@@ -178,7 +178,7 @@ BOOST_AUTO_TEST_CASE(a_suite_runs_its_falsify_section_as_a_job) {
   const auto rows = verify::readTrials(s.dir / "run");
   BOOST_REQUIRE(rows.size() == 1u);
   const verify::TrialRow& r = rows.front();
-  BOOST_TEST(r.study == "falsify");
+  BOOST_TEST((r.study == verify::Study::falsify));
   BOOST_TEST(r.finding == "literal");
   BOOST_TEST(r.falsify.ran);
   BOOST_TEST(r.falsify.budget == 2);

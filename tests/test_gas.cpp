@@ -57,7 +57,7 @@ BOOST_AUTO_TEST_CASE(exponential_convergence_at_a_known_rate_and_time) {
   BOOST_TEST(g.time == 0.54, boost::test_tools::tolerance(1e-9));  // the first sample inside
   BOOST_TEST(g.decay_rate == 6.0, boost::test_tools::tolerance(1e-3));
   BOOST_TEST(g.at_rest);
-  BOOST_TEST(g.cause_kind.empty());
+  BOOST_TEST(g.causeName().empty());
 }
 
 BOOST_AUTO_TEST_CASE(the_bounds_decide_convergence) {
@@ -89,16 +89,16 @@ BOOST_AUTO_TEST_CASE(a_limit_cycle_of_known_amplitude_and_frequency) {
   BOOST_TEST(g.limit_cycle);
   BOOST_TEST(g.cycle_frequency == 4.0, boost::test_tools::tolerance(0.05));
   BOOST_TEST(g.cycle_amplitude == 0.002, boost::test_tools::tolerance(0.02));
-  BOOST_TEST(g.cause_kind == "limit cycle");
+  BOOST_TEST(g.causeName() == "limit cycle");
 }
 
 BOOST_AUTO_TEST_CASE(an_offset_at_rest_and_chatter_at_rest) {
   const auto offset = trajectory(300, [](sim::Sample& x) { x.e_inf = 0.04; });
   const verify::GasResult a = verify::analyseGas(offset, options());
   BOOST_TEST(a.at_rest);
-  BOOST_TEST(a.cause_kind == "offset at rest");
+  BOOST_TEST(a.causeName() == "offset at rest");
   const auto chatter = trajectory(300, [](sim::Sample& x) { x.u_norm = 0.2; });
-  BOOST_TEST(verify::analyseGas(chatter, options()).cause_kind == "joints chatter at rest");
+  BOOST_TEST(verify::analyseGas(chatter, options()).causeName() == "joints chatter at rest");
 }
 
 BOOST_AUTO_TEST_CASE(drift_growth_flight_and_pumping) {
@@ -108,21 +108,21 @@ BOOST_AUTO_TEST_CASE(drift_growth_flight_and_pumping) {
     x.kinetic_energy = 0.01;
     x.spring_energy = 0.5 - 0.01 * x.t;
   });
-  BOOST_TEST(verify::analyseGas(drift, options()).cause_kind == "still moving");
+  BOOST_TEST(verify::analyseGas(drift, options()).causeName() == "still moving");
   // Energy grows: V doubles.
   const auto grows = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.05;
     x.kinetic_energy = 0.01;
     x.spring_energy = 0.1 + 0.1 * x.t / 3;
   });
-  BOOST_TEST(verify::analyseGas(grows, options()).cause_kind == "energy grows");
+  BOOST_TEST(verify::analyseGas(grows, options()).causeName() == "energy grows");
   // Flight: no foot down in the final window.
   const auto flight = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.05;
     x.kinetic_energy = 0.01;
     if (x.t > 2.5) x.feet_in_contact = 0;
   });
-  BOOST_TEST(verify::analyseGas(flight, options()).cause_kind == "flight");
+  BOOST_TEST(verify::analyseGas(flight, options()).causeName() == "flight");
   // Pumped: W_rot feeds 1 J in while the motion goes on, for a law whose balance has it.
   const auto pumped = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.05;
@@ -132,10 +132,10 @@ BOOST_AUTO_TEST_CASE(drift_growth_flight_and_pumping) {
   verify::GasOptions rot = options();
   rot.W_rot_applies = true;
   const verify::GasResult p = verify::analyseGas(pumped, rot);
-  BOOST_TEST(p.cause_kind == "pumped by W_rot");
+  BOOST_TEST(p.causeName() == "pumped by W_rot");
   BOOST_TEST(p.W_rot_rate == 1.0 / 3, boost::test_tools::tolerance(1e-6));
   // The same W_rot is no cause for a law whose balance has none.
-  BOOST_TEST(verify::analyseGas(pumped, options()).cause_kind != "pumped by W_rot");
+  BOOST_TEST(verify::analyseGas(pumped, options()).causeName() != "pumped by W_rot");
 }
 
 BOOST_AUTO_TEST_CASE(the_cause_names_its_numbers_and_the_largest_pumping_term) {
@@ -163,21 +163,21 @@ BOOST_AUTO_TEST_CASE(the_cause_names_its_numbers_and_the_largest_pumping_term) {
     x.ledger.Pi_eps = 0.2 * x.t / 2.99;
   });
   const verify::GasResult p = verify::analyseGas(pumped, options());
-  BOOST_TEST(p.cause_kind == "pumped by Pi_hold");
+  BOOST_TEST(p.causeName() == "pumped by Pi_hold");
   BOOST_TEST(p.cause.find("0.299 J in 2.99 s (0.1 W)") != std::string::npos, p.cause);
   const auto eps = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.05;
     x.kinetic_energy = 0.01;
     x.ledger.Pi_eps = 0.2 * x.t / 2.99;
   });
-  BOOST_TEST(verify::analyseGas(eps, options()).cause_kind == "pumped by Pi_eps");
+  BOOST_TEST(verify::analyseGas(eps, options()).causeName() == "pumped by Pi_eps");
   // Below the rest threshold (1e-4 J) a pumping term is no cause.
   const auto little = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.05;
     x.kinetic_energy = 0.01;
     x.ledger.Pi_hold = 5e-5 * x.t / 2.99;
   });
-  BOOST_TEST(verify::analyseGas(little, options()).cause_kind == "still moving");
+  BOOST_TEST(verify::analyseGas(little, options()).causeName() == "still moving");
 }
 
 BOOST_AUTO_TEST_CASE(each_bound_alone_keeps_a_trajectory_out) {

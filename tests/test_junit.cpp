@@ -26,12 +26,12 @@ verify::TrialRow row(long job, bool closure_ok) {
   c.worst = 3e-5;
   c.tol = 1e-5;
   c.t_worst = 0.25;
-  r.checks["closure"] = c;
+  r.checks[verify::CheckId::closure] = c;
   verify::CheckResult lit = c;
   lit.gating = false;
   lit.pass = false;
   lit.margin = -100;
-  r.checks["lyapunov_literal"] = lit;
+  r.checks[verify::CheckId::lyapunov_literal] = lit;
   r.explain.W_rot = 1.5;
   r.explain.Pi_hold = 0.2;
   return r;

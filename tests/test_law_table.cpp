@@ -290,9 +290,9 @@ BOOST_AUTO_TEST_CASE(run_verify_runs_a_suite_naming_registered_laws) {
   BOOST_TEST_REQUIRE(rows.size() == 2u);
   for (const verify::TrialRow& r : rows) {
     BOOST_TEST(r.gating_passed, r.law);
-    BOOST_TEST(r.findCheck("claims") == nullptr);
-    BOOST_TEST(r.findCheck("closure") != nullptr);
-    BOOST_TEST((r.findCheck("replay") != nullptr) == (r.law == "test-damped"), r.law);
+    BOOST_TEST(r.findCheck(verify::CheckId::claims) == nullptr);
+    BOOST_TEST(r.findCheck(verify::CheckId::closure) != nullptr);
+    BOOST_TEST((r.findCheck(verify::CheckId::replay) != nullptr) == (r.law == "test-damped"), r.law);
   }
   std::ifstream f(dir / "out" / "report.md");
   const std::string report((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

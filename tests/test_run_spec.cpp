@@ -76,7 +76,7 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
   // Map points: their gains, nothing else changed.
   int maps = 0;
   for (const verify::Job& j : jobs) {
-    if (j.study != "map") continue;
+    if (j.study != verify::Study::map) continue;
     ++maps;
     const verify::RunSetup p = setup(j);
     BOOST_TEST(p.host.law.gains.K_P[0] == *j.config.kp);

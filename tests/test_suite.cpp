@@ -218,7 +218,8 @@ BOOST_AUTO_TEST_CASE(seeds_are_splitmix64s_and_distinct_where_they_must_be) {
   std::map<std::string, std::uint64_t> by_trial;
   for (const verify::Job& j : jobs) {
     const std::string experiment = j.experiment >= 0 ? s.experiments[j.experiment].name : "";
-    const std::string where = j.study + "/" + experiment + "/" + j.family + "/" + std::to_string(j.trial);
+    const std::string where = std::string(verify::toString(j.study)) + "/" + experiment + "/" +
+                              j.family + "/" + std::to_string(j.trial);
     const auto [it, fresh] = by_trial.emplace(where, j.seed);
     // Equal across laws (and across configurations of the main trials)...
     BOOST_TEST(it->second == j.seed, where);

@@ -7,7 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <walker/controller/demand.hpp>
 #include <walker/controller/law_table.hpp>
+#include <walker/controller/pss.hpp>
 #include <walker/verification/paper_claims.hpp>
 
 namespace walker::verify {
@@ -37,25 +39,6 @@ double maxAbs(std::initializer_list<double> xs) {
   return m;
 }
 
-double norm2(const std::vector<double>& x) {
-  double s = 0;
-  for (double v : x) s += v * v;
-  return s;
-}
-
-/// The PSS form's activity rule on the joint rates the law saw (docs/theory.md section 3).
-bool pssActive(const control::PssParams& p, const std::vector<double>& qdot) {
-  switch (p.form) {
-    case control::PssForm::paper:
-      for (double v : qdot)
-        if (std::abs(v) > p.eps) return true;
-      return false;
-    case control::PssForm::min_norm: return norm2(qdot) > p.eps * p.eps;
-    case control::PssForm::regularized: return norm2(qdot) >= p.eps * p.eps;
-  }
-  return false;
-}
-
 /// The law's dissipation rates recomputed from the recorded trajectory: a_f = u_bᵀK_F u_b
 /// with u_b = [ω; v] of the base, a_j = eᵀK_j e, a_c = v_cᵀK_c v_c.
 struct Rates {
@@ -73,6 +56,14 @@ Rates recomputeRates(const control::Gains& g, const sim::Sample& s) {
     r.a_j += g.K_j[static_cast<Eigen::Index>(k)] * e * e;
   }
   return r;
+}
+
+/// A balance's estimate over one output interval (fixed steps with step doubling): its
+/// change by the 2h - h differences summed with their signs, as its residual sums the
+/// local errors of those intervals.
+template <typename Balance>
+double estimate(const sim::Sample& s, const Balance& balance) {
+  return std::abs(balance(sim::stepErrorSample(s)));
 }
 
 void note(CheckResult& c, const std::string& what) {
@@ -153,45 +144,424 @@ CheckResult plausibility(const std::vector<sim::Sample>& samples, const Plausibi
   return c;
 }
 
+// =========================================================================================
+// The checks, one function each (docs/theory.md section 5); their rows are kChecks below.
+
+std::string worstAt(const CheckResult& r) {
+  std::ostringstream os;
+  os << "worst " << r.worst << " against tolerance " << r.tol << " at t = " << r.t_worst << " s";
+  return os.str();
+}
+
+/// The detail of a failed check: `what`, then where it was worst (unless it said already).
+CheckResult& noted(CheckResult& r, const std::string& what) {
+  note(r, what + worstAt(r));
+  return r;
+}
+
+/// 1. Physics balance: KE + PE_g - W_act - W_c - W_stop constant.  Its error is the sum of
+/// its terms' errors, each of order accuracy × the term's magnitude.
+CheckResult checkPhysics(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  const double E0 = x.samples.front().physicsEnergy();
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    const double E = s.physicsEnergy();
+    const host::Ledger d = x.since(i);
+    const double scale =
+        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c, d.W_stop});
+    r.add(std::abs(E - E0),
+          x.doubling ? x.toleranceWith(x.step_error_physics[i], scale) : x.tolerance(scale, i),
+          s.t);
+  }
+  return noted(r, "energy balance drifted: ");
+}
+
+/// 4. Closure of the law's balance, with the judging claim's terms.
+CheckResult checkClosure(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (x.claim.kind == Claim::Kind::none) return r;
+  const sim::Sample& s0 = x.samples.front();
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    r.add(std::abs(closureResidual(x.claim, s0, s)), x.tolerance(closureScale(x.claim, s0, s), i),
+          s.t);
+  }
+  return noted(r, "the law's balance did not close: ");
+}
+
+/// The declaration against the paper's claim (once per trial); a registered law has none.
+CheckResult checkClaims(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (!x.entry.builtin) {
+    r.detail = "not applicable: " + x.entry.name +
+               " is not a law of the paper (its claim is declared by the user, not the paper's)";
+    return r;
+  }
+  const std::vector<std::string> differ = claimDifferences(x.law.id, x.law.claim);
+  r.add(differ.empty() ? 0.0 : 1.0, 0.5, x.samples.front().t);
+  if (!differ.empty()) {
+    std::string d = "declared claim differs from the paper's: ";
+    for (std::size_t i = 0; i < differ.size(); ++i) d += (i ? "; " : "") + differ[i];
+    r.detail = d;
+  }
+  return r;
+}
+
+/// The host's measurement against the dense one.
+CheckResult checkMeasurement(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  for (const sim::Sample& s : x.samples)
+    r.add(s.measure_error, x.opt.rounding * std::max(1.0, s.measure_scale), s.t);
+  return noted(r, "host measurement differs from the dense one: ");
+}
+
+/// The replayed torque against the law's equation, before and after the actuator limits.
+/// It needs an independent reference: the verification's own for a built-in law, the one
+/// given at registration for a registered law.
+CheckResult checkReplay(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (!(x.entry.builtin || static_cast<bool>(x.entry.reference))) {
+    r.detail = "not run: " + x.entry.name +
+               " was registered without a reference function, so nothing independent says "
+               "what torque it should have commanded";
+    return r;
+  }
+  int replayed = 0;
+  for (const sim::Sample& s : x.samples)
+    if (s.replayed) {
+      ++replayed;
+      r.add(std::max(s.replay_error, s.replay_applied_error), x.opt.rounding * s.replay_scale, s.t);
+    }
+  // A sampled run whose output samples never coincide with a control sample could not be
+  // replayed: that is a failure of the check, not a pass.
+  if (x.opt.mode == host::Mode::sampled && replayed == 0) {
+    r.add(std::numeric_limits<double>::infinity(), 1.0, x.samples.front().t);
+    r.detail = "no output sample was a control sample: nothing could be replayed (choose an "
+               "output interval that is a multiple of the control period)";
+  }
+  return noted(r, "applied torque differs from the law's equation: ");
+}
+
+/// The PSS identity q̇ᵀτ_pss = σ_applied where the form is active, and the budget.
+CheckResult checkPss(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (x.claim.kind == Claim::Kind::none || !x.law.has_pss) return r;
+  const control::PssParams& p = x.opt.law.pss;
+  for (const sim::Sample& s : x.samples) {
+    const std::vector<double>& qd = s.qdot;
+    double qtau = 0, tau_max = 0, mag = std::abs(s.sigma_applied);
+    for (std::size_t k = 0; k < qd.size(); ++k) {
+      qtau += qd[k] * s.tau_pss[k];
+      mag += std::abs(qd[k] * s.tau_pss[k]);
+      tau_max = std::max(tau_max, std::abs(s.tau_pss[k]));
+    }
+    const double tol = x.opt.rounding * std::max(mag, 1e-12);
+    const Eigen::Map<const Eigen::VectorXd> qdot(qd.data(), static_cast<Eigen::Index>(qd.size()));
+    r.add(control::pssActive(p, qdot) ? std::abs(qtau - s.sigma_applied) : 0.0, tol, s.t);
+    if (p.budget > 0) r.add(tau_max - p.budget, x.opt.rounding * p.budget, s.t);
+  }
+  return noted(r, "PSS identity q̇ᵀτ_pss = σ or its budget broken: ");
+}
+
+/// Π by cause: the parts sum to Π; none accrues where its cause is absent.
+CheckResult checkPiCauses(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (x.claim.kind == Claim::Kind::none || !x.law.has_pss) return r;
+  const bool sampled = x.opt.mode == host::Mode::sampled;
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const double t = x.samples[i].t;
+    const host::Ledger d = x.since(i);
+    const double parts = d.Pi_eps + d.Pi_budget + d.Pi_hold;
+    const double tol = x.tolerance(maxAbs({d.Pi, d.Pi_eps, d.Pi_budget, d.Pi_hold}), i);
+    r.add(std::abs(d.Pi - parts), tol, t);
+    r.add(std::abs(d.Pi_eps_active), tol, t);
+    r.add(std::abs(d.Pi_budget_unclamped), tol, t);
+    if (!sampled && !x.opt.torque_limits) r.add(std::abs(d.Pi_hold), tol, t);
+  }
+  return noted(r, "a part of Π accrued without its cause: ");
+}
+
+/// The law's rates recomputed from the trajectory, and Q_excess's integrand.
+CheckResult checkRates(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  const Claim& c = x.claim;
+  if (c.kind == Claim::Kind::none) return r;
+  const control::LawParams& p = x.opt.law;
+  const bool rates_apply = c.A_f || c.A_j || c.A_c;
+  for (const sim::Sample& s : x.samples) {
+    if (rates_apply) {
+      // Both what the law reports and what the host integrates into the ledger there.
+      const Rates want = recomputeRates(p.gains, s);
+      auto one = [&](bool used, double law_rate, double ledger_rate, double w) {
+        if (!used) return;
+        const double tol = x.opt.rounding * std::max(w, 1e-12);
+        r.add(std::abs(law_rate - w), tol, s.t);
+        r.add(std::abs(ledger_rate - w), tol, s.t);
+      };
+      one(c.A_f, s.a_f, s.ledger_rate.A_f, want.a_f);
+      one(c.A_j, s.a_j, s.ledger_rate.A_j, want.a_j);
+      one(c.A_c, s.a_c, s.ledger_rate.A_c, want.a_c);
+    }
+    // Q_excess's integrand, max(0, Q̇ - s), against Q̇ assembled here from the actuator and
+    // contact powers the ledger integrates, gravity's power from the recorded CoM velocity
+    // and the spring's from the recorded errors (for (36), ½κ̇ eᵀK_P,nom e = U' + p_s), and s
+    // the paper's literal supply rate (not the law's declaration of it).
+    const Eigen::VectorXd& K_P = p.gains.K_P;
+    double ed_K_e = 0, mag = 0;
+    const std::size_t n = std::min({s.q.size(), s.q_des.size(), s.qdot.size(), s.qdot_des.size()});
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = s.q_des[k] - s.q[k], ed = s.qdot_des[k] - s.qdot[k];
+      ed_K_e += ed * K_P[static_cast<Eigen::Index>(k)] * e;
+    }
+    const host::Ledger& rate = s.ledger_rate;
+    const double gravity_power = s.weight * s.com_vel[2];
+    double supply = 0;
+    if (x.passivity())
+      supply = supplyOf(c.literal_supply, rate) - (c.literal_minus_W_rot ? rate.W_rot : 0);
+    const double terms[] = {rate.W_act, rate.W_c, rate.W_stop, gravity_power,
+                            s.kappa_used * ed_K_e, s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
+    for (double v : terms) mag = std::max(mag, std::abs(v));
+    const double Qdot = rate.W_act + rate.W_c + rate.W_stop - gravity_power +
+                        s.kappa_used * ed_K_e + s.U_rate + s.p_s;
+    r.add(std::abs(std::max(0.0, Qdot - supply) - rate.Q_excess),
+          x.opt.rounding * std::max(mag, 1e-12), s.t);
+  }
+  return noted(r, "a_f/a_j/a_c or Q_excess's integrand differ from their formulas: ");
+}
+
+/// Law (36): the κ that scales K_P stays in [κ_min, 1], and nothing κ could have paid is
+/// left unpaid.  (The integrated state may overshoot κ_min by the integrator's error where
+/// κ̇ stops there; the law reads it clamped, and the ledger counts that exactly.)
+CheckResult checkLaw36(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (x.claim.kind == Claim::Kind::none || x.law.id != control::LawId::eq36) return r;
+  const control::LawParams& p = x.opt.law;
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    const host::Ledger d = x.since(i);
+    r.add(std::max(p.law36.kappa_min - s.kappa_used, s.kappa_used - 1.0), x.opt.rounding, s.t);
+    r.add(d.U_plus_unexcused, x.tolerance(maxAbs({d.U_plus, d.U}), i), s.t);
+  }
+  return noted(r, "κ out of range or withheld dissipation left unpaid: ");
+}
+
+CheckResult checkPlausible(const CheckContext& x, const TrialChecks&) {
+  return plausibility(x.samples, x.opt.plausibility);
+}
+
+/// 2 and 3, literally: Q̇ ≤ s at every instant (s the supply of section 4.2 in the full
+/// floating base, 0 for V̇ ≤ 0), every excess integrated in the State (Q_excess), so that
+/// no excess is netted out by dissipation before or after it.  Its tolerance: the
+/// integration error of Q_excess itself, against its magnitude and Q's.
+CheckResult literalClaim(const CheckContext& x, Claim::Kind kind) {
+  CheckResult r;
+  if (x.claim.kind != kind) return r;
+  const sim::Sample& s0 = x.samples.front();
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    const host::Ledger d = x.since(i);
+    const double scale = maxAbs({s.storage(), s0.storage(), d.Q_excess});
+    r.add(d.Q_excess,
+          x.doubling ? x.toleranceWith(x.step_error_excess[i], scale) : x.tolerance(scale, i), s.t);
+  }
+  return r;
+}
+CheckResult checkPassivityLiteral(const CheckContext& x, const TrialChecks&) {
+  return literalClaim(x, Claim::Kind::passivity);
+}
+CheckResult checkLyapunovLiteral(const CheckContext& x, const TrialChecks&) {
+  return literalClaim(x, Claim::Kind::lyapunov);
+}
+
+/// Accounted passivity: ΔQ ≤ supply + Π (implied by closure).
+CheckResult checkPassivityAccounted(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (!x.passivity()) return r;
+  const sim::Sample& s0 = x.samples.front();
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    const host::Ledger d = x.since(i);
+    const double acc = supplyOf(x.claim.closure_supply, d) + d.Pi + d.W_stop;
+    r.add(s.storage() - s0.storage() - acc, x.tolerance(closureScale(x.claim, s0, s), i), s.t);
+  }
+  return r;
+}
+
+/// Accounted Lyapunov: V - Π - [W_rot] - [U⁺] non-increasing between consecutive samples.
+CheckResult checkLyapunovAccounted(const CheckContext& x, const TrialChecks&) {
+  CheckResult r;
+  if (!x.lyapunov()) return r;
+  const Claim& c = x.claim;
+  auto W = [&](const sim::Sample& s, const host::Ledger& l) {
+    return s.storage() - l.Pi - l.W_stop - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
+  };
+  for (std::size_t i = 1; i < x.samples.size(); ++i) {
+    const sim::Sample& s = x.samples[i];
+    const sim::Sample& prev = x.samples[i - 1];
+    const host::Ledger d = x.since(i), dp = x.since(i - 1);
+    const double scale = maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus, d.W_stop});
+    // Between consecutive samples: the estimate of this output interval alone.
+    r.add(W(s, d) - W(prev, dp),
+          x.doubling ? x.toleranceWith(
+                           estimate(s, [&](const sim::Sample& v) { return W(v, v.ledger); }), scale)
+                     : x.tolerance(scale, i),
+          s.t);
+  }
+  return r;
+}
+
+/// 5. GAS (stability claims only): the verdict of the analysis runChecks made
+/// (TrialChecks::gas): converged, or why not.
+CheckResult checkGas(const CheckContext& x, const TrialChecks& so_far) {
+  CheckResult r;
+  const GasResult& g = so_far.gas;
+  if (!g.ran) return r;
+  r.ran = true;
+  r.pass = g.converged;
+  r.margin = g.converged ? 1.0 : -1.0;
+  r.worst = g.e_inf_end;
+  r.tol = x.opt.e_tol;
+  r.t_worst = x.samples.back().t;
+  if (!g.converged) r.detail = g.cause;
+  return r;
+}
+
+/// An experiment's expectation against its trial's checks: passes iff the claim came out
+/// as expected.  Margin: for "holds", the literal check's (or (bound - deficit)/bound with
+/// a bound) or ±1 for GAS; for "fails", minus that.
+CheckResult checkExpectation(const CheckContext& x, const TrialChecks& c) {
+  CheckResult r;
+  if (!x.opt.expected) return r;
+  const CheckOptions::Expected& e = *x.opt.expected;
+  r.ran = true;
+  r.t_worst = x.samples.back().t;
+  double holds_margin = 0;  // >= 0 iff the claim held
+  if (e.gas) {
+    holds_margin = c.gas.converged ? 1.0 : -1.0;
+    r.worst = c.gas.e_inf_end;
+  } else {
+    const CheckResult& lit = c.passivity_literal.ran ? c.passivity_literal : c.lyapunov_literal;
+    r.worst = c.literal_deficit;
+    if (!std::isnan(e.deficit_at_most)) {
+      holds_margin = (e.deficit_at_most - c.literal_deficit) / e.deficit_at_most;
+      r.tol = e.deficit_at_most;
+    } else {
+      holds_margin = lit.margin;
+      r.tol = lit.tol;
+    }
+  }
+  r.margin = e.holds ? holds_margin : -holds_margin;
+  if (std::isnan(r.margin)) r.margin = -std::numeric_limits<double>::infinity();
+  r.pass = r.margin >= 0;
+  if (!r.pass)
+    r.detail = std::string("expected ") + (e.gas ? "GAS" : "the literal claim") +
+               (e.holds ? " to hold" : " to fail") + " in experiment " + e.experiment + " (" +
+               e.isolates + "); it " + (e.holds ? "failed" : "held");
+  return r;
+}
+
+/// The literal deficit over the trial and from the settling time on (a finding beside the
+/// literal checks, read by the expectation).
+void literalDeficit(const CheckContext& x, TrialChecks& out) {
+  double deficit = 0, at_settle = std::numeric_limits<double>::quiet_NaN(), settled = 0;
+  for (std::size_t i = 0; i < x.samples.size(); ++i) {
+    const double t = x.samples[i].t, excess = x.since(i).Q_excess;
+    deficit = std::max(deficit, excess);
+    // The value at the first sample at or after the settling time, and the largest deficit
+    // since then.
+    if (!(t >= x.opt.settle)) continue;
+    if (std::isnan(at_settle)) at_settle = excess;
+    settled = std::max(settled, excess - at_settle);
+  }
+  out.literal_deficit = deficit;
+  out.literal_deficit_settled = settled;
+}
+
+using Base = CheckGating::Base;
+using Rule = ToleranceRule;
+
+std::vector<CheckInfo>& registry() {
+  static std::vector<CheckInfo> table(kChecks.begin(), kChecks.end());
+  return table;
+}
+
+bool gated(const CheckGating& g, const CheckContext& x, bool literal_gates, bool gas_gates) {
+  const bool base = g.base == Base::always ||
+                    (g.base == Base::literal_expected && literal_gates) ||
+                    (g.base == Base::gas_expected && gas_gates);
+  return base && !(g.estimate_ungates && x.doubling) && !(g.ideal_claim && x.opt.realistic) &&
+         !(g.law_as_written && x.opt.negative_control);
+}
+
 }  // namespace
 
-const std::array<CheckInfo, 14> kChecks = {{
+// name, member, what it catches, gating {base, estimate ungates, ideal claim, law as written},
+// tolerance rule, column {header, width}, function.
+const std::array<CheckInfo, kBuiltinCheckCount> kChecks = {{
     {"physics", &TrialChecks::physics,
-     "a simulator set-up that loses or invents energy: a force left out of W_act or W_c"},
+     "a simulator set-up that loses or invents energy: a force left out of W_act or W_c",
+     {Base::always, true, false, false}, Rule::integration, {"physics"}, checkPhysics},
     {"closure", &TrialChecks::closure,
      "a law or ledger whose power balance does not close: a wrong σ, a dropped term, a ledger "
-     "term left out"},
+     "term left out",
+     {Base::always, true, false, false}, Rule::integration, {"closure"}, checkClosure},
     {"claims", &TrialChecks::claims,
      "a law that declares a claim (supply, storage, closure terms, equation) other than the "
-     "paper's"},
+     "paper's",
+     {Base::always, false, false, true}, Rule::criterion, {"claims"}, checkClaims},
     {"measurement", &TrialChecks::measurement,
      "a host that measures G, h, J_cᵀf_g, v_c or the contact forces wrongly (against calcM "
-     "and dense Jacobians)"},
+     "and dense Jacobians)",
+     {Base::always, false, false, false}, Rule::rounding, {"meas"}, checkMeasurement},
     {"replay", &TrialChecks::replay,
      "a host that applies a torque other than the law's: a held torque never written, a law "
-     "that is not its equation"},
+     "that is not its equation",
+     {Base::always, false, false, true}, Rule::rounding, {"replay"}, checkReplay},
     {"pss", &TrialChecks::pss,
      "a PSS vector without q̇ᵀv = 1 where the PSS is active, a PSS switched off, a budget "
-     "exceeded"},
+     "exceeded",
+     {Base::always, false, false, true}, Rule::rounding, {"pss"}, checkPss},
     {"pi_causes", &TrialChecks::pi_causes,
      "a Π that no cause explains: ε loss while the PSS is active, budget loss within the "
-     "budget, hold loss in continuous mode, parts that do not sum to Π"},
+     "budget, hold loss in continuous mode, parts that do not sum to Π",
+     {Base::always, true, false, true}, Rule::integration, {"pi-cause"}, checkPiCauses},
     {"rates", &TrialChecks::rates,
      "a wrong a_f, a_j or a_c formula, or a ledger that integrates something else (a_f, a_j, "
-     "a_c, Q_excess's max(0, Q̇ - s))"},
+     "a_c, Q_excess's max(0, Q̇ - s))",
+     {Base::always, false, false, true}, Rule::rounding, {"rates"}, checkRates},
+    // κ's range has a rounding tolerance, U⁺'s the integration one (which decides the policy).
     {"law36", &TrialChecks::law36,
-     "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not"},
+     "(36)'s κ leaving [κ_min, 1], or withheld dissipation that κ could have paid and did not",
+     {Base::always, true, false, true}, Rule::integration, {"law36"}, checkLaw36},
     {"plausible", &TrialChecks::plausible,
      "a robot that is not physically plausible: a body through the floor, a foot sunk past its "
-     "centre, a joint past its limit, the base collapsed, a foot sliding in stance"},
+     "centre, a joint past its limit, the base collapsed, a foot sliding in stance",
+     {Base::always, false, false, false}, Rule::criterion, {"plausib"}, checkPlausible},
     {"passivity_literal", &TrialChecks::passivity_literal,
-     "the paper's passivity claim as stated (a finding: Π and W_rot explain a failure)"},
+     "the paper's passivity claim as stated (a finding: Π and W_rot explain a failure)",
+     {Base::literal_expected, false, true, false}, Rule::integration, {"literal", 9},
+     checkPassivityLiteral},
     {"passivity_accounted", &TrialChecks::passivity_accounted,
-     "the claim with Π joining the supply; implied by closure"},
+     "the claim with Π joining the supply; implied by closure",
+     {Base::always, true, true, true}, Rule::integration, {"accounted", 9},
+     checkPassivityAccounted},
     {"lyapunov_literal", &TrialChecks::lyapunov_literal,
-     "the paper's V non-increasing as stated (a finding: Π, W_rot and U+ explain a failure)"},
+     "the paper's V non-increasing as stated (a finding: Π, W_rot and U+ explain a failure)",
+     {Base::literal_expected, false, true, false}, Rule::integration, {"literal", 9},
+     checkLyapunovLiteral},
     {"lyapunov_accounted", &TrialChecks::lyapunov_accounted,
-     "V - Π - W_rot - U+ non-increasing; implied by closure"},
+     "V - Π - W_rot - U+ non-increasing; implied by closure",
+     {Base::always, true, true, true}, Rule::integration, {"accounted", 9},
+     checkLyapunovAccounted},
+    {"gas", &TrialChecks::gas_verdict,
+     "the stability claims (8), (10), (15), (27), (36) observed: does the motion die out, and "
+     "is the rest the desired equilibrium? A finding unless the suite's `expect` gates it",
+     {Base::gas_expected, false, true, false}, Rule::criterion, {"GAS", 6}, checkGas},
+    {"expectation", &TrialChecks::expectation,
+     "an experiment whose claim did not come out as it must (a control that no longer fails, "
+     "a fix that no longer holds)",
+     {Base::always, false, false, false}, Rule::criterion, {}, checkExpectation},
 }};
 
 void CheckResult::add(double violation, double tolerance, double t) {
@@ -206,18 +576,87 @@ void CheckResult::add(double violation, double tolerance, double t) {
   pass = margin >= 0;
 }
 
+const std::vector<CheckInfo>& checkTable() { return registry(); }
+
+const CheckInfo& checkInfo(CheckId id) {
+  const std::vector<CheckInfo>& t = checkTable();
+  WALKER_DEMAND(index(id) < t.size(), "check id " + std::to_string(index(id)) + " of " +
+                                          std::to_string(t.size()));
+  return t[index(id)];
+}
+
+std::optional<CheckId> findCheckId(const std::string& name) {
+  const std::vector<CheckInfo>& t = checkTable();
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i].name == name) return static_cast<CheckId>(i);
+  return std::nullopt;
+}
+
+CheckId registerCheck(CheckInfo info) {
+  auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("registerCheck '" + info.name + "': " + why);
+  };
+  if (info.name.empty()) refuse("a check needs a name");
+  if (findCheckId(info.name)) refuse("a check of that name exists");
+  if (!info.run) refuse("a check needs a function");
+  if (info.member) refuse("a registered check's result is kept by id, not in a member");
+  if (info.gating.estimate_ungates && info.tolerance != ToleranceRule::integration)
+    refuse("only a check with the integration tolerance rule is ungated by its estimate");
+  registry().push_back(std::move(info));
+  return static_cast<CheckId>(registry().size() - 1);
+}
+
+const CheckResult& TrialChecks::at(CheckId id) const {
+  const CheckInfo& k = checkInfo(id);
+  if (k.member) return this->*k.member;
+  static const CheckResult kNotRun;
+  const std::size_t i = index(id) - kBuiltinCheckCount;
+  return i < registered.size() ? registered[i] : kNotRun;
+}
+
+CheckResult& TrialChecks::at(CheckId id) {
+  const CheckInfo& k = checkInfo(id);
+  if (k.member) return this->*k.member;
+  const std::size_t i = index(id) - kBuiltinCheckCount;
+  if (i >= registered.size()) registered.resize(i + 1);
+  return registered[i];
+}
+
 void ungateEnergyChecks(TrialChecks& c) {
-  for (CheckResult* r : {&c.physics, &c.closure, &c.pi_causes, &c.law36,
-                         &c.passivity_accounted, &c.lyapunov_accounted})
-    r->gating = false;
+  for (std::size_t i = 0; i < checkTable().size(); ++i)
+    if (checkTable()[i].gating.estimate_ungates) c.at(static_cast<CheckId>(i)).gating = false;
 }
 
 bool TrialChecks::gatingPassed() const {
-  for (const CheckInfo& c : kChecks) {
-    const CheckResult& r = this->*c.member;
+  for (std::size_t i = 0; i < checkTable().size(); ++i) {
+    const CheckResult& r = at(static_cast<CheckId>(i));
     if (r.ran && r.gating && !r.pass) return false;
   }
-  return !(gas.ran && gas.gating && !gas.converged);
+  return true;
+}
+
+CheckResult& RowChecks::operator[](CheckId id) {
+  WALKER_DEMAND(index(id) < checkTable().size(), "a row's check id beyond the check table");
+  if (by_id_.size() <= index(id)) by_id_.resize(index(id) + 1);
+  if (!by_id_[index(id)]) by_id_[index(id)].emplace();
+  return *by_id_[index(id)];
+}
+
+const CheckResult* RowChecks::find(CheckId id) const {
+  return index(id) < by_id_.size() && by_id_[index(id)] ? &*by_id_[index(id)] : nullptr;
+}
+
+bool RowChecks::empty() const {
+  for (const auto& c : by_id_)
+    if (c) return false;
+  return true;
+}
+
+std::vector<CheckId> RowChecks::ids() const {
+  std::vector<CheckId> out;
+  for (std::size_t i = 0; i < by_id_.size(); ++i)
+    if (by_id_[i]) out.push_back(static_cast<CheckId>(i));
+  return out;
 }
 
 std::string registeredLawNote(control::LawId id) {
@@ -251,6 +690,19 @@ double closureScale(const Claim& c, const sim::Sample& s0, const sim::Sample& s)
                  c.W_rot ? d.W_rot : 0, c.U ? d.U : 0});
 }
 
+double CheckContext::tolerance(double scale, std::size_t i) const {
+  if (doubling) return toleranceWith(step_error_closure[i], scale);
+  return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
+}
+
+double CheckContext::toleranceWith(double estimate, double scale) const {
+  return estimate + opt.rounding * std::max(opt.energy_scale, scale);
+}
+
+host::Ledger CheckContext::since(std::size_t i) const {
+  return verify::since(samples.front(), samples[i]);
+}
+
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates) {
   if (samples.size() < 2) throw std::invalid_argument("runChecks: fewer than two samples");
@@ -264,7 +716,8 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // A built-in law is judged by the paper's claim, not by its own declaration; a registered
   // law has no claim in the paper, and is judged by the one it declares.
   const control::LawEntry& entry = control::lawEntry(law.id);
-  const Claim& c = entry.builtin ? paperClaim(law.id) : law.claim;
+  CheckContext x{law, entry, entry.builtin ? paperClaim(law.id) : law.claim, samples, opt, false,
+                 {}, {}, {}};
   // Fixed steps with step doubling (rk-merson-fixed): a balance's tolerance is the run's
   // own estimate of its integration error up to the sample, Σ over the output intervals of
   // |the balance's change by the (2h result - h result) of their hold intervals|, plus
@@ -273,257 +726,50 @@ TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample
   // the other balance checks that of closure.  The estimate is not a bound (it falls short
   // where a foot touches down inside a hold interval), so these checks are reported and do
   // not gate (docs/theory.md section 5.3); the suites refuse fixed steps altogether.
-  const bool doubling = samples.front().has_step_error;
-  double step_error_physics = 0, step_error_closure = 0, step_error_excess = 0;
-  const sim::Sample zero;
-  // A balance's estimate over one output interval: its changes by the 2h - h differences
-  // summed with their signs, as its residual sums the local errors of those intervals.
-  auto estimate = [&](const sim::Sample& s, const auto& balance) {
-    return std::abs(balance(sim::stepErrorSample(s)));
-  };
-  auto tolerance = [&](double scale) {
-    if (doubling) return step_error_closure + opt.rounding * std::max(opt.energy_scale, scale);
-    return opt.factor * opt.accuracy * std::max(opt.energy_scale, scale);
-  };
-  TrialChecks out;
-  const sim::Sample& s0 = samples.front();
-  const double E0 = s0.physicsEnergy();
-  const bool passivity = c.kind == Claim::Kind::passivity;
-  const bool lyapunov = c.kind == Claim::Kind::lyapunov;
-  for (const CheckInfo& k : kChecks) (out.*k.member).gating = true;
-  out.passivity_literal.gating = out.lyapunov_literal.gating = literal_gates;
-
-  // The declaration against the paper's claim (once per trial); a registered law has none.
-  out.claim_source = entry.builtin ? "paper" : "user";
-  if (entry.builtin) {
-    const std::vector<std::string> differ = claimDifferences(law.id, law.claim);
-    out.claims.add(differ.empty() ? 0.0 : 1.0, 0.5, s0.t);
-    if (!differ.empty()) {
-      std::string d = "declared claim differs from the paper's: ";
-      for (std::size_t i = 0; i < differ.size(); ++i) d += (i ? "; " : "") + differ[i];
-      out.claims.detail = d;
-    }
-  } else {
-    out.claims.detail = "not applicable: " + entry.name +
-                        " is not a law of the paper (its claim is declared by the user, not "
-                        "the paper's)";
-  }
-  // The replay needs an independent reference: the verification's own for a built-in law,
-  // the one given at registration for a registered law.
-  const bool replayable = entry.builtin || static_cast<bool>(entry.reference);
-  if (!replayable)
-    out.replay.detail = "not run: " + entry.name +
-                        " was registered without a reference function, so nothing independent "
-                        "says what torque it should have commanded";
-
-  const control::LawParams& p = opt.law;
-  const bool is36 = law.id == control::LawId::eq36;
-  const bool rates_apply = c.A_f || c.A_j || c.A_c;
-  const bool sampled = opt.mode == host::Mode::sampled;
-  int replayed = 0;
-  double deficit = 0;
-  // The literal value at the first sample at or after the settling time, and the largest
-  // deficit since then.
-  double at_settle = std::numeric_limits<double>::quiet_NaN(), settled = 0;
-  auto fromSettle = [&](double t, double value) {
-    if (!(t >= opt.settle)) return;
-    if (std::isnan(at_settle)) at_settle = value;
-    settled = std::max(settled, value - at_settle);
-  };
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const sim::Sample& s = samples[i];
-    // 1. Physics balance: KE + PE_g - W_act - W_c - W_stop constant.  Its error is the sum of
-    // its terms' errors, each of order accuracy × the term's magnitude.
-    const double E = s.physicsEnergy();
-    const host::Ledger d = since(s0, s);
-    if (doubling) {
+  x.doubling = samples.front().has_step_error;
+  if (x.doubling) {
+    const sim::Sample zero;
+    double physics = 0, closure = 0, excess = 0;
+    for (const sim::Sample& s : samples) {
       if (!s.has_step_error)
         throw std::invalid_argument("runChecks: sample at t = " + std::to_string(s.t) +
                                     " has no step-doubling error estimate, the first has");
-      step_error_physics += estimate(s, [](const sim::Sample& x) { return x.physicsEnergy(); });
-      step_error_closure +=
-          estimate(s, [&](const sim::Sample& x) { return closureResidual(c, zero, x); });
+      physics += estimate(s, [](const sim::Sample& v) { return v.physicsEnergy(); });
+      closure += estimate(s, [&](const sim::Sample& v) { return closureResidual(x.claim, zero, v); });
+      excess += estimate(s, [](const sim::Sample& v) { return v.ledger.Q_excess; });
+      x.step_error_physics.push_back(physics);
+      x.step_error_closure.push_back(closure);
+      x.step_error_excess.push_back(excess);
     }
-    const double physics_scale =
-        maxAbs({E, s.kinetic_energy, s.potential_gravity, d.W_act, d.W_c, d.W_stop});
-    out.physics.add(std::abs(E - E0),
-                    doubling ? step_error_physics +
-                                   opt.rounding * std::max(opt.energy_scale, physics_scale)
-                             : tolerance(physics_scale),
-                    s.t);
+  }
+  TrialChecks out;
+  out.claim_source = entry.builtin ? "paper" : "user";
+  for (const sim::Sample& s : samples) {
+    const host::Ledger d = since(samples.front(), s);
     out.peak_energy = std::max({out.peak_energy, std::abs(s.kinetic_energy), std::abs(d.Pi),
                                 std::abs(d.W_rot), std::abs(d.W_act), std::abs(d.W_c)});
-
-    // The host's measurement against the dense one; the replayed torque against the
-    // law's equation, before and after the actuator limits.
-    out.measurement.add(s.measure_error, opt.rounding * std::max(1.0, s.measure_scale), s.t);
-    if (replayable && s.replayed) {
-      ++replayed;
-      const double r = std::max(s.replay_error, s.replay_applied_error);
-      out.replay.add(r, opt.rounding * s.replay_scale, s.t);
-    }
-    if (c.kind == Claim::Kind::none) continue;
-
-    // The PSS identity q̇ᵀτ_pss = σ_applied where the form is active, and the budget.
-    if (law.has_pss) {
-      const std::vector<double>& qd = s.qdot;
-      double qtau = 0, tau_max = 0, mag = std::abs(s.sigma_applied);
-      for (std::size_t k = 0; k < qd.size(); ++k) {
-        qtau += qd[k] * s.tau_pss[k];
-        mag += std::abs(qd[k] * s.tau_pss[k]);
-        tau_max = std::max(tau_max, std::abs(s.tau_pss[k]));
-      }
-      const double tol = opt.rounding * std::max(mag, 1e-12);
-      out.pss.add(pssActive(p.pss, qd) ? std::abs(qtau - s.sigma_applied) : 0.0, tol, s.t);
-      if (p.pss.budget > 0) out.pss.add(tau_max - p.pss.budget, opt.rounding * p.pss.budget, s.t);
-    }
-
-    // 4. Closure of the law's balance, with the paper's terms.
-    const double scale = closureScale(c, s0, s);
-    out.closure.add(std::abs(closureResidual(c, s0, s)), tolerance(scale), s.t);
-
-    // Π by cause: the parts sum to Π; none accrues where its cause is absent.
-    if (law.has_pss) {
-      const double parts = d.Pi_eps + d.Pi_budget + d.Pi_hold;
-      const double tol = tolerance(maxAbs({d.Pi, d.Pi_eps, d.Pi_budget, d.Pi_hold}));
-      out.pi_causes.add(std::abs(d.Pi - parts), tol, s.t);
-      out.pi_causes.add(std::abs(d.Pi_eps_active), tol, s.t);
-      out.pi_causes.add(std::abs(d.Pi_budget_unclamped), tol, s.t);
-      if (!sampled && !opt.torque_limits) out.pi_causes.add(std::abs(d.Pi_hold), tol, s.t);
-    }
-
-    // The law's rates, recomputed from the trajectory.
-    if (rates_apply) {
-      // Both what the law reports and what the host integrates into the ledger there.
-      const Rates r = recomputeRates(p.gains, s);
-      auto one = [&](bool used, double law_rate, double ledger_rate, double want) {
-        if (!used) return;
-        const double tol = opt.rounding * std::max(want, 1e-12);
-        out.rates.add(std::abs(law_rate - want), tol, s.t);
-        out.rates.add(std::abs(ledger_rate - want), tol, s.t);
-      };
-      one(c.A_f, s.a_f, s.ledger_rate.A_f, r.a_f);
-      one(c.A_j, s.a_j, s.ledger_rate.A_j, r.a_j);
-      one(c.A_c, s.a_c, s.ledger_rate.A_c, r.a_c);
-    }
-
-    // Q_excess's integrand, max(0, Q̇ - s), against Q̇ assembled here from the actuator and
-    // contact powers the ledger integrates, gravity's power from the recorded CoM velocity
-    // and the spring's from the recorded errors (for (36), ½κ̇ eᵀK_P,nom e = U' + p_s), and s
-    // the paper's literal supply rate (not the law's declaration of it).
-    {
-      const Eigen::VectorXd& K_P = p.gains.K_P;
-      double ed_K_e = 0, mag = 0;
-      const std::size_t n = std::min({s.q.size(), s.q_des.size(), s.qdot.size(), s.qdot_des.size()});
-      for (std::size_t k = 0; k < n; ++k) {
-        const double e = s.q_des[k] - s.q[k], ed = s.qdot_des[k] - s.qdot[k];
-        ed_K_e += ed * K_P[static_cast<Eigen::Index>(k)] * e;
-      }
-      const host::Ledger& rate = s.ledger_rate;
-      const double gravity_power = s.weight * s.com_vel[2];
-      double supply = 0;
-      if (passivity)
-        supply = supplyOf(c.literal_supply, rate) - (c.literal_minus_W_rot ? rate.W_rot : 0);
-      const double terms[] = {rate.W_act, rate.W_c, rate.W_stop, gravity_power,
-                              s.kappa_used * ed_K_e, s.U_rate, s.p_s, rate.W_rel, rate.W_rot};
-      for (double x : terms) mag = std::max(mag, std::abs(x));
-      const double Qdot = rate.W_act + rate.W_c + rate.W_stop - gravity_power +
-                          s.kappa_used * ed_K_e + s.U_rate + s.p_s;
-      out.rates.add(std::abs(std::max(0.0, Qdot - supply) - rate.Q_excess),
-                    opt.rounding * std::max(mag, 1e-12), s.t);
-    }
-
-    // Law (36): the κ that scales K_P stays in [κ_min, 1], and nothing κ could have paid is
-    // left unpaid.  (The integrated state may overshoot κ_min by the integrator's error
-    // where κ̇ stops there; the law reads it clamped, and the ledger counts that exactly.)
-    if (is36) {
-      out.law36.add(std::max(p.law36.kappa_min - s.kappa_used, s.kappa_used - 1.0),
-                    opt.rounding, s.t);
-      out.law36.add(d.U_plus_unexcused, tolerance(maxAbs({d.U_plus, d.U})), s.t);
-    }
-
-    // 2 and 3, literally: Q̇ ≤ s at every instant (s the supply of section 4.2 in the full
-    // floating base, 0 for V̇ ≤ 0), every excess integrated in the State (Q_excess), so that
-    // no excess is netted out by dissipation before or after it.  Its tolerance: the
-    // integration error of Q_excess itself, against its magnitude and Q's.
-    const double dQ = s.storage() - s0.storage();
-    if (passivity || lyapunov) {
-      if (doubling)
-        step_error_excess += estimate(s, [](const sim::Sample& x) { return x.ledger.Q_excess; });
-      const double scale_x = maxAbs({s.storage(), s0.storage(), d.Q_excess});
-      CheckResult& literal = passivity ? out.passivity_literal : out.lyapunov_literal;
-      literal.add(d.Q_excess,
-                  doubling ? step_error_excess + opt.rounding * std::max(opt.energy_scale, scale_x)
-                           : tolerance(scale_x),
-                  s.t);
-      deficit = std::max(deficit, d.Q_excess);
-      fromSettle(s.t, d.Q_excess);
-    }
-    if (passivity) {
-      // Accounted: ΔQ ≤ supply + Π (implied by closure).
-      const double acc = supplyOf(c.closure_supply, d) + d.Pi + d.W_stop;
-      out.passivity_accounted.add(dQ - acc, tolerance(scale), s.t);
-    }
-    if (lyapunov && i > 0) {
-      // Accounted: V - Π - [W_rot] - [U⁺] non-increasing between consecutive samples.
-      const sim::Sample& prev = samples[i - 1];
-      const host::Ledger dp = since(s0, prev);
-      auto W = [&](const sim::Sample& x, const host::Ledger& l) {
-        return x.storage() - l.Pi - l.W_stop - (c.W_rot ? l.W_rot : 0) - (c.U ? l.U_plus : 0);
-      };
-      const double scale_acc =
-          maxAbs({s.storage(), prev.storage(), d.Pi, d.W_rot, d.U_plus, d.W_stop});
-      // Between consecutive samples: the estimate of this output interval alone.
-      auto between = [&](double est, double scale) {
-        return doubling ? est + opt.rounding * std::max(opt.energy_scale, scale)
-                        : tolerance(scale);
-      };
-      out.lyapunov_accounted.add(
-          W(s, d) - W(prev, dp),
-          between(estimate(s, [&](const sim::Sample& x) { return W(x, x.ledger); }), scale_acc),
-          s.t);
-    }
   }
-  out.literal_deficit = deficit;
-  out.literal_deficit_settled = settled;
-
   out.blew_up = out.peak_energy > opt.blow_up_factor * opt.robot_energy;
-
-  // A sampled run whose output samples never coincide with a control sample could not be
-  // replayed: that is a failure of the check, not a pass.
-  if (replayable && sampled && replayed == 0) {
-    out.replay.add(std::numeric_limits<double>::infinity(), 1.0, s0.t);
-    out.replay.detail = "no output sample was a control sample: nothing could be replayed "
-                        "(choose an output interval that is a multiple of the control period)";
-  }
-  auto at = [](const CheckResult& r) {
-    std::ostringstream os;
-    os << "worst " << r.worst << " against tolerance " << r.tol << " at t = " << r.t_worst << " s";
-    return os.str();
-  };
-  if (doubling) ungateEnergyChecks(out);  // an estimate, not a bound: reported, never gating
-  note(out.physics, "energy balance drifted: " + at(out.physics));
-  note(out.closure, "the law's balance did not close: " + at(out.closure));
-  note(out.measurement, "host measurement differs from the dense one: " + at(out.measurement));
-  note(out.replay, "applied torque differs from the law's equation: " + at(out.replay));
-  note(out.pss, "PSS identity q̇ᵀτ_pss = σ or its budget broken: " + at(out.pss));
-  note(out.pi_causes, "a part of Π accrued without its cause: " + at(out.pi_causes));
-  note(out.rates, "a_f/a_j/a_c or Q_excess's integrand differ from their formulas: " + at(out.rates));
-  note(out.law36, "κ out of range or withheld dissipation left unpaid: " + at(out.law36));
-
-  out.plausible = plausibility(samples, opt.plausibility);
-
-  // 5. GAS (stability claims only): converged, or why not.
-  if (lyapunov) {
+  if (x.passivity() || x.lyapunov()) literalDeficit(x, out);
+  // The stability analysis (stability claims only), whose verdict is check `gas`.
+  if (x.lyapunov()) {
     GasOptions go;
     go.e_tol = opt.e_tol;
     go.u_tol = opt.u_tol;
     go.tracking = law.tracking;
     go.robot_energy = opt.robot_energy;
-    go.W_rot_applies = c.W_rot;
+    go.W_rot_applies = x.claim.W_rot;
     out.gas = analyseGas(samples, go);
-    out.gas.gating = gas_gates;
   }
+  // Every check of the table, in its order (GAS and the expectation read the ones before),
+  // then its row's gating policy.
+  const std::vector<CheckInfo>& table = checkTable();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    CheckResult& r = out.at(static_cast<CheckId>(i));
+    r = table[i].run(x, out);
+    r.gating = gated(table[i].gating, x, literal_gates, gas_gates);
+  }
+  if (out.gas.ran) out.gas.gating = out.gas_verdict.gating;
   return out;
 }
 

@@ -102,7 +102,7 @@ Target targetOf(Suite suite, const model::Morphology* morph, const std::string& 
       throw std::invalid_argument("--family " + family + ": experiment " + experiment +
                                   " runs on family " + it->family);
     family_name = it->family;
-    j.study = "experiment";
+    j.study = Study::experiment;
     j.experiment = static_cast<int>(it - xs.begin());
     j.config = it->run;
     stream = "experiment/" + it->name + "/" + family_name;
@@ -111,7 +111,7 @@ Target targetOf(Suite suite, const model::Morphology* morph, const std::string& 
     if (!runsLaw(t.suite.laws, law))
       throw std::invalid_argument("--law " + law_name + ": suite " + t.suite.name + " runs " +
                                   lawList(t.suite.laws));
-    j.study = "main";
+    j.study = Study::main;
     j.config = t.suite.run;
     stream = "main/" + family_name;
   }
@@ -121,7 +121,7 @@ Target targetOf(Suite suite, const model::Morphology* morph, const std::string& 
     throw std::invalid_argument("--family '" + family_name + "': suite " + t.suite.name +
                                 " has no family of that name");
   t.family = *f;
-  if (j.study == "main") {
+  if (j.study == Study::main) {
     if (!t.family.laws.empty() && !runsLaw(t.family.laws, law))
       throw std::invalid_argument("--family " + family_name + ": it runs " +
                                   lawList(t.family.laws) + ", not --law " + law_name);
@@ -196,11 +196,12 @@ InitialState recordState(const InitialRecord& r) {
 bool gatingExceptClaim(const TrialRow& r, std::string& note) {
   if (!r.ok) return note = "the trial did not finish: " + r.error, false;
   if (r.checks.empty()) return note = "no samples to check", false;
-  for (const auto& [name, c] : r.checks) {
-    if (name == "passivity_literal" || name == "lyapunov_literal" || name == "gas" ||
-        name == "expectation")
+  for (CheckId id : r.checks.ids()) {
+    if (id == CheckId::passivity_literal || id == CheckId::lyapunov_literal ||
+        id == CheckId::gas || id == CheckId::expectation)
       continue;
-    if (c.gating && !c.pass) return note = name + ": " + c.detail, false;
+    const CheckResult& c = *r.findCheck(id);
+    if (c.gating && !c.pass) return note = checkInfo(id).name + ": " + c.detail, false;
   }
   return true;
 }

@@ -97,38 +97,39 @@ GasResult analyseGas(const std::vector<sim::Sample>& s, const GasOptions& opt) {
     flight = flight || (touched && x.feet_in_contact == 0);
     touched = touched || x.feet_in_contact > 0;
   }
-  std::string kind, state;
+  GasCause kind = GasCause::none;
+  std::string state;
   if (airborne) {
-    kind = "flight";
+    kind = GasCause::flight;
     state = "the walker hops: no foot on the ground in the final window";
   } else if (g.limit_cycle) {
-    kind = "limit cycle";
+    kind = GasCause::limit_cycle;
     state = words("a limit cycle: trunk height %.3g mm amplitude at %.3g Hz, KE up to %.3g J",
                   1e3 * g.cycle_amplitude, g.cycle_frequency, ke);
   } else if (g.at_rest && last.e_inf >= opt.e_tol) {
-    kind = "offset at rest";
+    kind = GasCause::offset_at_rest;
     state = words("an offset at rest: |e|inf = %.3g rad (bound %.3g), the legs' load held by "
                   "K_P e away from the set point", last.e_inf, opt.e_tol);
   } else if (g.at_rest) {
-    kind = "joints chatter at rest";
+    kind = GasCause::joints_chatter;
     state = words("joints chatter at rest: KE %.3g J but |u| = %.3g (bound %.3g)", ke,
                   last.u_norm, opt.u_tol);
   } else if (VT > V0) {
-    kind = "energy grows";
+    kind = GasCause::energy_grows;
     state = words("energy grows: V(T)/V(0) = %.3g, KE %.3g J at the end", VT / V0, ke);
   } else {
-    kind = "still moving";
+    kind = GasCause::still_moving;
     state = words("still moving at the end: KE %.3g J, V falling at %.3g W", ke, -g.final_vdot);
   }
   // Then what fed energy in over the trial, among the terms of the law's balance: the
   // largest, if it exceeds the rest threshold and the motion did not die out.
   const double T_all = T - T0;
   const host::Ledger d = host::difference(s.front().ledger, last.ledger);
-  struct Source { const char* kind; const char* what; double joules; };
+  struct Source { GasCause kind; const char* what; double joules; };
   const Source sources[] = {
-      {"pumped by W_rot", "W_rot (the base-rotation residual)", opt.W_rot_applies ? d.W_rot : 0},
-      {"pumped by Pi_hold", "\xCE\xA0_hold (the zero-order hold)", d.Pi_hold},
-      {"pumped by Pi_eps", "\xCE\xA0_eps (the PSS below \xCE\xB5)", d.Pi_eps}};
+      {GasCause::pumped_by_W_rot, "W_rot (the base-rotation residual)", opt.W_rot_applies ? d.W_rot : 0},
+      {GasCause::pumped_by_Pi_hold, "\xCE\xA0_hold (the zero-order hold)", d.Pi_hold},
+      {GasCause::pumped_by_Pi_eps, "\xCE\xA0_eps (the PSS below \xCE\xB5)", d.Pi_eps}};
   const Source* top = nullptr;
   for (const Source& src : sources)
     if (src.joules > rest_ke && (!top || src.joules > top->joules)) top = &src;
@@ -142,7 +143,7 @@ GasResult analyseGas(const std::vector<sim::Sample>& s, const GasOptions& opt) {
     g.cause_kind = kind;
     g.cause = state;
   }
-  if (flight && kind != "flight") g.cause += " (it was airborne earlier)";
+  if (flight && kind != GasCause::flight) g.cause += " (it was airborne earlier)";
   return g;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/enum_names.hpp>
 #include <walker/verification/sample.hpp>
 
 namespace walker::verify {
@@ -24,6 +25,26 @@ struct GasOptions {
   double window = 0.2;        ///< the final fraction of the trial that decides rest
   bool W_rot_applies = false; ///< W_rot is a term of the law's balance ((27), (36))
 };
+
+/// Why a trial did not converge: the term of the law's balance that fed energy in over the
+/// trial while the motion went on (pumped_*), else the state the motion ended in.
+enum class GasCause {
+  none, pumped_by_W_rot, pumped_by_Pi_hold, pumped_by_Pi_eps, flight, limit_cycle,
+  offset_at_rest, joints_chatter, energy_grows, still_moving
+};
+constexpr EnumNames<GasCause, 10> enumNames(GasCause) {
+  return {"cause_kind",
+          {{{GasCause::none, ""},
+            {GasCause::pumped_by_W_rot, "pumped by W_rot"},
+            {GasCause::pumped_by_Pi_hold, "pumped by Pi_hold"},
+            {GasCause::pumped_by_Pi_eps, "pumped by Pi_eps"},
+            {GasCause::flight, "flight"},
+            {GasCause::limit_cycle, "limit cycle"},
+            {GasCause::offset_at_rest, "offset at rest"},
+            {GasCause::joints_chatter, "joints chatter at rest"},
+            {GasCause::energy_grows, "energy grows"},
+            {GasCause::still_moving, "still moving"}}}};
+}
 
 struct GasResult {
   bool ran = false;
@@ -41,13 +62,12 @@ struct GasResult {
   double cycle_amplitude = 0;  ///< half the trunk height's peak-to-peak over the window [m]
   double cycle_frequency = 0;  ///< from its mean crossings [Hz]
   double W_rot_rate = 0;       ///< mean P_rot over the window [W]
-  /// Why not converged ("" when it did): a kind, one of "pumped by W_rot", "pumped by
-  /// Pi_hold", "pumped by Pi_eps" (the term of the law's balance that fed energy in over
-  /// the trial, while the motion went on), "flight", "limit cycle", "offset at rest",
-  /// "joints chatter at rest", "energy grows", "still moving"; and the words with the
+  /// Why not converged (none when it did): a kind (GasCause), and the words with the
   /// numbers (the state the motion ended in, after a pumping source).
-  std::string cause_kind;
+  GasCause cause_kind = GasCause::none;
   std::string cause;
+  /// The kind's name ("" when converged), as rows and the summary write it.
+  std::string causeName() const { return enumToString(cause_kind); }
 };
 
 /// At least two samples.

@@ -54,7 +54,7 @@ std::string junitXml(const std::vector<TrialRow>& rows) {
   std::ostringstream cases;
   long tests = 0, failures = 0, errors = 0;
   for (const TrialRow& r : rows) {
-    const std::string cls = "walker." + r.law + "." + r.study + "." + r.family;
+    const std::string cls = "walker." + r.law + "." + enumToString(r.study) + "." + r.family;
     const std::string trial = "job " + std::to_string(r.job) + " trial " + std::to_string(r.trial) +
                               " seed " + std::to_string(r.seed);
     if (!r.ok && r.checks.empty()) {
@@ -63,11 +63,13 @@ std::string junitXml(const std::vector<TrialRow>& rows) {
             << ": run\"><error message=\"" << escaped(r.error) << "\"/></testcase>\n";
       continue;
     }
-    for (const auto& [name, c] : r.checks) {
+    for (CheckId id : r.checks.ids()) {
+      const std::string& name = checkInfo(id).name;
+      const CheckResult& c = *r.findCheck(id);
       ++tests;
       cases << "  <testcase classname=\"" << escaped(cls) << "\" name=\"" << escaped(trial + ": " + name)
             << "\">";
-      const bool literal = name == "passivity_literal" || name == "lyapunov_literal";
+      const bool literal = id == CheckId::passivity_literal || id == CheckId::lyapunov_literal;
       std::string what = "margin " + num(c.margin) + " (worst " + num(c.worst) + " against " +
                          num(c.tol) + " at t = " + num(c.t_worst) + " s), seed " + std::to_string(r.seed);
       if (literal) what += ", explained by " + explainedBy(r);

@@ -56,7 +56,7 @@ std::string Plan::computeDigest() const {
 }
 
 Json planEntry(const TrialRow& r) {
-  Json j{{"job", r.job}, {"study", r.study}};
+  Json j{{"job", r.job}, {"study", enumToString(r.study)}};
   j.update(rowConfiguration(r));
   j["trial"] = r.trial;
   j["seed"] = std::to_string(r.seed);

@@ -388,15 +388,13 @@ std::string headlineSection(const Json& s) {
   return md.str();
 }
 
-/// What each check catches, one line each (checks.hpp kChecks).
+/// What each check catches, one line each (checks.hpp checkTable()).
 std::string checksSection() {
   std::ostringstream md;
   md << "## The checks\n\nEach gating check exists to catch one kind of error:\n\n";
-  for (const verify::CheckInfo& c : verify::kChecks)
+  for (const verify::CheckInfo& c : verify::checkTable())
     md << "- `" << c.name << "`: " << c.catches << ".\n";
-  md << "- `gas`: the stability claims (8), (10), (15), (27), (36) observed: does the motion die "
-        "out, and is the rest the desired equilibrium? A finding unless the suite's `expect` "
-        "gates it.\n\n";
+  md << "\n";
   return md.str();
 }
 
@@ -710,7 +708,7 @@ std::string timingSection(const std::vector<TrialRow>& rows) {
   md << "## Timing\n\nWall time summed over trials: " << fmt(wall) << " s for " << fmt(simulated)
      << " simulated s (" << fmt(wall > 0 ? simulated / wall : kNaN)
      << " simulated s per wall s). Slowest trial: job " << slowest->job << " (" << slowest->law
-     << ", " << slowest->mode << ", seed " << slowest->seed << "), " << fmt(slowest->wall_seconds)
+     << ", " << enumToString(slowest->mode) << ", seed " << slowest->seed << "), " << fmt(slowest->wall_seconds)
      << " s.\n";
   return md.str();
 }

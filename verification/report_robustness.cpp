@@ -43,13 +43,13 @@ std::string robustnessSection(const std::vector<TrialRow>& rows) {
   std::vector<std::string> order;
   std::map<std::string, Group> groups;
   for (const TrialRow& r : rows) {
-    if (r.study != "main" || r.checks.empty()) continue;
+    if (r.study != verify::Study::main || r.checks.empty()) continue;
     const std::string key = verify::rowConfiguration(r).dump();
     auto [it, fresh] = groups.try_emplace(key);
     Group& g = it->second;
     if (fresh) {
       order.push_back(key);
-      g.law = r.law, g.family = r.family, g.mode = r.mode;
+      g.law = r.law, g.family = r.family, g.mode = enumToString(r.mode);
     }
     ++g.trials;
     // A trial whose gating failed says nothing about the claim: kept out of the worst.
@@ -91,7 +91,7 @@ std::string falsifySection(const std::vector<TrialRow>& rows) {
   };
   auto at = [](long i) { return i >= 0 ? std::to_string(i + 1) : std::string("none"); };
   for (const TrialRow& r : rows) {
-    if (r.study != "falsify") continue;
+    if (r.study != verify::Study::falsify) continue;
     if (n++ == 0)
       md << "## Worst cases found\n\nThe suite's falsification searches (`walker falsify` as "
             "jobs: docs/theory.md section 5.7): the least robustness of the claim that "

@@ -95,26 +95,14 @@ Json identify(const TrialRow& r) {
 }
 
 
-/// Check names in report order: the gating checks of checks.hpp, the claims, GAS.
-const std::vector<std::string>& canonicalChecks() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const verify::CheckInfo& c : verify::kChecks) v.emplace_back(c.name);
-    v.emplace_back("gas");
-    return v;
-  }();
-  return names;
-}
-
-/// Check names of these rows: the canonical ones first, then any others by name.
-std::vector<std::string> checkNames(const std::vector<const TrialRow*>& rows) {
-  std::set<std::string> seen;
+/// The checks of these rows, in the check table's order (checks.hpp checkTable()).
+std::vector<verify::CheckId> checkIds(const std::vector<const TrialRow*>& rows) {
+  std::vector<bool> seen(verify::checkTable().size(), false);
   for (const auto* r : rows)
-    for (const auto& kv : r->checks) seen.insert(kv.first);
-  std::vector<std::string> out;
-  for (const auto& n : canonicalChecks())
-    if (seen.erase(n)) out.push_back(n);
-  out.insert(out.end(), seen.begin(), seen.end());
+    for (verify::CheckId id : r->checks.ids()) seen[verify::index(id)] = true;
+  std::vector<verify::CheckId> out;
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (seen[i]) out.push_back(static_cast<verify::CheckId>(i));
   return out;
 }
 
@@ -132,13 +120,13 @@ Json errorList(const Rows& rows) {
 }
 
 /// One check over the rows: run, passed, worst margin and its trial, gating.
-Json checkSummary(const Rows& rows, const std::string& name) {
+Json checkSummary(const Rows& rows, verify::CheckId id) {
   std::size_t run = 0, passed = 0, failed_gating = 0;
   bool gating = false;
   const TrialRow* worst = nullptr;
   double worst_margin = kNaN;
   for (const auto* r : rows) {
-    const CheckResult* c = r->findCheck(name);
+    const CheckResult* c = r->findCheck(id);
     if (!c) continue;
     ++run;
     passed += c->pass;
@@ -213,7 +201,8 @@ Json literalSummary(const Rows& rows, const ClaimTerms& claim) {
     const CheckResult* c = r->literalCheck();
     if (!c) continue;
     if (check.empty())
-      check = r->findCheck("passivity_literal") ? "passivity_literal" : "lyapunov_literal";
+      check = r->findCheck(verify::CheckId::passivity_literal) ? "passivity_literal"
+                                                                : "lyapunov_literal";
     ++run;
     held += c->pass;
     sum += r->literal_deficit;
@@ -250,7 +239,7 @@ Json gasSummary(const Rows& rows) {
       ++converged;
       if (std::isfinite(r->gas.time)) times.push_back(r->gas.time);
     } else {
-      ++causes[r->gas.cause_kind];
+      ++causes[r->gas.causeName()];
     }
   }
   Json c = Json::object();
@@ -314,7 +303,7 @@ Json summariseGroup(const Rows& rows) {
   g["ok"] = ok.size();
   g["errors"] = errorList(rows);
   Json checks = Json::object();
-  for (const auto& name : checkNames(ok)) checks[name] = checkSummary(ok, name);
+  for (verify::CheckId id : checkIds(ok)) checks[verify::checkInfo(id).name] = checkSummary(ok, id);
   g["checks"] = checks;
   g["literal"] = literalSummary(ok, claim);
   g["gas"] = gasSummary(ok);
@@ -373,18 +362,19 @@ std::string mainKey(const TrialRow& r) { return verify::rowConfiguration(r).dump
 
 /// A study's key leaves out the setting it varies.
 std::string studyKey(const TrialRow& r) {
-  const std::string fixed = r.study == "eps" ? keyText(r.rate_hz) : keyText(r.eps);
-  return r.law + "|" + r.study + "|" + r.mode + "|" + r.pss + "|" + fixed + "|" + r.integrator +
+  const std::string fixed = r.study == verify::Study::eps ? keyText(r.rate_hz) : keyText(r.eps);
+  return r.law + "|" + enumToString(r.study) + "|" + enumToString(r.mode) + "|" +
+         enumToString(r.pss) + "|" + fixed + "|" + enumToString(r.integrator) +
          "|" + keyText(r.accuracy) + "|" + r.family;
 }
 
 /// The setting a study row varies: ε [rad/s] or the control rate [Hz].
-double variedSetting(const TrialRow& r) { return r.study == "eps" ? r.eps : *r.rate_hz; }
+double variedSetting(const TrialRow& r) { return r.study == verify::Study::eps ? r.eps : *r.rate_hz; }
 
 /// One setting of a study: means over its ok rows [J].
 Json studyPoint(const Rows& rows) {
   const TrialRow& first = *rows.front();
-  const char* setting = first.study == "eps" ? "eps" : "rate_hz";
+  const char* setting = first.study == verify::Study::eps ? "eps" : "rate_hz";
   std::size_t errors = 0, blew_up = 0, run = 0, held = 0, failed = 0;
   for (const auto* r : rows) {
     errors += !r->ok;
@@ -424,17 +414,17 @@ Json trendJson(const Json& points, const ClaimTerms& claim) {
 
 Json summariseStudy(const Rows& rows) {
   const TrialRow& first = *rows.front();
-  const bool eps = first.study == "eps";
+  const bool eps = first.study == verify::Study::eps;
   Json s{{"law", first.law},
-         {"study", first.study},
+         {"study", enumToString(first.study)},
          {"varied", eps ? "eps" : "rate_hz"},
-         {"mode", first.mode},
-         {"pss", first.pss}};
+         {"mode", enumToString(first.mode)},
+         {"pss", enumToString(first.pss)}};
   if (eps)
     s["rate_hz"] = number(first.rate_hz);
   else
     s["eps"] = number(first.eps);
-  s["integrator"] = first.integrator;
+  s["integrator"] = enumToString(first.integrator);
   s["accuracy"] = number(first.accuracy);
   s["family"] = first.family;
   // Points from the coarsest setting to the finest: ε falling, rate rising.
@@ -500,11 +490,13 @@ Json summariseExperiment(const Rows& rows) {
   std::size_t run = 0, held = 0, met = 0, expected = 0;
   for (const auto* r : rows) {
     if (!r->ok) continue;
-    const CheckResult* c = first.finding == "gas" ? r->findCheck("gas") : r->literalCheck();
+    const CheckResult* c =
+        first.finding == "gas" ? r->findCheck(verify::CheckId::gas) : r->literalCheck();
     if (!c) continue;
     ++run;
     held += c->pass;
-    if (const CheckResult* e = r->findCheck("expectation")) ++expected, met += e->pass;
+    if (const CheckResult* e = r->findCheck(verify::CheckId::expectation))
+      ++expected, met += e->pass;
   }
   g["claim_run"] = run;
   g["claim_held"] = held;
@@ -526,7 +518,7 @@ Json mapsSummary(const std::vector<TrialRow>& rows) {
   std::map<std::string, Json> by_law;
   std::vector<std::string> order;
   for (const auto& r : rows) {
-    if (r.study != "map" || !r.ok) continue;
+    if (r.study != verify::Study::map || !r.ok) continue;
     if (!by_law.count(r.law)) {
       by_law[r.law] = Json{{"law", r.law}, {"points", Json::array()}, {"observed", Json::array()}};
       order.push_back(r.law);
@@ -540,7 +532,7 @@ Json mapsSummary(const std::vector<TrialRow>& rows) {
     Json& m = by_law[law];
     std::map<std::pair<double, double>, std::pair<int, int>> seen;  // (kp, kd) -> run, converged
     for (const auto& r : rows) {
-      if (r.law != law || !r.ok || !r.gas.ran || r.mechanics != "compliant" || r.tier != "ideal")
+      if (r.law != law || !r.ok || !r.gas.ran || r.mechanics != "compliant" || r.tier != verify::Tier::ideal)
         continue;
       static const control::Gains defaults = control::Gains::defaults(1);
       const double kp = std::isfinite(r.kp) ? r.kp : defaults.K_P[0];
@@ -561,7 +553,7 @@ Json mapsSummary(const std::vector<TrialRow>& rows) {
 Json gatingFailures(const std::vector<TrialRow>& rows) {
   Json out = Json::array();
   for (const auto& r : rows) {
-    Json id{{"job", r.job}, {"study", r.study}};
+    Json id{{"job", r.job}, {"study", enumToString(r.study)}};
     id.update(verify::rowConfiguration(r));
     id["trial"] = r.trial;
     id["seed"] = std::to_string(r.seed);
@@ -569,7 +561,9 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
       // A convergence-study run or an experiment without an expectation that could not
       // finish (an explosion, a budget) is a finding about the law at that setting, shown in
       // its table; a main trial or a control that could not finish is a gating failure.
-      if (r.study != "main" && !(r.study == "experiment" && r.expect != "none")) continue;
+      if (r.study != verify::Study::main &&
+          !(r.study == verify::Study::experiment && r.expect != "none"))
+        continue;
       Json e = id;
       e["check"] = nullptr;
       e["error"] = r.error;
@@ -577,15 +571,16 @@ Json gatingFailures(const std::vector<TrialRow>& rows) {
       continue;
     }
     Rows one{&r};
-    for (const auto& name : checkNames(one)) {
-      const CheckResult& c = r.checks.at(name);
+    for (verify::CheckId check : checkIds(one)) {
+      const std::string& name = verify::checkInfo(check).name;
+      const CheckResult& c = *r.findCheck(check);
       if (!c.gating || c.pass) continue;
       Json f = id;
       f["check"] = name;
       f["margin"] = number(c.margin);
       f["worst"] = number(c.worst);
       f["tol"] = number(c.tol);
-      const std::string hint = accuracyHint(name, c.worst, c.tol, r.accuracy, r.study);
+      const std::string hint = accuracyHint(name, c.worst, c.tol, r.accuracy, enumToString(r.study));
       if (!hint.empty()) f["hint"] = hint;
       out.push_back(f);
     }
@@ -689,7 +684,7 @@ Json summarise(std::vector<TrialRow> rows) {
   std::vector<Json> versions, integrators, accuracies;
   for (const auto& r : rows) {
     versions.emplace_back(r.version);
-    integrators.emplace_back(r.integrator);
+    integrators.emplace_back(enumToString(r.integrator));
     accuracies.push_back(number(r.accuracy));
   }
   uniformField(s, "version", "versions", versions);
@@ -698,7 +693,7 @@ Json summarise(std::vector<TrialRow> rows) {
   // The gains (README.md, "Gains that fit the robot"); the maps' points are their own grid.
   std::vector<Json> gains;
   for (const auto& r : rows)
-    if (r.study != "map") gains.emplace_back(r.gains);
+    if (r.study != verify::Study::map) gains.emplace_back(r.gains);
   uniformField(s, "gains", "gains_all", gains);
   const auto missing = missingJobs(rows);
   s["jobs_total"] = rows.empty() ? 0 : rows.front().jobs_total;
@@ -707,25 +702,25 @@ Json summarise(std::vector<TrialRow> rows) {
   s["missing_jobs"] = missing.size();
   const Json failures = gatingFailures(rows);
   std::size_t errors = 0, study_errors = 0;
-  for (const auto& r : rows) (r.study == "main" ? errors : study_errors) += !r.ok;
+  for (const auto& r : rows) (r.study == verify::Study::main ? errors : study_errors) += !r.ok;
   s["gating_passed"] = !rows.empty() && failures.empty();  // no rows: nothing was verified
   s["errors"] = errors;              // main trials: gating
   s["study_errors"] = study_errors;  // convergence-study runs: findings
   s["gating_failures"] = failures;
   Json groups = Json::array();
   for (const auto& g : groupBy(
-           rows, [](const TrialRow& r) { return r.study == "main"; }, mainKey))
+           rows, [](const TrialRow& r) { return r.study == verify::Study::main; }, mainKey))
     groups.push_back(summariseGroup(g));
   s["groups"] = groups;
   Json studies = Json::array();
   for (const auto& g : groupBy(
-           rows, [](const TrialRow& r) { return r.study == "eps" || r.study == "rate"; },
+           rows, [](const TrialRow& r) { return r.study == verify::Study::eps || r.study == verify::Study::rate; },
            studyKey))
     studies.push_back(summariseStudy(g));
   s["studies"] = studies;
   Json exps = Json::array();
   for (const auto& g : groupBy(
-           rows, [](const TrialRow& r) { return r.study == "experiment"; }, mainKey))
+           rows, [](const TrialRow& r) { return r.study == verify::Study::experiment; }, mainKey))
     exps.push_back(summariseExperiment(g));
   s["experiments"] = exps;
   s["maps"] = mapsSummary(rows);
@@ -737,12 +732,21 @@ Json summarise(std::vector<TrialRow> rows) {
 // The terminal table
 
 void printSummaryTable(const Json& summary, std::ostream& out) {
-  // Columns: the independent checks (one letter each would be cryptic; short names).
-  const std::vector<std::pair<const char*, const char*>> cols = {
-      {"physics", "physics"},   {"closure", "closure"}, {"claims", "claims"},
-      {"measurement", "meas"},  {"replay", "replay"},   {"pss", "pss"},
-      {"pi_causes", "pi-cause"}, {"rates", "rates"},    {"law36", "law36"},
-      {"plausible", "plausib"}};
+  // Columns: the check table's (checks.hpp CheckColumn: short names, one letter each would
+  // be cryptic); the checks that share a header share a column.
+  struct Column {
+    std::string header;
+    int width;
+    std::vector<std::string> checks;
+  };
+  std::vector<Column> cols;
+  for (const verify::CheckInfo& k : verify::checkTable()) {
+    if (!k.column.header) continue;
+    auto same = std::find_if(cols.begin(), cols.end(),
+                             [&](const Column& c) { return c.header == k.column.header; });
+    if (same == cols.end()) same = cols.insert(cols.end(), Column{k.column.header, k.column.width, {}});
+    same->checks.push_back(k.name);
+  }
   char line[512];
   // The family column is as wide as the longest family name ("stance-20s", "basin-0.05").
   int fw = 6;
@@ -752,19 +756,20 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
                 "family");
   std::string head = line;
   for (const auto& c : cols) {
-    std::snprintf(line, sizeof line, " %8s", c.second);
+    std::snprintf(line, sizeof line, " %*s", c.width, c.header.c_str());
     head += line;
   }
-  head += "  accounted   literal    GAS\n";
-  out << head;
+  out << head << "\n";
   for (const auto& g : summary.value("groups", Json::array())) {
     const Json checks = g.value("checks", Json::object());
-    auto frac = [&](const std::string& check) -> std::string {
-      if (!checks.contains(check)) return "-";
-      return std::to_string(checks[check].value("passed", 0)) + "/" +
-             std::to_string(checks[check].value("run", 0));
+    // A column's cell: passed/run of the first of its checks that ran in the group.
+    auto frac = [&](const Column& col) -> std::string {
+      for (const std::string& check : col.checks)
+        if (checks.contains(check))
+          return std::to_string(checks[check].value("passed", 0)) + "/" +
+                 std::to_string(checks[check].value("run", 0));
+      return "-";
     };
-    auto either = [&](const char* a, const char* b) { return frac(a) != "-" ? frac(a) : frac(b); };
     // A short label: mode and rate, PSS form; realistic: GAF source and torque scale.
     std::string config = g.value("mode", "") == "sampled"
                              ? std::to_string(static_cast<int>(jsonNumber(g["rate_hz"]))) + " Hz"
@@ -781,13 +786,10 @@ void printSummaryTable(const Json& summary, std::ostream& out) {
                   g.value("errors", Json::array()).size());
     std::string row = line;
     for (const auto& c : cols) {
-      std::snprintf(line, sizeof line, " %8s", frac(c.first).c_str());
+      std::snprintf(line, sizeof line, " %*s", c.width, frac(c).c_str());
       row += line;
     }
-    std::snprintf(line, sizeof line, "  %9s %9s %6s\n",
-                  either("passivity_accounted", "lyapunov_accounted").c_str(),
-                  either("passivity_literal", "lyapunov_literal").c_str(), frac("gas").c_str());
-    out << row << line;
+    out << row << "\n";
   }
   const Json exps = summary.value("experiments", Json::array());
   if (!exps.empty()) {

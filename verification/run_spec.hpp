@@ -17,22 +17,6 @@
 #include <walker/controller/simbody/host.hpp>
 #include <walker/verification/simulation.hpp>
 
-namespace walker::sim {
-
-// The integrators' names as the command line and suite files spell them: those of
-// sim::toString(IntegratorKind) (verification/simulation.cpp, which keeps its own pair for
-// now; tests/test_run_spec.cpp checks that the two agree).
-constexpr EnumNames<IntegratorKind, 5> enumNames(IntegratorKind) {
-  return {"integrator",
-          {{{IntegratorKind::cpodes, "cpodes"},
-            {IntegratorKind::rk_merson, "rk-merson"},
-            {IntegratorKind::rk3, "rk3"},
-            {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"},
-            {IntegratorKind::rk_merson_fixed, "rk-merson-fixed"}}}};
-}
-
-}  // namespace walker::sim
-
 namespace walker::verify {
 
 /// ideal: exact measurement, no actuator limits unless asked for; realistic: sampled,

@@ -114,42 +114,6 @@ void applyVariant(Variant v, host::HostOptions& ho) {
   };
 }
 
-/// An experiment's expectation against its trial's checks: passes iff the claim came out
-/// as expected.  Margin: for "holds", the literal check's (or (bound - deficit)/bound with
-/// a bound) or ±1 for GAS; for "fails", minus that.
-CheckResult expectation(const Experiment& x, const TrialChecks& c, double t_end) {
-  CheckResult r;
-  r.ran = true;
-  r.gating = true;
-  r.t_worst = t_end;
-  double holds_margin = 0;  // >= 0 iff the claim held
-  if (x.claim == Finding::gas) {
-    holds_margin = c.gas.converged ? 1.0 : -1.0;
-    r.worst = c.gas.e_inf_end;
-  } else {
-    const CheckResult& lit = c.passivity_literal.ran ? c.passivity_literal : c.lyapunov_literal;
-    r.worst = c.literal_deficit;
-    if (!std::isnan(x.deficit_at_most)) {
-      holds_margin = (x.deficit_at_most - c.literal_deficit) / x.deficit_at_most;
-      r.tol = x.deficit_at_most;
-    } else {
-      holds_margin = lit.margin;
-      r.tol = lit.tol;
-    }
-  }
-  r.margin = x.expect == Expectation::holds ? holds_margin : -holds_margin;
-  if (std::isnan(r.margin)) r.margin = -std::numeric_limits<double>::infinity();
-  r.pass = r.margin >= 0;
-  if (!r.pass) {
-    const char* claim = x.claim == Finding::gas ? "GAS" : "the literal claim";
-    r.detail = std::string("expected ") + claim +
-               (x.expect == Expectation::holds ? " to hold" : " to fail") + " in experiment " +
-               x.name + " (" + x.isolates + "); it " +
-               (x.expect == Expectation::holds ? "failed" : "held");
-  }
-  return r;
-}
-
 /// What the ledger says about a literal failure, and how the trial ended.
 void explain(const std::vector<sim::Sample>& samples, TrialRow& row) {
   const sim::Sample& first = samples.front();
@@ -402,7 +366,7 @@ const Family& jobFamily(const Suite& suite, const Job& job) {
     f.name = "map";
     return f;
   }();
-  return job.study == "map" ? kMapFamily : findFamily(suite, job.family);
+  return job.study == Study::map ? kMapFamily : findFamily(suite, job.family);
 }
 
 TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Job& job) {
@@ -416,14 +380,14 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
   row.study = job.study;
   row.law = control::toString(job.law);
   row.law_origin = control::lawEntry(job.law).origin;
-  row.mode = host::toString(cfg.mode);
-  row.pss = control::toString(cfg.pss);
+  row.mode = cfg.mode;
+  row.pss = cfg.pss;
   row.eps = cfg.eps;
   if (cfg.mode == host::Mode::sampled) row.rate_hz = cfg.rate_hz;
-  row.integrator = sim::toString(cfg.integrator);
+  row.integrator = cfg.integrator;
   row.accuracy = cfg.accuracy;
-  row.tier = toString(cfg.tier);
-  row.gaf = cfg.tier == Tier::realistic ? control::toString(cfg.gaf) : "exact";
+  row.tier = cfg.tier;
+  row.gaf = cfg.tier == Tier::realistic ? cfg.gaf : control::GafSource::exact;
   row.torque_scale = cfg.torque_scale;
   row.mechanics = model::toString(cfg.mechanics);
   row.start = toString(family.start);
@@ -442,7 +406,7 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
     row.finding = enumToString(f.claim);
     row.experiment = f.experiment;
   }
-  if (job.study != "map" && job.experiment >= 0) {
+  if (job.study != Study::map && job.experiment >= 0) {
     const Experiment& x = suite.experiments.at(static_cast<std::size_t>(job.experiment));
     row.experiment = x.name;
     row.finding = enumToString(x.claim);
@@ -491,8 +455,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   InitialState x0 = drawInitialState(family, morph, rng);
   if (run.initial) x0 = *run.initial;
   TrialRow row = plannedRow(suite, morph, job);
-  if (job.study == "map") return mapRow(suite, morph, job, row);
-  if (job.study == "falsify") return falsifyJobRow(suite, suite_morph, job, row);
+  if (job.study == Study::map) return mapRow(suite, morph, job, row);
+  if (job.study == Study::falsify) return falsifyJobRow(suite, suite_morph, job, row);
 
   std::vector<sim::Sample> samples;
   sim::RunResult r;
@@ -533,7 +497,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     if (family.start == Start::equilibrium && !run.exact_start) {
       row.start_residual = eq.residual;
       row.start_feet_loaded = eq.feet_loaded;
-      if (!eq.converged) throw std::runtime_error("the equilibrium start failed: " + eq.message);
+      if (!eq.converged) throw sim::SimulationFailed("the equilibrium start failed: " + eq.message);
     }
     co.law = simulation.host().options().law;
     co.mode = ho.mode;
@@ -546,7 +510,13 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
       samples.push_back(s);
       if (run.on_sample) run.on_sample(s);
     });
-  } catch (const std::exception& e) {
+  } catch (const sim::SimulationFailed& e) {
+    // Only a simulation that failed is a result of the trial; anything else (a bug, an
+    // invariant, a configuration the suite should have refused) stops the run loudly.
+    r.stop = sim::StopReason::set_up_failed;
+    r.stop_reason = std::string("set-up failed: ") + e.what();
+  } catch (const SimTK::Exception::Base& e) {
+    r.stop = sim::StopReason::set_up_failed;
     r.stop_reason = std::string("set-up failed: ") + e.what();
   }
   row.initial.q = x0.q;
@@ -560,50 +530,33 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   row.integrator_messages = cfg.integrator == sim::IntegratorKind::cpodes ? r.step_limit_returns : 0;
   row.ok = r.finished;
   if (!r.finished) row.error = r.stop_reason;
+  row.interrupted = r.stop == sim::StopReason::interrupted;
   if (samples.size() >= 2) {
     co.accuracy = cfg.accuracy;
     co.e_tol = suite.e_tol;
     co.u_tol = suite.u_tol;
-    TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
-                              suite.expect_gas.count(job.law) > 0);
-    if (cfg.tier == Tier::realistic) {
-      // The realistic robot's claims are margins and violation counts, not gates
-      // (docs/theory.md section 5, tiers).  The rest still gates: it tests the set-up,
-      // the ledger and the host, which must hold whatever the sensors do.
-      for (CheckResult* k : {&c.passivity_literal, &c.passivity_accounted, &c.lyapunov_literal,
-                             &c.lyapunov_accounted})
-        k->gating = false;
-      c.gas.gating = false;
+    // The realistic robot's claims are margins and violation counts, not gates
+    // (docs/theory.md section 5, tiers); the rest still gates: it tests the set-up, the
+    // ledger and the host, which must hold whatever the sensors do.  A law made wrong on
+    // purpose is not its equation: the checks that compare it with its equation or assume
+    // its terms' signs report and do not gate (the rows' policies, checks.cpp kChecks).
+    co.realistic = cfg.tier == Tier::realistic;
+    co.negative_control = cfg.variant != Variant::none;
+    if (experiment && experiment->expect != Expectation::none)
+      co.expected = CheckOptions::Expected{experiment->claim == Finding::gas,
+                                           experiment->expect == Expectation::holds,
+                                           experiment->deficit_at_most, experiment->name,
+                                           experiment->isolates};
+    const TrialChecks c = runChecks(info, samples, co, suite.expect_literal.count(job.law) > 0,
+                                    suite.expect_gas.count(job.law) > 0);
+    for (std::size_t i = 0; i < checkTable().size(); ++i) {
+      const CheckId id = static_cast<CheckId>(i);
+      if (c.at(id).ran) row.checks[id] = c.at(id);
     }
-    if (cfg.variant != Variant::none)
-      // A law made wrong on purpose is not its equation: the checks that compare it with
-      // its equation or assume its terms' signs (the accounted claims take D_j >= 0) report
-      // and do not gate; the simulator's, the measurement's and the ledger's still do.
-      for (CheckResult* k : {&c.claims, &c.replay, &c.pss, &c.pi_causes, &c.rates, &c.law36,
-                             &c.passivity_accounted, &c.lyapunov_accounted})
-        k->gating = false;
-    for (const CheckInfo& k : kChecks)
-      if ((c.*k.member).ran) row.checks[k.name] = c.*k.member;
     if (c.gas.ran) {
-      CheckResult g;
-      g.ran = true;
-      g.pass = c.gas.converged;
-      g.margin = c.gas.converged ? 1.0 : -1.0;
-      g.worst = c.gas.e_inf_end;
-      g.tol = co.e_tol;
-      g.t_worst = samples.back().t;
-      g.gating = c.gas.gating;
-      if (!c.gas.converged) g.detail = c.gas.cause;
-      row.checks["gas"] = g;
       row.gas = c.gas;
       row.final.convergence_time =
           c.gas.converged ? std::optional<double>(c.gas.time) : std::nullopt;
-    }
-    bool expected = true;
-    if (experiment && experiment->expect != Expectation::none) {
-      const CheckResult e = expectation(*experiment, c, samples.back().t);
-      row.checks["expectation"] = e;
-      expected = e.pass;
     }
     row.literal_deficit = c.literal_deficit;
     row.literal_deficit_settled = c.literal_deficit_settled;
@@ -613,7 +566,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     explain(samples, row);
     row.robustness = robustnessOf(c, suite.e_tol, row.final.u_norm, suite.u_tol, info.tracking,
                                   row.final.V0, row.final.VT);
-    row.gating_passed = r.finished && c.gatingPassed() && expected;
+    row.gating_passed = r.finished && c.gatingPassed();
   }
   return row;
 }
@@ -798,7 +751,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   resolveController(suite, morph);
   const std::vector<Job> all = planJobs(suite);
   for (const Job& j : all)  // bad suites fail before running
-    if (j.study != "map") findFamily(suite, j.family);
+    if (j.study != Study::map) findFamily(suite, j.family);
   const fs::path dir = opt.out_dir;
   TrialRow identity;
   identity.suite = suite.name;
@@ -832,13 +785,15 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     const std::string stem = "job-" + std::to_string(job.index);
     io::writeFileAtomically(dir / (stem + ".csv"), csv.str());
     io::writeFileAtomically(dir / (stem + ".jsonl"), toJsonLine(row) + "\n");
-    out << "job " << job.index << ": " << row.law << ", " << row.study << ", family " << row.family
+    out << "job " << job.index << ": " << row.law << ", " << toString(row.study) << ", family " << row.family
         << ", trial " << row.trial << ", seed " << row.seed << ": "
         << (row.ok ? "finished" : "ERROR: " + row.error) << "\n";
-    for (const auto& [name, c] : row.checks)
-      out << "  " << name << ": " << (c.pass ? "pass" : "FAIL") << " (margin " << c.margin
+    for (CheckId id : row.checks.ids()) {
+      const CheckResult& c = *row.findCheck(id);
+      out << "  " << checkInfo(id).name << ": " << (c.pass ? "pass" : "FAIL") << " (margin " << c.margin
           << (c.gating ? ", gating" : "") << ")" << (c.detail.empty() ? "" : ": " + c.detail)
           << "\n";
+    }
     if (!control::isBuiltinLaw(job.law)) out << "  " << registeredLawNote(job.law) << "\n";
     out << "Wrote " << (dir / (stem + ".csv")).string() << " (trajectory) and "
         << (dir / (stem + ".jsonl")).string() << " (row)\n";
@@ -1024,7 +979,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
         run.cancel = &g_cancel;
         row = runJob(suite, morph, jobs[i], run);
         stamp(row);
-        if (g_cancel && !row.ok && row.error == "interrupted") break;  // not a result
+        if (row.interrupted) break;  // not a result
       }
       std::lock_guard<std::mutex> lock(io);
       partial << toJsonLine(row) << "\n" << std::flush;

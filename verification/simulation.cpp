@@ -11,29 +11,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <walker/controller/demand.hpp>
 #include <walker/verification/run_limits.hpp>
 
 namespace walker::sim {
-
-const char* toString(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::cpodes: return "cpodes";
-    case IntegratorKind::rk_merson: return "rk-merson";
-    case IntegratorKind::rk3: return "rk3";
-    case IntegratorKind::semi_explicit_euler2: return "semi-explicit-euler2";
-    case IntegratorKind::rk_merson_fixed: return "rk-merson-fixed";
-  }
-  return "?";
-}
-
-IntegratorKind parseIntegrator(const std::string& s) {
-  for (auto k : {IntegratorKind::cpodes, IntegratorKind::rk_merson, IntegratorKind::rk3,
-                 IntegratorKind::semi_explicit_euler2, IntegratorKind::rk_merson_fixed})
-    if (s == toString(k)) return k;
-  throw std::invalid_argument(
-      "integrator '" + s +
-      "': expected cpodes, rk-merson, rk3, semi-explicit-euler2 or rk-merson-fixed");
-}
 
 namespace {
 
@@ -131,16 +112,25 @@ RunResult Simulation::run(const std::function<void(const Sample&)>& on_sample) {
 
 namespace {
 
-/// Why a run must stop now, or "" (the budgets, an interrupt, a non-finite state).
-std::string budgetExceeded(const SimOptions& opts, const std::atomic<bool>* cancel, long steps,
-                           double wall, const SimTK::State& s) {
-  if (cancel && cancel->load()) return "interrupted";
+/// Whether a run must stop now (the budgets, an interrupt, a non-finite state): sets r's
+/// stop and its words.
+bool budgetExceeded(const SimOptions& opts, const std::atomic<bool>* cancel, long steps,
+                    double wall, const SimTK::State& s, RunResult& r) {
+  auto stop = [&](StopReason why, std::string words) {
+    r.stop = why;
+    r.stop_reason = std::move(words);
+    return true;
+  };
+  if (cancel && cancel->load()) return stop(StopReason::interrupted, "interrupted");
   if (steps > opts.max_steps)
-    return "step budget of " + std::to_string(opts.max_steps) + " steps exceeded";
+    return stop(StopReason::step_budget,
+                "step budget of " + std::to_string(opts.max_steps) + " steps exceeded");
   if (wall > opts.max_wall_seconds)
-    return "wall-time budget of " + std::to_string(opts.max_wall_seconds) + " s exceeded";
-  if (!allFinite(s)) return "non-finite state at t = " + std::to_string(s.getTime());
-  return "";
+    return stop(StopReason::wall_budget, "wall-time budget of " +
+                                             std::to_string(opts.max_wall_seconds) + " s exceeded");
+  if (!allFinite(s))
+    return stop(StopReason::non_finite, "non-finite state at t = " + std::to_string(s.getTime()));
+  return false;
 }
 
 Sample::EnergyTerms minus(const Sample::EnergyTerms& a, const Sample::EnergyTerms& b) {
@@ -229,11 +219,14 @@ RunResult runFixed(const host::ControllerHost& host, const SimTK::State& s0,
       stepToExactly(ts_coarse, coarse, t1, max_calls);
       coarse_steps += coarse.getNumStepsTaken();
       stepToExactly(ts_fine, fine, t1, max_calls);
-      r.stop_reason = budgetExceeded(opts, cancel, fine.getNumStepsTaken() + coarse_steps,
-                                     elapsed(), fine.getState());
-      if (r.stop_reason.empty() && !allFinite(coarse.getState()))
+      if (budgetExceeded(opts, cancel, fine.getNumStepsTaken() + coarse_steps, elapsed(),
+                         fine.getState(), r))
+        break;
+      if (!allFinite(coarse.getState())) {
+        r.stop = StopReason::non_finite;
         r.stop_reason = "non-finite state of the 2h integration at t = " + std::to_string(t1);
-      if (!r.stop_reason.empty()) break;
+        break;
+      }
       since_output.push_back(
           minus(recorder.energyTerms(coarse.getState()), recorder.energyTerms(fine.getState())));
       // The sample at t1 if it is a sample instant (its torque holds on the next interval),
@@ -244,8 +237,11 @@ RunResult runFixed(const host::ControllerHost& host, const SimTK::State& s0,
       }
       if (k % per_output == 0 || k == intervals) record(fine.getState());
     }
-    r.finished = r.stop_reason.empty();
+    r.finished = r.stop == StopReason::none;
+  } catch (const InvariantError&) {
+    throw;  // a bug, not a failed integration
   } catch (const std::exception& e) {
+    r.stop = StopReason::integrator_failed;
     r.stop_reason = std::string("integrator failed: ") + e.what();
   }
   r.t_end = fine.getTime();
@@ -310,21 +306,24 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
     ts.initialize(s0);
     if (on_sample) on_sample(recorder.record(integ->getState()));
     const long n_out = static_cast<long>(std::ceil(opts.duration / opts.output_interval - 1e-9));
-    for (long k = 1; k <= n_out && r.stop_reason.empty(); ++k) {
+    for (long k = 1; k <= n_out && r.stop == StopReason::none; ++k) {
       const double target = outputTime(k);
       // The first stepTo after initialize may return at the start of the interval.
       while (integ->getTime() < target) {
         if (ts.stepTo(target) == SimTK::Integrator::ReachedStepLimit) ++r.step_limit_returns;
-        r.stop_reason = budgetExceeded(opts, cancel, integ->getNumStepsTaken(), elapsed(),
-                                       integ->getState());
-        if (!r.stop_reason.empty()) break;
+        if (budgetExceeded(opts, cancel, integ->getNumStepsTaken(), elapsed(), integ->getState(),
+                           r))
+          break;
       }
-      if (!r.stop_reason.empty()) break;
+      if (r.stop != StopReason::none) break;
       sampleNow();
       if (on_sample) on_sample(recorder.record(integ->getState()));
     }
-    r.finished = r.stop_reason.empty();
+    r.finished = r.stop == StopReason::none;
+  } catch (const InvariantError&) {
+    throw;  // a bug, not a failed integration
   } catch (const std::exception& e) {
+    r.stop = StopReason::integrator_failed;
     r.stop_reason = std::string("integrator failed: ") + e.what();
   }
   r.t_end = integ->getTime();
@@ -339,6 +338,12 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
 // every write, and every failure to write, happens in write(): a row of several kB goes
 // straight to the file (libstdc++ bypasses its buffer for writes of 1 kB and more), and
 // io::AtomicFile::good(), called right after write(), must see the errno of that failure.
+// The header and the rows write W_act and W_c by name among the energy columns, then the
+// ledger's other terms from index 2 on: the table must start with those two.
+static_assert(host::kLedgerTerms[0].member == &host::Ledger::W_act &&
+                  host::kLedgerTerms[1].member == &host::Ledger::W_c,
+              "CsvWriter: kLedgerTerms[0..1] must be W_act and W_c");
+
 CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(out) {
   std::string h = "t";
   auto col = [&](const std::string& name) { h += ','; h += name; };

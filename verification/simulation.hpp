@@ -9,8 +9,11 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include <walker/controller/enum_names.hpp>
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/walker_model.hpp>
 #include <walker/verification/recorder.hpp>
@@ -26,9 +29,19 @@ namespace walker::sim {
 /// checks report against without gating (docs/theory.md section 5.3): an estimate, not a
 /// bound (it can fall short at touchdowns).  The suites refuse it.
 enum class IntegratorKind { cpodes, rk_merson, rk3, semi_explicit_euler2, rk_merson_fixed };
-const char* toString(IntegratorKind k);
-/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed"
-IntegratorKind parseIntegrator(const std::string& s);
+// Their names as the command line, suite files and trial rows spell them: the one table.
+constexpr EnumNames<IntegratorKind, 5> enumNames(IntegratorKind) {
+  return {"integrator",
+          {{{IntegratorKind::cpodes, "cpodes"},
+            {IntegratorKind::rk_merson, "rk-merson"},
+            {IntegratorKind::rk3, "rk3"},
+            {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"},
+            {IntegratorKind::rk_merson_fixed, "rk-merson-fixed"}}}};
+}
+inline const char* toString(IntegratorKind k) { return enumToString(k); }
+/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed";
+/// std::invalid_argument otherwise ("integrator 'x': expected ...").
+inline IntegratorKind parseIntegrator(const std::string& s) { return enumParse<IntegratorKind>(s); }
 
 struct SimOptions {
   double duration = 2.0;          ///< [s]
@@ -45,9 +58,34 @@ struct SimOptions {
   bool replay = true;
 };
 
+/// Why a run stopped before its duration (none: it reached it).
+enum class StopReason {
+  none, interrupted, step_budget, wall_budget, non_finite, integrator_failed, set_up_failed
+};
+constexpr EnumNames<StopReason, 7> enumNames(StopReason) {
+  return {"stop reason",
+          {{{StopReason::none, "none"},
+            {StopReason::interrupted, "interrupted"},
+            {StopReason::step_budget, "step budget"},
+            {StopReason::wall_budget, "wall budget"},
+            {StopReason::non_finite, "non-finite state"},
+            {StopReason::integrator_failed, "integrator failed"},
+            {StopReason::set_up_failed, "set-up failed"}}}};
+}
+
+/// A simulation that failed: a trial that could not be set up or run (the equilibrium
+/// start not found, Simbody refusing the model or the state).  A result of the trial (an
+/// error row of the suite), not a programming error: verify::runJob catches this and
+/// Simbody's exceptions, and nothing else.
+class SimulationFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct RunResult {
   bool finished = false;        ///< reached the duration
-  std::string stop_reason;      ///< why not, when not finished
+  StopReason stop = StopReason::none;  ///< why not, when not finished
+  std::string stop_reason;      ///< why not, in words (the stop, the step, the numbers)
   double t_end = 0;
   double wall_seconds = 0;
   long steps = 0;                ///< rk-merson-fixed: the steps of h and of 2h

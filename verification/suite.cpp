@@ -672,7 +672,7 @@ control::Gains configGains(const Suite& suite, const model::Morphology& m, const
 
 std::vector<Job> planJobs(const Suite& suite) {
   std::vector<Job> jobs;
-  auto add = [&](const std::string& study, control::LawId law, const RunConfig& cfg,
+  auto add = [&](Study study, control::LawId law, const RunConfig& cfg,
                  const std::string& family, int k, int experiment = -1) {
     Job j;
     j.index = static_cast<int>(jobs.size());
@@ -683,8 +683,8 @@ std::vector<Job> planJobs(const Suite& suite) {
     j.family = family;
     j.trial = k;
     const std::string stream =
-        experiment >= 0 ? study + "/" + suite.experiments[experiment].name + "/" + family
-                        : study + "/" + family;
+        experiment >= 0 ? toString(study) + ("/" + suite.experiments[experiment].name + "/" + family)
+                        : toString(study) + ("/" + family);
     j.seed = trialSeed(streamSeed(suite.master_seed, stream), static_cast<std::uint64_t>(k));
     jobs.push_back(j);
   };
@@ -697,7 +697,7 @@ std::vector<Job> planJobs(const Suite& suite) {
           continue;
         RunConfig fc = cfg;
         if (f.duration > 0) fc.duration = f.duration;
-        for (int k = 0; k < f.trials; ++k) add("main", law, fc, f.name, k);
+        for (int k = 0; k < f.trials; ++k) add(Study::main, law, fc, f.name, k);
       }
   const Convergence& c = suite.convergence;
   for (control::LawId law : c.laws) {
@@ -710,7 +710,7 @@ std::vector<Job> planJobs(const Suite& suite) {
         cfg.eps = eps;
         cfg.integrator = c.eps_integrator;
         cfg.accuracy = c.eps_accuracy;
-        add("eps", law, cfg, "stance", k);
+        add(Study::eps, law, cfg, "stance", k);
       }
     for (double rate : c.rates)
       for (int k = 0; k < c.trials; ++k) {
@@ -721,14 +721,14 @@ std::vector<Job> planJobs(const Suite& suite) {
         cfg.pss = c.rate_pss;
         cfg.integrator = c.rate_integrator;
         cfg.accuracy = c.rate_accuracy;
-        add("rate", law, cfg, "stance", k);
+        add(Study::rate, law, cfg, "stance", k);
       }
   }
   for (std::size_t e = 0; e < suite.experiments.size(); ++e) {
     const Experiment& x = suite.experiments[e];
     for (control::LawId law : x.laws)
       for (int k = 0; k < x.trials; ++k)
-        add("experiment", law, x.run, x.family, k, static_cast<int>(e));
+        add(Study::experiment, law, x.run, x.family, k, static_cast<int>(e));
   }
   for (const StabilityMap& m : suite.maps) {
     const std::vector<double> kp = logSpaced(m.kp_lo, m.kp_hi, m.kp_n),
@@ -739,7 +739,7 @@ std::vector<Job> planJobs(const Suite& suite) {
         RunConfig cfg = suite.run;
         cfg.kp = p;
         cfg.kd = d;
-        add("map", m.law, cfg, "map", k++);
+        add(Study::map, m.law, cfg, "map", k++);
       }
   }
   for (std::size_t k = 0; k < suite.falsify.size(); ++k) {
@@ -750,7 +750,7 @@ std::vector<Job> planJobs(const Suite& suite) {
     for (const Family& fam : suite.families)
       if (fam.name == f.family && fam.duration > 0 && f.experiment.empty())
         cfg.duration = fam.duration;
-    add("falsify", f.law, cfg, f.family, static_cast<int>(k));
+    add(Study::falsify, f.law, cfg, f.family, static_cast<int>(k));
     jobs.back().falsify = static_cast<int>(k);
   }
   return jobs;

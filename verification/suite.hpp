@@ -18,6 +18,7 @@
 #include <walker/controller/simbody/host.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/run_spec.hpp>
+#include <walker/verification/study.hpp>
 #include <walker/verification/simulation.hpp>
 #include <walker/verification/split_mix64.hpp>
 
@@ -216,7 +217,7 @@ std::string loadSuiteText(const std::string& name);
 /// One unit of work: a law on one initial state under one configuration.
 struct Job {
   int index = 0;              ///< position in the plan (the global job number)
-  std::string study;          ///< "main", "eps", "rate", "experiment", "map" or "falsify"
+  Study study = Study::main;
   int experiment = -1;        ///< index into Suite::experiments (study "experiment")
   int falsify = -1;           ///< index into Suite::falsify (study "falsify")
   control::LawId law = control::LawId::eq22;

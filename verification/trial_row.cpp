@@ -46,7 +46,7 @@ Json gasJson(const GasResult& g) {
               {"decay_rate", number(g.decay_rate)}, {"limit_cycle", g.limit_cycle},
               {"cycle_amplitude", number(g.cycle_amplitude)},
               {"cycle_frequency", number(g.cycle_frequency)},
-              {"W_rot_rate", number(g.W_rot_rate)}, {"cause_kind", g.cause_kind},
+              {"W_rot_rate", number(g.W_rot_rate)}, {"cause_kind", g.causeName()},
               {"cause", g.cause}};
 }
 
@@ -148,6 +148,11 @@ class Fields {
     for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
     fail(key, "one of " + list, Json(v));
   }
+  /// One of the names of enum E (its enumNames table).
+  template <typename E>
+  E enumOf(const char* key) const {
+    return enumParse<E>(oneOf(key, enumNameList<E>()));
+  }
   const Json& json() const { return obj_; }
   const std::string& where() const { return where_; }
   std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -212,7 +217,7 @@ GasResult readGas(const Fields& g) {
   r.cycle_amplitude = g.num("cycle_amplitude");
   r.cycle_frequency = g.num("cycle_frequency");
   r.W_rot_rate = g.num("W_rot_rate");
-  r.cause_kind = g.str("cause_kind");
+  r.cause_kind = enumParse<GasCause>(g.oneOf("cause_kind", enumNameList<GasCause>()));
   r.cause = g.str("cause");
   return r;
 }
@@ -229,7 +234,7 @@ void readIdentity(const Fields& in, TrialRow& r) {
         return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
       }))
     in.fail("plan", "16 lowercase hex digits (the plan's digest)", Json(r.plan));
-  r.study = in.oneOf("study", {"main", "eps", "rate", "experiment", "map", "falsify"});
+  r.study = in.enumOf<Study>("study");
   r.law = in.str("law");
   r.law_origin = in.present("law_origin") ? in.str("law_origin") : "";
   if (r.law_origin.size() > 4096) in.fail("law_origin", "at most 4096 characters", Json(r.law_origin));
@@ -243,17 +248,16 @@ void readIdentity(const Fields& in, TrialRow& r) {
                         ": load it with walker --plugin PATH.so)",
               Json(r.law));
   }
-  r.mode = in.oneOf("mode", {"continuous", "sampled"});
-  r.pss = in.oneOf("pss", {"paper", "min-norm", "regularized"});
+  r.mode = in.enumOf<host::Mode>("mode");
+  r.pss = in.enumOf<control::PssForm>("pss");
   r.eps = in.num("eps");
   r.rate_hz = in.optNum("rate_hz");
-  if (r.study == "rate" && !r.rate_hz)
+  if (r.study == Study::rate && !r.rate_hz)
     throw RowError(in.where() + ": a \"rate\" study row needs a rate_hz (found none)");
-  r.integrator = in.oneOf("integrator", {"cpodes", "rk-merson", "rk3", "semi-explicit-euler2",
-                                          "rk-merson-fixed"});
+  r.integrator = in.enumOf<sim::IntegratorKind>("integrator");
   r.accuracy = in.num("accuracy");
-  r.tier = in.oneOf("tier", {"ideal", "realistic"});
-  r.gaf = in.oneOf("gaf", {"exact", "pads", "encoder"});
+  r.tier = in.enumOf<Tier>("tier");
+  r.gaf = in.enumOf<control::GafSource>("gaf");
   r.torque_scale = in.num("torque_scale");
   r.mechanics = in.oneOf("mechanics", enumNameList<model::Mechanics>());
   r.start = in.oneOf("start", enumNameList<Start>());
@@ -265,8 +269,8 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.transition_velocity = in.num("transition_velocity");
   r.variant = in.oneOf("variant", enumNameList<Variant>());
   r.experiment = in.str("experiment");
-  if (r.study == "experiment" ? !json::isSafeName(r.experiment) : !r.experiment.empty())
-    in.fail("experiment", r.study == "experiment" ? "a safe name" : "\"\" outside an experiment",
+  if (r.study == Study::experiment ? !json::isSafeName(r.experiment) : !r.experiment.empty())
+    in.fail("experiment", r.study == Study::experiment ? "a safe name" : "\"\" outside an experiment",
             Json(r.experiment));
   r.family = safeName(in, "family");
   r.trial = in.integer("trial", 0, 10'000'000);
@@ -280,7 +284,7 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.initial.lift = ini.num("lift");
   r.finding = in.oneOf("finding", enumNameList<Finding>());
   r.expect = in.oneOf("expect", enumNameList<Expectation>());
-  if (r.study == "experiment") {
+  if (r.study == Study::experiment) {
     for (auto [key, field] : {std::pair{"isolates", &TrialRow::isolates},
                               std::pair{"if_holds", &TrialRow::if_holds},
                               std::pair{"if_fails", &TrialRow::if_fails}}) {
@@ -312,8 +316,15 @@ void readOutcome(const Fields& in, TrialRow& r) {
   if (!in.present("checks")) return;  // an error before the first sample: nothing to read
   const Fields checks = in.object("checks");
   for (const auto& [name, value] : checks.json().items()) {
+    const std::optional<CheckId> id = findCheckId(name);
+    if (!id) {
+      std::string known;
+      for (const CheckInfo& c : checkTable()) known += (known.empty() ? "" : ", ") + c.name;
+      throw RowError(in.where() + ": key \"" + checks.name(name) +
+                     "\": no check of that name (the checks are " + known + ")");
+    }
     if (!value.is_object()) checks.fail(name, "an object", value);
-    r.checks[name] = readCheck(Fields(value, in.where(), checks.name(name)));
+    r.checks[*id] = readCheck(Fields(value, in.where(), checks.name(name)));
   }
   if (in.present("gas")) r.gas = readGas(in.object("gas"));
   r.literal_deficit = in.num("literal_deficit");
@@ -323,7 +334,7 @@ void readOutcome(const Fields& in, TrialRow& r) {
   r.peak_energy = in.num("peak_energy");
   r.robot_energy = in.num("robot_energy");
   r.peak_tau_pss = in.num("peak_tau_pss");
-  if (r.study == "falsify") {
+  if (r.study == Study::falsify) {
     const Fields f = in.object("falsify");
     FalsifyRecord& x = r.falsify;
     x.ran = true;
@@ -421,31 +432,26 @@ std::string checksum(const std::string& text) {
   return buf;
 }
 
-const CheckResult* TrialRow::findCheck(const std::string& name) const {
-  const auto it = checks.find(name);
-  return it == checks.end() ? nullptr : &it->second;
-}
-
 const CheckResult* TrialRow::literalCheck() const {
-  if (const auto* c = findCheck("passivity_literal")) return c;
-  return findCheck("lyapunov_literal");
+  if (const auto* c = findCheck(CheckId::passivity_literal)) return c;
+  return findCheck(CheckId::lyapunov_literal);
 }
 
 const CheckResult* TrialRow::accountedCheck() const {
-  if (const auto* c = findCheck("passivity_accounted")) return c;
-  return findCheck("lyapunov_accounted");
+  if (const auto* c = findCheck(CheckId::passivity_accounted)) return c;
+  return findCheck(CheckId::lyapunov_accounted);
 }
 
 Json rowConfiguration(const TrialRow& r) {
   return Json{{"law", r.law},
-         {"mode", r.mode},
-         {"pss", r.pss},
+         {"mode", enumToString(r.mode)},
+         {"pss", enumToString(r.pss)},
          {"eps", number(r.eps)},
          {"rate_hz", number(r.rate_hz)},
-         {"integrator", r.integrator},
+         {"integrator", enumToString(r.integrator)},
          {"accuracy", number(r.accuracy)},
-         {"tier", r.tier},
-         {"gaf", r.gaf},
+         {"tier", enumToString(r.tier)},
+         {"gaf", enumToString(r.gaf)},
          {"torque_scale", number(r.torque_scale)},
          {"mechanics", r.mechanics},
          {"start", r.start},
@@ -466,7 +472,7 @@ std::string toJsonLine(const TrialRow& r) {
          {"master_seed", std::to_string(r.master_seed)},
          {"version", r.version},
          {"plan", r.plan},
-         {"study", r.study}};
+         {"study", enumToString(r.study)}};
   j.update(rowConfiguration(r));
   if (!r.law_origin.empty()) j["law_origin"] = r.law_origin;
   j["trial"] = r.trial;
@@ -478,7 +484,7 @@ std::string toJsonLine(const TrialRow& r) {
                       {"lift", number(r.initial.lift)}};
   j["finding"] = r.finding;
   j["expect"] = r.expect;
-  if (r.study == "experiment") {
+  if (r.study == Study::experiment) {
     j["isolates"] = r.isolates;
     j["if_holds"] = r.if_holds;
     j["if_fails"] = r.if_fails;
@@ -497,11 +503,8 @@ std::string toJsonLine(const TrialRow& r) {
   j["gating_passed"] = r.gating_passed;
   if (!r.checks.empty()) {
     Json checks = Json::object();
-    // Report order: kChecks, then gas, then anything else by name.
-    for (const CheckInfo& c : kChecks)
-      if (const CheckResult* k = r.findCheck(c.name)) checks[c.name] = checkJson(*k);
-    for (const auto& [name, k] : r.checks)
-      if (!checks.contains(name)) checks[name] = checkJson(k);
+    // Report order: the check table's.
+    for (CheckId id : r.checks.ids()) checks[checkInfo(id).name] = checkJson(*r.findCheck(id));
     j["checks"] = checks;
     if (r.gas.ran) j["gas"] = gasJson(r.gas);
     j["literal_deficit"] = number(r.literal_deficit);
@@ -511,7 +514,7 @@ std::string toJsonLine(const TrialRow& r) {
     j["peak_energy"] = number(r.peak_energy);
     j["robot_energy"] = number(r.robot_energy);
     j["peak_tau_pss"] = number(r.peak_tau_pss);
-    if (r.study == "falsify") {
+    if (r.study == Study::falsify) {
       const FalsifyRecord& x = r.falsify;
       j["falsify"] = Json{{"budget", x.budget},
                           {"search_worst", robustnessNumber(x.search_worst)},

@@ -27,6 +27,8 @@
 #include <walker/controller/simbody/ledger.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/robustness.hpp>
+#include <walker/verification/run_spec.hpp>
+#include <walker/verification/study.hpp>
 
 namespace walker::verify {
 
@@ -104,18 +106,21 @@ struct TrialRow {
   std::uint64_t master_seed = 0;
   std::string version;            ///< git describe of the code that ran
   std::string plan;               ///< the digest of the run's plan (plan.hpp), 16 hex digits
-  std::string study = "main";     ///< "main", "eps", "rate", "experiment", "map" or "falsify"
+  Study study = Study::main;
   std::string experiment;         ///< the experiment's name (study "experiment"), else ""
-  std::string law, mode, pss;     ///< e.g. "eq22", "continuous"|"sampled", "regularized"
+  /// The law's name (control::toString(LawId): a registered law's is the user's).
+  std::string law;
+  host::Mode mode = host::Mode::continuous;
+  control::PssForm pss = control::PssForm::regularized;
   /// A registered law's origin (control::LawEntry::origin: "registered by plugin NAME
   /// VERSION (PATH)"); empty for the built-in laws.  In the row only when not empty.
   std::string law_origin;
   double eps = kNaN;              ///< PSS ε [rad/s]
   std::optional<double> rate_hz;  ///< control rate [Hz]; none in continuous mode
-  std::string integrator;
+  sim::IntegratorKind integrator = sim::IntegratorKind::cpodes;
   double accuracy = kNaN;
-  std::string tier = "ideal";     ///< "ideal" or "realistic"
-  std::string gaf = "exact";      ///< the GAF source the law saw
+  Tier tier = Tier::ideal;
+  control::GafSource gaf = control::GafSource::exact;  ///< the GAF source the law saw
   double torque_scale = 1;        ///< multiplies the actuators' torque limits
   std::string mechanics = "compliant";  ///< model::Mechanics: the robot, or a control's
   std::string start = "touching"; ///< the family's start: touching, standing, equilibrium
@@ -143,13 +148,16 @@ struct TrialRow {
   // Outcome.
   bool ok = false;                ///< the run finished (status "ok")
   std::string error;              ///< why not, when !ok
+  /// The trial was interrupted (a signal, JobRun::cancel): not a result.  Not part of the
+  /// JSON form: an interrupted trial's row is never written.
+  bool interrupted = false;
   double t_end = kNaN;            ///< [s]
   long steps = 0;
   /// Timing: not part of the row's JSON form (rows of equal runs are byte-identical);
   /// the runner writes it to DIR/timing.jsonl, which the report reads when present.
   double wall_seconds = kNaN;
   long integrator_messages = 0;   ///< messages the integrator printed during the trial
-  std::map<std::string, CheckResult> checks;  ///< by name (checks.hpp kChecks, and "gas")
+  RowChecks checks;               ///< the checks that ran, by id (checks.hpp checkTable())
   GasResult gas;                  ///< the stability analysis (gas.ran for Lyapunov laws)
   LinearRecord linear;            ///< the linearization (linear.ran for Lyapunov laws, maps)
   double literal_deficit = kNaN;  ///< [J], >= 0
@@ -172,8 +180,8 @@ struct TrialRow {
   std::string where;  ///< "FILE:LINE"
   std::string text;   ///< the line as read (merge writes it back verbatim)
 
-  /// The check called `name`, or nullptr.
-  const CheckResult* findCheck(const std::string& name) const;
+  /// Check `id`, or nullptr when it did not run.
+  const CheckResult* findCheck(CheckId id) const { return checks.find(id); }
   /// The literal claim's check ("passivity_literal" or "lyapunov_literal"), or nullptr.
   const CheckResult* literalCheck() const;
   /// The accounted claim's check ("passivity_accounted" or "lyapunov_accounted"), or nullptr.

@@ -287,9 +287,11 @@ double closureScale(const control::Claim& c, const sim::Sample& s0, const sim::S
 /// own description.  A built-in law's declared claim is compared with the paper's and
 /// everything else is judged by the paper's; a registered law (controller/law_table.hpp) is
 /// judged by its declared claim, `claims` does not run (not a law of the paper) and
-/// `replay` runs only when it was registered with a reference function.  The accounted
-/// forms, physics, closure and the independent checks gate; the literal forms and GAS gate
-/// when `literal_gates` / `gas_gates` say so.
+/// `replay` runs only when it was registered with a reference function.  Every row of the
+/// check table runs (kChecks, then the registered ones) and gates by its row's policy
+/// (CheckGating): the accounted forms, physics, closure and the independent checks always,
+/// the literal forms and GAS when `literal_gates` / `gas_gates` say so; CheckOptions'
+/// `realistic` and `negative_control` and fixed steps ungate the rows that say so.
 TrialChecks runChecks(const control::LawInfo& law, const std::vector<sim::Sample>& samples,
                       const CheckOptions& opt, bool literal_gates, bool gas_gates);
 

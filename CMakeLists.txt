@@ -128,9 +128,12 @@ if(WALKER_BUILD_PYTHON)
   add_compile_options(-fPIC)
 endif()
 
+# The layers, lowest first (docs/dev.md, "Layers"; cmake/CheckLayers.cmake checks the edges).
 add_subdirectory(io)
-add_subdirectory(model)
+add_subdirectory(core)
+add_subdirectory(system)
 add_subdirectory(controller)
+add_subdirectory(model)
 add_subdirectory(verification)
 add_subdirectory(apps)
 
@@ -152,7 +155,7 @@ endif()
 # the executables that count, test_laws and walker-bench.
 if(WALKER_BUILD_TESTS OR WALKER_BUILD_BENCHMARKS)
   add_library(walker_alloc_count OBJECT tests/support/alloc_count.cpp)
-  walker_includes(walker_alloc_count)
+  walker_layer(walker_alloc_count tests/support)
   target_link_libraries(walker_alloc_count PUBLIC ${CMAKE_DL_LIBS})
 endif()
 

@@ -19,7 +19,7 @@ set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp stability.cpp plugins.cpp
             ${_assets})
-walker_includes(walker_apps)
+walker_layer(walker_apps apps)
 target_link_libraries(walker_apps PUBLIC walker_verification ${CMAKE_DL_LIBS})
 target_precompile_headers(walker_apps REUSE_FROM walker_model)
 

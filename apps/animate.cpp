@@ -14,8 +14,8 @@
 #include <Eigen/Geometry>
 
 #include <walker/apps/csv.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/io/files.hpp>
-#include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/robot.hpp>
 #include <walker/verification/simulation.hpp>

@@ -1,7 +1,7 @@
 #include <walker/apps/csv.hpp>
 
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
-#include <walker/model/json_reader.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -59,9 +59,9 @@ Table readCsv(const std::string& path) {
       throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " has no name");
     // Column names become plot titles and labels: only safe names (the names a
     // morphology may give, with their prefixes) get anywhere near a gnuplot script.
-    if (!json::isSafeName(t.names[i]))
+    if (!isSafeName(t.names[i]))
       throw CsvError(path + ": line 1: column " + std::to_string(i + 1) + " name " +
-                     printable(t.names[i]) + ": expected a name of " + json::kSafeNameRule);
+                     printable(t.names[i]) + ": expected a name of " + kSafeNameRule);
     if (!t.index.emplace(t.names[i], i).second)
       throw CsvError(path + ": line 1: column name \"" + t.names[i] + "\" appears twice");
   }

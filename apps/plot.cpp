@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
-#include <walker/model/json_reader.hpp>
 
 namespace walker::apps {
 

@@ -91,10 +91,9 @@ LoadedPlugin loadPlugin(const std::string& path) {
   loaded.path = path;
   loaded.name = name_of() ? name_of() : "";
   loaded.version = version_of() ? version_of() : "";
-  if (!control::isSafeName(loaded.name))
+  if (!isSafeName(loaded.name))
     throw PluginError(where + "its name '" + loaded.name.substr(0, 80) +
-                      "' is not a safe name (1 to 64 characters of A-Z a-z 0-9 _ . -, starting "
-                      "with a letter or a digit)");
+                      "' is not a safe name (" + kSafeNameRule + ")");
   if (loaded.version.empty() || loaded.version.size() > 64 ||
       loaded.version.find_first_of("\n\r\"\\<>") != std::string::npos)
     throw PluginError(where + "its version must be 1 to 64 characters without quotes, "

@@ -27,15 +27,16 @@
 #include <walker/apps/plot.hpp>
 #include <walker/apps/progress.hpp>
 #include <walker/apps/stability.hpp>
-#include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/controller/laws.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/split_mix64.hpp>
 #include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/model/walker_model.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/equilibrium.hpp>
@@ -47,7 +48,6 @@
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
-#include <walker/verification/split_mix64.hpp>
 
 namespace {
 
@@ -137,7 +137,7 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a, const model::Morp
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * rng.uniform(-1, 1);
 }
 
-/// CLI11's check of an enum option: its names (controller/enum_names.hpp), listed by --help
+/// CLI11's check of an enum option: its names (core/enum_names.hpp), listed by --help
 /// as {a,b,c}; a value outside them is refused with the option, the value and the names
 /// ("--mode: mode 'x': expected continuous or sampled").
 template <typename E>
@@ -361,7 +361,7 @@ int runSimulate(const SimulateArgs& a) {
   std::cout << "  vertical foot forces at end [N]:";
   const auto& feet = simulation.model().feet();
   for (size_t i = 0; i < feet.size(); ++i)
-    std::cout << " " << feet[i].leg << "=" << an.foot_fz_end[i];
+    std::cout << " " << feet[i].name << "=" << an.foot_fz_end[i];
   std::cout << "\n  total " << an.fz_end << " N vs m g = " << mg << " N ("
             << std::setprecision(2) << 100 * (an.fz_end - mg) / mg << "%), feet in contact "
             << an.feet_in_contact_end << "/" << feet.size() << std::setprecision(4) << "\n";
@@ -424,7 +424,7 @@ int runSimulate(const SimulateArgs& a) {
     const verify::WalkingAnalysis& w = *an.walking;
     std::cout << std::fixed << std::setprecision(3) << "  tracking RMS error per leg [rad]:";
     for (size_t leg = 0; leg < feet.size(); ++leg)
-      std::cout << " " << feet[leg].leg << "=" << w.tracking_rms[leg];
+      std::cout << " " << feet[leg].name << "=" << w.tracking_rms[leg];
     const std::string peak_joint =
         w.peak_joint >= 0 ? simulation.model().joints()[w.peak_joint].name : "";
     std::cout << "\n  peak |tau| " << w.peak_tau << " N m (" << peak_joint << "), peak |tau_pss| "
@@ -631,7 +631,7 @@ int runImportUrdf(ImportArgs a) {
   const double lowest = *std::min_element(gaps.begin(), gaps.end());
   int touching = 0;
   for (std::size_t i = 0; i < gaps.size(); ++i) {
-    std::cout << " " << wm.feet()[i].leg << "=" << (gaps[i] - lowest) * 1000;
+    std::cout << " " << wm.feet()[i].name << "=" << (gaps[i] - lowest) * 1000;
     touching += gaps[i] - lowest < 1e-3;
   }
   std::cout << "\n  " << touching << " of " << gaps.size()

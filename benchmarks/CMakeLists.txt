@@ -1,6 +1,7 @@
 # Benchmarks (Google Benchmark): controller loop timing, hosted measurement, simulation
 # throughput, growth with n.  See benchmarks/README.md.
 add_library(walker_bench_support STATIC bench_support.cpp)
+walker_layer(walker_bench_support benchmarks)
 target_link_libraries(walker_bench_support PUBLIC walker_verification)
 target_precompile_headers(walker_bench_support REUSE_FROM walker_model)
 

@@ -73,7 +73,7 @@ std::unique_ptr<Walker> buildWalker(int legs) {
   w->model = std::make_unique<model::WalkerModel>(w->morph);
   host::HostOptions ho;
   ho.law = lawParams(control::LawId::eq22, w->n);
-  w->host = std::make_unique<host::ControllerHost>(*w->model, ho);
+  w->host = std::make_unique<host::ControllerHost>(w->model->legged(), ho);
   w->model->finalize();
   State s = w->model->standingState();
   perturbStance(*w->model, s, 7, 0.05, 0.5);

@@ -16,7 +16,7 @@
 #include <walker/controller/reference.hpp>
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/verification/reference.hpp>
 #include <walker/verification/simulation.hpp>
 

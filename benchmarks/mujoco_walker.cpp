@@ -26,7 +26,7 @@
 #include <vector>
 
 #include <walker/benchmarks/work_precision.hpp>
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/model/robot.hpp>
 #include <walker/model/urdf.hpp>
 

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   ho.mode = host::parseMode(a["mode"]);
   ho.rate_hz = std::stod(a["rate"]);
   ho.torque_limits = a["torque_limits"] == "1";
-  host::ControllerHost host(wm, ho);
+  host::ControllerHost host(wm.legged(), ho);
   if (!a["events"].empty()) wm.system().addEventHandler(new NoOpEvent(1.0 / std::stod(a["events"])));
   wm.finalize();
   SimTK::State s0 = wm.standingState();

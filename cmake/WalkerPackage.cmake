@@ -2,30 +2,43 @@
 # package config so that a consumer writes
 #   find_package(walker REQUIRED)
 #   target_link_libraries(app PRIVATE walker::verification)   # or walker::control, ...
-# Exported targets (walker::<name>):
+# Exported targets (walker::<name>), one per layer (docs/dev.md, "Layers"):
+#   io            safe file input, atomic output, processes, gnuplot (C++ and POSIX only)
+#   core          constants, enum names, safe names, the JSON reader, SplitMix64, the
+#                 ledger, the host's Mode: what every layer shares (no Simbody, no Eigen)
 #   control       the pure laws, PSS, sensors, references, gait (Eigen only)
 #   morphology    model files, presets, URDF export and import (no Simbody)
+#   system        a Simbody legged System as the host reads it (host::LeggedSystem)
+#   simbody       the host: a Force that runs a law in any legged System (no morphology)
 #   model         the Simbody System built from a model file (walker::morphology, Simbody)
-#   simbody       the host: a Force that runs a law in a Simbody System
 #   verification  simulation, checks, suites, runner, reports
 #   simtk         Simbody itself, compiled with -UNDEBUG (the Simbody ABI trap)
 #
 # Includes: every project header is included as <walker/<dir>/<file>.hpp>, installed and in
-# the tree alike.  In the build tree, ${PROJECT_BINARY_DIR}/include/walker is a symbolic link
-# to the source root, so <walker/model/robot.hpp> is model/robot.hpp.
+# the tree alike.  In the build tree each layer's target has an include root of its own,
+# ${PROJECT_BINARY_DIR}/layers/<dir>/, that holds symbolic links to the headers of its folder
+# alone (walker_layer below), and it sees the headers of the layers it links through their
+# roots: a header of a layer it does not link is not found.  cmake/CheckLayers.cmake checks
+# the allowed edges in the sources themselves.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(WALKER_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
-if(NOT IS_SYMLINK ${WALKER_INCLUDE_DIR}/walker)
-  file(MAKE_DIRECTORY ${WALKER_INCLUDE_DIR})
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${WALKER_INCLUDE_DIR}/walker SYMBOLIC)
-endif()
-
-# walker_includes(<target>): the include directories of a project target.
-function(walker_includes target)
+# walker_layer(<target> <dir>): <target>'s include root holds the headers directly in <dir>
+# (not those of its subfolders, which are other layers), staged at configure time as
+# symbolic links <root>/walker/<dir>/<file>; a header added to <dir> is staged by the next
+# configure, which the glob makes the build run.
+function(walker_layer target dir)
+  string(REPLACE "/" "_" tag "${dir}")
+  set(root ${PROJECT_BINARY_DIR}/layers/${tag})
+  file(REMOVE_RECURSE ${root})
+  file(MAKE_DIRECTORY ${root}/walker/${dir})
+  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.hpp ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+  foreach(h ${headers})
+    get_filename_component(name ${h} NAME)
+    file(CREATE_LINK ${h} ${root}/walker/${dir}/${name} SYMBOLIC)
+  endforeach()
   target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${WALKER_INCLUDE_DIR}>
+    $<BUILD_INTERFACE:${root}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   )
 endfunction()
@@ -52,7 +65,7 @@ function(walker_install)
   foreach(h ${WALKER_PRIVATE_HEADERS})
     list(APPEND excluded PATTERN ${h} EXCLUDE)
   endforeach()
-  foreach(dir controller io model verification)
+  foreach(dir core io controller system model verification)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/walker/${dir}
             FILES_MATCHING PATTERN "*.hpp" ${excluded})

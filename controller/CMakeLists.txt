@@ -1,18 +1,19 @@
 # The pure controller core: Eigen only, no Simbody (it could run on the robot).
 add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp law_table.cpp reference.cpp sensors.cpp
             gait.cpp)
-walker_includes(walker_controller)
+walker_layer(walker_controller controller)
 walker_export(walker_controller control)
-target_link_libraries(walker_controller PUBLIC Eigen3::Eigen)
+target_link_libraries(walker_controller PUBLIC walker_core Eigen3::Eigen)
 # Position-independent: plugins (controller/plugin.hpp) and the Python module link it into
 # shared libraries.
 set_target_properties(walker_controller PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The Simbody host: a Force::Custom that measures, calls a law, applies torques and
-# integrates the energy ledger.
-add_library(walker_host STATIC simbody/host.cpp simbody/legged_system.cpp)
-target_link_libraries(walker_host PUBLIC walker_controller walker_model)
-target_precompile_headers(walker_host REUSE_FROM walker_model)
+# integrates the energy ledger, in any legged System (system/): it links neither the
+# morphology nor the walker's model.
+add_library(walker_host STATIC simbody/host.cpp)
+walker_layer(walker_host controller/simbody)
+target_link_libraries(walker_host PUBLIC walker_controller walker_system)
 walker_export(walker_host simbody)
 
 # -DWALKER_COVERAGE=ON (tools/coverage.sh): the law core's sources compiled once more, for
@@ -21,8 +22,7 @@ walker_export(walker_host simbody)
 # links them ahead of the uninstrumented libraries: every other object is the build's own.
 if(WALKER_COVERAGE)
   add_library(walker_core_cov OBJECT EXCLUDE_FROM_ALL measurement.cpp pss.cpp laws.cpp
-              law_table.cpp reference.cpp sensors.cpp gait.cpp simbody/host.cpp
-              simbody/legged_system.cpp)
-  target_link_libraries(walker_core_cov PRIVATE walker_controller walker_model)  # their includes
+              law_table.cpp reference.cpp sensors.cpp gait.cpp simbody/host.cpp)
+  target_link_libraries(walker_core_cov PRIVATE walker_host)  # their includes
   target_compile_options(walker_core_cov PRIVATE --coverage -O1 -fprofile-update=atomic)
 endif()

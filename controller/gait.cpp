@@ -1,6 +1,6 @@
 #include <walker/controller/gait.hpp>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

@@ -60,14 +60,6 @@ void prepare(int n, Evaluation& out) {
 
 }  // namespace
 
-bool isSafeName(const std::string& s) {
-  if (s.empty() || s.size() > 64 || !std::isalnum(static_cast<unsigned char>(s[0]))) return false;
-  for (char c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-')
-      return false;
-  return true;
-}
-
 bool isBuiltinLaw(LawId id) {
   for (LawId b : allLaws())
     if (b == id) return true;
@@ -110,8 +102,7 @@ std::vector<std::string> lawNames() {
 LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
                   ReferenceFunction reference, std::string origin) {
   if (!isSafeName(name))
-    refuse(name, "expected a safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting "
-                 "with a letter or a digit");
+    refuse(name, std::string("expected a safe name: ") + kSafeNameRule);
   if (!evaluate) refuse(name, "the evaluate function is empty");
   if (info.model_free && (info.inputs.G || info.inputs.h))
     refuse(name, std::string("info.model_free is true but info.inputs reads ") +

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <walker/controller/laws.hpp>
+#include <walker/core/safe_name.hpp>
 
 namespace walker::control {
 
@@ -80,9 +81,8 @@ struct LawEntry {
 LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction evaluate,
                   ReferenceFunction reference = {}, std::string origin = {});
 
-/// A safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a letter or a digit
-/// (a law's, a plugin's; the names that become CSV columns, file names and labels).
-bool isSafeName(const std::string& s);
+/// A safe name (a law's, a plugin's): the one rule of core/safe_name.hpp.
+using walker::isSafeName;
 
 /// The entry of a built-in or registered id; throws std::invalid_argument for another.
 const LawEntry& lawEntry(LawId id);

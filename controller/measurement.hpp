@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 
 namespace walker::control {
 

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include <walker/controller/enum_names.hpp>
+#include <walker/core/enum_names.hpp>
 
 namespace walker::control {
 

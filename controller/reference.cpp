@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 
 namespace walker::control {
 

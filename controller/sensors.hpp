@@ -24,9 +24,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include <walker/controller/constants.hpp>
-#include <walker/controller/enum_names.hpp>
 #include <walker/controller/measurement.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/enum_names.hpp>
 
 namespace walker::control {
 

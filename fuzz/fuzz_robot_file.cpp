@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/morphology.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!morph.robot) return 0;
   const m::Robot& r = *morph.robot;
   if (r.bodies.size() > static_cast<std::size_t>(m::limits::kMaxBodies)) std::abort();
-  auto safe = [](const std::string& s) { return walker::json::isSafeName(s); };
+  auto safe = [](const std::string& s) { return walker::isSafeName(s); };
   if (!safe(morph.name)) std::abort();
   for (std::size_t i = 0; i < r.bodies.size(); ++i)
     if (!safe(r.bodies[i].name) || (i > 0 && !safe(r.bodies[i].joint.spec.name))) std::abort();

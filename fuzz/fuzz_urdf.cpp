@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/urdf_import.hpp>
 
@@ -27,10 +27,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!m::validateMorphology(model).empty()) std::abort();
-  if (!walker::json::isSafeName(model.name) || model.jointCount() > m::limits::kMaxJoints)
+  if (!walker::isSafeName(model.name) || model.jointCount() > m::limits::kMaxJoints)
     std::abort();
   for (const std::string& name : model.jointNames())
-    if (!walker::json::isSafeName(name)) std::abort();
+    if (!walker::isSafeName(name)) std::abort();
   const std::string json = m::toJson(model);
   if (m::toJson(m::parseMorphology(json, "round trip")) != json) std::abort();
   return 0;

@@ -6,19 +6,21 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cpp)
 walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
-add_library(walker_morphology STATIC morphology.cpp json_reader.cpp json_model.cpp robot.cpp
+add_library(walker_morphology STATIC morphology.cpp json_model.cpp robot.cpp
             robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
             reconfigure.cpp
             ${_gen})
-walker_includes(walker_morphology)
+walker_layer(walker_morphology model)
 walker_export(walker_morphology morphology)
 # gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
-target_link_libraries(walker_morphology PUBLIC walker_controller nlohmann_json::nlohmann_json
-                      Eigen3::Eigen walker_io PRIVATE urdfdom::urdfdom_model)
+target_link_libraries(walker_morphology PUBLIC walker_controller walker_core
+                      nlohmann_json::nlohmann_json Eigen3::Eigen walker_io
+                      PRIVATE urdfdom::urdfdom_model)
 
-# The Simbody model built from a morphology.
-add_library(walker_model STATIC walker_model.cpp)
-target_link_libraries(walker_model PUBLIC walker_morphology walker_simbody Eigen3::Eigen)
+# The Simbody model built from a morphology (model/simbody/): a legged System (system/).
+add_library(walker_model STATIC simbody/walker_model.cpp)
+walker_layer(walker_model model/simbody)
+target_link_libraries(walker_model PUBLIC walker_morphology walker_system Eigen3::Eigen)
 # The PCH is the tree's own (other targets REUSE_FROM it); consumers do not inherit it.
 target_precompile_headers(walker_model PUBLIC "$<BUILD_INTERFACE:<Simbody.h$<ANGLE-R>>")
 walker_export(walker_model model)

@@ -1,6 +1,6 @@
 #include <walker/model/json_model.hpp>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/model/morphology.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -220,8 +220,8 @@ void Rules::position(const std::string& path, const Vec3& v) {
 void Rules::name(const std::string& path, const std::string& s) {
   if (s.empty())
     nonEmpty(path, s);
-  else if (!json::isSafeName(s))
-    report(path, text(s), std::string("a name of ") + json::kSafeNameRule);
+  else if (!isSafeName(s))
+    report(path, text(s), std::string("a name of ") + kSafeNameRule);
 }
 
 void Rules::nonEmpty(const std::string& path, const std::string& s) {

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/robot.hpp>
 
 namespace walker::model::detail {
@@ -84,7 +84,7 @@ class Rules {
   /// Finite coordinates within ±limits::kMaxLength.
   void position(const std::string& path, const Vec3& v);
   void nonEmpty(const std::string& path, const std::string& s);
-  /// A non-empty safe name (json::isSafeName): names become CSV columns, file names and
+  /// A non-empty safe name (core/safe_name.hpp): names become CSV columns, file names and
   /// plot labels.
   void name(const std::string& path, const std::string& s);
   /// A unit axis (the loader normalises non-zero axes; code must give unit ones).

@@ -49,7 +49,7 @@
 // ±mass × (10 m)²; |ground height| <= 1000 m; joint limits and mount yaw within ±2π;
 // torque limits <= 1e5 N m, speed limits <= 1e4 rad/s; contact stiffness <= 1e13 Pa,
 // dissipation and viscous friction <= 1e4 s/m, friction coefficients <= 10, transition
-// velocity <= 100 m/s.  Names are safe names (json::isSafeName).  The foot radius and the
+// velocity <= 100 m/s.  Names are safe names (core/safe_name.hpp).  The foot radius and the
 // contact stiffness must hold the whole weight on one foot with a static Hertz penetration
 // below limits::kMaxFootPenetration (0.5) of the radius.
 //
@@ -62,8 +62,8 @@
 //     mistyped value is reported once, not again as, say, "mass 0 is not > 0".
 #include <walker/model/morphology.hpp>
 
+#include <walker/core/json_reader.hpp>
 #include <walker/model/json_model.hpp>
-#include <walker/model/json_reader.hpp>
 #include <walker/model/robot_file.hpp>
 
 #include <nlohmann/json.hpp>

@@ -5,7 +5,7 @@
 // sphere feet, a standing posture, the foot-ground contact material and the ground.
 // It is loaded from JSON (schema_version 1), validated completely (every problem is
 // reported with its JSON path, the value found and what was expected), and turned
-// into a Simbody System by model/walker_model.hpp.  This header has no Simbody
+// into a Simbody System by model/simbody/walker_model.hpp.  This header has no Simbody
 // dependency.
 //
 // A model file may instead hold a general robot ("kind": "robot"; the layout is in
@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include <walker/core/json_issue.hpp>
 #include <walker/model/robot.hpp>
 
 namespace walker::model {
@@ -150,13 +151,8 @@ constexpr double kMaxFootPenetration = 0.5;
 /// legs, sphere centres at the tibias' ends).  `m` must be valid.
 Robot toRobot(const Morphology& m);
 
-/// One problem found while loading a JSON file (a morphology, a suite).
-struct JsonIssue {
-  std::string path;      ///< JSON pointer-like path, e.g. "/legs/2/femur/mass"
-  std::string value;     ///< the value found, as JSON text ("<missing>" if absent)
-  std::string expected;  ///< what was expected
-  std::string str() const;
-};
+/// One problem found while loading a JSON file (core/json_issue.hpp).
+using walker::JsonIssue;
 using MorphologyIssue = JsonIssue;
 
 /// Thrown when a morphology is invalid; carries every problem found.

@@ -1,5 +1,5 @@
 // A general floating-base legged robot, as data: the one description the Simbody builder
-// (model/walker_model.hpp) builds from.  A tree of rigid bodies, each but the first on a
+// (model/simbody/walker_model.hpp) builds from.  A tree of rigid bodies, each but the first on a
 // one-degree-of-freedom joint (revolute, continuous or prismatic) to its parent; the first
 // body floats; sphere feet on some bodies.  The walker's morphology is compiled into this
 // description (toRobot in model/morphology.hpp), and an imported URDF robot is stored as one
@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/enum_names.hpp>
+#include <walker/core/enum_names.hpp>
 
 namespace walker::model {
 

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/morphology.hpp>
 
 namespace walker::model::detail {

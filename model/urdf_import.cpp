@@ -205,9 +205,9 @@ class Importer {
     out.model.name = !opt_.name.empty() ? opt_.name
                      : robot->Attribute("name") && *robot->Attribute("name") ? robot->Attribute("name")
                                                                               : "imported";
-    if (!json::isSafeName(out.model.name))
+    if (!isSafeName(out.model.name))
       fail(opt_.name.empty() ? "<robot name>" : "--name", quote(out.model.name),
-           std::string("a name of ") + json::kSafeNameRule);
+           std::string("a name of ") + kSafeNameRule);
     Robot& r = out.model.robot.emplace();
     build(*model, r);
     feet(*model, r);
@@ -262,9 +262,9 @@ class Importer {
       const char* name = e->Attribute("name");
       if (!name || !*name)
         report("link #" + std::to_string(k + 1), attributeText(e, "name"), "a name");
-      else if (!json::isSafeName(name))
+      else if (!isSafeName(name))
         report("link #" + std::to_string(k + 1) + " name", quote(name),
-               std::string("a name of ") + json::kSafeNameRule);
+               std::string("a name of ") + kSafeNameRule);
       else if (links_.count(name))
         report(linkPath(name), "<a second link of that name>", "unique link names");
       else {
@@ -280,9 +280,9 @@ class Importer {
                  e->Attribute("type") ? e->Attribute("type") : "", "", "", e};
       const std::string path = j.name.empty() ? "joint #" + std::to_string(k + 1) : jointPath(j.name);
       if (j.name.empty()) report(path, attributeText(e, "name"), "a name");
-      else if (!json::isSafeName(j.name))
+      else if (!isSafeName(j.name))
         report("joint #" + std::to_string(k + 1) + " name", quote(j.name),
-               std::string("a name of ") + json::kSafeNameRule);
+               std::string("a name of ") + kSafeNameRule);
       else if (!names.insert(j.name).second)
         report(path, "<a second joint of that name>", "unique joint names");
       const TiXmlElement* parent = e->FirstChildElement("parent");

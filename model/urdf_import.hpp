@@ -30,7 +30,7 @@
 // file of at most kMaxUrdfBytes; elements nest at most kMaxUrdfDepth deep (counted by a
 // scan of the text before TinyXML, whose parser recurses once per level, sees it); at most
 // limits::kMaxBodies <link> and limits::kMaxJoints <joint> elements; link, joint and robot
-// names are safe names (json::isSafeName: they become CSV columns).  The tree is walked
+// names are safe names (core/safe_name.hpp: they become CSV columns).  The tree is walked
 // without recursion.
 #pragma once
 

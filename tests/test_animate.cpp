@@ -18,7 +18,7 @@
 
 #include <walker/apps/animate.hpp>
 #include <walker/apps/csv.hpp>
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/model/urdf_import.hpp>
 #include <walker/verification/simulation.hpp>
 

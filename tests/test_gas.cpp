@@ -10,7 +10,7 @@
 #include <functional>
 #include <vector>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/verification/gas.hpp>
 
 using namespace walker;

@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include <walker/model/morphology.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/held_damping.hpp>
 

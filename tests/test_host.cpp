@@ -29,7 +29,7 @@ struct Fixture {
       ho.law.id = control::LawId::pd;
       ho.law.gains = control::Gains::defaults(n);
     }
-    host = std::make_unique<host::ControllerHost>(model, ho);
+    host = std::make_unique<host::ControllerHost>(model.legged(), ho);
     model.finalize();
   }
 
@@ -334,7 +334,7 @@ BOOST_AUTO_TEST_CASE(continuous_mode_refuses_dead_band_pss) {
     ho.law.pss.form = form;
     model::WalkerModel m(model::preset("arachnid"));
     try {
-      host::ControllerHost h(m, ho);
+      host::ControllerHost h(m.legged(), ho);
       BOOST_FAIL("accepted a dead-band PSS in continuous mode");
     } catch (const std::invalid_argument& e) {
       const std::string msg = e.what();

@@ -1,4 +1,4 @@
-// Tests of model/json_reader.cpp: the limits every JSON loader shares (input size,
+// Tests of core/json_reader.cpp: the limits every JSON loader shares (input size,
 // nesting depth, duplicate keys), the bounded value text of messages, safe names, UTF-8,
 // tainting and the listing of problems.
 #define BOOST_TEST_MODULE json_reader
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/morphology.hpp>
 
 using namespace walker;
@@ -74,11 +74,11 @@ BOOST_AUTO_TEST_CASE(value_text_is_bounded) {
 BOOST_AUTO_TEST_CASE(safe_names) {
   const std::vector<std::string> good{"RR", "trunk_rear", "arachnid-6legs", "P12R.v2", "9",
                                       std::string(64, 'a')};
-  for (const std::string& name : good) BOOST_TEST(json::isSafeName(name), name);
+  for (const std::string& name : good) BOOST_TEST(isSafeName(name), name);
   const std::vector<std::string> bad{"",   "R,R",  "a b",  "_x",           "-x",
                                      ".x", "a/b",  "a'b",  "a\"b",         "a\nb",
                                      "caf\xc3\xa9", std::string(65, 'a'), std::string("a\0b", 3)};
-  for (const std::string& name : bad) BOOST_TEST(!json::isSafeName(name), name);
+  for (const std::string& name : bad) BOOST_TEST(!isSafeName(name), name);
 }
 
 BOOST_AUTO_TEST_CASE(tainting_covers_children_only) {

@@ -1,4 +1,4 @@
-// Tests of controller/simbody/legged_system.cpp and of the host on a System it did not
+// Tests of system/legged_system.cpp and of the host on a System it did not
 // build: a tripod made here in plain Simbody (hip Pins and telescopic Slider shanks), the
 // host's measurement against the dense one at random States, a hosted run recorded with
 // sim::Recorder and passed by the checks, and descriptions that validate refuses.
@@ -277,8 +277,8 @@ BOOST_AUTO_TEST_CASE(the_walker_is_one_legged_system) {
   }
   host::HostOptions ho;
   ho.law.gains = control::Gains::defaults(wm.jointCount());
-  host::ControllerHost host(wm, ho);
+  host::ControllerHost host(wm.legged(), ho);
   wm.finalize();
-  // After finalize the walker's convenience constructor refuses (its indices are cached).
-  BOOST_CHECK_THROW(host::ControllerHost(wm, host.options()), std::logic_error);
+  // After finalize (the topology realized, the indices cached) a host is refused.
+  BOOST_CHECK_THROW(host::ControllerHost(wm.legged(), host.options()), std::logic_error);
 }

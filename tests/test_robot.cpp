@@ -17,7 +17,7 @@
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/robot.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 
 using namespace walker;
 using model::Morphology;

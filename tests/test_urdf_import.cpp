@@ -22,9 +22,9 @@
 
 #include <walker/controller/gait.hpp>
 #include <walker/model/gait_geometry.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/model/walker_model.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/runner.hpp>
@@ -147,9 +147,9 @@ double massMatrixGap(model::WalkerModel& a, model::WalkerModel& b, std::mt19937_
   for (int i = 0; i < 6; ++i) ua.push_back(a.baseU() + i), ub.push_back(b.baseU() + i);
   for (int i = 0; i < 7; ++i)
     sb.updQ()[b.base().getFirstQIndex(sb) + i] = sa.getQ()[a.base().getFirstQIndex(sa) + i];
-  for (const model::JointInfo& ja : a.joints()) {
+  for (const host::ActuatedJoint& ja : a.joints()) {
     const auto it = std::find_if(b.joints().begin(), b.joints().end(),
-                                 [&](const model::JointInfo& j) { return j.name == ja.name; });
+                                 [&](const host::ActuatedJoint& j) { return j.name == ja.name; });
     BOOST_TEST_REQUIRE((it != b.joints().end()), "joint " << ja.name);
     sb.updQ()[it->q] = sa.getQ()[ja.q];
     ua.push_back(ja.u);

@@ -1,4 +1,4 @@
-// Tests of model/walker_model.cpp: the Simbody model built from a morphology, its
+// Tests of model/simbody/walker_model.cpp: the Simbody model built from a morphology, its
 // conventions, and the physics balance of hosted runs (docs/theory.md section 5, check 1).
 #define BOOST_TEST_MODULE walker_model
 #include <boost/test/unit_test.hpp>
@@ -8,8 +8,8 @@
 #include <random>
 #include <thread>
 
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
-#include <walker/model/walker_model.hpp>
 
 #include <urdf_parser/urdf_parser.h>
 #include <walker/verification/simulation.hpp>
@@ -324,7 +324,7 @@ BOOST_AUTO_TEST_CASE(urdf_matches_the_simbody_model) {
     int revolute = 0;
     for (const auto& [name, joint] : u->joints_) revolute += joint->type == urdf::Joint::REVOLUTE;
     BOOST_TEST(revolute == m.jointCount());
-    for (const model::JointInfo& j : m.joints()) {
+    for (const host::ActuatedJoint& j : m.joints()) {
       BOOST_TEST_INFO(preset << " joint " << j.name);
       const auto uj = u->getJoint(j.name);
       BOOST_TEST_REQUIRE(uj != nullptr);

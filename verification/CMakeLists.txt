@@ -11,9 +11,9 @@ add_library(walker_verification STATIC simulation.cpp recorder.cpp reference.cpp
             stability.cpp stability_study.cpp held_damping.cpp robustness.cpp falsify.cpp
             falsify_search.cpp
             ${_suites})
-walker_includes(walker_verification)
+walker_layer(walker_verification verification)
 walker_export(walker_verification verification)
-target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::Threads)
+target_link_libraries(walker_verification PUBLIC walker_host walker_model walker_io Threads::Threads)
 # walker falsify's search (falsify_search.cpp): NLopt's CRS2 and BOBYQA (Debian: libnlopt-cxx-dev)
 target_link_libraries(walker_verification PRIVATE NLopt::nlopt_cxx)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)

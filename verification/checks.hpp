@@ -31,7 +31,7 @@
 #include <vector>
 
 #include <walker/controller/laws.hpp>
-#include <walker/controller/simbody/host.hpp>
+#include <walker/core/mode.hpp>
 #include <walker/verification/gas.hpp>
 #include <walker/verification/sample.hpp>
 

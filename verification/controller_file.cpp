@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include <walker/model/json_reader.hpp>
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/robot.hpp>
 

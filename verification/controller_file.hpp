@@ -10,7 +10,7 @@
 // Ranges (every problem is reported with its JSON path, e.g. /gains/K_P/0): K_P in
 // (0, 1e4], K_D in (0, 1e3], K_j, K_F and K_c in [0, 1e3]; kappa_min in (0, 1],
 // kappa_rate_max and kappa_rise_max in (0, 1e6].  The file is read like every JSON input
-// (model/json_reader.hpp): a regular file of at most 16 MiB, nested at most 64 deep.
+// (core/json_reader.hpp): a regular file of at most 16 MiB, nested at most 64 deep.
 #pragma once
 
 #include <string>

@@ -13,12 +13,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include <walker/controller/constants.hpp>
 #include <walker/controller/law_table.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
-#include <walker/model/json_reader.hpp>
 #include <walker/verification/falsify_search.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>

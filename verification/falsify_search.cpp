@@ -8,7 +8,7 @@
 
 #include <nlopt.hpp>
 
-#include <walker/verification/split_mix64.hpp>
+#include <walker/core/split_mix64.hpp>
 
 namespace walker::verify {
 

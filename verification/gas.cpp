@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include <walker/controller/simbody/ledger.hpp>
+#include <walker/core/ledger.hpp>
 
 namespace walker::verify {
 

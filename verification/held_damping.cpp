@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 
 namespace walker::verify {
 
@@ -43,7 +43,7 @@ double heldDampingRadius(const model::Morphology& m, const Eigen::VectorXd& K_D,
       for (int j = 0; j < nu; ++j) M(i, j) = Ms(i, j);
     SimTK::Array_<SimTK::MobilizedBodyIndex> bodies;
     SimTK::Array_<SimTK::Vec3> points;
-    for (const model::FootInfo& f : w.feet()) {
+    for (const host::Foot& f : w.feet()) {
       bodies.push_back(f.body);
       points.push_back(f.centre_B - f.radius * (~w.matter().getMobilizedBody(f.body)
                                                     .getBodyRotation(s) * SimTK::Vec3(0, 0, 1)));

@@ -13,7 +13,7 @@
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
 #include <walker/controller/reference.hpp>
-#include <walker/controller/simbody/legged_system.hpp>
+#include <walker/system/legged_system.hpp>
 
 namespace walker::verify {
 

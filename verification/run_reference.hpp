@@ -6,9 +6,9 @@
 #include <memory>
 #include <optional>
 
-#include <walker/controller/enum_names.hpp>
 #include <walker/controller/gait.hpp>
 #include <walker/controller/reference.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/reconfigure.hpp>
 

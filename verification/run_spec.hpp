@@ -9,12 +9,12 @@
 #include <optional>
 #include <string>
 
-#include <walker/controller/enum_names.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/controller/pss.hpp>
 #include <walker/controller/reference.hpp>
 #include <walker/controller/sensors.hpp>
 #include <walker/controller/simbody/host.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::sim {
@@ -61,7 +61,7 @@ inline const char* toString(Start s) { return enumToString(s); }
 
 struct RunSpec {
   control::LawId law = control::LawId::pd;
-  /// The robot itself, or one of the referee's controls (model/walker_model.hpp).
+  /// The robot itself, or one of the referee's controls (model/simbody/walker_model.hpp).
   model::Mechanics mechanics = model::Mechanics::compliant;
   /// Empty: control::Gains::defaults for the robot's joints.
   std::optional<control::Gains> gains;

@@ -19,10 +19,10 @@
 #include <system_error>
 #include <thread>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/process.hpp>
-#include <walker/model/json_reader.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/equilibrium.hpp>
 #include <walker/verification/junit.hpp>

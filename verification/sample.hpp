@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include <walker/controller/simbody/ledger.hpp>
+#include <walker/core/ledger.hpp>
 
 namespace walker::sim {
 

@@ -115,7 +115,7 @@ Simulation::Simulation(const model::Morphology& morphology, host::HostOptions ho
                        SimOptions sim_options, model::Mechanics mechanics)
     : model_(std::make_unique<model::WalkerModel>(morphology, mechanics)), opts_(sim_options) {
   validate(opts_);
-  host_ = std::make_unique<host::ControllerHost>(*model_, std::move(host_options));
+  host_ = std::make_unique<host::ControllerHost>(model_->legged(), std::move(host_options));
   model_->finalize();
   initial_ = model_->standingState();
   recorder_ = std::make_unique<Recorder>(*host_, opts_.replay);
@@ -345,7 +345,7 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
   for (const char* prefix : {"q_", "qd_", "tau_", "qdes_", "qddes_", "taupss_"})
     for (const auto& j : model.joints()) col(prefix + j.name);
   for (const auto& f : model.feet())
-    for (const char* a : {"x", "y", "z"}) col("F_" + f.leg + '_' + a);
+    for (const char* a : {"x", "y", "z"}) col("F_" + f.name + '_' + a);
   h += ",com_x,com_y,com_z,com_vx,com_vy,com_vz"
        ",trunk_x,trunk_y,trunk_z,trunk_roll,trunk_pitch,trunk_yaw"
        ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
@@ -355,7 +355,7 @@ CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(
   for (std::size_t i = 2; i < host::kLedgerSize; ++i) col(host::kLedgerTerms[i].name);
   h += ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact";
   h += ",seen_com_vx,seen_com_vy,seen_com_vz";
-  for (const auto& f : model.feet()) col("seen_F_" + f.leg + "_z");
+  for (const auto& f : model.feet()) col("seen_F_" + f.name + "_z");
   for (const std::string& b : bodyNames(model.morphology()))
     for (const char* a : {"x", "y", "z", "qw", "qx", "qy", "qz"}) col("pose_" + b + '_' + a);
   columns_ = static_cast<std::size_t>(std::count(h.begin(), h.end(), ',')) + 1;

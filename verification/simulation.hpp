@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <walker/controller/simbody/host.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/verification/recorder.hpp>
 #include <walker/verification/sample.hpp>
 

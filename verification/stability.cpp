@@ -7,7 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 
 namespace walker::verify {
 namespace {

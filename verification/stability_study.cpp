@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::verify {

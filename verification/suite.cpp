@@ -55,7 +55,7 @@
 // jobs; joint_range and the tracking amplitude at most pi rad, tilt_deg at most 90,
 // base_speed 10 m/s, base_rate 100 rad/s, joint_rate 1000 rad/s, lift within [0, 1] m,
 // tracking frequencies within [0, 100] Hz; e_tol in (0, pi], u_tol in (0, 1e3].  The suite
-// and family names are safe names (json::isSafeName); family names are unique.
+// and family names are safe names (core/safe_name.hpp); family names are unique.
 #include <walker/verification/suite.hpp>
 
 #include <walker/controller/law_table.hpp>
@@ -67,8 +67,8 @@
 #include <set>
 #include <stdexcept>
 
-#include <walker/controller/constants.hpp>
-#include <walker/model/json_reader.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/verification/run_limits.hpp>
 #include <walker/verification/stability_study.hpp>
 
@@ -100,8 +100,8 @@ namespace {
 using json::Json;
 using json::ObjectReader;
 
-// Typed readers over the shared strict JSON reader (model/json_reader.hpp).
-// An enum by its names (controller/enum_names.hpp); a name outside them is reported.
+// Typed readers over the shared strict JSON reader (core/json_reader.hpp).
+// An enum by its names (core/enum_names.hpp); a name outside them is reported.
 template <typename E>
 E readEnum(ObjectReader& r, const std::string& key, E fallback) {
   std::string s;
@@ -191,12 +191,12 @@ std::vector<double> numbers(ObjectReader& r, const std::string& key, const Range
   return out;
 }
 
-/// Reads a safe name (json::isSafeName).
+/// Reads a safe name (core/safe_name.hpp).
 void safeName(ObjectReader& r, const std::string& key, std::string& out) {
   const std::size_t before = r.log().count();
   r.string(key, out);
-  if (r.log().count() == before && !json::isSafeName(out))
-    r.log().report(r.path(key), json::text(out), std::string("a name of ") + json::kSafeNameRule);
+  if (r.log().count() == before && !isSafeName(out))
+    r.log().report(r.path(key), json::text(out), std::string("a name of ") + kSafeNameRule);
 }
 
 /// At most kMaxOutputSamples output samples in `duration`: reported at the interval.

@@ -16,10 +16,10 @@
 
 #include <walker/controller/laws.hpp>
 #include <walker/controller/simbody/host.hpp>
+#include <walker/core/split_mix64.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/simulation.hpp>
-#include <walker/verification/split_mix64.hpp>
 
 namespace walker::verify {
 
@@ -80,7 +80,7 @@ struct RunConfig {
   Tier tier = Tier::ideal;
   control::GafSource gaf = control::GafSource::encoder;
   double torque_scale = 1.0;
-  /// The robot itself, or a referee's control (model/walker_model.hpp).
+  /// The robot itself, or a referee's control (model/simbody/walker_model.hpp).
   model::Mechanics mechanics = model::Mechanics::compliant;
   /// Every joint's K_P [N m/rad] and K_D [N m s/rad]; none: control::Gains::defaults.
   std::optional<double> kp, kd;

@@ -1,8 +1,8 @@
 #include <walker/verification/trial_row.hpp>
 
 #include <walker/controller/law_table.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
-#include <walker/model/json_reader.hpp>
 #include <walker/verification/suite.hpp>
 
 #include <nlohmann/json.hpp>
@@ -168,15 +168,10 @@ class Fields {
 /// report tables, so nothing else is accepted.
 std::vector<std::string> lawNames() { return control::lawNames(); }  // built in and registered
 
-/// A name of letters, digits, '-', '_' and '.', 1 to 64 characters.
+/// A safe name (core/safe_name.hpp).
 std::string safeName(const Fields& in, const char* key) {
   const std::string v = in.str(key);
-  const bool ok = !v.empty() && v.size() <= 64 &&
-                  std::all_of(v.begin(), v.end(), [](char c) {
-                    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
-                           c == '.';
-                  });
-  if (!ok) in.fail(key, "a name of letters, digits, '-', '_' or '.' (1-64 characters)", Json(v));
+  if (!isSafeName(v)) in.fail(key, std::string("a name of ") + kSafeNameRule, Json(v));
   return v;
 }
 
@@ -265,7 +260,7 @@ void readIdentity(const Fields& in, TrialRow& r) {
   r.transition_velocity = in.num("transition_velocity");
   r.variant = in.oneOf("variant", enumNameList<Variant>());
   r.experiment = in.str("experiment");
-  if (r.study == "experiment" ? !json::isSafeName(r.experiment) : !r.experiment.empty())
+  if (r.study == "experiment" ? !isSafeName(r.experiment) : !r.experiment.empty())
     in.fail("experiment", r.study == "experiment" ? "a safe name" : "\"\" outside an experiment",
             Json(r.experiment));
   r.family = safeName(in, "family");

@@ -24,7 +24,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include <walker/controller/simbody/ledger.hpp>
+#include <walker/core/ledger.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/robustness.hpp>
 

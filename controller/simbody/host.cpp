@@ -27,10 +27,10 @@ struct HostCache {
         F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
   control::Measurement m;
   control::Evaluation eval;
+  // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
   Powers contact_powers;
   // Scratch of sample(): the sensed measurement and the law's evaluation of it.
   control::Measurement sensed;
-  // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
   control::Evaluation sensed_eval;
   // Scratch for the O(n) operators (sized on first use, once per State).
   SimTK::Vector_<SpatialVec> F_bodies;
@@ -676,20 +676,10 @@ const char* contactFeedback(control::LawId id) {
 
 bool feedsContactForces(control::LawId id) { return contactFeedback(id)[0] != '\0'; }
 
-namespace {
-
-const LeggedSystem& unfinalized(model::WalkerModel& model, const LeggedSystem& sys) {
-  if (model.finalized())
-    throw std::logic_error("ControllerHost: the model's topology is already realized");
-  return sys;
-}
-
-}  // namespace
-
-ControllerHost::ControllerHost(model::WalkerModel& model, HostOptions options)
-    : ControllerHost(unfinalized(model, model.legged()), std::move(options)) {}
-
 ControllerHost::ControllerHost(const LeggedSystem& sys, HostOptions options) {
+  if (sys.system.systemTopologyHasBeenRealized())
+    throw std::logic_error("ControllerHost: the System's topology is already realized (add the "
+                           "host first; the walker's: before WalkerModel::finalize())");
   validate(sys);
   const int n = sys.jointCount();
   const control::LawInfo& info = control::lawInfo(options.law.id);  // an unknown id throws

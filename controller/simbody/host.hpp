@@ -37,25 +37,16 @@
 #include <memory>
 #include <string>
 
-#include <walker/controller/enum_names.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/controller/measurement.hpp>
 #include <walker/controller/reference.hpp>
 #include <walker/controller/sensors.hpp>
-#include <walker/controller/simbody/ledger.hpp>
-#include <walker/controller/simbody/legged_system.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/core/ledger.hpp>
+#include <walker/core/mode.hpp>
+#include <walker/system/legged_system.hpp>
 
 namespace walker::host {
-
-enum class Mode { continuous, sampled };
-constexpr EnumNames<Mode, 2> enumNames(Mode) {
-  return {"mode", {{{Mode::continuous, "continuous"}, {Mode::sampled, "sampled"}}}};
-}
-inline const char* toString(Mode m) { return enumToString(m); }
-/// "continuous" or "sampled"; std::invalid_argument naming the value otherwise.
-inline Mode parseMode(const std::string& s) { return enumParse<Mode>(s); }
 
 struct HostOptions {
   /// The law (law.id: a built-in law, or one registered with control::registerLaw) and its
@@ -108,15 +99,15 @@ bool feedsContactForces(control::LawId id);
 class ControllerHost {
  public:
   /// Adds the host Force to the system's force subsystem (and, in sampled mode, the
-  /// sampling event handler to its System); realize the topology after this.  Throws
-  /// std::invalid_argument for a description that validate() refuses and for impossible
+  /// sampling event handler to its System); realize the topology after this (a System
+  /// whose topology is realized, e.g. a finalized WalkerModel's, throws std::logic_error).
+  /// Throws std::invalid_argument for a description that validate() refuses and for impossible
   /// options (sizes, an unknown law, a dead-band PSS in continuous mode, a non-positive
   /// rate).  At realizeModel, throws std::invalid_argument for an actuated mobilizer that
   /// has not exactly one q and one u.
+  /// The walker built from a model file: ControllerHost(model.legged(), options), before
+  /// model.finalize().
   ControllerHost(const LeggedSystem& system, HostOptions options);
-  /// The walker built from a model file: ControllerHost(model.legged(), options).  Must be
-  /// called before model.finalize() (std::logic_error otherwise).
-  ControllerHost(model::WalkerModel& model, HostOptions options);
   ~ControllerHost();
   ControllerHost(const ControllerHost&) = delete;
   ControllerHost& operator=(const ControllerHost&) = delete;

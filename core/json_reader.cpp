@@ -1,4 +1,4 @@
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 
 #include <sstream>
 #include <stdexcept>
@@ -304,23 +304,12 @@ std::string replaceInvalidUtf8(const std::string& s) {
   return out;
 }
 
-bool isSafeName(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  auto alnum = [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-  };
-  if (!alnum(name[0])) return false;
-  for (char c : name)
-    if (!alnum(c) && c != '_' && c != '.' && c != '-') return false;
-  return true;
-}
-
 }  // namespace walker::json
 
-namespace walker::model {
+namespace walker {
 
 std::string JsonIssue::str() const {
   return (path.empty() ? "<document>" : path) + ": found " + value + ", expected " + expected;
 }
 
-}  // namespace walker::model
+}  // namespace walker

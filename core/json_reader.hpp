@@ -20,13 +20,14 @@
 #include <string>
 #include <vector>
 
-#include <walker/model/morphology.hpp>
+#include <walker/core/json_issue.hpp>
+#include <walker/core/safe_name.hpp>
 
 namespace walker::json {
 
 using Json = nlohmann::ordered_json;
-using model::JsonIssue;
-using model::Vec3;
+using walker::JsonIssue;
+using Vec3 = std::array<double, 3>;  ///< model::Vec3
 
 constexpr std::size_t kMaxValueText = 80;  ///< longer JSON values are abbreviated
 /// The largest JSON input accepted [bytes]: 16 MiB, a thousand times a preset or a suite.
@@ -281,13 +282,5 @@ std::string describeIssues(const std::vector<JsonIssue>& issues, const std::stri
 /// Throws std::invalid_argument "<source>: " + describeIssues(log's issues, what);
 /// returns when there are none.
 void throwIfIssues(const ReadLog& log, const std::string& source, const std::string& what);
-
-/// Whether `name` is a safe name: 1 to 64 characters from A-Z a-z 0-9 _ . - starting
-/// with a letter or a digit.  Names read from files become CSV column names, file names
-/// and plot labels; such a name needs no quoting in any of them.
-bool isSafeName(const std::string& name);
-/// What isSafeName asks for, for messages.
-inline constexpr const char* kSafeNameRule =
-    "1 to 64 characters from A-Z a-z 0-9 _ . - starting with a letter or a digit";
 
 }  // namespace walker::json

@@ -1,4 +1,4 @@
-#include <walker/controller/simbody/legged_system.hpp>
+#include <walker/system/legged_system.hpp>
 
 #include <cmath>
 #include <set>

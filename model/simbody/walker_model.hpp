@@ -23,14 +23,14 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/constants.hpp>
-#include <walker/controller/enum_names.hpp>
-#include <walker/controller/simbody/legged_system.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/model/morphology.hpp>
+#include <walker/system/legged_system.hpp>
 
 namespace walker::model {
 
-using walker::kGravity;  // controller/constants.hpp
+using walker::kGravity;  // core/constants.hpp
 
 /// How the robot meets the world.  `compliant` is the robot itself: a floating base and
 /// sphere feet with Hunt-Crossley contact on the ground.  The others are the referee's
@@ -56,23 +56,6 @@ constexpr EnumNames<Mechanics, 4> enumNames(Mechanics) {
 }
 inline const char* toString(Mechanics m) { return enumToString(m); }
 
-/// An actuated joint, in the robot's joint numbering (the walker's: the paper's).
-struct JointInfo {
-  std::string name;
-  SimTK::MobilizedBodyIndex body;  ///< the Pin (or Slider) mobilizer's body
-  SimTK::UIndex u;                 ///< its generalized speed (valid after finalize)
-  SimTK::QIndex q;                 ///< its generalized coordinate (valid after finalize)
-  double lower, upper, torque_limit, speed_limit;
-};
-
-/// A sphere foot: its body and the sphere centre on it.
-struct FootInfo {
-  std::string leg;                 ///< the foot's name: the walker's leg, a robot's foot
-  SimTK::MobilizedBodyIndex body;
-  SimTK::Vec3 centre_B;            ///< sphere centre in the body frame [m]
-  double radius;
-};
-
 class WalkerModel {
  public:
   /// Builds the System.  Throws MorphologyError if `m` is invalid.
@@ -93,9 +76,9 @@ class WalkerModel {
   const SimTK::ContactTrackerSubsystem& tracker() const { return *tracker_; }
   const SimTK::MobilizedBody::Free& base() const { return base_; }
 
-  /// This System as the host reads it (controller/simbody/legged_system.hpp): the base,
-  /// the joints with their limits, the feet, the contact subsystem, the bodies' masses,
-  /// the posture, gravity and the ground's height.  Valid before finalize().
+  /// This System as the host reads it (system/legged_system.hpp): the base, the joints
+  /// with their limits, the feet, the contact subsystem, the bodies' masses, the posture,
+  /// gravity and the ground's height.  A host is added with it before finalize().
   host::LeggedSystem legged();
 
   /// Realizes the topology (once) and resolves indices; returns the default State.
@@ -103,18 +86,15 @@ class WalkerModel {
   bool finalized() const { return finalized_; }
 
   int jointCount() const { return static_cast<int>(joints_.size()); }
-  const std::vector<JointInfo>& joints() const { return joints_; }
-  const std::vector<FootInfo>& feet() const { return feet_; }
+  /// The actuated joints in the robot's joint numbering (the walker's: the paper's), their
+  /// u and q valid after finalize().
+  const std::vector<host::ActuatedJoint>& joints() const { return joints_; }
+  const std::vector<host::Foot>& feet() const { return feet_; }
   int footCount() const { return static_cast<int>(feet_.size()); }
   double totalMass() const { return mass_; }
   /// The moving bodies with their mass and mass-centre station (body frame), from the
   /// description: no State needed, so controllers need not query Simbody per call.
-  struct BodyMass {
-    SimTK::MobilizedBodyIndex body;
-    double mass;
-    SimTK::Vec3 com_B;
-  };
-  const std::vector<BodyMass>& bodyMasses() const { return body_masses_; }
+  const std::vector<host::BodyMass>& bodyMasses() const { return body_masses_; }
   /// Index of the base's first u (ω_x); u_b occupies [baseU, baseU + 6).
   int baseU() const { return base_u_; }
   /// s_z: the generalized speed that translates the whole robot up at 1 m/s (size nu).
@@ -173,10 +153,10 @@ class WalkerModel {
   std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;
   std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;
   SimTK::MobilizedBody::Free base_;
-  std::vector<JointInfo> joints_;
-  std::vector<FootInfo> feet_;
+  std::vector<host::ActuatedJoint> joints_;
+  std::vector<host::Foot> feet_;
   std::vector<SimTK::Constraint::Ball> foot_balls_;  ///< rigid_feet: one per foot
-  std::vector<BodyMass> body_masses_;
+  std::vector<host::BodyMass> body_masses_;
   double mass_ = 0;
   int base_u_ = -1;
   int nu_ = 0;

@@ -1,4 +1,4 @@
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -88,9 +88,8 @@ void WalkerModel::build() {
   }
   for (int k = 0; k < r.jointCount(); ++k) {
     const JointSpec& js = r.joint(k).spec;
-    joints_.push_back({js.name, mobod[r.joint_bodies[k]].getMobilizedBodyIndex(),
-                       SimTK::UIndex(), SimTK::QIndex(), js.lower, js.upper, js.torque_limit,
-                       js.speed_limit});
+    joints_.push_back({js.name, mobod[r.joint_bodies[k]].getMobilizedBodyIndex(), js.lower,
+                       js.upper, js.torque_limit, js.speed_limit});
   }
 
   // Sphere feet, which never collide with each other.
@@ -123,10 +122,9 @@ void WalkerModel::build() {
 
 host::LeggedSystem WalkerModel::legged() {
   host::LeggedSystem d{system_, forces_, *contact_, *tracker_, base_.getMobilizedBodyIndex()};
-  for (const JointInfo& j : joints_)
-    d.joints.push_back({j.name, j.body, j.lower, j.upper, j.torque_limit, j.speed_limit});
-  for (const FootInfo& f : feet_) d.feet.push_back({f.leg, f.body, f.centre_B, f.radius});
-  for (const BodyMass& b : body_masses_) d.bodies.push_back({b.body, b.mass, b.com_B});
+  d.joints = joints_;
+  d.feet = feet_;
+  d.bodies = body_masses_;
   for (const SimTK::Constraint::Ball& b : foot_balls_)
     d.foot_constraints.push_back(b.getConstraintIndex());
   d.posture = morph_.posture;
@@ -140,7 +138,7 @@ const SimTK::State& WalkerModel::finalize() {
   default_state_ = system_.realizeTopology();
   nu_ = default_state_.getNU();
   base_u_ = base_.getFirstUIndex(default_state_);
-  for (JointInfo& j : joints_) {
+  for (host::ActuatedJoint& j : joints_) {
     const SimTK::MobilizedBody& mb = matter_.getMobilizedBody(j.body);
     j.u = mb.getFirstUIndex(default_state_);
     j.q = mb.getFirstQIndex(default_state_);
@@ -179,7 +177,7 @@ void WalkerModel::setPose(SimTK::State& s, const std::vector<double>& q_joints, 
 
 std::vector<double> WalkerModel::footBottoms(const SimTK::State& s) const {
   std::vector<double> z;
-  for (const FootInfo& f : feet_)
+  for (const host::Foot& f : feet_)
     z.push_back(matter_.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B)[2] -
                 f.radius);
   return z;
@@ -196,8 +194,8 @@ double WalkerModel::staticPenetration() const {
   // when they differ).
   const double F = mass_ * kGravity / footCount();
   double r = feet_.front().radius, sum = 0;
-  for (const FootInfo& f : feet_) sum += f.radius;
-  for (const FootInfo& f : feet_)
+  for (const host::Foot& f : feet_) sum += f.radius;
+  for (const host::Foot& f : feet_)
     if (f.radius != r) r = sum / footCount();
   return std::pow(3.0 * F / (4.0 * morph_.contact.stiffness * std::sqrt(r)), 2.0 / 3.0);
 }
@@ -220,7 +218,7 @@ void WalkerModel::applyMechanics(SimTK::State& s) const {
     // constraints is still one when they are placed again at its pose.
     system_.realize(s, SimTK::Stage::Position);
     std::vector<SimTK::Vec3> centres;  // all first: placing a Ball invalidates the positions
-    for (const FootInfo& f : feet_)
+    for (const host::Foot& f : feet_)
       centres.push_back(matter_.getMobilizedBody(f.body).findStationLocationInGround(s, f.centre_B));
     for (std::size_t i = 0; i < foot_balls_.size(); ++i)
       foot_balls_[i].setPointOnBody1(s, centres[i]);

@@ -3,8 +3,12 @@
 // contact subsystem, the bodies' masses, the standing posture, and the subsystems the host
 // adds itself to.  Plain references and indices: build the System as you like, describe it,
 // add the host, then realize the topology.  The host resolves the mobilizers' q and u
-// indices itself when the topology and model are realized; the description holds no index
-// that needs a realized State.
+// indices itself when the topology and model are realized; it reads no index of the
+// description that needs a realized State.
+//
+// These records are the one description of joints, feet and bodies: a System built from a
+// model file (model::WalkerModel, model/simbody/walker_model.hpp) keeps its own in them
+// and hands them to the host through WalkerModel::legged().
 //
 // Conventions the laws rely on (docs/theory.md section 2):
 //  - the base is a MobilizedBody::Free on Ground, u_b = [ω; v] in Ground;
@@ -20,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/constants.hpp>
+#include <walker/core/constants.hpp>
 
 namespace walker::host {
 
@@ -31,11 +35,16 @@ struct ActuatedJoint {
   double lower = -SimTK::Infinity, upper = SimTK::Infinity;  ///< angle (position) limits
   double torque_limit = SimTK::Infinity;  ///< [N m] (N for a slider)
   double speed_limit = SimTK::Infinity;   ///< [rad/s] ([m/s]): the torque-speed line's end
+  /// The mobilizer's generalized speed and coordinate once the topology is realized, for
+  /// the builder's own read-outs (WalkerModel::finalize fills them); the host does not read
+  /// them (it resolves its own at realizeModel).
+  SimTK::UIndex u;
+  SimTK::QIndex q;
 };
 
 /// A sphere foot: its body, the sphere's centre on it and its radius.
 struct Foot {
-  std::string name;
+  std::string name;                ///< the foot's name: the walker's leg, a robot's foot
   SimTK::MobilizedBodyIndex body;
   SimTK::Vec3 centre_B;            ///< in the body frame [m]
   double radius = 0;               ///< [m]

@@ -153,15 +153,18 @@ add_dependencies(test_falsify walker)
 get_property(_fast GLOBAL PROPERTY WALKER_TEST_TARGETS_FALSE)
 add_custom_target(walker_fast_tests DEPENDS ${_fast} walker)
 
-# The pure core (controller/ outside controller/simbody/) includes no model/ and no Simbody
-# header; the check rejects a file that does.
-add_test(NAME core_includes_no_model_or_simbody
-         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/controller
+# The layers (docs/dev.md, "Layers"): every folder's includes within the table of
+# cmake/CheckLayers.cmake; and the check fails, naming file and line, on a tree with a model/
+# include in the host, <Simbody.h> in a pure header or a folder without a row.
+add_test(NAME layers_follow_the_table
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
-add_test(NAME core_include_check_rejects_a_model_include
-         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad
-                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
-set_tests_properties(core_include_check_rejects_a_model_include PROPERTIES WILL_FAIL TRUE)
+add_test(NAME layer_check_rejects_a_broken_edge
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/layers-check-test
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayersTest.cmake)
+set_tests_properties(layers_follow_the_table layer_check_rejects_a_broken_edge
+                     PROPERTIES LABELS fast TIMEOUT 120)
 
 # The default build type (none given) is optimised and keeps NDEBUG off; a user's own
 # Release flags are kept, but for -DNDEBUG (a configure of this tree into a scratch dir).

@@ -1,8 +1,9 @@
 // The integrators' own messages.  Simbody's CPodes prints its warnings ("[CPODES ERROR]
 // ... mxstep steps taken before reaching tout") straight to the process's standard error,
 // from whatever thread is integrating.  While a suite runs, StderrCapture takes file
-// descriptor 2 over with a pipe, so that those messages are counted and attributed to the
-// trial that printed them, not shown raw; anything else on standard error is passed
+// descriptor 2 over with a pipe, so that those messages are counted for the whole run (the
+// pipe cannot tell which trial's thread printed one: a trial's own count comes from its
+// integrator's statistics), not shown raw; anything else on standard error is passed
 // through.  With `echo` every line is passed through as well (`walker verify --verbose`).
 #pragma once
 

@@ -1,6 +1,6 @@
 # cmake -DROOT=<source tree> -P CheckLayers.cmake
 # The layers (docs/dev.md, "Layers"): every C++ file under ROOT belongs to the folder of the
-# table below whose path is the longest prefix of its own, and may include the headers of
+# table (cmake/Layers.cmake) whose path is the longest prefix of its own, and may include the headers of
 # its own folder and of the folders its row allows, nothing else.  Two rows are not folders:
 # `simbody` (<Simbody.h>, <SimTK...>, <simbody/...>) and `eigen` (<Eigen/...>), so that a pure
 # layer's row says it has neither.  Fails naming every file and line that breaks the table,
@@ -14,32 +14,14 @@ if(NOT ROOT)
   message(FATAL_ERROR "CheckLayers.cmake: pass -DROOT=<source tree>")
 endif()
 
-# The table, lowest layer first: a folder, then what it may include besides itself.
-set(libs io core controller system controller/simbody model model/simbody verification)
-set(allowed_io "")
-set(allowed_core io)                                       # pure: no Eigen, no Simbody
-set(allowed_controller core eigen)                         # pure: no Simbody
-set(allowed_system core simbody)                           # no law, no morphology
-set(allowed_controller/simbody core controller system eigen simbody)  # no morphology
-set(allowed_model io core controller eigen)                # pure: no Simbody
-set(allowed_model/simbody core controller model system eigen simbody)
-set(allowed_verification io core controller system controller/simbody model model/simbody
-    eigen simbody)
-set(allowed_apps ${libs} eigen simbody)
-set(allowed_tests/support ${libs} eigen simbody)  # what the tests share
-set(allowed_benchmarks ${libs} apps tests/support eigen simbody)
-set(allowed_python ${libs} eigen simbody)
-set(allowed_fuzz ${libs} eigen simbody)
-set(allowed_examples ${libs} eigen simbody)
-set(allowed_tests ${libs} apps tests/support eigen simbody)
-set(folders ${libs} apps tests/support benchmarks python fuzz examples tests)
+include(${CMAKE_CURRENT_LIST_DIR}/Layers.cmake)  # the table
 
 # The folder (a row of the table) that holds a path relative to ROOT, or "" when none does.
 function(layer_of path out)
   get_filename_component(dir "${path}" DIRECTORY)
   set(best "")
   string(LENGTH "" best_length)
-  foreach(l ${folders})
+  foreach(l ${walker_layer_folders})
     string(LENGTH "${l}" n)
     if((dir STREQUAL l OR dir MATCHES "^${l}/") AND n GREATER best_length)
       set(best "${l}")
@@ -117,8 +99,8 @@ foreach(f ${files})
     elseif(target MATCHES "^Eigen/")
       set(to eigen)
     endif()
-    if(to AND NOT to STREQUAL from AND NOT to IN_LIST allowed_${from})
-      string(REPLACE ";" " " may "${allowed_${from}}")
+    if(to AND NOT to STREQUAL from AND NOT to IN_LIST walker_layer_allows_${from})
+      string(REPLACE ";" " " may "${walker_layer_allows_${from}}")
       string(APPEND found "\n  ${f}:${here}: ${text}: ${from}/ may not include ${to}"
              " (it may include: ${may})")
     endif()

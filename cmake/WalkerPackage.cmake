@@ -23,19 +23,33 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# walker_layer(<target> <dir>): <target>'s include root holds the headers directly in <dir>
-# (not those of its subfolders, which are other layers), staged at configure time as
-# symbolic links <root>/walker/<dir>/<file>; a header added to <dir> is staged by the next
-# configure, which the glob makes the build run.
+# walker_layer(<target> <dir>): <target>'s include root holds the headers under <dir>, its
+# subfolders' too but for those that are layers of their own (cmake/Layers.cmake: model/ does
+# not hold model/simbody/'s), staged at configure time as symbolic links
+# <root>/walker/<dir>/<path>; a header added is staged by the next configure, which the
+# glob makes the build run.
+include(${CMAKE_CURRENT_LIST_DIR}/Layers.cmake)
 function(walker_layer target dir)
   string(REPLACE "/" "_" tag "${dir}")
   set(root ${PROJECT_BINARY_DIR}/layers/${tag})
   file(REMOVE_RECURSE ${root})
   file(MAKE_DIRECTORY ${root}/walker/${dir})
-  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.hpp ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/${dir}
+       ${PROJECT_SOURCE_DIR}/${dir}/*.hpp ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   foreach(h ${headers})
-    get_filename_component(name ${h} NAME)
-    file(CREATE_LINK ${h} ${root}/walker/${dir}/${name} SYMBOLIC)
+    set(other_layer FALSE)
+    foreach(l ${walker_layer_folders})
+      if(l MATCHES "^${dir}/(.*)$")
+        if(h MATCHES "^${CMAKE_MATCH_1}/")
+          set(other_layer TRUE)
+        endif()
+      endif()
+    endforeach()
+    if(NOT other_layer)
+      get_filename_component(sub ${h} DIRECTORY)
+      file(MAKE_DIRECTORY ${root}/walker/${dir}/${sub})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir}/${h} ${root}/walker/${dir}/${h} SYMBOLIC)
+    endif()
   endforeach()
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${root}>

@@ -94,19 +94,19 @@ struct Shape {
 /// Every body's shape from the morphology, by its sim::bodyNames() name.
 std::map<std::string, Shape> shapes(const model::Morphology& m) {
   std::map<std::string, Shape> out;
-  for (const model::TrunkSegment& seg : m.segments)
+  for (const model::TrunkSegment& seg : m.walker().segments)
     out["trunk_" + seg.name] = {"\"shape\":\"box\",\"size\":" + vec3(seg.size) +
                                     ",\"colour\":\"#8da0b6\"",
                                 false, 0};
-  for (std::size_t l = 0; l < m.legs.size(); ++l)
+  for (std::size_t l = 0; l < m.walker().legs.size(); ++l)
     for (int j = 0; j < 3; ++j) {
-      const model::Link& link = m.legs[l].links[j];
+      const model::Link& link = m.walker().legs[l].links[j];
       std::string json = "\"shape\":\"cylinder\",\"length\":";
       appendNumber(json, link.length, 8);
       json += ",\"radius\":";
       appendNumber(json, link.radius, 8);
       json += std::string(",\"colour\":\"") + kLegColours[l % 8] + "\"";
-      out[m.legs[l].name + "_" + kLinks[j]] = {json, j == 2, link.length};
+      out[m.walker().legs[l].name + "_" + kLinks[j]] = {json, j == 2, link.length};
     }
   return out;
 }
@@ -232,13 +232,13 @@ std::vector<FootDrawing> feetOf(const model::Morphology& m, const std::vector<st
   };
   std::vector<FootDrawing> out;
   if (m.isRobot()) {
-    for (const model::RobotFoot& f : m.robot->feet)
-      out.push_back({f.name, index(m.robot->bodies.at(f.body).name), f.centre, f.radius});
+    for (const model::RobotFoot& f : m.robot().feet)
+      out.push_back({f.name, index(m.robot().bodies.at(f.body).name), f.centre, f.radius});
     return out;
   }
-  for (const model::Leg& leg : m.legs)
+  for (const model::Leg& leg : m.walker().legs)
     out.push_back({leg.name, index(leg.name + "_tibia"), {leg.links[2].length, 0, 0},
-                   m.foot_radius});
+                   m.walker().foot_radius});
   return out;
 }
 
@@ -317,7 +317,7 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
 
   // The run, as one JSON object (RUN in the page).
   const std::map<std::string, Shape> shape =
-      morph.isRobot() ? robotShapes(*morph.robot) : shapes(morph);
+      morph.isRobot() ? robotShapes(morph.robot()) : shapes(morph);
   std::string run = "{\"title\":" + jsonString(fs::path(csv_path).filename().string() + " (" +
                                                morph.name + ")");
   run += ",\"ground_height\":";

@@ -215,7 +215,7 @@ void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
 std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
   std::vector<apps::PlotLeg> legs;
   if (!m.isRobot()) return legs;
-  const model::Robot& r = *m.robot;
+  const model::Robot& r = m.robot();
   const auto X = model::bodyPoses(r, m.posture);
   std::vector<std::pair<double, apps::PlotLeg>> right;
   for (std::size_t i = 0; i < r.feet.size(); ++i) {
@@ -534,7 +534,7 @@ void printMorphology(const model::Morphology& m, bool as_json) {
             << " joints, total mass " << m.totalMass() << " kg\n";
   std::cout << "  " << m.description << "\n  bodies:\n";
   if (m.isRobot()) {
-    const model::Robot& r = *m.robot;
+    const model::Robot& r = m.robot();
     for (const auto& b : r.bodies)
       std::cout << "    " << b.name << "  mass " << b.inertial.mass << " kg"
                 << (b.parent < 0 ? ", the floating base"
@@ -543,11 +543,11 @@ void printMorphology(const model::Morphology& m, bool as_json) {
                                        r.bodies[b.parent].name)
                 << "\n";
   } else {
-    for (const auto& s : m.segments)
+    for (const auto& s : m.walker().segments)
       std::cout << "    trunk_" << s.name << "  mass " << s.body.mass << " kg, size "
                 << s.size[0] << " x " << s.size[1] << " x " << s.size[2] << " m\n";
     static const char* kLinks[3] = {"coxa", "femur", "tibia"};
-    for (const auto& l : m.legs)
+    for (const auto& l : m.walker().legs)
       for (int j = 0; j < 3; ++j)
         std::cout << "    " << l.name << "_" << kLinks[j] << "  mass " << l.links[j].body.mass
                   << " kg, length " << l.links[j].length << " m\n";
@@ -563,13 +563,13 @@ void printMorphology(const model::Morphology& m, bool as_json) {
               << joints[k]->speed_limit << "  " << m.posture[k] << "\n";
   if (m.isRobot()) {
     std::cout << "  feet:\n";
-    for (const auto& f : m.robot->feet)
+    for (const auto& f : m.robot().feet)
       std::cout << "    " << f.name << "  radius " << f.radius << " m on "
-                << m.robot->bodies[f.body].name << " at (" << f.centre[0] << ", " << f.centre[1]
+                << m.robot().bodies[f.body].name << " at (" << f.centre[0] << ", " << f.centre[1]
                 << ", " << f.centre[2] << ") m\n";
     std::cout << "  contact:";
   } else {
-    std::cout << "  foot radius " << m.foot_radius << " m; contact:";
+    std::cout << "  foot radius " << m.walker().foot_radius << " m; contact:";
   }
   std::cout << " stiffness " << m.contact.stiffness << " Pa, dissipation " << m.contact.dissipation
             << " s/m, friction " << m.contact.static_friction << "/"
@@ -617,7 +617,7 @@ int runImportUrdf(ImportArgs a) {
   const std::vector<double> gaps = wm.footClearances(s);
   io::writeFileAtomically(a.out, model::toJson(m) + "\n");
   std::cout << std::setprecision(4) << "walker model import-urdf: " << a.urdf << " -> " << a.out
-            << "\n  robot " << m.name << ": " << m.robot->bodies.size() << " bodies, "
+            << "\n  robot " << m.name << ": " << m.robot().bodies.size() << " bodies, "
             << m.jointCount() << " joints, " << m.footCount() << " feet, total mass "
             << m.totalMass() << " kg\n  " << m.description << "\n  joint numbering:";
   const auto names = m.jointNames();

@@ -25,8 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!m::validateMorphology(morph).empty()) std::abort();
   const std::string json = m::toJson(morph);
   if (m::toJson(m::parseMorphology(json, "round trip")) != json) std::abort();
-  if (!morph.robot) return 0;
-  const m::Robot& r = *morph.robot;
+  if (!morph.isRobot()) return 0;
+  const m::Robot& r = morph.robot();
   if (r.bodies.size() > static_cast<std::size_t>(m::limits::kMaxBodies)) std::abort();
   auto safe = [](const std::string& s) { return walker::isSafeName(s); };
   if (!safe(morph.name)) std::abort();

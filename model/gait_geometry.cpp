@@ -22,7 +22,7 @@ control::Pose segmentPose(const Morphology& m, const std::string& segment, doubl
                           double q_front) {
   control::Pose X;
   for (int k = 0; k < 2; ++k) {
-    const TrunkJoint& tj = m.trunk_joints[k];
+    const TrunkJoint& tj = m.walker().trunk_joints[k];
     if (tj.child != segment) continue;
     X.R = rot(tj.joint.axis, k == 0 ? q_rear : q_front);
     X.p = vec(tj.parent_point) - X.R * vec(tj.child_point);
@@ -47,7 +47,7 @@ bool alongX(const Eigen::Isometry3d& x) {
 /// A general robot's legs: the three joints nearest each foot, which must form a leg of
 /// the walker's shape (see gait_geometry.hpp).
 control::GaitGeometry robotGaitGeometry(const Morphology& m) {
-  const Robot& r = *m.robot;
+  const Robot& r = m.robot();
   control::GaitGeometry g;
   g.name = m.name;
   g.posture = Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount());
@@ -113,15 +113,15 @@ control::GaitGeometry robotGaitGeometry(const Morphology& m) {
 control::GaitGeometry gaitGeometry(const Morphology& m) {
   if (auto issues = validateMorphology(m); !issues.empty())
     throw MorphologyError(m.name.empty() ? "<morphology>" : m.name, std::move(issues));
-  if (m.robot) return robotGaitGeometry(m);
+  if (m.isRobot()) return robotGaitGeometry(m);
   control::GaitGeometry g;
   g.name = m.name;
   g.posture = Eigen::Map<const Eigen::VectorXd>(m.posture.data(), m.jointCount());
-  g.foot_radius = m.foot_radius;
-  const int n_legs = static_cast<int>(m.legs.size());
+  g.foot_radius = m.walker().foot_radius;
+  const int n_legs = static_cast<int>(m.walker().legs.size());
   const double q_rear = m.posture[3 * n_legs], q_front = m.posture[3 * n_legs + 1];
   for (int i = 0; i < n_legs; ++i) {
-    const Leg& leg = m.legs[i];
+    const Leg& leg = m.walker().legs[i];
     control::GaitLeg L;
     L.name = leg.name;
     const control::Pose seg = segmentPose(m, leg.segment, q_rear, q_front);

@@ -119,8 +119,8 @@ void readTrunk(ObjectReader& root, Morphology& m) {
   ObjectReader trunk = root.object("trunk");
   {
     ObjectReader segments = trunk.object("segments");
-    for (std::size_t i = 0; i < m.segments.size(); ++i) {
-      TrunkSegment& seg = m.segments[i];
+    for (std::size_t i = 0; i < m.walker().segments.size(); ++i) {
+      TrunkSegment& seg = m.walker().segments[i];
       seg.name = kSegmentNames[i];
       ObjectReader r = segments.object(seg.name);
       r.vec3("size", seg.size);
@@ -131,9 +131,9 @@ void readTrunk(ObjectReader& root, Morphology& m) {
   const Json* joints = trunk.array("joints", expected);
   if (!joints) return;
   const std::string path = trunk.path("joints");
-  if (joints->size() != m.trunk_joints.size()) root.log().report(path, text(*joints), expected);
-  for (std::size_t k = 0; k < std::min(joints->size(), m.trunk_joints.size()); ++k) {
-    TrunkJoint& tj = m.trunk_joints[k];
+  if (joints->size() != m.walker().trunk_joints.size()) root.log().report(path, text(*joints), expected);
+  for (std::size_t k = 0; k < std::min(joints->size(), m.walker().trunk_joints.size()); ++k) {
+    TrunkJoint& tj = m.walker().trunk_joints[k];
     ObjectReader r(&(*joints)[k], childPath(path, k), root.log());
     r.string("name", tj.joint.name);
     r.string("child", tj.child);
@@ -169,17 +169,17 @@ void readLegs(ObjectReader& root, Morphology& m) {
   if (!legs) return;
   for (std::size_t i = 0; i < legs->size(); ++i) {
     ObjectReader r(&(*legs)[i], childPath(root.path("legs"), i), root.log());
-    m.legs.emplace_back();
-    readLeg(r, m.legs.back());
+    m.walker().legs.emplace_back();
+    readLeg(r, m.walker().legs.back());
   }
 }
 
 /// The paths that hold (or, for leg joints, derive) the joint names, paper order.
 std::vector<std::string> jointNamePaths(const Morphology& m) {
   std::vector<std::string> paths;
-  for (std::size_t i = 0; i < m.legs.size(); ++i)
+  for (std::size_t i = 0; i < m.walker().legs.size(); ++i)
     for (std::size_t k = 0; k < 3; ++k) paths.push_back(childPath(childPath("/legs", i), "name"));
-  for (std::size_t k = 0; k < m.trunk_joints.size(); ++k)
+  for (std::size_t k = 0; k < m.walker().trunk_joints.size(); ++k)
     paths.push_back(childPath(childPath("/trunk/joints", k), "name"));
   return paths;
 }
@@ -191,8 +191,8 @@ void readWalkerPosture(ObjectReader& root, Morphology& m) {
   const ReadLog& log = root.log();
   bool namesKnown = !log.isTainted("/legs");
   for (const std::string& p : jointNamePaths(m)) namesKnown = namesKnown && !log.isTainted(p);
-  for (const Leg& leg : m.legs) namesKnown = namesKnown && !leg.name.empty();
-  for (const TrunkJoint& tj : m.trunk_joints) namesKnown = namesKnown && !tj.joint.name.empty();
+  for (const Leg& leg : m.walker().legs) namesKnown = namesKnown && !leg.name.empty();
+  for (const TrunkJoint& tj : m.walker().trunk_joints) namesKnown = namesKnown && !tj.joint.name.empty();
   readPosture(root, m.jointNames(), namesKnown, m.posture);
 }
 
@@ -219,7 +219,7 @@ Morphology readMorphology(const Json& json, ReadLog& log) {
   readLegs(root, m);
   {
     ObjectReader foot = root.object("foot");
-    foot.number("radius", m.foot_radius);
+    foot.number("radius", m.walker().foot_radius);
   }
   readContact(root, m.contact);
   readGround(root, m.ground);
@@ -227,11 +227,13 @@ Morphology readMorphology(const Json& json, ReadLog& log) {
   return m;
 }
 
-/// Scales every finite, non-zero axis that is not already of unit length to unit length.
+/// Scales every finite, non-zero axis that is not already of unit length to unit length
+/// (a robot's are, as robot_file.cpp reads them).
 void normaliseAxes(Morphology& m) {
-  for (Leg& leg : m.legs)
+  if (m.isRobot()) return;
+  for (Leg& leg : m.walker().legs)
     for (JointSpec& j : leg.joints) normaliseAxis(j.axis);
-  for (TrunkJoint& tj : m.trunk_joints) normaliseAxis(tj.joint.axis);
+  for (TrunkJoint& tj : m.walker().trunk_joints) normaliseAxis(tj.joint.axis);
 }
 
 // ---------------------------------------------------------------------------------
@@ -256,7 +258,7 @@ class Validator : public Rules {
     segments(m);
     trunkJoints(m);
     legs(m);
-    positive("/foot/radius", m.foot_radius, limits::kMaxLength, "m");
+    positive("/foot/radius", m.walker().foot_radius, limits::kMaxLength, "m");
     std::vector<std::string> limitsPaths;
     for (std::size_t i = 0; i < m.posture.size(); ++i) limitsPaths.push_back(limitsPath(m, i));
     posture(m.posture, m.joints(), limitsPaths);
@@ -265,14 +267,14 @@ class Validator : public Rules {
     const bool massUsable = massesUsable(m);
     totalMass(m.totalMass(), massUsable);
     if (massUsable)
-      footPenetration("/foot/radius", m.foot_radius, m.totalMass(), m.contact.stiffness);
+      footPenetration("/foot/radius", m.walker().foot_radius, m.totalMass(), m.contact.stiffness);
     return std::move(issues());
   }
 
  private:
   void segments(const Morphology& m) {
-    for (std::size_t i = 0; i < m.segments.size(); ++i) {
-      const TrunkSegment& seg = m.segments[i];
+    for (std::size_t i = 0; i < m.walker().segments.size(); ++i) {
+      const TrunkSegment& seg = m.walker().segments[i];
       const std::string path = childPath("/trunk/segments", kSegmentNames[i]);
       if (seg.name != kSegmentNames[i])
         report(childPath(path, "name"), text(seg.name),
@@ -285,8 +287,8 @@ class Validator : public Rules {
   }
 
   void trunkJoints(const Morphology& m) {
-    for (std::size_t k = 0; k < m.trunk_joints.size(); ++k) {
-      const TrunkJoint& tj = m.trunk_joints[k];
+    for (std::size_t k = 0; k < m.walker().trunk_joints.size(); ++k) {
+      const TrunkJoint& tj = m.walker().trunk_joints[k];
       const std::string path = childPath("/trunk/joints", k);
       name(childPath(path, "name"), tj.joint.name);
       if (tj.child != kTrunkChildren[k])
@@ -300,18 +302,18 @@ class Validator : public Rules {
   }
 
   void legs(const Morphology& m) {
-    if (m.legs.size() < 2)
-      report("/legs", "<" + std::to_string(m.legs.size()) + " legs>", "at least 2 legs");
-    if (m.legs.size() > static_cast<std::size_t>(limits::kMaxLegs))
-      report("/legs", "<" + std::to_string(m.legs.size()) + " legs>",
+    if (m.walker().legs.size() < 2)
+      report("/legs", "<" + std::to_string(m.walker().legs.size()) + " legs>", "at least 2 legs");
+    if (m.walker().legs.size() > static_cast<std::size_t>(limits::kMaxLegs))
+      report("/legs", "<" + std::to_string(m.walker().legs.size()) + " legs>",
              "at most " + std::to_string(limits::kMaxLegs) + " legs");
-    for (std::size_t i = 0; i < m.legs.size(); ++i) {
-      const Leg& leg = m.legs[i];
+    for (std::size_t i = 0; i < m.walker().legs.size(); ++i) {
+      const Leg& leg = m.walker().legs[i];
       const std::string path = childPath("/legs", i);
       const std::string namePath = childPath(path, "name");
       name(namePath, leg.name);
       for (std::size_t o = 0; o < i; ++o)
-        if (m.legs[o].name == leg.name && !leg.name.empty()) {
+        if (m.walker().legs[o].name == leg.name && !leg.name.empty()) {
           const std::string other = childPath(childPath("/legs", o), "name");
           report(namePath, text(leg.name), "a unique leg name (" + other + " has it too)", {other});
           break;
@@ -342,7 +344,7 @@ class Validator : public Rules {
     // with each other unless their legs' names do, which is reported above).
     const std::vector<std::string> names = m.jointNames();
     const std::vector<std::string> namePaths = jointNamePaths(m);
-    for (std::size_t i = 3 * m.legs.size(); i < names.size(); ++i)
+    for (std::size_t i = 3 * m.walker().legs.size(); i < names.size(); ++i)
       for (std::size_t o = 0; o < i; ++o)
         if (names[o] == names[i] && !names[i].empty()) {
           report(namePaths[i], text(names[i]),
@@ -354,7 +356,7 @@ class Validator : public Rules {
 
   /// JSON path of joint i's limits (paper order).
   static std::string limitsPath(const Morphology& m, std::size_t i) {
-    const std::size_t legJoints = 3 * m.legs.size();
+    const std::size_t legJoints = 3 * m.walker().legs.size();
     const std::string joint = i < legJoints
                                   ? childPath(childPath("/legs", i / 3), kLegJointKeys[i % 3])
                                   : childPath("/trunk/joints", i - legJoints);
@@ -366,9 +368,9 @@ class Validator : public Rules {
   /// 1000 kg).
   static bool massesUsable(const Morphology& m) {
     auto usable = [](const BodySpec& b) { return b.mass > 0 && b.mass <= limits::kMaxBodyMass; };
-    for (const TrunkSegment& seg : m.segments)
+    for (const TrunkSegment& seg : m.walker().segments)
       if (!usable(seg.body)) return false;
-    for (const Leg& leg : m.legs)
+    for (const Leg& leg : m.walker().legs)
       for (const Link& link : leg.links)
         if (!usable(link.body)) return false;
     return true;
@@ -409,22 +411,22 @@ std::string errorMessage(const std::string& source, const std::vector<Morphology
 // Public interface
 
 int Morphology::jointCount() const {
-  return robot ? robot->jointCount() : static_cast<int>(3 * legs.size() + 2);
+  return isRobot() ? robot().jointCount() : static_cast<int>(3 * walker().legs.size() + 2);
 }
 
 int Morphology::footCount() const {
-  return static_cast<int>(robot ? robot->feet.size() : legs.size());
+  return static_cast<int>(isRobot() ? robot().feet.size() : walker().legs.size());
 }
 
 std::vector<const JointSpec*> Morphology::joints() const {
   std::vector<const JointSpec*> out;
-  if (robot) {
-    for (int k = 0; k < robot->jointCount(); ++k) out.push_back(&robot->joint(k).spec);
+  if (isRobot()) {
+    for (int k = 0; k < robot().jointCount(); ++k) out.push_back(&robot().joint(k).spec);
     return out;
   }
-  for (const Leg& leg : legs)
+  for (const Leg& leg : walker().legs)
     for (const JointSpec& j : leg.joints) out.push_back(&j);
-  for (const TrunkJoint& tj : trunk_joints) out.push_back(&tj.joint);
+  for (const TrunkJoint& tj : walker().trunk_joints) out.push_back(&tj.joint);
   return out;
 }
 
@@ -435,10 +437,10 @@ std::vector<std::string> Morphology::jointNames() const {
 }
 
 double Morphology::totalMass() const {
-  if (robot) return robot->totalMass();
+  if (isRobot()) return robot().totalMass();
   double mass = 0;
-  for (const TrunkSegment& seg : segments) mass += seg.body.mass;
-  for (const Leg& leg : legs)
+  for (const TrunkSegment& seg : walker().segments) mass += seg.body.mass;
+  for (const Leg& leg : walker().legs)
     for (const Link& link : leg.links) mass += link.body.mass;
   return mass;
 }
@@ -461,7 +463,7 @@ Morphology parseMorphology(const std::string& json_text, const std::string& sour
   Morphology m = readMorphology(json, log);
   normaliseAxes(m);
   std::vector<MorphologyIssue> issues = std::move(log.issues());
-  for (MorphologyIssue& issue : m.robot ? validateRobot(m, &log) : Validator(&log).run(m))
+  for (MorphologyIssue& issue : m.isRobot() ? validateRobot(m, &log) : Validator(&log).run(m))
     issues.push_back(std::move(issue));
   if (!issues.empty()) throw MorphologyError(source, std::move(issues));
   return m;
@@ -475,16 +477,16 @@ Morphology loadMorphologyFile(const std::string& path) {
 }
 
 std::vector<MorphologyIssue> validateMorphology(const Morphology& m) {
-  return m.robot ? validateRobot(m, nullptr) : Validator(nullptr).run(m);
+  return m.isRobot() ? validateRobot(m, nullptr) : Validator(nullptr).run(m);
 }
 
 std::string toJson(const Morphology& m) {
   Json j = Json::object();
   j["schema_version"] = m.schema_version;
-  if (m.robot) j["kind"] = "robot";
+  if (m.isRobot()) j["kind"] = "robot";
   j["name"] = m.name;
   j["description"] = m.description;
-  if (m.robot) {
+  if (m.isRobot()) {
     writeRobot(j, m);
     j["contact"] = contactJson(m.contact);
     j["ground"] = {{"height", m.ground.height}};
@@ -492,14 +494,14 @@ std::string toJson(const Morphology& m) {
   }
 
   Json segments = Json::object();
-  for (const TrunkSegment& seg : m.segments) {
+  for (const TrunkSegment& seg : m.walker().segments) {
     Json s = Json::object();
     s["size"] = toJsonValue(seg.size);
     writeBody(s, seg.body);
     segments[seg.name] = s;
   }
   Json joints = Json::array();
-  for (const TrunkJoint& tj : m.trunk_joints) {
+  for (const TrunkJoint& tj : m.walker().trunk_joints) {
     Json t = Json::object();
     t["name"] = tj.joint.name;
     t["child"] = tj.child;
@@ -511,7 +513,7 @@ std::string toJson(const Morphology& m) {
   j["trunk"] = {{"segments", segments}, {"joints", joints}};
 
   Json legs = Json::array();
-  for (const Leg& leg : m.legs) {
+  for (const Leg& leg : m.walker().legs) {
     Json l = Json::object();
     l["name"] = leg.name;
     l["segment"] = leg.segment;
@@ -526,7 +528,7 @@ std::string toJson(const Morphology& m) {
     legs.push_back(l);
   }
   j["legs"] = legs;
-  j["foot"] = {{"radius", m.foot_radius}};
+  j["foot"] = {{"radius", m.walker().foot_radius}};
 
   j["posture"] = postureJson(m.jointNames(), m.posture);
   j["contact"] = contactJson(m.contact);
@@ -564,7 +566,7 @@ Morphology withLegCount(const Morphology& base, int legs) {
     throw std::invalid_argument("withLegCount: legs = " + std::to_string(legs) +
                                 ": expected an even number in [2, " +
                                 std::to_string(limits::kMaxLegs) + "]");
-  if (base.robot)
+  if (base.isRobot())
     throw std::invalid_argument("withLegCount: base " + text(base.name) +
                                 " is a general robot; it needs a walker morphology");
   if (std::vector<MorphologyIssue> issues = validateMorphology(base); !issues.empty())
@@ -574,7 +576,7 @@ Morphology withLegCount(const Morphology& base, int legs) {
   // Segment origins in the middle frame at q = 0 (all segments share its orientation).
   std::array<Vec3, 3> origin{};
   for (std::size_t k = 0; k < 2; ++k) {
-    const TrunkJoint& tj = base.trunk_joints[k];
+    const TrunkJoint& tj = base.walker().trunk_joints[k];
     Vec3& o = origin[k == 0 ? 0 : 2];
     for (int a = 0; a < 3; ++a) o[a] = tj.parent_point[a] - tj.child_point[a];
   }
@@ -596,13 +598,13 @@ Morphology withLegCount(const Morphology& base, int legs) {
   std::array<const Leg*, 2> templ{nullptr, nullptr};  // right, left
   std::array<std::vector<SideLeg>, 2> side;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
-  for (std::size_t i = 0; i < base.legs.size(); ++i) {
-    const Vec3 p = mountInMiddle(base.legs[i]);
+  for (std::size_t i = 0; i < base.walker().legs.size(); ++i) {
+    const Vec3 p = mountInMiddle(base.walker().legs[i]);
     x_lo = std::min(x_lo, p[0]);
     x_hi = std::max(x_hi, p[0]);
     if (p[1] == 0) continue;
     const int s = p[1] < 0 ? 0 : 1;
-    if (!templ[s]) templ[s] = &base.legs[i];
+    if (!templ[s]) templ[s] = &base.walker().legs[i];
     side[s].push_back({p[0], {base.posture[3 * i], base.posture[3 * i + 1], base.posture[3 * i + 2]}});
   }
   for (int s = 0; s < 2; ++s) {
@@ -633,7 +635,7 @@ Morphology withLegCount(const Morphology& base, int legs) {
     std::size_t best = 0;
     double best_d = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < 3; ++k) {
-      const double half = 0.5 * base.segments[k].size[0];
+      const double half = 0.5 * base.walker().segments[k].size[0];
       const double d = std::max(0.0, std::abs(x - origin[k][0]) - half);
       if (d < best_d) best = k, best_d = d;
     }
@@ -648,7 +650,7 @@ Morphology withLegCount(const Morphology& base, int legs) {
 
   Morphology m = base;
   m.name = base.name + "-" + std::to_string(legs) + "legs";
-  m.legs.clear();
+  m.walker().legs.clear();
   std::vector<std::array<double, 3>> leg_posture;
   // Right legs rear to front, then left legs front to rear.
   for (int slot = 0; slot < legs; ++slot) {
@@ -666,11 +668,11 @@ Morphology withLegCount(const Morphology& base, int legs) {
     for (std::size_t j = 0; j < 3; ++j)
       q[j] = std::clamp(q[j], leg.joints[j].lower, leg.joints[j].upper);
     leg_posture.push_back(q);
-    m.legs.push_back(std::move(leg));
+    m.walker().legs.push_back(std::move(leg));
   }
   m.posture.clear();
   for (const auto& q : leg_posture) m.posture.insert(m.posture.end(), q.begin(), q.end());
-  const std::size_t trunk0 = 3 * base.legs.size();
+  const std::size_t trunk0 = 3 * base.walker().legs.size();
   m.posture.insert(m.posture.end(), base.posture.begin() + trunk0, base.posture.end());
 
   std::ostringstream d;

@@ -10,8 +10,9 @@
 //
 // A model file may instead hold a general robot ("kind": "robot"; the layout is in
 // model/robot_file.cpp), such as one that model/urdf_import.hpp imports from URDF:
-// Morphology::robot then holds its bodies, joints and feet (model/robot.hpp), and the
-// name, description, posture, contact and ground are the same fields as the walker's.
+// Morphology::body then holds a Robot (its bodies, joints and feet, model/robot.hpp) instead
+// of the walker's body, and the name, description, posture, contact and ground are the same
+// fields as the walker's.
 //
 // Frames and conventions (docs/theory.md section 1):
 //  - Every body frame has x forward, y left, z up when the walker stands with all
@@ -39,6 +40,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <walker/core/json_issue.hpp>
@@ -74,6 +76,14 @@ struct Leg {
   std::array<Link, 3> links;        ///< coxa, femur, tibia
 };
 
+/// The walker's own body: a three-segment trunk and its legs with sphere feet.
+struct WalkerBody {
+  std::array<TrunkSegment, 3> segments;   ///< rear, middle, front (in that order)
+  std::array<TrunkJoint, 2> trunk_joints; ///< rear (joint n-1), front (joint n)
+  std::vector<Leg> legs;                  ///< paper order: RR, FR, FL, RL for four legs
+  double foot_radius = 0;                 ///< [m], > 0
+};
+
 /// A model file: the walker's morphology, or (kind "robot") a general robot such as one
 /// imported from URDF.  Every command and library call that takes a morphology takes
 /// either; the Simbody builder builds both from their Robot description (toRobot).
@@ -81,20 +91,20 @@ struct Morphology {
   int schema_version = 1;
   std::string name;
   std::string description;
-  // The walker (empty for a robot):
-  std::array<TrunkSegment, 3> segments;   ///< rear, middle, front (in that order)
-  std::array<TrunkJoint, 2> trunk_joints; ///< rear (joint n-1), front (joint n)
-  std::vector<Leg> legs;                  ///< paper order: RR, FR, FL, RL for four legs
-  double foot_radius = 0;                 ///< [m], > 0 (a robot's feet carry their own)
-  /// A general robot (model/robot.hpp): when set, it is the body tree, the joints and the
-  /// feet, and the walker fields above are unused.
-  std::optional<Robot> robot;
+  /// What the file describes: the walker's body (the default), or a general robot
+  /// (model/robot.hpp): its body tree, joints and feet.
+  std::variant<WalkerBody, Robot> body;
   // Both:
   std::vector<double> posture;            ///< standing joint values, joint numbering [rad, m]
   Contact contact;
   Ground ground;
 
-  bool isRobot() const { return robot.has_value(); }
+  bool isRobot() const { return std::holds_alternative<Robot>(body); }
+  /// The walker's body or the robot; std::bad_variant_access for the other kind.
+  WalkerBody& walker() { return std::get<WalkerBody>(body); }
+  const WalkerBody& walker() const { return std::get<WalkerBody>(body); }
+  Robot& robot() { return std::get<Robot>(body); }
+  const Robot& robot() const { return std::get<Robot>(body); }
   /// Number of actuated joints: the walker's 3 per leg plus the two trunk joints.
   int jointCount() const;
   /// Number of feet: the walker's legs, a robot's feet.

@@ -251,7 +251,7 @@ class RobotRules : public Rules {
     if (m.schema_version != 1) report("/schema_version", std::to_string(m.schema_version), "1");
     name("/name", m.name);
     utf8("/description", m.description);
-    const Robot& r = *m.robot;
+    const Robot& r = m.robot();
     if (r.bodies.size() < 2)
       report("/bodies", "<" + std::to_string(r.bodies.size()) + " bodies>",
              "at least 2 bodies: the floating base and one on a joint");
@@ -390,8 +390,8 @@ void readRobot(ObjectReader& root, Morphology& m) {
   const bool namesKnown = jointNamesKnown(root.log(), robot);
   readJointOrder(root, robot, namesKnown);
   readFeet(root, robot);
-  m.robot = std::move(robot);
-  readPosture(root, m.robot->jointNames(),
+  m.body = std::move(robot);
+  readPosture(root, m.robot().jointNames(),
               namesKnown && !root.log().isTainted("/joint_order"), m.posture);
 }
 
@@ -400,7 +400,7 @@ std::vector<JsonIssue> validateRobot(const Morphology& m, const ReadLog* log) {
 }
 
 void writeRobot(Json& j, const Morphology& m) {
-  const Robot& r = *m.robot;
+  const Robot& r = m.robot();
   Json bodies = Json::array();
   for (std::size_t i = 0; i < r.bodies.size(); ++i) {
     const RobotBody& b = r.bodies[i];

@@ -10,12 +10,12 @@
 namespace walker::model::detail {
 
 /// Reads the robot keys of `root` (everything but schema_version, kind, name and
-/// description) into m, setting m.robot.  Problems go to root's log.
+/// description) into m, making m.body a Robot.  Problems go to root's log.
 void readRobot(json::ObjectReader& root, Morphology& m);
-/// The semantic rules of a robot file on m (m.robot set); `log` (may be null) holds the
+/// The semantic rules of a robot file on m (a robot: m.isRobot()); `log` (may be null) holds the
 /// paths that reading tainted.
 std::vector<JsonIssue> validateRobot(const Morphology& m, const json::ReadLog* log);
-/// Writes the robot keys of m (m.robot set) into j.
+/// Writes the robot keys of m (a robot) into j.
 void writeRobot(json::Json& j, const Morphology& m);
 
 }  // namespace walker::model::detail

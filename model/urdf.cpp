@@ -155,9 +155,9 @@ void walkerVisuals(const Morphology& m, std::vector<std::vector<Shape>>& shapes)
   const std::size_t segmentBody[3] = {1, 0, 2};  // rear, middle, front in toRobot's order
   for (std::size_t k = 0; k < 3; ++k)
     shapes[segmentBody[k]].push_back(
-        {"visual", Origin{}, "<box size=\"" + vec(m.segments[k].size) + "\"/>"});
+        {"visual", Origin{}, "<box size=\"" + vec(m.walker().segments[k].size) + "\"/>"});
   std::size_t body = 3;
-  for (const Leg& leg : m.legs)
+  for (const Leg& leg : m.walker().legs)
     for (const Link& link : leg.links)
       shapes[body++].push_back({"visual", Origin{{link.length / 2, 0, 0}, {0, kHalfPi, 0}},
                                 "<cylinder radius=\"" + num(link.radius) + "\" length=\"" +
@@ -169,7 +169,7 @@ void walkerVisuals(const Morphology& m, std::vector<std::vector<Shape>>& shapes)
 std::string toUrdf(const Morphology& m) {
   Robot r = toRobot(m);
   std::vector<std::vector<Shape>> shapes(r.bodies.size());
-  if (!m.robot) walkerVisuals(m, shapes);
+  if (!m.isRobot()) walkerVisuals(m, shapes);
   // A robot's shapes as it was imported with them, visual and collision alike.
   for (std::size_t b = 0; b < r.bodies.size(); ++b)
     for (const BodyShape& s : r.bodies[b].shapes) {

@@ -208,7 +208,7 @@ class Importer {
     if (!isSafeName(out.model.name))
       fail(opt_.name.empty() ? "<robot name>" : "--name", quote(out.model.name),
            std::string("a name of ") + kSafeNameRule);
-    Robot& r = out.model.robot.emplace();
+    Robot& r = out.model.body.emplace<Robot>();
     build(*model, r);
     feet(*model, r);
     throwIfIssues();
@@ -695,7 +695,7 @@ class Importer {
         const std::size_t end = p.find('/', 8);
         const std::size_t i = std::stoul(p.substr(8, end - 8));
         const std::string rest = end == std::string::npos ? "" : p.substr(end);
-        const RobotBody& b = m.robot->bodies.at(i);
+        const RobotBody& b = m.robot().bodies.at(i);
         issue.path = rest.rfind("/joint", 0) == 0 ? jointPath(b.joint.spec.name) + rest.substr(6)
                                                   : linkPath(b.name) + " (merged body)" + rest;
       }

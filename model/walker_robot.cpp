@@ -7,9 +7,9 @@
 namespace walker::model {
 
 Robot toRobot(const Morphology& m) {
-  if (m.robot) return *m.robot;
-  if (m.segments[1].name != "middle" || m.trunk_joints[0].child != "rear" ||
-      m.trunk_joints[1].child != "front")
+  if (m.isRobot()) return m.robot();
+  if (m.walker().segments[1].name != "middle" || m.walker().trunk_joints[0].child != "rear" ||
+      m.walker().trunk_joints[1].child != "front")
     throw std::invalid_argument("toRobot: " + m.name + " is not a valid morphology");
   Robot r;
   auto add = [&](const std::string& name, const BodySpec& inertial, int parent,
@@ -27,16 +27,16 @@ Robot toRobot(const Morphology& m) {
   };
   // The trunk: the middle segment floats, the rear and front hang off it.  A trunk joint's
   // frame sits at parent_point in the middle segment and at child_point in its child.
-  add("trunk_middle", m.segments[1].body, -1, JointSpec{}, Origin{}, Origin{});
+  add("trunk_middle", m.walker().segments[1].body, -1, JointSpec{}, Origin{}, Origin{});
   std::vector<int> trunk;
-  for (const TrunkJoint& tj : m.trunk_joints)
-    trunk.push_back(add("trunk_" + tj.child, m.segments[tj.child == "rear" ? 0 : 2].body, 0,
+  for (const TrunkJoint& tj : m.walker().trunk_joints)
+    trunk.push_back(add("trunk_" + tj.child, m.walker().segments[tj.child == "rear" ? 0 : 2].body, 0,
                         tj.joint, Origin{tj.parent_point, {0, 0, 0}},
                         Origin{tj.child_point, {0, 0, 0}}));
   // Legs: the hip yaw frame is the mount frame (turned by mount.yaw about the segment's z);
   // each link frame sits at its proximal joint, the next joint at (length, 0, 0).
   static const char* const kLinks[3] = {"_coxa", "_femur", "_tibia"};
-  for (const Leg& leg : m.legs) {
+  for (const Leg& leg : m.walker().legs) {
     int parent = leg.segment == "middle" ? 0 : leg.segment == "rear" ? trunk[0] : trunk[1];
     Origin at{leg.mount_position, {0, 0, leg.mount_yaw}};
     for (int j = 0; j < 3; ++j) {
@@ -44,7 +44,7 @@ Robot toRobot(const Morphology& m) {
       r.joint_bodies.push_back(parent);
       at = Origin{{leg.links[j].length, 0, 0}, {0, 0, 0}};
     }
-    r.feet.push_back({leg.name, parent, {leg.links[2].length, 0, 0}, m.foot_radius});
+    r.feet.push_back({leg.name, parent, {leg.links[2].length, 0, 0}, m.walker().foot_radius});
   }
   r.joint_bodies.insert(r.joint_bodies.end(), trunk.begin(), trunk.end());
   return r;

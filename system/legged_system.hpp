@@ -38,8 +38,8 @@ struct ActuatedJoint {
   /// The mobilizer's generalized speed and coordinate once the topology is realized, for
   /// the builder's own read-outs (WalkerModel::finalize fills them); the host does not read
   /// them (it resolves its own at realizeModel).
-  SimTK::UIndex u;
-  SimTK::QIndex q;
+  SimTK::UIndex u{};
+  SimTK::QIndex q{};
 };
 
 /// A sphere foot: its body, the sphere's centre on it and its radius.

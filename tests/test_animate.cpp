@@ -112,14 +112,14 @@ BOOST_AUTO_TEST_CASE(pose_columns_place_the_bodies) {
       for (const char* a : {"qw", "qx", "qy", "qz"}) n2 += std::pow(t.col("pose_" + b + "_" + a)[r], 2);
       BOOST_TEST(std::abs(n2 - 1) < 1e-6);
     }
-    for (const model::Leg& leg : m.legs) {
+    for (const model::Leg& leg : m.walker().legs) {
       // Foot centre = tibia origin + R (length, 0, 0); R from the quaternion.
       const std::string p = "pose_" + leg.name + "_tibia_";
       const double w = t.col(p + "qw")[r], x = t.col(p + "qx")[r], y = t.col(p + "qy")[r],
                    z = t.col(p + "qz")[r];
       const double L = leg.links[2].length;
       const double foot_z = t.col(p + "z")[r] + L * 2 * (x * z - w * y);
-      const double bottom = foot_z - m.foot_radius - m.ground.height;
+      const double bottom = foot_z - m.walker().foot_radius - m.ground.height;
       BOOST_TEST(std::abs(bottom) < 1e-3, leg.name << " foot bottom at " << bottom << " m");
     }
   }
@@ -175,7 +175,7 @@ BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
   }
   const apps::Table t = apps::readCsv(csv.string());
   BOOST_REQUIRE_EQUAL(t.rows(), samples.size());
-  const int n = morph.jointCount(), feet = static_cast<int>(morph.legs.size());
+  const int n = morph.jointCount(), feet = static_cast<int>(morph.walker().legs.size());
   BOOST_TEST(t.names.size() == static_cast<size_t>(1 + 6 * n + 3 * feet + 18 + 7 +
                                                    (host::kLedgerSize - 2) + 8 + 3 + feet +
                                                    7 * (n + 1)));
@@ -198,7 +198,7 @@ BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
       same("taupss_" + j, r, s.tau_pss[k]);
     }
     for (int f = 0; f < feet; ++f) {
-      const std::string leg = morph.legs[f].name;
+      const std::string leg = morph.walker().legs[f].name;
       for (int a = 0; a < 3; ++a)
         same("F_" + leg + "_" + "xyz"[a], r, s.foot_force[3 * f + a]);
       same("seen_F_" + leg + "_z", r, s.seen_foot_fz[f]);
@@ -246,15 +246,15 @@ BOOST_AUTO_TEST_CASE(page_is_self_contained_and_carries_the_run) {
   const model::Morphology m = model::preset("arachnid");
   BOOST_TEST(run["t"].size() == t.rows());
   BOOST_TEST(run["bodies"].size() == static_cast<size_t>(m.jointCount() + 1));
-  BOOST_TEST(run["feet"].size() == m.legs.size());
+  BOOST_TEST(run["feet"].size() == m.walker().legs.size());
   for (const auto& p : run["pose"]) BOOST_TEST(p.size() == 7 * t.rows());
   for (const auto& f : run["force"]) BOOST_TEST(f.size() == 3 * t.rows());
   BOOST_TEST(run["trunk"].size() == 3 * t.rows());
   // Shapes from the morphology: the middle segment's box, the RR tibia's cylinder.
   BOOST_TEST(run["bodies"][0]["shape"] == "box");
-  BOOST_TEST(run["bodies"][0]["size"][0].get<double>() == m.segments[1].size[0]);
+  BOOST_TEST(run["bodies"][0]["size"][0].get<double>() == m.walker().segments[1].size[0]);
   BOOST_TEST(run["bodies"][3]["name"] == "RR_tibia");
-  BOOST_TEST(run["bodies"][3]["length"].get<double>() == m.legs[0].links[2].length);
+  BOOST_TEST(run["bodies"][3]["length"].get<double>() == m.walker().legs[0].links[2].length);
   BOOST_TEST(run["feet"][0]["body"] == 3);
   // The data are the CSV's, rounded to 6 significant digits.
   const double z = t.col("pose_RR_tibia_z")[5];
@@ -325,10 +325,10 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
                                          m / 12 * (a * a + b * b)).asDiagonal();
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Matrix3d I = Rz * Ibox * Rz.transpose();
-  model::RobotBody& base = pup.robot->bodies[0];
+  model::RobotBody& base = pup.robot().bodies[0];
   base.shapes.clear();  // drawn from its inertia
   // A body with shapes: a cylinder turned 90 degrees about x, off its frame's origin.
-  model::RobotBody& thigh = pup.robot->bodies.at(pup.robot->bodyIndex("FL_thigh"));
+  model::RobotBody& thigh = pup.robot().bodies.at(pup.robot().bodyIndex("FL_thigh"));
   model::BodyShape cyl;
   cyl.kind = model::ShapeKind::cylinder;
   cyl.radius = 0.012;
@@ -343,7 +343,7 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   BOOST_TEST_REQUIRE(apps::animateRun(csv.string(), html.string(), log) == 0, log.str());
   const nlohmann::json run = runOf(slurp(html));
 
-  BOOST_TEST_REQUIRE(run["bodies"].size() == pup.robot->bodies.size());
+  BOOST_TEST_REQUIRE(run["bodies"].size() == pup.robot().bodies.size());
   const nlohmann::json& parts = run["bodies"][0]["parts"];
   BOOST_TEST_REQUIRE(parts.size() == 5u, parts.dump());  // its box and 4 rods to the hips
   const nlohmann::json& box = parts[0];
@@ -363,7 +363,7 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   BOOST_TEST(std::fabs(sides[2] - a) < 2e-4);
   for (std::size_t k = 1; k < parts.size(); ++k) BOOST_TEST(parts[k]["kind"] == "rod");
   // The thigh: its cylinder, no inertia box, then its rods.
-  const nlohmann::json& tparts = run["bodies"][pup.robot->bodyIndex("FL_thigh")]["parts"];
+  const nlohmann::json& tparts = run["bodies"][pup.robot().bodyIndex("FL_thigh")]["parts"];
   BOOST_TEST_REQUIRE(tparts.size() >= 2u, tparts.dump());
   BOOST_TEST(tparts[0]["kind"] == "cylinder");
   BOOST_TEST(tparts[0]["radius"].get<double>() == 0.012);
@@ -376,11 +376,11 @@ BOOST_AUTO_TEST_CASE(an_imported_robot_is_drawn_from_its_inertia_and_skeleton) {
   BOOST_TEST_REQUIRE(run["feet"].size() == 4u);
   for (std::size_t f = 0; f < 4; ++f) {
     const nlohmann::json& foot = run["feet"][f];
-    BOOST_TEST(foot["leg"] == pup.robot->feet[f].name);
-    BOOST_TEST(foot["radius"].get<double>() == pup.robot->feet[f].radius);
+    BOOST_TEST(foot["leg"] == pup.robot().feet[f].name);
+    BOOST_TEST(foot["radius"].get<double>() == pup.robot().feet[f].radius);
     const int body = foot["body"];
     BOOST_TEST_REQUIRE(body > 0);
-    BOOST_TEST(run["bodies"][body]["name"] == pup.robot->bodies[pup.robot->feet[f].body].name);
+    BOOST_TEST(run["bodies"][body]["name"] == pup.robot().bodies[pup.robot().feet[f].body].name);
     // The foot body's rods end at its sphere's centre.
     bool reaches = false;
     for (const auto& p : run["bodies"][body]["parts"])

@@ -51,11 +51,11 @@ Eigen::Vector3d fkIndependent(const model::Morphology& m, int leg, const Eigen::
   using Eigen::Affine3d;
   auto v = [](const model::Vec3& a) { return Eigen::Vector3d(a[0], a[1], a[2]).normalized(); };
   auto p = [](const model::Vec3& a) { return Eigen::Vector3d(a[0], a[1], a[2]); };
-  const int n = static_cast<int>(m.legs.size());
-  const model::Leg& L = m.legs[leg];
+  const int n = static_cast<int>(m.walker().legs.size());
+  const model::Leg& L = m.walker().legs[leg];
   Affine3d X = Affine3d::Identity();  // segment in middle
   for (int k = 0; k < 2; ++k) {
-    const auto& tj = m.trunk_joints[k];
+    const auto& tj = m.walker().trunk_joints[k];
     if (tj.child != L.segment) continue;
     X = Eigen::Translation3d(p(tj.parent_point)) * Eigen::AngleAxisd(q[3 * n + k], v(tj.joint.axis)) *
         Eigen::Translation3d(-p(tj.child_point));
@@ -231,7 +231,7 @@ BOOST_AUTO_TEST_CASE(ik_reproduces_the_foot_targets) {
 
 BOOST_AUTO_TEST_CASE(one_swing_at_a_time) {
   for (const Case& c : cases()) {
-    const int n = static_cast<int>(c.m.legs.size());
+    const int n = static_cast<int>(c.m.walker().legs.size());
     for (double duty : {0.9, 1.0 - 1.0 / n}) {
       BOOST_TEST_CONTEXT(c.label << ", duty " << duty) {
         GaitParams p;
@@ -462,7 +462,7 @@ BOOST_AUTO_TEST_CASE(body_height_offsets_the_feet) {
   // The posture height: the lowest foot sphere touches the ground.
   double z_min = 1e9;
   for (int i = 0; i < g0.legCount(); ++i) z_min = std::min(z_min, g0.neutralFoot(i).z());
-  BOOST_TEST(g0.postureHeight() == m.foot_radius - z_min, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(g0.postureHeight() == m.walker().foot_radius - z_min, boost::test_tools::tolerance(1e-14));
 }
 
 // The shared counter (tests/support/alloc_count.hpp) sees operator new and malloc, and
@@ -529,14 +529,14 @@ BOOST_AUTO_TEST_CASE(impossible_morphologies_and_footprints) {
   const model::Morphology m = model::preset("arachnid");
   {
     model::Morphology bad = m;
-    bad.legs[1].joints[2].axis = {0, 0, 1};
+    bad.walker().legs[1].joints[2].axis = {0, 0, 1};
     const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(bad)); });
     BOOST_TEST(contains(msg, "leg FR"), msg);
     BOOST_TEST(contains(msg, "FR_knee"), msg);
   }
   {
     model::Morphology bad = m;
-    bad.legs[2].joints[0].axis = {1, 0, 0};
+    bad.walker().legs[2].joints[0].axis = {1, 0, 0};
     const std::string msg = thrownMessage([&] { CrawlGait g(gaitGeometry(bad)); });
     BOOST_TEST(contains(msg, "FL_hip_yaw"), msg);
   }

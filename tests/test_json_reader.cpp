@@ -137,7 +137,7 @@ BOOST_AUTO_TEST_CASE(duplicate_keys_are_refused_with_their_path) {
 
 BOOST_AUTO_TEST_CASE(morphology_files_refuse_duplicate_keys) {
   std::string text = model::presetJson("arachnid");
-  BOOST_TEST_REQUIRE(model::parseMorphology(text, "ok").legs.size() == 4u);
+  BOOST_TEST_REQUIRE(model::parseMorphology(text, "ok").walker().legs.size() == 4u);
   const std::string at = "\"mass\": ";
   const std::size_t second = text.find(at, text.find(at) + 1);  // the middle segment's
   BOOST_TEST_REQUIRE(second != std::string::npos);

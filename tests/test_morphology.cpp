@@ -83,23 +83,23 @@ void checkSameBody(const Morphology& a, const Morphology& b) {
   BOOST_TEST(a.schema_version == b.schema_version);
   for (int s = 0; s < 3; ++s) {
     BOOST_TEST_CONTEXT("segment " << s) {
-      BOOST_TEST(a.segments[s].name == b.segments[s].name);
-      checkSame(a.segments[s].size, b.segments[s].size);
-      checkSame(a.segments[s].body, b.segments[s].body);
+      BOOST_TEST(a.walker().segments[s].name == b.walker().segments[s].name);
+      checkSame(a.walker().segments[s].size, b.walker().segments[s].size);
+      checkSame(a.walker().segments[s].body, b.walker().segments[s].body);
     }
   }
   for (int k = 0; k < 2; ++k) {
     BOOST_TEST_CONTEXT("trunk joint " << k) {
-      checkSame(a.trunk_joints[k].joint, b.trunk_joints[k].joint);
-      BOOST_TEST(a.trunk_joints[k].child == b.trunk_joints[k].child);
-      checkSame(a.trunk_joints[k].parent_point, b.trunk_joints[k].parent_point);
-      checkSame(a.trunk_joints[k].child_point, b.trunk_joints[k].child_point);
+      checkSame(a.walker().trunk_joints[k].joint, b.walker().trunk_joints[k].joint);
+      BOOST_TEST(a.walker().trunk_joints[k].child == b.walker().trunk_joints[k].child);
+      checkSame(a.walker().trunk_joints[k].parent_point, b.walker().trunk_joints[k].parent_point);
+      checkSame(a.walker().trunk_joints[k].child_point, b.walker().trunk_joints[k].child_point);
     }
   }
-  BOOST_REQUIRE_EQUAL(a.legs.size(), b.legs.size());
-  for (std::size_t i = 0; i < a.legs.size(); ++i) {
+  BOOST_REQUIRE_EQUAL(a.walker().legs.size(), b.walker().legs.size());
+  for (std::size_t i = 0; i < a.walker().legs.size(); ++i) {
     BOOST_TEST_CONTEXT("leg " << i) {
-      const Leg &x = a.legs[i], &y = b.legs[i];
+      const Leg &x = a.walker().legs[i], &y = b.walker().legs[i];
       BOOST_TEST(x.name == y.name);
       BOOST_TEST(x.segment == y.segment);
       checkSame(x.mount_position, y.mount_position);
@@ -112,7 +112,7 @@ void checkSameBody(const Morphology& a, const Morphology& b) {
       }
     }
   }
-  CHECK_BITS(a.foot_radius, b.foot_radius);
+  CHECK_BITS(a.walker().foot_radius, b.walker().foot_radius);
   CHECK_BITS(a.contact.stiffness, b.contact.stiffness);
   CHECK_BITS(a.contact.dissipation, b.contact.dissipation);
   CHECK_BITS(a.contact.static_friction, b.contact.static_friction);
@@ -246,8 +246,8 @@ BOOST_AUTO_TEST_CASE(presets_mass_joints_order_posture) {
       BOOST_TEST(m.description.find("not known") != std::string::npos);
       BOOST_TEST(std::abs(m.totalMass() - 1.2) < 1e-12);
       // The same sum written out: 3 segments + 3 links per leg.
-      double mass = m.segments[0].body.mass + m.segments[1].body.mass + m.segments[2].body.mass;
-      for (const Leg& leg : m.legs)
+      double mass = m.walker().segments[0].body.mass + m.walker().segments[1].body.mass + m.walker().segments[2].body.mass;
+      for (const Leg& leg : m.walker().legs)
         mass += leg.links[0].body.mass + leg.links[1].body.mass + leg.links[2].body.mass;
       BOOST_TEST(std::abs(mass - 1.2) < 1e-12);
 
@@ -259,15 +259,15 @@ BOOST_AUTO_TEST_CASE(presets_mass_joints_order_posture) {
       BOOST_TEST(m.jointIndex("trunk_front") == 13);
       BOOST_TEST(m.jointIndex("nope") == -1);
 
-      BOOST_REQUIRE_EQUAL(m.legs.size(), 4u);
+      BOOST_REQUIRE_EQUAL(m.walker().legs.size(), 4u);
       const char* legNames[] = {"RR", "FR", "FL", "RL"};
       const char* segments[] = {"rear", "front", "front", "rear"};
       for (int i = 0; i < 4; ++i) {
-        BOOST_TEST(m.legs[i].name == legNames[i]);
-        BOOST_TEST(m.legs[i].segment == segments[i]);
+        BOOST_TEST(m.walker().legs[i].name == legNames[i]);
+        BOOST_TEST(m.walker().legs[i].segment == segments[i]);
       }
-      BOOST_TEST(m.trunk_joints[0].child == "rear");
-      BOOST_TEST(m.trunk_joints[1].child == "front");
+      BOOST_TEST(m.walker().trunk_joints[0].child == "rear");
+      BOOST_TEST(m.walker().trunk_joints[1].child == "front");
 
       BOOST_REQUIRE_EQUAL(m.posture.size(), 14u);
       const auto joints = m.joints();
@@ -300,7 +300,7 @@ BOOST_AUTO_TEST_CASE(preset_inertias_are_boxes_and_cylinders) {
   auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(b); };
   for (const std::string& name : kPresets) {
     const Morphology m = preset(name);
-    for (const TrunkSegment& s : m.segments) {
+    for (const TrunkSegment& s : m.walker().segments) {
       const double k = s.body.mass / 12, x = s.size[0], y = s.size[1], z = s.size[2];
       const Inertia& i = s.body.inertia;
       BOOST_TEST(close(i.ixx, k * (y * y + z * z)));
@@ -309,7 +309,7 @@ BOOST_AUTO_TEST_CASE(preset_inertias_are_boxes_and_cylinders) {
       BOOST_TEST((i.ixy == 0 && i.ixz == 0 && i.iyz == 0));
       BOOST_TEST(s.body.com == (Vec3{0, 0, 0}));
     }
-    for (const Leg& leg : m.legs)
+    for (const Leg& leg : m.walker().legs)
       for (const Link& l : leg.links) {
         const double mass = l.body.mass, r = l.radius, len = l.length;
         const Inertia& i = l.body.inertia;
@@ -336,7 +336,7 @@ BOOST_AUTO_TEST_CASE(preset_postures_stand) {
       std::map<std::string, Eigen::Isometry3d> segment;
       segment["middle"] = Eigen::Isometry3d::Identity();
       for (int k = 0; k < 2; ++k) {
-        const TrunkJoint& tj = m.trunk_joints[k];
+        const TrunkJoint& tj = m.walker().trunk_joints[k];
         const double q = m.posture[m.jointIndex(tj.joint.name)];
         Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
         x.translate(v(tj.parent_point))
@@ -345,7 +345,7 @@ BOOST_AUTO_TEST_CASE(preset_postures_stand) {
         segment[tj.child] = x;
       }
       std::vector<Vector3d> feet, hips;
-      for (const Leg& leg : m.legs) {
+      for (const Leg& leg : m.walker().legs) {
         Eigen::Isometry3d x = segment.at(leg.segment);
         x.translate(v(leg.mount_position)).rotate(AngleAxisd(leg.mount_yaw, Vector3d::UnitZ()));
         hips.push_back(x.translation());
@@ -360,10 +360,10 @@ BOOST_AUTO_TEST_CASE(preset_postures_stand) {
       for (const Vector3d& f : feet) BOOST_TEST(std::abs(f.z() - footZ) < 1e-12);
       BOOST_TEST(footZ < -0.05);  // well below the trunk centre
       // The ground touches the foot spheres; every segment's bottom is 3 cm above it.
-      const double groundZ = footZ - m.foot_radius;
+      const double groundZ = footZ - m.walker().foot_radius;
       for (int s = 0; s < 3; ++s) {
         const double bottom =
-            segment.at(m.segments[s].name).translation().z() - m.segments[s].size[2] / 2;
+            segment.at(m.walker().segments[s].name).translation().z() - m.walker().segments[s].size[2] / 2;
         BOOST_TEST(bottom - groundZ >= 0.03);
       }
       // Lateral reach of each foot beyond its hip.
@@ -662,8 +662,8 @@ BOOST_AUTO_TEST_CASE(axes_are_normalised) {
   j["legs"][0]["hip_pitch"]["axis"] = {0.0, 3.0, 4.0};
   j["trunk"]["joints"][0]["axis"] = {0.0, 0.0, 2.0};
   const Morphology m = parseMorphology(j.dump());
-  BOOST_TEST(m.legs[0].joints[1].axis == (Vec3{0.0, 0.6, 0.8}));
-  BOOST_TEST(m.trunk_joints[0].joint.axis == (Vec3{0.0, 0.0, 1.0}));
+  BOOST_TEST(m.walker().legs[0].joints[1].axis == (Vec3{0.0, 0.6, 0.8}));
+  BOOST_TEST(m.walker().trunk_joints[0].joint.axis == (Vec3{0.0, 0.0, 1.0}));
   checkSame(parseMorphology(toJson(m)), m);
 }
 
@@ -680,29 +680,29 @@ BOOST_AUTO_TEST_CASE(validate_struct_built_in_code) {
     std::string path, value, expected;
   };
   const std::vector<StructCase> cases{
-      {"negative mass", [](Morphology& m) { m.legs[2].links[1].body.mass = -1; },
+      {"negative mass", [](Morphology& m) { m.walker().legs[2].links[1].body.mass = -1; },
        "/legs/2/femur/mass", "-1.0", "a number > 0"},
-      {"NaN com", [](Morphology& m) { m.segments[1].body.com[2] = std::nan(""); },
+      {"NaN com", [](Morphology& m) { m.walker().segments[1].body.com[2] = std::nan(""); },
        "/trunk/segments/middle/com/2", "nan", "a finite number"},
       {"non-unit axis",
        [](Morphology& m) {
-         m.legs[1].joints[0].axis = {0, 0, 2};
+         m.walker().legs[1].joints[0].axis = {0, 0, 2};
        },
        "/legs/1/hip_yaw/axis", "[0.0,0.0,2.0]", "a unit axis"},
       {"posture size", [](Morphology& m) { m.posture.pop_back(); }, "/posture", "<13 angles>",
        "14 angles, one per joint"},
       {"posture outside limits", [](Morphology& m) { m.posture[13] = 1.0; }, "/posture/trunk_front",
        "1.0", "an angle within the joint limits [-0.6, 0.6]"},
-      {"leg joint name not derived", [](Morphology& m) { m.legs[3].joints[2].name = "RL_elbow"; },
+      {"leg joint name not derived", [](Morphology& m) { m.walker().legs[3].joints[2].name = "RL_elbow"; },
        "/legs/3/knee/name", "\"RL_elbow\"",
        "\"RL_knee\" (leg joint names are derived from the leg name)"},
-      {"segment order", [](Morphology& m) { std::swap(m.segments[0].name, m.segments[2].name); },
+      {"segment order", [](Morphology& m) { std::swap(m.walker().segments[0].name, m.walker().segments[2].name); },
        "/trunk/segments/rear/name", "\"front\"",
        "\"rear\" (the segments are rear, middle, front in that order)"},
       {"schema version", [](Morphology& m) { m.schema_version = 0; }, "/schema_version", "0", "1"},
       {"no legs",
        [](Morphology& m) {
-         m.legs.clear();
+         m.walker().legs.clear();
          m.posture = {0.0, 0.0};
        },
        "/legs", "<0 legs>", "at least 2 legs"},
@@ -742,14 +742,14 @@ BOOST_AUTO_TEST_CASE(round_trip_awkward_numbers) {
   Morphology m = preset("arachnid");
   m.name = "awkward-Name_2.0";
   m.description = "unicode: \xce\xbc, \"quoted\" / newline:\n, tab:\t";
-  m.legs[0].links[0].body.mass = 0.1 + 0.2;
-  m.legs[1].links[2].length = 1.0 / 3.0;
-  m.legs[2].mount_position = {-0.0, 1e-300, 4.9406564584124654e-324};  // denormal
-  m.segments[1].body.inertia.ixy = -1e-9 / 7;
+  m.walker().legs[0].links[0].body.mass = 0.1 + 0.2;
+  m.walker().legs[1].links[2].length = 1.0 / 3.0;
+  m.walker().legs[2].mount_position = {-0.0, 1e-300, 4.9406564584124654e-324};  // denormal
+  m.walker().segments[1].body.inertia.ixy = -1e-9 / 7;
   m.contact.stiffness = std::nextafter(limits::kMaxStiffness, 0.0);
   m.ground.height = -0.0;
   m.posture[3] = std::nextafter(0.3, 1.0);
-  m.legs[3].joints[1].axis = {std::sqrt(0.5), std::sqrt(0.5), 0.0};
+  m.walker().legs[3].joints[1].axis = {std::sqrt(0.5), std::sqrt(0.5), 0.0};
   BOOST_TEST_REQUIRE(validateMorphology(m).empty(), describe(validateMorphology(m)));
   checkSame(parseMorphology(toJson(m)), m);
 }
@@ -943,8 +943,8 @@ namespace {
 /// A leg's mount position in the middle segment frame at q = 0.
 Vec3 mountInMiddleFrame(const Morphology& m, const Leg& leg) {
   Vec3 o{0, 0, 0};
-  const TrunkJoint* tj = leg.segment == "rear" ? &m.trunk_joints[0]
-                         : leg.segment == "front" ? &m.trunk_joints[1] : nullptr;
+  const TrunkJoint* tj = leg.segment == "rear" ? &m.walker().trunk_joints[0]
+                         : leg.segment == "front" ? &m.walker().trunk_joints[1] : nullptr;
   if (tj)
     for (int a = 0; a < 3; ++a) o[a] = tj->parent_point[a] - tj->child_point[a];
   return {leg.mount_position[0] + o[0], leg.mount_position[1] + o[1], leg.mount_position[2] + o[2]};
@@ -964,20 +964,20 @@ BOOST_AUTO_TEST_CASE(with_leg_count_is_valid_for_any_even_count) {
         const Morphology m = withLegCount(base, legs);
         const std::vector<MorphologyIssue> issues = validateMorphology(m);
         BOOST_TEST(issues.empty(), describe(issues));
-        BOOST_TEST(m.legs.size() == static_cast<std::size_t>(legs));
+        BOOST_TEST(m.walker().legs.size() == static_cast<std::size_t>(legs));
         BOOST_TEST(m.jointCount() == 3 * legs + 2);
         const std::vector<std::string> names = m.jointNames();
         BOOST_TEST(names.size() == static_cast<std::size_t>(3 * legs + 2));
         BOOST_TEST(std::set<std::string>(names.begin(), names.end()).size() == names.size());
         std::set<std::string> leg_names;
-        for (const Leg& leg : m.legs) leg_names.insert(leg.name);
-        BOOST_TEST(leg_names.size() == m.legs.size());
-        BOOST_TEST(names[3 * legs] == base.trunk_joints[0].joint.name);
-        BOOST_TEST(names[3 * legs + 1] == base.trunk_joints[1].joint.name);
+        for (const Leg& leg : m.walker().legs) leg_names.insert(leg.name);
+        BOOST_TEST(leg_names.size() == m.walker().legs.size());
+        BOOST_TEST(names[3 * legs] == base.walker().trunk_joints[0].joint.name);
+        BOOST_TEST(names[3 * legs + 1] == base.walker().trunk_joints[1].joint.name);
         // The mass grows with the legs: trunk + legs x the copied leg's mass.
-        const double trunk = base.segments[0].body.mass + base.segments[1].body.mass +
-                             base.segments[2].body.mass;
-        BOOST_TEST(m.totalMass() == trunk + legs * legMass(base.legs[0]),
+        const double trunk = base.walker().segments[0].body.mass + base.walker().segments[1].body.mass +
+                             base.walker().segments[2].body.mass;
+        BOOST_TEST(m.totalMass() == trunk + legs * legMass(base.walker().legs[0]),
                    boost::test_tools::tolerance(1e-12));
         // It survives the JSON round trip (parseMorphology validates it again).
         const Morphology back = parseMorphology(toJson(m), m.name);
@@ -996,31 +996,31 @@ BOOST_AUTO_TEST_CASE(with_leg_count_order_and_placement) {
       // Once round the body from the rear right: right legs rear to front, left legs
       // front to rear; leg i and leg legs-1-i form a pair at one station.
       for (int k = 0; k < pairs; ++k) {
-        const Vec3 r = mountInMiddleFrame(m, m.legs[k]);
-        const Vec3 l = mountInMiddleFrame(m, m.legs[legs - 1 - k]);
+        const Vec3 r = mountInMiddleFrame(m, m.walker().legs[k]);
+        const Vec3 l = mountInMiddleFrame(m, m.walker().legs[legs - 1 - k]);
         BOOST_TEST(r[1] < 0);
         BOOST_TEST(l[1] > 0);
         BOOST_TEST(r[0] == l[0], boost::test_tools::tolerance(1e-12));
-        BOOST_TEST(m.legs[k].name.back() == 'R');
-        BOOST_TEST(m.legs[legs - 1 - k].name.back() == 'L');
-        BOOST_TEST(m.legs[k].name.substr(0, m.legs[k].name.size() - 1) ==
-                   m.legs[legs - 1 - k].name.substr(0, m.legs[legs - 1 - k].name.size() - 1));
-        if (k > 0) BOOST_TEST(r[0] > mountInMiddleFrame(m, m.legs[k - 1])[0]);
+        BOOST_TEST(m.walker().legs[k].name.back() == 'R');
+        BOOST_TEST(m.walker().legs[legs - 1 - k].name.back() == 'L');
+        BOOST_TEST(m.walker().legs[k].name.substr(0, m.walker().legs[k].name.size() - 1) ==
+                   m.walker().legs[legs - 1 - k].name.substr(0, m.walker().legs[legs - 1 - k].name.size() - 1));
+        if (k > 0) BOOST_TEST(r[0] > mountInMiddleFrame(m, m.walker().legs[k - 1])[0]);
         // Mounted on the segment whose box contains the station, when one does.
-        const Leg& leg = m.legs[k];
+        const Leg& leg = m.walker().legs[k];
         const int seg = leg.segment == "rear" ? 0 : leg.segment == "middle" ? 1 : 2;
-        BOOST_TEST(std::abs(leg.mount_position[0]) <= 0.5 * m.segments[seg].size[0] + 1e-12);
+        BOOST_TEST(std::abs(leg.mount_position[0]) <= 0.5 * m.walker().segments[seg].size[0] + 1e-12);
       }
       // The stations span the base's rear-most to front-most mounts.
       if (pairs > 1) {
-        BOOST_TEST(mountInMiddleFrame(m, m.legs[0])[0] ==
-                   mountInMiddleFrame(base, base.legs[0])[0], boost::test_tools::tolerance(1e-12));
-        BOOST_TEST(mountInMiddleFrame(m, m.legs[pairs - 1])[0] ==
-                   mountInMiddleFrame(base, base.legs[1])[0], boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(mountInMiddleFrame(m, m.walker().legs[0])[0] ==
+                   mountInMiddleFrame(base, base.walker().legs[0])[0], boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(mountInMiddleFrame(m, m.walker().legs[pairs - 1])[0] ==
+                   mountInMiddleFrame(base, base.walker().legs[1])[0], boost::test_tools::tolerance(1e-12));
       }
       if (legs >= 6) {
         std::set<std::string> segs;
-        for (const Leg& leg : m.legs) segs.insert(leg.segment);
+        for (const Leg& leg : m.walker().legs) segs.insert(leg.segment);
         BOOST_TEST(segs.size() == 3u);
       }
     }
@@ -1028,7 +1028,8 @@ BOOST_AUTO_TEST_CASE(with_leg_count_order_and_placement) {
   // Names.
   auto legNames = [&](int legs) {
     std::vector<std::string> n;
-    for (const Leg& leg : withLegCount(base, legs).legs) n.push_back(leg.name);
+    const Morphology m = withLegCount(base, legs);
+    for (const Leg& leg : m.walker().legs) n.push_back(leg.name);
     return n;
   };
   BOOST_TEST(legNames(2) == (std::vector<std::string>{"MR", "ML"}), boost::test_tools::per_element());
@@ -1055,11 +1056,11 @@ BOOST_AUTO_TEST_CASE(with_leg_count_four_reproduces_the_presets) {
       BOOST_REQUIRE_EQUAL(m.posture.size(), base.posture.size());
       for (std::size_t i = 0; i < m.posture.size(); ++i) CHECK_BITS(m.posture[i], base.posture[i]);
       for (std::size_t i = 0; i < 4; ++i) {
-        BOOST_TEST(m.legs[i].segment == base.legs[i].segment);
+        BOOST_TEST(m.walker().legs[i].segment == base.walker().legs[i].segment);
         for (int a = 0; a < 3; ++a)
-          BOOST_TEST(m.legs[i].mount_position[a] == base.legs[i].mount_position[a],
+          BOOST_TEST(m.walker().legs[i].mount_position[a] == base.walker().legs[i].mount_position[a],
                      boost::test_tools::tolerance(1e-12));
-        CHECK_BITS(m.legs[i].mount_yaw, base.legs[i].mount_yaw);
+        CHECK_BITS(m.walker().legs[i].mount_yaw, base.walker().legs[i].mount_yaw);
       }
       CHECK_BITS(m.totalMass(), base.totalMass());
     }
@@ -1080,7 +1081,7 @@ BOOST_AUTO_TEST_CASE(with_leg_count_rejects_odd_and_small_counts) {
     }
   }
   Morphology broken = base;
-  broken.legs[0].links[1].body.mass = -1;
+  broken.walker().legs[0].links[1].body.mass = -1;
   BOOST_CHECK_THROW(withLegCount(broken, 6), MorphologyError);
   // The feet are the base's: 22 legs (4.62 kg) press one foot in by 0.49 R, 24 legs
   // (5.0 kg) by 0.51 R, beyond the penetration rule's R/2.

@@ -29,7 +29,7 @@ Morphology asRobotFile(const Morphology& walker) {
   Morphology m;
   m.name = walker.name + "-as-robot";
   m.description = "toRobot of " + walker.name;
-  m.robot = model::toRobot(walker);
+  m.body = model::toRobot(walker);
   m.posture = walker.posture;
   m.contact = walker.contact;
   m.ground = walker.ground;
@@ -41,7 +41,7 @@ Morphology asRobotFile(const Morphology& walker) {
 Morphology smallRobot() {
   Morphology m;
   m.name = "small";
-  model::Robot& r = m.robot.emplace();
+  model::Robot& r = m.body.emplace<model::Robot>();
   auto body = [&](const std::string& name, double mass, int parent, model::JointType type,
                   const std::string& joint, model::Vec3 axis, model::Origin at) {
     model::RobotBody b;
@@ -89,9 +89,9 @@ BOOST_AUTO_TEST_CASE(walker_compiles_to_its_robot_description) {
   for (const char* name : {"mammal", "arachnid"}) {
     const Morphology m = model::preset(name);
     const model::Robot r = model::toRobot(m);
-    BOOST_TEST(r.bodies.size() == 3 + 3 * m.legs.size());
+    BOOST_TEST(r.bodies.size() == 3 + 3 * m.walker().legs.size());
     BOOST_TEST(r.jointNames() == m.jointNames(), boost::test_tools::per_element());
-    BOOST_TEST(r.feet.size() == m.legs.size());
+    BOOST_TEST(r.feet.size() == m.walker().legs.size());
     BOOST_TEST(r.totalMass() == m.totalMass(), boost::test_tools::tolerance(1e-14));
     for (std::size_t i = 1; i < r.bodies.size(); ++i)
       BOOST_TEST(r.bodies[i].parent < static_cast<int>(i));
@@ -108,10 +108,10 @@ BOOST_AUTO_TEST_CASE(walker_description_puts_the_feet_where_the_morphology_says)
     const model::Robot r = model::toRobot(m);
     const control::GaitGeometry g = model::gaitGeometry(m);
     std::vector<double> q = m.posture;
-    for (std::size_t k = 0; k < 3 * m.legs.size(); ++k) q[k] += 0.5 * u(rng);
+    for (std::size_t k = 0; k < 3 * m.walker().legs.size(); ++k) q[k] += 0.5 * u(rng);
     const auto X = model::bodyPoses(r, q);
     double worst = 0;
-    for (std::size_t i = 0; i < m.legs.size(); ++i) {
+    for (std::size_t i = 0; i < m.walker().legs.size(); ++i) {
       const model::RobotFoot& f = r.feet[i];
       const Eigen::Vector3d p = X[f.body] * Eigen::Vector3d(f.centre[0], f.centre[1], f.centre[2]);
       const Eigen::Vector3d expected =
@@ -170,7 +170,7 @@ BOOST_AUTO_TEST_CASE(body_poses_match_simbody) {
   for (int k = 0; k < 3; ++k) s.updQ()[w.joints()[k].q] = q[k];
   w.base().setQToFitTransform(s, SimTK::Transform());
   w.system().realize(s, SimTK::Stage::Position);
-  const auto X = model::bodyPoses(*m.robot, q);
+  const auto X = model::bodyPoses(m.robot(), q);
   for (std::size_t i = 0; i < X.size(); ++i) {
     const SimTK::Transform& Xs =
         w.matter().getMobilizedBody(SimTK::MobilizedBodyIndex(i + 1)).getBodyTransform(s);
@@ -221,14 +221,14 @@ BOOST_AUTO_TEST_CASE(robot_file_problems_name_their_path) {
 
 BOOST_AUTO_TEST_CASE(code_built_robot_is_checked) {
   Morphology m = smallRobot();
-  m.robot->joint_bodies = {2, 2, 1};
-  m.robot->bodies[1].joint.spec.lower = -1;  // a continuous joint with a limit
+  m.robot().joint_bodies = {2, 2, 1};
+  m.robot().bodies[1].joint.spec.lower = -1;  // a continuous joint with a limit
   m.posture[0] = 0.9;                        // extend beyond [-0.5, 0.5]
   std::set<std::string> paths;
   for (const auto& i : model::validateMorphology(m)) paths.insert(i.path);
   BOOST_TEST(paths.count("/joint_order") == 1u);
   BOOST_TEST(paths.count("/bodies/1/joint/limits") == 1u);
-  m.robot->joint_bodies = {2, 3, 1};
+  m.robot().joint_bodies = {2, 3, 1};
   paths.clear();
   for (const auto& i : model::validateMorphology(m)) paths.insert(i.path);
   BOOST_TEST(paths.count("/posture/extend") == 1u);
@@ -276,7 +276,7 @@ BOOST_AUTO_TEST_CASE(robot_file_names_are_safe_names) {
                                                              {"q\"uote", "/bodies/0/name"}};
   for (const auto& [name, path] : bad) {
     Morphology m = smallRobot();
-    model::Robot& r = *m.robot;
+    model::Robot& r = m.robot();
     if (path == "/name") m.name = name;
     if (path == "/bodies/1/name") r.bodies[1].name = name;
     if (path == "/bodies/0/name") r.bodies[0].name = name;
@@ -290,7 +290,7 @@ BOOST_AUTO_TEST_CASE(robot_file_names_are_safe_names) {
   }
   // Invalid UTF-8 in a name built in code: refused, and quoted without throwing.
   Morphology m = smallRobot();
-  m.robot->bodies[1].name = "caf\xe9";
+  m.robot().bodies[1].name = "caf\xe9";
   const auto issues = model::validateMorphology(m);
   BOOST_TEST_REQUIRE(issues.size() == 1u);
   BOOST_TEST(issues[0].path == "/bodies/1/name");
@@ -334,7 +334,7 @@ BOOST_AUTO_TEST_CASE(robot_file_values_lie_in_the_morphology_ranges) {
   };
   for (const Case& c : cases) {
     Morphology m = smallRobot();
-    c.edit(*m.robot, m);
+    c.edit(m.robot(), m);
     const auto p = problems(m);
     BOOST_TEST(p.size() == 1u, c.path << ":" << listed(p));
     BOOST_TEST_REQUIRE(p.count(c.path) == 1u, c.path << ":" << listed(p));
@@ -349,17 +349,17 @@ BOOST_AUTO_TEST_CASE(feet_must_carry_the_weight_within_hertz) {
   for (const std::string& name : model::presetNames()) {
     const Morphology w = model::preset(name);
     const double ratio =
-        hertz(w.totalMass() * kGravity, w.foot_radius, w.contact.stiffness) / w.foot_radius;
+        hertz(w.totalMass() * kGravity, w.walker().foot_radius, w.contact.stiffness) / w.walker().foot_radius;
     BOOST_TEST(ratio < 0.25, name << ": d/R = " << ratio);
     BOOST_TEST(model::validateMorphology(asRobotFile(w)).empty());
   }
   Morphology m = smallRobot();
   const double weight = m.totalMass() * kGravity;
-  const double R = m.robot->feet[0].radius;
+  const double R = m.robot().feet[0].radius;
   // The stiffness for which d = 0.5 R exactly, and a little either side of it.
   const double E = 3 * weight / (4 * std::sqrt(R) * std::pow(0.5 * R, 1.5));
   // The larger foot (radius 0.05) holds at any of these stiffnesses.
-  BOOST_TEST_REQUIRE(hertz(weight, m.robot->feet[1].radius, E) < 0.25 * m.robot->feet[1].radius);
+  BOOST_TEST_REQUIRE(hertz(weight, m.robot().feet[1].radius, E) < 0.25 * m.robot().feet[1].radius);
   m.contact.stiffness = E * 1.001;
   BOOST_TEST(problems(m).empty(), listed(problems(m)));
   m.contact.stiffness = E * 0.999;
@@ -372,7 +372,7 @@ BOOST_AUTO_TEST_CASE(feet_must_carry_the_weight_within_hertz) {
     BOOST_TEST(msg.find(part) != std::string::npos, part << " in " << msg);
   // A radius of a micrometre, a stiffness of 1 Pa.
   m = smallRobot();
-  m.robot->feet[0].radius = 1e-6;
+  m.robot().feet[0].radius = 1e-6;
   p = problems(m);
   BOOST_TEST(p.size() == 1u, listed(p));
   BOOST_TEST(p.count("/feet/0/radius") == 1u, listed(p));
@@ -383,7 +383,7 @@ BOOST_AUTO_TEST_CASE(feet_must_carry_the_weight_within_hertz) {
   BOOST_TEST(p.count("/feet/1/radius") == 1u, listed(p));
   // The walker's own foot radius too.
   Morphology w = model::preset("arachnid");
-  w.foot_radius = 1e-5;
+  w.walker().foot_radius = 1e-5;
   const auto issues = model::validateMorphology(w);
   BOOST_TEST_REQUIRE(issues.size() == 1u);
   BOOST_TEST(issues[0].path == "/foot/radius", issues[0].str());
@@ -395,12 +395,12 @@ BOOST_AUTO_TEST_CASE(feet_must_carry_the_weight_within_hertz) {
 BOOST_AUTO_TEST_CASE(robot_files_have_a_size_limit) {
   auto chain = [](int bodies) {
     Morphology m = smallRobot();
-    model::Robot& r = *m.robot;
+    model::Robot& r = m.robot();
     r.bodies.resize(1);
     r.joint_bodies.clear();
     m.posture.clear();
     for (int i = 1; i < bodies; ++i) {
-      model::RobotBody b = smallRobot().robot->bodies[3];
+      model::RobotBody b = smallRobot().robot().bodies[3];
       b.name = "b" + std::to_string(i);
       b.joint.spec.name = "j" + std::to_string(i);
       b.parent = i - 1;
@@ -420,9 +420,9 @@ BOOST_AUTO_TEST_CASE(robot_files_have_a_size_limit) {
              p.at("/bodies"));
   // And as many feet (each is a column triple of the CSV).
   Morphology feet = chain(3);
-  feet.robot->feet.assign(model::limits::kMaxBodies + 1, feet.robot->feet.front());
-  for (std::size_t i = 0; i < feet.robot->feet.size(); ++i)
-    feet.robot->feet[i].name = "f" + std::to_string(i);
+  feet.robot().feet.assign(model::limits::kMaxBodies + 1, feet.robot().feet.front());
+  for (std::size_t i = 0; i < feet.robot().feet.size(); ++i)
+    feet.robot().feet[i].name = "f" + std::to_string(i);
   const auto f = problems(feet);
   BOOST_TEST_REQUIRE(f.count("/feet") == 1u, listed(f));
   BOOST_TEST(f.at("/feet").find("at most 257 feet") != std::string::npos, f.at("/feet"));

@@ -88,21 +88,21 @@ BOOST_AUTO_TEST_CASE(presets_parse_with_urdfdom) {
       // 3 trunk links + 3 per leg, with the morphology's masses.
       std::vector<urdf::LinkSharedPtr> links;
       model->getLinks(links);
-      BOOST_TEST(links.size() == 3 + 3 * m.legs.size());
+      BOOST_TEST(links.size() == 3 + 3 * m.walker().legs.size());
       double mass = 0;
       for (const auto& l : links) mass += l->inertial ? l->inertial->mass : 0.0;
       BOOST_TEST(std::abs(mass - 1.2) < 1e-12);
       // The rear and front links' frames sit at their trunk joints (URDF rotates a link
       // about its own origin): their inertials are shifted by -child_point.
-      for (const TrunkSegment& s : m.segments) {
+      for (const TrunkSegment& s : m.walker().segments) {
         BodySpec body = s.body;
-        for (const TrunkJoint& tj : m.trunk_joints)
+        for (const TrunkJoint& tj : m.walker().trunk_joints)
           if (tj.child == s.name)
             for (int a = 0; a < 3; ++a) body.com[a] = s.body.com[a] - tj.child_point[a];
         checkInertial(*model, "trunk_" + s.name, body);
       }
       const char* suffix[3] = {"_coxa", "_femur", "_tibia"};
-      for (const Leg& leg : m.legs)
+      for (const Leg& leg : m.walker().legs)
         for (int k = 0; k < 3; ++k) checkInertial(*model, leg.name + suffix[k], leg.links[k].body);
 
       // 14 revolute joints, named as the morphology's.
@@ -116,11 +116,11 @@ BOOST_AUTO_TEST_CASE(presets_parse_with_urdfdom) {
       BOOST_TEST(names == std::set<std::string>(expected.begin(), expected.end()),
                  boost::test_tools::per_element());
 
-      for (const TrunkJoint& tj : m.trunk_joints)
+      for (const TrunkJoint& tj : m.walker().trunk_joints)
         checkJoint(*model, tj.joint, "trunk_middle", "trunk_" + tj.child, tj.parent_point, 0.0);
-      for (const Leg& leg : m.legs) {
+      for (const Leg& leg : m.walker().legs) {
         Vec3 mount = leg.mount_position;  // in the segment's link frame
-        for (const TrunkJoint& tj : m.trunk_joints)
+        for (const TrunkJoint& tj : m.walker().trunk_joints)
           if (tj.child == leg.segment)
             for (int a = 0; a < 3; ++a) mount[a] = leg.mount_position[a] - tj.child_point[a];
         checkJoint(*model, leg.joints[0], "trunk_" + leg.segment, leg.name + "_coxa", mount,
@@ -149,7 +149,7 @@ BOOST_AUTO_TEST_CASE(foot_spheres) {
         BOOST_TEST(l->collision_array.size() == (tibia ? 1u : 0u));
         for (const auto& c : l->collision_array) {
           BOOST_TEST_REQUIRE(c->geometry->type == urdf::Geometry::SPHERE);
-          BOOST_TEST(std::static_pointer_cast<urdf::Sphere>(c->geometry)->radius == m.foot_radius);
+          BOOST_TEST(std::static_pointer_cast<urdf::Sphere>(c->geometry)->radius == m.walker().foot_radius);
           BOOST_TEST(c->origin.position.x == 0.09);  // the stand-in tibia length
           BOOST_TEST(c->origin.position.y == 0.0);
           BOOST_TEST(c->origin.position.z == 0.0);
@@ -172,14 +172,14 @@ BOOST_AUTO_TEST_CASE(names_are_escaped) {
 // Numbers that do not print short read back bit for bit.
 BOOST_AUTO_TEST_CASE(awkward_numbers_read_back_exactly) {
   Morphology m = preset("arachnid");
-  m.legs[0].links[0].body.mass = 0.1 + 0.2;
-  m.legs[1].mount_position = {1.0 / 3.0, -1e-300, -0.0};
-  m.segments[2].body.inertia.ixz = -1e-9 / 7;
-  m.trunk_joints[1].joint.lower = std::nextafter(-0.6, 0.0);
+  m.walker().legs[0].links[0].body.mass = 0.1 + 0.2;
+  m.walker().legs[1].mount_position = {1.0 / 3.0, -1e-300, -0.0};
+  m.walker().segments[2].body.inertia.ixz = -1e-9 / 7;
+  m.walker().trunk_joints[1].joint.lower = std::nextafter(-0.6, 0.0);
   const auto model = parse(m);
   BOOST_TEST(model->getLink("RR_coxa")->inertial->mass == 0.1 + 0.2);
   const urdf::Vector3& p = model->getJoint("FR_hip_yaw")->parent_to_joint_origin_transform.position;
-  BOOST_TEST(p.x == 1.0 / 3.0 - m.trunk_joints[1].child_point[0]);  // FR is on the front link
+  BOOST_TEST(p.x == 1.0 / 3.0 - m.walker().trunk_joints[1].child_point[0]);  // FR is on the front link
   BOOST_TEST(p.y == -1e-300);
   BOOST_TEST(model->getLink("trunk_front")->inertial->ixz == -1e-9 / 7);
   BOOST_TEST(model->getJoint("trunk_front")->limits->lower == std::nextafter(-0.6, 0.0));

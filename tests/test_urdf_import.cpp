@@ -171,7 +171,7 @@ double massMatrixGap(model::WalkerModel& a, model::WalkerModel& b, std::mt19937_
 /// The preset written as URDF and read back, with the preset's posture.
 Morphology roundTrip(const Morphology& m) {
   std::vector<std::string> feet;
-  for (const auto& leg : m.legs) feet.push_back(leg.name + "_tibia");
+  for (const auto& leg : m.walker().legs) feet.push_back(leg.name + "_tibia");
   model::UrdfImportOptions o = options(feet);
   const auto names = m.jointNames();
   for (std::size_t k = 0; k < names.size(); ++k) o.posture.emplace_back(names[k], m.posture[k]);
@@ -227,9 +227,9 @@ BOOST_AUTO_TEST_CASE(two_legs) {
   BOOST_TEST(m.jointNames() == (std::vector<std::string>{"L_hip", "L_knee", "R_hip", "R_knee"}),
              boost::test_tools::per_element());
   BOOST_TEST(m.totalMass() == 1.6, boost::test_tools::tolerance(1e-12));
-  BOOST_TEST((m.robot->joint(1).type == model::JointType::continuous));
-  BOOST_TEST(std::isinf(m.robot->joint(1).spec.lower));
-  BOOST_TEST(m.robot->feet[0].radius == 0.02);
+  BOOST_TEST((m.robot().joint(1).type == model::JointType::continuous));
+  BOOST_TEST(std::isinf(m.robot().joint(1).spec.lower));
+  BOOST_TEST(m.robot().feet[0].radius == 0.02);
   BOOST_TEST(m.posture == std::vector<double>(4, 0.0), boost::test_tools::per_element());
   // The foot (the shin's origin) at q = 0 with the base at the identity: the origins add up,
   // the hip's yaw turns the knee's offset only through its own (zero) x, y.
@@ -257,9 +257,9 @@ BOOST_AUTO_TEST_CASE(six_legs_with_a_prismatic_joint) {
   BOOST_TEST(m.jointCount() == 12);
   BOOST_TEST(m.jointNames()[0] == "leg0_swing");
   BOOST_TEST(m.jointNames()[1] == "leg0_extend");
-  BOOST_TEST((m.robot->joint(1).type == model::JointType::prismatic));
+  BOOST_TEST((m.robot().joint(1).type == model::JointType::prismatic));
   BOOST_TEST(m.footCount() == 6);
-  BOOST_TEST(m.robot->feet[2].radius == 0.015);
+  BOOST_TEST(m.robot().feet[2].radius == 0.015);
   // The prismatic joint slides the foot along its axis (-z of the hip frame) by q.
   model::WalkerModel w(m);
   SimTK::State s = w.finalize();
@@ -310,9 +310,9 @@ BOOST_AUTO_TEST_CASE(fixed_joints_merge_like_welds) {
   for (const J& j : joints) s += jointXml(j.name, j.type, j.parent, j.child, j.xyz, j.rpy, j.axis);
   const model::UrdfImportOptions o = options({"toe", "thigh2"}, 0.01);
   const Morphology m = import(robotXml(s), o);
-  BOOST_TEST(m.robot->bodies.size() == 4u);  // base, thigh, foot, thigh2
+  BOOST_TEST(m.robot().bodies.size() == 4u);  // base, thigh, foot, thigh2
   BOOST_TEST(m.totalMass() == 3.5, boost::test_tools::tolerance(1e-12));
-  BOOST_TEST(m.robot->feet[0].body == 2);
+  BOOST_TEST(m.robot().feet[0].body == 2);
 
   // The independent System: one body per link, welded where the URDF is fixed.
   auto vec = [](const char* t) {
@@ -417,7 +417,7 @@ BOOST_AUTO_TEST_CASE(presets_round_trip_through_urdf) {
       // And once more through the imported robot's own export.
       {
         model::UrdfImportOptions o = options({});
-        for (const auto& f : back.robot->feet) o.feet.push_back(f.name);
+        for (const auto& f : back.robot().feet) o.feet.push_back(f.name);
         const auto names = back.jointNames();
         for (std::size_t k = 0; k < names.size(); ++k) o.posture.emplace_back(names[k], back.posture[k]);
         model::WalkerModel c(import(model::toUrdf(back), o));
@@ -516,8 +516,8 @@ BOOST_AUTO_TEST_CASE(multi_turn_revolute_limits_are_accepted) {
                                         "\" effort=\"80\" velocity=\"15\"/>"));
   };
   const Morphology m = import(hip("-9.42", "9.42"), options({"leg"}, 0.01));
-  BOOST_TEST(m.robot->bodies[1].joint.spec.lower == -9.42);
-  BOOST_TEST(m.robot->bodies[1].joint.spec.upper == 9.42);
+  BOOST_TEST(m.robot().bodies[1].joint.spec.lower == -9.42);
+  BOOST_TEST(m.robot().bodies[1].joint.spec.upper == 9.42);
   const std::string msg = problems(hip("-9.42", "13"), options({"leg"}, 0.01));
   BOOST_TEST(contains(msg, "joint \"hip\"/limits/1: found 13"), msg);
   BOOST_TEST(contains(msg, "expected a number in [-12.5664, 12.5664] (rad: 4 pi)"), msg);
@@ -530,7 +530,7 @@ BOOST_AUTO_TEST_CASE(hand_written_quadruped_stands_under_pd) {
   const Morphology& m = imported.model;
   BOOST_TEST(m.jointCount() == 12);
   BOOST_TEST(m.totalMass() == 2.05, boost::test_tools::tolerance(1e-12));
-  BOOST_TEST(m.robot->bodies.size() == 13u);  // imu, battery and the feet merged
+  BOOST_TEST(m.robot().bodies.size() == 13u);  // imu, battery and the feet merged
 
   host::HostOptions ho;
   ho.law.id = control::LawId::pd;
@@ -642,7 +642,7 @@ BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot) {
   BOOST_TEST(contains(out.str(), "All gating checks passed."), out.str());
 
   Morphology one = m;
-  one.robot->feet.resize(1);
+  one.robot().feet.resize(1);
   o.morphology = writeFile("one_foot.json", model::toJson(one));
   try {
     verify::runVerify(o, out);
@@ -767,7 +767,7 @@ BOOST_AUTO_TEST_CASE(urdf_models_have_a_size_limit) {
   const auto o = options({"l256"}, 0.02);
   const Morphology m = import(chainXml(model::limits::kMaxBodies), o);
   BOOST_TEST(m.jointCount() == model::limits::kMaxJoints);
-  BOOST_TEST(m.robot->feet.front().body == model::limits::kMaxJoints);
+  BOOST_TEST(m.robot().feet.front().body == model::limits::kMaxJoints);
   const std::string more = problems(chainXml(model::limits::kMaxBodies + 1), o);
   BOOST_TEST(more ==
                  "<robot>: found <258 links>, expected at most 257 <link> elements\n"
@@ -884,7 +884,7 @@ BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot) {
   BOOST_TEST(cf.gains.K_j.maxCoeff() == 1e-3);  // the energy-shaping gains stay
 
   Morphology heavy = m;
-  for (model::RobotBody& b : heavy.robot->bodies) {
+  for (model::RobotBody& b : heavy.robot().bodies) {
     b.inertial.mass *= 3;
     for (double* x : {&b.inertial.inertia.ixx, &b.inertial.inertia.iyy, &b.inertial.inertia.izz,
                       &b.inertial.inertia.ixy, &b.inertial.inertia.ixz, &b.inertial.inertia.iyz})
@@ -968,7 +968,7 @@ BOOST_AUTO_TEST_CASE(primitives_are_kept_in_the_body_frames) {
                   std::string(side) + "_toe", "0 0 -0.1", "0 0.3 0", "");
   }
   const model::UrdfImport imported = model::importUrdf(robotXml(s), options({"L_toe", "R_toe"}, 0.02), "t");
-  const model::Robot& r = *imported.model.robot;
+  const model::Robot& r = imported.model.robot();
   const auto& base = r.bodies.at(r.bodyIndex("base")).shapes;
   BOOST_TEST_REQUIRE(base.size() == 1u);  // the collision box, not the visual cylinder
   BOOST_TEST((base[0].kind == model::ShapeKind::box));
@@ -997,7 +997,7 @@ BOOST_AUTO_TEST_CASE(primitives_are_kept_in_the_body_frames) {
   const std::string json = model::toJson(imported.model);
   BOOST_TEST(model::toJson(model::parseMorphology(json, "t")) == json);
   const model::UrdfImport again = model::importUrdf(model::toUrdf(imported.model), options({"L_shin", "R_shin"}), "t2");
-  const auto& shin2 = again.model.robot->bodies.at(again.model.robot->bodyIndex("L_shin")).shapes;
+  const auto& shin2 = again.model.robot().bodies.at(again.model.robot().bodyIndex("L_shin")).shapes;
   BOOST_TEST_REQUIRE(shin2.size() >= 1u);
   BOOST_TEST(shin2[0].origin.xyz[2] == shin[0].origin.xyz[2], boost::test_tools::tolerance(1e-9));
 

@@ -422,16 +422,16 @@ void CsvWriter::write(const Sample& s) {
 
 std::vector<std::string> bodyNames(const model::Morphology& m) {
   if (m.isRobot()) {  // a general robot: its floating base, then the body each joint moves
-    const model::Robot& r = *m.robot;
+    const model::Robot& r = m.robot();
     std::vector<std::string> names = {r.bodies.front().name};
     for (int b : r.joint_bodies) names.push_back(r.bodies.at(b).name);
     return names;
   }
   static const char* kLinks[3] = {"coxa", "femur", "tibia"};
   std::vector<std::string> names = {"trunk_middle"};
-  for (const model::Leg& leg : m.legs)
+  for (const model::Leg& leg : m.walker().legs)
     for (const char* link : kLinks) names.push_back(leg.name + "_" + link);
-  for (const model::TrunkJoint& tj : m.trunk_joints) names.push_back("trunk_" + tj.child);
+  for (const model::TrunkJoint& tj : m.walker().trunk_joints) names.push_back("trunk_" + tj.child);
   return names;
 }
 

@@ -27,16 +27,17 @@
 #include <walker/apps/plot.hpp>
 #include <walker/apps/progress.hpp>
 #include <walker/apps/stability.hpp>
-#include <walker/controller/constants.hpp>
 #include <walker/controller/gait.hpp>
-#include <walker/controller/laws.hpp>
 #include <walker/controller/law_table.hpp>
+#include <walker/controller/laws.hpp>
+#include <walker/core/constants.hpp>
+#include <walker/core/split_mix64.hpp>
 #include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/model/walker_model.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/controller_file.hpp>
 #include <walker/verification/equilibrium.hpp>
@@ -48,7 +49,6 @@
 #include <walker/verification/run_spec.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
-#include <walker/verification/split_mix64.hpp>
 
 namespace {
 
@@ -138,7 +138,7 @@ void perturbStart(sim::Simulation& sim, const SimulateArgs& a, const model::Morp
   for (const auto& j : joints) s.updU()[j.u] = 10 * a.perturb * rng.uniform(-1, 1);
 }
 
-/// CLI11's check of an enum option: its names (controller/enum_names.hpp), listed by --help
+/// CLI11's check of an enum option: its names (core/enum_names.hpp), listed by --help
 /// as {a,b,c}; a value outside them is refused with the option, the value and the names
 /// ("--mode: mode 'x': expected continuous or sampled").
 template <typename E>
@@ -216,7 +216,7 @@ void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
 std::vector<apps::PlotLeg> plotLegs(const model::Morphology& m) {
   std::vector<apps::PlotLeg> legs;
   if (!m.isRobot()) return legs;
-  const model::Robot& r = *m.robot;
+  const model::Robot& r = m.robot();
   const auto X = model::bodyPoses(r, m.posture);
   std::vector<std::pair<double, apps::PlotLeg>> right;
   for (std::size_t i = 0; i < r.feet.size(); ++i) {
@@ -362,7 +362,7 @@ int runSimulate(const SimulateArgs& a) {
   std::cout << "  vertical foot forces at end [N]:";
   const auto& feet = simulation.model().feet();
   for (size_t i = 0; i < feet.size(); ++i)
-    std::cout << " " << feet[i].leg << "=" << an.foot_fz_end[i];
+    std::cout << " " << feet[i].name << "=" << an.foot_fz_end[i];
   std::cout << "\n  total " << an.fz_end << " N vs m g = " << mg << " N ("
             << std::setprecision(2) << 100 * (an.fz_end - mg) / mg << "%), feet in contact "
             << an.feet_in_contact_end << "/" << feet.size() << std::setprecision(4) << "\n";
@@ -425,7 +425,7 @@ int runSimulate(const SimulateArgs& a) {
     const verify::WalkingAnalysis& w = *an.walking;
     std::cout << std::fixed << std::setprecision(3) << "  tracking RMS error per leg [rad]:";
     for (size_t leg = 0; leg < feet.size(); ++leg)
-      std::cout << " " << feet[leg].leg << "=" << w.tracking_rms[leg];
+      std::cout << " " << feet[leg].name << "=" << w.tracking_rms[leg];
     const std::string peak_joint =
         w.peak_joint >= 0 ? simulation.model().joints()[w.peak_joint].name : "";
     std::cout << "\n  peak |tau| " << w.peak_tau << " N m (" << peak_joint << "), peak |tau_pss| "
@@ -535,7 +535,7 @@ void printMorphology(const model::Morphology& m, bool as_json) {
             << " joints, total mass " << m.totalMass() << " kg\n";
   std::cout << "  " << m.description << "\n  bodies:\n";
   if (m.isRobot()) {
-    const model::Robot& r = *m.robot;
+    const model::Robot& r = m.robot();
     for (const auto& b : r.bodies)
       std::cout << "    " << b.name << "  mass " << b.inertial.mass << " kg"
                 << (b.parent < 0 ? ", the floating base"
@@ -544,11 +544,11 @@ void printMorphology(const model::Morphology& m, bool as_json) {
                                        r.bodies[b.parent].name)
                 << "\n";
   } else {
-    for (const auto& s : m.segments)
+    for (const auto& s : m.walker().segments)
       std::cout << "    trunk_" << s.name << "  mass " << s.body.mass << " kg, size "
                 << s.size[0] << " x " << s.size[1] << " x " << s.size[2] << " m\n";
     static const char* kLinks[3] = {"coxa", "femur", "tibia"};
-    for (const auto& l : m.legs)
+    for (const auto& l : m.walker().legs)
       for (int j = 0; j < 3; ++j)
         std::cout << "    " << l.name << "_" << kLinks[j] << "  mass " << l.links[j].body.mass
                   << " kg, length " << l.links[j].length << " m\n";
@@ -564,13 +564,13 @@ void printMorphology(const model::Morphology& m, bool as_json) {
               << joints[k]->speed_limit << "  " << m.posture[k] << "\n";
   if (m.isRobot()) {
     std::cout << "  feet:\n";
-    for (const auto& f : m.robot->feet)
+    for (const auto& f : m.robot().feet)
       std::cout << "    " << f.name << "  radius " << f.radius << " m on "
-                << m.robot->bodies[f.body].name << " at (" << f.centre[0] << ", " << f.centre[1]
+                << m.robot().bodies[f.body].name << " at (" << f.centre[0] << ", " << f.centre[1]
                 << ", " << f.centre[2] << ") m\n";
     std::cout << "  contact:";
   } else {
-    std::cout << "  foot radius " << m.foot_radius << " m; contact:";
+    std::cout << "  foot radius " << m.walker().foot_radius << " m; contact:";
   }
   std::cout << " stiffness " << m.contact.stiffness << " Pa, dissipation " << m.contact.dissipation
             << " s/m, friction " << m.contact.static_friction << "/"
@@ -618,7 +618,7 @@ int runImportUrdf(ImportArgs a) {
   const std::vector<double> gaps = wm.footClearances(s);
   io::writeFileAtomically(a.out, model::toJson(m) + "\n");
   std::cout << std::setprecision(4) << "walker model import-urdf: " << a.urdf << " -> " << a.out
-            << "\n  robot " << m.name << ": " << m.robot->bodies.size() << " bodies, "
+            << "\n  robot " << m.name << ": " << m.robot().bodies.size() << " bodies, "
             << m.jointCount() << " joints, " << m.footCount() << " feet, total mass "
             << m.totalMass() << " kg\n  " << m.description << "\n  joint numbering:";
   const auto names = m.jointNames();
@@ -632,7 +632,7 @@ int runImportUrdf(ImportArgs a) {
   const double lowest = *std::min_element(gaps.begin(), gaps.end());
   int touching = 0;
   for (std::size_t i = 0; i < gaps.size(); ++i) {
-    std::cout << " " << wm.feet()[i].leg << "=" << (gaps[i] - lowest) * 1000;
+    std::cout << " " << wm.feet()[i].name << "=" << (gaps[i] - lowest) * 1000;
     touching += gaps[i] - lowest < 1e-3;
   }
   std::cout << "\n  " << touching << " of " << gaps.size()

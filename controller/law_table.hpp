@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <walker/controller/laws.hpp>
+#include <walker/core/safe_name.hpp>
 
 namespace walker::control {
 
@@ -100,9 +101,8 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
 /// text join its entry.
 LawId registerLaw(const LawDefinition& definition, std::string origin = {});
 
-/// A safe name: 1 to 64 characters of A-Z a-z 0-9 _ . -, starting with a letter or a digit
-/// (a law's, a plugin's; the names that become CSV columns, file names and labels).
-bool isSafeName(const std::string& s);
+/// A safe name (a law's, a plugin's): the one rule of core/safe_name.hpp.
+using walker::isSafeName;
 
 /// The entry of a built-in or registered id; throws std::invalid_argument for another.
 const LawEntry& lawEntry(LawId id);

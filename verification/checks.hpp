@@ -35,7 +35,7 @@
 
 #include <walker/controller/enum_names.hpp>
 #include <walker/controller/laws.hpp>
-#include <walker/controller/simbody/host.hpp>
+#include <walker/core/mode.hpp>
 #include <walker/verification/gas.hpp>
 #include <walker/verification/sample.hpp>
 

@@ -15,7 +15,7 @@
 
 #include <walker/controller/enum_names.hpp>
 #include <walker/controller/simbody/host.hpp>
-#include <walker/model/walker_model.hpp>
+#include <walker/model/simbody/walker_model.hpp>
 #include <walker/verification/recorder.hpp>
 #include <walker/verification/sample.hpp>
 

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/enum_names.hpp>
 #include <walker/controller/laws.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/core/mode.hpp>
 #include <walker/verification/gas.hpp>
 #include <walker/verification/sample.hpp>

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/enum_names.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/verification/sample.hpp>
 
 namespace walker::verify {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/enum_names.hpp>
+#include <walker/core/enum_names.hpp>
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/simbody/walker_model.hpp>
 #include <walker/verification/recorder.hpp>

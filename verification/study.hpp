@@ -3,7 +3,7 @@
 // falsification search.  Its names are the rows' and the seeds' streams' ("main/stance").
 #pragma once
 
-#include <walker/controller/enum_names.hpp>
+#include <walker/core/enum_names.hpp>
 
 namespace walker::verify {
 

@@ -36,24 +36,28 @@ Blend::Blend(std::shared_ptr<const Reference> a, std::shared_ptr<const Reference
   if (a_->jointCount() != b_->jointCount())
     throw std::invalid_argument("Blend: the references have " + std::to_string(a_->jointCount()) +
                                 " and " + std::to_string(b_->jointCount()) + " joints");
+  if (a_->jointCount() > kMaxJoints)
+    throw std::invalid_argument("Blend: " + std::to_string(a_->jointCount()) +
+                                " joints: at most " + std::to_string(kMaxJoints));
   if (!(duration > 0 && std::isfinite(duration)) || !std::isfinite(t0))
     throw std::invalid_argument("Blend: duration " + std::to_string(duration) +
                                 " s: expected a finite duration > 0");
-  qb_.resize(a_->jointCount());
-  qdb_.resize(a_->jointCount());
 }
 
 void Blend::evaluate(double t, Eigen::Ref<Eigen::VectorXd> q_d,
                      Eigen::Ref<Eigen::VectorXd> qdot_d) const {
   if (t <= t0_) return a_->evaluate(t, q_d, qdot_d);
   if (t >= t0_ + T_) return b_->evaluate(t, q_d, qdot_d);
+  // B's values on the stack: a fixed-capacity vector never allocates.
+  using Buffer = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+  Buffer qb(q_d.size()), qdb(q_d.size());
   a_->evaluate(t, q_d, qdot_d);
-  b_->evaluate(t, qb_, qdb_);
+  b_->evaluate(t, qb, qdb);
   const double x = (t - t0_) / T_;
   const double s = x * x * (3 - 2 * x), sdot = 6 * x * (1 - x) / T_;
   for (Eigen::Index i = 0; i < q_d.size(); ++i) {
-    const double dq = qb_[i] - q_d[i];
-    qdot_d[i] = (1 - s) * qdot_d[i] + s * qdb_[i] + sdot * dq;
+    const double dq = qb[i] - q_d[i];
+    qdot_d[i] = (1 - s) * qdot_d[i] + s * qdb[i] + sdot * dq;
     q_d[i] += s * dq;
   }
 }

@@ -47,9 +47,16 @@ class Sinusoids final : public Reference {
 /// From reference A to reference B over [t0, t0 + duration]: q_d = (1 - s) q_A + s q_B
 /// with s a C1 smoothstep of time, q̇_d its exact derivative.  A run-time
 /// reconfiguration of the walker is such a blend between the gaits (or set points) of
-/// two postures of the same robot.
+/// two postures of the same robot.  A Blend holds no state but its two references and
+/// times: evaluate() keeps B's values on its own stack (at most kMaxJoints joints, the
+/// model's limit: verification/run_reference.cpp asserts the two agree), so that one
+/// Blend may be evaluated from any number of threads, and never allocates.
 class Blend final : public Reference {
  public:
+  /// The most joints a Blend evaluates (the size of its stack buffer).
+  static constexpr int kMaxJoints = 256;
+  /// Throws std::invalid_argument for a missing reference, references of different joint
+  /// counts or more than kMaxJoints, a duration not finite and > 0, or t0 not finite.
   Blend(std::shared_ptr<const Reference> a, std::shared_ptr<const Reference> b, double t0,
         double duration);
   int jointCount() const override { return a_->jointCount(); }
@@ -59,7 +66,6 @@ class Blend final : public Reference {
  private:
   std::shared_ptr<const Reference> a_, b_;
   double t0_, T_;
-  mutable Eigen::VectorXd qb_, qdb_;  // scratch, sized once (evaluate runs on one thread per System)
 };
 
 }  // namespace walker::control

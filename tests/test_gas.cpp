@@ -196,3 +196,73 @@ BOOST_AUTO_TEST_CASE(each_bound_alone_keeps_a_trajectory_out) {
   late.back().e_inf = 0.03;
   BOOST_TEST(!verify::analyseGas(late, options()).converged);
 }
+
+// What the tests above leave out: the time is the start of the last stay inside the bounds
+// (not the first entry); the final window's KE and mean V̇; no decay rate when V does not
+// fall; the rest threshold scaling with m g h; the window's length deciding rest; an
+// earlier flight named after the cause; and fewer than two samples refused.
+BOOST_AUTO_TEST_CASE(the_last_stay_the_window_the_rest_scale_and_earlier_flight) {
+  // Inside from 0.5 s, out at [1.0, 1.2) s, inside again from 1.2 s to the end.
+  const auto reentry = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = x.t < 0.5 ? 0.1 : x.t >= 1.0 - 1e-9 && x.t < 1.2 - 1e-9 ? 0.05 : 0.01;
+  });
+  const verify::GasResult r = verify::analyseGas(reentry, options());
+  BOOST_TEST(r.converged);
+  BOOST_TEST(r.time == 1.2, boost::test_tools::tolerance(1e-9));
+
+  // V = KE + ½eᵀK_P e falling linearly at 0.01 W, KE 0.002 + 0.001 sin: over the final
+  // window (the last 20 % of 2.99 s, from the first sample at or after 2.392 s: 2.40 s),
+  // V̇ = -0.01 W and the largest KE is the sine's peak near 0.003 J.
+  const auto linear = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.05;
+    x.kinetic_energy = 0.002 + 0.001 * std::sin(2 * kPi * 2 * x.t);
+    x.spring_energy = 0.5 - 0.01 * x.t - x.kinetic_energy;
+  });
+  const verify::GasResult l = verify::analyseGas(linear, options());
+  BOOST_TEST(l.final_vdot == -0.01, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(l.final_ke <= 0.003);
+  BOOST_TEST(l.final_ke > 0.003 * (1 - 3e-3));  // the sampled peak
+  BOOST_TEST(!l.at_rest);
+  BOOST_TEST(l.cause.find("V falling at 0.01 W") != std::string::npos, l.cause);
+
+  // V constant: no decay to fit.
+  const auto flat = trajectory(100, [](sim::Sample& x) { x.spring_energy = 0.3; x.e_inf = 0.05; });
+  BOOST_TEST(std::isnan(verify::analyseGas(flat, options()).decay_rate));
+
+  // KE 5e-5 J is rest for a 1 J robot (below 1e-4 m g h), not for a 0.1 J one.
+  const auto slow = trajectory(300, [](sim::Sample& x) { x.kinetic_energy = 5e-5; x.e_inf = 0.05; });
+  BOOST_TEST(verify::analyseGas(slow, options()).at_rest);
+  verify::GasOptions light = options();
+  light.robot_energy = 0.1;
+  BOOST_TEST(!verify::analyseGas(slow, light).at_rest);
+
+  // Moving (KE 0.01 J) until 2 s, still after: at rest over the last 20 % (from 2.4 s), not
+  // over the last half (from 1.5 s).
+  const auto stops = trajectory(300, [](sim::Sample& x) {
+    x.kinetic_energy = x.t < 2.0 ? 0.01 : 0;
+    x.e_inf = 0.05;
+  });
+  BOOST_TEST(verify::analyseGas(stops, options()).at_rest);
+  verify::GasOptions half = options();
+  half.window = 0.5;
+  BOOST_TEST(!verify::analyseGas(stops, half).at_rest);
+
+  // Airborne between 0.5 and 0.7 s, then on its feet and at an offset: the cause is the
+  // offset, and says it flew earlier.  A walker that starts in the air (dropped) has not
+  // flown until it touched down.
+  const auto hopped = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.04;
+    if (x.t > 0.5 && x.t < 0.7) x.feet_in_contact = 0;
+  });
+  const verify::GasResult h = verify::analyseGas(hopped, options());
+  BOOST_TEST(h.cause_kind == "offset at rest");
+  BOOST_TEST(h.cause.find("(it was airborne earlier)") != std::string::npos, h.cause);
+  const auto dropped = trajectory(300, [](sim::Sample& x) {
+    x.e_inf = 0.04;
+    if (x.t < 0.2) x.feet_in_contact = 0;
+  });
+  BOOST_TEST(verify::analyseGas(dropped, options()).cause.find("airborne") == std::string::npos);
+
+  BOOST_CHECK_THROW(verify::analyseGas(trajectory(1, [](sim::Sample&) {}), options()), std::invalid_argument);
+  BOOST_CHECK_THROW(verify::analyseGas({}, options()), std::invalid_argument);
+}

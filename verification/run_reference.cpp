@@ -4,6 +4,10 @@
 
 namespace walker::verify {
 
+// Every robot a model file or a URDF may describe fits a Blend's stack buffer.
+static_assert(model::limits::kMaxJoints <= control::Blend::kMaxJoints,
+              "control::Blend::kMaxJoints is below the model's joint limit");
+
 std::shared_ptr<const control::Reference> referenceFor(const model::Morphology& m,
                                                        const std::optional<Gait>& gait,
                                                        const control::GaitParams& params) {

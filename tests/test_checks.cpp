@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <walker/verification/checks.hpp>
+#include <walker/verification/paper_claims.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
 
@@ -103,8 +104,23 @@ BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
     BOOST_TEST(c.physics.pass);
     BOOST_TEST(c.closure.ran);
     BOOST_TEST(c.closure.pass);
-    for (const verify::CheckInfo& k : verify::kChecks)
-      BOOST_TEST(((c.*k.member).pass || !(c.*k.member).gating), k.name << ": " << (c.*k.member).detail);
+    // Every check that applies to the law ran, and every one that gates passed: a check
+    // that stopped running (ran false, its pass left true) fails here, as does a failing
+    // gate.  Which apply, from the paper's claim: the passivity or the Lyapunov forms by its
+    // kind, law36 for (36) alone; plausible needs the robot's limits, not given here.
+    const control::Claim::Kind kind = verify::paperClaim(id).kind;
+    for (const verify::CheckInfo& k : verify::kChecks) {
+      const verify::CheckResult& r = c.*k.member;
+      const std::string name = k.name;
+      const bool applies = name == "law36"                       ? id == control::LawId::eq36
+                           : name == "plausible"                 ? false
+                           : name.rfind("passivity_", 0) == 0    ? kind == control::Claim::Kind::passivity
+                           : name.rfind("lyapunov_", 0) == 0     ? kind == control::Claim::Kind::lyapunov
+                                                                 : true;
+      BOOST_TEST(r.ran == applies, name << (r.ran ? " ran" : " did not run") << ": " << r.detail);
+      if (r.gating) BOOST_TEST(r.pass, name << ": " << r.detail);
+    }
+    BOOST_TEST(c.plausible.detail.rfind("not run: ", 0) == 0, c.plausible.detail);
     BOOST_TEST(c.gatingPassed());
   }
 }

@@ -64,15 +64,6 @@ std::string slurp(const fs::path& p) {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(kDir / p, std::ios::binary) << text; }
 
-bool contains(const Run& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
-
-#define CHECK_RUN(run, expected_status, text)                                  \
-  do {                                                                         \
-    const Run& r_ = (run);                                                     \
-    BOOST_TEST(r_.status == (expected_status), r_.output);                     \
-    BOOST_TEST(contains(r_, text), "expected \"" << (text) << "\" in:\n" << r_.output); \
-  } while (0)
-
 struct Scratch {
   Scratch() {
     fs::remove_all(kDir);
@@ -288,13 +279,10 @@ BOOST_AUTO_TEST_CASE(plot_labels_from_a_csv_cannot_run_commands) {
   BOOST_TEST(!fs::exists(marker));
   BOOST_TEST(!fs::exists(kDir / "figs"));
 
-  const Run good = runWalker({"plot", "run.csv", "--out", "figs"}, 120);
-  if (io::findProgram("gnuplot").empty()) {
-    CHECK_RUN(good, 1, "gnuplot (`gnuplot`) not found");
-  } else {
-    CHECK_RUN(good, 0, "figs/fig03_tracking_rear_right.png");
-    BOOST_TEST(fs::file_size(kDir / "figs" / "fig03_tracking_rear_right.png") > 0u);
-  }
+  // gnuplot (gnuplot-nox) is a required package (tools/bootstrap.sh): the figures are drawn.
+  BOOST_TEST_REQUIRE(!io::findProgram("gnuplot").empty(), "gnuplot not found: install gnuplot-nox");
+  CHECK_RUN(runWalker({"plot", "run.csv", "--out", "figs"}, 120), 0, "figs/fig03_tracking_rear_right.png");
+  BOOST_TEST(fs::file_size(kDir / "figs" / "fig03_tracking_rear_right.png") > 0u);
   BOOST_TEST(fs::exists(kDir / "figs" / "fig05_grf_right.gp"));
 }
 

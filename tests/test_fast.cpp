@@ -31,15 +31,6 @@ struct Scratch {
 
 Run runWalker(const std::vector<std::string>& args) { return walker::test::runWalkerIn(kDir, args, 60); }
 
-bool contains(const Run& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
-
-#define CHECK_RUN(run, expected_status, text)                                             \
-  do {                                                                                    \
-    const Run& r_ = (run);                                                                \
-    BOOST_TEST(r_.status == (expected_status), r_.output);                                \
-    BOOST_TEST(contains(r_, text), "expected \"" << (text) << "\" in:\n" << r_.output);   \
-  } while (0)
-
 }  // namespace
 
 BOOST_FIXTURE_TEST_SUITE(fast, Scratch)

@@ -947,10 +947,10 @@ BOOST_AUTO_TEST_CASE(plots_with_gnuplot_and_without) {
   BOOST_TEST(fs::exists(tmp / "run" / "plots" / "eq22.dat"));
   BOOST_TEST(!fs::exists(tmp / "run" / "plots" / "eq22.png"));
 
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    BOOST_TEST_MESSAGE("gnuplot not installed: the PNG part is skipped");
-    return;
-  }
+  // gnuplot (Debian's gnuplot-nox) is a required package (tools/bootstrap.sh): without it
+  // this test fails rather than skip the half that draws.
+  BOOST_TEST_REQUIRE(std::system("command -v gnuplot >/dev/null 2>&1") == 0,
+                     "gnuplot not found: install gnuplot-nox (tools/bootstrap.sh)");
   rep::writeReport(rep::readTrials(tmp / "run"), tmp / "run", rep::ReportOptions{});
   const std::string md = readFile(tmp / "run" / "report.md");
   BOOST_TEST(contains(md, "![eq22](plots/eq22.png)"), md);

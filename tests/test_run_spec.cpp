@@ -44,14 +44,21 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
   BOOST_TEST((main.host.mode == suite.run.mode));
   BOOST_TEST(main.host.rate_hz == suite.run.rate_hz);
 
+  // An experiment's run: what the suite file says it changes (read from the suite, not
+  // restated here), and the defaults where it changes nothing.
   const verify::Job* damped = firstJob(jobs, "damped", suite);
   BOOST_TEST_REQUIRE(damped != nullptr);
+  const verify::RunConfig& damped_run = suite.experiments[damped->experiment].run;
+  BOOST_TEST_REQUIRE(damped_run.kd.has_value());
+  BOOST_TEST(!damped_run.kp.has_value());
   const verify::RunSetup d = setup(*damped);
-  BOOST_TEST(d.host.law.gains.K_D == Eigen::VectorXd::Constant(n, 0.5));
+  BOOST_TEST(d.host.law.gains.K_D == Eigen::VectorXd::Constant(n, *damped_run.kd));
+  BOOST_TEST(*damped_run.kd != defaults.K_D[0]);  // a change the run can show
   BOOST_TEST(d.host.law.gains.K_P == defaults.K_P);
-  BOOST_TEST((d.host.mode == host::Mode::continuous));
-  BOOST_TEST((d.sim.integrator == sim::IntegratorKind::cpodes));
-  BOOST_TEST(d.sim.duration == 2.0);
+  BOOST_TEST((d.host.mode == damped_run.mode));
+  BOOST_TEST((d.sim.integrator == damped_run.integrator));
+  BOOST_TEST(d.sim.duration == damped_run.duration);
+  BOOST_TEST(d.sim.accuracy == damped_run.accuracy);
 
   const verify::Job* locked = firstJob(jobs, "fixed-base-passivity", suite);
   BOOST_TEST_REQUIRE(locked != nullptr);
@@ -73,8 +80,8 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
   setup(*tracking).host.reference->evaluate(0.37, q, qd);
   BOOST_TEST((q - Eigen::Map<const Eigen::VectorXd>(m.posture.data(), n)).cwiseAbs().maxCoeff() > 1e-3);
 
-  // Map points: their gains, nothing else changed.
-  int maps = 0;
+  // Map points: their gains, nothing else changed; one job per grid point of each map.
+  std::size_t maps = 0;
   for (const verify::Job& j : jobs) {
     if (j.study != "map") continue;
     ++maps;
@@ -82,7 +89,10 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
     BOOST_TEST(p.host.law.gains.K_P[0] == *j.config.kp);
     BOOST_TEST(p.host.law.gains.K_D[0] == *j.config.kd);
   }
-  BOOST_TEST(maps == 72);
+  std::size_t grid = 0;
+  for (const verify::StabilityMap& map : suite.maps) grid += static_cast<std::size_t>(map.kp_n * map.kd_n);
+  BOOST_TEST(grid > 0u);
+  BOOST_TEST(maps == grid);
 }
 
 BOOST_AUTO_TEST_CASE(the_realistic_tier_is_sampled_with_limits_and_sensors) {

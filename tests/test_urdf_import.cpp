@@ -600,11 +600,13 @@ BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
   BOOST_TEST(runCli("simulate --morphology " + pup + " --duration 0.1 --out " + csv, out) == 0, out);
   BOOST_TEST(runCli("plot " + csv + " --out " + figs, out) == 2, out);
   BOOST_TEST(contains(out, "--morphology"), out);
-  const int status = runCli("plot " + csv + " --out " + figs + " --morphology " + pup, out);
-  BOOST_TEST((status == 0 || status == 1), out);  // 1: no gnuplot, the scripts are written
+  // gnuplot (Debian's gnuplot-nox) is a required package (tools/bootstrap.sh): the figures
+  // are drawn, status 0, not just their scripts written (status 1 says gnuplot is missing).
+  BOOST_TEST(runCli("plot " + csv + " --out " + figs + " --morphology " + pup, out) == 0, out);
   std::ifstream gp(kTmp / "figs" / "fig03_tracking_rear_right.gp");
   const std::string script((std::istreambuf_iterator<char>(gp)), {});
   BOOST_TEST(contains(script, "RR_hip_roll"), script);  // the rear right leg, rear to front
+  BOOST_TEST(std::filesystem::file_size(kTmp / "figs" / "fig03_tracking_rear_right.png") > 0u);
 }
 
 // The suite on an imported robot: its stance family drawn around its own posture, inside

@@ -1,5 +1,6 @@
 // The walker command as the CLI tests run it: build/bin/walker with arguments, in a working
-// directory, under a timeout, its output captured.  Include after <boost/test/unit_test.hpp>
+// directory, under a timeout, its output captured; and CHECK_RUN, its exit status and a
+// text its output must contain, checked together.  Include after <boost/test/unit_test.hpp>
 // (it checks with BOOST_TEST); the test target defines WALKER_BIN_DIR.
 #pragma once
 
@@ -33,4 +34,19 @@ inline Run runWalkerIn(const std::filesystem::path& dir, const std::vector<std::
   return {r.exit_code, r.output};
 }
 
+/// Whether the run's output (standard output and error) contains `text`.
+inline bool contains(const Run& r, const std::string& text) {
+  return r.output.find(text) != std::string::npos;
+}
+
 }  // namespace walker::test
+
+/// The run's exit status is `expected_status` and its output contains `text` (each a
+/// test failure showing the output).
+#define CHECK_RUN(run, expected_status, text)                                              \
+  do {                                                                                     \
+    const ::walker::test::Run& r_ = (run);                                                 \
+    BOOST_TEST(r_.status == (expected_status), r_.output);                                 \
+    BOOST_TEST(::walker::test::contains(r_, text),                                         \
+               "expected \"" << (text) << "\" in:\n" << r_.output);                        \
+  } while (0)

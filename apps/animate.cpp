@@ -18,6 +18,7 @@
 #include <walker/controller/constants.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/robot.hpp>
+#include <walker/verification/csv_schema.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::apps {
@@ -32,7 +33,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPoseAxes[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+namespace csv = sim::csv;
+
+/// A body's pose columns (its origin, then its orientation's quaternion, w first) and a
+/// foot's force columns, in the order the page reads them.
+const csv::Column* const kPose[7] = {&csv::pose_x,  &csv::pose_y,  &csv::pose_z, &csv::pose_qw,
+                                     &csv::pose_qx, &csv::pose_qy, &csv::pose_qz};
+const csv::Column* const kForce[3] = {&csv::F_x, &csv::F_y, &csv::F_z};
+const csv::Column* const kTrunk[3] = {&csv::trunk_x, &csv::trunk_y, &csv::trunk_z};
 constexpr const char* kLinks[3] = {"coxa", "femur", "tibia"};
 // One colour per leg (cycled), the trunk grey-blue.
 constexpr const char* kLegColours[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4",
@@ -298,11 +306,12 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
 
   const std::vector<std::string> bodies = sim::bodyNames(morph);
   const std::vector<FootDrawing> feet = feetOf(morph, bodies);
-  std::vector<std::string> wanted = {"t", "trunk_x", "trunk_y", "trunk_z"};
+  std::vector<std::string> wanted = {csv::t.name()};
+  for (const csv::Column* c : kTrunk) wanted.push_back(c->name());
   for (const std::string& b : bodies)
-    for (const char* a : kPoseAxes) wanted.push_back("pose_" + b + "_" + a);
+    for (const csv::Column* c : kPose) wanted.push_back(c->name(b));
   for (const FootDrawing& f : feet)
-    for (const char* a : {"x", "y", "z"}) wanted.push_back("F_" + f.name + "_" + a);
+    for (const csv::Column* c : kForce) wanted.push_back(c->name(f.name));
   const std::vector<std::string> missing = missingColumns(tab, wanted);
   if (!missing.empty()) {
     std::string list;
@@ -325,7 +334,7 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   // Arrows: the static load of one foot, m g / feet, is drawn 5 cm long.
   run += ",\"force_scale\":";
   appendNumber(run, 0.05 / (morph.totalMass() * kGravity / static_cast<double>(feet.size())), 6);
-  run += ",\"t\":" + interleaved(tab, {"t"}, 8);
+  run += ",\"t\":" + interleaved(tab, {csv::t.name()}, 8);
   run += ",\"bodies\":[";
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const Shape& s = shape.at(bodies[b]);
@@ -342,17 +351,18 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   run += "],\"pose\":[";
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     std::vector<std::string> cols;
-    for (const char* a : kPoseAxes) cols.push_back("pose_" + bodies[b] + "_" + a);
+    for (const csv::Column* c : kPose) cols.push_back(c->name(bodies[b]));
     run += (b ? "," : "") + interleaved(tab, cols, 6);
   }
   run += "],\"force\":[";
   for (std::size_t l = 0; l < feet.size(); ++l) {
     std::vector<std::string> cols;
-    for (const char* a : {"x", "y", "z"}) cols.push_back("F_" + feet[l].name + "_" + a);
+    for (const csv::Column* c : kForce) cols.push_back(c->name(feet[l].name));
     run += (l ? "," : "") + interleaved(tab, cols, 5);
   }
-  run += "],\"trunk\":" + interleaved(tab, {"trunk_x", "trunk_y", "trunk_z"}, 6);
-  if (tab.has("kappa")) run += ",\"kappa\":" + interleaved(tab, {"kappa"}, 5);
+  run += "],\"trunk\":" +
+         interleaved(tab, {csv::trunk_x.name(), csv::trunk_y.name(), csv::trunk_z.name()}, 6);
+  if (tab.has(csv::kappa.name())) run += ",\"kappa\":" + interleaved(tab, {csv::kappa.name()}, 5);
   run += "}";
 
   const std::string three(assets::three_js), orbit(assets::orbit_js);

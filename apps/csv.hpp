@@ -1,5 +1,5 @@
-// Reading a trajectory CSV of `walker simulate --out` (columns: README.md) into columns
-// of numbers, for the figures (apps/plot.hpp) and the animation (apps/animate.hpp).
+// Reading a trajectory CSV of `walker simulate --out` (columns: verification/csv_schema.hpp,
+// README.md) into columns of numbers, for the figures (apps/plot.hpp) and the animation (apps/animate.hpp).
 #pragma once
 
 #include <cstddef>
@@ -23,7 +23,13 @@ struct Table {
   std::vector<std::vector<double>> cols;
 
   bool has(const std::string& c) const { return index.count(c) != 0; }
-  const std::vector<double>& col(const std::string& c) const { return cols.at(index.at(c)); }
+  /// Column c (its name from verification/csv_schema.hpp); throws CsvError naming c when
+  /// the table has none (the readers check with missingColumns first).
+  const std::vector<double>& col(const std::string& c) const {
+    const auto it = index.find(c);
+    if (it == index.end()) throw CsvError("no column \"" + c + "\" in the CSV (columns: README.md)");
+    return cols[it->second];
+  }
   std::size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
 };
 

@@ -16,12 +16,14 @@
 #include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
 #include <walker/model/json_reader.hpp>
+#include <walker/verification/csv_schema.hpp>
 
 namespace walker::apps {
 
 namespace {
 
 namespace fs = std::filesystem;
+namespace csv = sim::csv;
 
 constexpr const char* kLegJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 constexpr const char* kLegJointTitles[3] = {"hip yaw", "hip pitch", "knee"};
@@ -162,7 +164,7 @@ bool allEqual(const std::vector<double>& y, double value) {
 /// The rows of `tab` with t in [t0, t1], every column cut alike.
 Table window(const Table& tab, double t0, double t1) {
   Table w = tab;
-  const std::vector<double>& t = tab.col("t");
+  const std::vector<double>& t = tab.col(csv::t.name());
   for (std::size_t c = 0; c < tab.cols.size(); ++c) {
     w.cols[c].clear();
     for (std::size_t r = 0; r < t.size(); ++r)
@@ -208,10 +210,9 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   std::vector<std::string> legs;
   std::map<std::string, int> joint_number;
   for (const std::string& c : tab.names) {
-    if (c.size() > 4 && c.compare(0, 2, "F_") == 0 && c.compare(c.size() - 2, 2, "_z") == 0)
-      legs.push_back(c.substr(2, c.size() - 4));
-    if (c.size() > 2 && c.compare(0, 2, "q_") == 0)
-      joint_number.emplace(c.substr(2), static_cast<int>(joint_number.size()) + 1);
+    if (const auto leg = csv::F_z.match(c)) legs.push_back(*leg);
+    if (const auto joint = csv::q.match(c))
+      joint_number.emplace(*joint, static_cast<int>(joint_number.size()) + 1);
   }
   const std::size_t n_right = std::max<std::size_t>(1, legs.size() / 2);
   std::vector<std::string> right(legs.begin(), legs.begin() + std::min(n_right, legs.size()));
@@ -229,17 +230,18 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   }
   auto jointOf = [&](const std::string& leg, int j) { return leg_joints.at(leg)[j]; };
 
-  std::vector<std::string> wanted = {"t"};
+  std::vector<std::string> wanted = {csv::t.name()};
   for (const std::string& leg : right) {
-    wanted.push_back("F_" + leg + "_z");
+    wanted.push_back(csv::F_z.name(leg));
     for (int j = 0; j < 3; ++j)
-      for (const char* prefix : {"q_", "qdes_", "qd_", "tau_", "taupss_"})
-        wanted.push_back(prefix + jointOf(leg, j));
+      for (const csv::Column* c : {&csv::q, &csv::qdes, &csv::qd, &csv::tau, &csv::taupss})
+        wanted.push_back(c->name(jointOf(leg, j)));
   }
-  for (const char* c : {"com_vx", "com_vy", "com_vz", "sigma", "f_v", "p_s", "kappa"})
-    wanted.push_back(c);
+  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma, &csv::f_v,
+                               &csv::p_s, &csv::kappa})
+    wanted.push_back(c->name());
   std::vector<std::string> missing = missingColumns(tab, wanted);
-  if (legs.empty()) missing.push_back("F_<leg>_z (no leg force column at all)");
+  if (legs.empty()) missing.push_back(csv::F_z.name("<leg>") + " (no leg force column at all)");
   if (!missing.empty()) {
     std::string list;
     for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
@@ -268,7 +270,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     return 2;
   }
 
-  const std::vector<double>& t = tab.col("t");
+  const std::vector<double>& t = tab.col(csv::t.name());
   const std::size_t rows = tab.rows();
   auto jointTitle = [&](const std::string& leg, int j) {
     const std::string name = jointOf(leg, j);
@@ -292,8 +294,8 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
       const std::string role =
           options.right_legs.empty() ? std::string(" (") + kLegJointTitles[j] + ")" : "";
       Panel p{jointTitle(leg, j) + role, "angle [rad]"};
-      p.series.push_back({"q " + jn, tab.col("q_" + jn), "lw 1.5 " + colour(0)});
-      p.series.push_back({"q_d " + jn, tab.col("qdes_" + jn), "lw 1.5 dt 2 " + colour(1)});
+      p.series.push_back({"q " + jn, tab.col(csv::q.name(jn)), "lw 1.5 " + colour(0)});
+      p.series.push_back({"q_d " + jn, tab.col(csv::qdes.name(jn)), "lw 1.5 dt 2 " + colour(1)});
       f.panels.push_back(std::move(p));
     }
     figs.push_back(std::move(f));
@@ -308,11 +310,11 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
              "Vertical ground reaction forces (right legs: " + right_names + ")", {}};
     for (std::size_t k = 0; k < right.size(); ++k) {
       Panel p{"leg " + right[k], "F_z [N]"};
-      const std::string seen_col = "seen_F_" + right[k] + "_z";
+      const std::string seen_col = csv::seen_F_z.name(right[k]);
       if (tab.has(seen_col))
         p.series.push_back({"F_z " + right[k] + " (" + seen + ")", tab.col(seen_col),
                             "lw 1.5 " + colour(k)});
-      p.series.push_back({"F_z " + right[k] + " (simulated)", tab.col("F_" + right[k] + "_z"),
+      p.series.push_back({"F_z " + right[k] + " (simulated)", tab.col(csv::F_z.name(right[k])),
                           tab.has(seen_col) ? kReference : "lw 1.5 " + colour(k)});
       f.panels.push_back(std::move(p));
     }
@@ -320,33 +322,35 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   }
 
   // Figs. 6, 8: joint velocities and torques, one panel per right leg.
-  auto perJoint = [&](const std::string& name, const std::string& title, const char* prefix,
+  auto perJoint = [&](const std::string& name, const std::string& title, const csv::Column& column,
                       const std::string& symbol, const std::string& ylabel) {
     Figure f{name, title + " (right legs: " + right_names + ")", {}};
     for (const std::string& leg : right) {
       Panel p{"leg " + leg, ylabel};
       for (int j = 0; j < 3; ++j)
         p.series.push_back({symbol + " " + jointTitle(leg, j),
-                            tab.col(prefix + jointOf(leg, j)), "lw 1.5 " + colour(j)});
+                            tab.col(column.name(jointOf(leg, j))), "lw 1.5 " + colour(j)});
       f.panels.push_back(std::move(p));
     }
     figs.push_back(std::move(f));
   };
-  perJoint("fig06_joint_velocities_right", "Joint velocities", "qd_", "qdot", "rate [rad/s]");
+  perJoint("fig06_joint_velocities_right", "Joint velocities", csv::qd, "qdot", "rate [rad/s]");
 
   // Fig. 7: the CoM velocity the controller estimated (the paper's), the exact one beside
   // it.  One panel per axis.
   {
     Figure f{"fig07_com_velocity", "Cartesian CoM velocity (Ground frame)", {}};
+    const csv::Column* seen_v[3] = {&csv::seen_com_vx, &csv::seen_com_vy, &csv::seen_com_vz};
+    const csv::Column* com_v[3] = {&csv::com_vx, &csv::com_vy, &csv::com_vz};
     int k = 0;
     for (const char* a : {"x", "y", "z"}) {
       Panel p{std::string("v_c,") + a, "velocity [m/s]"};
-      const std::string seen_col = std::string("seen_com_v") + a;
+      const std::string seen_col = seen_v[k]->name();
       if (tab.has(seen_col))
         p.series.push_back({std::string("v_c,") + a + " (" + seen + ")", tab.col(seen_col),
                             "lw 1.5 " + colour(k)});
       p.series.push_back({std::string("v_c,") + a + " (simulated)",
-                          tab.col(std::string("com_v") + a),
+                          tab.col(com_v[k]->name()),
                           tab.has(seen_col) ? kReference : "lw 1.5 " + colour(k)});
       ++k;
       f.panels.push_back(std::move(p));
@@ -354,7 +358,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     figs.push_back(std::move(f));
   }
 
-  perJoint("fig08_torques_right", "Joint torques (input signals)", "tau_", "tau", "torque [N m]");
+  perJoint("fig08_torques_right", "Joint torques (input signals)", csv::tau, "tau", "torque [N m]");
 
   // Fig. 9: total PSS torque per right leg; the budget's bound as a note and, where it
   // falls inside the data's range, as lines (the y range is the data's).
@@ -367,7 +371,7 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     for (std::size_t k = 0; k < right.size(); ++k) {
       std::vector<double> sum(rows, 0.0);
       for (int j = 0; j < 3; ++j) {
-        const auto& c = tab.col("taupss_" + jointOf(right[k], j));
+        const auto& c = tab.col(csv::taupss.name(jointOf(right[k], j)));
         for (std::size_t r = 0; r < rows; ++r) sum[r] += c[r];
       }
       any = any || !allEqual(sum, 0.0);
@@ -397,20 +401,20 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   // own, so that curves which coincide where the budget does not bind stay apart.
   {
     Figure f{"fig10_fv_minus_ps", "Power signal f_v - p_s (the applied sigma of law (36))", {}};
-    const bool has_sigma = !allEqual(tab.col("sigma"), 0.0);
-    const bool has_fv = !allEqual(tab.col("f_v"), 0.0) || !allEqual(tab.col("p_s"), 0.0);
+    const bool has_sigma = !allEqual(tab.col(csv::sigma.name()), 0.0);
+    const bool has_fv = !allEqual(tab.col(csv::f_v.name()), 0.0) || !allEqual(tab.col(csv::p_s.name()), 0.0);
     if (has_sigma) {
       Panel p{has_fv ? "f_v - p_s, the PSS power applied" : "sigma, the PSS power applied",
               "power [W]"};
-      p.series.push_back({has_fv ? "f_v - p_s" : "sigma", tab.col("sigma"), "lw 1.5 " + colour(0)});
+      p.series.push_back({has_fv ? "f_v - p_s" : "sigma", tab.col(csv::sigma.name()), "lw 1.5 " + colour(0)});
       f.panels.push_back(std::move(p));
     }
     if (has_fv) {
       Panel a{"f_v, the power law (36) asks for", "power [W]"};
-      a.series.push_back({"f_v", tab.col("f_v"), "lw 1.5 " + colour(1)});
+      a.series.push_back({"f_v", tab.col(csv::f_v.name()), "lw 1.5 " + colour(1)});
       f.panels.push_back(std::move(a));
       Panel b{"p_s = f_v - sigma, withheld by the PSS budget", "power [W]"};
-      b.series.push_back({"p_s", tab.col("p_s"), "lw 1.5 " + colour(2)});
+      b.series.push_back({"p_s", tab.col(csv::p_s.name()), "lw 1.5 " + colour(2)});
       f.panels.push_back(std::move(b));
     }
     if (f.panels.empty())
@@ -424,17 +428,17 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   {
     Figure f{"fig11_kappa", "Proportional gain modulation", {}};
     Panel p{"stiffness modulation kappa, K_P = kappa K_P,nom", "kappa [-]"};
-    p.series.push_back({"kappa", tab.col("kappa"), "lw 2 " + colour(0)});
+    p.series.push_back({"kappa", tab.col(csv::kappa.name()), "lw 2 " + colour(0)});
     f.panels.push_back(std::move(p));
     if (options.kp_nominal > 0) {
-      std::vector<double> kp = tab.col("kappa");
+      std::vector<double> kp = tab.col(csv::kappa.name());
       for (double& x : kp) x *= options.kp_nominal;
       Panel g{"effective proportional gain (K_P,nom = " + num(options.kp_nominal) + " N m/rad)",
               "K_P [N m/rad]"};
       g.series.push_back({"K_P = kappa x K_P,nom", std::move(kp), "lw 2 " + colour(1)});
       f.panels.push_back(std::move(g));
     }
-    if (allEqual(tab.col("kappa"), 1.0) && allEqual(tab.col("f_v"), 0.0))
+    if (allEqual(tab.col(csv::kappa.name()), 1.0) && allEqual(tab.col(csv::f_v.name()), 0.0))
       skipped.push_back({f.name, "kappa is 1 throughout and f_v is zero: only law (36) "
                                  "modulates its stiffness"});
     else

@@ -11,9 +11,11 @@
 #include <sstream>
 
 #include <walker/apps/plot.hpp>
+#include <walker/verification/csv_schema.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;
+namespace csv = walker::sim::csv;
 
 namespace {
 
@@ -32,15 +34,16 @@ const char* kJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 fs::path writeCsv(const fs::path& dir, bool pss) {
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::vector<std::string> cols = {"t"};
+  std::vector<std::string> cols = {csv::t.name()};
   for (const char* leg : {"RR", "FR", "FL", "RL"}) {
-    cols.push_back(std::string("F_") + leg + "_z");
+    cols.push_back(csv::F_z.name(leg));
     for (const char* j : kJoints)
-      for (const char* p : {"q_", "qdes_", "qd_", "tau_", "taupss_"})
-        cols.push_back(std::string(p) + leg + "_" + j);
+      for (const csv::Column* c : {&csv::q, &csv::qdes, &csv::qd, &csv::tau, &csv::taupss})
+        cols.push_back(c->name(std::string(leg) + "_" + j));
   }
-  for (const char* c : {"com_vx", "com_vy", "com_vz", "sigma", "f_v", "p_s", "kappa"})
-    cols.push_back(c);
+  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma, &csv::f_v,
+                               &csv::p_s, &csv::kappa})
+    cols.push_back(c->name());
   const fs::path csv = dir / "run.csv";
   std::ofstream out(csv);
   for (size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
@@ -50,11 +53,11 @@ fs::path writeCsv(const fs::path& dir, bool pss) {
     for (size_t i = 0; i < cols.size(); ++i) {
       const std::string& c = cols[i];
       double v = 0.01 * r;
-      if (c == "t") v = t;
-      else if (c.rfind("taupss_", 0) == 0) v = pss ? 0.2 : 0;
-      else if (c == "sigma" || c == "f_v") v = pss ? 0.5 - 0.1 * r : 0;
-      else if (c == "p_s") v = 0;
-      else if (c == "kappa") v = pss ? 1 - 0.05 * r : 1;
+      if (c == csv::t.name()) v = t;
+      else if (csv::taupss.match(c)) v = pss ? 0.2 : 0;
+      else if (c == csv::sigma.name() || c == csv::f_v.name()) v = pss ? 0.5 - 0.1 * r : 0;
+      else if (c == csv::p_s.name()) v = 0;
+      else if (c == csv::kappa.name()) v = pss ? 1 - 0.05 * r : 1;
       out << (i ? "," : "") << v;
     }
     out << "\n";

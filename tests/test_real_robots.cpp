@@ -33,9 +33,12 @@
 #include <string>
 #include <vector>
 
+#include <walker/verification/csv_schema.hpp>
+
 #include "support/run_walker.hpp"
 
 namespace fs = std::filesystem;
+namespace csv = walker::sim::csv;
 
 namespace {
 
@@ -131,14 +134,14 @@ void feetUnderHips(const Robot& r, const fs::path& dir, const fs::path& model) {
       BOOST_TEST_REQUIRE(std::regex_search(shown.output, m, line), shown.output);
       const std::string body = m[1];
       const double c[3] = {std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
-      const double w = column("pose_" + body + "_qw"), x = column("pose_" + body + "_qx"),
-                   y = column("pose_" + body + "_qy"), z = column("pose_" + body + "_qz");
+      const double w = column(csv::pose_qw.name(body)), x = column(csv::pose_qx.name(body)),
+                   y = column(csv::pose_qy.name(body)), z = column(csv::pose_qz.name(body));
       // The x row of the body's rotation matrix, from its unit quaternion.
-      const double foot_x = column("pose_" + body + "_x") + (1 - 2 * (y * y + z * z)) * c[0] +
+      const double foot_x = column(csv::pose_x.name(body)) + (1 - 2 * (y * y + z * z)) * c[0] +
                             2 * (x * y - w * z) * c[1] + 2 * (x * z + w * y) * c[2];
       std::string hip = r.hip;
       hip.replace(hip.find("{leg}"), 5, foot.substr(0, 2));
-      const double hip_x = column("pose_" + hip + "_x");
+      const double hip_x = column(csv::pose_x.name(hip));
       BOOST_TEST(std::abs(foot_x - hip_x) < 0.02 * r.leg_length,
                  foot << " at x = " << foot_x << " m, its hip " << hip << " at " << hip_x << " m");
     }

@@ -18,6 +18,8 @@ target_link_libraries(walker_verification PUBLIC walker_host walker_io Threads::
 target_link_libraries(walker_verification PRIVATE NLopt::nlopt_cxx)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
 target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
+# The trajectory CSV's columns (csv_schema.hpp: the writer's and every reader's).
+target_sources(walker_verification PRIVATE csv_schema.cpp)
 # The report, one job a file (report_internal.hpp lists them).
 target_sources(walker_verification PRIVATE report.cpp report_merge.cpp report_summary.cpp
                report_markdown.cpp report_plots.cpp report_robustness.cpp)

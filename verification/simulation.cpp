@@ -333,33 +333,22 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
   return r;
 }
 
-// The rows by std::to_chars into one buffer per row (one stream write, no locale, no
+// The header and every row from the one schema (verification/csv_schema.hpp), the rows by
+// std::to_chars into one buffer per row (one stream write, no locale, no
 // flush): the shortest decimal that reads back as the same double (strtod, Python's float),
 // i.e. at most 17 significant digits.  The header goes out with the first row, so that
 // every write, and every failure to write, happens in write(): a row of several kB goes
 // straight to the file (libstdc++ bypasses its buffer for writes of 1 kB and more), and
 // io::AtomicFile::good(), called right after write(), must see the errno of that failure.
 CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(out) {
-  std::string h = "t";
-  auto col = [&](const std::string& name) { h += ','; h += name; };
-  for (const char* prefix : {"q_", "qd_", "tau_", "qdes_", "qddes_", "taupss_"})
-    for (const auto& j : model.joints()) col(prefix + j.name);
-  for (const auto& f : model.feet())
-    for (const char* a : {"x", "y", "z"}) col("F_" + f.leg + '_' + a);
-  h += ",com_x,com_y,com_z,com_vx,com_vy,com_vz"
-       ",trunk_x,trunk_y,trunk_z,trunk_roll,trunk_pitch,trunk_yaw"
-       ",trunk_vx,trunk_vy,trunk_vz,trunk_wx,trunk_wy,trunk_wz"
-       ",kinetic_energy,potential_gravity,potential_contact,dissipated_contact"
-       ",actuator_work,contact_work,energy_residual";
-  // The rest of the ledger, by the table's names (W_act and W_c are the two above).
-  for (std::size_t i = 2; i < host::kLedgerSize; ++i) col(host::kLedgerTerms[i].name);
-  h += ",kappa,sigma,pss_power,pss_active,f_v,p_s,spring_energy,feet_in_contact";
-  h += ",seen_com_vx,seen_com_vy,seen_com_vz";
-  for (const auto& f : model.feet()) col("seen_F_" + f.leg + "_z");
-  for (const std::string& b : bodyNames(model.morphology()))
-    for (const char* a : {"x", "y", "z", "qw", "qx", "qy", "qz"}) col("pose_" + b + '_' + a);
-  columns_ = static_cast<std::size_t>(std::count(h.begin(), h.end(), ',')) + 1;
-  header_ = std::move(h) + '\n';
+  csv::Entities e;
+  for (const auto& j : model.joints()) e.joints.push_back(j.name);
+  for (const auto& f : model.feet()) e.feet.push_back(f.leg);
+  e.bodies = bodyNames(model.morphology());
+  columns_ = csv::fileColumns(e);
+  for (const csv::FileColumn& c : columns_) header_ += (header_.empty() ? "" : ",") + c.name;
+  header_ += '\n';
+  first_.assign(columns_.size(), 0.0);
 }
 
 namespace {
@@ -373,45 +362,29 @@ struct RowBuffer {
     if (r.ec != std::errc()) throw std::logic_error("CsvWriter: row buffer too small");
     p = r.ptr;
   }
-  void put(int x) { p = std::to_chars(p, end, x).ptr; }
   void sep() { *p++ = ','; }
-  void field(double x) { sep(), put(x); }
-  void field(int x) { sep(), put(x); }
 };
 
-/// The longest field: "-2.2250738585072014e-308" is 24 characters, an int 11; and its comma.
+/// The longest field: "-2.2250738585072014e-308" is 24 characters; and its comma.  (The
+/// counts and flags, pss_active and feet_in_contact, are whole doubles: "1", "4".)
 constexpr std::size_t kMaxField = 26;
 
 }  // namespace
 
 void CsvWriter::write(const Sample& s) {
-  if (!started_) e0_ = s.physicsEnergy(), started_ = true;
-  // Every field of the row, counted so that a Sample of other sizes than the header's
-  // columns cannot overrun the buffer (it throws instead).
-  const std::size_t fields =
-      1 + s.q.size() + s.qdot.size() + s.tau.size() + s.q_des.size() + s.qdot_des.size() +
-      s.tau_pss.size() + s.foot_force.size() + 18 + 7 + (host::kLedgerSize - 2) + 8 + 3 +
-      s.seen_foot_fz.size() + s.body_pose.size();
-  row_.resize(std::max(fields, columns_) * kMaxField + 1);
+  row_.resize(columns_.size() * kMaxField + 1);
   RowBuffer b{row_.data(), row_.data() + row_.size()};
-  b.put(s.t);
-  for (const auto* v : {&s.q, &s.qdot, &s.tau, &s.q_des, &s.qdot_des, &s.tau_pss})
-    for (double x : *v) b.field(x);
-  for (double x : s.foot_force) b.field(x);
-  for (const double* a : {s.com, s.com_vel, s.trunk_pos, s.trunk_rpy, s.trunk_vel, s.trunk_omega})
-    for (int i = 0; i < 3; ++i) b.field(a[i]);
-  const host::Ledger& l = s.ledger;
-  for (double x : {s.kinetic_energy, s.potential_gravity, s.potential_contact,
-                   s.dissipated_contact, l.W_act, l.W_c, s.physicsEnergy() - e0_})
-    b.field(x);
-  for (std::size_t i = 2; i < host::kLedgerSize; ++i) b.field(l.*host::kLedgerTerms[i].member);
-  for (double x : {s.kappa, s.sigma, s.pss_power}) b.field(x);
-  b.field(s.pss_active ? 1 : 0);
-  for (double x : {s.f_v, s.p_s, s.spring_energy}) b.field(x);
-  b.field(s.feet_in_contact);
-  for (double x : s.seen_com_vel) b.field(x);
-  for (const auto* v : {&s.seen_foot_fz, &s.body_pose})
-    for (double x : *v) b.field(x);
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    const csv::FileColumn& c = columns_[i];
+    double x = c.column->value(s, c.k);
+    if (c.column->from_first_row) {
+      if (!started_) first_[i] = x;
+      x -= first_[i];
+    }
+    if (i) b.sep();
+    b.put(x);
+  }
+  started_ = true;
   *b.p++ = '\n';
   if (!header_.empty()) {
     out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));

@@ -13,6 +13,7 @@
 
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/walker_model.hpp>
+#include <walker/verification/csv_schema.hpp>
 #include <walker/verification/recorder.hpp>
 #include <walker/verification/sample.hpp>
 
@@ -113,7 +114,8 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
 /// "<leg>_coxa", "<leg>_femur", "<leg>_tibia" per leg, "trunk_<child>" per trunk joint.
 std::vector<std::string> bodyNames(const model::Morphology& m);
 
-/// Writes samples as CSV (columns documented in README.md): every number as the shortest
+/// Writes samples as CSV (the columns of verification/csv_schema.hpp, documented in
+/// README.md): every number as the shortest
 /// decimal that reads back as the same double (std::to_chars; at most 17 significant
 /// digits), so that a reader (apps::readCsv, strtod) gets the recorded values bit for bit.
 /// One stream write per row and no flush: the stream's state says whether a write failed.
@@ -127,10 +129,10 @@ class CsvWriter {
  private:
   std::ostream& out_;
   std::string header_;       ///< until the first row is written
-  std::size_t columns_ = 0;  ///< of the header
+  std::vector<csv::FileColumn> columns_;
+  std::vector<double> first_;  ///< the first row's values (of the from_first_row columns)
   std::vector<char> row_;    ///< the row being formatted (reused)
   bool started_ = false;
-  double e0_ = 0;
 };
 
 }  // namespace walker::sim

@@ -1,18 +1,28 @@
-# One Boost.Test executable per source file it tests, run by CTest.  Labels: "slow" for
-# the tests that take more than about 5 s in an optimised build (SLOW), "fast" for the
-# others (`ctest -L fast`: what the sanitizer build runs in .ci/run).  A timeout makes a
-# hang a failure.
+# One Boost.Test executable per source file it tests, run by CTest.  Labels from measured
+# times (docs/dev.md, "Test labels"): "fast" for the tests that take at most 10 s each in an
+# optimised build on a loaded 2-core machine (`ctest -L fast`: the sanitizer build of
+# .ci/run runs them), "slow" for the others (SLOW).  SPLIT: one executable, two tests: its
+# cases labelled `*boost::unit_test::label("slow")` run as <name>_slow (label slow), the
+# rest as <name> (label fast).  A timeout makes a hang a failure.
 function(walker_test name)
-  cmake_parse_arguments(T "SLOW" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "SLOW;SPLIT" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     WALKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALKER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_test(NAME ${name} COMMAND ${name} --log_level=warning --color_output=no)
-  if(T_SLOW)
-    set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800)
-  else()
+  set(_opts --log_level=warning --color_output=no)
+  if(T_SPLIT)
+    add_test(NAME ${name} COMMAND ${name} --run_test=!@slow ${_opts})
+    add_test(NAME ${name}_slow COMMAND ${name} --run_test=@slow ${_opts})
     set_tests_properties(${name} PROPERTIES LABELS fast TIMEOUT 600)
+    set_tests_properties(${name}_slow PROPERTIES LABELS slow TIMEOUT 1800)
+  else()
+    add_test(NAME ${name} COMMAND ${name} ${_opts})
+    if(T_SLOW)
+      set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800)
+    else()
+      set_tests_properties(${name} PROPERTIES LABELS fast TIMEOUT 600)
+    endif()
   endif()
   set_property(GLOBAL APPEND PROPERTY WALKER_TEST_TARGETS_${T_SLOW} ${name})
 endfunction()
@@ -26,9 +36,13 @@ walker_test(test_json_reader LIBS walker_morphology)
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 
 # Simbody model, host and simulation (share the Simbody precompiled header)
-walker_test(test_walker_model LIBS walker_verification urdfdom::urdfdom_model)
+# SPLIT: physics_balance_standing_and_drop and presets_stand_for_five_seconds simulate 14 s
+# between them (test_walker_model_slow).
+walker_test(test_walker_model SPLIT LIBS walker_verification urdfdom::urdfdom_model)
 target_precompile_headers(test_walker_model REUSE_FROM walker_model)
-walker_test(test_urdf_import LIBS walker_verification)
+# SPLIT: the suite on an imported robot, the default gains' runs and the CLI's simulate and
+# plot run as test_urdf_import_slow.
+walker_test(test_urdf_import SPLIT LIBS walker_verification)
 walker_test(test_held_damping SLOW LIBS walker_verification)
 target_precompile_headers(test_urdf_import REUSE_FROM walker_model)
 add_dependencies(test_urdf_import walker)  # runs the CLI
@@ -38,7 +52,6 @@ target_precompile_headers(test_robot REUSE_FROM walker_model)
 # controller/
 walker_test(test_pss LIBS walker_controller)
 walker_test(test_laws LIBS walker_controller walker_alloc_count)
-walker_test(test_control_reference LIBS walker_controller walker_alloc_count)
 walker_test(test_control_reference LIBS walker_controller walker_alloc_count)
 walker_test(test_host LIBS walker_verification)
 target_precompile_headers(test_host REUSE_FROM walker_model)
@@ -52,8 +65,6 @@ walker_test(test_checks SLOW LIBS walker_verification)
 target_precompile_headers(test_checks REUSE_FROM walker_model)
 walker_test(test_checks_known LIBS walker_verification)
 walker_test(test_gas LIBS walker_verification)
-walker_test(test_messages LIBS walker_verification)
-walker_test(test_paper_claims LIBS walker_verification)
 walker_test(test_messages LIBS walker_verification)
 walker_test(test_paper_claims LIBS walker_verification)
 target_precompile_headers(test_checks_known REUSE_FROM walker_model)

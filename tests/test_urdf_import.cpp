@@ -577,7 +577,7 @@ BOOST_AUTO_TEST_CASE(hand_written_quadruped_stands_under_pd) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
+BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes, *boost::unit_test::label("slow")) {
   const std::string urdf = writeFile("ara.urdf", model::toUrdf(model::preset("arachnid")));
   const std::string json = (kTmp / "ara.json").string();
   std::string out;
@@ -611,7 +611,7 @@ BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
 
 // The suite on an imported robot: its stance family drawn around its own posture, inside
 // its limits; a robot with one foot is refused.
-BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot) {
+BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot, *boost::unit_test::label("slow")) {
   const Morphology m = minipup().model;
   const std::string file = writeFile("minipup.json", model::toJson(m));
   nlohmann::json suite = nlohmann::json::parse(verify::loadSuiteText("ci"));
@@ -854,7 +854,7 @@ BOOST_AUTO_TEST_CASE(imported_feet_must_carry_the_weight) {
 // The default gains of an imported robot come from its weight and legs (docs/theory.md
 // section 4.1): minipup's by the rule, a robot three times heavier three times stiffer and
 // damped; the walker keeps the paper's.
-BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot) {
+BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot, *boost::unit_test::label("slow")) {
   const Morphology m = minipup().model;
   const verify::GainRule g = verify::gainRule(m);
   BOOST_TEST_MESSAGE("minipup's gain rule: m " << g.mass << " kg, " << g.feet << " feet, leg "

@@ -179,7 +179,7 @@ BOOST_AUTO_TEST_CASE(round_trip_file_builds_identical_model) {
 
 // Physics balance (check 1): KE + PE_gravity - W_act - W_c is constant within
 // 10 × accuracy × max(|E|, 1 J), for standing and for a drop from 5 cm.
-BOOST_AUTO_TEST_CASE(physics_balance_standing_and_drop) {
+BOOST_AUTO_TEST_CASE(physics_balance_standing_and_drop, *boost::unit_test::label("slow")) {
   for (double acc : {1e-6, 1e-8}) {
     for (double drop : {0.0, 0.05}) {
       const RunStats st = run(model::preset("arachnid"), 1.0, acc, drop);
@@ -207,7 +207,7 @@ BOOST_AUTO_TEST_CASE(physics_balance_standing_and_drop) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(presets_stand_for_five_seconds) {
+BOOST_AUTO_TEST_CASE(presets_stand_for_five_seconds, *boost::unit_test::label("slow")) {
   for (const char* preset : {"mammal", "arachnid"}) {
     const model::Morphology morph = model::preset(preset);
     const RunStats st = run(morph, 5.0, 1e-6);

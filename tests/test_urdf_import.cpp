@@ -577,7 +577,7 @@ BOOST_AUTO_TEST_CASE(hand_written_quadruped_stands_under_pd) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
+BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes, *boost::unit_test::label("slow")) {
   const std::string urdf = writeFile("ara.urdf", model::toUrdf(model::preset("arachnid")));
   const std::string json = (kTmp / "ara.json").string();
   std::string out;
@@ -600,16 +600,18 @@ BOOST_AUTO_TEST_CASE(cli_writes_a_model_every_command_takes) {
   BOOST_TEST(runCli("simulate --morphology " + pup + " --duration 0.1 --out " + csv, out) == 0, out);
   BOOST_TEST(runCli("plot " + csv + " --out " + figs, out) == 2, out);
   BOOST_TEST(contains(out, "--morphology"), out);
-  const int status = runCli("plot " + csv + " --out " + figs + " --morphology " + pup, out);
-  BOOST_TEST((status == 0 || status == 1), out);  // 1: no gnuplot, the scripts are written
+  // gnuplot (Debian's gnuplot-nox) is a required package (tools/bootstrap.sh): the figures
+  // are drawn, status 0, not just their scripts written (status 1 says gnuplot is missing).
+  BOOST_TEST(runCli("plot " + csv + " --out " + figs + " --morphology " + pup, out) == 0, out);
   std::ifstream gp(kTmp / "figs" / "fig03_tracking_rear_right.gp");
   const std::string script((std::istreambuf_iterator<char>(gp)), {});
   BOOST_TEST(contains(script, "RR_hip_roll"), script);  // the rear right leg, rear to front
+  BOOST_TEST(std::filesystem::file_size(kTmp / "figs" / "fig03_tracking_rear_right.png") > 0u);
 }
 
 // The suite on an imported robot: its stance family drawn around its own posture, inside
 // its limits; a robot with one foot is refused.
-BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot) {
+BOOST_AUTO_TEST_CASE(suite_runs_on_an_imported_robot, *boost::unit_test::label("slow")) {
   const Morphology m = minipup().model;
   const std::string file = writeFile("minipup.json", model::toJson(m));
   nlohmann::json suite = nlohmann::json::parse(verify::loadSuiteText("ci"));
@@ -852,7 +854,7 @@ BOOST_AUTO_TEST_CASE(imported_feet_must_carry_the_weight) {
 // The default gains of an imported robot come from its weight and legs (docs/theory.md
 // section 4.1): minipup's by the rule, a robot three times heavier three times stiffer and
 // damped; the walker keeps the paper's.
-BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot) {
+BOOST_AUTO_TEST_CASE(default_gains_fit_the_robot, *boost::unit_test::label("slow")) {
   const Morphology m = minipup().model;
   const verify::GainRule g = verify::gainRule(m);
   BOOST_TEST_MESSAGE("minipup's gain rule: m " << g.mass << " kg, " << g.feet << " feet, leg "

@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <walker/model/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
+#include <walker/core/safe_name.hpp>
 #include <walker/verification/csv_schema.hpp>
 #include <walker/verification/simulation.hpp>
 
@@ -65,7 +66,7 @@ csv::Entities arachnid() {
   const model::WalkerModel m(model::preset("arachnid"));
   csv::Entities e;
   for (const auto& j : m.joints()) e.joints.push_back(j.name);
-  for (const auto& f : m.feet()) e.feet.push_back(f.leg);
+  for (const auto& f : m.feet()) e.feet.push_back(f.name);
   e.bodies = sim::bodyNames(m.morphology());
   return e;
 }
@@ -122,7 +123,7 @@ BOOST_AUTO_TEST_CASE(a_files_columns_are_unique_safe_and_read_back) {
   std::set<std::string> names;
   for (const csv::FileColumn& c : cols) {
     BOOST_TEST(names.insert(c.name).second, c.name << " twice");
-    BOOST_TEST(json::isSafeName(c.name), c.name);
+    BOOST_TEST(walker::isSafeName(c.name), c.name);
     // match() gives back whose column it is.
     const auto who = c.column->match(c.name);
     BOOST_TEST_REQUIRE(who.has_value(), c.name);

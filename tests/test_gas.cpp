@@ -255,7 +255,7 @@ BOOST_AUTO_TEST_CASE(the_last_stay_the_window_the_rest_scale_and_earlier_flight)
     if (x.t > 0.5 && x.t < 0.7) x.feet_in_contact = 0;
   });
   const verify::GasResult h = verify::analyseGas(hopped, options());
-  BOOST_TEST(h.cause_kind == "offset at rest");
+  BOOST_TEST(h.causeName() == "offset at rest");
   BOOST_TEST(h.cause.find("(it was airborne earlier)") != std::string::npos, h.cause);
   const auto dropped = trajectory(300, [](sim::Sample& x) {
     x.e_inf = 0.04;

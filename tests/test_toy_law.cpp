@@ -19,7 +19,7 @@
 #include <walker/controller/laws/law_file.hpp>
 #include <walker/verification/runner.hpp>
 #include <walker/verification/trial_row.hpp>
-#include <walker/tests/support/run_walker.hpp>
+#include "support/run_walker.hpp"
 
 namespace walker::test_laws {
 const control::LawDefinition& lawDefinition_toy();  // tests/laws/toy.cpp
@@ -124,9 +124,11 @@ BOOST_AUTO_TEST_CASE(the_toy_passes_the_host_and_the_checks) {
   const verify::TrialRow& row = r.rows[0];
   BOOST_TEST(row.law == "toy");
   BOOST_TEST(row.gating_passed);
-  for (const char* check : {"closure", "replay", "measurement", "pss", "rates"})
-    BOOST_TEST(row.findCheck(check) != nullptr, check);
-  BOOST_TEST(row.findCheck("claims") == nullptr);  // not a law of the paper
+  using verify::CheckId;
+  for (CheckId check :
+       {CheckId::closure, CheckId::replay, CheckId::measurement, CheckId::pss, CheckId::rates})
+    BOOST_TEST(row.findCheck(check) != nullptr, verify::checkInfo(check).name);
+  BOOST_TEST(row.findCheck(CheckId::claims) == nullptr);  // not a law of the paper
 }
 
 BOOST_AUTO_TEST_CASE(a_wrong_toy_fails_like_any_law) {

@@ -15,20 +15,11 @@
 #include <walker/controller/sensors.hpp>
 #include <walker/controller/simbody/host.hpp>
 #include <walker/core/enum_names.hpp>
+#include <walker/verification/run_kinds.hpp>
 #include <walker/verification/simulation.hpp>
 
 namespace walker::verify {
 
-/// ideal: exact measurement, no actuator limits unless asked for; realistic: sampled,
-/// torque and speed limits, the sensor and GAF models (docs/theory.md section 5, tiers).
-enum class Tier { ideal, realistic };
-constexpr EnumNames<Tier, 2> enumNames(Tier) {
-  return {"tier", {{{Tier::ideal, "ideal"}, {Tier::realistic, "realistic"}}}};
-}
-
-inline const char* toString(Tier t) { return enumToString(t); }
-/// "ideal" or "realistic"; std::invalid_argument otherwise ("tier 'x': expected ...").
-inline Tier parseTier(const std::string& s) { return enumParse<Tier>(s); }
 
 /// Where a run starts (docs/theory.md section 8.1): `touching`, the lowest foot just touching
 /// the ground (no foot loaded: the robot tips and sinks onto its feet); `standing`, every

@@ -24,10 +24,12 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <walker/controller/pss.hpp>
+#include <walker/controller/sensors.hpp>
 #include <walker/core/ledger.hpp>
 #include <walker/verification/checks.hpp>
 #include <walker/verification/robustness.hpp>
-#include <walker/verification/run_spec.hpp>
+#include <walker/verification/run_kinds.hpp>
 #include <walker/verification/study.hpp>
 
 namespace walker::verify {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 #include <walker/core/enum_names.hpp>
@@ -49,7 +50,11 @@ bool pssVector(const PssParams& p, const Eigen::Ref<const Eigen::VectorXd>& qdot
 /// where it is active, the checks test the PSS identity there: both ask this.
 inline bool pssActive(const PssParams& p, const Eigen::Ref<const Eigen::VectorXd>& qdot) {
   switch (p.form) {
-    case PssForm::paper: return (qdot.array().abs() > p.eps).any();
+    case PssForm::paper:  // a plain loop: no Eigen array comparison, whose instantiation
+                          // trips over Simbody's generic operator!= in a user's file
+      for (Eigen::Index i = 0; i < qdot.size(); ++i)
+        if (std::abs(qdot[i]) > p.eps) return true;
+      return false;
     case PssForm::min_norm: return qdot.squaredNorm() > p.eps * p.eps;
     case PssForm::regularized: return qdot.squaredNorm() >= p.eps * p.eps;
   }

@@ -106,14 +106,17 @@ BOOST_AUTO_TEST_CASE(laws_as_built_pass_every_gating_check) {
     BOOST_TEST(c.closure.pass);
     // Every check that applies to the law ran, and every one that gates passed: a check
     // that stopped running (ran false, its pass left true) fails here, as does a failing
-    // gate.  Which apply, from the paper's claim: the passivity or the Lyapunov forms by its
-    // kind, law36 for (36) alone; plausible needs the robot's limits, not given here.
+    // gate.  Which apply, from the paper's claim: the passivity or the Lyapunov forms and
+    // GAS (a stability claim's) by its kind, law36 for (36) alone; plausible needs the
+    // robot's limits, and the expectation an experiment, neither given here.
     const control::Claim::Kind kind = verify::paperClaim(id).kind;
     for (const verify::CheckInfo& k : verify::kChecks) {
       const verify::CheckResult& r = c.*k.member;
       const std::string name = k.name;
       const bool applies = name == "law36"                       ? id == control::LawId::eq36
                            : name == "plausible"                 ? false
+                           : name == "expectation"               ? false  // no experiment here
+                           : name == "gas"                       ? kind == control::Claim::Kind::lyapunov
                            : name.rfind("passivity_", 0) == 0    ? kind == control::Claim::Kind::passivity
                            : name.rfind("lyapunov_", 0) == 0     ? kind == control::Claim::Kind::lyapunov
                                                                  : true;

@@ -125,9 +125,9 @@ std::string vec3(const Eigen::Vector3d& v) { return vec3(model::Vec3{v.x(), v.y(
 std::string inertiaBox(const model::BodySpec& b, const char* colour) {
   const model::InertiaBox box = model::inertiaBox(b);
   if (!box.valid) return "";
-  const Eigen::Quaterniond q(box.pose.linear());
+  const Eigen::Quaterniond q(box.rotation);
   std::string out = "{\"kind\":\"box\",\"size\":" + vec3(box.size) +
-                    ",\"pos\":" + vec3(Eigen::Vector3d(box.pose.translation())) + ",\"quat\":[";
+                    ",\"pos\":" + vec3(box.centre) + ",\"quat\":[";
   for (double x : {q.w(), q.x(), q.y(), q.z()}) {
     if (out.back() != '[') out += ',';
     appendNumber(out, x, 8);

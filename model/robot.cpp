@@ -104,8 +104,8 @@ InertiaBox inertiaBox(const BodySpec& b) {
   const Eigen::Vector3d p = eig.eigenvalues();
   for (int a = 0; a < 3; ++a)
     box.size[a] = std::max(std::sqrt(std::max(6 * (p.sum() - 2 * p[a]) / b.mass, 0.0)), 1e-4);
-  box.pose.linear() = R;
-  box.pose.translation() = Eigen::Vector3d(b.com[0], b.com[1], b.com[2]);
+  box.rotation = R;
+  box.centre = Eigen::Vector3d(b.com[0], b.com[1], b.com[2]);
   box.valid = true;
   return box;
 }
@@ -156,7 +156,11 @@ std::vector<ContactSphere> groundContactSpheres(const Robot& r) {
     }
     if (!body.shapes.empty()) continue;
     const InertiaBox box = inertiaBox(body.inertial);
-    if (box.valid) boxSpheres(i, 0.5 * box.size, box.pose, out);
+    if (!box.valid) continue;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = box.rotation;
+    pose.translation() = box.centre;
+    boxSpheres(i, 0.5 * box.size, pose, out);
   }
   return out;
 }

@@ -162,10 +162,15 @@ Eigen::Isometry3d jointMotion(const RobotJoint& j, double q);
 /// along the inertia's principal axes: side a_i = sqrt(6 (I_j + I_k - I_i) / m), at least
 /// 0.1 mm (a rod's inertia has a zero side).  `valid` is false for a body without mass or
 /// with an inertia that has no eigen-decomposition.
+// (Plain matrices, not an Eigen::Isometry3d: a Transform member instantiates Eigen code
+// that, in a user's file with `using namespace SimTK`, picks Simbody's generic operator!=;
+// the installed-package consumer test caught it.)
 struct InertiaBox {
   bool valid = false;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< its sides [m]
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< the box frame in the body frame
+  /// The box frame in the body frame: x_body = rotation x_box + centre.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
 };
 InertiaBox inertiaBox(const BodySpec& b);
 

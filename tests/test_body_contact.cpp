@@ -48,12 +48,12 @@ BOOST_AUTO_TEST_CASE(the_inertia_box_has_the_bodys_inertia) {
   b.com = {0.01, -0.02, 0.03};
   const model::InertiaBox box = model::inertiaBox(b);
   BOOST_TEST_REQUIRE(box.valid);
-  const Eigen::Matrix3d Rb = box.pose.linear();
+  const Eigen::Matrix3d Rb = box.rotation;
   BOOST_TEST((Rb.transpose() * Rb - Eigen::Matrix3d::Identity()).norm() < 1e-12);
   BOOST_TEST(Rb.determinant() > 0);
   const Eigen::Matrix3d I_box = Rb * boxInertia(3.0, box.size) * Rb.transpose();
   BOOST_TEST((I_box - I).norm() < 1e-12 * I.norm(), "inertia of the box " << I_box);
-  BOOST_TEST((box.pose.translation() - Eigen::Vector3d(0.01, -0.02, 0.03)).norm() < 1e-15);
+  BOOST_TEST((box.centre - Eigen::Vector3d(0.01, -0.02, 0.03)).norm() < 1e-15);
   model::BodySpec massless;
   BOOST_TEST(!model::inertiaBox(massless).valid);
 }

@@ -19,19 +19,27 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The ground's contact on the bodies that carry no foot: their vertical forces (by
+// MobilizedBodyIndex) and their power P_body = Σ (M·ω + F·v_p).
+struct BodyGround {
+  std::vector<double> fz;
+  double P = 0;
+};
+
 // Everything computed from a State at Velocity stage, cached lazily in the State.
 struct HostCache {
   HostCache() = default;
   HostCache(int n, int n_feet, int n_bodies)
       : m(n, n_feet), eval(n), sensed(n, n_feet), sensed_eval(n),
-        body_fz(n_bodies, 0.0), F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
+        ground{std::vector<double>(n_bodies, 0.0), 0.0}, F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
   control::Measurement m;
   control::Evaluation eval;
   // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
   Powers contact_powers;
-  // Whole-body contact: the ground's vertical force on each body that is not a foot's,
-  // indexed by MobilizedBodyIndex (zero for the feet's bodies and for Ground).
-  std::vector<double> body_fz;
+  // Whole-body contact (fillInto): the ground's vertical force on each body that is not a
+  // foot's, indexed by MobilizedBodyIndex (zero for the feet's bodies and for Ground), and
+  // their power P_body.
+  BodyGround ground;
   // Scratch of sample(): the sensed measurement and the law's evaluation of it.
   control::Measurement sensed;
   control::Evaluation sensed_eval;
@@ -269,9 +277,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     if (s.isCacheValueRealized(sub_, cache_))
       return SimTK::Value<HostCache>::downcast(s.getCacheEntry(sub_, cache_));
     HostCache& c = SimTK::Value<HostCache>::updDowncast(s.updCacheEntry(sub_, cache_));
-    fillInto(s, c.m, c.F_bodies, c.gen, c.Ms, rigid_ ? &storedReactions(s) : nullptr);
+    fillInto(s, c.m, c.F_bodies, c.gen, c.Ms, rigid_ ? &storedReactions(s) : nullptr,
+             &c.ground);
     evaluate(s, c);
-    if (!rigid_) bodyContacts(s, c);
+    c.contact_powers.P_body = c.ground.P;
     s.markCacheValueRealized(sub_, cache_);
     return c;
   }
@@ -340,8 +349,10 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   // The measurement of docs/theory.md section 2, exactly, with O(n) operators.  Rigid
   // feet: the contact forces `rigid` (per foot, on the robot, in Ground) at the Balls'
   // points, every foot in contact; compliant feet (rigid null): the contact subsystem's.
+  // `ground` (optional): the ground's contact on the other bodies, from the same loop.
   void fillInto(const State& s, control::Measurement& m, SimTK::Vector_<SpatialVec>& F_bodies,
-                SimTK::Vector& gen, SimTK::Vector& Ms, const Eigen::Matrix3Xd* rigid) const {
+                SimTK::Vector& gen, SimTK::Vector& Ms, const Eigen::Matrix3Xd* rigid,
+                BodyGround* ground = nullptr) const {
     const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
     const int n = n_;
     const SimTK::Vector& u = s.getU();
@@ -399,13 +410,20 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
         m.foot_in_contact[i] = 1;
       }
     const int nc = rigid ? 0 : contact.getNumContactForces(s);
+    if (ground) {
+      std::fill(ground->fz.begin(), ground->fz.end(), 0.0);
+      ground->P = 0;
+    }
     for (int k = 0; k < nc; ++k) {
       const SimTK::ContactForce& cf = contact.getContactForce(s, k);
       double sign = 1;
       const SimTK::MobilizedBodyIndex foot_body = robotSide(s, cf, sign);
       int i = 0;
       while (i < nf && feet[i].body != foot_body) ++i;
-      if (i == nf) continue;  // a body's contact (bodyContacts), not a foot's
+      if (i == nf) {  // a body's contact, not a foot's
+        if (ground) bodyContact(s, cf, sign, foot_body, *ground);
+        continue;
+      }
       const Vec3 F = sign * cf.getForceOnSurface2()[1];
       m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
       m.foot_in_contact[i] = 1;
@@ -426,29 +444,18 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     contactTerms(s, p_c, m, F_bodies, gen);
   }
 
-  // Whole-body contact: the ground's forces on the bodies that are not a foot's (outside
-  // the measurement, the law and Π), their power P_body = Σ (M·ω + F·v_p), F and M the
-  // force and the moment about the contact point p that the contact subsystem reports, v_p
-  // the body's material velocity there, and each body's vertical force.
-  void bodyContacts(const State& s, HostCache& c) const {
-    const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
-    const SimTK::CompliantContactSubsystem& contact = sys_.contact;
-    std::fill(c.body_fz.begin(), c.body_fz.end(), 0.0);
-    double P = 0;
-    const int nc = contact.getNumContactForces(s);
-    for (int k = 0; k < nc; ++k) {
-      const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-      double sign = 1;
-      const SimTK::MobilizedBodyIndex body = robotSide(s, cf, sign);
-      if (isFootBody(body)) continue;
-      const SimTK::MobilizedBody& b = matter.getMobilizedBody(body);
-      const SpatialVec F = sign * cf.getForceOnSurface2();
-      const Vec3& p = cf.getContactPoint();
-      const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p));
-      P += ~F[0] * b.getBodyAngularVelocity(s) + ~F[1] * v;
-      c.body_fz[body] += F[1][2];
-    }
-    c.contact_powers.P_body = P;
+  // Whole-body contact: one ground force on a body that is not a foot's (outside the
+  // measurement, the law and Π), added to its vertical force and to P_body = Σ (M·ω +
+  // F·v_p), F and M the force and the moment about the contact point p that the contact
+  // subsystem reports (sign: onto the robot), v_p the body's material velocity there.
+  void bodyContact(const State& s, const SimTK::ContactForce& cf, double sign,
+                   SimTK::MobilizedBodyIndex body, BodyGround& ground) const {
+    const SimTK::MobilizedBody& b = sys_.matter().getMobilizedBody(body);
+    const SpatialVec F = sign * cf.getForceOnSurface2();
+    const Vec3& p = cf.getContactPoint();
+    const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p));
+    ground.P += ~F[0] * b.getBodyAngularVelocity(s) + ~F[1] * v;
+    ground.fz[body] += F[1][2];
   }
   // The robot's body of a contact with the ground, and the sign that turns the force the
   // subsystem reports (on surface 2) into the force on it: the ground half-space is
@@ -463,11 +470,6 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     return b2 != SimTK::GroundIndex
                ? b2
                : tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
-  }
-  bool isFootBody(SimTK::MobilizedBodyIndex b) const {
-    for (const Foot& f : sys_.feet)
-      if (f.body == b) return true;
-    return false;
   }
 
   // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's
@@ -793,7 +795,7 @@ Ledger ControllerHost::ledger(const State& s) const { return impl_->ledger(s); }
 Ledger ControllerHost::ledgerRates(const State& s) const { return impl_->ledgerRates(s); }
 double ControllerHost::kappa(const State& s) const { return impl_->kappa(s); }
 double ControllerHost::bodyGroundForce(const State& s, SimTK::MobilizedBodyIndex b) const {
-  const auto& fz = impl_->ensureCache(s).body_fz;
+  const auto& fz = impl_->ensureCache(s).ground.fz;
   return b >= 0 && b < static_cast<int>(fz.size()) ? fz[b] : 0.0;
 }
 void ControllerHost::sample(State& s) const { impl_->sample(s); }

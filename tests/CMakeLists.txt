@@ -3,7 +3,9 @@
 # optimised build on a loaded 2-core machine (`ctest -L fast`: the sanitizer build of
 # .ci/run runs them), "slow" for the others (SLOW).  SPLIT: one executable, two tests: its
 # cases labelled `*boost::unit_test::label("slow")` run as <name>_slow (label slow), the
-# rest as <name> (label fast).  A timeout makes a hang a failure.
+# rest as <name> (label fast).  A timeout makes a hang a failure.  The slow tests run suites
+# on two workers (or two processes at once), so CTest counts each as two processors
+# (`ctest -j2` runs one of them at a time, beside nothing else).
 function(walker_test name)
   cmake_parse_arguments(T "SLOW;SPLIT" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
@@ -15,11 +17,11 @@ function(walker_test name)
     add_test(NAME ${name} COMMAND ${name} --run_test=!@slow ${_opts})
     add_test(NAME ${name}_slow COMMAND ${name} --run_test=@slow ${_opts})
     set_tests_properties(${name} PROPERTIES LABELS fast TIMEOUT 600)
-    set_tests_properties(${name}_slow PROPERTIES LABELS slow TIMEOUT 1800)
+    set_tests_properties(${name}_slow PROPERTIES LABELS slow TIMEOUT 1800 PROCESSORS 2)
   else()
     add_test(NAME ${name} COMMAND ${name} ${_opts})
     if(T_SLOW)
-      set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800)
+      set_tests_properties(${name} PROPERTIES LABELS slow TIMEOUT 1800 PROCESSORS 2)
     else()
       set_tests_properties(${name} PROPERTIES LABELS fast TIMEOUT 600)
     endif()

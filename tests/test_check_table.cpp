@@ -61,7 +61,7 @@ std::string tinySuite() {
   nlohmann::json stance = j["families"][0];
   stance.erase("laws");
   stance["trials"] = 1;
-  j["families"] = {stance};
+  j["families"] = nlohmann::json::array({stance});  // not {stance}: clang copies a one-element list
   j["convergence"]["laws"] = nlohmann::json::array();
   j.erase("experiments");
   j.erase("maps");

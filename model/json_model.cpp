@@ -72,6 +72,10 @@ void readBody(ObjectReader& r, BodySpec& body) {
 void readActuator(ObjectReader& r, JointSpec& joint) {
   r.number("torque_limit", joint.torque_limit);
   r.number("speed_limit", joint.speed_limit);
+  if (!r.has("stop")) return;
+  ObjectReader stop = r.object("stop");  // both keys optional: absent, the default
+  if (stop.has("stiffness")) stop.number("stiffness", joint.stop_stiffness.emplace());
+  if (stop.has("dissipation")) stop.number("dissipation", joint.stop_dissipation);
 }
 
 void readContact(ObjectReader& root, Contact& contact) {
@@ -137,6 +141,8 @@ void writeBody(Json& j, const BodySpec& b) {
 void writeActuator(Json& j, const JointSpec& js) {
   j["torque_limit"] = js.torque_limit;
   j["speed_limit"] = js.speed_limit;
+  if (js.stop_stiffness) j["stop"]["stiffness"] = *js.stop_stiffness;
+  if (js.stop_dissipation != kStopDissipation) j["stop"]["dissipation"] = js.stop_dissipation;
 }
 
 Json postureJson(const std::vector<std::string>& names, const std::vector<double>& q) {
@@ -333,6 +339,12 @@ void Rules::totalMass(double total, bool usable) {
 void Rules::actuator(const std::string& path, const JointSpec& j) {
   positive(childPath(path, "torque_limit"), j.torque_limit, model::limits::kMaxTorque, "N m");
   positive(childPath(path, "speed_limit"), j.speed_limit, model::limits::kMaxSpeed, "rad/s");
+  const std::string stop = childPath(path, "stop");
+  if (j.stop_stiffness)
+    positive(childPath(stop, "stiffness"), *j.stop_stiffness, model::limits::kMaxStopStiffness,
+             "N m/rad");
+  nonNegative(childPath(stop, "dissipation"), j.stop_dissipation, model::limits::kMaxDamping,
+              "s/rad");
 }
 
 void Rules::posture(const std::vector<double>& q, const std::vector<const JointSpec*>& joints,

@@ -33,6 +33,9 @@
 //
 // Notes on the layout:
 //  - Leg joint names are not stored: they are derived, "<leg>_hip_yaw" etc.
+//  - Every joint (trunk and leg) may carry an optional "stop": {"stiffness": N m/rad,
+//    "dissipation": s/rad}, its mechanical stops at the limits, either key optional
+//    (absent: 100 per radian times torque_limit, and 1 s/rad; model/robot.hpp JointSpec).
 //  - "ixy", "ixz", "iyz" are the off-diagonal elements of the inertia matrix (the
 //    negated products of inertia), as in URDF and Simbody.
 //  - The hip-yaw axis is expressed in the leg's mount frame (the segment frame turned by

@@ -134,6 +134,7 @@ constexpr double kMaxAngle = 6.283185307179586;  ///< |joint limits|, |mount yaw
 constexpr double kMaxRevoluteLimit = 12.566370614359172;
 constexpr double kMaxTorque = 1e5;        ///< actuator torque limit [N m]
 constexpr double kMaxSpeed = 1e4;         ///< actuator speed limit [rad/s]
+constexpr double kMaxStopStiffness = 1e9; ///< a joint stop's stiffness [N m/rad]
 constexpr double kMaxStiffness = 1e13;    ///< effective Hertz modulus [Pa] (diamond: 1e12)
 constexpr double kMaxDamping = 1e4;       ///< dissipation and viscous friction [s/m]
 constexpr double kMaxFriction = 10;       ///< friction coefficients

@@ -23,9 +23,11 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <walker/core/constants.hpp>
 #include <walker/core/enum_names.hpp>
 
 namespace walker::model {
@@ -39,7 +41,7 @@ struct Inertia {
   double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
 };
 
-/// A joint's name, axis, limits and actuator limits.
+/// A joint's name, axis, limits, actuator limits and stops.
 struct JointSpec {
   std::string name;          ///< unique over the whole robot
   Vec3 axis{0, 0, 1};        ///< unit axis (in a Robot: in the joint frame J)
@@ -47,6 +49,13 @@ struct JointSpec {
   double upper = 0;          ///< upper position limit [rad] or [m]
   double torque_limit = 0;   ///< actuator stall torque [N m] (prismatic: force [N]), > 0
   double speed_limit = 0;    ///< actuator no-load speed [rad/s] (prismatic: [m/s]), > 0
+  /// The mechanical stop at each limit, a Hunt-Crossley stop: beyond the limit by x and
+  /// moving further in at ẋ, the torque k x (1 + d ẋ) pushes back, never pulling.  A model
+  /// file's optional "stop": {"stiffness": k, "dissipation": d}; absent, the defaults of
+  /// core/constants.hpp: k = kStopStiffnessPerTorque × torque_limit (the actuator's whole
+  /// torque presses 0.01 rad into the stop), d = kStopDissipation.
+  std::optional<double> stop_stiffness;  ///< k [N m/rad] (prismatic: [N/m]), > 0
+  double stop_dissipation = kStopDissipation;  ///< d [s/rad] (prismatic: [s/m]), >= 0
 };
 
 /// A rigid body's mass properties.

@@ -12,7 +12,9 @@
 //                 optional "child_origin": {"xyz": ..., "rpy": ...},       // J in this body
 //                 "axis": [x, y, z],                         // in J; normalised on load
 //                 "limits": [lower, upper],                  // not for a continuous joint
-//                 "torque_limit": N m (prismatic: N), "speed_limit": rad/s (prismatic: m/s)}},
+//                 "torque_limit": N m (prismatic: N), "speed_limit": rad/s (prismatic: m/s),
+//                 optional "stop": {"stiffness": N m/rad, "dissipation": s/rad}}},  // the
+//                 // stops at the limits, either key optional (model/robot.hpp JointSpec)
 //       optional "shapes": [{"kind": "box", "size": [x, y, z]}   // drawn only (animate,
 //                           | {"kind": "cylinder", "radius": m, "length": m}   // URDF
 //                           | {"kind": "sphere", "radius": m},  // export), at most 64,

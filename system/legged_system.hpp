@@ -23,6 +23,7 @@
 
 #include <Simbody.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct ActuatedJoint {
   double lower = -SimTK::Infinity, upper = SimTK::Infinity;  ///< angle (position) limits
   double torque_limit = SimTK::Infinity;  ///< [N m] (N for a slider)
   double speed_limit = SimTK::Infinity;   ///< [rad/s] ([m/s]): the torque-speed line's end
+  /// The mechanical stops at the limits (the host's, when HostOptions::joint_stops): k
+  /// [N m/rad], unset for core/constants.hpp's default (walker::stopStiffness), and d [s/rad].
+  std::optional<double> stop_stiffness;
+  double stop_dissipation = kStopDissipation;
   /// The mobilizer's generalized speed and coordinate once the topology is realized, for
   /// the builder's own read-outs (WalkerModel::finalize fills them); the host does not read
   /// them (it resolves its own at realizeModel).

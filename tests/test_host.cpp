@@ -384,24 +384,31 @@ BOOST_AUTO_TEST_CASE(encoder_gaf_estimate_matches_the_exact_gaf_standing) {
 
 // The joints' mechanical stops (HostOptions::joint_stops): PD on the fixed base asked to
 // hold a knee 0.3 rad past its upper limit stops just past the limit, where the stop's
-// k x balances K_P e (x = K_P (0.3 - x) / k, k = 100 per rad times the 1.5 N m torque
-// limit), and the physics balance closes with the stop's work W_stop.  Without stops the
-// knee goes the whole way.
+// k x balances K_P e (x = K_P (0.3 - x) / k; by default k = 100 per rad times the 1.5 N m
+// torque limit, or the model's own stiffness for the joint), and the physics balance closes
+// with the stop's work W_stop.  Without stops the knee goes the whole way.
 BOOST_AUTO_TEST_CASE(joint_stops_hold_a_joint_at_its_limit_and_book_their_work) {
-  const model::Morphology m = model::preset("arachnid");
+  const model::Morphology preset = model::preset("arachnid");
   const int knee = 2;  // RR_knee
-  const double upper = m.joints()[knee]->upper;
+  const double upper = preset.joints()[knee]->upper;
   // q_d: the posture with the knee 0.3 rad past its limit, held (a zero-amplitude sinusoid).
-  VectorXd q_d = Eigen::Map<const VectorXd>(m.posture.data(), 14);
+  VectorXd q_d = Eigen::Map<const VectorXd>(preset.posture.data(), 14);
   q_d[knee] = upper + 0.3;
   const auto still = std::make_shared<control::Sinusoids>(q_d, VectorXd::Zero(14),
                                                           VectorXd::Ones(14), VectorXd::Zero(14));
-  for (const bool stops : {true, false}) {
+  enum class Stops { defaults, the_models, none };
+  for (const Stops stops : {Stops::defaults, Stops::the_models, Stops::none}) {
+    model::Morphology m = preset;
+    if (stops == Stops::the_models) {  // a soft stop from the model, 10x below the default
+      m.walker().legs[0].joints[2].stop_stiffness = 15.0;
+      m.walker().legs[0].joints[2].stop_dissipation = 0.5;
+    }
+    BOOST_TEST_CONTEXT("stops " << static_cast<int>(stops)) {
     host::HostOptions ho;
     ho.law.id = control::LawId::pd;
     ho.law.gains = control::Gains::defaults(14);
     ho.reference = still;
-    ho.joint_stops = stops;
+    ho.joint_stops = stops != Stops::none;
     sim::SimOptions so;
     so.duration = 2.0;
     so.accuracy = 1e-8;
@@ -410,8 +417,9 @@ BOOST_AUTO_TEST_CASE(joint_stops_hold_a_joint_at_its_limit_and_book_their_work) 
     const sim::RunResult r = simulation.run([&](const sim::Sample& x) { rows.push_back(x); });
     BOOST_TEST_REQUIRE(r.finished, r.stop_reason);
     const double q = rows.back().q[knee];
-    const double k = 100 * m.joints()[knee]->torque_limit, kp = 2.0;
-    if (stops) {
+    const double k = stops == Stops::the_models ? 15.0 : 100 * m.joints()[knee]->torque_limit;
+    const double kp = 2.0;
+    if (stops != Stops::none) {
       BOOST_TEST(q - upper == kp * 0.3 / (k + kp), boost::test_tools::tolerance(1e-3));
       BOOST_TEST(rows.back().ledger.W_stop < -1e-6);  // the stop's damping took energy
     } else {
@@ -422,5 +430,6 @@ BOOST_AUTO_TEST_CASE(joint_stops_hold_a_joint_at_its_limit_and_book_their_work) 
     for (const sim::Sample& x : rows)
       worst = std::max(worst, std::abs(x.physicsEnergy() - rows.front().physicsEnergy()));
     BOOST_TEST(worst < 1e-6, "physics balance drift " << worst << " J");
+    }
   }
 }

@@ -754,6 +754,34 @@ BOOST_AUTO_TEST_CASE(round_trip_awkward_numbers) {
   checkSame(parseMorphology(toJson(m)), m);
 }
 
+// A joint's stop: absent, the defaults (and nothing written); either key alone, or both,
+// read back as written; an unknown key inside it refused by name.
+BOOST_AUTO_TEST_CASE(joint_stops_are_read_and_written) {
+  const Morphology plain = preset("arachnid");
+  for (const JointSpec* j : plain.joints()) {
+    BOOST_TEST(!j->stop_stiffness.has_value());
+    BOOST_TEST(j->stop_dissipation == walker::kStopDissipation);
+  }
+  BOOST_TEST(toJson(plain).find("\"stop\"") == std::string::npos);
+  Morphology m = plain;
+  m.walker().legs[0].joints[2].stop_stiffness = 12.5;
+  m.walker().legs[1].joints[0].stop_dissipation = 0.25;
+  m.walker().trunk_joints[1].joint.stop_stiffness = 7.0;
+  m.walker().trunk_joints[1].joint.stop_dissipation = 0.0;
+  const Morphology back = parseMorphology(toJson(m));
+  const std::vector<const JointSpec*> a = m.joints(), b = back.joints();
+  BOOST_TEST_REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    BOOST_TEST_INFO(a[k]->name);
+    BOOST_TEST((a[k]->stop_stiffness == b[k]->stop_stiffness));
+    BOOST_TEST(a[k]->stop_dissipation == b[k]->stop_dissipation);
+  }
+  checkSingleIssue({"an unknown key in a stop",
+                    [](Json& d) { d["legs"][0]["knee"]["stop"]["give"] = 1.0; },
+                    "/legs/0/knee/stop/give", "1.0",
+                    "no such key (known here: dissipation, stiffness)"});
+}
+
 BOOST_AUTO_TEST_CASE(shipped_files_are_the_presets) {
   for (const std::string& name : kPresets) {
     BOOST_TEST_CONTEXT("preset " << name) {
@@ -818,6 +846,15 @@ BOOST_AUTO_TEST_CASE(values_outside_the_physical_ranges_are_refused) {
       {"a speed limit of 1e5 rad/s",
        [](Json& j) { j["trunk"]["joints"][1]["speed_limit"] = 1e5; },
        "/trunk/joints/1/speed_limit", "100000.0", "a number <= 10000 (rad/s)"},
+      {"a joint stop of stiffness 0",
+       [](Json& j) { j["legs"][0]["knee"]["stop"]["stiffness"] = 0.0; },
+       "/legs/0/knee/stop/stiffness", "0.0", "a number > 0"},
+      {"a joint stop of stiffness 1e10 N m/rad",
+       [](Json& j) { j["trunk"]["joints"][0]["stop"]["stiffness"] = 1e10; },
+       "/trunk/joints/0/stop/stiffness", "10000000000.0", "a number <= 1e+09 (N m/rad)"},
+      {"a joint stop of dissipation -1 s/rad",
+       [](Json& j) { j["legs"][2]["hip_yaw"]["stop"]["dissipation"] = -1.0; },
+       "/legs/2/hip_yaw/stop/dissipation", "-1.0", "a number >= 0"},
       {"a stiffness of 1e14 Pa", [](Json& j) { j["contact"]["stiffness"] = 1e14; },
        "/contact/stiffness", "100000000000000.0", "a number <= 1e+13 (Pa)"},
       {"a dissipation of 1e5 s/m", [](Json& j) { j["contact"]["dissipation"] = 1e5; },

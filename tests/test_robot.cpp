@@ -160,6 +160,31 @@ BOOST_AUTO_TEST_CASE(robot_file_round_trips) {
   BOOST_TEST(std::isinf(back.joints()[2]->lower));
 }
 
+// A joint's "stop" in a robot file reaches the Simbody system's joint (the host's input);
+// a joint without one keeps the defaults; a bad value is named by its path.
+BOOST_AUTO_TEST_CASE(robot_file_joint_stops_reach_the_system) {
+  Morphology m = smallRobot();
+  m.robot().bodies[3].joint.spec.stop_stiffness = 40.0;
+  m.robot().bodies[3].joint.spec.stop_dissipation = 0.1;
+  const Morphology back = model::parseMorphology(model::toJson(m), "stops");
+  model::WalkerModel w(back);
+  w.finalize();
+  BOOST_TEST(w.joints()[1].name == "ankle");
+  BOOST_TEST(w.joints()[1].stop_stiffness.value_or(0) == 40.0);
+  BOOST_TEST(w.joints()[1].stop_dissipation == 0.1);
+  BOOST_TEST(!w.joints()[0].stop_stiffness.has_value());
+  BOOST_TEST(w.joints()[0].stop_dissipation == walker::kStopDissipation);
+
+  m.robot().bodies[3].joint.spec.stop_stiffness = -40.0;
+  try {
+    model::parseMorphology(model::toJson(m), "bad stop");
+    BOOST_FAIL("accepted");
+  } catch (const model::MorphologyError& e) {
+    BOOST_TEST_REQUIRE(e.issues().size() == 1u, e.what());
+    BOOST_TEST(e.issues()[0].path == "/bodies/3/joint/stop/stiffness", e.what());
+  }
+}
+
 // Forward kinematics of the description against Simbody's, prismatic and continuous joints
 // and turned joint frames included.
 BOOST_AUTO_TEST_CASE(body_poses_match_simbody) {

@@ -63,9 +63,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
         n_(sys_.jointCount()), nf_(sys_.footCount()), mass_(sys_.totalMass()),
         rigid_(!sys_.foot_constraints.empty()) {
     for (const ActuatedJoint& j : sys_.joints)
-      stop_k_.push_back(opts_.stop_stiffness > 0                 ? opts_.stop_stiffness
-                        : std::isfinite(j.torque_limit)          ? 100.0 * j.torque_limit
-                                                                 : 1e3);
+      stop_k_.push_back(stopStiffness(j.stop_stiffness, j.torque_limit));
   }
 
   const HostOptions& options() const { return opts_; }
@@ -138,9 +136,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
     if (!opts_.joint_stops) return 0;
     const ActuatedJoint& j = sys_.joints[k];
     const double q = m.q[k], qdot = m.qdot[k];
-    const double kstop = stop_k_[k];
-    if (q > j.upper) return -std::max(0.0, kstop * (q - j.upper) * (1 + opts_.stop_dissipation * qdot));
-    if (q < j.lower) return std::max(0.0, kstop * (j.lower - q) * (1 - opts_.stop_dissipation * qdot));
+    const double kstop = stop_k_[k], d = j.stop_dissipation;
+    if (q > j.upper) return -std::max(0.0, kstop * (q - j.upper) * (1 + d * qdot));
+    if (q < j.lower) return std::max(0.0, kstop * (j.lower - q) * (1 - d * qdot));
     return 0;
   }
 

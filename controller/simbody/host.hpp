@@ -69,15 +69,12 @@ struct HostOptions {
   bool measure_everything = false;
   /// The joints' mechanical stops at their angle limits: beyond a limit by x (q past it,
   /// moving further in at ẋ) a joint feels the restoring torque k x (1 + d ẋ), never pulling
-  /// (a Hunt-Crossley stop), applied by the host and booked in the ledger as W_stop.  k is
-  /// stop_stiffness when set, else 100 per radian times the joint's torque limit (the
-  /// actuator's whole torque presses 0.01 rad into the stop), or 1e3 N m/rad for a joint
-  /// without a torque limit; d is stop_dissipation [s/rad].  Joints without limits
-  /// (continuous) have none.  They are the robot's: they do not enter the law's torque, its
-  /// replay or Π.
+  /// (a Hunt-Crossley stop), applied by the host and booked in the ledger as W_stop.  k and
+  /// d are the joint's (ActuatedJoint::stop_stiffness and stop_dissipation: a model file's
+  /// joint "stop", else core/constants.hpp's defaults, 100 per radian times the joint's
+  /// torque limit and 1 s/rad).  Joints without limits (continuous) have none.  They are
+  /// the robot's: they do not enter the law's torque, its replay or Π.
   bool joint_stops = true;
-  double stop_stiffness = 0;     ///< [N m/rad], 0: the rule above
-  double stop_dissipation = 1.0; ///< [s/rad]
   /// Seams for tests only (not reachable from the command line), to show that the
   /// checks catch a wrong controller:
   ///  - evaluate_override evaluates a variant of the law instead of control::evaluate;

@@ -89,7 +89,8 @@ void WalkerModel::build() {
   for (int k = 0; k < r.jointCount(); ++k) {
     const JointSpec& js = r.joint(k).spec;
     joints_.push_back({js.name, mobod[r.joint_bodies[k]].getMobilizedBodyIndex(), js.lower,
-                       js.upper, js.torque_limit, js.speed_limit});
+                       js.upper, js.torque_limit, js.speed_limit, js.stop_stiffness,
+                       js.stop_dissipation});
   }
 
   // Sphere feet, which never collide with each other (nor with the bodies' solids below:

@@ -20,6 +20,8 @@
 #include <walker/verification/suite.hpp>
 #include <walker/verification/trial_row.hpp>
 
+#include "support/tiny_suite.hpp"
+
 using namespace walker;
 namespace fs = std::filesystem;
 
@@ -54,21 +56,7 @@ fs::path scratch(const std::string& name) {
 
 /// One law, one short trial: the ci suite cut down.
 std::string tinySuite() {
-  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
-  j["name"] = "tiny";
-  j["laws"] = {"eq22"};
-  j["run"]["duration"] = 0.05;
-  nlohmann::json stance = j["families"][0];
-  stance.erase("laws");
-  stance["trials"] = 1;
-  j["families"] = nlohmann::json::array({stance});  // not {stance}: clang copies a one-element list
-  j["convergence"]["laws"] = nlohmann::json::array();
-  j.erase("experiments");
-  j.erase("maps");
-  j.erase("falsify");
-  const fs::path file = scratch("suite.json");
-  std::ofstream(file) << j.dump(2);
-  return file.string();
+  return test::writeTinySuite(scratch("suite.json"), "tiny", {"eq22"}, 0.05);
 }
 
 struct Run {

@@ -20,6 +20,8 @@
 #include <walker/verification/runner.hpp>
 #include <walker/verification/simulation.hpp>
 
+#include "support/tiny_suite.hpp"
+
 using namespace walker;
 namespace fs = std::filesystem;
 using control::LawId;
@@ -264,21 +266,10 @@ BOOST_AUTO_TEST_CASE(the_replay_needs_a_reference_and_catches_a_wrong_one) {
 
 BOOST_AUTO_TEST_CASE(run_verify_runs_a_suite_naming_registered_laws) {
   laws();
-  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
-  j["name"] = "law-table";
-  j["laws"] = {"test-damped", "test-damped-unreplayed"};
-  j["run"]["duration"] = 0.2;
-  nlohmann::json stance = j["families"][0];
-  stance["trials"] = 1;
-  stance.erase("laws");
-  stance.erase("duration");
-  j["families"] = nlohmann::json::array({stance});
-  j["convergence"]["laws"] = nlohmann::json::array();
-  j.erase("experiments");
-  j.erase("maps");
   const fs::path dir = scratch("verify");
   fs::create_directories(dir);
-  std::ofstream(dir / "suite.json") << j.dump(2);
+  test::writeTinySuite(dir / "suite.json", "law-table", {"test-damped", "test-damped-unreplayed"},
+                       0.2);
   verify::VerifyOptions o;
   o.suite = (dir / "suite.json").string();
   o.threads = 2;

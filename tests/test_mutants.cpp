@@ -15,6 +15,8 @@
 
 #include <walker/verification/runner.hpp>
 
+#include "support/tiny_suite.hpp"
+
 using namespace walker;
 namespace fs = std::filesystem;
 using control::Evaluation;
@@ -33,22 +35,8 @@ fs::path scratch(const std::string& name) {
 
 /// The ci suite cut to one law, one stance trial of 0.3 s, no convergence study.
 std::string suiteFor(control::LawId law) {
-  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
-  j["name"] = "mutants";
-  j["laws"] = {control::toString(law)};
-  j["run"]["duration"] = 0.3;
-  nlohmann::json stance = j["families"][0];
-  stance["name"] = "stance";
-  stance["trials"] = 1;
-  stance.erase("laws");
-  stance.erase("duration");
-  j["families"] = nlohmann::json::array({stance});
-  j["convergence"]["laws"] = nlohmann::json::array();
-  j.erase("experiments");
-  j.erase("maps");
-  const fs::path file = scratch(std::string("suite_") + control::toString(law) + ".json");
-  std::ofstream(file) << j.dump(2);
-  return file.string();
+  return test::writeTinySuite(scratch(std::string("suite_") + control::toString(law) + ".json"),
+                              "mutants", {control::toString(law)}, 0.3);
 }
 
 /// The ci suite cut to one of its experiments, for one law and one trial: the controls.

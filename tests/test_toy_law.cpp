@@ -20,6 +20,7 @@
 #include <walker/verification/runner.hpp>
 #include <walker/verification/trial_row.hpp>
 #include "support/run_walker.hpp"
+#include "support/tiny_suite.hpp"
 
 namespace walker::test_laws {
 const control::LawDefinition& lawDefinition_toy();  // tests/laws/toy.cpp
@@ -45,21 +46,8 @@ fs::path scratch(const std::string& name) {
 
 /// A short ci-like suite of the toy alone: one pushed stance trial of 0.2 s.
 fs::path toySuite(const fs::path& dir) {
-  nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("ci"));
-  j["name"] = "toy-law";
-  j["laws"] = {"toy"};
-  j["run"]["duration"] = 0.2;
-  nlohmann::json stance = j["families"][0];
-  stance["trials"] = 1;
-  stance.erase("laws");
-  stance.erase("duration");
-  j["families"] = nlohmann::json::array({stance});
-  j["convergence"]["laws"] = nlohmann::json::array();
-  j.erase("experiments");
-  j.erase("maps");
-  j.erase("falsify");
   const fs::path file = dir / "suite.json";
-  std::ofstream(file) << j.dump(2);
+  test::writeTinySuite(file, "toy-law", {"toy"}, 0.2);
   return file;
 }
 

@@ -9,7 +9,8 @@ the page in headless Chromium and checks
 
   1. the DOM after a virtual-time budget: <body data-status> starts with "ok" (the page
      writes "error: ..." there on any JavaScript error) and data-frames counts at least
-     MIN_FRAMES rendered frames;
+     MIN_FRAMES rendered frames (short of them, once more with four times the budget: the
+     frames a budget holds depend on the machine's load);
   2. a screenshot (--screenshot): a PNG that is not blank (the standard deviation of its
      grey levels exceeds MIN_STDDEV) and shows the walker (at least MIN_LEG_FRACTION of its
      pixels are saturated colours: the legs are drawn in saturated colours, everything
@@ -49,12 +50,12 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--enable-unsafe-swiftshader"]
 
 
-def chromium(binary, url, *extra):
+def chromium(binary, url, *extra, budget_ms=BUDGET_MS):
     """Runs headless Chromium on `url` with a fresh profile; returns its stdout."""
     profile = tempfile.mkdtemp(prefix="walker-chromium-")
     try:
         cmd = [binary] + FLAGS + ["--user-data-dir=" + profile,
-                                  "--virtual-time-budget=%d" % BUDGET_MS] + list(extra) + [url]
+                                  "--virtual-time-budget=%d" % budget_ms] + list(extra) + [url]
         r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120)
         if r.returncode != 0:
             raise RuntimeError("%s exited with %d: %s" % (binary, r.returncode,
@@ -62,6 +63,19 @@ def chromium(binary, url, *extra):
         return r.stdout.decode(errors="replace")
     finally:
         shutil.rmtree(profile, ignore_errors=True)
+
+
+def rendered_dom(binary, url):
+    """The page's DOM after the virtual-time budget; once more with four times the budget
+    if it rendered fewer than MIN_FRAMES frames without an error.  How many frames fit in a
+    budget depends on the machine's load (SwiftShader renders on the CPU: 3 in a run beside
+    a compile on 2 cores), not on the page; a page whose loop stops still fails the retry."""
+    dom = chromium(binary, url, "--dump-dom")
+    problems = check_dom(dom)
+    if len(problems) == 1 and "frames rendered" in problems[0]:
+        print("  %s; once more with a %d ms budget" % (problems[0], 4 * BUDGET_MS))
+        dom = chromium(binary, url, "--dump-dom", budget_ms=4 * BUDGET_MS)
+    return dom
 
 
 def check_dom(dom):
@@ -214,7 +228,7 @@ def main():
     ok = True
     if not a.self_test:
         ok &= report("page renders frames without JavaScript errors",
-                     check_dom(chromium(a.chromium, "file://" + os.path.abspath(html), "--dump-dom")))
+                     check_dom(rendered_dom(a.chromium, "file://" + os.path.abspath(html))))
         shot = os.path.join(a.work, "screenshot.png")
         ok &= report("screenshot %s shows the %s" % (shot, "robot" if a.urdf else "walker"),
                      check_png(screenshot(a.chromium, "file://" + os.path.abspath(html), shot)))

@@ -66,7 +66,8 @@ function(walker_export target name)
 endfunction()
 
 # Headers only the sources include (file formats' internals, what the report's files share).
-set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp)
+set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp
+    morphology_internal.hpp)
 
 function(walker_install)
   get_property(targets GLOBAL PROPERTY WALKER_EXPORTED)

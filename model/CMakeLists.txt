@@ -6,7 +6,8 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cpp)
 walker_embed_json(${_gen} walker::model::detail embeddedPresets
                   ${CMAKE_CURRENT_SOURCE_DIR}/presets mammal arachnid)
 
-add_library(walker_morphology STATIC morphology.cpp json_model.cpp robot.cpp
+add_library(walker_morphology STATIC morphology.cpp morphology_read.cpp morphology_validate.cpp
+            morphology_write.cpp presets.cpp leg_count.cpp json_model.cpp robot.cpp
             robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
             reconfigure.cpp
             ${_gen})

@@ -1,6 +1,7 @@
 // Internal to model/: the JSON pieces and the semantic rules that the two kinds of model
-// file share, the walker morphology (model/morphology.cpp) and the general robot
-// (model/robot_file.cpp).  Reading is stage 1, the rules stage 2 (see morphology.cpp).
+// file share, the walker morphology (model/morphology_read.cpp and its other files,
+// morphology_internal.hpp) and the general robot (model/robot_file.cpp).  Reading is stage
+// 1, the rules stage 2 (see morphology_read.cpp).
 #pragma once
 
 #include <array>

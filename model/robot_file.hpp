@@ -1,5 +1,6 @@
 // Internal to model/: the "robot" kind of model file (layout in robot_file.cpp), read,
-// checked and written for model/morphology.cpp's loader and writer.
+// checked and written for the morphology's loader and writer (model/morphology_read.cpp,
+// morphology_write.cpp).
 #pragma once
 
 #include <vector>

@@ -325,7 +325,7 @@ BOOST_AUTO_TEST_CASE(robot_file_names_are_safe_names) {
   BOOST_TEST(model::validateMorphology(m)[0].path == "/description");
 }
 
-// The ranges of morphology.cpp apply: coordinates within ±10 m, angles (rpy) within ±2π,
+// The ranges of morphology_read.cpp apply: coordinates within ±10 m, angles (rpy) within ±2π,
 // revolute limits within ±4π (multi-turn drives), a prismatic joint's travel within ±10 m,
 // masses, inertias, the ground height, the foot centre and radius.
 BOOST_AUTO_TEST_CASE(robot_file_values_lie_in_the_morphology_ranges) {

@@ -8,7 +8,8 @@ walker_embed_json(${_gen} walker::model::detail embeddedPresets
 
 add_library(walker_morphology STATIC morphology.cpp morphology_read.cpp morphology_validate.cpp
             morphology_write.cpp presets.cpp leg_count.cpp json_model.cpp robot.cpp
-            robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp gait_geometry.cpp
+            robot_file.cpp walker_robot.cpp urdf.cpp urdf_import.cpp urdf_import_checks.cpp
+            urdf_import_build.cpp gait_geometry.cpp
             reconfigure.cpp
             ${_gen})
 walker_layer(walker_morphology model)

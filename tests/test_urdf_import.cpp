@@ -1,4 +1,4 @@
-// Tests of model/urdf_import.cpp (walker model import-urdf): robots written here as URDF,
+// Tests of model/urdf_import*.cpp (walker model import-urdf): robots written here as URDF,
 // the export-then-import round trip of both presets (same mass matrix), fixed-joint merging
 // against a System built independently with Weld mobilizers, the bad URDFs (by the library
 // and through the CLI: status 2, the element named), and a hand-written quadruped

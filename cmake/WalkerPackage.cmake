@@ -67,7 +67,7 @@ endfunction()
 
 # Headers only the sources include (file formats' internals, what the report's files share).
 set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp
-    morphology_internal.hpp urdf_importer.hpp)
+    host_impl.hpp morphology_internal.hpp urdf_importer.hpp)
 
 function(walker_install)
   get_property(targets GLOBAL PROPERTY WALKER_EXPORTED)

@@ -20,7 +20,8 @@ set_target_properties(walker_controller PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The Simbody host: a Force::Custom that measures, calls a law, applies torques and
 # integrates the energy ledger, in any legged System (system/): it links neither the
 # morphology nor the walker's model.
-add_library(walker_host STATIC simbody/host.cpp)
+add_library(walker_host STATIC simbody/host.cpp simbody/host_measure.cpp simbody/host_ledger.cpp
+            simbody/host_hold.cpp)
 walker_layer(walker_host controller/simbody)
 target_link_libraries(walker_host PUBLIC walker_controller walker_system)
 walker_export(walker_host simbody)
@@ -31,7 +32,8 @@ walker_export(walker_host simbody)
 # links them ahead of the uninstrumented libraries: every other object is the build's own.
 if(WALKER_COVERAGE)
   add_library(walker_core_cov OBJECT EXCLUDE_FROM_ALL measurement.cpp pss.cpp laws.cpp
-              law_table.cpp ${WALKER_LAW_SOURCES} reference.cpp sensors.cpp gait.cpp simbody/host.cpp)
+              law_table.cpp ${WALKER_LAW_SOURCES} reference.cpp sensors.cpp gait.cpp simbody/host.cpp
+              simbody/host_measure.cpp simbody/host_ledger.cpp simbody/host_hold.cpp)
   target_link_libraries(walker_core_cov PRIVATE walker_host)  # their includes
   target_compile_options(walker_core_cov PRIVATE --coverage -O1 -fprofile-update=atomic)
 endif()

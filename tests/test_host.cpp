@@ -1,6 +1,7 @@
-// Tests of controller/simbody/host.cpp: the measurement filled from the State against
-// dense references (calcM, calcStationJacobian: they live only here), the identities of
-// docs/theory.md section 2, every law's torque against the paper's matrix form, and the modes.
+// Tests of the host (controller/simbody/host*.cpp): the measurement filled from the State
+// against dense references (calcM, calcStationJacobian: they live only here), the identities
+// of docs/theory.md section 2, every law's torque against the paper's matrix form, and the
+// modes.
 #define BOOST_TEST_MODULE host
 #include <boost/test/unit_test.hpp>
 

@@ -5,11 +5,11 @@
 
 Prints line and branch coverage of every file of controller/ and controller/simbody/ and of
 the two groups; then every line of controller/laws.cpp, controller/pss.cpp and the law
-files controller/laws/*.cpp (and controller/simbody/host.cpp, for information) with a
-branch the run never took, with the reason REASONS_FILE gives for it.  Exit status 1 if a
-figure of FLOOR_FILE is not met or an unreached branch of laws.cpp, pss.cpp or a law file
-has no reason; 2 on unreadable input.  A reason that
-names a line with no unreached branch any more is reported as a note.
+files controller/laws/*.cpp (and of the host's files, controller/simbody/host*, for
+information) with a branch the run never took, with the reason REASONS_FILE gives for it.
+Exit status 1 if a figure of FLOOR_FILE is not met or an unreached branch of laws.cpp,
+pss.cpp or a law file has no reason; 2 on unreadable input.  A reason that names a line
+with no unreached branch any more is reported as a note.
 
 FLOOR_FILE: lines "<file or group> line|branch <percent>" (# comments); a group is
 "controller/" (the pure core, controller/simbody/ excluded) or "controller/simbody/".
@@ -24,7 +24,14 @@ REQUIRED = ("controller/laws.cpp", "controller/pss.cpp")
 # One file per law (controller/laws/<id>.cpp, and the replay kit beside them): each is held
 # to the rule laws.cpp is, with no list to keep here.
 REQUIRED_DIR = "controller/laws/"
-LISTED = REQUIRED + ("controller/simbody/host.cpp",)
+# The host, one job a file (controller/simbody/host_impl.hpp lists them).  Its internal
+# header holds the inline code of each force evaluation (host.cpp's until the split): it is
+# counted with them, though gcovr names it by the include root it is read through
+# (build/layers/<layer>/walker/controller/simbody/host_impl.hpp).
+HOST_HEADER = "controller/simbody/host_impl.hpp"
+HOST = tuple(f"controller/simbody/{f}.cpp"
+             for f in ("host", "host_measure", "host_ledger", "host_hold")) + (HOST_HEADER,)
+LISTED = REQUIRED + HOST
 
 
 def is_required(name):
@@ -70,6 +77,8 @@ def main(argv):
     sources = {}
     for entry in data.get("files", []):
         name = entry["file"]
+        if name.endswith("/walker/" + HOST_HEADER):
+            name = HOST_HEADER
         group = group_of(name)
         if group is None:
             continue

@@ -1,13 +1,13 @@
 #include <walker/benchmarks/bench_support.hpp>
 
 #include <walker/verification/checks.hpp>
+#include <walker/verification/runner.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
-#include <random>
 #include <stdexcept>
 
 namespace walker::bench {
@@ -46,14 +46,11 @@ std::shared_ptr<const control::Reference> sinusoids(const model::Morphology& m) 
 
 void perturbStance(const model::WalkerModel& wm, State& s, std::uint64_t seed, double dq,
                    double dqdot) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> q = wm.posture();
+  verify::SplitMix64 rng(seed);
+  const verify::InitialState x = verify::perturbedJoints(wm.morphology(), rng, dq, dqdot);
+  wm.setPose(s, x.q, 0, 0, 0, 0, wm.staticPenetration());
   const auto& joints = wm.joints();
-  for (size_t k = 0; k < q.size(); ++k)
-    q[k] = std::clamp(q[k] + dq * u(rng), joints[k].lower, joints[k].upper);
-  wm.setPose(s, q, 0, 0, 0, 0, wm.staticPenetration());
-  for (const auto& j : joints) s.updU()[j.u] = dqdot * u(rng);
+  for (size_t k = 0; k < joints.size(); ++k) s.updU()[joints[k].u] = x.qdot[k];
 }
 
 SimTK::State restore(const SimTK::System& sys, const State& snapshot) {

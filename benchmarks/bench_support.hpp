@@ -36,7 +36,8 @@ control::LawParams lawParams(control::LawId id, int n);
 std::shared_ptr<const control::Reference> sinusoids(const model::Morphology& m);
 
 /// A stance start: the posture with joint angles within ±dq, joint rates within ±dqdot,
-/// the feet pressed in by the static penetration (as `walker simulate --perturb`).
+/// the feet pressed in by the static penetration: verify::perturbedJoints from a SplitMix64
+/// of `seed`, as `walker simulate --perturb dq --seed seed` draws it (with dqdot = 10 dq).
 void perturbStance(const model::WalkerModel& wm, SimTK::State& s, std::uint64_t seed,
                    double dq, double dqdot);
 

@@ -271,15 +271,18 @@ std::string timingLine(const TrialRow& r) {
 
 }  // namespace
 
-InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng) {
+InitialState perturbedJoints(const model::Morphology& m, SplitMix64& rng, double dq, double dqdot) {
   InitialState x;
   const auto joints = m.joints();
+  for (std::size_t k = 0; k < joints.size(); ++k)
+    x.q.push_back(std::clamp(m.posture[k] + rng.uniform(-dq, dq), joints[k]->lower, joints[k]->upper));
+  for (std::size_t k = 0; k < joints.size(); ++k) x.qdot.push_back(rng.uniform(-dqdot, dqdot));
+  return x;
+}
+
+InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng) {
+  InitialState x = perturbedJoints(m, rng, f.joint_range, f.joint_rate);
   const double tilt = f.tilt_deg * kPi / 180;
-  for (std::size_t k = 0; k < joints.size(); ++k)
-    x.q.push_back(std::clamp(m.posture[k] + rng.uniform(-f.joint_range, f.joint_range),
-                             joints[k]->lower, joints[k]->upper));
-  for (std::size_t k = 0; k < joints.size(); ++k)
-    x.qdot.push_back(rng.uniform(-f.joint_rate, f.joint_rate));
   x.rpy[0] = rng.uniform(-tilt, tilt);
   x.rpy[1] = rng.uniform(-tilt, tilt);
   x.rpy[2] = rng.uniform(-kPi, kPi);

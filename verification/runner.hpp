@@ -45,7 +45,14 @@ struct InitialState {
   double lift = 0;              ///< lowest foot above touching [m]
 };
 
-/// Draws the initial state of a trial (the generator is advanced by exactly the draws).
+/// The one start perturbation (a family's draw below, `walker simulate --perturb`, the
+/// benchmarks' stance start): each joint angle the posture's plus a uniform draw in ±dq,
+/// clamped to the joint's limits, then each joint rate a uniform draw in ±dqdot, in joint
+/// order; the base unmoved.  The generator is advanced by exactly these 2n draws.
+InitialState perturbedJoints(const model::Morphology& m, SplitMix64& rng, double dq, double dqdot);
+
+/// Draws the initial state of a trial (the generator is advanced by exactly the draws):
+/// perturbedJoints by the family's joint range and rate, then the base.
 InitialState drawInitialState(const Family& f, const model::Morphology& m, SplitMix64& rng);
 
 /// The run specification of a job (its configuration, the suite's budgets, and for a

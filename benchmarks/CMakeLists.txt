@@ -12,7 +12,7 @@ add_library(walker_work_precision STATIC work_precision.cpp)
 target_link_libraries(walker_work_precision PUBLIC walker_bench_support)
 target_precompile_headers(walker_work_precision REUSE_FROM walker_model)
 
-add_executable(walker-bench walker_bench.cpp)
+add_executable(walker-bench walker_bench.cpp bench_micro.cpp bench_sim.cpp bench_summary.cpp)
 target_link_libraries(walker-bench PRIVATE walker_work_precision walker_bench_support walker_verification
                       walker_alloc_count benchmark::benchmark)
 target_precompile_headers(walker-bench REUSE_FROM walker_model)

@@ -168,7 +168,9 @@ if(TARGET my_law)
 endif()
 
 # apps/: the walker binary as a user runs it (bad input, failed writes, absurd options).
-walker_test(test_cli LIBS walker_io)
+# SPLIT: the cases that run verify (merge of shards of different plans, --resume's plan
+# check, --controller on every job) take two thirds of its time and run as test_cli_slow.
+walker_test(test_cli SPLIT LIBS walker_io)
 add_dependencies(test_cli walker)
 # Issue 22: simulate's exploratory accuracies and --fast (runs the CLI; ungateEnergyChecks).
 walker_test(test_fast LIBS walker_verification)

@@ -1,7 +1,8 @@
-// Tests of apps/walker.cpp and apps/plot.cpp as a user meets them: build/bin/walker run
-// on bad input (zero-byte, deeply nested and unsafe files, a FIFO, /dev/zero, /dev/full,
-// absurd options), each with a timeout so that a hang fails the test instead of hanging
-// it.  Every case checks the exit status, the message and that no file was lost.
+// Tests of the command line (apps/walker.cpp, apps/cli_*.cpp) and apps/plot.cpp as a user
+// meets them: build/bin/walker run on bad input (zero-byte, deeply nested and unsafe files,
+// a FIFO, /dev/zero, /dev/full, absurd options), each with a timeout so that a hang fails
+// the test instead of hanging it.  Every case checks the exit status, the message and that
+// no file was lost.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
 
@@ -371,7 +372,7 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 
 // Shards run with other options than each other are refused by merge (exit 2), naming the
 // shard, the file, the row and the option; shards of one plan merge.
-BOOST_AUTO_TEST_CASE(merge_refuses_shards_of_different_plans) {
+BOOST_AUTO_TEST_CASE(merge_refuses_shards_of_different_plans, *boost::unit_test::label("slow")) {
   write("tiny.json", kTinySuite);
   CHECK_RUN(verifyTiny({"--laws", "eq22", "--shard", "0/2", "--out", "s0"}), 0, "Wrote s0/trials.jsonl");
   BOOST_TEST(fs::exists(kDir / "s0" / "plan.json"));
@@ -408,7 +409,7 @@ BOOST_AUTO_TEST_CASE(merge_refuses_shards_of_different_plans) {
 // --resume checks the plan and the rows before any job runs: another shard, other options,
 // a job given twice and a forged row (re-signed: the checksum is no signature) are refused
 // with exit 2 and the files left as they were; a finished run is left alone.
-BOOST_AUTO_TEST_CASE(resume_checks_the_plan_before_running) {
+BOOST_AUTO_TEST_CASE(resume_checks_the_plan_before_running, *boost::unit_test::label("slow")) {
   write("tiny.json", kTinySuite);
   CHECK_RUN(verifyTiny({"--out", "r"}), 0, "Wrote r/trials.jsonl");
   const std::string rows = slurp(kDir / "r" / "trials.jsonl");
@@ -474,7 +475,7 @@ BOOST_AUTO_TEST_CASE(resume_checks_the_plan_before_running) {
 // naming --controller); a bad controller file is refused before any job runs, naming the
 // field.  The suite's "controller" key does the same, by a path relative to the suite
 // file or inline.
-BOOST_AUTO_TEST_CASE(verify_controller_sets_the_gains_of_every_job) {
+BOOST_AUTO_TEST_CASE(verify_controller_sets_the_gains_of_every_job, *boost::unit_test::label("slow")) {
   write("tiny.json", kTinySuite);
   write("stiff.json", R"({"gains": {"K_P": 3.5, "K_D": 0.25}})");
   const Run stiff = verifyTiny({"--laws", "eq22", "--controller", "stiff.json", "--out", "g1"});

@@ -121,7 +121,7 @@ void naiveMeasureCase(benchmark::State& st, int legs) {
   st.counters["naive_over_host"] = naive_ns / host_ns;
 }
 
-// The parts of the host's measurement (controller/simbody/host.cpp, fillInto), each
+// The parts of the host's measurement (controller/simbody/host_measure.cpp, fillInto), each
 // repeated here with the same Simbody calls, to see where its time goes and which parts
 // a law that does not read them could skip.
 enum class Part { mass_center, multiply_by_m, jacobian_transpose, contact_forces,

@@ -18,8 +18,8 @@
 #include <walker/io/files.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/robot.hpp>
-#include <walker/verification/csv_schema.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/csv_schema.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 namespace walker::apps {
 

@@ -1,4 +1,4 @@
-// Reading a trajectory CSV of `walker simulate --out` (columns: verification/csv_schema.hpp,
+// Reading a trajectory CSV of `walker simulate --out` (columns: verification/simulation/csv_schema.hpp,
 // README.md) into columns of numbers, for the figures (apps/plot.hpp) and the animation (apps/animate.hpp).
 #pragma once
 
@@ -23,7 +23,7 @@ struct Table {
   std::vector<std::vector<double>> cols;
 
   bool has(const std::string& c) const { return index.count(c) != 0; }
-  /// Column c (its name from verification/csv_schema.hpp); throws CsvError naming c when
+  /// Column c (its name from verification/simulation/csv_schema.hpp); throws CsvError naming c when
   /// the table has none (the readers check with missingColumns first).
   const std::vector<double>& col(const std::string& c) const {
     const auto it = index.find(c);

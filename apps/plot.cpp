@@ -13,11 +13,11 @@
 #include <vector>
 
 #include <walker/core/json_reader.hpp>
+#include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
 #include <walker/io/process.hpp>
-#include <walker/core/json_reader.hpp>
-#include <walker/verification/csv_schema.hpp>
+#include <walker/verification/simulation/csv_schema.hpp>
 
 namespace walker::apps {
 

@@ -10,8 +10,8 @@
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/stability_study.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/suite/stability_study.hpp>
 
 namespace walker::apps {
 namespace {

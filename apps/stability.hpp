@@ -1,12 +1,12 @@
 // `walker stability`: the law's equilibrium, the eigenvalues of the linearized closed loop
 // there, the experiment that checks them (--observe) and a map over the gains (--map-kp,
-// --map-kd).  Wiring only: the analysis is verification/stability_study.hpp.
+// --map-kd).  Wiring only: the analysis is verification/suite/stability_study.hpp.
 #pragma once
 
 #include <iosfwd>
 #include <string>
 
-#include <walker/verification/run_spec.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
 
 namespace walker::apps {
 

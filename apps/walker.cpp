@@ -23,8 +23,8 @@
 #include <sstream>
 
 #include <walker/apps/animate.hpp>
-#include <walker/apps/plugins.hpp>
 #include <walker/apps/plot.hpp>
+#include <walker/apps/plugins.hpp>
 #include <walker/apps/progress.hpp>
 #include <walker/apps/stability.hpp>
 #include <walker/controller/gait.hpp>
@@ -38,17 +38,17 @@
 #include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/equilibrium.hpp>
-#include <walker/verification/falsify.hpp>
-#include <walker/verification/report.hpp>
-#include <walker/verification/run_limits.hpp>
-#include <walker/verification/run_analysis.hpp>
-#include <walker/verification/run_reference.hpp>
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/report/report.hpp>
+#include <walker/verification/report/run_analysis.hpp>
+#include <walker/verification/runner/falsify.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/simulation/equilibrium.hpp>
+#include <walker/verification/simulation/run_limits.hpp>
+#include <walker/verification/simulation/run_reference.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 namespace {
 
@@ -190,7 +190,7 @@ void checkRange(const char* option, double x, double lo, double hi, bool lo_incl
 }
 
 /// The simulate options that bound how long a run takes and what its checks mean
-/// (verification/run_limits.hpp), checked before anything is loaded or run.
+/// (verification/simulation/run_limits.hpp), checked before anything is loaded or run.
 void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
   namespace L = verify::limits;
   checkRange("--duration", a.run.duration, L::kMinDuration, L::kMaxDuration, true, "s");
@@ -366,7 +366,7 @@ int runSimulate(const SimulateArgs& a) {
   std::cout << "\n  total " << an.fz_end << " N vs m g = " << mg << " N ("
             << std::setprecision(2) << 100 * (an.fz_end - mg) / mg << "%), feet in contact "
             << an.feet_in_contact_end << "/" << feet.size() << std::setprecision(4) << "\n";
-  // The suite's checks (verification/checks.hpp): physics always, the law's own closure.
+  // The suite's checks (verification/checks/checks.hpp): physics always, the law's own closure.
   verify::CheckOptions co;
   co.accuracy = a.run.accuracy;
   co.law = simulation.host().options().law;
@@ -925,7 +925,7 @@ int main(int argc, char** argv) {
   bool f_no_random = false;
   auto* fals = app.add_subcommand(
       "falsify", "Search a suite family's box of starts for the one that breaks a claim, "
-                 "beside random sampling at the same budget (verification/falsify.hpp)");
+                 "beside random sampling at the same budget (verification/runner/falsify.hpp)");
   fals->add_option("--law", fo.law, "control law id")->required();
   fals->add_option("--claim", fo.claim, "literal or gas")->capture_default_str();
   fals->add_option("--family", fo.family, "the suite family whose box of starts is searched");

@@ -1,6 +1,6 @@
 #include <walker/benchmarks/bench_support.hpp>
 
-#include <walker/verification/checks.hpp>
+#include <walker/verification/checks/checks.hpp>
 
 #include <algorithm>
 #include <cmath>

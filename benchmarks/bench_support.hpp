@@ -17,8 +17,8 @@
 #include <walker/controller/simbody/host.hpp>
 #include <walker/model/morphology.hpp>
 #include <walker/model/simbody/walker_model.hpp>
-#include <walker/verification/reference.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/oracle/reference.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 namespace walker::bench {
 
@@ -63,7 +63,7 @@ SimTK::State restore(const SimTK::System& sys, const SimTK::State& snapshot);
 const Walker& walker(int legs);
 
 /// The naive measurement the host is compared with: the verification's dense one
-/// (verification/reference.hpp: calcM, dense station and CoM Jacobians).
+/// (verification/oracle/reference.hpp: calcM, dense station and CoM Jacobians).
 using NaiveScratch = verify::DenseScratch;
 inline void naiveMeasurement(const host::LeggedSystem& sys, const control::Reference* reference,
                              const SimTK::State& s, control::Measurement& m, NaiveScratch& w) {

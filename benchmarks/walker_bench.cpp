@@ -27,15 +27,15 @@
 
 #include <unistd.h>
 
-#include <walker/tests/support/alloc_count.hpp>
-#include <walker/controller/gait.hpp>
-#include <walker/model/gait_geometry.hpp>
-#include <walker/io/files.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/runner.hpp>
 #include <walker/benchmarks/bench_support.hpp>
 #include <walker/benchmarks/work_precision.hpp>
+#include <walker/controller/gait.hpp>
+#include <walker/io/files.hpp>
+#include <walker/model/gait_geometry.hpp>
+#include <walker/tests/support/alloc_count.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
 
 using namespace walker;
 using bench::Walker;

@@ -27,9 +27,9 @@
 #include <vector>
 
 #include <walker/benchmarks/bench_support.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/run_reference.hpp>
-#include <walker/verification/run_spec.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/simulation/run_reference.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
 
 namespace walker::bench {
 namespace {

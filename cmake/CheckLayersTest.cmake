@@ -6,8 +6,10 @@
 #      tied the host to the morphology library;
 #  (b) <Simbody.h> in a pure header (core/);
 #  (c) a C++ file in a folder the table has no row for;
-#  (d) a header that says "no Simbody" (verification/gas.hpp) reaching it through an edge
-#      the table allows (the host's header), as report.hpp once did through checks.hpp.
+#  (d) a header that says "no Simbody" (verification/checks/gas.hpp) reaching it through an edge
+#      the table allows (the host's header), as report.hpp once did through checks.hpp;
+#  (e) a stage of verification/ including a later one (the simulation including the checks,
+#      as the recorder once did for check 13's limits).
 # The tree itself is checked by the test layers_follow_the_table (tests/CMakeLists.txt).
 cmake_minimum_required(VERSION 3.18)
 foreach(var SOURCE_DIR WORK_DIR)
@@ -85,9 +87,20 @@ file(WRITE ${tree}/core/ledger.hpp "${saved}")
 insert_before(controller/simbody/host.cpp "namespace walker::host"
               "#include <walker/model/morphology.hpp>" at saved)
 file(WRITE ${tree}/newlayer/thing.hpp "#pragma once\n")
-insert_before(verification/gas.hpp "namespace walker::verify"
+insert_before(verification/checks/gas.hpp "namespace walker::verify"
               "#include <walker/controller/simbody/host.hpp>" gas_at gas_saved)
 run_check(FALSE "(a') a morphology include in the host's source, (c) a folder without a row, (d) a pure header reaching Simbody" out)
 expect_named("${out}" "controller/simbody/host.cpp:${at}: #include <walker/model/morphology.hpp>: controller/simbody/ may not include model" "(a')")
 expect_named("${out}" "newlayer/thing.hpp: its folder has no row in the layer table" "(c)")
-expect_named("${out}" "verification/gas.hpp: says \"no Simbody\" but includes it: verification/gas.hpp -> controller/simbody/host.hpp (controller/simbody/host.hpp:" "(d)")
+expect_named("${out}" "verification/checks/gas.hpp: says \"no Simbody\" but includes it: verification/checks/gas.hpp -> controller/simbody/host.hpp (controller/simbody/host.hpp:" "(d)")
+file(WRITE ${tree}/controller/simbody/host.cpp "${saved}")
+file(REMOVE_RECURSE ${tree}/newlayer)
+file(WRITE ${tree}/verification/checks/gas.hpp "${gas_saved}")
+
+# (e) A verification stage including a later stage: the simulation including the checks.
+insert_before(verification/simulation/sample.hpp "namespace walker::sim"
+              "#include <walker/verification/checks/checks.hpp>" at saved)
+run_check(FALSE "(e) a verification stage including a later one" out)
+expect_named("${out}" "verification/simulation/sample.hpp:${at}: #include <walker/verification/checks/checks.hpp>: verification/simulation/ may not include verification/checks" "(e)")
+file(WRITE ${tree}/verification/simulation/sample.hpp "${saved}")
+run_check(TRUE "the copy put back" out)

@@ -6,7 +6,7 @@
 // takes a built-in id: the host (HostOptions::law.id), the suites' "laws" (by name, through
 // parseLawId), the runner, the trial rows and the report.
 //
-// What the verification makes of a registered law (verification/checks.hpp):
+// What the verification makes of a registered law (verification/checks/checks.hpp):
 //  - its closure and its literal claim are judged with the claim it declares, since the
 //    paper has none for it; the report says "declared by the user, not the paper's";
 //  - the `claims` check, which compares a declaration with the paper's table, does not

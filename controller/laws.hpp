@@ -200,7 +200,7 @@ void validate(const LawParams& p, int n_joints);
 /// Evaluates law p.id on the measurement (a registered law through its table entry).
 /// Allocation-free.  Preconditions (checked by validate): sizes match.  Non-finite
 /// measurement values propagate to τ; the host does not check the measurement (a hosted
-/// run stops at a non-finite state: verification/simulation.cpp).
+/// run stops at a non-finite state: verification/simulation/simulation.cpp).
 void evaluate(const LawParams& p, const Measurement& m, const LawState& s, Evaluation& out);
 
 // Building blocks of every built-in law, for laws of your own (law_table.hpp).

@@ -49,7 +49,7 @@ class Sinusoids final : public Reference {
 /// reconfiguration of the walker is such a blend between the gaits (or set points) of
 /// two postures of the same robot.  A Blend holds no state but its two references and
 /// times: evaluate() keeps B's values on its own stack (at most kMaxJoints joints, the
-/// model's limit: verification/run_reference.cpp asserts the two agree), so that one
+/// model's limit: verification/simulation/run_reference.cpp asserts the two agree), so that one
 /// Blend may be evaluated from any number of threads, and never allocates.
 class Blend final : public Reference {
  public:

@@ -1,4 +1,4 @@
-// The project's random generator: the suite's trials (verification/suite.hpp) and the start
+// The project's random generator: the suite's trials (verification/suite/suite.hpp) and the start
 // perturbation of `walker simulate` draw from it, so that a seed means the same numbers on
 // every platform (no <random> distribution, whose output the standard leaves open).
 #pragma once

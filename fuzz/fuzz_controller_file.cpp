@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <walker/verification/controller_file.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace w = walker;

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <walker/verification/run_limits.hpp>
-#include <walker/verification/suite.hpp>
+#include <walker/verification/simulation/run_limits.hpp>
+#include <walker/verification/suite/suite.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace v = walker::verify;

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include <walker/verification/trial_row.hpp>
+#include <walker/verification/suite/trial_row.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace v = walker::verify;

@@ -1,6 +1,6 @@
 // Running gnuplot on a script, and quoting text for its scripts: the one copy that
 // `walker plot` (apps/plot.cpp) and the verification report's plots
-// (verification/report_plots.cpp) share.
+// (verification/report/report_plots.cpp) share.
 //
 // gnuplot is run through runProgram (process.hpp): its name and the script's are argv
 // entries, never parsed by a shell.  Text that goes into a script (titles, labels, file

@@ -1,6 +1,6 @@
 // A run-time reconfiguration of the walker, as `walker simulate --reconfigure FROM:TO@Ts`
 // gives it: the robot is built as morphology FROM; from time T its reference blends into
-// TO's (verification/run_reference.hpp).  TO must be the same robot: the same joints.
+// TO's (verification/simulation/run_reference.hpp).  TO must be the same robot: the same joints.
 #pragma once
 
 #include <string>

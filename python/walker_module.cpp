@@ -15,10 +15,10 @@
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/laws.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 namespace py = pybind11;
 using namespace walker;

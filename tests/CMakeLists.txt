@@ -178,7 +178,7 @@ add_dependencies(test_fast walker)
 walker_test(test_real_robots LIBS walker_verification)  # the CSV schema
 add_dependencies(test_real_robots walker)
 
-# walker falsify (verification/falsify_search.hpp, falsify.hpp)
+# walker falsify (verification/runner/falsify_search.hpp, falsify.hpp)
 walker_test(test_falsify_search LIBS walker_verification)
 target_precompile_headers(test_falsify_search REUSE_FROM walker_model)
 walker_test(test_falsify LIBS walker_verification)

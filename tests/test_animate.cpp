@@ -1,5 +1,5 @@
 // Tests of apps/animate.cpp (the HTML animation) and of the CSV columns it reads, which
-// verification/simulation.cpp writes: every body's pose and what the law saw.
+// verification/simulation/simulation.cpp writes: every body's pose and what the law saw.
 #define BOOST_TEST_MODULE animate
 #include <boost/test/unit_test.hpp>
 
@@ -20,7 +20,7 @@
 #include <walker/apps/csv.hpp>
 #include <walker/core/constants.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 #include "support/minipup.hpp"
 

@@ -10,9 +10,9 @@
 #include <cmath>
 
 #include <walker/model/robot.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/recorder.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/recorder.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 

@@ -1,4 +1,4 @@
-// Tests of the check table (verification/checks.hpp): a check is one function and one row.
+// Tests of the check table (verification/checks/checks.hpp): a check is one function and one row.
 // A check added here through the same path as the built-in ones (registerCheck: a function
 // and its row) runs in a suite's trials and reaches the trial row, summary.json, the JUnit
 // file and the terminal table; made to fail, it fails the run naming itself.  The table's
@@ -15,10 +15,10 @@
 
 #include <walker/controller/demand.hpp>
 #include <walker/io/files.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/suite.hpp>
-#include <walker/verification/trial_row.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/suite/suite.hpp>
+#include <walker/verification/suite/trial_row.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

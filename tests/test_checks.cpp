@@ -1,4 +1,4 @@
-// Tests of verification/checks.cpp: the checks pass on the laws as built and catch
+// Tests of verification/checks/checks.cpp: the checks pass on the laws as built and catch
 // deliberately wrong variants run through the same checks (a flipped sign in σ, a
 // dropped -h_j, the wrong supply, a ledger term left out).  The variants exist only
 // here, through HostOptions::evaluate_override and a mutated LawInfo; the command line
@@ -6,10 +6,10 @@
 #define BOOST_TEST_MODULE checks
 #include <boost/test/unit_test.hpp>
 
-#include <walker/verification/checks.hpp>
-#include <walker/verification/paper_claims.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/oracle/paper_claims.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 

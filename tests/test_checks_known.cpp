@@ -1,4 +1,4 @@
-// Known-answer tests of verification/checks.cpp on constructed samples, no simulation (the
+// Known-answer tests of verification/checks/checks.cpp on constructed samples, no simulation (the
 // simulated ones are test_checks.cpp): the plausibility check against each of its
 // criteria, with the sample and the amount by which it is violated known exactly, and the
 // literal claims' deficit on a ledger whose excess is known.
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <walker/verification/checks.hpp>
-#include <walker/verification/robustness.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/checks/robustness.hpp>
 
 #include <cmath>
 
@@ -247,7 +247,7 @@ BOOST_AUTO_TEST_CASE(the_accounted_claims_fail_by_their_known_shortfall) {
   }
 }
 
-// Robustness (verification/robustness.hpp, docs/theory.md section 5.6) on constructed
+// Robustness (verification/checks/robustness.hpp, docs/theory.md section 5.6) on constructed
 // ledgers: the literal claim's is its margin, tolerance minus the known excess in units of
 // the tolerance; the accounted claim's likewise for a known shortfall of the supply; GAS's
 // the least of the final |e|∞ and |u| against their bounds and V's decay.

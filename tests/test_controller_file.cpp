@@ -1,4 +1,4 @@
-// Tests of verification/controller_file.cpp: gains and law (36) parameters read from
+// Tests of verification/simulation/controller_file.cpp: gains and law (36) parameters read from
 // JSON, with every range error named by the file and the JSON path.
 #define BOOST_TEST_MODULE controller_file
 #include <boost/test/unit_test.hpp>
@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include <walker/verification/controller_file.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

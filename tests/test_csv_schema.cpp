@@ -1,4 +1,4 @@
-// Tests of verification/csv_schema.cpp, the trajectory CSV's one table of columns: README's
+// Tests of verification/simulation/csv_schema.cpp, the trajectory CSV's one table of columns: README's
 // table of the columns names exactly the schema's (the users' documentation cannot drift
 // from the file), a file's columns are the schema's for its joints, feet and bodies, unique
 // and safe names that match() reads back, and sim::CsvWriter writes that header and rows of
@@ -15,8 +15,8 @@
 
 #include <walker/core/json_reader.hpp>
 #include <walker/core/safe_name.hpp>
-#include <walker/verification/csv_schema.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/csv_schema.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 namespace csv = walker::sim::csv;

@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include <walker/model/morphology.hpp>
-#include <walker/verification/equilibrium.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/equilibrium.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 

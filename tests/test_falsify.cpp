@@ -1,4 +1,4 @@
-// walker falsify on the walker (verification/falsify.hpp): a short search writes a
+// walker falsify on the walker (verification/runner/falsify.hpp): a short search writes a
 // reproducible worst row that the replay (walker simulate --initial) reproduces to the
 // row's digits; bad options are refused naming the option and its value, and the command
 // line exits 2 on them.
@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include <walker/io/files.hpp>
-#include <walker/verification/falsify.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/suite.hpp>
+#include <walker/verification/runner/falsify.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/suite/suite.hpp>
 
 #include "support/run_walker.hpp"
 

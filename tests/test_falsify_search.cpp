@@ -1,4 +1,4 @@
-// Tests that verification/falsify_search.hpp searches: on a small Simbody system with a
+// Tests that verification/runner/falsify_search.hpp searches: on a small Simbody system with a
 // known, narrow failure region, a hanging chain of four pins whose claim "the tip never
 // rises above h" fails only when every joint starts near the same end of its range and
 // moves on outward (a corner of the 8-dimensional box of starts), the search finds a
@@ -12,7 +12,7 @@
 
 #include <Simbody.h>
 
-#include <walker/verification/falsify_search.hpp>
+#include <walker/verification/runner/falsify_search.hpp>
 
 using namespace walker;
 

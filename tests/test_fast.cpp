@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include <walker/verification/checks.hpp>
+#include <walker/verification/checks/checks.hpp>
 
 #include "support/run_walker.hpp"
 

@@ -1,4 +1,4 @@
-// verification/gas.cpp on constructed trajectories whose answer is known: exponential
+// verification/checks/gas.cpp on constructed trajectories whose answer is known: exponential
 // convergence at a given rate and time, a limit cycle of given amplitude and frequency, an
 // offset at rest, joints that chatter at rest, drift, flight, energy pumped in; and the
 // bounds themselves (a verifier that judged convergence against looser bounds would call
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <walker/core/constants.hpp>
-#include <walker/verification/gas.hpp>
+#include <walker/verification/checks/gas.hpp>
 
 using namespace walker;
 

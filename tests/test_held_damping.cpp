@@ -1,4 +1,4 @@
-// The held damper's per-sample rate map (verification/held_damping.hpp) against an
+// The held damper's per-sample rate map (verification/oracle/held_damping.hpp) against an
 // independent computation of the same matrix, its identities, and the bound the default
 // gains of a general robot use in a sampled loop (docs/theory.md section 4.4).
 #define BOOST_TEST_MODULE held_damping
@@ -12,8 +12,8 @@
 
 #include <walker/model/morphology.hpp>
 #include <walker/model/simbody/walker_model.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/held_damping.hpp>
+#include <walker/verification/oracle/held_damping.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
 
 #include "support/minipup.hpp"
 #include "support/run_walker.hpp"

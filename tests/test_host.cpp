@@ -9,7 +9,7 @@
 #include <random>
 
 #include <walker/controller/simbody/host.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 using Eigen::MatrixXd;

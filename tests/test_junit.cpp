@@ -1,11 +1,11 @@
-// Tests of verification/junit.cpp: one test case per trial and check, a <failure> for a
+// Tests of verification/report/junit.cpp: one test case per trial and check, a <failure> for a
 // gating check that failed (with its margin, the seed and the explaining term), a finding
 // for a literal claim that does not gate, an <error> for a trial that could not run, and
 // the XML escaped.
 #define BOOST_TEST_MODULE junit
 #include <boost/test/unit_test.hpp>
 
-#include <walker/verification/junit.hpp>
+#include <walker/verification/report/junit.hpp>
 
 using namespace walker;
 

@@ -16,9 +16,9 @@
 #include <sstream>
 
 #include <walker/controller/law_table.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

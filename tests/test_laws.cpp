@@ -712,7 +712,7 @@ BOOST_AUTO_TEST_CASE(pd_law_has_no_pss) {
 }
 
 // Deliberately a copy of docs/theory.md section 5, written here and not read from
-// verification/paper_claims.cpp or the law files: this pure test of the declarations needs
+// verification/oracle/paper_claims.cpp or the law files: this pure test of the declarations needs
 // a reference of the paper that is neither the code under test (controller/laws/) nor the
 // checker's own table (which the `claims` check compares with the declarations at run time),
 // so that a slip in either is caught by one of the two comparisons.

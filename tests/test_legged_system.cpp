@@ -8,9 +8,9 @@
 #include <random>
 
 #include <walker/controller/simbody/host.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/recorder.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/recorder.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 using SimTK::Vec3;

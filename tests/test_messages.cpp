@@ -1,4 +1,4 @@
-// Tests of verification/messages.cpp: StderrCapture takes standard error over, hands each
+// Tests of verification/runner/messages.cpp: StderrCapture takes standard error over, hands each
 // CPodes message block (as Simbody's CPodes prints it: a blank line, "[CPODES ...]", its
 // text, a blank line) to its callback once with the simulated time it names, passes every
 // other line through in order, echoes everything with `echo`, and gives file descriptor 2
@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include <walker/verification/messages.hpp>
+#include <walker/verification/runner/messages.hpp>
 
 namespace fs = std::filesystem;
 using walker::verify::StderrCapture;

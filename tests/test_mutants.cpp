@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include <walker/verification/runner.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;
@@ -347,7 +347,7 @@ BOOST_AUTO_TEST_CASE(a_kappa_that_rises_faster_than_its_surplus_pays_fails_law36
 }
 
 // The verifier's own findings, wrong.  GAS judged against bounds 100 times looser than the
-// suite's (the bug planted in verification/gas.cpp): the gravity-flipped (10) above, at rest
+// suite's (the bug planted in verification/checks/gas.cpp): the gravity-flipped (10) above, at rest
 // on the fixed base an offset K_P e = 2 G_j away from its set point, then comes out as GAS,
 // so the case above fails (planted by hand: "failed: closure, lyapunov_accounted, replay;
 // expected expectation").  Shown here through the suite's own bounds: 100 times looser, the

@@ -1,4 +1,4 @@
-// Tests of verification/paper_claims.hpp through its public API only (paperClaim,
+// Tests of verification/oracle/paper_claims.hpp through its public API only (paperClaim,
 // claimDifferences): identities that hold whatever the table's contents, the relations
 // between the laws that the paper states (a tracking form claims what its regulation law
 // claims; only the floating-base laws carry the base-rotation residual), and the
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <walker/controller/laws.hpp>
-#include <walker/verification/paper_claims.hpp>
+#include <walker/verification/oracle/paper_claims.hpp>
 
 using namespace walker;
 using control::Claim;

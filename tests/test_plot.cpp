@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include <walker/apps/plot.hpp>
-#include <walker/verification/csv_schema.hpp>
+#include <walker/verification/simulation/csv_schema.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

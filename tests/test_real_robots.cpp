@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include <walker/verification/csv_schema.hpp>
+#include <walker/verification/simulation/csv_schema.hpp>
 
 #include "support/run_walker.hpp"
 

@@ -1,4 +1,4 @@
-// Tests of verification/reference.cpp, the replay's reference: the dense measurement
+// Tests of verification/oracle/reference.cpp, the replay's reference: the dense measurement
 // agrees with the host's O(n) one, every law written from its equation agrees with
 // controller/laws.cpp, and the replay recorded in each sample is near zero for the host as
 // built, in both modes, and large for a host that does not apply the law.
@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include <walker/verification/reference.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/oracle/reference.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 

@@ -1,4 +1,4 @@
-// Tests of the summariser, report and merge (verification/report.hpp) on synthetic rows
+// Tests of the summariser, report and merge (verification/report/report.hpp) on synthetic rows
 // built here, whose counts, worst margins and seeds are known by construction.
 #define BOOST_TEST_MODULE test_report
 #include <unistd.h>
@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include <walker/verification/plan.hpp>
-#include <walker/verification/report.hpp>
+#include <walker/verification/report/report.hpp>
+#include <walker/verification/suite/plan.hpp>
 
 namespace fs = std::filesystem;
 using walker::report::Json;

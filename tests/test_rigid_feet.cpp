@@ -11,11 +11,11 @@
 #include <string>
 
 #include <walker/model/morphology.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/equilibrium.hpp>
-#include <walker/verification/reference.hpp>
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/oracle/reference.hpp>
+#include <walker/verification/simulation/equilibrium.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 

@@ -1,4 +1,4 @@
-// Tests of verification/run_analysis.cpp on synthetic trajectories whose answers are known:
+// Tests of verification/report/run_analysis.cpp on synthetic trajectories whose answers are known:
 // the stance figures per foot (touch-downs per stance phase, the fraction of each phase the
 // foot carries load), tracking, peaks, distance walked and the end figures.
 #define BOOST_TEST_MODULE run_analysis
@@ -9,7 +9,7 @@
 
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/run_analysis.hpp>
+#include <walker/verification/report/run_analysis.hpp>
 
 using namespace walker;
 

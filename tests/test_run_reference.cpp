@@ -1,5 +1,5 @@
 // Tests of model/reconfigure.cpp (the --reconfigure FROM:TO@Ts parser, the same-robot
-// check) and verification/run_reference.cpp (a run's reference: posture, crawl, blend).
+// check) and verification/simulation/run_reference.cpp (a run's reference: posture, crawl, blend).
 #define BOOST_TEST_MODULE run_reference
 #include <boost/test/unit_test.hpp>
 
@@ -7,7 +7,7 @@
 #include <string>
 
 #include <walker/model/reconfigure.hpp>
-#include <walker/verification/run_reference.hpp>
+#include <walker/verification/simulation/run_reference.hpp>
 
 using namespace walker;
 

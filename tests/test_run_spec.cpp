@@ -1,4 +1,4 @@
-// Tests of verification/run_spec.cpp: the one builder of a run's host and integrator
+// Tests of verification/simulation/run_spec.cpp: the one builder of a run's host and integrator
 // options, and that a suite job's configuration reaches it.
 #define BOOST_TEST_MODULE run_spec
 #include <boost/test/unit_test.hpp>
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
 
 using namespace walker;
 using verify::RunSpec;

@@ -1,4 +1,4 @@
-// Tests of verification/runner.cpp and suite.cpp: seeding, determinism across thread
+// Tests of verification/runner/runner.cpp and suite.cpp: seeding, determinism across thread
 // counts and shards, suite-file errors, and the ci suite's gating checks on a few trials.
 #define BOOST_TEST_MODULE runner
 #include <unistd.h>
@@ -17,8 +17,8 @@
 #include <walker/io/files.hpp>
 #include <sstream>
 
-#include <walker/verification/report.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/report/report.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

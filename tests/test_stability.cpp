@@ -13,8 +13,8 @@
 #include <cmath>
 
 #include <walker/model/morphology.hpp>
-#include <walker/verification/simulation.hpp>
-#include <walker/verification/stability_study.hpp>
+#include <walker/verification/simulation/simulation.hpp>
+#include <walker/verification/suite/stability_study.hpp>
 
 using namespace walker;
 

@@ -1,4 +1,4 @@
-// Tests of verification/suite.cpp's reading and validation: the compiled-in suites load,
+// Tests of verification/suite/suite.cpp's reading and validation: the compiled-in suites load,
 // and every absurd value (a rate of 1e9 Hz, a duration of 1e9 s, a step budget of 1e30,
 // an accuracy of 0.9, negative trials, unsafe names, deep nesting, a FIFO) is refused
 // with its JSON path, the value and what was expected.
@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include <walker/controller/laws.hpp>
-#include <walker/verification/suite.hpp>
-#include <walker/verification/trial_row.hpp>
+#include <walker/verification/suite/suite.hpp>
+#include <walker/verification/suite/trial_row.hpp>
 
 using namespace walker;
 using Json = nlohmann::ordered_json;

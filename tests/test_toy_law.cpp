@@ -17,8 +17,8 @@
 #include <sstream>
 
 #include <walker/controller/laws/law_file.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/trial_row.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/suite/trial_row.hpp>
 #include "support/run_walker.hpp"
 
 namespace walker::test_laws {

@@ -25,10 +25,10 @@
 #include <walker/model/simbody/walker_model.hpp>
 #include <walker/model/urdf.hpp>
 #include <walker/model/urdf_import.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 using model::Morphology;

@@ -12,7 +12,7 @@
 #include <walker/model/urdf.hpp>
 
 #include <urdf_parser/urdf_parser.h>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 using namespace walker;
 
@@ -349,7 +349,7 @@ BOOST_AUTO_TEST_CASE(urdf_matches_the_simbody_model) {
 }
 
 // sim::Simulation refuses run options that would never end or fill the memory (the
-// bounds of verification/run_limits.hpp), before it runs anything.
+// bounds of verification/simulation/run_limits.hpp), before it runs anything.
 BOOST_AUTO_TEST_CASE(absurd_run_options_are_refused) {
   const model::Morphology m = model::preset("arachnid");
   auto messageFor = [&](const sim::SimOptions& so) -> std::string {

@@ -24,7 +24,7 @@
 #include <thread>
 
 #include <walker/controller/law_table.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 using namespace walker;
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 //    applyPss (laws.hpp) and the σ terms below;
 //  - its declared claim and what it reads: a constexpr LawInfo, checked at compile time
 //    (lawInfoIsWellFormed) and at run time against the paper's table by the `claims`
-//    check (verification/paper_claims.hpp);
+//    check (verification/oracle/paper_claims.hpp);
 //  - its state: whether it integrates the κ state (LawState::kappa) and needs a PSS budget;
 //  - its help text, for `walker laws`;
 //  - its reference for the torque replay, written from the equation apart from the

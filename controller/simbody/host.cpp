@@ -674,7 +674,7 @@ namespace {
 
 // Sampled mode: the law is evaluated at t_k = k / rate and its torque held.  The sample
 // instants are computed as k / rate (not by adding intervals), so that a driver that
-// steps to k / rate lands on them exactly (verification/simulation.cpp does).
+// steps to k / rate lands on them exactly (verification/simulation/simulation.cpp does).
 class SampleHandler : public SimTK::ScheduledEventHandler {
  public:
   SampleHandler(const ControllerHost::Impl* impl, double rate) : impl_(impl), rate_(rate) {}

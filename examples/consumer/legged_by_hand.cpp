@@ -6,8 +6,8 @@
 // on the samples.
 // Exits 0 when every gating check passes.
 #include <walker/controller/simbody/host.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 #include <Simbody.h>
 

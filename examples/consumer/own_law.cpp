@@ -6,7 +6,7 @@
 // Usage: own_law [OUT_DIR]  (default own-law-out).  Exits with runVerify's status.
 #include "damped_gravity.hpp"
 
-#include <walker/verification/runner.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 #include <filesystem>
 #include <fstream>

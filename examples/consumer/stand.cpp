@@ -4,8 +4,8 @@
 // law's own energy closure.  Exits 0 when both hold.
 #include <walker/controller/laws.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 #include <iostream>
 #include <vector>

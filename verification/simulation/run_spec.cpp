@@ -1,0 +1,55 @@
+#include <walker/verification/simulation/run_spec.hpp>
+
+#include <stdexcept>
+
+namespace walker::verify {
+
+host::Mode effectiveMode(const RunSpec& spec) {
+  return spec.tier == Tier::realistic ? host::Mode::sampled : spec.mode;
+}
+
+double controlPeriod(const RunSpec& spec) {
+  return effectiveMode(spec) == host::Mode::sampled ? 1 / spec.rate_hz : 0;
+}
+
+sim::IntegratorKind effectiveIntegrator(const RunSpec& spec) {
+  if (spec.integrator) return *spec.integrator;
+  return effectiveMode(spec) == host::Mode::sampled ? sim::IntegratorKind::rk_merson
+                                                    : sim::IntegratorKind::cpodes;
+}
+
+RunSetup runSetup(const RunSpec& spec, int joint_count) {
+  RunSetup r;
+  host::HostOptions& ho = r.host;
+  ho.law.id = spec.law;
+  ho.law.gains = spec.gains ? *spec.gains : control::Gains::defaults(joint_count);
+  ho.law.law36 = spec.law36;
+  ho.law.pss.form = spec.pss;
+  ho.law.pss.eps = spec.eps;
+  ho.law.pss.budget = spec.pss_budget;
+  ho.reference = spec.reference;
+  ho.mode = effectiveMode(spec);
+  ho.rate_hz = spec.rate_hz;
+  ho.torque_limits = spec.torque_limits;
+  if (spec.tier == Tier::realistic) {
+    // Sampled (above), torque and speed limits, 12-bit encoders with differentiated
+    // rates, an estimated or pressure-pad GAF (docs/theory.md section 5, tiers).
+    ho.torque_limits = true;
+    ho.torque_scale = spec.torque_scale;
+    ho.sensing = true;
+    ho.sensors = spec.sensors;
+    ho.sensors.gaf = spec.gaf;
+  }
+  r.mechanics = spec.mechanics;
+  sim::SimOptions& so = r.sim;
+  so.duration = spec.duration;
+  so.output_interval = spec.output_interval;
+  so.accuracy = spec.accuracy;
+  so.integrator = effectiveIntegrator(spec);
+  so.substeps = spec.substeps;
+  so.max_steps = spec.max_steps;
+  so.max_wall_seconds = spec.max_wall_seconds;
+  return r;
+}
+
+}  // namespace walker::verify

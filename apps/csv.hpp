@@ -1,5 +1,6 @@
-// Reading a trajectory CSV of `walker simulate --out` (columns: verification/simulation/csv_schema.hpp,
-// README.md) into columns of numbers, for the figures (apps/plot.hpp) and the animation (apps/animate.hpp).
+// Reading a trajectory CSV of `walker simulate --out` (columns:
+// verification/simulation/csv_schema.hpp, README.md) into columns of numbers, for the figures
+// (apps/plot.hpp) and the animation (apps/animate.hpp).
 #pragma once
 
 #include <cstddef>
@@ -23,8 +24,8 @@ struct Table {
   std::vector<std::vector<double>> cols;
 
   bool has(const std::string& c) const { return index.count(c) != 0; }
-  /// Column c (its name from verification/simulation/csv_schema.hpp); throws CsvError naming c when
-  /// the table has none (the readers check with missingColumns first).
+  /// Column c (its name from verification/simulation/csv_schema.hpp); throws CsvError naming
+  /// c when the table has none (the readers check with missingColumns first).
   const std::vector<double>& col(const std::string& c) const {
     const auto it = index.find(c);
     if (it == index.end()) throw CsvError("no column \"" + c + "\" in the CSV (columns: README.md)");

@@ -3,8 +3,8 @@
 # (<Simbody.h>, <SimTK...>, <simbody/...>) and `eigen` (<Eigen/...>).  A file belongs to the
 # folder whose path is the longest prefix of its own (controller/simbody/host.hpp to
 # controller/simbody, verification/checks/x/y.hpp to verification/checks).
-# cmake/CheckLayers.cmake checks the tree against it; walker_layer (cmake/WalkerPackage.cmake) stages each target's headers
-# from it, leaving out the subfolders that are layers of their own.
+# cmake/CheckLayers.cmake checks the tree against it; walker_layer (cmake/WalkerPackage.cmake)
+# stages each target's headers from it, leaving out the subfolders that are layers of their own.
 
 # The table, lowest layer first: a folder, then what it may include besides itself.
 # verification/ is six stages, each a row that may include the stages before it, never one

@@ -11,7 +11,7 @@
 #   system        a Simbody legged System as the host reads it (host::LeggedSystem)
 #   simbody       the host: a Force that runs a law in any legged System (no morphology)
 #   model         the Simbody System built from a model file (walker::morphology, Simbody)
-#   verification  simulation, checks, suites, runner, reports
+#   verification  the oracle, simulation, checks, suites, reports, runner (six stages)
 #   simtk         Simbody itself, compiled with -UNDEBUG (the Simbody ABI trap)
 #
 # Includes: every project header is included as <walker/<dir>/<file>.hpp>, installed and in
@@ -65,8 +65,10 @@ function(walker_export target name)
   set_property(GLOBAL APPEND PROPERTY WALKER_EXPORTED ${target})
 endfunction()
 
-# Headers only the sources include (file formats' internals, what the report's files share).
-set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp)
+# Headers only the sources include (file formats' internals, what the files of the checks, the
+# trial row, the report and the runner share).
+set(WALKER_PRIVATE_HEADERS json_model.hpp json_reader.hpp robot_file.hpp report_internal.hpp
+    checks_internal.hpp trial_row_internal.hpp runner_internal.hpp)
 
 function(walker_install)
   get_property(targets GLOBAL PROPERTY WALKER_EXPORTED)

@@ -1,7 +1,8 @@
-// Tests of verification/simulation/csv_schema.cpp, the trajectory CSV's one table of columns: README's
-// table of the columns names exactly the schema's (the users' documentation cannot drift
-// from the file), a file's columns are the schema's for its joints, feet and bodies, unique
-// and safe names that match() reads back, and sim::CsvWriter writes that header and rows of
+// Tests of verification/simulation/csv_schema.cpp, the trajectory CSV's one table of
+// columns: README's table of the columns names exactly the schema's (the users'
+// documentation cannot drift from the file), a file's columns are the schema's for its
+// joints, feet and bodies, unique and safe names that match() reads back, and sim::CsvWriter
+// writes that header and rows of
 // as many fields.  (That every field holds its Sample's value bit for bit is
 // tests/test_animate.cpp's, against the Sample's own fields.)
 #define BOOST_TEST_MODULE csv_schema

@@ -1,8 +1,9 @@
 // summary.json (report.hpp, "Summary"): the rows of one run grouped by configuration
 // (main trials) and by convergence study, each check's counts and worst margin, the
-// literal claims and the ledger terms that explain their failures, GAS, the headline per
-// law; what each law claims, for naming those terms; and the same summary as a table on
-// a terminal (printSummaryTable).
+// literal claims and the ledger terms that explain their failures, GAS, the experiments,
+// the gating failures, the headline per law.  What each law claims and the accuracy hint
+// are report_diagnosis.cpp's, the stability maps report_maps.cpp's, the terminal table
+// report_terminal.cpp's.
 #include <walker/verification/report/report.hpp>
 
 #include <algorithm>
@@ -24,45 +25,23 @@ namespace walker::report {
 using detail::ClaimTerms;
 using detail::claimTerms;
 using detail::jsonNumber;
-
-// =========================================================================================
-// What each law claims (controller/laws.hpp), for naming the terms that explain a failure
-
-ClaimTerms detail::claimTerms(const std::string& law) {
-  ClaimTerms t;
-  control::LawId id;
-  try {
-    id = control::parseLawId(law);
-  } catch (const std::invalid_argument&) {
-    return t;
-  }
-  // A registered law has no claim in the paper: its own, labelled as such.
-  const bool paper = control::isBuiltinLaw(id);
-  const control::Claim& c = paper ? verify::paperClaim(id) : control::lawInfo(id).claim;
-  t.equation = c.paper_equation;
-  t.literal = control::lawInfo(id).claim.literal;
-  t.accounted = control::lawInfo(id).claim.accounted;
-  if (!paper) t.literal += " (declared by the user, not the paper's)";
-  if (c.kind == control::Claim::Kind::passivity) {
-    t.W_rot = c.literal_minus_W_rot;
-    t.U_plus = false;
-  } else {
-    t.W_rot = c.W_rot;
-    t.U_plus = c.U;
-  }
-  return t;
-}
+using detail::linearJson;
+using detail::mapsSummary;
+using detail::number;
 
 double detail::jsonNumber(const Json& v) { return v.is_number() ? v.get<double>() : kNaN; }
+Json detail::number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json detail::number(const std::optional<double>& v) { return v ? number(*v) : Json(nullptr); }
+
+Json detail::linearJson(const verify::LinearRecord& l) {
+  return Json{{"equilibrium", l.equilibrium}, {"growth", number(l.growth)},
+              {"frequency_hz", number(l.frequency_hz)}, {"mode", l.mode}, {"verdict", l.verdict}};
+}
 
 namespace {
 
 // =========================================================================================
 // Summary helpers
-
-/// NaN and infinities as JSON null.
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-Json number(const std::optional<double>& v) { return v ? number(*v) : Json(nullptr); }
 
 /// Full-precision text of a number, for grouping keys.
 std::string keyText(double v) {
@@ -93,7 +72,6 @@ double fraction(std::size_t part, std::size_t whole) {
 Json identify(const TrialRow& r) {
   return Json{{"job", r.job}, {"trial", r.trial}, {"seed", std::to_string(r.seed)}};
 }
-
 
 /// The checks of these rows, in the check table's order (checks.hpp checkTable()).
 std::vector<verify::CheckId> checkIds(const std::vector<const TrialRow*>& rows) {
@@ -256,10 +234,6 @@ Json gasSummary(const Rows& rows) {
 /// The linearization at the group's equilibrium: every trial of a configuration has the same
 /// one (the equilibrium does not depend on the trial's perturbation), so the first's; null
 /// when no row has one.
-Json linearJson(const verify::LinearRecord& l) {
-  return Json{{"equilibrium", l.equilibrium}, {"growth", number(l.growth)},
-              {"frequency_hz", number(l.frequency_hz)}, {"mode", l.mode}, {"verdict", l.verdict}};
-}
 Json linearSummary(const Rows& rows) {
   for (const auto* r : rows)
     if (r->linear.ran) return linearJson(r->linear);
@@ -355,7 +329,6 @@ std::vector<Rows> groupBy(const std::vector<TrialRow>& rows,
   }
   return groups;
 }
-
 
 /// A main or experiment group: the whole configuration of the row (verify::rowConfiguration).
 std::string mainKey(const TrialRow& r) { return verify::rowConfiguration(r).dump(); }
@@ -510,45 +483,6 @@ Json summariseExperiment(const Rows& rows) {
   return g;
 }
 
-/// The stability maps: per law, its points (K_P, K_D, the dominant Re λ), and the trials
-/// that observed GAS at a point's gains (main and experiment rows of the law on compliant
-/// feet with those gains: the defaults, K_P 2 and K_D 0.05, or the configuration's).
-Json mapsSummary(const std::vector<TrialRow>& rows) {
-  Json out = Json::array();
-  std::map<std::string, Json> by_law;
-  std::vector<std::string> order;
-  for (const auto& r : rows) {
-    if (r.study != verify::Study::map || !r.ok) continue;
-    if (!by_law.count(r.law)) {
-      by_law[r.law] = Json{{"law", r.law}, {"points", Json::array()}, {"observed", Json::array()}};
-      order.push_back(r.law);
-    }
-    Json p = linearJson(r.linear);
-    p["kp"] = number(r.kp);
-    p["kd"] = number(r.kd);
-    by_law[r.law]["points"].push_back(p);
-  }
-  for (const auto& law : order) {
-    Json& m = by_law[law];
-    std::map<std::pair<double, double>, std::pair<int, int>> seen;  // (kp, kd) -> run, converged
-    for (const auto& r : rows) {
-      if (r.law != law || !r.ok || !r.gas.ran || r.mechanics != "compliant" || r.tier != verify::Tier::ideal)
-        continue;
-      static const control::Gains defaults = control::Gains::defaults(1);
-      const double kp = std::isfinite(r.kp) ? r.kp : defaults.K_P[0];
-      const double kd = std::isfinite(r.kd) ? r.kd : defaults.K_D[0];
-      auto& c = seen[{kp, kd}];
-      ++c.first;
-      c.second += r.gas.converged;
-    }
-    for (const auto& [gains, c] : seen)
-      m["observed"].push_back(Json{{"kp", gains.first}, {"kd", gains.second}, {"run", c.first},
-                                   {"converged", c.second}});
-    out.push_back(m);
-  }
-  return out;
-}
-
 /// Every gating check that failed, and every error row (its checks could not be run).
 Json gatingFailures(const std::vector<TrialRow>& rows) {
   Json out = Json::array();
@@ -598,83 +532,7 @@ void uniformField(Json& s, const std::string& name, const std::string& plural,
   s[plural] = seen;
 }
 
-/// "1e-07": a power of ten as the suites write it.
-std::string powerOfTen(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0e", x);
-  return buf;
-}
-
 }  // namespace
-
-std::string accuracyHint(const std::string& check, double worst, double tol, double accuracy,
-                         const std::string& study) {
-  if (check != "physics" && check != "closure") return "";
-  if (!(worst > tol) || !(tol > 0) || !std::isfinite(worst) || !(accuracy > 0)) return "";
-  const double f = worst / tol;
-  char buf[400];
-  if (f > 10) {
-    std::snprintf(buf, sizeof buf,
-                  "%s missed its tolerance by a factor %.2g (%.3g J against %.3g J): too much "
-                  "for the accuracy (%s) to explain: a law, ledger or set-up error",
-                  check.c_str(), f, worst, tol, powerOfTen(accuracy).c_str());
-    return buf;
-  }
-  // The accuracy that would have given margin: divided by f, rounded down to a power of
-  // ten (at least one decade finer).
-  double suggested = std::pow(10.0, std::floor(std::log10(accuracy / f) + 1e-9));
-  if (suggested >= accuracy) suggested = accuracy / 10;
-  const char* setting = study == "simulate" ? "walker simulate --accuracy"
-                        : study == "eps"    ? "the suite's convergence \"eps_accuracy\""
-                        : study == "rate" ? "the suite's convergence \"rate_accuracy\""
-                        : study == "experiment"
-                            ? "the experiment's run \"accuracy\""
-                            : "the suite's run \"accuracy\"";
-  const double percent = 100 * (f - 1);
-  char by[32];
-  std::snprintf(by, sizeof by, percent >= 10 ? "%.0f" : "%.2g", percent);
-  std::snprintf(buf, sizeof buf,
-                "%s missed its tolerance by %s %% (%.3g J against %.3g J at accuracy %s): "
-                "rerun with accuracy %s (%s)",
-                check.c_str(), by, worst, tol, powerOfTen(accuracy).c_str(),
-                powerOfTen(suggested).c_str(), setting);
-  return buf;
-}
-
-Trend classifyTrend(const std::vector<double>& deficit, double Pi_finest, double W_rot_finest,
-                    bool W_rot_applies) {
-  Trend t;
-  if (deficit.size() < 2) {
-    t.words = "undetermined: fewer than two settings ran";
-    return t;
-  }
-  if (std::all_of(deficit.begin(), deficit.end(), [](double d) { return d == 0; })) {
-    t.kind = Trend::Kind::zero;
-    t.words = "is zero at every setting: the literal claim held";
-    return t;
-  }
-  bool decreasing = true;
-  for (std::size_t i = 1; i < deficit.size(); ++i)
-    decreasing = decreasing && deficit[i] <= deficit[i - 1];
-  if (decreasing && deficit.back() < 0.1 * deficit.front()) {
-    t.kind = Trend::Kind::tends_to_zero;
-    t.words = "tends to zero";
-    return t;
-  }
-  t.kind = Trend::Kind::does_not_tend_to_zero;
-  const bool rot = W_rot_applies && W_rot_finest > Pi_finest;
-  t.dominant = rot ? "W_rot" : "Pi";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, " (at the finest setting W_rot = %.3g J, \xCE\xA0 = %.3g J)",
-                W_rot_finest, Pi_finest);
-  t.words = std::string("does not tend to zero: dominated by ") + (rot ? "W_rot" : "\xCE\xA0") +
-            (W_rot_applies ? buf : "");
-  if (!W_rot_applies) {
-    std::snprintf(buf, sizeof buf, " (\xCE\xA0 = %.3g J at the finest setting)", Pi_finest);
-    t.words += buf;
-  }
-  return t;
-}
 
 Json summarise(std::vector<TrialRow> rows) {
   sortByJob(rows);
@@ -726,139 +584,6 @@ Json summarise(std::vector<TrialRow> rows) {
   s["maps"] = mapsSummary(rows);
   s["headline"] = headline(groups, studies);
   return s;
-}
-
-// =========================================================================================
-// The terminal table
-
-void printSummaryTable(const Json& summary, std::ostream& out) {
-  // Columns: the check table's (checks.hpp CheckColumn: short names, one letter each would
-  // be cryptic); the checks that share a header share a column.
-  struct Column {
-    std::string header;
-    int width;
-    std::vector<std::string> checks;
-  };
-  std::vector<Column> cols;
-  for (const verify::CheckInfo& k : verify::checkTable()) {
-    if (!k.column.header) continue;
-    auto same = std::find_if(cols.begin(), cols.end(),
-                             [&](const Column& c) { return c.header == k.column.header; });
-    if (same == cols.end()) same = cols.insert(cols.end(), Column{k.column.header, k.column.width, {}});
-    same->checks.push_back(k.name);
-  }
-  char line[512];
-  // The family column is as wide as the longest family name ("stance-20s", "basin-0.05").
-  int fw = 6;
-  for (const auto& g : summary.value("groups", Json::array()))
-    fw = std::max(fw, static_cast<int>(g.value("family", "").size()));
-  std::snprintf(line, sizeof line, "law   configuration              %-*s  trials errors", fw,
-                "family");
-  std::string head = line;
-  for (const auto& c : cols) {
-    std::snprintf(line, sizeof line, " %*s", c.width, c.header.c_str());
-    head += line;
-  }
-  out << head << "\n";
-  for (const auto& g : summary.value("groups", Json::array())) {
-    const Json checks = g.value("checks", Json::object());
-    // A column's cell: passed/run of the first of its checks that ran in the group.
-    auto frac = [&](const Column& col) -> std::string {
-      for (const std::string& check : col.checks)
-        if (checks.contains(check))
-          return std::to_string(checks[check].value("passed", 0)) + "/" +
-                 std::to_string(checks[check].value("run", 0));
-      return "-";
-    };
-    // A short label: mode and rate, PSS form; realistic: GAF source and torque scale.
-    std::string config = g.value("mode", "") == "sampled"
-                             ? std::to_string(static_cast<int>(jsonNumber(g["rate_hz"]))) + " Hz"
-                             : "continuous";
-    config += " " + g.value("pss", "").substr(0, 3);
-    if (g.value("tier", "ideal") == "realistic") {
-      char t[64];
-      std::snprintf(t, sizeof t, " %s x%g", g.value("gaf", "").c_str(),
-                    jsonNumber(g.value("torque_scale", Json(1.0))));
-      config += t;
-    }
-    std::snprintf(line, sizeof line, "%-5s %-26s %-*s %7d %6zu", g.value("law", "").c_str(),
-                  config.c_str(), fw, g.value("family", "").c_str(), g.value("trials", 0),
-                  g.value("errors", Json::array()).size());
-    std::string row = line;
-    for (const auto& c : cols) {
-      std::snprintf(line, sizeof line, " %*s", c.width, frac(c).c_str());
-      row += line;
-    }
-    out << row << "\n";
-  }
-  const Json exps = summary.value("experiments", Json::array());
-  if (!exps.empty()) {
-    int ew = 10;
-    for (const auto& e : exps) ew = std::max(ew, static_cast<int>(e.value("experiment", "").size()));
-    std::snprintf(line, sizeof line, "\n%-*s law   mechanics        claim   trials held  expect  met  what follows\n",
-                  ew, "experiment");
-    out << line;
-    for (const auto& e : exps) {
-      const std::string expect = e.value("expect", "none");
-      const std::string met = expect == "none" ? "-"
-                                               : std::to_string(e.value("expectation_met", 0)) + "/" +
-                                                     std::to_string(e.value("expectation_run", 0));
-      std::snprintf(line, sizeof line, "%-*s %-5s %-16s %-7s %6d %2d/%-2d %-6s %5s  ", ew,
-                    e.value("experiment", "").c_str(), e.value("law", "").c_str(),
-                    e.value("mechanics", "").c_str(), e.value("finding", "").c_str(),
-                    e.value("trials", 0), e.value("claim_held", 0), e.value("claim_run", 0),
-                    expect.c_str(), met.c_str());
-      out << line << (e["conclusion"].is_string() ? e["conclusion"].get<std::string>() : "") << "\n";
-    }
-  }
-  const Json studies = summary.value("studies", Json::array());
-  if (!studies.empty()) {
-    out << "\nconvergence study  law   setting        trials errors gating-failed literal-held\n";
-    for (const auto& st : studies) {
-      const bool eps = st.value("study", "") == "eps";
-      for (const auto& p : st.value("points", Json::array())) {
-        char setting[64];
-        if (eps)
-          std::snprintf(setting, sizeof setting, "eps %g", jsonNumber(p["eps"]));
-        else
-          std::snprintf(setting, sizeof setting, "%g Hz", jsonNumber(p["rate_hz"]));
-        std::snprintf(line, sizeof line, "%-18s %-5s %-14s %6d %6d %13d %6d/%-5d\n",
-                      eps ? "eps (continuous)" : "rate (sampled)", st.value("law", "").c_str(),
-                      setting, p.value("trials", 0), p.value("errors", 0),
-                      p.value("gating_failed", 0), p.value("literal_held", 0),
-                      p.value("literal_run", 0));
-        out << line;
-      }
-    }
-  }
-  const Json failures = summary.value("gating_failures", Json::array());
-  if (!failures.empty()) {
-    out << "\nfailing rows (" << failures.size() << "):\n";
-    for (const auto& f : failures) {
-      const bool error = f["check"].is_null();
-      out << "  job " << f.value("job", 0L) << " " << f.value("study", "") << " "
-          << f.value("law", "") << " " << f.value("family", "") << " trial "
-          << f.value("trial", 0L) << " seed " << f.value("seed", "") << ": ";
-      if (error) {
-        out << "ERROR " << f.value("error", "") << "\n";
-        continue;
-      }
-      char m[64];
-      std::snprintf(m, sizeof m, "%.3g", jsonNumber(f["margin"]));
-      out << f.value("check", "") << " margin " << m;
-      if (f.contains("hint")) out << ": " << f["hint"].get<std::string>();
-      out << "\n";
-    }
-  }
-  if (summary.contains("gains_all")) {
-    const bool mixed = summary.value("gains", Json()) == "mixed";
-    if (mixed) out << "gains (mixed: a configuration's kp/kd replaces K_P/K_D):\n";
-    for (const auto& g : summary["gains_all"])
-      if (g.is_string() && !g.get<std::string>().empty())
-        out << (mixed ? "  " : "gains: ") << g.get<std::string>() << "\n";
-  }
-  out << (summary.value("gating_passed", false) ? "All gating checks passed.\n"
-                                                : "GATING FAILURES: see report.md.\n");
 }
 
 }  // namespace walker::report

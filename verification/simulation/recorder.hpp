@@ -1,7 +1,7 @@
-// Output samples of any hosted legged system: the Sample (verification/simulation/sample.hpp) of a
-// State, with the torque replay and the dense measurement that the checks compare the
-// host's with (verification/oracle/reference.hpp).  verification/simulation/simulation.cpp records the
-// walker's runs with it; a program that builds and integrates a System of its own
+// Output samples of any hosted legged system: the Sample (verification/simulation/sample.hpp)
+// of a State, with the torque replay and the dense measurement that the checks compare the
+// host's with (verification/oracle/reference.hpp).  verification/simulation/simulation.cpp
+// records the walker's runs with it; a program that builds and integrates a System of its own
 // records its States with it and gives the samples to verify::runChecks.
 //
 // The replay: every law is recomputed by its reference in the law table

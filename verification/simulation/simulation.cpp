@@ -332,8 +332,8 @@ RunResult runHosted(const host::ControllerHost& host, const SimTK::State& initia
   return r;
 }
 
-// The header and every row from the one schema (verification/simulation/csv_schema.hpp), the rows by
-// std::to_chars into one buffer per row (one stream write, no locale, no
+// The header and every row from the one schema (verification/simulation/csv_schema.hpp), the
+// rows by std::to_chars into one buffer per row (one stream write, no locale, no
 // flush): the shortest decimal that reads back as the same double (strtod, Python's float),
 // i.e. at most 17 significant digits.  The header goes out with the first row, so that
 // every write, and every failure to write, happens in write(): a row of several kB goes

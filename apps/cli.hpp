@@ -1,6 +1,6 @@
 // The command line's parts, which apps/walker.cpp's main puts together: per command a
 // record of its options, whose constructor adds the command and its options to the CLI11
-// app, and whose run() calls the library (apps/simulate.hpp, verification/runner.hpp, ...)
+// app, and whose run() calls the library (apps/simulate.hpp, verification/runner/runner.hpp, ...)
 // and maps its result to the exit status.  Wiring only; the executable's own header.
 #pragma once
 
@@ -18,8 +18,8 @@
 #include <walker/apps/simulate.hpp>
 #include <walker/apps/stability.hpp>
 #include <walker/core/enum_names.hpp>
-#include <walker/verification/falsify.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/runner/falsify.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 namespace walker::cli {
 

@@ -6,7 +6,7 @@
 #include <walker/apps/plugins.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/report.hpp>
+#include <walker/verification/report/report.hpp>
 
 namespace walker::cli {
 

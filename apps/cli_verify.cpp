@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include <walker/controller/law_table.hpp>
-#include <walker/verification/report.hpp>
-#include <walker/verification/run_limits.hpp>
+#include <walker/verification/report/report.hpp>
+#include <walker/verification/simulation/run_limits.hpp>
 
 namespace walker::cli {
 namespace {
@@ -43,7 +43,7 @@ void parseShard(const std::string& s, verify::VerifyOptions& vo) {
 FalsifyCommand::FalsifyCommand(CLI::App& app) {
   cmd = app.add_subcommand(
       "falsify", "Search a suite family's box of starts for the one that breaks a claim, "
-                 "beside random sampling at the same budget (verification/falsify.hpp)");
+                 "beside random sampling at the same budget (verification/runner/falsify.hpp)");
   cmd->add_option("--law", options.law, "control law id")->required();
   cmd->add_option("--claim", options.claim, "literal or gas")->capture_default_str();
   cmd->add_option("--family", options.family, "the suite family whose box of starts is searched");

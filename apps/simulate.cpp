@@ -20,15 +20,15 @@
 #include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
 #include <walker/model/simbody/walker_model.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/controller_file.hpp>
-#include <walker/verification/equilibrium.hpp>
-#include <walker/verification/falsify.hpp>
-#include <walker/verification/report.hpp>
-#include <walker/verification/run_analysis.hpp>
-#include <walker/verification/run_limits.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/controller_file.hpp>
+#include <walker/verification/simulation/equilibrium.hpp>
+#include <walker/verification/runner/falsify.hpp>
+#include <walker/verification/report/report.hpp>
+#include <walker/verification/report/run_analysis.hpp>
+#include <walker/verification/simulation/run_limits.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 namespace walker::apps {
 namespace {
@@ -86,7 +86,7 @@ void checkRange(const char* option, double x, double lo, double hi, bool lo_incl
 }
 
 /// The simulate options that bound how long a run takes and what its checks mean
-/// (verification/run_limits.hpp), checked before anything is loaded or run.
+/// (verification/simulation/run_limits.hpp), checked before anything is loaded or run.
 void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
   namespace L = verify::limits;
   checkRange("--duration", a.run.duration, L::kMinDuration, L::kMaxDuration, true, "s");
@@ -271,7 +271,7 @@ int runSimulate(const SimulateArgs& a, std::ostream& out) {
   out << "\n  total " << an.fz_end << " N vs m g = " << mg << " N ("
             << std::setprecision(2) << 100 * (an.fz_end - mg) / mg << "%), feet in contact "
             << an.feet_in_contact_end << "/" << feet.size() << std::setprecision(4) << "\n";
-  // The suite's checks (verification/checks.hpp): physics always, the law's own closure.
+  // The suite's checks (verification/checks/checks.hpp): physics always, the law's own closure.
   verify::CheckOptions co;
   co.accuracy = a.run.accuracy;
   co.law = simulation.host().options().law;

@@ -11,8 +11,8 @@
 
 #include <walker/apps/plot.hpp>
 #include <walker/model/morphology.hpp>
-#include <walker/verification/run_reference.hpp>
-#include <walker/verification/run_spec.hpp>
+#include <walker/verification/simulation/run_reference.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
 
 namespace walker::apps {
 

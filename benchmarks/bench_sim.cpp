@@ -18,9 +18,9 @@
 #include <walker/controller/gait.hpp>
 #include <walker/io/files.hpp>
 #include <walker/model/gait_geometry.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/run_spec.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/simulation/run_spec.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 namespace walker::bench {
 namespace {
@@ -32,7 +32,7 @@ constexpr double kStalledWallCap = 10.0;  // [s] the same for a case known to cr
 // Simulation throughput: simulated seconds per wall second, with the closure and the
 // physics balance residuals beside it.
 
-// The tiers are the verification's (verification/run_kinds.hpp): ideal, continuous;
+// The tiers are the verification's (verification/simulation/run_kinds.hpp): ideal, continuous;
 // realistic, sampled with actuator limits.  The cases keep exact sensors (throughputSetup).
 using verify::Tier;
 

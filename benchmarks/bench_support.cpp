@@ -1,7 +1,7 @@
 #include <walker/benchmarks/bench_support.hpp>
 
-#include <walker/verification/checks.hpp>
-#include <walker/verification/runner.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
 
 #include <algorithm>
 #include <cmath>

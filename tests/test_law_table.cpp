@@ -16,9 +16,9 @@
 #include <sstream>
 
 #include <walker/controller/law_table.hpp>
-#include <walker/verification/checks.hpp>
-#include <walker/verification/runner.hpp>
-#include <walker/verification/simulation.hpp>
+#include <walker/verification/checks/checks.hpp>
+#include <walker/verification/runner/runner.hpp>
+#include <walker/verification/simulation/simulation.hpp>
 
 #include "support/tiny_suite.hpp"
 
@@ -291,9 +291,7 @@ BOOST_AUTO_TEST_CASE(run_verify_runs_a_suite_naming_registered_laws) {
   BOOST_TEST(report.find("Law test-damped-unreplayed is registered by the program") != std::string::npos);
   BOOST_TEST(report.find("the replay check does not run") != std::string::npos);
   // A suite naming a law nobody registered is refused, naming it.
-  j["laws"] = {"never-registered"};
-  std::ofstream(dir / "bad.json") << j.dump(2);
-  o.suite = (dir / "bad.json").string();
+  o.suite = test::writeTinySuite(dir / "bad.json", "law-table", {"never-registered"}, 0.2);
   BOOST_CHECK_THROW(verify::runVerify(o, out), std::invalid_argument);
   fs::remove_all(dir);
 }

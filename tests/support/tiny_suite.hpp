@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <walker/verification/suite.hpp>
+#include <walker/verification/suite/suite.hpp>
 
 namespace walker::test {
 

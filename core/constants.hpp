@@ -2,6 +2,7 @@
 // (the pure core, the models, the verification and the command line).
 #pragma once
 
+#include <cmath>
 #include <optional>
 
 namespace walker {
@@ -20,7 +21,7 @@ inline constexpr double kStopDissipation = 1.0;           ///< [s/rad]
 /// A stop's stiffness: `set` when given, else the default for `torque_limit`.
 inline double stopStiffness(std::optional<double> set, double torque_limit) {
   if (set) return *set;
-  return torque_limit > 0 && torque_limit < 1e300 ? kStopStiffnessPerTorque * torque_limit
+  return torque_limit > 0 && std::isfinite(torque_limit) ? kStopStiffnessPerTorque * torque_limit
                                                   : kStopStiffnessUnlimited;
 }
 

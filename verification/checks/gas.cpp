@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <walker/core/least_squares.hpp>
 #include <walker/core/ledger.hpp>
 
 namespace walker::verify {
@@ -15,16 +16,6 @@ std::string words(const char* format, double a, double b = 0, double c = 0) {
   char buf[200];
   std::snprintf(buf, sizeof buf, format, a, b, c);
   return buf;
-}
-
-/// Least-squares slope of y against x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
-  const double d = n * sxx - sx * sx;
-  return d > 0 ? (n * sxy - sx * sy) / d : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -87,7 +78,7 @@ GasResult analyseGas(const std::vector<sim::Sample>& s, const GasOptions& opt) {
       t.push_back(x.t);
       lnv.push_back(std::log(d));
     }
-    if (t.size() >= 3) g.decay_rate = -slope(t, lnv);
+    if (t.size() >= 3) g.decay_rate = -leastSquaresSlope(t, lnv);
   }
 
   if (g.converged) return g;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <walker/core/constants.hpp>
+#include <walker/core/least_squares.hpp>
 #include <walker/verification/simulation/simulation.hpp>
 
 namespace walker::verify {
@@ -34,16 +35,6 @@ LinearizeOptions linearizeOptions(const RunSpec& spec) {
   LinearizeOptions o;
   o.base_rotation = spec.mechanics != model::Mechanics::rotation_locked;
   return o;
-}
-
-/// Least-squares slope of y against x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
-  const double d = n * sxx - sx * sx;
-  return d > 0 ? (n * sxy - sx * sy) / d : kNaN;
 }
 
 /// The largest offset of a sample's coordinates from the equilibrium's (joints, trunk
@@ -145,7 +136,7 @@ GrowthObservation observeGrowth(const model::Morphology& morph, const RunSpec& s
   }
   g.t_from = t.front();
   g.t_to = t.back();
-  g.observed = slope(t, y);
+  g.observed = leastSquaresSlope(t, y);
   return g;
 }
 

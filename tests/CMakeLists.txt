@@ -6,12 +6,54 @@
 # rest as <name> (label fast).  A timeout makes a hang a failure.  The slow tests run suites
 # on two workers (or two processes at once), so CTest counts each as two processors
 # (`ctest -j2` runs one of them at a time, beside nothing else).
+#
+# The tests' own translation units are compiled without optimisation in the sanitizer build:
+# the work they test runs in the libraries, which keep the build's flags, and an ASan + UBSan
+# test file takes a third of the time at -O0 (docs/dev.md, "Sanitizers").
+if(WALKER_SANITIZE)
+  add_compile_options(-O0)
+endif()
+
+# Two precompiled headers every test reuses (a test file parses Boost.Test, nlohmann/json and
+# Eigen in about 4 s, its own code in less): the tests of the pure layers get them alone, the
+# tests that link the Simbody model get <Simbody.h> too, so that a pure test that includes
+# Simbody unawares still fails to compile.  A test file defines no BOOST_TEST_MODULE (it would
+# have to come before the header): main() is support/test_main.cpp's, in every test but
+# test_worker (OWN_MAIN), which is also its own suite's worker.
+set(_walker_test_pch <boost/test/unit_test.hpp> <nlohmann/json.hpp> <Eigen/Dense>
+    <algorithm> <cmath> <filesystem> <fstream> <map> <sstream> <string> <vector>)
+foreach(kind pure simbody)
+  add_library(walker_test_pch_${kind} OBJECT support/pch.cpp)
+  target_link_libraries(walker_test_pch_${kind} PRIVATE Boost::unit_test_framework
+                        nlohmann_json::nlohmann_json Eigen3::Eigen)
+  target_compile_definitions(walker_test_pch_${kind} PRIVATE BOOST_TEST_DYN_LINK)
+endforeach()
+target_link_libraries(walker_test_pch_simbody PRIVATE walker_simbody)
+target_precompile_headers(walker_test_pch_pure PRIVATE ${_walker_test_pch})
+target_precompile_headers(walker_test_pch_simbody PRIVATE <Simbody.h> ${_walker_test_pch})
+add_library(walker_test_main STATIC support/test_main.cpp)
+target_link_libraries(walker_test_main PUBLIC Boost::unit_test_framework)
+target_compile_definitions(walker_test_main PUBLIC BOOST_TEST_DYN_LINK)
+target_precompile_headers(walker_test_main REUSE_FROM walker_test_pch_pure)
+# The libraries whose tests see <Simbody.h> (they link walker_model, directly or not).
+set(_walker_simbody_libs walker_model walker_verification walker_apps)
+
 function(walker_test name)
-  cmake_parse_arguments(T "SLOW;SPLIT" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "SLOW;SPLIT;OWN_MAIN" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
+  if(NOT T_OWN_MAIN)
+    target_link_libraries(${name} PRIVATE walker_test_main)
+  endif()
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     WALKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALKER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  set(_pch walker_test_pch_pure)
+  foreach(lib IN LISTS T_LIBS)
+    if(lib IN_LIST _walker_simbody_libs)
+      set(_pch walker_test_pch_simbody)
+    endif()
+  endforeach()
+  target_precompile_headers(${name} REUSE_FROM ${_pch})
   set(_opts --log_level=warning --color_output=no)
   if(T_SPLIT)
     add_test(NAME ${name} COMMAND ${name} --run_test=!@slow ${_opts})
@@ -37,19 +79,16 @@ walker_test(test_morphology LIBS walker_morphology Eigen3::Eigen)
 walker_test(test_json_reader LIBS walker_morphology)
 walker_test(test_urdf LIBS walker_morphology urdfdom::urdfdom_model)
 
-# Simbody model, host and simulation (share the Simbody precompiled header)
+# Simbody model, host and simulation
 # SPLIT: physics_balance_standing_and_drop and presets_stand_for_five_seconds simulate 14 s
 # between them (test_walker_model_slow).
 walker_test(test_walker_model SPLIT LIBS walker_verification urdfdom::urdfdom_model)
-target_precompile_headers(test_walker_model REUSE_FROM walker_model)
 # SPLIT: the suite on an imported robot, the default gains' runs and the CLI's simulate and
 # plot run as test_urdf_import_slow.
 walker_test(test_urdf_import SPLIT LIBS walker_verification)
 walker_test(test_held_damping SLOW LIBS walker_verification)
-target_precompile_headers(test_urdf_import REUSE_FROM walker_model)
 add_dependencies(test_urdf_import walker)  # runs the CLI
 walker_test(test_robot LIBS walker_model)  # and walker_controller, through walker_morphology
-target_precompile_headers(test_robot REUSE_FROM walker_model)
 
 # controller/
 walker_test(test_pss LIBS walker_controller)
@@ -57,55 +96,38 @@ walker_test(test_laws LIBS walker_controller walker_alloc_count)
 walker_test(test_control_reference LIBS walker_controller walker_alloc_count)
 walker_test(test_host LIBS walker_verification)
 walker_test(test_body_contact LIBS walker_verification)
-target_precompile_headers(test_host REUSE_FROM walker_model)
 walker_test(test_legged_system LIBS walker_verification)
-target_precompile_headers(test_legged_system REUSE_FROM walker_model)
 walker_test(test_law_table LIBS walker_verification)
-target_precompile_headers(test_law_table REUSE_FROM walker_model)
 
 # verification/
 walker_test(test_checks SLOW LIBS walker_verification)
-target_precompile_headers(test_checks REUSE_FROM walker_model)
 walker_test(test_checks_known LIBS walker_verification)
 walker_test(test_gas LIBS walker_verification)
 walker_test(test_messages LIBS walker_verification)
 walker_test(test_paper_claims LIBS walker_verification)
-target_precompile_headers(test_checks_known REUSE_FROM walker_model)
 walker_test(test_report LIBS walker_verification)
 walker_test(test_suite LIBS walker_verification)
-target_precompile_headers(test_suite REUSE_FROM walker_model)
 walker_test(test_controller_file LIBS walker_verification)
-target_precompile_headers(test_controller_file REUSE_FROM walker_model)
 walker_test(test_runner SLOW LIBS walker_verification)
-target_precompile_headers(test_runner REUSE_FROM walker_model)
-walker_test(test_worker LIBS walker_verification)  # runs itself as the suite's workers
-target_precompile_headers(test_worker REUSE_FROM walker_model)
+walker_test(test_worker OWN_MAIN LIBS walker_verification)  # runs itself as the suite's workers
 walker_test(test_gait LIBS walker_controller walker_morphology walker_alloc_count)
 walker_test(test_sensors LIBS walker_controller)
 walker_test(test_reference SLOW LIBS walker_verification)
-target_precompile_headers(test_reference REUSE_FROM walker_model)
 walker_test(test_mutants SLOW LIBS walker_verification)
 walker_test(test_csv_schema LIBS walker_verification)
-target_precompile_headers(test_csv_schema REUSE_FROM walker_model)
 walker_test(test_run_spec LIBS walker_verification)
-target_precompile_headers(test_run_spec REUSE_FROM walker_model)
 walker_test(test_run_analysis LIBS walker_verification)
 walker_test(test_run_reference LIBS walker_verification)
 walker_test(test_junit LIBS walker_verification)
 walker_test(test_check_table LIBS walker_verification)
-target_precompile_headers(test_check_table REUSE_FROM walker_model)
 walker_test(test_rigid_feet LIBS walker_verification)
-target_precompile_headers(test_rigid_feet REUSE_FROM walker_model)
 walker_test(test_equilibrium LIBS walker_verification)
-target_precompile_headers(test_equilibrium REUSE_FROM walker_model)
 walker_test(test_stability LIBS walker_verification)
-target_precompile_headers(test_stability REUSE_FROM walker_model)
 
 # apps/: the figures, the animation, the progress line
 walker_test(test_plot LIBS walker_apps)
 walker_test(test_progress LIBS walker_apps)
 walker_test(test_animate LIBS walker_apps)
-target_precompile_headers(test_animate REUSE_FROM walker_model)
 
 # The animation page in headless Chromium (Debian's chromium), and the check's own
 # self-test on broken input (tests/browser/check_animation.py; /usr/bin/python3, no PyPI).
@@ -149,7 +171,6 @@ if(TARGET my_law)
     list(APPEND _defs "TEST_PLUGIN_${v}=\"$<TARGET_FILE:test_plugin_${v}>\"")
   endforeach()
   walker_test(test_plugins LIBS walker_apps)
-  target_precompile_headers(test_plugins REUSE_FROM walker_model)
   target_compile_definitions(test_plugins PRIVATE ${_defs} MY_LAW_PLUGIN="$<TARGET_FILE:my_law>")
   add_dependencies(test_plugins walker my_law ${_plugins})
 endif()
@@ -162,7 +183,6 @@ if(TARGET my_law)
   target_link_libraries(toy_law PRIVATE walker_controller)
   walker_test(test_toy_law LIBS walker_verification)
   target_sources(test_toy_law PRIVATE laws/toy.cpp)
-  target_precompile_headers(test_toy_law REUSE_FROM walker_model)
   target_compile_definitions(test_toy_law PRIVATE TOY_LAW_PLUGIN="$<TARGET_FILE:toy_law>")
   add_dependencies(test_toy_law walker toy_law)
 endif()
@@ -174,7 +194,6 @@ walker_test(test_cli SPLIT LIBS walker_io)
 add_dependencies(test_cli walker)
 # Issue 22: simulate's exploratory accuracies and --fast (runs the CLI; ungateEnergyChecks).
 walker_test(test_fast LIBS walker_verification)
-target_precompile_headers(test_fast REUSE_FROM walker_model)
 add_dependencies(test_fast walker)
 # Unitree's A1 and Go1, ANYbotics' ANYmal B (tests/data/<robot>/) imported, standing, animated.
 walker_test(test_real_robots LIBS walker_verification)  # the CSV schema
@@ -182,9 +201,7 @@ add_dependencies(test_real_robots walker)
 
 # walker falsify (verification/runner/falsify_search.hpp, falsify.hpp)
 walker_test(test_falsify_search LIBS walker_verification)
-target_precompile_headers(test_falsify_search REUSE_FROM walker_model)
 walker_test(test_falsify LIBS walker_verification)
-target_precompile_headers(test_falsify REUSE_FROM walker_model)
 add_dependencies(test_falsify walker)
 
 # Last of the tests: `cmake --build build --target walker_fast_tests` builds what `ctest -L fast` runs and

@@ -1,6 +1,5 @@
 // Tests of apps/animate.cpp (the HTML animation) and of the CSV columns it reads, which
 // verification/simulation/simulation.cpp writes: every body's pose and what the law saw.
-#define BOOST_TEST_MODULE animate
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,6 @@
 // "on the ground"): every body that carries no foot touches the ground with its shapes or
 // the box of its inertia, the ground's work on it is booked as the ledger term W_body, and
 // a robot that falls lands on its trunk instead of passing through the floor.
-#define BOOST_TEST_MODULE body_contact
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

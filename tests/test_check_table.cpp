@@ -3,7 +3,6 @@
 // and its row) runs in a suite's trials and reaches the trial row, summary.json, the JUnit
 // file and the terminal table; made to fail, it fails the run naming itself.  The table's
 // rows are consistent with the ids and the rows' policies.
-#define BOOST_TEST_MODULE check_table
 #include <unistd.h>
 
 #include <boost/test/unit_test.hpp>

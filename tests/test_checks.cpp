@@ -3,7 +3,6 @@
 // dropped -h_j, the wrong supply, a ledger term left out).  The variants exist only
 // here, through HostOptions::evaluate_override and a mutated LawInfo; the command line
 // cannot reach them.  (verify-level mutants, through the runner: test_mutants.cpp.)
-#define BOOST_TEST_MODULE checks
 #include <boost/test/unit_test.hpp>
 
 #include <walker/verification/checks/checks.hpp>

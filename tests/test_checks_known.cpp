@@ -2,7 +2,6 @@
 // simulated ones are test_checks.cpp): the plausibility check against each of its
 // criteria, with the sample and the amount by which it is violated known exactly, and the
 // literal claims' deficit on a ledger whose excess is known.
-#define BOOST_TEST_MODULE checks_known
 #include <boost/test/unit_test.hpp>
 
 #include <string>

@@ -3,7 +3,6 @@
 // a FIFO, /dev/zero, /dev/full, absurd options), each with a timeout so that a hang fails
 // the test instead of hanging it.  Every case checks the exit status, the message and that
 // no file was lost.
-#define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

@@ -4,7 +4,6 @@
 // after it, continuous in q_d and q̇_d at both ends, the average of A and B at its middle;
 // a Blend of Blends composes; evaluation allocates nothing, and one Blend evaluated from
 // several threads at once gives each thread its own answer (it holds no scratch state).
-#define BOOST_TEST_MODULE control_reference
 #include <boost/test/unit_test.hpp>
 
 #include <atomic>

@@ -1,6 +1,5 @@
 // Tests of verification/simulation/controller_file.cpp: gains and law (36) parameters read from
 // JSON, with every range error named by the file and the JSON path.
-#define BOOST_TEST_MODULE controller_file
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

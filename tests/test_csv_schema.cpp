@@ -5,7 +5,6 @@
 // writes that header and rows of
 // as many fields.  (That every field holds its Sample's value bit for bit is
 // tests/test_animate.cpp's, against the Sample's own fields.)
-#define BOOST_TEST_MODULE csv_schema
 #include <boost/test/unit_test.hpp>
 
 #include <fstream>

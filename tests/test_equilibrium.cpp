@@ -3,7 +3,6 @@
 // the laws' static balance derived by hand (docs/theory.md section 8.1): a law that cancels
 // the contact loads in its joints ((8), (27)) stands at its set point, one that does not
 // ((22)) holds K_P e = G_j - h_j, and on the fixed base (2) holds K_P e = 0 exactly.
-#define BOOST_TEST_MODULE equilibrium
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -2,7 +2,6 @@
 // reproducible worst row that the replay (walker simulate --initial) reproduces to the
 // row's digits; bad options are refused naming the option and its value, and the command
 // line exits 2 on them.
-#define BOOST_TEST_MODULE falsify
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

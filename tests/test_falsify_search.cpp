@@ -5,7 +5,6 @@
 // violation within its budget where random sampling with the same budget and seed does
 // not; a claim that holds everywhere gives a positive worst robustness; a gating failure
 // is never the worst; and bad boxes and budgets are refused.  Seeded and deterministic.
-#define BOOST_TEST_MODULE falsify_search
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

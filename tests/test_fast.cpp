@@ -2,7 +2,6 @@
 // accepted and their energy checks report without gating; `--fast` applies its preset
 // (benchmarks/README.md, "Work-precision"), refuses the options it sets, and its run
 // stays plausible; ungateEnergyChecks leaves the other checks gating.
-#define BOOST_TEST_MODULE fast
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

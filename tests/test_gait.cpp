@@ -2,7 +2,6 @@
 // timing and the impossible cases.  Forward kinematics is checked against an independent
 // chain written here from the conventions of model/morphology.hpp, not only against the
 // helper the gait uses.
-#define BOOST_TEST_MODULE test_gait
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Core>

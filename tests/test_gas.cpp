@@ -3,7 +3,6 @@
 // offset at rest, joints that chatter at rest, drift, flight, energy pumped in; and the
 // bounds themselves (a verifier that judged convergence against looser bounds would call
 // the slow trajectory converged).
-#define BOOST_TEST_MODULE gas
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

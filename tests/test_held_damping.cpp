@@ -1,7 +1,6 @@
 // The held damper's per-sample rate map (verification/oracle/held_damping.hpp) against an
 // independent computation of the same matrix, its identities, and the bound the default
 // gains of a general robot use in a sampled loop (docs/theory.md section 4.4).
-#define BOOST_TEST_MODULE held_damping
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -2,7 +2,6 @@
 // against dense references (calcM, calcStationJacobian: they live only here), the identities
 // of docs/theory.md section 2, every law's torque against the paper's matrix form, and the
 // modes.
-#define BOOST_TEST_MODULE host
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

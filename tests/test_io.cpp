@@ -1,6 +1,5 @@
 // Tests of io/: reading only regular files within a size limit, atomic checked writes,
 // and running programs (gnuplot among them) without a shell.
-#define BOOST_TEST_MODULE io
 #include <boost/test/unit_test.hpp>
 
 #include <sys/resource.h>

@@ -1,7 +1,6 @@
 // Tests of core/json_reader.cpp: the limits every JSON loader shares (input size,
 // nesting depth, duplicate keys), the bounded value text of messages, safe names, UTF-8,
 // tainting and the listing of problems.
-#define BOOST_TEST_MODULE json_reader
 #include <boost/test/unit_test.hpp>
 
 #include <string>

@@ -2,7 +2,6 @@
 // gating check that failed (with its margin, the seed and the explaining term), a finding
 // for a literal claim that does not gate, an <error> for a trial that could not run, and
 // the XML escaped.
-#define BOOST_TEST_MODULE junit
 #include <boost/test/unit_test.hpp>
 
 #include <walker/verification/report/junit.hpp>

@@ -4,7 +4,6 @@
 // claim judges closure (a wrong declaration fails it), `claims` does not apply, the replay
 // runs against its reference function (a wrong reference fails it) or, without one, does
 // not run and says so.
-#define BOOST_TEST_MODULE law_table
 #include <unistd.h>
 
 #include <boost/test/unit_test.hpp>

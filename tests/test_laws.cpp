@@ -4,7 +4,6 @@
 // Random inputs come from one seed (WALKER_TEST_SEED in the environment, else a fixed
 // default); every failure message prints it.  At this level G, h, f_g, J_cᵀf_g, v_c, u_b
 // are independent inputs: the identities that tie them together are the host's to test.
-#define BOOST_TEST_MODULE test_laws
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Core>

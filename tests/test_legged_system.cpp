@@ -2,7 +2,6 @@
 // build: a tripod made here in plain Simbody (hip Pins and telescopic Slider shanks), the
 // host's measurement against the dense one at random States, a hosted run recorded with
 // sim::Recorder and passed by the checks, and descriptions that validate refuses.
-#define BOOST_TEST_MODULE legged_system
 #include <boost/test/unit_test.hpp>
 
 #include <random>
@@ -40,6 +39,18 @@ struct Tripod {
                                                        .shiftFromCentroid(Vec3(0, 0, 0.04))));
     const SimTK::ContactCliqueId clique = SimTK::ContactSurface::createNewContactClique();
     std::vector<host::ActuatedJoint> joints;
+    // A joint with its limits and the default stops.
+    const auto joint = [](std::string name, SimTK::MobilizedBodyIndex body, double lo, double hi,
+                          double torque_limit, double speed_limit) {
+      host::ActuatedJoint j;
+      j.name = std::move(name);
+      j.body = body;
+      j.lower = lo;
+      j.upper = hi;
+      j.torque_limit = torque_limit;
+      j.speed_limit = speed_limit;
+      return j;
+    };
     for (int i = 0; i < 3; ++i) {
       const double a = SimTK::Pi / 2 + i * 2 * SimTK::Pi / 3;
       const Vec3 hip(0.1 * std::cos(a), 0.1 * std::sin(a), 0);
@@ -55,8 +66,8 @@ struct Tripod {
       sphere.joinClique(clique);
       leg.updBody().addContactSurface(SimTK::Transform(Vec3(0, 0, -0.08)), sphere);
       const std::string name = "leg" + std::to_string(i);
-      joints.push_back({name + "_hip", thigh.getMobilizedBodyIndex(), -1, 1, 2.0, 10.0});
-      joints.push_back({name + "_shank", leg.getMobilizedBodyIndex(), -0.03, 0.03, 50.0, 1.0});
+      joints.push_back(joint(name + "_hip", thigh.getMobilizedBodyIndex(), -1, 1, 2.0, 10.0));
+      joints.push_back(joint(name + "_shank", leg.getMobilizedBodyIndex(), -0.03, 0.03, 50.0, 1.0));
       feet.push_back({name, leg.getMobilizedBodyIndex(), Vec3(0, 0, -0.08), 0.012});
     }
     matter.Ground().updBody().addContactSurface(

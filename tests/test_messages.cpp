@@ -4,7 +4,6 @@
 // other line through in order, echoes everything with `echo`, and gives file descriptor 2
 // back when it ends.  Standard error itself is pointed at a file for each test, so that
 // what was passed through can be read back.
-#define BOOST_TEST_MODULE messages
 #include <boost/test/unit_test.hpp>
 
 #include <fcntl.h>

@@ -1,7 +1,6 @@
 // Tests of model/morphology: the presets, every validation rule and its message, the
 // JSON round trip and file loading.  Expected values are written out by hand or
 // computed here independently (forward kinematics, box / cylinder inertias).
-#define BOOST_TEST_MODULE morphology
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Geometry>

@@ -2,7 +2,6 @@
 // mutant built here through the runner's test seams (JobRun::host_seam, law_seam; no
 // preprocessor switches in production code) makes `verify` exit 1, and the summary's
 // gating failures name that check.  The unchanged project passes the same suite.
-#define BOOST_TEST_MODULE mutants
 #include <unistd.h>
 
 #include <boost/test/unit_test.hpp>

@@ -5,7 +5,6 @@
 // comparison finding each field that differs, alone, with both values.  The table's
 // numbers themselves are not restated here (controller/laws.cpp declares them, the
 // `claims` check compares the two).
-#define BOOST_TEST_MODULE paper_claims
 #include <boost/test/unit_test.hpp>
 
 #include <stdexcept>

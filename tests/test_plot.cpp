@@ -1,7 +1,6 @@
 // Tests of apps/plot.cpp: the time window, the figures skipped for a run without a PSS, and
 // Fig. 9's bound drawn without squashing the signal.  gnuplot is replaced by a command that
 // does not exist, so the tests read the .dat and .gp files (the PNGs are not drawn).
-#define BOOST_TEST_MODULE plot
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

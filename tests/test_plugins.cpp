@@ -2,7 +2,6 @@
 // my_law.cpp) loads, registers my_law in the host's table with its origin, evaluates as the
 // law it packs, and runs through simulate, verify and verify merge; every broken plugin
 // (tests/plugins/test_plugin.cpp) is refused with a message naming the file and the fault.
-#define BOOST_TEST_MODULE plugins
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

@@ -1,6 +1,5 @@
 // Tests of apps/progress.cpp: the progress line's text, its estimate of the time left, and
 // how often it prints on a terminal and elsewhere.
-#define BOOST_TEST_MODULE progress
 #include <boost/test/unit_test.hpp>
 
 #include <cstdio>

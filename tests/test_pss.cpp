@@ -3,7 +3,6 @@
 //
 // Random inputs come from one seed (WALKER_TEST_SEED in the environment, else a fixed
 // default); every failure message prints it.
-#define BOOST_TEST_MODULE test_pss
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Core>

@@ -18,7 +18,6 @@
 //   Go1:      m = 13.10 kg, l = 0.426 m (thigh 0.213 + calf 0.213):     K_P = 275, K_D = 5;
 //   ANYmal B: m = 30.42 kg, l = 0.564 m (thigh 0.25 + knee to foot 0.314): K_P = 840, K_D = 18.
 // The import's posture puts each foot under its hip (checked) with the knee bent moderately.
-#define BOOST_TEST_MODULE real_robots
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

@@ -2,7 +2,6 @@
 // agrees with the host's O(n) one, every law written from its equation agrees with
 // controller/laws.cpp, and the replay recorded in each sample is near zero for the host as
 // built, in both modes, and large for a host that does not apply the law.
-#define BOOST_TEST_MODULE reference
 #include <boost/test/unit_test.hpp>
 
 #include <random>

@@ -1,6 +1,5 @@
 // Tests of the summariser, report and merge (verification/report/report.hpp) on synthetic rows
 // built here, whose counts, worst margins and seeds are known by construction.
-#define BOOST_TEST_MODULE test_report
 #include <unistd.h>
 
 #include <algorithm>

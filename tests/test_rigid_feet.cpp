@@ -3,7 +3,6 @@
 // with them (an ideal constraint at a fixed point does no work), (2) holds (7) to c ε T,
 // the host's reactions equal the ones read through another Simbody route, and a law that
 // feeds the contact forces back is refused in continuous mode.
-#define BOOST_TEST_MODULE rigid_feet
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

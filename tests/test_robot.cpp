@@ -3,7 +3,6 @@
 // same System from a walker and from its Robot description stored as a robot file.  A robot
 // file is held to the morphology's rules: safe names, the same ranges, the model size limit,
 // the foot penetration rule.
-#define BOOST_TEST_MODULE robot
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -51,7 +50,12 @@ Morphology smallRobot() {
     b.inertial.inertia = {2e-3, 3e-3, 4e-3, 1e-4, 0, -2e-4};
     b.parent = parent;
     b.joint.type = type;
-    b.joint.spec = {joint, axis, -0.5, 0.5, 2.0, 5.0};
+    b.joint.spec.name = joint;
+    b.joint.spec.axis = axis;
+    b.joint.spec.lower = -0.5;
+    b.joint.spec.upper = 0.5;
+    b.joint.spec.torque_limit = 2.0;
+    b.joint.spec.speed_limit = 5.0;
     if (type == model::JointType::continuous)
       b.joint.spec.lower = -INFINITY, b.joint.spec.upper = INFINITY;
     b.joint.parent_frame = at;

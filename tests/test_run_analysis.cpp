@@ -1,7 +1,6 @@
 // Tests of verification/report/run_analysis.cpp on synthetic trajectories whose answers are known:
 // the stance figures per foot (touch-downs per stance phase, the fraction of each phase the
 // foot carries load), tracking, peaks, distance walked and the end figures.
-#define BOOST_TEST_MODULE run_analysis
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -1,6 +1,5 @@
 // Tests of model/reconfigure.cpp (the --reconfigure FROM:TO@Ts parser, the same-robot
 // check) and verification/simulation/run_reference.cpp (a run's reference: posture, crawl, blend).
-#define BOOST_TEST_MODULE run_reference
 #include <boost/test/unit_test.hpp>
 
 #include <stdexcept>

@@ -1,6 +1,5 @@
 // Tests of verification/simulation/run_spec.cpp: the one builder of a run's host and integrator
 // options, and that a suite job's configuration reaches it.
-#define BOOST_TEST_MODULE run_spec
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -1,6 +1,5 @@
 // Tests of verification/runner/runner.cpp and suite.cpp: seeding, determinism across thread
 // counts and shards, suite-file errors, and the ci suite's gating checks on a few trials.
-#define BOOST_TEST_MODULE runner
 #include <unistd.h>
 
 #include <boost/test/unit_test.hpp>

@@ -1,6 +1,5 @@
 // Tests of controller/sensors.cpp: the quantiser, the pad model, the filtered
 // differentiator on known signals, the GAF estimates, and bad input.
-#define BOOST_TEST_MODULE sensors
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -3,7 +3,6 @@
 // gravity compensation: M_jj q̈ = -K_P δq - K_D δq̇, whose eigenvalues come from calcM,
 // independently of the finite differences), and against the motion itself (a displaced
 // equilibrium grows or decays at the predicted rate).
-#define BOOST_TEST_MODULE stability
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

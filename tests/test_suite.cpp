@@ -2,7 +2,6 @@
 // and every absurd value (a rate of 1e9 Hz, a duration of 1e9 s, a step budget of 1e30,
 // an accuracy of 0.9, negative trials, unsafe names, deep nesting, a FIFO) is refused
 // with its JSON path, the value and what was expected.
-#define BOOST_TEST_MODULE suite
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

@@ -4,7 +4,6 @@
 // host and the checks in a suite (passing them, its claim judged as declared), fails them
 // like any law when its torque is wrong, and, loaded by `walker --plugin`, is listed by
 // `walker laws` and verified by `walker verify --laws toy`.
-#define BOOST_TEST_MODULE toy_law
 #include <boost/test/unit_test.hpp>
 
 #include <unistd.h>

@@ -1,7 +1,6 @@
 // Tests of model/urdf: the URDF of each preset is read back with urdfdom and compared
 // with the morphology it came from (links, inertials, joints, origins, axes, limits,
 // foot spheres).
-#define BOOST_TEST_MODULE urdf
 #include <boost/test/unit_test.hpp>
 
 #include <urdf_parser/urdf_parser.h>

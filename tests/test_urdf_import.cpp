@@ -3,7 +3,6 @@
 // against a System built independently with Weld mobilizers, the bad URDFs (by the library
 // and through the CLI: status 2, the element named), and a hand-written quadruped
 // (tests/data/minipup.urdf) standing under pd.
-#define BOOST_TEST_MODULE urdf_import
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

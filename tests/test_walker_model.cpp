@@ -1,6 +1,5 @@
 // Tests of model/simbody/walker_model.cpp: the Simbody model built from a morphology, its
 // conventions, and the physics balance of hosted runs (docs/theory.md section 5, check 1).
-#define BOOST_TEST_MODULE walker_model
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

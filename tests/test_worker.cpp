@@ -6,8 +6,6 @@
 // This program is its own worker: run as `test_worker verify-worker ARGS` it registers
 // the same laws and runs one job (verify::runWorker), as a program of your own with
 // registered laws would.
-#define BOOST_TEST_MODULE worker
-#define BOOST_TEST_NO_MAIN
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -217,5 +215,5 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  return boost::unit_test::unit_test_main(&init_unit_test, argc, argv);
+  return boost::unit_test::unit_test_main([] { return true; }, argc, argv);
 }

@@ -12,9 +12,9 @@
 namespace control = walker::control;
 
 namespace {
-void zero(const control::LawParams&, const control::Measurement&, const control::LawState&,
+[[maybe_unused]] void zero(const control::LawParams&, const control::Measurement&, const control::LawState&,
           control::Evaluation&) {}
-control::LawInfo info() {
+[[maybe_unused]] control::LawInfo info() {
   control::LawInfo i;
   i.model_free = true;
   i.kind = "test";

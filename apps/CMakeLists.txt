@@ -15,29 +15,33 @@ add_custom_command(OUTPUT ${_assets}
   DEPENDS animate_page.html ${WALKER_THREE_JS} ${WALKER_ORBIT_JS}
           ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding three.js and the animation page")
-set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(${_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(walker_apps STATIC csv.cpp plot.cpp animate.cpp progress.cpp stability.cpp plugins.cpp
             simulate.cpp model_commands.cpp ${_assets})
 walker_layer(walker_apps apps)
 target_link_libraries(walker_apps PUBLIC walker_verification ${CMAKE_DL_LIBS})
 target_precompile_headers(walker_apps REUSE_FROM walker_model)
+walker_unity(walker_apps)
 
 # The command line: main (walker.cpp) and each command's options and run (cli_*.cpp).
-set(_cli walker.cpp cli_common.cpp cli_simulate.cpp cli_verify.cpp cli_model.cpp cli_figures.cpp)
-add_executable(walker ${_cli})
+# Compiled once, into walker and (-DWALKER_COVERAGE=ON) walker-cov.
+add_library(walker_cli OBJECT walker.cpp cli_common.cpp cli_simulate.cpp cli_verify.cpp
+            cli_model.cpp cli_figures.cpp)
+target_link_libraries(walker_cli PUBLIC walker_apps CLI11::CLI11)
+target_compile_definitions(walker_cli PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
+target_precompile_headers(walker_cli REUSE_FROM walker_model)
+walker_unity(walker_cli)
+add_executable(walker $<TARGET_OBJECTS:walker_cli>)
 target_link_libraries(walker PRIVATE walker_apps CLI11::CLI11)
-target_compile_definitions(walker PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
-target_precompile_headers(walker REUSE_FROM walker_model)
 
 # -DWALKER_COVERAGE=ON: walker-cov, `walker` with the law core instrumented for gcov
 # (controller/CMakeLists.txt; tools/coverage.sh runs the ci suite with it).  Its core objects
 # come first, so the linker takes nothing of walker_controller and walker_host.
 if(WALKER_COVERAGE)
-  add_executable(walker_cov EXCLUDE_FROM_ALL ${_cli} $<TARGET_OBJECTS:walker_core_cov>)
+  add_executable(walker_cov EXCLUDE_FROM_ALL $<TARGET_OBJECTS:walker_core_cov>
+                 $<TARGET_OBJECTS:walker_cli>)
   target_link_libraries(walker_cov PRIVATE walker_apps CLI11::CLI11)
   target_link_options(walker_cov PRIVATE --coverage)
-  target_compile_definitions(walker_cov PRIVATE WALKER_PROJECT_VERSION="${PROJECT_VERSION}")
-  target_precompile_headers(walker_cov REUSE_FROM walker_model)
   set_target_properties(walker_cov PROPERTIES OUTPUT_NAME walker-cov)
 endif()

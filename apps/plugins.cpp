@@ -67,7 +67,8 @@ LoadedPlugin loadPlugin(const std::string& path) {
   const auto registration = reinterpret_cast<Register>(symbol("walker_plugin_register"));
 
   control::PluginFingerprint theirs, ours;
-  std::memset(&theirs, 0, sizeof theirs);
+  // Zeroed, not our defaults: a plugin that fills in nothing must not match.
+  std::memset(static_cast<void*>(&theirs), 0, sizeof theirs);
   fingerprint(&theirs);
   theirs.version[sizeof theirs.version - 1] = '\0';
   try {

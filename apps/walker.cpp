@@ -18,6 +18,7 @@
 #include <walker/apps/plugins.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/io/files.hpp>
+#include <walker/verification/runner/version.hpp>
 
 using namespace walker;
 
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
                "verification"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("walker ") + WALKER_PROJECT_VERSION + " (git " +
-                                        WALKER_VERSION + ")");
+                                        verify::buildVersion() + ")");
 
   std::vector<std::string> plugin_paths;
   app.add_option("--plugin", plugin_paths,

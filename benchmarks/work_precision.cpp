@@ -230,6 +230,12 @@ struct Row {
   /// processes' time slices; the wall medians are printed beside it).
   double med() const { return median(cpus); }
 };
+Row rowOf(std::string simulator, const Setting& setting) {
+  Row r;
+  r.simulator = std::move(simulator);
+  r.setting = setting;
+  return r;
+}
 
 /// The table of one simulator's rows of a case, the cheapest setting to each threshold,
 /// and the TSV rows.
@@ -356,10 +362,10 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
     };
     const bool project_ok = finestOf("project", finest(c, ref_acc), finest(c, ref_acc * 10), runProject);
     if (project_ok)
-      for (const Setting& st : settingsFor(c)) rows.push_back({"project", st, {}, {}});
+      for (const Setting& st : settingsFor(c)) rows.push_back(rowOf("project", st));
     if (extra && !extra->settings(c).empty() &&
         finestOf(extra->name, extra->finest(c, false), extra->finest(c, true), extra->run))
-      for (const Setting& st : extra->settings(c)) rows.push_back({extra->name, st, {}, {}});
+      for (const Setting& st : extra->settings(c)) rows.push_back(rowOf(extra->name, st));
     std::printf("\n");
     // Rounds: every setting of every simulator once per round (side by side).
     for (int r = 0; r < reps; ++r)

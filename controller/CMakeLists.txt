@@ -13,6 +13,10 @@ add_library(walker_controller STATIC measurement.cpp pss.cpp laws.cpp law_table.
 walker_layer(walker_controller controller)
 walker_export(walker_controller control)
 target_link_libraries(walker_controller PUBLIC walker_core Eigen3::Eigen)
+# A law file defines its evaluate, reference and kDefinition in its own unnamed namespace
+# (laws/law_file.hpp): each stays a translation unit of its own.
+walker_unity(walker_controller)
+set_source_files_properties(${WALKER_LAW_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Position-independent: plugins (controller/plugin.hpp) and the Python module link it into
 # shared libraries.
 set_target_properties(walker_controller PROPERTIES POSITION_INDEPENDENT_CODE ON)

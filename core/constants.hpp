@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace walker {
@@ -10,6 +11,8 @@ namespace walker {
 inline constexpr double kPi = 3.14159265358979323846;
 /// Gravity's magnitude [m/s^2], along -z: the value every model, sensor and check uses.
 inline constexpr double kGravity = 9.81;
+/// A quantity not measured (a NaN in a record or a CSV cell).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The joints' mechanical stops (Hunt-Crossley: beyond a limit by x, moving further in at ẋ,
 /// the torque k x (1 + d ẋ), never pulling), where a model leaves them unset: k per N m of

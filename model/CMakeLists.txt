@@ -13,6 +13,7 @@ add_library(walker_morphology STATIC morphology.cpp morphology_read.cpp morpholo
             reconfigure.cpp
             ${_gen})
 walker_layer(walker_morphology model)
+walker_unity(walker_morphology)
 walker_export(walker_morphology morphology)
 # gait_geometry.cpp fills the crawl gait's GaitGeometry (controller/gait.hpp).
 target_link_libraries(walker_morphology PUBLIC walker_controller walker_core
@@ -23,6 +24,7 @@ target_link_libraries(walker_morphology PUBLIC walker_controller walker_core
 add_library(walker_model STATIC simbody/walker_model.cpp)
 walker_layer(walker_model model/simbody)
 target_link_libraries(walker_model PUBLIC walker_morphology walker_system Eigen3::Eigen)
-# The PCH is the tree's own (other targets REUSE_FROM it); consumers do not inherit it.
+# The PCH is the tree's own: the targets here that include Simbody reuse it (REUSE_FROM; the
+# tests have their own, tests/CMakeLists.txt), and the installed package does not carry it.
 target_precompile_headers(walker_model PUBLIC "$<BUILD_INTERFACE:<Simbody.h$<ANGLE-R>>")
 walker_export(walker_model model)

@@ -10,10 +10,8 @@
 namespace walker::model {
 namespace {
 
-Eigen::Vector3d vec(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
-
 Eigen::Matrix3d rot(const Vec3& axis, double angle) {
-  return Eigen::AngleAxisd(angle, vec(axis).normalized()).toRotationMatrix();
+  return Eigen::AngleAxisd(angle, toEigen(axis).normalized()).toRotationMatrix();
 }
 
 /// Pose of trunk segment `segment` in the middle segment frame for trunk joint angles
@@ -25,7 +23,7 @@ control::Pose segmentPose(const Morphology& m, const std::string& segment, doubl
     const TrunkJoint& tj = m.walker().trunk_joints[k];
     if (tj.child != segment) continue;
     X.R = rot(tj.joint.axis, k == 0 ? q_rear : q_front);
-    X.p = vec(tj.parent_point) - X.R * vec(tj.child_point);
+    X.p = toEigen(tj.parent_point) - X.R * toEigen(tj.child_point);
   }
   return X;  // the middle segment: the identity
 }
@@ -126,12 +124,12 @@ control::GaitGeometry gaitGeometry(const Morphology& m) {
     L.name = leg.name;
     const control::Pose seg = segmentPose(m, leg.segment, q_rear, q_front);
     L.mount.R = seg.R * Eigen::AngleAxisd(leg.mount_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    L.mount.p = seg.p + seg.R * vec(leg.mount_position);
+    L.mount.p = seg.p + seg.R * toEigen(leg.mount_position);
     for (int j = 0; j < 3; ++j) {
       L.joints[j] = 3 * i + j;
       L.joint_names[j] = leg.joints[j].name;
       L.length[j] = leg.links[j].length;
-      L.axis[j] = vec(leg.joints[j].axis);
+      L.axis[j] = toEigen(leg.joints[j].axis);
       L.lower[j] = leg.joints[j].lower;
       L.upper[j] = leg.joints[j].upper;
     }

@@ -33,6 +33,8 @@
 namespace walker::model {
 
 using Vec3 = std::array<double, 3>;
+inline Eigen::Vector3d toEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+inline Vec3 toVec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 /// Inertia about the body's centre of mass, in the body frame [kg m^2].  ixy, ixz, iyz are
 /// the off-diagonal elements of the inertia matrix (the negated products of inertia), as in

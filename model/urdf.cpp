@@ -28,7 +28,7 @@ std::string num(double x) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
 }
 
-std::string vec(const Vec3& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
+std::string vecText(const Vec3& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
 
 /// Escapes a string for an XML attribute value.
 std::string xml(const std::string& s) {
@@ -58,7 +58,7 @@ std::string xml(const std::string& s) {
 }
 
 std::string originXml(const Origin& o) {
-  return "<origin xyz=\"" + vec(o.xyz) + "\" rpy=\"" + vec(o.rpy) + "\"/>";
+  return "<origin xyz=\"" + vecText(o.xyz) + "\" rpy=\"" + vecText(o.rpy) + "\"/>";
 }
 
 /// A visual or collision element of a link.
@@ -67,9 +67,6 @@ struct Shape {
   Origin origin;         ///< in the body frame
   std::string geometry;  ///< the <geometry> content
 };
-
-Vec3 toVec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d toEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
 bool hasRotation(const Origin& o) { return o.rpy != Vec3{0, 0, 0}; }
 
@@ -139,7 +136,7 @@ void writeJoint(std::ostream& os, const RobotBody& b, const std::string& parent)
      << "    <parent link=\"" << xml(parent) << "\"/>\n"
      << "    <child link=\"" << xml(b.name) << "\"/>\n"
      << "    " << originXml(j.parent_frame) << "\n"
-     << "    <axis xyz=\"" << vec(j.spec.axis) << "\"/>\n"
+     << "    <axis xyz=\"" << vecText(j.spec.axis) << "\"/>\n"
      << "    <limit ";
   if (j.type != JointType::continuous)
     os << "lower=\"" << num(j.spec.lower) << "\" upper=\"" << num(j.spec.upper) << "\" ";
@@ -155,7 +152,7 @@ void walkerVisuals(const Morphology& m, std::vector<std::vector<Shape>>& shapes)
   const std::size_t segmentBody[3] = {1, 0, 2};  // rear, middle, front in toRobot's order
   for (std::size_t k = 0; k < 3; ++k)
     shapes[segmentBody[k]].push_back(
-        {"visual", Origin{}, "<box size=\"" + vec(m.walker().segments[k].size) + "\"/>"});
+        {"visual", Origin{}, "<box size=\"" + vecText(m.walker().segments[k].size) + "\"/>"});
   std::size_t body = 3;
   for (const Leg& leg : m.walker().legs)
     for (const Link& link : leg.links)
@@ -174,7 +171,7 @@ std::string toUrdf(const Morphology& m) {
   for (std::size_t b = 0; b < r.bodies.size(); ++b)
     for (const BodyShape& s : r.bodies[b].shapes) {
       const std::string geometry =
-          s.kind == ShapeKind::box        ? "<box size=\"" + vec(s.size) + "\"/>"
+          s.kind == ShapeKind::box        ? "<box size=\"" + vecText(s.size) + "\"/>"
           : s.kind == ShapeKind::cylinder ? "<cylinder radius=\"" + num(s.radius) + "\" length=\"" +
                                                 num(s.length) + "\"/>"
                                           : "<sphere radius=\"" + num(s.radius) + "\"/>";

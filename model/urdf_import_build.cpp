@@ -23,8 +23,6 @@ Isometry toIsometry(const urdf::Pose& p) {
   return X;
 }
 
-Vec3 toVec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 Origin toOrigin(const Isometry& X) { return {toVec3(X.translation()), rpyOf(X.linear())}; }
 }  // namespace
 

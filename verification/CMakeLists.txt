@@ -29,7 +29,12 @@ target_link_libraries(walker_verification PUBLIC walker_host walker_model walker
 # libnlopt-cxx-dev)
 target_link_libraries(walker_verification PRIVATE NLopt::nlopt_cxx)
 target_precompile_headers(walker_verification REUSE_FROM walker_model)
-target_compile_definitions(walker_verification PUBLIC WALKER_VERSION="${WALKER_GIT_DESCRIBE}")
+# The build's version (runner/version.hpp), in a generated file of its own (rewritten only
+# when the version changes, and kept out of the unity batches).
+configure_file(runner/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+target_sources(walker_verification PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/version.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 # The trajectory CSV's columns (simulation/csv_schema.hpp: the writer's and every reader's).
 target_sources(walker_verification PRIVATE simulation/csv_schema.cpp)
 # The report, one job a file (report/report_internal.hpp lists them).
@@ -38,3 +43,4 @@ target_sources(walker_verification PRIVATE report/report.cpp report/report_merge
                report/report_terminal.cpp report/report_markdown.cpp
                report/report_markdown_tables.cpp report/report_markdown_text.cpp
                report/report_plots.cpp report/report_robustness.cpp)
+walker_unity(walker_verification)

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <walker/controller/simbody/host.hpp>
+#include <walker/core/constants.hpp>
 
 #include <Eigen/Geometry>
 
@@ -27,7 +28,6 @@ namespace detail {
 
 using SimTK::SpatialVec;
 using SimTK::Vec3;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The ground's contact on the bodies that carry no foot: their vertical forces (by
 // MobilizedBodyIndex) and their power P_body = Σ (M·ω + F·v_p).
@@ -40,8 +40,8 @@ struct BodyGround {
 struct HostCache {
   HostCache() = default;
   HostCache(int n, int n_feet, int n_bodies)
-      : m(n, n_feet), eval(n), sensed(n, n_feet), sensed_eval(n),
-        ground{std::vector<double>(n_bodies, 0.0), 0.0}, F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
+      : m(n, n_feet), eval(n), ground{std::vector<double>(n_bodies, 0.0), 0.0},
+        sensed(n, n_feet), sensed_eval(n), F_bodies(n_bodies, SpatialVec(Vec3(0), Vec3(0))) {}
   control::Measurement m;
   control::Evaluation eval;
   // P_c, P_rel, P_rot (the actuator terms depend on the held torque).
@@ -72,7 +72,6 @@ using SimTK::Vec3;
 using detail::BodyGround;
 using detail::HostCache;
 using detail::kKappa;
-using detail::kNaN;
 using detail::kSlots;
 
 class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {

@@ -58,7 +58,6 @@ using verify::CheckResult;
 using verify::Explain;
 using verify::FinalState;
 using verify::TrialRow;
-using verify::kNaN;
 
 // ---------------------------------------------------------------------------------------
 // Reading

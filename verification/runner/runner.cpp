@@ -25,6 +25,7 @@
 #include <walker/verification/report/report.hpp>
 #include <walker/verification/runner/messages.hpp>
 #include <walker/verification/runner/runner_internal.hpp>
+#include <walker/verification/runner/version.hpp>
 #include <walker/verification/simulation/simulation.hpp>
 
 namespace walker::verify {
@@ -102,7 +103,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   TrialRow identity;
   identity.suite = suite.name;
   identity.master_seed = suite.master_seed;
-  identity.version = WALKER_VERSION;
+  identity.version = buildVersion();
   identity.jobs_total = static_cast<long>(all.size());
   const Plan plan = makePlan(suite, morph, all, opt);
   auto stamp = [&](TrialRow& r) {

@@ -1,6 +1,7 @@
 // The output directory's rows (runner_internal.hpp): reading an earlier run's for
 // --resume, and a finished run's trials.jsonl and timing.jsonl.
 #include <walker/verification/runner/runner_internal.hpp>
+#include <walker/verification/runner/version.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -84,9 +85,9 @@ std::vector<TrialRow> detail::readDone(const fs::path& dir, const Plan& plan, bo
                                   "interruption: ") + e.what());
       continue;
     }
-    if (r.version != WALKER_VERSION)
+    if (r.version != buildVersion())
       throw std::invalid_argument("--resume: " + where + ": version " + r.version +
-                                  ", but this is version " + WALKER_VERSION +
+                                  ", but this is version " + buildVersion() +
                                   " (rows of other code are not resumed)");
     const std::string m = planMismatch(r, plan);
     if (!m.empty())

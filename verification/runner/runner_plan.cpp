@@ -13,6 +13,7 @@
 #include <walker/core/constants.hpp>
 #include <walker/core/json_reader.hpp>
 #include <walker/verification/runner/runner_internal.hpp>
+#include <walker/verification/runner/version.hpp>
 
 namespace walker::verify {
 
@@ -107,7 +108,7 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
   row.job = job.index;
   row.suite = suite.name;
   row.master_seed = suite.master_seed;
-  row.version = WALKER_VERSION;
+  row.version = buildVersion();
   row.study = job.study;
   row.law = control::toString(job.law);
   row.law_origin = control::lawEntry(job.law).origin;

@@ -18,7 +18,7 @@ using json::Json;
 using json::ObjectReader;
 
 /// The range a value must lie in: (0, max] when strictly positive, else [0, max].
-struct Range {
+struct GainRange {
   bool strictly_positive;
   double max;
   const char* unit;
@@ -26,15 +26,15 @@ struct Range {
 
 // Bounds far beyond any gain that makes sense on a legged robot (the defaults are 2, 0.05
 // and 1e-3), so that a typo (1e308) is refused before it reaches a torque.
-constexpr Range kKP{true, 1e4, "N m/rad"};
-constexpr Range kKD{true, 1e3, "N m s/rad"};
-constexpr Range kKj{false, 1e3, "W/rad^2"};
-constexpr Range kKF{false, 1e3, "on u_b = [w; v]"};
-constexpr Range kKc{false, 1e3, "W s^2/m^2"};
-constexpr Range kKappaRate{true, 1e6, "1/s"};
+constexpr GainRange kKP{true, 1e4, "N m/rad"};
+constexpr GainRange kKD{true, 1e3, "N m s/rad"};
+constexpr GainRange kKj{false, 1e3, "W/rad^2"};
+constexpr GainRange kKF{false, 1e3, "on u_b = [w; v]"};
+constexpr GainRange kKc{false, 1e3, "W s^2/m^2"};
+constexpr GainRange kKappaRate{true, 1e6, "1/s"};
 
 /// Checks one number against its range; reports at `path` and returns false if outside.
-bool inRange(json::ReadLog& log, const std::string& path, double x, const Range& r) {
+bool inRange(json::ReadLog& log, const std::string& path, double x, const GainRange& r) {
   if (!std::isfinite(x)) {
     log.report(path, json::text(x), "a finite number");
     return false;
@@ -52,7 +52,7 @@ bool inRange(json::ReadLog& log, const std::string& path, double x, const Range&
 
 // A gain given as one number for every component, or as an array of `size` numbers.
 template <typename Vec>
-void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const Range& range) {
+void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const GainRange& range) {
   if (!r.has(key)) return;
   const Json* v = r.get(key, "a number or an array");
   const std::string path = r.path(key);
@@ -73,7 +73,7 @@ void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const
   }
 }
 
-void readOptional(ObjectReader& r, const std::string& key, double& out, const Range& range) {
+void readOptional(ObjectReader& r, const std::string& key, double& out, const GainRange& range) {
   if (!r.has(key)) return;
   double x = out;
   const std::size_t before = r.log().count();

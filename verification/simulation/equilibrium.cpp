@@ -108,7 +108,7 @@ class Problem {
   SimTK::Vector q0_, udot0_, res_;
 };
 
-double maxAbs(const Eigen::VectorXd& r) { return r.size() ? r.cwiseAbs().maxCoeff() : 0.0; }
+double maxNorm(const Eigen::VectorXd& r) { return r.size() ? r.cwiseAbs().maxCoeff() : 0.0; }
 
 }  // namespace
 
@@ -136,7 +136,7 @@ Solve newton(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, in
       out.message = "the residual is not finite";
       break;
     }
-    if (maxAbs(r) < tol) {
+    if (maxNorm(r) < tol) {
       out.converged = true;
       break;
     }
@@ -171,14 +171,14 @@ Solve newton(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, in
       char buf[160];
       std::snprintf(buf, sizeof buf,
                     "no step reduced the residual %.3g (a foot leaving the ground, or no "
-                    "equilibrium near the start)", maxAbs(r));
+                    "equilibrium near the start)", maxNorm(r));
       out.message = buf;
       break;
     }
   }
   r = f(x);  // leaves the State at the solution
-  out.residual = maxAbs(r);
-  if (!out.converged && maxAbs(r) < tol) out.converged = true;
+  out.residual = maxNorm(r);
+  if (!out.converged && maxNorm(r) < tol) out.converged = true;
   if (!out.converged && out.message.empty())
     out.message = "not converged in " + std::to_string(o.max_iterations) +
                   " iterations (residual " + std::to_string(out.residual) + ")";

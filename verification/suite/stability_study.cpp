@@ -13,7 +13,6 @@
 namespace walker::verify {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The equilibrium's host and State, built from a spec; `state` is at the equilibrium
 /// when `result.converged`.

@@ -26,6 +26,7 @@
 
 #include <walker/controller/pss.hpp>
 #include <walker/controller/sensors.hpp>
+#include <walker/core/constants.hpp>
 #include <walker/core/ledger.hpp>
 #include <walker/verification/checks/checks.hpp>
 #include <walker/verification/checks/robustness.hpp>
@@ -34,7 +35,6 @@
 
 namespace walker::verify {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Bad input: a malformed row (the message starts "FILE:LINE:"), rows of different runs,
 /// a duplicate or missing job (the message names the job and the files).

@@ -48,7 +48,7 @@ SimulateCommand::SimulateCommand(CLI::App& app) {
                              "rk-merson-fixed: steps per control period (even)")
                  ->capture_default_str();
   cmd->add_flag("--fast", args.fast,
-                "preset for gait and gain iteration: " + apps::fastText() +
+                "preset for gait and gain iteration: " + verify::fastText() +
                     ", the cheapest to 1e-3 m over 1 s of stance (benchmarks/README.md); energy "
                     "checks report, not gate");
   cmd->add_option("--out", args.out, "CSV file of the trajectory (columns: README.md)");
@@ -109,15 +109,11 @@ int SimulateCommand::run() {
                                     {substeps, "--substeps"}, {rate, "--rate"}})
       if (opt->count() > 0)
         throw std::invalid_argument(std::string("--fast sets ") + name + " (its preset: " +
-                                    apps::fastText() + "): give one or the other");
+                                    verify::fastText() + "): give one or the other");
     if (args.run.mode != host::Mode::sampled && mode->count() > 0)
       throw std::invalid_argument("--fast with --mode continuous: the preset is " +
-                                  apps::fastText() + "; leave out --mode");
-    args.run.mode = host::Mode::sampled;
-    args.run.rate_hz = apps::kFast.rate_hz;
-    args.run.integrator = apps::kFast.integrator;
-    args.run.accuracy = apps::kFast.accuracy;
-    args.run.substeps = apps::kFast.substeps;
+                                  verify::fastText() + "; leave out --mode");
+    verify::applyFast(args.run);
   }
   if (args.run.tier == verify::Tier::realistic && !*rate) args.run.rate_hz = 1000;
   args.seed = parseSeed("--seed", seed);

@@ -137,16 +137,6 @@ std::string kdScaleText(const verify::ControllerFile& cf, const verify::RunSpec&
 
 }  // namespace
 
-std::string fastText() {
-  std::ostringstream os;
-  os << "sampled at " << kFast.rate_hz << " Hz, " << sim::toString(kFast.integrator);
-  if (kFast.integrator == sim::IntegratorKind::rk_merson_fixed)
-    os << " with " << kFast.substeps << " steps per sample";
-  else
-    os << " at accuracy " << std::scientific << std::setprecision(0) << kFast.accuracy;
-  return os.str();
-}
-
 std::vector<PlotLeg> plotLegs(const model::Morphology& m) {
   std::vector<PlotLeg> legs;
   if (!m.isRobot()) return legs;
@@ -246,7 +236,7 @@ int runSimulate(const SimulateArgs& a, std::ostream& out) {
     out << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
               << std::fixed << std::setprecision(4) << "\n";
   if (a.fast)
-    out << "  preset --fast: " << fastText()
+    out << "  preset --fast: " << verify::fastText()
               << " (the cheapest to 1e-3 m of trunk position over 1 s of pd and eq22 stance, "
                  "benchmarks/README.md); its energy checks report and do not gate\n";
   out << "  gains: " << verify::gainsText(cf.gains, cf.law36)

@@ -38,21 +38,6 @@ struct SimulateArgs {
   SimulateArgs() { run.max_wall_seconds = 3600; }  // --max-wall's default: an hour
 };
 
-/// `--fast`: the cheapest integrator and setting that keep the trunk within 1e-3 m of the
-/// finest run over 1 s of pd and eq22 stance sampled at 1 kHz (benchmarks/README.md,
-/// "Work-precision"), for gait and gain iteration.  Its energy checks report and do not
-/// gate (fixed steps, or an accuracy above the gating range).
-struct FastPreset {
-  sim::IntegratorKind integrator;
-  double accuracy;
-  int substeps;
-  double rate_hz;
-};
-constexpr FastPreset kFast{sim::IntegratorKind::rk_merson, 1e-2, 4, 1000};
-
-/// "sampled at 1000 Hz, rk-merson at accuracy 1e-02": the --fast preset, for the help and
-/// the summary.
-std::string fastText();
 
 /// The right legs of a general robot for the figures (`walker plot`): the feet whose centres
 /// lie right of the floating base (y < 0 in its frame, standing), rear to front, each with

@@ -228,23 +228,18 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
 //   perturbation).  81a9628 made CPodes stop at every output instant (8029 steps instead
 //   of 1054); its figure is in benchmarks/figures.json, which benchmarks/compare.py checks
 //   (README, "Issue 22").
-// - fast: `walker simulate --fast --law <id> --duration 1`: sampled at 1 kHz, RK-Merson at
-//   accuracy 1e-2 (the preset of apps/simulate.hpp, chosen from the work-precision study),
-//   default gains, from the perturbed stance start of the other sim/ cases.
+// - fast: `walker simulate --fast --law <id> --duration 1`: verify::kFast (sampled at 1 kHz,
+//   RK-Merson at accuracy 1e-2, chosen from the work-precision study), default gains, from
+//   the perturbed stance start of the other sim/ cases.
 void commandCase(benchmark::State& st, control::LawId law, bool fast) {
   const model::Morphology morph = model::preset("arachnid");
   verify::RunSpec spec;  // the command line's defaults
   spec.law = law;
   spec.duration = fast ? 1 : 20;
   spec.max_wall_seconds = kSimWallCap;
-  if (fast) {
-    spec.mode = host::Mode::sampled;
-    spec.rate_hz = 1000;
-    spec.integrator = sim::IntegratorKind::rk_merson;
-    spec.accuracy = 1e-2;
-  }
+  if (fast) verify::applyFast(spec);
   timeRuns(st, morph, verify::runSetup(spec, morph.jointCount()), law, fast,
-           fast ? "walker simulate --fast (sampled 1 kHz, rk-merson 1e-2), perturbed stance, 1 s"
+           fast ? "walker simulate --fast (" + verify::fastText() + "), perturbed stance, 1 s"
                 : "continuous, standing start, 20 s (walker simulate --law pd --duration 20)");
 }
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <walker/controller/demand.hpp>
+#include <walker/core/demand.hpp>
 #include <walker/io/files.hpp>
 #include <walker/verification/checks/checks.hpp>
 #include <walker/verification/runner/runner.hpp>

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include <walker/controller/demand.hpp>
 #include <walker/controller/law_table.hpp>
+#include <walker/core/demand.hpp>
 #include <walker/verification/checks/checks_internal.hpp>
 #include <walker/verification/oracle/paper_claims.hpp>
 

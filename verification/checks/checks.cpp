@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <walker/controller/demand.hpp>
 #include <walker/controller/law_table.hpp>
 #include <walker/controller/pss.hpp>
+#include <walker/core/demand.hpp>
 #include <walker/verification/checks/checks_internal.hpp>
 #include <walker/verification/oracle/paper_claims.hpp>
 

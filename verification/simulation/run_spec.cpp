@@ -1,5 +1,7 @@
 #include <walker/verification/simulation/run_spec.hpp>
 
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace walker::verify {
@@ -50,6 +52,24 @@ RunSetup runSetup(const RunSpec& spec, int joint_count) {
   so.max_steps = spec.max_steps;
   so.max_wall_seconds = spec.max_wall_seconds;
   return r;
+}
+
+void applyFast(RunSpec& spec) {
+  spec.mode = host::Mode::sampled;
+  spec.rate_hz = kFast.rate_hz;
+  spec.integrator = kFast.integrator;
+  spec.accuracy = kFast.accuracy;
+  spec.substeps = kFast.substeps;
+}
+
+std::string fastText() {
+  std::ostringstream os;
+  os << "sampled at " << kFast.rate_hz << " Hz, " << sim::toString(kFast.integrator);
+  if (kFast.integrator == sim::IntegratorKind::rk_merson_fixed)
+    os << " with " << kFast.substeps << " steps per sample";
+  else
+    os << " at accuracy " << std::scientific << std::setprecision(0) << kFast.accuracy;
+  return os.str();
 }
 
 }  // namespace walker::verify

@@ -20,7 +20,6 @@
 
 namespace walker::verify {
 
-
 /// Where a run starts (docs/theory.md section 8.1): `touching`, the lowest foot just touching
 /// the ground (no foot loaded: the robot tips and sinks onto its feet); `standing`, every
 /// foot pressed in by the static Hertz penetration of m g shared equally, at the posture;
@@ -83,5 +82,21 @@ double controlPeriod(const RunSpec& spec);
 sim::IntegratorKind effectiveIntegrator(const RunSpec& spec);
 /// The host's and the integrator's options of a run on a robot with `joint_count` joints.
 RunSetup runSetup(const RunSpec& spec, int joint_count);
+
+/// `walker simulate --fast`: the cheapest integrator and setting that keep the trunk within
+/// 1e-3 m of the finest run over 1 s of pd and eq22 stance sampled at 1 kHz
+/// (benchmarks/README.md, "Work-precision"), for gait and gain iteration.  Its energy
+/// checks report and do not gate (an accuracy above the gating range).
+struct FastPreset {
+  sim::IntegratorKind integrator;
+  double accuracy;
+  int substeps;
+  double rate_hz;
+};
+inline constexpr FastPreset kFast{sim::IntegratorKind::rk_merson, 1e-2, 4, 1000};
+/// `spec` in sampled mode with the preset's rate, integrator, accuracy and substeps.
+void applyFast(RunSpec& spec);
+/// "sampled at 1000 Hz, rk-merson at accuracy 1e-02": the preset, for help and summaries.
+std::string fastText();
 
 }  // namespace walker::verify

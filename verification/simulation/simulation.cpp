@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <walker/controller/demand.hpp>
+#include <walker/core/demand.hpp>
 #include <walker/verification/simulation/run_limits.hpp>
 
 namespace walker::sim {

@@ -131,7 +131,7 @@ endif()
 # Unity builds: a library of many files is compiled eight files to a translation unit, so
 # that Simbody's, Eigen's and nlohmann/json's headers and inline code are compiled once per
 # eight files rather than once per file (docs/dev.md, "Build time": the build takes about a
-# fifth less).  Every file still compiles on its own: -DWALKER_UNITY_BUILD=OFF builds them
+# third less).  Every file still compiles on its own: -DWALKER_UNITY_BUILD=OFF builds them
 # one by one (quicker to rebuild after a change to one file).
 option(WALKER_UNITY_BUILD "Compile the libraries of many files eight files to a translation unit" ON)
 function(walker_unity target)

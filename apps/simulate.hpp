@@ -34,10 +34,9 @@ struct SimulateArgs {
   std::string plot_dir;
   std::string animate;          // --animate FILE: the run's HTML animation
   bool quiet = false;           // no progress line
-  bool fast = false;            // --fast: the preset below was applied
+  bool fast = false;            // --fast: verify::kFast was applied
   SimulateArgs() { run.max_wall_seconds = 3600; }  // --max-wall's default: an hour
 };
-
 
 /// The right legs of a general robot for the figures (`walker plot`): the feet whose centres
 /// lie right of the floating base (y < 0 in its frame, standing), rear to front, each with

@@ -230,6 +230,8 @@ struct Row {
   /// processes' time slices; the wall medians are printed beside it).
   double med() const { return median(cpus); }
 };
+
+/// A row of `simulator` at `setting`, before any round has run.
 Row rowOf(std::string simulator, const Setting& setting) {
   Row r;
   r.simulator = std::move(simulator);

@@ -3,8 +3,9 @@
 #pragma once
 
 #include <cstddef>
-#include <limits>
 #include <vector>
+
+#include <walker/core/constants.hpp>
 
 namespace walker {
 
@@ -16,7 +17,7 @@ inline double leastSquaresSlope(const std::vector<double>& x, const std::vector<
   for (std::size_t i = 0; i < x.size(); ++i)
     sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
   const double d = n * sxx - sx * sx;
-  return d > 0 ? (n * sxy - sx * sy) / d : std::numeric_limits<double>::quiet_NaN();
+  return d > 0 ? (n * sxy - sx * sy) / d : kNaN;
 }
 
 }  // namespace walker

@@ -40,8 +40,8 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
   BOOST_TEST(main.host.law.gains.K_P == defaults.K_P);
   BOOST_TEST(main.host.law.gains.K_D == defaults.K_D);
   BOOST_TEST((main.mechanics == model::Mechanics::compliant));
-  BOOST_TEST((main.host.mode == suite.run.mode));
-  BOOST_TEST(main.host.rate_hz == suite.run.rate_hz);
+  BOOST_TEST((main.host.mode == suite.run.spec.mode));
+  BOOST_TEST(main.host.rate_hz == suite.run.spec.rate_hz);
 
   // An experiment's run: what the suite file says it changes (read from the suite, not
   // restated here), and the defaults where it changes nothing.
@@ -54,10 +54,10 @@ BOOST_AUTO_TEST_CASE(a_jobs_configuration_reaches_its_run) {
   BOOST_TEST(d.host.law.gains.K_D == Eigen::VectorXd::Constant(n, *damped_run.kd));
   BOOST_TEST(*damped_run.kd != defaults.K_D[0]);  // a change the run can show
   BOOST_TEST(d.host.law.gains.K_P == defaults.K_P);
-  BOOST_TEST((d.host.mode == damped_run.mode));
-  BOOST_TEST((d.sim.integrator == damped_run.integrator));
-  BOOST_TEST(d.sim.duration == damped_run.duration);
-  BOOST_TEST(d.sim.accuracy == damped_run.accuracy);
+  BOOST_TEST((d.host.mode == damped_run.spec.mode));
+  BOOST_TEST((d.sim.integrator == damped_run.spec.integrator));
+  BOOST_TEST(d.sim.duration == damped_run.spec.duration);
+  BOOST_TEST(d.sim.accuracy == damped_run.spec.accuracy);
 
   const verify::Job* locked = firstJob(jobs, "fixed-base-passivity", suite);
   BOOST_TEST_REQUIRE(locked != nullptr);

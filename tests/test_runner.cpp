@@ -290,13 +290,13 @@ BOOST_AUTO_TEST_CASE(planted_links_and_a_second_run_change_nothing_outside) {
 
 BOOST_AUTO_TEST_CASE(realistic_suite_sweeps_rate_gaf_and_torque_limit) {
   const verify::Suite s = verify::loadSuite("realistic");
-  BOOST_TEST(std::string(toString(s.run.tier)) == "realistic");
+  BOOST_TEST(std::string(toString(s.run.spec.tier)) == "realistic");
   BOOST_TEST(s.sweep.size() == 6u);
   const auto jobs = verify::planJobs(s);
   std::set<std::string> configs;
   for (const auto& j : jobs)
-    configs.insert(std::to_string(j.config.rate_hz) + control::toString(j.config.gaf) +
-                   std::to_string(j.config.torque_scale));
+    configs.insert(std::to_string(j.config.spec.rate_hz) + control::toString(j.config.spec.gaf) +
+                   std::to_string(j.config.spec.torque_scale));
   BOOST_TEST(configs.size() == 7u);  // the base configuration and six changes of it
   nlohmann::json j = nlohmann::json::parse(verify::loadSuiteText("realistic"));
   j["sweep"][1]["rate"] = 10;  // a typo of rate_hz

@@ -125,7 +125,7 @@ Target targetOf(Suite suite, const model::Morphology* morph, const std::string& 
     if (!t.family.laws.empty() && !runsLaw(t.family.laws, law))
       throw std::invalid_argument("--family " + family_name + ": it runs " +
                                   lawList(t.family.laws) + ", not --law " + law_name);
-    if (t.family.duration > 0) j.config.duration = t.family.duration;
+    if (t.family.duration > 0) j.config.spec.duration = t.family.duration;
   }
   j.family = family_name;
   j.seed = trialSeed(streamSeed(t.suite.master_seed, stream), 0);

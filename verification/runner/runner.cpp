@@ -197,7 +197,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
   const int threads = static_cast<int>(std::max<std::size_t>(
       1, std::min<std::size_t>(jobs.size(), opt.threads > 0 ? opt.threads : hw)));
   double sim_seconds = 0;
-  for (const Job& j : jobs) sim_seconds += j.config.duration;
+  for (const Job& j : jobs) sim_seconds += j.config.spec.duration;
   // The pace measured on this project's 2-core machine, about 0.5 simulated seconds per
   // wall second per thread across the laws; the estimate is refined from the first jobs.
   constexpr double kPace = 0.5;
@@ -281,7 +281,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
       }
       rows[i] = std::move(row);
       have[i] = true;
-      sim_done = sim_done + jobs[i].config.duration;
+      sim_done = sim_done + jobs[i].config.spec.duration;
       ++finished;
     }
   };

@@ -168,8 +168,8 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     const RunSpec spec = jobSpec(suite, morph, job, rng);
     // (A variant's law is not the spec's: its linearization would be the unchanged law's;
     // rigid feet have none: the linearization does not handle constraints.)
-    if (info.claim.kind == control::Claim::Kind::lyapunov && cfg.tier == Tier::ideal &&
-        cfg.variant == Variant::none && cfg.mechanics != model::Mechanics::rigid_feet)
+    if (info.claim.kind == control::Claim::Kind::lyapunov && cfg.spec.tier == Tier::ideal &&
+        cfg.variant == Variant::none && cfg.spec.mechanics != model::Mechanics::rigid_feet)
       row.linear = linearRecord(morph, spec);
     RunSetup setup = runSetup(spec, morph.jointCount());
     host::HostOptions& ho = setup.host;
@@ -230,12 +230,12 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
   row.t_end = r.t_end;
   row.steps = r.steps;
   row.wall_seconds = r.wall_seconds;
-  row.integrator_messages = cfg.integrator == sim::IntegratorKind::cpodes ? r.step_limit_returns : 0;
+  row.integrator_messages = effectiveIntegrator(cfg.spec) == sim::IntegratorKind::cpodes ? r.step_limit_returns : 0;
   row.ok = r.finished;
   if (!r.finished) row.error = r.stop_reason;
   row.interrupted = r.stop == sim::StopReason::interrupted;
   if (samples.size() >= 2) {
-    co.accuracy = cfg.accuracy;
+    co.accuracy = cfg.spec.accuracy;
     co.e_tol = suite.e_tol;
     co.u_tol = suite.u_tol;
     // The realistic robot's claims are margins and violation counts, not gates
@@ -243,7 +243,7 @@ TrialRow runJob(const Suite& suite, const model::Morphology& suite_morph, const 
     // ledger and the host, which must hold whatever the sensors do.  A law made wrong on
     // purpose is not its equation: the checks that compare it with its equation or assume
     // its terms' signs report and do not gate (the rows' policies, check_table.cpp kChecks).
-    co.realistic = cfg.tier == Tier::realistic;
+    co.realistic = cfg.spec.tier == Tier::realistic;
     co.negative_control = cfg.variant != Variant::none;
     if (experiment && experiment->expect != Expectation::none)
       co.expected = CheckOptions::Expected{experiment->claim == Finding::gas,

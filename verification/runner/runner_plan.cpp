@@ -56,23 +56,11 @@ InitialState drawInitialState(const Family& f, const model::Morphology& m, Split
 RunSpec jobSpec(const Suite& suite, const model::Morphology& m, const Job& job,
                 SplitMix64& rng) {
   const RunConfig& c = job.config;
-  RunSpec spec;
+  RunSpec spec = c.spec;
   spec.law = job.law;
-  spec.tier = c.tier;
-  spec.mode = c.mode;
-  spec.rate_hz = c.rate_hz;
-  spec.pss = c.pss;
-  spec.eps = c.eps;
-  spec.pss_budget = control::lawEntry(job.law).state.needs_budget ? c.law36_budget : c.pss_budget;
-  spec.gaf = c.gaf;
-  spec.torque_scale = c.torque_scale;
-  spec.integrator = c.integrator;
-  spec.accuracy = c.accuracy;
-  spec.duration = c.duration;
-  spec.output_interval = c.output_interval;
+  if (control::lawEntry(job.law).state.needs_budget) spec.pss_budget = c.law36_budget;
   spec.max_steps = suite.max_steps;
   spec.max_wall_seconds = suite.max_wall_seconds;
-  spec.mechanics = c.mechanics;
   spec.gains = configGains(suite, m, c);
   spec.law36 = suiteController(suite, m).law36;
   if (control::lawInfo(job.law).tracking) {
@@ -112,16 +100,16 @@ TrialRow plannedRow(const Suite& suite, const model::Morphology& morph, const Jo
   row.study = job.study;
   row.law = control::toString(job.law);
   row.law_origin = control::lawEntry(job.law).origin;
-  row.mode = cfg.mode;
-  row.pss = cfg.pss;
-  row.eps = cfg.eps;
-  if (cfg.mode == host::Mode::sampled) row.rate_hz = cfg.rate_hz;
-  row.integrator = cfg.integrator;
-  row.accuracy = cfg.accuracy;
-  row.tier = cfg.tier;
-  row.gaf = cfg.tier == Tier::realistic ? cfg.gaf : control::GafSource::exact;
-  row.torque_scale = cfg.torque_scale;
-  row.mechanics = model::toString(cfg.mechanics);
+  row.mode = cfg.spec.mode;
+  row.pss = cfg.spec.pss;
+  row.eps = cfg.spec.eps;
+  if (cfg.spec.mode == host::Mode::sampled) row.rate_hz = cfg.spec.rate_hz;
+  row.integrator = effectiveIntegrator(cfg.spec);
+  row.accuracy = cfg.spec.accuracy;
+  row.tier = cfg.spec.tier;
+  row.gaf = cfg.spec.tier == Tier::realistic ? cfg.spec.gaf : control::GafSource::exact;
+  row.torque_scale = cfg.spec.torque_scale;
+  row.mechanics = model::toString(cfg.spec.mechanics);
   row.start = toString(family.start);
   row.kp = cfg.kp ? *cfg.kp : kNaN;
   row.kd = cfg.kd ? *cfg.kd : kNaN;

@@ -281,10 +281,10 @@ void optionalBounded(ObjectReader& r, const std::string& key, std::optional<doub
 // The optional keys of a run configuration, and (in a sweep entry or an experiment) the
 // keys `run` has already read that they may change.
 void readRunOptional(ObjectReader& r, RunConfig& c, RunKeys keys) {
-  if (r.has("tier")) c.tier = readEnum(r, "tier", Tier::ideal);
-  if (r.has("gaf")) c.gaf = readEnum(r, "gaf", control::GafSource::encoder);
-  if (r.has("torque_scale")) bounded(r, "torque_scale", c.torque_scale, kTorqueScale);
-  if (r.has("mechanics")) c.mechanics = readEnum(r, "mechanics", model::Mechanics::compliant);
+  if (r.has("tier")) c.spec.tier = readEnum(r, "tier", Tier::ideal);
+  if (r.has("gaf")) c.spec.gaf = readEnum(r, "gaf", control::GafSource::encoder);
+  if (r.has("torque_scale")) bounded(r, "torque_scale", c.spec.torque_scale, kTorqueScale);
+  if (r.has("mechanics")) c.spec.mechanics = readEnum(r, "mechanics", model::Mechanics::compliant);
   optionalBounded(r, "kp", c.kp, {0, 1e4, false, "N m/rad, every joint"});
   optionalBounded(r, "kd", c.kd, {0, 1e3, false, "N m s/rad, every joint"});
   if (r.has("stiffness_scale"))
@@ -298,19 +298,19 @@ void readRunOptional(ObjectReader& r, RunConfig& c, RunKeys keys) {
   }
   if (keys != RunKeys::run) {
     if (r.has("law36_budget")) bounded(r, "law36_budget", c.law36_budget, kBudget);
-    if (r.has("rate_hz")) bounded(r, "rate_hz", c.rate_hz, kRate);
-    if (r.has("pss")) c.pss = pssForm(r, "pss");
-    if (r.has("eps")) bounded(r, "eps", c.eps, kEps);
+    if (r.has("rate_hz")) bounded(r, "rate_hz", c.spec.rate_hz, kRate);
+    if (r.has("pss")) c.spec.pss = pssForm(r, "pss");
+    if (r.has("eps")) bounded(r, "eps", c.spec.eps, kEps);
   }
   if (keys == RunKeys::experiment) {
-    if (r.has("mode")) c.mode = readEnum(r, "mode", host::Mode::continuous);
-    if (r.has("integrator")) c.integrator = integrator(r, "integrator");
-    if (r.has("accuracy")) bounded(r, "accuracy", c.accuracy, kAccuracy);
-    if (r.has("duration")) bounded(r, "duration", c.duration, kDuration);
+    if (r.has("mode")) c.spec.mode = readEnum(r, "mode", host::Mode::continuous);
+    if (r.has("integrator")) c.spec.integrator = integrator(r, "integrator");
+    if (r.has("accuracy")) bounded(r, "accuracy", c.spec.accuracy, kAccuracy);
+    if (r.has("duration")) bounded(r, "duration", c.spec.duration, kDuration);
     if (r.has("variant")) c.variant = readEnum(r, "variant", Variant::none);
   }
-  if (c.tier == Tier::realistic && c.mode != host::Mode::sampled)
-    r.log().report(r.path("tier"), json::text(toString(c.tier)),
+  if (c.spec.tier == Tier::realistic && c.spec.mode != host::Mode::sampled)
+    r.log().report(r.path("tier"), json::text(toString(c.spec.tier)),
                    "sampled mode for the realistic tier");
 }
 
@@ -328,17 +328,17 @@ void readSweep(ObjectReader& root, Suite& s) {
 
 void readRun(ObjectReader r, Suite& s) {
   RunConfig& c = s.run;
-  bounded(r, "duration", c.duration, kDuration);
-  bounded(r, "output_interval", c.output_interval, kInterval);
-  outputSamples(r.log(), r.path("output_interval"), c.output_interval, c.duration,
+  bounded(r, "duration", c.spec.duration, kDuration);
+  bounded(r, "output_interval", c.spec.output_interval, kInterval);
+  outputSamples(r.log(), r.path("output_interval"), c.spec.output_interval, c.spec.duration,
                 r.path("duration"));
-  c.integrator = integrator(r, "integrator");
-  bounded(r, "accuracy", c.accuracy, kAccuracy);
-  c.mode = readEnum(r, "mode", host::Mode::continuous);
-  bounded(r, "rate_hz", c.rate_hz, kRate);
-  c.pss = pssForm(r, "pss");
-  bounded(r, "eps", c.eps, kEps);
-  bounded(r, "pss_budget", c.pss_budget, kBudgetOrZero);
+  c.spec.integrator = integrator(r, "integrator");
+  bounded(r, "accuracy", c.spec.accuracy, kAccuracy);
+  c.spec.mode = readEnum(r, "mode", host::Mode::continuous);
+  bounded(r, "rate_hz", c.spec.rate_hz, kRate);
+  c.spec.pss = pssForm(r, "pss");
+  bounded(r, "eps", c.spec.eps, kEps);
+  bounded(r, "pss_budget", c.spec.pss_budget, kBudgetOrZero);
   bounded(r, "law36_budget", c.law36_budget, kBudget);
   readRunOptional(r, c, RunKeys::run);
   s.max_steps = wholeNumber(r, "max_steps", 1, L::kMaxSteps, s.max_steps);
@@ -383,7 +383,7 @@ void readConvergence(ObjectReader r, Suite& s) {
   c.laws = lawList(r, "laws");
   trialCount(r, "trials", c.trials);
   bounded(r, "duration", c.duration, kDuration);
-  outputSamples(r.log(), "/run/output_interval", s.run.output_interval, c.duration,
+  outputSamples(r.log(), "/run/output_interval", s.run.spec.output_interval, c.duration,
                 r.path("duration"));
   c.eps = numbers(r, "eps", kEps);
   c.eps_integrator = integrator(r, "eps_integrator");
@@ -421,7 +421,7 @@ void readExperiments(ObjectReader& root, Suite& s) {
     run.finish();
     // The duration: the experiment's own, else its family's, else the run's.
     for (const Family& f : s.families)
-      if (f.name == e.family && f.duration > 0 && !own_duration) e.run.duration = f.duration;
+      if (f.name == e.family && f.duration > 0 && !own_duration) e.run.spec.duration = f.duration;
     e.claim = readEnum(r, "claim", Finding::literal);
     e.expect = readEnum(r, "expect", Expectation::none);
     if (r.has("deficit_at_most")) {
@@ -515,6 +515,16 @@ void readFalsify(ObjectReader& root, Suite& s) {
 }
 
 }  // namespace
+
+RunSpec RunConfig::suiteDefaults() {
+  RunSpec spec;
+  spec.duration = 1.0;
+  spec.output_interval = 0.01;
+  spec.integrator = sim::IntegratorKind::cpodes;
+  spec.accuracy = 1e-8;
+  spec.mode = host::Mode::continuous;
+  return spec;
+}
 
 Suite parseSuite(const std::string& json_text, const std::string& source) {
   json::ReadLog log;

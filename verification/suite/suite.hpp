@@ -64,26 +64,20 @@ struct Family {
   std::vector<control::LawId> laws;  ///< the laws it runs; empty: every law of the suite
 };
 
-/// How one configuration runs (the main trials, or one point of a convergence study).
+/// How one configuration runs (the main trials, or one point of a convergence study): the
+/// run specification its jobs share, and the suite's own settings, which jobSpec resolves
+/// for each job (runner_plan.cpp).
 struct RunConfig {
-  double duration = 1.0;
-  double output_interval = 0.01;
-  sim::IntegratorKind integrator = sim::IntegratorKind::cpodes;
-  double accuracy = 1e-8;
-  host::Mode mode = host::Mode::continuous;
-  double rate_hz = 4000;
-  control::PssForm pss = control::PssForm::regularized;
-  double eps = 1e-2;
-  double pss_budget = 0;      ///< for every law but eq36 (0 = none)
-  double law36_budget = 1.5;  ///< eq36's PSS budget [N m]
-  /// "ideal" (exact measurement, no actuator limits) or "realistic" (sensors, the GAF
-  /// source below, torque and speed limits scaled by torque_scale; sampled mode only).
-  Tier tier = Tier::ideal;
-  control::GafSource gaf = control::GafSource::encoder;
-  double torque_scale = 1.0;
-  /// The robot itself, or a referee's control (model/simbody/walker_model.hpp).
-  model::Mechanics mechanics = model::Mechanics::compliant;
-  /// Every joint's K_P [N m/rad] and K_D [N m s/rad]; none: control::Gains::defaults.
+  /// What every job of the configuration runs with: duration, output_interval, integrator
+  /// (always set: a suite names an error-controlled one), accuracy, mode, rate_hz, pss, eps,
+  /// pss_budget (every law that needs no budget; 0 = none), tier ("ideal": exact
+  /// measurement, no actuator limits; "realistic": sensors, the GAF source, torque and
+  /// speed limits scaled by torque_scale, sampled mode only) and mechanics (the robot
+  /// itself, or a referee's control).  The law, gains, reference, (36)'s parameters and the
+  /// step and wall limits are each job's, set by jobSpec.
+  RunSpec spec = suiteDefaults();
+  double law36_budget = 1.5;  ///< the PSS budget of a law that needs one ((36)) [N m]
+  /// Every joint's K_P [N m/rad] and K_D [N m s/rad]; none: the suite's controller's.
   std::optional<double> kp, kd;
   double stiffness_scale = 1.0;  ///< x the morphology's contact stiffness
   /// The tracking laws' sinusoid amplitude [rad]; none: the suite's (0: q_d stays at the
@@ -91,6 +85,9 @@ struct RunConfig {
   std::optional<double> track_amplitude;
   std::optional<double> transition_velocity;  ///< the Stribeck transition velocity [m/s]
   Variant variant = Variant::none;  ///< experiments only
+
+  /// A suite's run before its file is read: 1 s, CPodes at 1e-8, continuous, 10 ms rows.
+  static RunSpec suiteDefaults();
 };
 
 /// What an experiment's claim is, and what it must come out as.

@@ -69,7 +69,7 @@ std::vector<Job> planJobs(const Suite& suite) {
         if (!f.laws.empty() && std::find(f.laws.begin(), f.laws.end(), law) == f.laws.end())
           continue;
         RunConfig fc = cfg;
-        if (f.duration > 0) fc.duration = f.duration;
+        if (f.duration > 0) fc.spec.duration = f.duration;
         for (int k = 0; k < f.trials; ++k) add(Study::main, law, fc, f.name, k);
       }
   const Convergence& c = suite.convergence;
@@ -77,23 +77,23 @@ std::vector<Job> planJobs(const Suite& suite) {
     for (double eps : c.eps)
       for (int k = 0; k < c.trials; ++k) {
         RunConfig cfg = suite.run;
-        cfg.duration = c.duration;
-        cfg.mode = host::Mode::continuous;
-        cfg.pss = control::PssForm::regularized;
-        cfg.eps = eps;
-        cfg.integrator = c.eps_integrator;
-        cfg.accuracy = c.eps_accuracy;
+        cfg.spec.duration = c.duration;
+        cfg.spec.mode = host::Mode::continuous;
+        cfg.spec.pss = control::PssForm::regularized;
+        cfg.spec.eps = eps;
+        cfg.spec.integrator = c.eps_integrator;
+        cfg.spec.accuracy = c.eps_accuracy;
         add(Study::eps, law, cfg, "stance", k);
       }
     for (double rate : c.rates)
       for (int k = 0; k < c.trials; ++k) {
         RunConfig cfg = suite.run;
-        cfg.duration = c.duration;
-        cfg.mode = host::Mode::sampled;
-        cfg.rate_hz = rate;
-        cfg.pss = c.rate_pss;
-        cfg.integrator = c.rate_integrator;
-        cfg.accuracy = c.rate_accuracy;
+        cfg.spec.duration = c.duration;
+        cfg.spec.mode = host::Mode::sampled;
+        cfg.spec.rate_hz = rate;
+        cfg.spec.pss = c.rate_pss;
+        cfg.spec.integrator = c.rate_integrator;
+        cfg.spec.accuracy = c.rate_accuracy;
         add(Study::rate, law, cfg, "stance", k);
       }
   }
@@ -122,7 +122,7 @@ std::vector<Job> planJobs(const Suite& suite) {
       if (x.name == f.experiment) cfg = x.run;
     for (const Family& fam : suite.families)
       if (fam.name == f.family && fam.duration > 0 && f.experiment.empty())
-        cfg.duration = fam.duration;
+        cfg.spec.duration = fam.duration;
     add(Study::falsify, f.law, cfg, f.family, static_cast<int>(k));
     jobs.back().falsify = static_cast<int>(k);
   }

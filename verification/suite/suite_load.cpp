@@ -86,10 +86,10 @@ ControllerFile suiteController(const Suite& suite, const model::Morphology& m) {
 
 control::Gains configGains(const Suite& suite, const model::Morphology& m, const RunConfig& c) {
   // The robot's default gains are fitted to the job's control loop (defaultController).
-  const bool sampled = c.tier == Tier::realistic || c.mode == host::Mode::sampled;
+  const bool sampled = c.spec.tier == Tier::realistic || c.spec.mode == host::Mode::sampled;
   control::Gains g = !suite.controller_text.empty()
                          ? (suite.controller ? suite.controller->gains : suiteController(suite, m).gains)
-                         : defaultController(m, sampled ? 1 / c.rate_hz : 0).gains;
+                         : defaultController(m, sampled ? 1 / c.spec.rate_hz : 0).gains;
   if (c.kp) g.K_P.setConstant(*c.kp);
   if (c.kd) g.K_D.setConstant(*c.kd);
   return g;

@@ -1,5 +1,6 @@
 #include <walker/core/json_reader.hpp>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -176,6 +177,22 @@ std::string bound(double x) {
   std::ostringstream s;
   s << x;
   return s.str();
+}
+
+std::string Range::expected() const {
+  const std::string tail = *note ? std::string(" (") + note + ")" : std::string();
+  if (std::isinf(hi)) return std::string("a number ") + (lo_inclusive ? ">= " : "> ") + bound(lo) + tail;
+  return "a number in " + std::string(lo_inclusive ? "[" : "(") + bound(lo) + ", " + bound(hi) + "]" + tail;
+}
+
+bool checkNumber(ReadLog& log, const std::string& path, double x, const Range& range) {
+  if (!std::isfinite(x)) {
+    log.report(path, text(x), "a finite number");
+    return false;
+  }
+  if (range.contains(x)) return true;
+  log.report(path, text(x), range.expected());
+  return false;
 }
 
 std::string text(const Json& j) {

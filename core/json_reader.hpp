@@ -15,6 +15,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
@@ -108,6 +109,23 @@ class ReadLog {
   std::vector<JsonIssue> issues_;
   std::set<std::string> tainted_;
 };
+
+/// The range one number must lie in, and how a message states it: [lo, hi], or (lo, hi]
+/// when lo_inclusive is false; hi may be infinite.  `note` (the unit and, where it helps,
+/// why) follows the range in messages.  The one range of every reader: the model files',
+/// the suites' and the controller files'.
+struct Range {
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  bool lo_inclusive = true;
+  const char* note = "";
+  /// Whether x lies in the range (never for NaN).
+  bool contains(double x) const { return (lo_inclusive ? x >= lo : x > lo) && x <= hi; }
+  /// "a number in (0, 1000] (rad/s)"; with no upper bound "a number > 0" (">= 0").
+  std::string expected() const;
+};
+/// Reports x at `path` unless it is finite ("a finite number") and in `range`
+/// (range.expected()); returns whether it is.
+bool checkNumber(ReadLog& log, const std::string& path, double x, const Range& range);
 
 /// Reads a number; reports a wrong type.  Range checks are semantic (stage 2).
 inline void readNumber(const Json& j, const std::string& path, ReadLog& log, double& out) {

@@ -183,39 +183,23 @@ bool Rules::finite(const std::string& path, const Vec3& v) {
   return ok;
 }
 
-bool Rules::positive(const std::string& path, double x, double max, const char* unit) {
+bool Rules::inRange(const std::string& path, double x, const json::Range& range) {
   if (!finite(path, x)) return false;
-  if (!(x > 0)) {
-    report(path, text(x), "a number > 0");
-    return false;
-  }
-  return atMost(path, x, max, unit);
-}
-
-void Rules::nonNegative(const std::string& path, double x, double max, const char* unit) {
-  if (!finite(path, x)) return;
-  if (!(x >= 0))
-    report(path, text(x), "a number >= 0");
-  else
-    atMost(path, x, max, unit);
-}
-
-namespace {
-std::string inUnit(const char* unit) {
-  return *unit ? std::string(" (") + unit + ")" : std::string();
-}
-}  // namespace
-
-bool Rules::atMost(const std::string& path, double x, double max, const char* unit) {
-  if (x <= max) return true;
-  report(path, text(x), "a number <= " + json::bound(max) + inUnit(unit));
+  if (range.contains(x)) return true;
+  report(path, text(x), range.expected());
   return false;
 }
 
+bool Rules::positive(const std::string& path, double x, double max, const char* unit) {
+  return inRange(path, x, {0, max, false, unit});
+}
+
+void Rules::nonNegative(const std::string& path, double x, double max, const char* unit) {
+  inRange(path, x, {0, max, true, unit});
+}
+
 void Rules::within(const std::string& path, double x, double max, const char* unit) {
-  if (finite(path, x) && !(std::abs(x) <= max))
-    report(path, text(x),
-           "a number in [" + json::bound(-max) + ", " + json::bound(max) + "]" + inUnit(unit));
+  inRange(path, x, {-max, max, true, unit});
 }
 
 void Rules::position(const std::string& path, const Vec3& v) {

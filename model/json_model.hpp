@@ -74,12 +74,13 @@ class Rules {
   /// Reports a non-finite value; returns whether it is finite.
   bool finite(const std::string& path, double x);
   bool finite(const std::string& path, const Vec3& v);
+  /// A finite x in `range`; returns whether it is.
+  bool inRange(const std::string& path, double x, const json::Range& range);
   /// A finite x in (0, max] ([0, max] for nonNegative); returns whether it is.  `unit`
   /// names the bound's unit in the message.
   bool positive(const std::string& path, double x, double max = kUnbounded, const char* unit = "");
   void nonNegative(const std::string& path, double x, double max = kUnbounded,
                    const char* unit = "");
-  bool atMost(const std::string& path, double x, double max, const char* unit);
   /// A finite x with |x| <= max.
   void within(const std::string& path, double x, double max, const char* unit);
   /// Finite coordinates within ±limits::kMaxLength.

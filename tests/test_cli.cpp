@@ -505,7 +505,7 @@ BOOST_AUTO_TEST_CASE(verify_controller_sets_the_gains_of_every_job, *boost::unit
   write("bad.json", R"({"gains": {"K_P": -1}})");
   const Run bad = verifyTiny({"--controller", "bad.json", "--out", "gb"});
   CHECK_RUN(bad, 2, "bad.json: 1 problem(s) in the controller file");
-  BOOST_TEST(contains(bad, "/gains/K_P: found -1.0, expected a number > 0"), bad.output);
+  BOOST_TEST(contains(bad, "/gains/K_P: found -1.0, expected a number in (0, 10000] (N m/rad)"), bad.output);
   BOOST_TEST(!contains(bad, "walker verify: suite"));
   write("twelve.json", R"({"gains": {"K_D": [1, 2]}})");
   CHECK_RUN(verifyTiny({"--controller", "twelve.json", "--out", "gb"}), 2,

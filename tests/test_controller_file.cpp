@@ -54,19 +54,19 @@ BOOST_AUTO_TEST_CASE(range_errors_name_the_file_and_the_path) {
   std::string kp = R"({"gains": {"K_P": [-2)";
   for (int i = 1; i < kJoints; ++i) kp += ",2";
   kp += "]}}";
-  BOOST_TEST(errorOf(kp) == kHeader + "/gains/K_P/0: found -2.0, expected a number > 0");
+  BOOST_TEST(errorOf(kp) == kHeader + "/gains/K_P/0: found -2.0, expected a number in (0, 10000] (N m/rad)");
   BOOST_TEST(errorOf(R"({"gains": {"K_D": 0}})") ==
-             kHeader + "/gains/K_D: found 0.0, expected a number > 0");
+             kHeader + "/gains/K_D: found 0.0, expected a number in (0, 1000] (N m s/rad)");
   BOOST_TEST(errorOf(R"({"gains": {"K_P": 1e308}})") ==
-             kHeader + "/gains/K_P: found 1e+308, expected a number <= 10000 (N m/rad)");
+             kHeader + "/gains/K_P: found 1e+308, expected a number in (0, 10000] (N m/rad)");
   BOOST_TEST(errorOf(R"({"gains": {"K_c": [0, -1, 0]}})") ==
-             kHeader + "/gains/K_c/1: found -1.0, expected a number >= 0");
+             kHeader + "/gains/K_c/1: found -1.0, expected a number in [0, 1000] (W s^2/m^2)");
   BOOST_TEST(errorOf(R"({"gains": {"K_F": [1, 2]}})") ==
              kHeader + "/gains/K_F: found [1,2], expected a number or an array of 6 numbers");
   BOOST_TEST(errorOf(R"({"law36": {"kappa_min": 2}})") ==
-             kHeader + "/law36/kappa_min: found 2.0, expected a number <= 1 (the smallest stiffness scale kappa)");
+             kHeader + "/law36/kappa_min: found 2.0, expected a number in (0, 1] (the smallest stiffness scale kappa)");
   BOOST_TEST(errorOf(R"({"law36": {"kappa_rise_max": -1}})") ==
-             kHeader + "/law36/kappa_rise_max: found -1.0, expected a number > 0");
+             kHeader + "/law36/kappa_rise_max: found -1.0, expected a number in (0, 1e+06] (1/s)");
   BOOST_TEST(errorOf(R"({"gains": {"KP": 2}})").find("/gains/KP: found 2, expected no such key") !=
              std::string::npos);
 }

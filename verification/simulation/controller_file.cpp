@@ -17,54 +17,30 @@ namespace {
 using json::Json;
 using json::ObjectReader;
 
-/// The range a value must lie in: (0, max] when strictly positive, else [0, max].
-struct GainRange {
-  bool strictly_positive;
-  double max;
-  const char* unit;
-};
-
 // Bounds far beyond any gain that makes sense on a legged robot (the defaults are 2, 0.05
 // and 1e-3), so that a typo (1e308) is refused before it reaches a torque.
-constexpr GainRange kKP{true, 1e4, "N m/rad"};
-constexpr GainRange kKD{true, 1e3, "N m s/rad"};
-constexpr GainRange kKj{false, 1e3, "W/rad^2"};
-constexpr GainRange kKF{false, 1e3, "on u_b = [w; v]"};
-constexpr GainRange kKc{false, 1e3, "W s^2/m^2"};
-constexpr GainRange kKappaRate{true, 1e6, "1/s"};
-
-/// Checks one number against its range; reports at `path` and returns false if outside.
-bool inRange(json::ReadLog& log, const std::string& path, double x, const GainRange& r) {
-  if (!std::isfinite(x)) {
-    log.report(path, json::text(x), "a finite number");
-    return false;
-  }
-  if (r.strictly_positive ? !(x > 0) : !(x >= 0)) {
-    log.report(path, json::text(x), r.strictly_positive ? "a number > 0" : "a number >= 0");
-    return false;
-  }
-  if (!(x <= r.max)) {
-    log.report(path, json::text(x), "a number <= " + json::bound(r.max) + " (" + r.unit + ")");
-    return false;
-  }
-  return true;
-}
+constexpr json::Range kKP{0, 1e4, false, "N m/rad"};
+constexpr json::Range kKD{0, 1e3, false, "N m s/rad"};
+constexpr json::Range kKj{0, 1e3, true, "W/rad^2"};
+constexpr json::Range kKF{0, 1e3, true, "on u_b = [w; v]"};
+constexpr json::Range kKc{0, 1e3, true, "W s^2/m^2"};
+constexpr json::Range kKappaRate{0, 1e6, false, "1/s"};
 
 // A gain given as one number for every component, or as an array of `size` numbers.
 template <typename Vec>
-void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const GainRange& range) {
+void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const json::Range& range) {
   if (!r.has(key)) return;
   const Json* v = r.get(key, "a number or an array");
   const std::string path = r.path(key);
   if (v->is_number()) {
-    if (inRange(r.log(), path, v->get<double>(), range)) out.setConstant(size, v->get<double>());
+    if (json::checkNumber(r.log(), path, v->get<double>(), range)) out.setConstant(size, v->get<double>());
   } else if (v->is_array() && static_cast<int>(v->size()) == size) {
     out.resize(size);
     for (int i = 0; i < size; ++i) {
       const std::string element = json::childPath(path, i);
       if (!(*v)[i].is_number())
         r.log().report(element, json::text((*v)[i]), "a number");
-      else if (inRange(r.log(), element, (*v)[i].get<double>(), range))
+      else if (json::checkNumber(r.log(), element, (*v)[i].get<double>(), range))
         out[i] = (*v)[i].get<double>();
     }
   } else {
@@ -73,12 +49,12 @@ void readGain(ObjectReader& r, const std::string& key, Vec& out, int size, const
   }
 }
 
-void readOptional(ObjectReader& r, const std::string& key, double& out, const GainRange& range) {
+void readOptional(ObjectReader& r, const std::string& key, double& out, const json::Range& range) {
   if (!r.has(key)) return;
   double x = out;
   const std::size_t before = r.log().count();
   r.number(key, x);
-  if (r.log().count() == before && inRange(r.log(), r.path(key), x, range)) out = x;
+  if (r.log().count() == before && json::checkNumber(r.log(), r.path(key), x, range)) out = x;
 }
 
 }  // namespace
@@ -101,7 +77,7 @@ ControllerFile parseControllerFile(const std::string& text, int n, const std::st
     }
     if (root.has("law36")) {
       ObjectReader l = root.object("law36");
-      readOptional(l, "kappa_min", cf.law36.kappa_min, {true, 1, "the smallest stiffness scale kappa"});
+      readOptional(l, "kappa_min", cf.law36.kappa_min, {0, 1, false, "the smallest stiffness scale kappa"});
       readOptional(l, "kappa_rate_max", cf.law36.kappa_rate_max, kKappaRate);
       readOptional(l, "kappa_rise_max", cf.law36.kappa_rise_max, kKappaRate);
     }

@@ -95,18 +95,7 @@ E readEnum(ObjectReader& r, const std::string& key, E fallback) {
   }
 }
 
-/// The range of one number: (lo, hi], or [lo, hi] when lo_inclusive; `note` (the unit
-/// and, where it helps, why) follows it in messages.
-struct Range {
-  double lo, hi;
-  bool lo_inclusive;
-  const char* note;
-  bool contains(double x) const { return (lo_inclusive ? x >= lo : x > lo) && x <= hi; }
-  std::string str() const {
-    return "a number in " + std::string(lo_inclusive ? "[" : "(") + json::bound(lo) + ", " +
-           json::bound(hi) + "]" + (*note ? std::string(" (") + note + ")" : std::string());
-  }
-};
+using json::Range;
 
 namespace L = limits;
 const Range kDuration{L::kMinDuration, L::kMaxDuration, true, "s"};
@@ -127,10 +116,7 @@ void bounded(ObjectReader& r, const std::string& key, double& out, const Range& 
   const std::size_t before = r.log().count();
   r.number(key, out);
   if (r.log().count() != before) return;  // missing or not a number: reported
-  if (!std::isfinite(out))
-    r.log().report(r.path(key), json::text(out), "a finite number");
-  else if (!range.contains(out))
-    r.log().report(r.path(key), json::text(out), range.str());
+  json::checkNumber(r.log(), r.path(key), out, range);
 }
 
 /// Reads a whole number in [lo, hi] (given as a JSON integer or a number like 2e6).
@@ -164,7 +150,7 @@ std::vector<double> numbers(ObjectReader& r, const std::string& key, const Range
   for (std::size_t i = 0; i < a->size(); ++i) {
     const Json& v = (*a)[i];
     if (!v.is_number() || !range.contains(v.get<double>()))
-      r.log().report(json::childPath(r.path(key), i), json::text(v), range.str());
+      r.log().report(json::childPath(r.path(key), i), json::text(v), range.expected());
     else
       out.push_back(v.get<double>());
   }

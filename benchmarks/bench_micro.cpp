@@ -168,15 +168,8 @@ void partCase(benchmark::State& st, Part part, int legs) {
         sink += gen[0];
         break;
       case Part::contact_forces: {
-        const SimTK::CompliantContactSubsystem& contact = w.model->contact();
-        const SimTK::ContactTrackerSubsystem& tracker = w.model->tracker();
-        for (int k = 0; k < contact.getNumContactForces(s); ++k) {
-          const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-          const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
-          const SimTK::MobilizedBodyIndex b =
-              tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
-          sink += cf.getForceOnSurface2()[1][2] + cf.getContactPoint()[0] + int(b);
-        }
+        for (const host::SphereContact& c : w.model->groundContact()->contacts(s))
+          sink += c.force[2] + c.point[0] + int(c.body);
         break;
       }
       case Part::foot_kinematics:

@@ -175,11 +175,11 @@ int main(int argc, char** argv) {
             << (a["events"].empty() ? "" : ", no-op events at " + a["events"] + " Hz")
             << ", " << a["integrator"] << " accuracy " << acc << ", transition velocity "
             << morph.contact.transition_velocity << " m/s, eps " << ho.law.pss.eps << "\n";
-  // What the contact tracker sweeps on every evaluation: the ground, the feet and the
-  // whole-body contact spheres (benchmarks/README.md, "Per-evaluation cost").
-  const int surfaces = wm.tracker().getNumSurfaces();
-  std::cout << "  contact surfaces " << surfaces << " (ground 1, feet " << morph.footCount()
-            << ", body spheres " << surfaces - 1 - morph.footCount() << ")\n";
+  // The spheres the ground contact tests on every evaluation: the feet and the whole-body
+  // contact spheres (benchmarks/README.md, "Per-evaluation cost").
+  const int spheres = wm.groundContact() ? static_cast<int>(wm.groundContact()->spheres().size()) : 0;
+  std::cout << "  contact spheres " << spheres << " (feet " << morph.footCount()
+            << ", body spheres " << spheres - morph.footCount() << ")\n";
   if (!stop.empty()) std::cout << "  STOPPED: " << stop << "\n";
   std::cout << "  simulated " << t_end << " s in " << wall << " s wall: " << t_end / wall
             << "x real time\n";

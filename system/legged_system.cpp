@@ -1,6 +1,7 @@
 #include <walker/system/legged_system.hpp>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +12,20 @@ double LeggedSystem::totalMass() const {
   double m = 0;
   for (const BodyMass& b : bodies) m += b.mass;
   return m;
+}
+
+double contactPotentialEnergy(const LeggedSystem& sys, const SimTK::State& s) {
+  double pe = sys.ground_contact ? sys.ground_contact->potentialEnergy(s) : 0.0;
+  for (int i = 0; i < sys.contact.getNumContactForces(s); ++i)
+    pe += sys.contact.getContactForce(s, i).getPotentialEnergy();
+  return pe;
+}
+
+double contactDissipatedEnergy(const LeggedSystem& sys, const SimTK::State& s) {
+  const bool subsystem = sys.contact.getTrackDissipatedEnergy();
+  if (!subsystem && !sys.ground_contact) return std::numeric_limits<double>::quiet_NaN();
+  return (subsystem ? sys.contact.getDissipatedEnergy(s) : 0.0) +
+         (sys.ground_contact ? sys.ground_contact->dissipatedEnergy(s) : 0.0);
 }
 
 std::vector<BodyMass> movingBodies(const SimTK::SimbodyMatterSubsystem& matter) {
@@ -74,6 +89,9 @@ void validate(const LeggedSystem& s) {
     if (!(s.feet[i].radius > 0 && std::isfinite(s.feet[i].radius)))
       reject(f + ".radius", str(s.feet[i].radius), "> 0");
   }
+  if (s.ground_contact)
+    for (std::size_t i = 0; i < s.ground_contact->spheres().size(); ++i)
+      body("ground_contact.spheres[" + std::to_string(i) + "].body", s.ground_contact->spheres()[i].body);
   if (!s.foot_constraints.empty() && s.foot_constraints.size() != s.feet.size())
     reject("foot_constraints size", std::to_string(s.foot_constraints.size()),
            "0 (compliant feet) or one per foot: " + std::to_string(s.feet.size()));

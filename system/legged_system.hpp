@@ -14,9 +14,10 @@
 //  - the base is a MobilizedBody::Free on Ground, u_b = [ω; v] in Ground;
 //  - gravity of magnitude `gravity` acts along -z of Ground;
 //  - each foot is a sphere on its body that touches the ground through the
-//    CompliantContactSubsystem; any other moving contact surface (whole-body contact, on
-//    a body that carries no foot) is outside the measurement and the law, and the host
-//    books the ground's work on it as W_body;
+//    CompliantContactSubsystem, or through the System's own GroundContact
+//    (system/ground_contact.hpp, the walker's); any other moving contact (whole-body
+//    contact, on a body that carries no foot) is outside the measurement and the law, and
+//    the host books the ground's work on it as W_body;
 //  - every other moving body is in `bodies` (the host's centre of mass is theirs).
 // The references must outlive the host and every State in use.
 #pragma once
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include <walker/core/constants.hpp>
+#include <walker/system/ground_contact.hpp>
 
 namespace walker::host {
 
@@ -84,6 +86,9 @@ struct LeggedSystem {
   /// the foot), every foot is in contact, and the contact subsystem is not read.  Empty:
   /// compliant feet through `contact`.
   std::vector<SimTK::ConstraintIndex> foot_constraints;
+  /// The System's own sphere-ground contact (the walker's: system/ground_contact.hpp), read
+  /// beside `contact`; null: the contact subsystem's only.
+  const GroundContact* ground_contact = nullptr;
   std::vector<BodyMass> bodies;              ///< every moving body once (movingBodies())
   std::vector<double> posture;               ///< the set point q_d when no reference is given
   double gravity = kGravity;                 ///< [m/s^2], along -z
@@ -94,6 +99,44 @@ struct LeggedSystem {
   int footCount() const { return static_cast<int>(feet.size()); }
   double totalMass() const;
 };
+
+/// One contact of the robot with the ground: the robot's body, the contact point and the
+/// ground's force on the body there ([moment about the point; force]), in Ground.
+struct GroundTouch {
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 point;
+  SimTK::SpatialVec force;
+};
+
+/// Calls f(const GroundTouch&) for every contact of the robot with the ground in `s`
+/// (realized to Velocity), from both sources: the System's GroundContact and its
+/// CompliantContactSubsystem.  Rigid feet (foot_constraints) have no contact force: none.
+template <class F>
+void forEachGroundContact(const LeggedSystem& sys, const SimTK::State& s, F&& f) {
+  if (!sys.foot_constraints.empty()) return;
+  if (sys.ground_contact)
+    for (const SphereContact& c : sys.ground_contact->contacts(s))
+      f(GroundTouch{c.body, c.point, SimTK::SpatialVec(SimTK::Vec3(0), c.force)});
+  const int nc = sys.contact.getNumContactForces(s);
+  for (int k = 0; k < nc; ++k) {
+    const SimTK::ContactForce& cf = sys.contact.getContactForce(s, k);
+    const SimTK::Contact& ct = sys.tracker.getActiveContacts(s).getContactById(cf.getContactId());
+    const SimTK::MobilizedBodyIndex b2 =
+        sys.tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
+    // The force is reported on surface 2; the ground half-space is normally surface 1.
+    GroundTouch t{b2, cf.getContactPoint(), cf.getForceOnSurface2()};
+    if (b2 == SimTK::GroundIndex) {
+      t.body = sys.tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+      t.force = -t.force;
+    }
+    f(t);
+  }
+}
+
+/// The contacts' potential energy, both sources [J].
+double contactPotentialEnergy(const LeggedSystem& sys, const SimTK::State& s);
+/// The energy the contacts have dissipated, both sources [J]; NaN when neither tracks it.
+double contactDissipatedEnergy(const LeggedSystem& sys, const SimTK::State& s);
 
 /// Every moving body of `matter` with its default mass properties (call before or after
 /// realizing the topology; the masses are the bodies' defaults).

@@ -96,6 +96,7 @@ walker_test(test_laws LIBS walker_controller walker_alloc_count)
 walker_test(test_control_reference LIBS walker_controller walker_alloc_count)
 walker_test(test_host LIBS walker_verification)
 walker_test(test_body_contact LIBS walker_verification)
+walker_test(test_ground_contact LIBS walker_model)
 walker_test(test_legged_system LIBS walker_verification)
 walker_test(test_law_table LIBS walker_verification)
 

@@ -77,19 +77,15 @@ struct Dense {
     h = VectorXd::Zero(nu);
     JcT = VectorXd::Zero(nu);
     F_sum.setZero();
-    const auto& cs = f.model.contact();
-    const auto& tr = f.model.tracker();
-    for (int k = 0; k < cs.getNumContactForces(s); ++k) {
-      const SimTK::ContactForce& cf = cs.getContactForce(s, k);
-      const SimTK::Contact& ct = tr.getActiveContacts(s).getContactById(cf.getContactId());
-      const auto& foot = tr.getMobilizedBody(ct.getSurface2());
-      BOOST_REQUIRE(foot.getMobilizedBodyIndex() != SimTK::GroundIndex);
-      const Vector3d F = toEigen(cf.getForceOnSurface2()[1]);
-      BOOST_REQUIRE(cf.getForceOnSurface2()[0].norm() == 0);  // Hertz sphere: no moment
-      const SimTK::Vec3 station = foot.findStationAtGroundPoint(s, cf.getContactPoint());
-      const MatrixXd J = stationJacobian(mm, s, foot.getMobilizedBodyIndex(), station);
+    BOOST_REQUIRE(f.model.groundContact());
+    for (const host::SphereContact& c : f.model.groundContact()->contacts(s)) {
+      BOOST_REQUIRE(c.body != SimTK::GroundIndex);
+      const Vector3d F = toEigen(c.force);
+      const auto& foot = mm.getMobilizedBody(c.body);
+      const SimTK::Vec3 station = foot.findStationAtGroundPoint(s, c.point);
+      const MatrixXd J = stationJacobian(mm, s, c.body, station);
       const Vector3d v = J * u;
-      const Vector3d r = toEigen(cf.getContactPoint()) - p_c;
+      const Vector3d r = toEigen(c.point) - p_c;
       h += J.transpose() * F;
       JcT -= (J - J_com).transpose() * F;
       F_sum += F;

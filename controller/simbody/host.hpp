@@ -9,7 +9,8 @@
 //  - J_cᵀ f_g = -Σ J_ciᵀ F_i, J_ci = ∂(p_i - p_c)/∂q_j at fixed base: one more
 //    Jacobian-transpose product of the contact forces at the contact points minus the
 //    total force distributed over the bodies' mass centres by mass (that is J_comᵀ ΣF);
-//  - m, v_c from Simbody; contact forces from the CompliantContactSubsystem.
+//  - m, v_c from Simbody; contact forces from the System's ground contact and its
+//    CompliantContactSubsystem (host::forEachGroundContact, system/legged_system.hpp).
 //
 // Modes (docs/theory.md section 5):
 //  - continuous: the law's torque is applied at every integrator stage;

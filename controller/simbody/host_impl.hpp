@@ -183,10 +183,7 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   // The GAF estimate's contact terms of a sensed measurement (sample).
   void estimateContactTerms(const State& s, control::Measurement& m,
                             SimTK::Vector_<SpatialVec>& F_bodies, SimTK::Vector& gen) const;
-  inline void bodyContact(const State& s, const SimTK::ContactForce& cf, double sign,
-                          SimTK::MobilizedBodyIndex body, BodyGround& ground) const;
-  inline SimTK::MobilizedBodyIndex robotSide(const State& s, const SimTK::ContactForce& cf,
-                                             double& sign) const;
+  inline void bodyContact(const State& s, const GroundTouch& c, BodyGround& ground) const;
   inline void massCentre(const State& s, Vec3& p_c, Vec3& v_c) const;
   inline void contactTerms(const State& s, const Vec3& p_c, control::Measurement& m,
                            SimTK::Vector_<SpatialVec>& F_bodies, SimTK::Vector& gen) const;

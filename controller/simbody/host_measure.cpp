@@ -78,7 +78,6 @@ void ControllerHost::Impl::fillInto(const State& s, control::Measurement& m,
   }
 
   // Contacts: per foot point p_i, material velocity v_i, force F_i on the robot.
-  const SimTK::CompliantContactSubsystem& contact = sys_.contact;
   const auto& feet = sys_.feet;
   m.foot_force.setZero();
   m.foot_in_contact.setZero();
@@ -102,27 +101,22 @@ void ControllerHost::Impl::fillInto(const State& s, control::Measurement& m,
       m.foot_force.col(i) = rigid->col(i);
       m.foot_in_contact[i] = 1;
     }
-  const int nc = rigid ? 0 : contact.getNumContactForces(s);
   if (ground) {
     std::fill(ground->fz.begin(), ground->fz.end(), 0.0);
     ground->P = 0;
   }
-  for (int k = 0; k < nc; ++k) {
-    const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-    double sign = 1;
-    const SimTK::MobilizedBodyIndex foot_body = robotSide(s, cf, sign);
+  forEachGroundContact(sys_, s, [&](const GroundTouch& c) {
     int i = 0;
-    while (i < nf && feet[i].body != foot_body) ++i;
+    while (i < nf && feet[i].body != c.body) ++i;
     if (i == nf) {  // a body's contact, not a foot's
-      if (ground) bodyContact(s, cf, sign, foot_body, *ground);
-      continue;
+      if (ground) bodyContact(s, c, *ground);
+      return;
     }
-    const Vec3 F = sign * cf.getForceOnSurface2()[1];
+    const Vec3& F = c.force[1];
     m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
     m.foot_in_contact[i] = 1;
-    const Vec3& p = cf.getContactPoint();
-    m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
-  }
+    m.foot_p_rel.col(i) = Eigen::Vector3d(c.point[0], c.point[1], c.point[2]);
+  });
 
   // Per foot: material velocity at the contact point, and positions relative to the CoM.
   for (int i = 0; i < nf; ++i) {
@@ -147,32 +141,13 @@ void ControllerHost::Impl::estimateContactTerms(const State& s, control::Measure
 
 // Whole-body contact: one ground force on a body that is not a foot's (outside the
 // measurement, the law and Π), added to its vertical force and to P_body = Σ (M·ω +
-// F·v_p), F and M the force and the moment about the contact point p that the contact
-// subsystem reports (sign: onto the robot), v_p the body's material velocity there.
-void ControllerHost::Impl::bodyContact(const State& s, const SimTK::ContactForce& cf, double sign,
-                                       SimTK::MobilizedBodyIndex body, BodyGround& ground) const {
-  const SimTK::MobilizedBody& b = sys_.matter().getMobilizedBody(body);
-  const SpatialVec F = sign * cf.getForceOnSurface2();
-  const Vec3& p = cf.getContactPoint();
-  const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p));
-  ground.P += ~F[0] * b.getBodyAngularVelocity(s) + ~F[1] * v;
-  ground.fz[body] += F[1][2];
-}
-
-// The robot's body of a contact with the ground, and the sign that turns the force the
-// subsystem reports (on surface 2) into the force on it: the ground half-space is
-// normally surface 1.
-SimTK::MobilizedBodyIndex ControllerHost::Impl::robotSide(const State& s,
-                                                          const SimTK::ContactForce& cf,
-                                                          double& sign) const {
-  const SimTK::ContactTrackerSubsystem& tracker = sys_.tracker;
-  const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
-  const SimTK::MobilizedBodyIndex b2 =
-      tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
-  sign = b2 == SimTK::GroundIndex ? -1.0 : 1.0;
-  return b2 != SimTK::GroundIndex
-             ? b2
-             : tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
+// F·v_p), F and M the force and the moment about the contact point p (onto the robot),
+// v_p the body's material velocity there.
+void ControllerHost::Impl::bodyContact(const State& s, const GroundTouch& c, BodyGround& ground) const {
+  const SimTK::MobilizedBody& b = sys_.matter().getMobilizedBody(c.body);
+  const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, c.point));
+  ground.P += ~c.force[0] * b.getBodyAngularVelocity(s) + ~c.force[1] * v;
+  ground.fz[c.body] += c.force[1][2];
 }
 
 // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's

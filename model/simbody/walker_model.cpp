@@ -31,15 +31,6 @@ SimTK::Transform toTransform(const Origin& o) {
                           toVec3(o.xyz));
 }
 
-// Each surface gets a material whose Simbody combination (Hertz: k^(2/3) in series;
-// dissipation and friction weighted / harmonic means of equal values) equals the
-// morphology's effective foot-ground parameters.  For two equal stiffnesses s the
-// effective one is s / 2^(3/2).
-SimTK::ContactMaterial surfaceMaterial(const Contact& c) {
-  return SimTK::ContactMaterial(c.stiffness * std::pow(2.0, 1.5), c.dissipation,
-                                c.static_friction, c.dynamic_friction, c.viscous_friction);
-}
-
 }  // namespace
 
 WalkerModel::WalkerModel(const Morphology& m, Mechanics mechanics)
@@ -53,11 +44,11 @@ WalkerModel::WalkerModel(const Morphology& m, Mechanics mechanics)
 
 void WalkerModel::build() {
   const Robot& r = robot_;
+  // Simbody's contact subsystems stay empty: the robot's contact is the ground contact
+  // below, computed in closed form (a tracker would sweep every surface on every
+  // evaluation).  A legged system's description carries them for Systems built otherwise.
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(system_);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(system_, *tracker_);
-  contact_->setTransitionVelocity(morph_.contact.transition_velocity);
-  contact_->setTrackDissipatedEnergy(true);
-  const SimTK::ContactMaterial material = surfaceMaterial(morph_.contact);
 
   // The tree: the first body floats; every other one hangs off its parent on a Pin
   // (revolute, continuous) or a Slider (prismatic) whose F and M frames are the joint frame
@@ -93,15 +84,8 @@ void WalkerModel::build() {
                        js.stop_dissipation});
   }
 
-  // Sphere feet, which never collide with each other (nor with the bodies' solids below:
-  // the robot's surfaces share one clique, so only the ground touches them).
-  const SimTK::ContactCliqueId robot_clique = SimTK::ContactSurface::createNewContactClique();
-  for (const RobotFoot& f : r.feet) {
-    SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(f.radius), material);
-    surface.joinClique(robot_clique);
-    mobod[f.body].updBody().addContactSurface(SimTK::Transform(toVec3(f.centre)), surface);
+  for (const RobotFoot& f : r.feet)
     feet_.push_back({f.name, mobod[f.body].getMobilizedBodyIndex(), toVec3(f.centre), f.radius});
-  }
 
   // Fixed base: no ground to touch.  Rotation locked: the base's orientation held at the
   // identity by a non-working constraint torque.  Rigid feet: each foot's ground point held
@@ -115,20 +99,23 @@ void WalkerModel::build() {
   if (mechanics_ == Mechanics::rotation_locked)
     SimTK::Constraint::ConstantOrientation(matter_.updGround(), SimTK::Rotation(), base_,
                                            SimTK::Rotation());
-  // Whole-body contact: every body without a foot touches the ground with Hertz spheres
-  // (groundContactSpheres: its shapes, or the box of its inertia), with the feet's
-  // material; the host books the ground's work on them as W_body.
-  for (const ContactSphere& c : groundContactSpheres(r)) {
-    SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(c.radius), material);
-    surface.joinClique(robot_clique);
-    mobod[c.body].updBody().addContactSurface(
-        SimTK::Transform(SimTK::Vec3(c.centre.x(), c.centre.y(), c.centre.z())), surface);
-  }
-  // Ground half-space: its outward normal is -x of its own frame; turn it to +z.
-  matter_.Ground().updBody().addContactSurface(
-      SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),
-                       SimTK::Vec3(0, 0, morph_.ground.height)),
-      SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
+  // The ground contact (system/ground_contact.hpp): the sphere feet, and the whole-body
+  // contact of every body without a foot, whose Hertz spheres (groundContactSpheres: its
+  // shapes, or the box of its inertia) have the feet's material; the host books the
+  // ground's work on them as W_body.  Only the ground touches the robot: its bodies never
+  // collide with each other.
+  std::vector<host::GroundSphere> spheres;
+  for (const host::Foot& f : feet_) spheres.push_back({f.body, f.centre_B, f.radius});
+  for (const ContactSphere& c : groundContactSpheres(r))
+    spheres.push_back({mobod[c.body].getMobilizedBodyIndex(),
+                       SimTK::Vec3(c.centre.x(), c.centre.y(), c.centre.z()), c.radius});
+  const auto& c = morph_.contact;
+  ground_contact_ = new host::GroundContact(
+      forces_,
+      {c.stiffness, c.dissipation, c.static_friction, c.dynamic_friction, c.viscous_friction,
+       c.transition_velocity},
+      morph_.ground.height, std::move(spheres));
+  SimTK::Force::Custom(forces_, ground_contact_);
 }
 
 host::LeggedSystem WalkerModel::legged() {
@@ -141,6 +128,7 @@ host::LeggedSystem WalkerModel::legged() {
   d.posture = morph_.posture;
   d.gravity = kGravity;
   d.ground_height = morph_.ground.height;
+  d.ground_contact = ground_contact_;
   return d;
 }
 
@@ -249,14 +237,11 @@ double WalkerModel::gravityPotential(const SimTK::State& s) const {
 }
 
 double WalkerModel::contactPotential(const SimTK::State& s) const {
-  double pe = 0;
-  for (int i = 0; i < contact_->getNumContactForces(s); ++i)
-    pe += contact_->getContactForce(s, i).getPotentialEnergy();
-  return pe;
+  return ground_contact_ ? ground_contact_->potentialEnergy(s) : 0.0;
 }
 
 double WalkerModel::contactDissipated(const SimTK::State& s) const {
-  return contact_->getDissipatedEnergy(s);
+  return ground_contact_ ? ground_contact_->dissipatedEnergy(s) : 0.0;
 }
 
 }  // namespace walker::model

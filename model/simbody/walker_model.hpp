@@ -5,10 +5,12 @@
 // from Ground (u_b = [ω; v] in G); every other body on a Pin (revolute and continuous
 // joints) or a Slider (prismatic joints) to its parent.  For the walker: the rear and front
 // segments on Pin trunk joints, every leg a chain of three Pin joints (hip yaw, hip pitch,
-// knee).  Each foot is a sphere that touches a
-// ground half-space through a CompliantContactSubsystem (Hertz stiffness with
-// Hunt-Crossley dissipation and Stribeck friction; not HuntCrossleyForce, which drops
-// contacts: docs/simbody-notes.md), with the dissipated energy tracked in the State.
+// knee).  Each foot is a sphere that touches the ground plane, and so are the whole-body
+// contact spheres of the other bodies, through the ground contact of
+// system/ground_contact.hpp: CompliantContactSubsystem's model in closed form (Hertz
+// stiffness with Hunt-Crossley dissipation and Stribeck friction; not HuntCrossleyForce,
+// which drops contacts: docs/simbody-notes.md), with the dissipated energy tracked in the
+// State.
 // Gravity is g = 9.81 m/s^2 along -z.
 //
 // One WalkerModel owns one MultibodySystem.  A System is not thread safe: build one per
@@ -72,8 +74,8 @@ class WalkerModel {
   const SimTK::MultibodySystem& system() const { return system_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
   SimTK::GeneralForceSubsystem& forces() { return forces_; }
-  const SimTK::CompliantContactSubsystem& contact() const { return *contact_; }
-  const SimTK::ContactTrackerSubsystem& tracker() const { return *tracker_; }
+  /// The robot's contact with the ground (null under fixed_base and rigid_feet).
+  const host::GroundContact* groundContact() const { return ground_contact_; }
   const SimTK::MobilizedBody::Free& base() const { return base_; }
 
   /// This System as the host reads it (system/legged_system.hpp): the base, the joints
@@ -135,7 +137,7 @@ class WalkerModel {
   double gravityPotential(const SimTK::State& s) const;
   /// Potential energy stored in the contacts (Hertz) [J].
   double contactPotential(const SimTK::State& s) const;
-  /// Dissipated contact energy tracked by the contact subsystem [J].
+  /// Dissipated contact energy tracked by the ground contact [J].
   double contactDissipated(const SimTK::State& s) const;
 
  private:
@@ -152,6 +154,7 @@ class WalkerModel {
   SimTK::Force::Gravity gravity_;
   std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;
   std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;
+  host::GroundContact* ground_contact_ = nullptr;  ///< owned by its Force; none without ground
   SimTK::MobilizedBody::Free base_;
   std::vector<host::ActuatedJoint> joints_;
   std::vector<host::Foot> feet_;

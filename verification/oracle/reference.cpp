@@ -66,10 +66,8 @@ void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* r
   const SimTK::Vector vc = Jc * u;
   m.v_c = Eigen::Vector3d(vc[0], vc[1], vc[2]);
 
-  // Contact forces and points from the contact subsystem; a foot out of contact gets
-  // zero force at its sphere's lowest point.
-  const SimTK::CompliantContactSubsystem& contact = sys.contact;
-  const SimTK::ContactTrackerSubsystem& tracker = sys.tracker;
+  // Contact forces and points from the system's contacts (host::forEachGroundContact); a
+  // foot out of contact gets zero force at its sphere's lowest point.
   const auto& feet = sys.feet;
   const int nf = sys.footCount();
   m.foot_force.setZero();
@@ -99,23 +97,15 @@ void denseMeasurement(const host::LeggedSystem& sys, const control::Reference* r
         m.foot_force.col(i) = Eigen::Vector3d(F[0], F[1], F[2]);
       }
   }
-  for (int k = 0; !rigid && k < contact.getNumContactForces(s); ++k) {
-    const SimTK::ContactForce& cf = contact.getContactForce(s, k);
-    const SimTK::Contact& ct = tracker.getActiveContacts(s).getContactById(cf.getContactId());
-    MobilizedBodyIndex b1 = tracker.getMobilizedBody(ct.getSurface1()).getMobilizedBodyIndex();
-    MobilizedBodyIndex b2 = tracker.getMobilizedBody(ct.getSurface2()).getMobilizedBodyIndex();
-    // The force is reported as acting on surface 2; the robot's foot is whichever
-    // surface is not Ground.
-    const bool foot_is_2 = b1 == SimTK::GroundIndex;
-    const MobilizedBodyIndex body = foot_is_2 ? b2 : b1;
+  host::forEachGroundContact(sys, s, [&](const host::GroundTouch& c) {
     for (int i = 0; i < nf; ++i) {
-      if (feet[i].body != body) continue;
-      const Vec3 F = (foot_is_2 ? 1.0 : -1.0) * cf.getForceOnSurface2()[1];
+      if (feet[i].body != c.body) continue;
+      const Vec3& F = c.force[1];
       m.foot_force.col(i) += Eigen::Vector3d(F[0], F[1], F[2]);
       m.foot_in_contact[i] = 1;
-      p[i] = cf.getContactPoint();
+      p[i] = c.point;
     }
-  }
+  });
 
   // h, J_cᵀf_g and the foot velocities with one dense station Jacobian per foot.
   w.h.resize(nu);

@@ -74,7 +74,7 @@ WALKER_RUN(trunk_wz, "rad/s", "the base's angular velocity in Ground", s.trunk_o
 WALKER_RUN(kinetic_energy, "J", "KE", s.kinetic_energy)
 WALKER_RUN(potential_gravity, "J", "m g z_c", s.potential_gravity)
 WALKER_RUN(potential_contact, "J", "Hertz energy stored in the contacts", s.potential_contact)
-WALKER_RUN(dissipated_contact, "J", "energy the contact subsystem reports dissipated",
+WALKER_RUN(dissipated_contact, "J", "energy the contacts have dissipated, integrated in the State",
            s.dissipated_contact)
 WALKER_RUN(actuator_work, "J", "W_act = ∫ q̇ᵀτ, integrated in the State", s.ledger.W_act)
 WALKER_RUN(contact_work, "J", "W_c = ∫ Σ F_i·v_i, integrated in the State", s.ledger.W_c)

@@ -153,12 +153,8 @@ Sample Recorder::record(const SimTK::State& s) const {
   out.weight = sys.totalMass() * sys.gravity;
   out.kinetic_energy = energy.kinetic_energy;
   out.potential_gravity = energy.potential_gravity;
-  out.potential_contact = 0;
-  for (int i = 0; i < sys.contact.getNumContactForces(s); ++i)
-    out.potential_contact += sys.contact.getContactForce(s, i).getPotentialEnergy();
-  out.dissipated_contact = sys.contact.getTrackDissipatedEnergy()
-                               ? sys.contact.getDissipatedEnergy(s)
-                               : std::numeric_limits<double>::quiet_NaN();
+  out.potential_contact = host::contactPotentialEnergy(sys, s);
+  out.dissipated_contact = host::contactDissipatedEnergy(sys, s);
   out.ledger = energy.ledger;
   out.ledger_rate = host_.ledgerRates(s);
   out.kappa = host_.kappa(s);

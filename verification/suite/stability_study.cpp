@@ -89,8 +89,9 @@ GrowthObservation observeGrowth(const model::Morphology& morph, const RunSpec& s
   const LinearMode& m = point.linear->dominant();
   g.predicted = m.growth_rate;
   // The run starts from a State that only the pose is copied into: the solver's State has
-  // been realized at many poses, and the contact tracker's history in it would leave the
-  // contact subsystem's force cache stale (docs/simbody-notes.md).
+  // been realized at many poses, and a contact tracker's history in it (a System with a
+  // CompliantContactSubsystem) would leave that subsystem's force cache stale
+  // (docs/simbody-notes.md).
   SimTK::State& start = run.sim.initialState();
   start.updQ() = run.state.getQ();
   start.updU() = 0;

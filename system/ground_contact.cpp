@@ -101,26 +101,30 @@ void GroundContact::realizeTopology(SimTK::State& s) const {
   none.reserve(spheres_.size());
   cache_ = s.allocateLazyCacheEntry(sub_, SimTK::Stage::Velocity,
                                     new SimTK::Value<std::vector<SphereContact>>(none));
+  // The bodies' handles, once: a lookup by index costs a checked downcast on every call.
+  const SimTK::SimbodyMatterSubsystem& matter = forces_.getMultibodySystem().getMatterSubsystem();
+  mobods_.clear();
+  for (const GroundSphere& g : spheres_) mobods_.push_back(&matter.getMobilizedBody(g.body));
 }
 
 void GroundContact::compute(const SimTK::State& s, bool at_rest, std::vector<SphereContact>& out) const {
   out.clear();
-  const SimTK::SimbodyMatterSubsystem& matter = forces_.getMultibodySystem().getMatterSubsystem();
-  SimTK::MobilizedBodyIndex last;
+  const SimTK::MobilizedBody* last = nullptr;
   const SimTK::Transform* X = nullptr;
-  const SpatialVec* V = nullptr;
+  const SpatialVec* V = nullptr;  // read for a touching sphere only
   SphereContact c;
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     const GroundSphere& g = spheres_[i];
-    if (!last.isValid() || g.body != last) {
-      const SimTK::MobilizedBody& b = matter.getMobilizedBody(g.body);
-      X = &b.getBodyTransform(s);
-      V = at_rest ? nullptr : &b.getBodyVelocity(s);
-      last = g.body;
+    const SimTK::MobilizedBody* b = mobods_[i];
+    if (b != last) {
+      X = &b->getBodyTransform(s);
+      V = nullptr;
+      last = b;
     }
     const Vec3 r = X->R() * g.centre_B;
     const Vec3 C = X->p() + r;
     if (C[2] - height_ >= g.radius) continue;  // above the ground: no contact
+    if (!at_rest && !V) V = &b->getBodyVelocity(s);
     const Vec3 omega = V ? (*V)[0] : Vec3(0);
     const Vec3 v_C = V ? (*V)[1] + omega % r : Vec3(0);
     if (!sphereOnGround(model_, height_, g.radius, C, v_C, omega, c)) continue;
@@ -155,10 +159,9 @@ double GroundContact::dissipatedEnergy(const SimTK::State& s) const { return s.g
 
 void GroundContact::calcForce(const SimTK::State& s, SimTK::Vector_<SpatialVec>& body_forces,
                               SimTK::Vector_<Vec3>&, SimTK::Vector&) const {
-  const SimTK::SimbodyMatterSubsystem& matter = forces_.getMultibodySystem().getMatterSubsystem();
   for (const SphereContact& c : contacts(s)) {
     // F at P: the force, and its moment about the body origin.
-    const Vec3 arm = c.point - matter.getMobilizedBody(c.body).getBodyOriginLocation(s);
+    const Vec3 arm = c.point - mobods_[c.sphere]->getBodyOriginLocation(s);
     body_forces[c.body] += SpatialVec(arm % c.force, c.force);
   }
 }

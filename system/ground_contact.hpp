@@ -102,6 +102,7 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   // State indices, written once in realizeTopology.
   mutable SimTK::ZIndex z_;
   mutable SimTK::CacheEntryIndex cache_;
+  mutable std::vector<const SimTK::MobilizedBody*> mobods_;  ///< each sphere's body's handle
 };
 
 }  // namespace walker::host

@@ -55,6 +55,10 @@ void ControllerHost::Impl::realizeModel(State& s) const {
   }
   u_ = std::move(u);
   q_ = std::move(q);
+  foot_mobods_.clear();
+  for (const Foot& f : sys_.feet) foot_mobods_.push_back(&matter.getMobilizedBody(f.body));
+  body_mobods_.clear();
+  for (const BodyMass& b : sys_.bodies) body_mobods_.push_back(&matter.getMobilizedBody(b.body));
   base_u_ = matter.getMobilizedBody(sys_.base).getFirstUIndex(s);
   s_z_ = SimTK::Vector(matter.getNumMobilities(), 0.0);
   s_z_[base_u_ + 5] = 1.0;  // u_b = [ω; v] in Ground: v_z is the sixth

@@ -224,6 +224,9 @@ class ControllerHost::Impl : public SimTK::Force::Custom::Implementation {
   // Resolved in realizeModel.
   mutable std::vector<SimTK::UIndex> u_;
   mutable std::vector<SimTK::QIndex> q_;
+  // The feet's and the bodies' (sys_.bodies order) handles, resolved once in realizeModel:
+  // a lookup by index costs a checked downcast on every call.
+  mutable std::vector<const SimTK::MobilizedBody*> foot_mobods_, body_mobods_;
   mutable int base_u_ = -1;
   mutable SimTK::Vector s_z_;
   // State indices, written once in realizeTopology.

@@ -9,7 +9,7 @@ namespace walker::host {
 // the force applied is minus that (measured: a standing robot's feet get -m g/4 from it).
 void ControllerHost::Impl::reactions(const State& s, Eigen::Matrix3Xd& F) const {
   for (int i = 0; i < nf_; ++i) {
-    const Vec3 f = -(sys_.matter().getMobilizedBody(sys_.feet[i].body).getBodyRotation(s) *
+    const Vec3 f = -(foot_mobods_[i]->getBodyRotation(s) *
                      ball(i).getBallReactionForceOnBody2(s));
     F.col(i) = Eigen::Vector3d(f[0], f[1], f[2]);
   }
@@ -88,14 +88,14 @@ void ControllerHost::Impl::fillInto(const State& s, control::Measurement& m,
     return Vec3(m.foot_p_rel(0, i), m.foot_p_rel(1, i), m.foot_p_rel(2, i));
   };
   for (int i = 0; i < nf; ++i) {
-    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    const SimTK::MobilizedBody& b = *foot_mobods_[i];
     const Vec3 p =
         b.findStationLocationInGround(s, feet[i].centre_B) - Vec3(0, 0, feet[i].radius);
     m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
   }
   if (rigid)
     for (int i = 0; i < nf; ++i) {
-      const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+      const SimTK::MobilizedBody& b = *foot_mobods_[i];
       const Vec3 p = b.findStationLocationInGround(s, ball(i).getPointOnBody2(s));
       m.foot_p_rel.col(i) = Eigen::Vector3d(p[0], p[1], p[2]);
       m.foot_force.col(i) = rigid->col(i);
@@ -120,7 +120,7 @@ void ControllerHost::Impl::fillInto(const State& s, control::Measurement& m,
 
   // Per foot: material velocity at the contact point, and positions relative to the CoM.
   for (int i = 0; i < nf; ++i) {
-    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    const SimTK::MobilizedBody& b = *foot_mobods_[i];
     const Vec3 p_i = p_foot(i);
     const Vec3 v_i = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, p_i));
     const Vec3 r = p_i - p_c;
@@ -153,10 +153,10 @@ void ControllerHost::Impl::bodyContact(const State& s, const GroundTouch& c, Bod
 // p_c and v_c from the bodies' masses and mass-centre stations (as Simbody's
 // calcSystemMassCenterLocation/VelocityInGround, without their per-call set-up).
 void ControllerHost::Impl::massCentre(const State& s, Vec3& p_c, Vec3& v_c) const {
-  const SimTK::SimbodyMatterSubsystem& matter = sys_.matter();
   p_c = v_c = Vec3(0);
-  for (const BodyMass& bm : sys_.bodies) {
-    const SimTK::MobilizedBody& b = matter.getMobilizedBody(bm.body);
+  for (std::size_t k = 0; k < sys_.bodies.size(); ++k) {
+    const BodyMass& bm = sys_.bodies[k];
+    const SimTK::MobilizedBody& b = *body_mobods_[k];
     const SimTK::Transform& X = b.getBodyTransform(s);
     const SimTK::SpatialVec& V = b.getBodyVelocity(s);
     const Vec3 r = X.R() * bm.com_B;
@@ -186,7 +186,7 @@ void ControllerHost::Impl::contactTerms(const State& s, const Vec3& p_c, control
   F_bodies.setToZero();
   Eigen::Vector3d F_sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < nf; ++i) {
-    const SimTK::MobilizedBody& b = matter.getMobilizedBody(feet[i].body);
+    const SimTK::MobilizedBody& b = *foot_mobods_[i];
     const Vec3 p_i = p_c + Vec3(m.foot_p_rel(0, i), m.foot_p_rel(1, i), m.foot_p_rel(2, i));
     const Vec3 F(m.foot_force(0, i), m.foot_force(1, i), m.foot_force(2, i));
     F_bodies[feet[i].body] += SpatialVec((p_i - b.getBodyOriginLocation(s)) % F, F);
@@ -201,10 +201,11 @@ void ControllerHost::Impl::contactTerms(const State& s, const Vec3& p_c, control
   // J_cᵀ f_g = -Σ (J_i - J_com)ᵀ F_i, joint columns: subtract ΣF spread over the
   // bodies' mass centres in proportion to their mass (J_comᵀ ΣF), then apply Jᵀ.
   const Vec3 Fs(F_sum.x(), F_sum.y(), F_sum.z());
-  for (const BodyMass& bm : sys_.bodies) {
+  for (std::size_t k = 0; k < sys_.bodies.size(); ++k) {
+    const BodyMass& bm = sys_.bodies[k];
     const Vec3 Fb = (bm.mass / m.mass) * Fs;
     // The mass centre's offset from the body origin, in Ground.
-    const Vec3 r = matter.getMobilizedBody(bm.body).getBodyRotation(s) * bm.com_B;
+    const Vec3 r = body_mobods_[k]->getBodyRotation(s) * bm.com_B;
     F_bodies[bm.body] -= SpatialVec(r % Fb, Fb);
   }
   matter.multiplyBySystemJacobianTranspose(s, F_bodies, gen);

@@ -7,7 +7,8 @@
 // two must agree to rounding: the force, its point, the potential energy, the dissipated
 // power (both z derivatives), and whether there is a contact at all.  The comparison fails
 // for a contact made wrong in any one parameter.  And an integrated drop onto the ground
-// closes the books: the mechanical energy lost is the energy the contacts dissipated.
+// closes the books: the mechanical energy lost is the energy the contacts dissipated.  An
+// impossible parameter is refused, naming it.
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -221,4 +222,31 @@ BOOST_AUTO_TEST_CASE(a_drop_closes_the_contact_books) {
   BOOST_TEST(std::abs(ours - theirs) <= 1e-9 * theirs, "ours " << ours << " theirs " << theirs);
   BOOST_TEST(std::abs(E0 - E1 - (ours + theirs)) <= 1e-6 * (ours + theirs),
              "E0 " << E0 << " E1 " << E1 << " dissipated " << ours + theirs);
+}
+
+BOOST_AUTO_TEST_CASE(refuses_an_impossible_contact_naming_the_field) {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  auto refusal = [&](host::ContactModel m, double height, double radius) -> std::string {
+    try {
+      host::GroundContact(forces, m, height, {{SimTK::MobilizedBodyIndex(1), Vec3(0), radius}});
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto with = [](double host::ContactModel::*field, double value) {
+    host::ContactModel m = model();
+    m.*field = value;
+    return m;
+  };
+  BOOST_TEST(refusal(model(), kHeight, kRadius).empty());
+  BOOST_TEST(refusal(with(&host::ContactModel::stiffness, 0), kHeight, kRadius).find("stiffness") != std::string::npos);
+  BOOST_TEST(refusal(with(&host::ContactModel::dissipation, std::nan("")), kHeight, kRadius).find("dissipation") != std::string::npos);
+  BOOST_TEST(refusal(with(&host::ContactModel::transition_velocity, -1), kHeight, kRadius).find("transition_velocity") != std::string::npos);
+  BOOST_TEST(refusal(with(&host::ContactModel::static_friction, 0.1), kHeight, kRadius).find("static_friction") != std::string::npos);
+  BOOST_TEST(refusal(with(&host::ContactModel::viscous_friction, -0.1), kHeight, kRadius).find("viscous_friction") != std::string::npos);
+  BOOST_TEST(refusal(model(), std::nan(""), kRadius).find("ground_height") != std::string::npos);
+  BOOST_TEST(refusal(model(), kHeight, 0).find("spheres[0].radius") != std::string::npos);
 }

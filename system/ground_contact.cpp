@@ -27,11 +27,11 @@ double stribeck(double us, double ud, double uv, double v) {
   return dry + wet;
 }
 
-}  // namespace
-
-// The expressions follow CompliantContactSubsystem's sphere-on-half-space force term by
-// term and in its order of operations, so that the two agree to rounding.
-bool sphereOnGround(const ContactModel& model, double ground_height, double radius,
+// One sphere against the ground z = h: false when d <= 0 (no contact), else `out` filled
+// but for out.sphere and out.body; C, v_C and ω in Ground, kappa = k^(2/3).  The
+// expressions follow CompliantContactSubsystem's sphere-on-half-space force term by term
+// and in its order of operations, so that the two agree to rounding.
+bool sphereOnGround(const ContactModel& model, double kappa, double ground_height, double radius,
                     const Vec3& C, const Vec3& v_C, const Vec3& omega, SphereContact& out) {
   const Real d = radius - (C[2] - ground_height);
   if (!(d > 0)) return false;
@@ -41,7 +41,6 @@ bool sphereOnGround(const ContactModel& model, double ground_height, double radi
   out.force = Vec3(0);
   out.potential_energy = out.power_dissipated = 0;
 
-  const Real kappa = std::pow(model.stiffness, Real(2. / 3.));
   const Real c = model.dissipation;
   const Real fH = Real(4. / 3.) * kappa * d * std::sqrt(radius * kappa * d);
   const Vec3 vel = v_C + omega % (out.point - C);
@@ -70,9 +69,12 @@ bool sphereOnGround(const ContactModel& model, double ground_height, double radi
   return true;
 }
 
+}  // namespace
+
 GroundContact::GroundContact(const SimTK::GeneralForceSubsystem& forces, const ContactModel& model,
                              double ground_height, std::vector<GroundSphere> spheres)
-    : forces_(forces), sub_(forces.getMySubsystemIndex()), model_(model), height_(ground_height),
+    : forces_(forces), sub_(forces.getMySubsystemIndex()), model_(model),
+      kappa_(std::pow(model.stiffness, Real(2. / 3.))), height_(ground_height),
       spheres_(std::move(spheres)) {
   auto reject = [](const std::string& field, double value, const char* expected) {
     throw std::invalid_argument("ground contact: " + field + " = " + std::to_string(value) +
@@ -127,7 +129,7 @@ void GroundContact::compute(const SimTK::State& s, bool at_rest, std::vector<Sph
     if (!at_rest && !V) V = &b->getBodyVelocity(s);
     const Vec3 omega = V ? (*V)[0] : Vec3(0);
     const Vec3 v_C = V ? (*V)[1] + omega % r : Vec3(0);
-    if (!sphereOnGround(model_, height_, g.radius, C, v_C, omega, c)) continue;
+    if (!sphereOnGround(model_, kappa_, height_, g.radius, C, v_C, omega, c)) continue;
     c.sphere = static_cast<int>(i);
     c.body = g.body;
     out.push_back(c);

@@ -54,12 +54,6 @@ struct SphereContact {
   double power_dissipated = 0;     ///< [W], >= 0
 };
 
-/// One sphere against the ground z = h: false when d <= 0 (no contact), else `out` filled
-/// but for out.sphere and out.body.  C, v_C and ω in Ground.
-bool sphereOnGround(const ContactModel& model, double ground_height, double radius,
-                    const SimTK::Vec3& C, const SimTK::Vec3& v_C, const SimTK::Vec3& omega,
-                    SphereContact& out);
-
 /// The contacts of every sphere as a Simbody Force: add it with
 /// `SimTK::Force::Custom(forces, contact)` (the Force owns it; keep the pointer to read
 /// it).  It allocates one z, the energy its contacts have dissipated, and computes the
@@ -97,6 +91,7 @@ class GroundContact : public SimTK::Force::Custom::Implementation {
   const SimTK::GeneralForceSubsystem& forces_;
   SimTK::SubsystemIndex sub_;
   ContactModel model_;
+  double kappa_ = 0;  ///< k^(2/3), once
   double height_ = 0;
   std::vector<GroundSphere> spheres_;  ///< sorted by body
   // State indices, written once in realizeTopology.

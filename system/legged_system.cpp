@@ -1,7 +1,6 @@
 #include <walker/system/legged_system.hpp>
 
 #include <cmath>
-#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -23,7 +22,7 @@ double contactPotentialEnergy(const LeggedSystem& sys, const SimTK::State& s) {
 
 double contactDissipatedEnergy(const LeggedSystem& sys, const SimTK::State& s) {
   const bool subsystem = sys.contact.getTrackDissipatedEnergy();
-  if (!subsystem && !sys.ground_contact) return std::numeric_limits<double>::quiet_NaN();
+  if (!subsystem && !sys.ground_contact) return kNaN;
   return (subsystem ? sys.contact.getDissipatedEnergy(s) : 0.0) +
          (sys.ground_contact ? sys.ground_contact->dissipatedEnergy(s) : 0.0);
 }

@@ -236,12 +236,4 @@ double WalkerModel::gravityPotential(const SimTK::State& s) const {
          (matter_.calcSystemMassCenterLocationInGround(s)[2] - morph_.ground.height);
 }
 
-double WalkerModel::contactPotential(const SimTK::State& s) const {
-  return ground_contact_ ? ground_contact_->potentialEnergy(s) : 0.0;
-}
-
-double WalkerModel::contactDissipated(const SimTK::State& s) const {
-  return ground_contact_ ? ground_contact_->dissipatedEnergy(s) : 0.0;
-}
-
 }  // namespace walker::model

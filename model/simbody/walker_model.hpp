@@ -135,10 +135,6 @@ class WalkerModel {
   double jointRate(const SimTK::State& s, int k) const { return s.getU()[joints_[k].u]; }
   /// Gravity potential m g z_c (zero at the ground plane's height) [J].
   double gravityPotential(const SimTK::State& s) const;
-  /// Potential energy stored in the contacts (Hertz) [J].
-  double contactPotential(const SimTK::State& s) const;
-  /// Dissipated contact energy tracked by the ground contact [J].
-  double contactDissipated(const SimTK::State& s) const;
 
  private:
   void build();

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include <walker/apps/csv.hpp>
+#include <walker/controller/laws.hpp>
 #include <walker/core/constants.hpp>
 #include <walker/io/files.hpp>
 #include <walker/model/morphology.hpp>
@@ -349,7 +350,9 @@ int animateRun(const std::string& csv_path, const std::string& html_path, std::o
   }
   run += "],\"trunk\":" +
          interleaved(tab, {csv::trunk_x.name(), csv::trunk_y.name(), csv::trunk_z.name()}, 6);
-  if (tab.has(csv::kappa.name())) run += ",\"kappa\":" + interleaved(tab, {csv::kappa.name()}, 5);
+  // (36)'s stiffness state, where the run's law is (36) (a column of its own outputs).
+  if (tab.has(control::law36_output::kappa))
+    run += ",\"kappa\":" + interleaved(tab, {control::law36_output::kappa}, 5);
   run += "}";
 
   const std::string three(assets::three_js), orbit(assets::orbit_js);

@@ -134,9 +134,9 @@ int runImportUrdf(ImportArgs a, std::ostream& out) {
 void printLaws(std::ostream& out) {
   // Columns sized to their widest entry; the torque on a second line, indented.
   // Every law of the table (controller/laws/list.hpp, then any a plugin registered), with
-  // the help text its file gives.
+  // the help text its file gives and its outputs (its CSV columns of its own).
   struct Row {
-    std::string id, eq, kind, literal, accounted, torque, help;
+    std::string id, eq, kind, literal, accounted, torque, help, outputs;
   };
   std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", "", ""}};
   for (control::LawId id : control::lawIds()) {
@@ -148,8 +148,12 @@ void printLaws(std::ostream& out) {
       terms.insert(1, " ");
     std::string torque = "tau = K_P e - K_D qdot" + (terms.empty() ? "" : " " + terms);
     if (L.has_pss) torque += std::string(" + v sigma, sigma = ") + L.sigma;
+    std::string outputs;  // its CSV columns of its own
+    for (const control::LawOutput& o : entry.outputs)
+      outputs += (outputs.empty() ? "CSV columns: " : "; ") + std::string(o.name) + " [" + o.unit +
+                 "] " + o.meaning;
     rows.push_back({entry.name, L.equation ? std::to_string(L.equation) : "-", L.kind,
-                    L.claim.literal, L.claim.accounted, torque, entry.help});
+                    L.claim.literal, L.claim.accounted, torque, entry.help, outputs});
   }
   std::size_t w[4] = {0, 0, 0, 0};
   for (const Row& r : rows)
@@ -162,6 +166,7 @@ void printLaws(std::ostream& out) {
               << std::right << "\n";
     if (!r.torque.empty()) out << std::string(w[0] + 2, ' ') << r.torque << "\n";
     if (!r.help.empty()) out << std::string(w[0] + 2, ' ') << r.help << "\n";
+    if (!r.outputs.empty()) out << std::string(w[0] + 2, ' ') << r.outputs << "\n";
   }
 }
 

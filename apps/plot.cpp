@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include <walker/core/json_reader.hpp>
+#include <walker/controller/laws.hpp>
 #include <walker/core/json_reader.hpp>
 #include <walker/io/files.hpp>
 #include <walker/io/gnuplot.hpp>
@@ -238,9 +238,10 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
       for (const csv::Column* c : {&csv::q, &csv::qdes, &csv::qd, &csv::tau, &csv::taupss})
         wanted.push_back(c->name(jointOf(leg, j)));
   }
-  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma, &csv::f_v,
-                               &csv::p_s, &csv::kappa})
+  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma})
     wanted.push_back(c->name());
+  // (36)'s outputs (kappa, f_v, p_s) are columns only of a run of (36): figs. 10 and 11 use
+  // them where they are there.
   std::vector<std::string> missing = missingColumns(tab, wanted);
   if (legs.empty()) missing.push_back(csv::F_z.name("<leg>") + " (no leg force column at all)");
   if (!missing.empty()) {
@@ -401,9 +402,14 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
   // Fig. 10: f_v - p_s (the applied σ of law (36)), and its two parts in panels of their
   // own, so that curves which coincide where the budget does not bind stay apart.
   {
-    Figure f{"fig10_fv_minus_ps", "Power signal f_v - p_s (the applied sigma of law (36))", {}};
+    namespace out36 = control::law36_output;
     const bool has_sigma = !allEqual(tab.col(csv::sigma.name()), 0.0);
-    const bool has_fv = !allEqual(tab.col(csv::f_v.name()), 0.0) || !allEqual(tab.col(csv::p_s.name()), 0.0);
+    const bool has_fv = tab.has(out36::f_v) && tab.has(out36::p_s) &&
+                        (!allEqual(tab.col(out36::f_v), 0.0) || !allEqual(tab.col(out36::p_s), 0.0));
+    Figure f{"fig10_fv_minus_ps",
+             has_fv ? "Power signal f_v - p_s (the applied sigma of law (36))"
+                    : "Power signal sigma (no f_v, p_s: the law is not (36))",
+             {}};
     if (has_sigma) {
       Panel p{has_fv ? "f_v - p_s, the PSS power applied" : "sigma, the PSS power applied",
               "power [W]"};
@@ -412,10 +418,10 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
     }
     if (has_fv) {
       Panel a{"f_v, the power law (36) asks for", "power [W]"};
-      a.series.push_back({"f_v", tab.col(csv::f_v.name()), "lw 1.5 " + colour(1)});
+      a.series.push_back({"f_v", tab.col(out36::f_v), "lw 1.5 " + colour(1)});
       f.panels.push_back(std::move(a));
       Panel b{"p_s = f_v - sigma, withheld by the PSS budget", "power [W]"};
-      b.series.push_back({"p_s", tab.col(csv::p_s.name()), "lw 1.5 " + colour(2)});
+      b.series.push_back({"p_s", tab.col(out36::p_s), "lw 1.5 " + colour(2)});
       f.panels.push_back(std::move(b));
     }
     if (f.panels.empty())
@@ -427,21 +433,28 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
 
   // Fig. 11: stiffness modulation (and the effective gain it gives, in its own panel).
   {
+    namespace out36 = control::law36_output;
     Figure f{"fig11_kappa", "Proportional gain modulation", {}};
-    Panel p{"stiffness modulation kappa, K_P = kappa K_P,nom", "kappa [-]"};
-    p.series.push_back({"kappa", tab.col(csv::kappa.name()), "lw 2 " + colour(0)});
-    f.panels.push_back(std::move(p));
-    if (options.kp_nominal > 0) {
-      std::vector<double> kp = tab.col(csv::kappa.name());
+    const bool has_kappa = tab.has(out36::kappa);
+    if (has_kappa) {
+      Panel p{"stiffness modulation kappa, K_P = kappa K_P,nom", "kappa [-]"};
+      p.series.push_back({"kappa", tab.col(out36::kappa), "lw 2 " + colour(0)});
+      f.panels.push_back(std::move(p));
+    }
+    if (has_kappa && options.kp_nominal > 0) {
+      std::vector<double> kp = tab.col(out36::kappa);
       for (double& x : kp) x *= options.kp_nominal;
       Panel g{"effective proportional gain (K_P,nom = " + num(options.kp_nominal) + " N m/rad)",
               "K_P [N m/rad]"};
       g.series.push_back({"K_P = kappa x K_P,nom", std::move(kp), "lw 2 " + colour(1)});
       f.panels.push_back(std::move(g));
     }
-    if (allEqual(tab.col(csv::kappa.name()), 1.0) && allEqual(tab.col(csv::f_v.name()), 0.0))
-      skipped.push_back({f.name, "kappa is 1 throughout and f_v is zero: only law (36) "
-                                 "modulates its stiffness"});
+    if (!has_kappa)
+      skipped.push_back({f.name, "no kappa column: the run's law is not (36), the only law "
+                                 "that modulates its stiffness"});
+    else if (allEqual(tab.col(out36::kappa), 1.0) &&
+             (!tab.has(out36::f_v) || allEqual(tab.col(out36::f_v), 0.0)))
+      skipped.push_back({f.name, "kappa is 1 throughout and f_v is zero: the PSS never acted"});
     else
       figs.push_back(std::move(f));
   }

@@ -26,6 +26,12 @@ control::LawId registerForPlugin(const std::string& name, const control::LawInfo
   return id;
 }
 
+control::LawId registerDefinitionForPlugin(const control::LawDefinition& definition) {
+  const control::LawId id = control::registerLaw(definition, g_origin);
+  if (g_registered) g_registered->push_back(id);
+  return id;
+}
+
 template <class T>
 void compare(const std::string& path, const char* field, const T& plugin, const T& host) {
   if (plugin != host)
@@ -84,6 +90,7 @@ LoadedPlugin loadPlugin(const std::string& path) {
     compare(path, "sizeof(LawState)", theirs.law_state, ours.law_state);
     compare(path, "sizeof(Evaluation)", theirs.evaluation, ours.evaluation);
     compare(path, "sizeof(EvaluateFunction)", theirs.entry, ours.entry);
+    compare(path, "sizeof(LawDefinition)", theirs.law_definition, ours.law_definition);
   } catch (...) {
     ::dlclose(handle);
     throw;
@@ -103,7 +110,7 @@ LoadedPlugin loadPlugin(const std::string& path) {
   std::lock_guard<std::mutex> lock(g_loading);
   g_origin = "registered by plugin " + loaded.name + " " + loaded.version + " (" + path + ")";
   g_registered = &loaded.laws;
-  const control::PluginHost host(&registerForPlugin);
+  const control::PluginHost host(&registerForPlugin, &registerDefinitionForPlugin);
   try {
     registration(&host);
   } catch (const std::exception& e) {

@@ -201,7 +201,8 @@ int runSimulate(const SimulateArgs& a, std::ostream& out) {
   if (!a.out.empty()) {
     csv_file = std::make_unique<io::AtomicFile>(a.out);
     morph_file = std::make_unique<io::AtomicFile>(morphologyPathFor(a.out));
-    csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model());
+    csv = std::make_unique<sim::CsvWriter>(csv_file->stream(), simulation.model(),
+                                           simulation.host().options().law.id);
   }
   std::vector<sim::Sample> samples;
   Progress progress("simulate", a.run.duration, " s simulated",

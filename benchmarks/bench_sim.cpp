@@ -173,7 +173,8 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
         std::unique_ptr<sim::CsvWriter> csv;
         if (with) {
           file = std::make_unique<io::AtomicFile>(path);
-          csv = std::make_unique<sim::CsvWriter>(file->stream(), simulation.model());
+          csv = std::make_unique<sim::CsvWriter>(file->stream(), simulation.model(),
+                                                 simulation.host().options().law.id);
         }
         res = Residuals(id);
         r = simulation.run([&](const sim::Sample& s) {

@@ -60,12 +60,40 @@ Registry& registry() {
   return r;
 }
 
+[[noreturn]] void refuse(const std::string& name, const std::string& what) {
+  throw std::invalid_argument("registerLaw '" + name + "': " + what);
+}
+
+/// A row's outputs (registerLaw(definition)'s contract, law_table.hpp), in the order the
+/// row lists them; refuses, naming the output, what would make a bad CSV column.
+std::vector<LawOutput> checkedOutputs(const std::string& name, const LawDefinition& d) {
+  if (d.output_count < 0 || d.output_count > kMaxLawOutputs)
+    refuse(name, "output_count = " + std::to_string(d.output_count) + ": expected 0.." +
+                     std::to_string(kMaxLawOutputs));
+  std::vector<LawOutput> out;
+  for (int i = 0; i < d.output_count; ++i) {
+    const LawOutput& o = d.outputs[i];
+    const std::string field = "outputs[" + std::to_string(i) + "]";
+    const std::string oname = o.name ? o.name : "";
+    if (!isSafeName(oname))
+      refuse(name, field + ".name '" + oname + "': expected a safe name: " + kSafeNameRule);
+    for (const LawOutput& before : out)
+      if (oname == before.name) refuse(name, field + ".name '" + oname + "': another output's name");
+    if (!o.unit || !*o.unit) refuse(name, field + " '" + oname + "': the unit is empty");
+    if (!o.meaning || !*o.meaning) refuse(name, field + " '" + oname + "': the meaning is empty");
+    if (!o.value) refuse(name, field + " '" + oname + "': the value function is null");
+    out.push_back(o);
+  }
+  return out;
+}
+
 /// The entry of a law file's row (the built-in laws' and registerLaw(definition)'s alike).
 void fill(LawEntry& e, const LawDefinition& d) {
   e.name = d.name;
   e.info = d.info;
   e.state = d.state;
   e.help = d.help ? d.help : "";
+  e.outputs = checkedOutputs(e.name, d);
   if (d.reference) e.reference = d.reference;
 }
 
@@ -88,10 +116,6 @@ const std::array<LawEntry, kBuiltinLawCount>& builtinEntries() {
     return t;
   }();
   return table;
-}
-
-[[noreturn]] void refuse(const std::string& name, const std::string& what) {
-  throw std::invalid_argument("registerLaw '" + name + "': " + what);
 }
 
 /// Sized for n joints, every field zero and κ = 1 (no allocation once sized).
@@ -215,6 +239,7 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
 LawId registerLaw(const LawDefinition& d, std::string origin) {
   const std::string name = d.name ? d.name : "";
   if (!d.evaluate) refuse(name, "the evaluate function is empty");
+  std::vector<LawOutput> outputs = checkedOutputs(name, d);
   ReferenceFunction reference;
   if (d.reference) reference = d.reference;
   const LawId id = registerLaw(name, d.info, d.evaluate, std::move(reference), std::move(origin));
@@ -223,6 +248,7 @@ LawId registerLaw(const LawDefinition& d, std::string origin) {
   LawEntry& e = r.entries[static_cast<std::size_t>(static_cast<int>(id) - kFirstRegistered)];
   e.state = d.state;
   e.help = d.help ? d.help : "";
+  e.outputs = std::move(outputs);
   return id;
 }
 

@@ -60,6 +60,20 @@ using ReferenceFunction =
 using ReferenceLawFunction = ReferenceTorque (*)(const LawParams&, const Measurement&,
                                                  const LawState&);
 
+/// A quantity of its own that a law reports at every output sample, beside the ones every
+/// law has (σ, the PSS power, the spring energy): one column of the trajectory CSV, named
+/// `name`, in the order the law lists them (README.md, "CSV columns").  (36)'s are its
+/// stiffness state κ, f_v and p_s.
+struct LawOutput {
+  const char* name = "";     ///< a safe name, the column's; unlike every other column's
+  const char* unit = "";     ///< "1", "W", "J", ...
+  const char* meaning = "";  ///< a line for `walker laws`
+  /// Its value from the sample's evaluation and the law's state there (κ as integrated).
+  double (*value)(const Evaluation& out, const LawState& state) = nullptr;
+};
+/// The most outputs one law declares.
+constexpr int kMaxLawOutputs = 8;
+
 struct LawDefinition;  // a law's file, as one row (controller/laws/law_file.hpp)
 
 /// One row of the table.
@@ -76,6 +90,7 @@ struct LawEntry {
   ReferenceFunction reference;
   LawStateUse state;            ///< the state it integrates (κ) and whether it needs a budget
   std::string help;             ///< a paragraph for `walker laws` (may be empty)
+  std::vector<LawOutput> outputs;  ///< its CSV columns of its own (a law file's; else none)
   bool builtin = false;         ///< pd or a law of the paper
   /// Where a registered law comes from: "registered by the program", or "registered by
   /// plugin NAME VERSION (PATH)" for a plugin's (controller/plugin.hpp).  Empty for the
@@ -97,8 +112,10 @@ LawId registerLaw(const std::string& name, const LawInfo& info, EvaluateFunction
 
 /// Registers the law a law file defines (law_file.hpp, WALKER_DEFINE_LAW) under its name:
 /// the row the built-in laws' files define, installed the way the table installs
-/// theirs, with the contract and the errors of the registerLaw above; its state and help
-/// text join its entry.
+/// theirs, with the contract and the errors of the registerLaw above; its state, help
+/// text and outputs join its entry.  Also refused: an output count outside
+/// [0, kMaxLawOutputs], an output whose name is not a safe name or is another output's,
+/// whose unit or meaning is empty or whose value function is null.
 LawId registerLaw(const LawDefinition& definition, std::string origin = {});
 
 /// A safe name (a law's, a plugin's): the one rule of core/safe_name.hpp.

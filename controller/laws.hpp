@@ -158,6 +158,14 @@ struct Law36Params {
   Eigen::VectorXd torque_limits;
 };
 
+/// The names of (36)'s outputs (controller/laws/eq36.cpp, LawOutput): the columns of its own
+/// in the trajectory CSV, which `walker plot` (figs. 10 and 11) and `walker animate` read.
+namespace law36_output {
+inline constexpr const char* kappa = "kappa";  ///< the stiffness state κ, as integrated [1]
+inline constexpr const char* f_v = "f_v";      ///< the power (36) asks the PSS for [W]
+inline constexpr const char* p_s = "p_s";      ///< f_v - σ, withheld by the budget [W]
+}  // namespace law36_output
+
 struct LawParams {
   LawId id = LawId::pd;
   Gains gains;

@@ -80,7 +80,7 @@ py::dict simulate(const std::string& morphology, const std::string& law, double 
   const verify::RunSetup setup = verify::runSetup(spec, morph.jointCount());
   sim::Simulation simulation(morph, setup.host, setup.sim, setup.mechanics);
   std::ostringstream csv;
-  sim::CsvWriter writer(csv, simulation.model());
+  sim::CsvWriter writer(csv, simulation.model(), simulation.host().options().law.id);
   sim::RunResult r;
   {
     py::gil_scoped_release free;  // the run is C++ only

@@ -63,7 +63,7 @@ fs::path writeRun(const fs::path& dir, const model::Morphology& morph, double li
     simulation.model().setPose(simulation.initialState(), morph.posture, 0, 0, 0, lift);
   const fs::path csv = dir / "run.csv";
   std::ofstream out(csv);
-  sim::CsvWriter w(out, simulation.model());
+  sim::CsvWriter w(out, simulation.model(), simulation.host().options().law.id);
   simulation.run([&](const sim::Sample& s) { w.write(s); });
   out.close();
   std::ofstream(apps::morphologyPathFor(csv.string())) << model::toJson(morph);
@@ -150,14 +150,15 @@ BOOST_AUTO_TEST_CASE(seen_columns) {
 
 // The CSV carries the recorded values exactly: read back (strtod, as walker plot and
 // animate read it), every number of every row is the Sample's double bit for bit, and the
-// header has one column per field.  A sampled run with the PSS, so that no column is all
-// zeros.
+// header has one column per field.  A sampled run of (36) with a budget that binds, so that
+// few columns are all zeros and its outputs (kappa, f_v, p_s) are columns.
 BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
   const fs::path dir = scratch("round_trip");
   const model::Morphology morph = model::preset("arachnid");
   host::HostOptions ho;
-  ho.law.id = control::LawId::eq22;
+  ho.law.id = control::LawId::eq36;
   ho.law.gains = control::Gains::defaults(morph.jointCount());
+  ho.law.pss.budget = 0.05;
   ho.mode = host::Mode::sampled;
   ho.rate_hz = 1000;
   sim::SimOptions so;
@@ -169,14 +170,14 @@ BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
   std::vector<sim::Sample> samples;
   {
     std::ofstream out(csv);
-    sim::CsvWriter w(out, simulation.model());
+    sim::CsvWriter w(out, simulation.model(), simulation.host().options().law.id);
     simulation.run([&](const sim::Sample& s) { w.write(s), samples.push_back(s); });
   }
   const apps::Table t = apps::readCsv(csv.string());
   BOOST_REQUIRE_EQUAL(t.rows(), samples.size());
   const int n = morph.jointCount(), feet = static_cast<int>(morph.walker().legs.size());
   BOOST_TEST(t.names.size() == static_cast<size_t>(1 + 6 * n + 3 * feet + 18 + 7 +
-                                                   (host::kLedgerSize - 2) + 8 + 3 + feet +
+                                                   (host::kLedgerSize - 2) + 3 + 5 + 3 + feet +
                                                    7 * (n + 1)));
   const auto& joints = simulation.model().joints();
   const auto bodies = sim::bodyNames(morph);
@@ -216,8 +217,13 @@ BOOST_AUTO_TEST_CASE(csv_round_trips_the_samples_bit_for_bit) {
     same("energy_residual", r, s.physicsEnergy() - samples[0].physicsEnergy());
     for (size_t i = 2; i < host::kLedgerSize; ++i)
       same(host::kLedgerTerms[i].name, r, s.ledger.*host::kLedgerTerms[i].member);
-    same("kappa", r, s.kappa), same("sigma", r, s.sigma), same("pss_power", r, s.pss_power);
-    same("pss_active", r, s.pss_active ? 1 : 0), same("f_v", r, s.f_v), same("p_s", r, s.p_s);
+    // (36)'s outputs, in its order: κ and p_s are the Sample's own fields too.
+    BOOST_REQUIRE_EQUAL(s.law_outputs.size(), 3u);
+    same("kappa", r, s.kappa), same("f_v", r, s.law_outputs[1]), same("p_s", r, s.p_s);
+    BOOST_TEST(s.law_outputs[0] == s.kappa);
+    BOOST_TEST(s.law_outputs[2] == s.p_s);
+    same("sigma", r, s.sigma), same("pss_power", r, s.pss_power);
+    same("pss_active", r, s.pss_active ? 1 : 0);
     same("spring_energy", r, s.spring_energy), same("feet_in_contact", r, s.feet_in_contact);
     for (size_t b = 0; b < bodies.size(); ++b)
       for (int a = 0; a < 7; ++a)

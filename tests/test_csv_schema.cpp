@@ -7,12 +7,14 @@
 // tests/test_animate.cpp's, against the Sample's own fields.)
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <walker/controller/law_table.hpp>
 #include <walker/core/json_reader.hpp>
 #include <walker/core/safe_name.hpp>
 #include <walker/verification/simulation/csv_schema.hpp>
@@ -33,6 +35,12 @@ std::vector<std::string> readmeNames(const csv::Column& c) {
     case csv::Per::ledger: {
       std::vector<std::string> v;
       for (std::size_t k : csv::ledgerColumnTerms()) v.push_back(host::kLedgerTerms[k].name);
+      return v;
+    }
+    case csv::Per::law: {  // every built-in law's outputs: README names each
+      std::vector<std::string> v;
+      for (control::LawId id : control::allLaws())
+        for (const control::LawOutput& o : control::lawEntry(id).outputs) v.push_back(o.name);
       return v;
     }
   }
@@ -62,9 +70,11 @@ std::set<std::string> readmeColumns() {
   return names;
 }
 
-csv::Entities arachnid() {
+/// The arachnid's entities, with the outputs of `law`.
+csv::Entities arachnid(control::LawId law = control::LawId::eq36) {
   const model::WalkerModel m(model::preset("arachnid"));
   csv::Entities e;
+  for (const control::LawOutput& o : control::lawEntry(law).outputs) e.law_outputs.push_back(o.name);
   for (const auto& j : m.joints()) e.joints.push_back(j.name);
   for (const auto& f : m.feet()) e.feet.push_back(f.name);
   e.bodies = sim::bodyNames(m.morphology());
@@ -118,8 +128,9 @@ BOOST_AUTO_TEST_CASE(a_files_columns_are_unique_safe_and_read_back) {
   const csv::Entities e = arachnid();
   const std::vector<csv::FileColumn> cols = csv::fileColumns(e);
   const std::size_t n = e.joints.size(), f = e.feet.size(), b = e.bodies.size();
-  const std::size_t runs = 37, ledger = csv::ledgerColumnTerms().size();
-  BOOST_TEST(cols.size() == runs + 6 * n + 4 * f + 7 * b + ledger);
+  const std::size_t runs = 34, ledger = csv::ledgerColumnTerms().size();
+  BOOST_TEST_REQUIRE(e.law_outputs.size() == 3u);  // (36)'s kappa, f_v, p_s
+  BOOST_TEST(cols.size() == runs + 6 * n + 4 * f + 7 * b + ledger + 3);
   std::set<std::string> names;
   for (const csv::FileColumn& c : cols) {
     BOOST_TEST(names.insert(c.name).second, c.name << " twice");
@@ -131,6 +142,7 @@ BOOST_AUTO_TEST_CASE(a_files_columns_are_unique_safe_and_read_back) {
                                  : c.column->per == csv::Per::foot ? e.feet.at(c.k)
                                  : c.column->per == csv::Per::body ? e.bodies.at(c.k)
                                  : c.column->per == csv::Per::ledger ? std::string(host::kLedgerTerms.at(c.k).name)
+                                 : c.column->per == csv::Per::law    ? e.law_outputs.at(c.k)
                                                                      : std::string();
     BOOST_TEST(*who == expected, c.name);
   }
@@ -153,6 +165,37 @@ BOOST_AUTO_TEST_CASE(a_files_columns_are_unique_safe_and_read_back) {
   BOOST_TEST(!csv::t.match("tt").has_value());
 }
 
+// A law's outputs are columns of its runs only, in its order, after the ledger's; a law
+// output named like another column is refused, naming it, not written as an ambiguous file.
+BOOST_AUTO_TEST_CASE(law_outputs_are_the_run_laws_columns) {
+  const auto names = [](const csv::Entities& e) {
+    std::vector<std::string> v;
+    for (const csv::FileColumn& c : csv::fileColumns(e)) v.push_back(c.name);
+    return v;
+  };
+  const std::vector<std::string> with36 = names(arachnid(control::LawId::eq36));
+  const std::vector<std::string> pd = names(arachnid(control::LawId::pd));
+  BOOST_TEST(with36.size() == pd.size() + 3);
+  const auto at = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) - v.begin();
+  };
+  BOOST_TEST(at(with36, "f_v") == at(with36, "kappa") + 1);
+  BOOST_TEST(at(with36, "p_s") == at(with36, "f_v") + 1);
+  BOOST_TEST(at(with36, "kappa") > at(with36, csv::energy_residual.name()));
+  for (const char* n : {"kappa", "f_v", "p_s"})
+    BOOST_TEST(at(pd, n) == static_cast<long>(pd.size()), n << " in a run of pd");
+  for (const char* clash : {"t", "sigma", "q_RR_knee"}) {
+    csv::Entities e = arachnid(control::LawId::pd);
+    e.law_outputs = {"mine", clash};
+    try {
+      csv::fileColumns(e);
+      BOOST_ERROR(clash << ": not refused");
+    } catch (const std::invalid_argument& x) {
+      BOOST_TEST(std::string(x.what()).find(std::string("'") + clash + "' twice") != std::string::npos, x.what());
+    }
+  }
+}
+
 // The writer's header is the schema's, and every row has its field count; the counts and
 // flags are written as integers ("4", "1"), as the file always had them.
 BOOST_AUTO_TEST_CASE(the_writer_writes_the_schemas_header_and_rows) {
@@ -163,7 +206,7 @@ BOOST_AUTO_TEST_CASE(the_writer_writes_the_schemas_header_and_rows) {
   so.duration = 0.02;
   sim::Simulation simulation(model::preset("arachnid"), ho, so);
   std::ostringstream out;
-  sim::CsvWriter writer(out, simulation.model());
+  sim::CsvWriter writer(out, simulation.model(), simulation.host().options().law.id);
   BOOST_TEST(out.str().empty());  // the header goes out with the first row
   const sim::RunResult r = simulation.run([&](const sim::Sample& s) { writer.write(s); });
   BOOST_TEST_REQUIRE(r.finished, r.stop_reason);
@@ -171,7 +214,7 @@ BOOST_AUTO_TEST_CASE(the_writer_writes_the_schemas_header_and_rows) {
   std::string header;
   std::getline(in, header);
   std::string expected;
-  for (const csv::FileColumn& c : csv::fileColumns(arachnid())) expected += (expected.empty() ? "" : ",") + c.name;
+  for (const csv::FileColumn& c : csv::fileColumns(arachnid(control::LawId::eq22))) expected += (expected.empty() ? "" : ",") + c.name;
   BOOST_TEST(header == expected);
   const std::vector<std::string> names = split(header);
   int rows = 0;

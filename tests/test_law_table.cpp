@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include <walker/controller/law_table.hpp>
+#include <walker/controller/laws/law_file.hpp>
 #include <walker/verification/checks/checks.hpp>
 #include <walker/verification/runner/runner.hpp>
 #include <walker/verification/simulation/simulation.hpp>
@@ -157,6 +158,70 @@ BOOST_AUTO_TEST_CASE(registration_refuses_what_it_cannot_honour) {
   // None of the refused names is known.
   for (const char* n : {"test-empty", "test-reads-G", "test-cites"})
     BOOST_CHECK_THROW(control::parseLawId(n), std::invalid_argument);
+}
+
+// A law file's outputs become CSV columns: registerLaw(definition) refuses, naming the
+// output, one that would make a bad column, and installs good ones in the row's order.
+BOOST_AUTO_TEST_CASE(registration_refuses_a_bad_output_and_keeps_good_ones) {
+  const auto value = [](const control::Evaluation& out, const control::LawState&) { return out.a_j; };
+  const auto definition = [&](const char* name) {
+    control::LawDefinition d;
+    d.name = name;
+    d.info = dampedInfo();
+    d.evaluate = damped;
+    d.outputs[0] = {"a_j_out", "W", "the joint dissipation", value};
+    d.outputs[1] = {"sigma_req", "W", "the request", value};
+    d.output_count = 2;
+    return d;
+  };
+  const auto refused = [](const control::LawDefinition& d, const std::string& words) {
+    try {
+      control::registerLaw(d);
+      BOOST_ERROR("registered " << d.name);
+    } catch (const std::invalid_argument& e) {
+      BOOST_TEST(std::string(e.what()).find(words) != std::string::npos, e.what());
+    }
+  };
+  control::LawDefinition d = definition("test-out-name");
+  d.outputs[1].name = "not safe";
+  refused(d, "outputs[1].name 'not safe': expected a safe name");
+  d = definition("test-out-twice");
+  d.outputs[1].name = "a_j_out";
+  refused(d, "outputs[1].name 'a_j_out': another output's name");
+  d = definition("test-out-unit");
+  d.outputs[0].unit = "";
+  refused(d, "outputs[0] 'a_j_out': the unit is empty");
+  d = definition("test-out-value");
+  d.outputs[1].value = nullptr;
+  refused(d, "outputs[1] 'sigma_req': the value function is null");
+  d = definition("test-out-count");
+  d.output_count = control::kMaxLawOutputs + 1;
+  refused(d, "output_count = 9: expected 0..8");
+  for (const char* n : {"test-out-name", "test-out-twice", "test-out-unit", "test-out-value", "test-out-count"})
+    BOOST_CHECK_THROW(control::parseLawId(n), std::invalid_argument);
+  const control::LawEntry& e = control::lawEntry(control::registerLaw(definition("test-out-good")));
+  BOOST_TEST_REQUIRE(e.outputs.size() == 2u);
+  BOOST_TEST(std::string(e.outputs[0].name) == "a_j_out");
+  BOOST_TEST(std::string(e.outputs[1].name) == "sigma_req");
+  // The built-in laws: only (36) declares outputs, its kappa, f_v and p_s.
+  for (LawId id : control::allLaws()) {
+    const std::vector<control::LawOutput>& o = control::lawEntry(id).outputs;
+    if (id != LawId::eq36) {
+      BOOST_TEST(o.empty(), control::toString(id));
+      continue;
+    }
+    BOOST_TEST_REQUIRE(o.size() == 3u);
+    BOOST_TEST(std::string(o[0].name) == control::law36_output::kappa);
+    BOOST_TEST(std::string(o[1].name) == control::law36_output::f_v);
+    BOOST_TEST(std::string(o[2].name) == control::law36_output::p_s);
+    control::Evaluation ev(2);
+    ev.f_v = 3, ev.p_s = -1;
+    control::LawState st;
+    st.kappa = 0.4;
+    BOOST_TEST(o[0].value(ev, st) == 0.4);
+    BOOST_TEST(o[1].value(ev, st) == 3.0);
+    BOOST_TEST(o[2].value(ev, st) == -1.0);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(a_registered_law_is_named_described_and_evaluated_through_the_table) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <walker/apps/plot.hpp>
+#include <walker/controller/laws.hpp>
 #include <walker/verification/simulation/csv_schema.hpp>
 
 using namespace walker;
@@ -28,9 +29,11 @@ std::string slurp(const fs::path& p) {
 const char* kJoints[3] = {"hip_yaw", "hip_pitch", "knee"};
 
 /// A CSV with the columns the figures need, two legs on the right (RR, FR) and two on the
-/// left, t = 0, 0.1, ..., 1.  `pss`: a PSS torque of 0.2 N m per joint, σ and f_v nonzero,
-/// κ falling; otherwise everything a pd run has (zeros, κ = 1).
-fs::path writeCsv(const fs::path& dir, bool pss) {
+/// left, t = 0, 0.1, ..., 1.  `pss`: a PSS torque of 0.2 N m per joint and σ nonzero;
+/// otherwise everything a pd run has (zeros).  `law36`: (36)'s outputs are columns too, as
+/// the writer writes them for a run of (36): f_v nonzero where σ is, κ falling with a PSS.
+fs::path writeCsv(const fs::path& dir, bool pss, bool law36) {
+  namespace out36 = control::law36_output;
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::vector<std::string> cols = {csv::t.name()};
@@ -40,9 +43,10 @@ fs::path writeCsv(const fs::path& dir, bool pss) {
       for (const csv::Column* c : {&csv::q, &csv::qdes, &csv::qd, &csv::tau, &csv::taupss})
         cols.push_back(c->name(std::string(leg) + "_" + j));
   }
-  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma, &csv::f_v,
-                               &csv::p_s, &csv::kappa})
+  for (const csv::Column* c : {&csv::com_vx, &csv::com_vy, &csv::com_vz, &csv::sigma})
     cols.push_back(c->name());
+  if (law36)
+    for (const char* c : {out36::kappa, out36::f_v, out36::p_s}) cols.push_back(c);
   const fs::path csv = dir / "run.csv";
   std::ofstream out(csv);
   for (size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
@@ -54,9 +58,9 @@ fs::path writeCsv(const fs::path& dir, bool pss) {
       double v = 0.01 * r;
       if (c == csv::t.name()) v = t;
       else if (csv::taupss.match(c)) v = pss ? 0.2 : 0;
-      else if (c == csv::sigma.name() || c == csv::f_v.name()) v = pss ? 0.5 - 0.1 * r : 0;
-      else if (c == csv::p_s.name()) v = 0;
-      else if (c == csv::kappa.name()) v = pss ? 1 - 0.05 * r : 1;
+      else if (c == csv::sigma.name() || c == out36::f_v) v = pss ? 0.5 - 0.1 * r : 0;
+      else if (c == out36::p_s) v = 0;
+      else if (c == out36::kappa) v = pss ? 1 - 0.05 * r : 1;
       out << (i ? "," : "") << v;
     }
     out << "\n";
@@ -88,7 +92,7 @@ BOOST_AUTO_TEST_CASE(window_syntax) {
 
 BOOST_AUTO_TEST_CASE(window_cuts_every_figure) {
   const fs::path dir = scratch("window");
-  const fs::path csv = writeCsv(dir, true);
+  const fs::path csv = writeCsv(dir, true, true);
   apps::PlotOptions o = noGnuplot();
   o.window = apps::parseWindow("0.25:0.55");
   std::ostringstream log;
@@ -108,7 +112,7 @@ BOOST_AUTO_TEST_CASE(window_cuts_every_figure) {
 // A run of law pd: Figs. 9-11 would be empty; they are skipped, and the log says why.
 BOOST_AUTO_TEST_CASE(run_without_pss_skips_its_figures) {
   const fs::path dir = scratch("pd");
-  const fs::path csv = writeCsv(dir, false);
+  const fs::path csv = writeCsv(dir, false, false);
   std::ostringstream log;
   apps::plotRun(csv.string(), (dir / "figs").string(), log, noGnuplot());
   for (const char* f : {"fig09_pss_torque_right", "fig10_fv_minus_ps", "fig11_kappa"}) {
@@ -119,16 +123,33 @@ BOOST_AUTO_TEST_CASE(run_without_pss_skips_its_figures) {
   // With a PSS they are drawn, and nothing is skipped.
   const fs::path dir2 = scratch("pss");
   log.str("");
-  apps::plotRun(writeCsv(dir2, true).string(), (dir2 / "figs").string(), log, noGnuplot());
+  apps::plotRun(writeCsv(dir2, true, true).string(), (dir2 / "figs").string(), log, noGnuplot());
   BOOST_TEST(log.str().find("skipped") == std::string::npos, log.str());
   BOOST_TEST(fs::exists(dir2 / "figs" / "fig11_kappa.gp"));
+}
+
+// A run of a PSS law other than (36) has no kappa, f_v or p_s column (they are (36)'s
+// outputs): Fig. 10 is σ alone, Fig. 11 is skipped for want of the column, and nothing
+// asks for the missing columns.
+BOOST_AUTO_TEST_CASE(run_of_another_pss_law_has_fig10_without_fig11) {
+  const fs::path dir = scratch("eq22");
+  std::ostringstream log;
+  apps::plotRun(writeCsv(dir, true, false).string(), (dir / "figs").string(), log, noGnuplot());
+  BOOST_TEST(log.str().find("missing column") == std::string::npos, log.str());
+  BOOST_TEST(fs::exists(dir / "figs" / "fig09_pss_torque_right.gp"));
+  const std::string gp = slurp(dir / "figs" / "fig10_fv_minus_ps.gp");
+  BOOST_TEST(gp.find("title 'sigma'") != std::string::npos, gp);
+  BOOST_TEST(gp.find("title 'f_v'") == std::string::npos, gp);
+  BOOST_TEST(gp.find("the law is not (36)") != std::string::npos, gp);
+  BOOST_TEST(!fs::exists(dir / "figs" / "fig11_kappa.gp"));
+  BOOST_TEST(log.str().find("skipped fig11_kappa: no kappa column") != std::string::npos, log.str());
 }
 
 // Fig. 9: the y range is the data's; a bound far outside it is a note, not a line that
 // squashes the signal.  Fig. 10: f_v - p_s, f_v and p_s in three panels.
 BOOST_AUTO_TEST_CASE(fig09_bound_and_fig10_panels) {
   const fs::path dir = scratch("fig09");
-  const fs::path csv = writeCsv(dir, true);
+  const fs::path csv = writeCsv(dir, true, true);
   apps::PlotOptions o = noGnuplot();
   o.pss_budget = 1.5;  // bound 4.5 N m; the sums are 0.6 N m
   std::ostringstream log;

@@ -94,6 +94,8 @@ BOOST_AUTO_TEST_CASE(the_toy_joins_the_table_from_its_row) {
   BOOST_TEST((e.info.claim.kind == control::Claim::Kind::passivity));
   BOOST_TEST(e.info.claim.A_j);
   BOOST_TEST(std::string(e.info.sigma) == "m g zdot_c - a_j");
+  BOOST_TEST_REQUIRE(e.outputs.size() == 1u);  // its row's output joins its entry
+  BOOST_TEST(std::string(e.outputs[0].name) == "toy_a_j");
   // The paper's laws come from the same kind of row: each built-in entry carries its file's
   // help text and its replay reference.
   for (control::LawId b : control::allLaws()) {
@@ -142,6 +144,19 @@ BOOST_AUTO_TEST_CASE(the_cli_lists_and_verifies_the_toy) {
   BOOST_TEST(laws.status == 0, laws.output);
   BOOST_TEST(laws.output.find("toy") != std::string::npos, laws.output);
   BOOST_TEST(laws.output.find("eq36") != std::string::npos, laws.output);
+  BOOST_TEST(laws.output.find("CSV columns: toy_a_j [W]") != std::string::npos, laws.output);
+  // Its output is a column of its runs' trajectories, and (36)'s are not.
+  const test::Run sim = test::runWalkerIn(
+      dir, {"--plugin", TOY_LAW_PLUGIN, "simulate", "--law", "toy", "--duration", "0.02", "--out",
+            (dir / "toy.csv").string()},
+      120);
+  BOOST_TEST_REQUIRE(sim.status == 0, sim.output);
+  std::ifstream csv(dir / "toy.csv");
+  std::string header;
+  std::getline(csv, header);
+  const std::string row = "," + header + ",";
+  BOOST_TEST(row.find(",toy_a_j,") != std::string::npos, header);
+  BOOST_TEST(row.find(",kappa,") == std::string::npos, header);
   const test::Run v = test::runWalkerIn(
       dir, {"--plugin", TOY_LAW_PLUGIN, "verify", "--suite", toySuite(dir).string(), "--laws",
             "toy", "--threads", "1", "--out", (dir / "out").string()},

@@ -97,6 +97,13 @@ constexpr LawDefinition kDefinition = [] {
   d.info.inputs.f_g = true;  // v_c . f_g in sigma
   d.evaluate = evaluate;
   d.reference = reference;
+  d.outputs[0] = {law36_output::kappa, "1", "the stiffness state kappa, as integrated (K_P = kappa K_P,nom)",
+                  [](const Evaluation&, const LawState& st) { return st.kappa; }};
+  d.outputs[1] = {law36_output::f_v, "W", "f_v, the power the law asks the PSS for",
+                  [](const Evaluation& out, const LawState&) { return out.f_v; }};
+  d.outputs[2] = {law36_output::p_s, "W", "p_s = f_v - sigma, withheld by the budget",
+                  [](const Evaluation& out, const LawState&) { return out.p_s; }};
+  d.output_count = 3;
   d.help = "(27) made feasible: sigma clamped to a budget (and the actuators' headroom), the "
            "withheld dissipation paid by lowering the stiffness kappa: V non-increasing (37).";
   return d;

@@ -8,7 +8,8 @@
 //    (lawInfoIsWellFormed) and at run time against the paper's table by the `claims`
 //    check (verification/oracle/paper_claims.hpp);
 //  - its state: whether it integrates the κ state (LawState::kappa) and needs a PSS budget;
-//  - its help text, for `walker laws`;
+//  - its help text, for `walker laws`, and its outputs: the quantities of its own it reports
+//    as columns of the trajectory CSV (LawOutput, law_table.hpp);
 //  - its reference for the torque replay, written from the equation apart from the
 //    evaluate function, with the replay kit below (its own PSS vector, its own sums), never
 //    with jointPd, applyPss or pss.hpp: the replay compares the two;
@@ -36,6 +37,9 @@ struct LawDefinition {
   ReferenceLawFunction reference = nullptr;  ///< the replay's reference (nullptr: none)
   LawStateUse state;                  ///< the state it integrates and what that needs
   const char* help = "";              ///< a paragraph for `walker laws`
+  /// Its CSV columns of its own (LawOutput, law_table.hpp): the first output_count.
+  LawOutput outputs[kMaxLawOutputs] = {};
+  int output_count = 0;
 };
 
 // --- compile-time checks of a row (WALKER_DEFINE_LAW static_asserts them) ----------------
@@ -70,6 +74,22 @@ constexpr bool lawInfoIsWellFormed(const LawInfo& i) {
   if ((i.equation != 0) != (c.paper_equation != 0)) return false;
   return detail::nonEmpty(i.kind) && detail::nonEmpty(i.sigma) && detail::nonEmpty(i.terms) &&
          detail::nonEmpty(c.storage) && detail::nonEmpty(c.literal) && detail::nonEmpty(c.accounted);
+}
+
+/// A row's outputs hold together: a count in [0, kMaxLawOutputs], each named (a name
+/// unlike the others'), with a unit, a meaning and a value function.  (That a name is a
+/// safe name registerLaw checks, as the table does for the built-in laws.)
+constexpr bool lawOutputsAreWellFormed(const LawDefinition& d) {
+  if (d.output_count < 0 || d.output_count > kMaxLawOutputs) return false;
+  for (int i = 0; i < d.output_count; ++i) {
+    const LawOutput& o = d.outputs[i];
+    if (!detail::nonEmpty(o.name) || !detail::nonEmpty(o.unit) || !detail::nonEmpty(o.meaning) ||
+        o.value == nullptr)
+      return false;
+    for (int j = 0; j < i; ++j)
+      if (detail::sameText(o.name, d.outputs[j].name)) return false;
+  }
+  return true;
 }
 
 // --- the σ terms the laws share (docs/theory.md section 4) --------------------------------
@@ -136,6 +156,8 @@ ReferenceTorque torque(const LawParams& p, const Measurement& m, const Terms& t,
   static_assert(::walker::control::listedEquation(#NAME) == (DEFINITION).info.equation,        \
                 "law " #NAME ": info.equation differs from its line in laws/list.hpp");        \
   static_assert((DEFINITION).evaluate != nullptr, "law " #NAME ": no evaluate function");      \
+  static_assert(::walker::control::lawOutputsAreWellFormed(DEFINITION),                        \
+                "law " #NAME ": its outputs do not hold together (lawOutputsAreWellFormed)");  \
   static_assert(!(DEFINITION).state.kappa || (DEFINITION).state.needs_budget,                  \
                 "law " #NAME ": a law that integrates kappa pays from a budget");              \
   const ::walker::control::LawDefinition& lawDefinition_##NAME() {                             \

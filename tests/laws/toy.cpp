@@ -1,6 +1,6 @@
 // A tenth law, a toy, written the way the paper's laws are (controller/laws/law_file.hpp):
-// one file with its equation, its declared claim, its state, its help text and its replay
-// reference, made a row by WALKER_DEFINE_LAW.  tests/test_toy_law.cpp installs it with
+// one file with its equation, its declared claim, its state, its help text, its output (a
+// CSV column of its own) and its replay reference, made a row by WALKER_DEFINE_LAW.  tests/test_toy_law.cpp installs it with
 // registerLaw(lawDefinition_toy()) and runs it through the host, the checks and the CLI;
 // the WALKER_PLUGIN block at the end lets `walker --plugin` load the same file.
 //
@@ -46,6 +46,9 @@ constexpr LawDefinition kDefinition = [] {
   d.evaluate = evaluate;
   d.reference = reference;
   d.help = "A toy: (22) with the joint dissipation a_j drawn through the PSS (tests/laws/toy.cpp).";
+  d.outputs[0] = {"toy_a_j", "W", "a_j, the joint dissipation it draws through the PSS",
+                  [](const Evaluation& out, const LawState&) { return out.a_j; }};
+  d.output_count = 1;
   return d;
 }();
 
@@ -56,6 +59,5 @@ WALKER_DEFINE_LAW(toy, kDefinition)
 }  // namespace walker::test_laws
 
 WALKER_PLUGIN("toy", "1.0") {
-  const walker::control::LawDefinition& d = walker::test_laws::lawDefinition_toy();
-  host.registerLaw(d.name, d.info, d.evaluate, d.reference);
+  host.registerLaw(walker::test_laws::lawDefinition_toy());
 }

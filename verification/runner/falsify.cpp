@@ -542,7 +542,7 @@ Replay replayFalsified(const std::string& row_file, const std::string& csv_file)
       io::refuseOverwritingInputs(csv_file, {row_file}, "simulate --initial");
       layout = std::make_unique<model::WalkerModel>(t.morph);
       layout->finalize();
-      writer = std::make_unique<sim::CsvWriter>(csv, *layout);
+      writer = std::make_unique<sim::CsvWriter>(csv, *layout, t.job.law);
       run.on_sample = [&](const sim::Sample& x) { writer->write(x); };
     }
     Replay r;

@@ -124,7 +124,7 @@ int runVerify(const VerifyOptions& opt, std::ostream& out) {
     std::unique_ptr<model::WalkerModel> layout;  // the CSV's column names
     layout = std::make_unique<model::WalkerModel>(morph);
     layout->finalize();
-    writer = std::make_unique<sim::CsvWriter>(csv, *layout);
+    writer = std::make_unique<sim::CsvWriter>(csv, *layout, job.law);
     JobRun run = opt.seams;
     run.on_sample = [&](const sim::Sample& s) { writer->write(s); };
     TrialRow row = runJob(suite, morph, job, run);

@@ -1,5 +1,8 @@
 #include <walker/verification/simulation/csv_schema.hpp>
 
+#include <set>
+#include <stdexcept>
+
 namespace walker::sim::csv {
 
 namespace {
@@ -27,7 +30,8 @@ std::optional<std::string> Column::match(const std::string& column) const {
 }
 
 // Groups: 0 t; 1-6 the per-joint columns, each its own; 7 the feet's forces; 8 the
-// run's; 9 the ledger; 10 the run's; 11 the feet's seen forces; 12 the bodies' poses.
+// run's; 9 the ledger; 10 the law's outputs; 11 the run's; 12 the feet's seen forces; 13
+// the bodies' poses.
 #define WALKER_RUN(c, unit, meaning, expr) \
   const Column c{#c, Per::run, 8, unit, meaning, [](const Sample& s, std::size_t) { return double(expr); }};
 
@@ -88,15 +92,16 @@ const Column ledger{"<>", Per::ledger, 9, "J", "the rest of the energy ledger (h
                       return s.ledger.*host::kLedgerTerms.at(k).member;
                     }};
 
+const Column law_output{"<>", Per::law, 10, "as the law declares",
+                       "the outputs of the run's law (control::LawOutput), named by it",
+                       [](const Sample& s, std::size_t k) { return s.law_outputs.at(k); }};
+
 #undef WALKER_RUN
 #define WALKER_RUN(c, unit, meaning, expr) \
-  const Column c{#c, Per::run, 10, unit, meaning, [](const Sample& s, std::size_t) { return double(expr); }};
-WALKER_RUN(kappa, "1", "(36)'s stiffness state κ", s.kappa)
+  const Column c{#c, Per::run, 11, unit, meaning, [](const Sample& s, std::size_t) { return double(expr); }};
 WALKER_RUN(sigma, "W", "the PSS's σ", s.sigma)
 WALKER_RUN(pss_power, "W", "the PSS torque's power", s.pss_power)
 WALKER_RUN(pss_active, "1", "1 while the PSS is active, else 0", s.pss_active ? 1 : 0)
-WALKER_RUN(f_v, "W", "(36)'s f_v", s.f_v)
-WALKER_RUN(p_s, "W", "(36)'s p_s", s.p_s)
 WALKER_RUN(spring_energy, "J", "½eᵀK_P e with the current K_P", s.spring_energy)
 WALKER_RUN(feet_in_contact, "1", "the number of feet touching the ground", s.feet_in_contact)
 WALKER_RUN(seen_com_vx, "m/s", "the CoM velocity the law saw at the last control sample", s.seen_com_vel[0])
@@ -104,11 +109,11 @@ WALKER_RUN(seen_com_vy, "m/s", "the CoM velocity the law saw at the last control
 WALKER_RUN(seen_com_vz, "m/s", "the CoM velocity the law saw at the last control sample", s.seen_com_vel[2])
 #undef WALKER_RUN
 
-const Column seen_F_z{"seen_F_<>_z", Per::foot, 11, "N", "the vertical foot force the law saw at the last sample",
+const Column seen_F_z{"seen_F_<>_z", Per::foot, 12, "N", "the vertical foot force the law saw at the last sample",
                       [](const Sample& s, std::size_t k) { return s.seen_foot_fz.at(k); }};
 
 #define WALKER_POSE(c, axis, i, unit, meaning)                  \
-  const Column c{"pose_<>_" axis, Per::body, 12, unit, meaning, \
+  const Column c{"pose_<>_" axis, Per::body, 13, unit, meaning, \
                  [](const Sample& s, std::size_t k) { return s.body_pose.at(7 * k + i); }};
 WALKER_POSE(pose_x, "x", 0, "m", "origin of the body in Ground")
 WALKER_POSE(pose_y, "y", 1, "m", "origin of the body in Ground")
@@ -119,14 +124,14 @@ WALKER_POSE(pose_qy, "qy", 5, "1", "the body's orientation in Ground, a unit qua
 WALKER_POSE(pose_qz, "qz", 6, "1", "the body's orientation in Ground, a unit quaternion")
 #undef WALKER_POSE
 
-const std::array<const Column*, 55> kColumns = {{
+const std::array<const Column*, 53> kColumns = {{
     &t, &q, &qd, &tau, &qdes, &qddes, &taupss, &F_x, &F_y, &F_z,
     &com_x, &com_y, &com_z, &com_vx, &com_vy, &com_vz,
     &trunk_x, &trunk_y, &trunk_z, &trunk_roll, &trunk_pitch, &trunk_yaw,
     &trunk_vx, &trunk_vy, &trunk_vz, &trunk_wx, &trunk_wy, &trunk_wz,
     &kinetic_energy, &potential_gravity, &potential_contact, &dissipated_contact,
-    &actuator_work, &contact_work, &energy_residual, &ledger,
-    &kappa, &sigma, &pss_power, &pss_active, &f_v, &p_s, &spring_energy, &feet_in_contact,
+    &actuator_work, &contact_work, &energy_residual, &ledger, &law_output,
+    &sigma, &pss_power, &pss_active, &spring_energy, &feet_in_contact,
     &seen_com_vx, &seen_com_vy, &seen_com_vz, &seen_F_z,
     &pose_x, &pose_y, &pose_z, &pose_qw, &pose_qx, &pose_qy, &pose_qz,
 }};
@@ -154,6 +159,8 @@ std::vector<FileColumn> fileColumns(const Entities& e) {
       who.push_back({0, ""});
     } else if (per == Per::ledger) {
       for (std::size_t k : ledgerColumnTerms()) who.push_back({k, host::kLedgerTerms[k].name});
+    } else if (per == Per::law) {
+      for (std::size_t k = 0; k < e.law_outputs.size(); ++k) who.push_back({k, e.law_outputs[k]});
     } else {
       const std::vector<std::string>& names =
           per == Per::joint ? e.joints : per == Per::foot ? e.feet : e.bodies;
@@ -163,6 +170,14 @@ std::vector<FileColumn> fileColumns(const Entities& e) {
       for (std::size_t c = i; c < end; ++c) out.push_back({kColumns[c], k, kColumns[c]->name(name)});
     i = end;
   }
+  // A law's output, a joint or a body named like another column would make the file
+  // ambiguous to every reader.
+  std::set<std::string> names;
+  for (const FileColumn& c : out)
+    if (!names.insert(c.name).second)
+      throw std::invalid_argument("CSV column '" + c.name + "' twice: " +
+                                  (c.column->per == Per::law ? "the law's output of that name is another column's"
+                                                             : "two entities share a name"));
   return out;
 }
 

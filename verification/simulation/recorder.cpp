@@ -5,7 +5,8 @@
 
 namespace walker::sim {
 
-Recorder::Recorder(const host::ControllerHost& host, bool replay) : host_(host), replay_(replay) {
+Recorder::Recorder(const host::ControllerHost& host, bool replay)
+    : host_(host), replay_(replay), law_(&control::lawEntry(host.options().law.id)) {
   const host::LeggedSystem& sys = host.system();
   const int n = sys.jointCount();
   dense_m_ = control::Measurement(n, sys.footCount());
@@ -62,7 +63,7 @@ void Recorder::replay(const SimTK::State& s, Sample& out) const {
       verify::measurementDifference(host_.measurement(s), dense_m_, host_.law().inputs);
   out.measure_error = d.max_abs;
   out.measure_scale = d.scale;
-  const control::LawEntry& entry = control::lawEntry(ho.law.id);
+  const control::LawEntry& entry = *law_;
   const bool sampled = ho.mode == host::Mode::sampled;
   out.replayed = static_cast<bool>(entry.reference) &&
                  (!sampled || host_.heldSampleTime(s) == s.getTime());
@@ -162,13 +163,15 @@ Sample Recorder::record(const SimTK::State& s) const {
   out.sigma = e.sigma;
   out.pss_power = e.pss_power;
   out.pss_active = e.pss_active;
-  out.f_v = e.f_v;
   out.p_s = e.p_s;
   out.sigma_applied = e.sigma_applied;
   out.a_f = e.a_f;
   out.a_j = e.a_j;
   out.a_c = e.a_c;
   out.U_rate = e.U_rate;
+  control::LawState state;
+  state.kappa = out.kappa;
+  for (const control::LawOutput& o : law_->outputs) out.law_outputs.push_back(o.value(e, state));
   out.spring_energy = energy.spring_energy;
   out.max_abs_tau_pss = e.tau_pss.cwiseAbs().maxCoeff();
   out.e_inf = (meas.q_des - meas.q).cwiseAbs().maxCoeff();

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <walker/controller/law_table.hpp>
 #include <walker/controller/simbody/host.hpp>
 #include <walker/verification/oracle/reference.hpp>
 #include <walker/verification/simulation/plausibility.hpp>
@@ -55,6 +56,7 @@ class Recorder {
   mutable control::Measurement dense_m_;
   mutable control::Measurement seen_m_;  ///< rigid feet, sampled: what the law read, densely
   Eigen::VectorXd torque_limit_, speed_limit_;
+  const control::LawEntry* law_;  ///< the run's law: its outputs, its reference
 };
 
 }  // namespace walker::sim

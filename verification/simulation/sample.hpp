@@ -25,10 +25,12 @@ struct Sample {
   host::Ledger ledger_rate;  ///< the ledger's integrands here: what the host integrates [W]
   double kappa = 1;          ///< (36)'s stiffness state, as integrated
   double kappa_used = 1;     ///< the κ the law used: the state read clamped to [κ_min, 1]
-  double sigma = 0, pss_power = 0, f_v = 0, p_s = 0;
+  double sigma = 0, pss_power = 0, p_s = 0;
   double sigma_applied = 0;  ///< σ after the budget: τ_pss = v σ_applied [W]
   double a_f = 0, a_j = 0, a_c = 0;  ///< the law's injected dissipation rates [W]
   double U_rate = 0;         ///< (36): ½κ̇ eᵀK_P,nom e - p_s [W]
+  /// The run's law's outputs (control::LawEntry::outputs), in its order: its CSV columns.
+  std::vector<double> law_outputs;
   std::vector<double> tau_law;  ///< the law's torque before the actuator limits (held, sampled)
   // The torque replay (docs/theory.md section 5): the law recomputed here from its
   // equation on a dense measurement (verification/oracle/reference.hpp), at this sample.

@@ -345,8 +345,10 @@ static_assert(host::kLedgerTerms[0].member == &host::Ledger::W_act &&
                   host::kLedgerTerms[1].member == &host::Ledger::W_c,
               "CsvWriter: kLedgerTerms[0..1] must be W_act and W_c");
 
-CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model) : out_(out) {
+CsvWriter::CsvWriter(std::ostream& out, const model::WalkerModel& model, control::LawId law)
+    : out_(out) {
   csv::Entities e;
+  for (const control::LawOutput& o : control::lawEntry(law).outputs) e.law_outputs.push_back(o.name);
   for (const auto& j : model.joints()) e.joints.push_back(j.name);
   for (const auto& f : model.feet()) e.feet.push_back(f.name);
   e.bodies = bodyNames(model.morphology());

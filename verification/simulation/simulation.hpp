@@ -139,7 +139,10 @@ std::vector<std::string> bodyNames(const model::Morphology& m);
 /// One stream write per row and no flush: the stream's state says whether a write failed.
 class CsvWriter {
  public:
-  CsvWriter(std::ostream& out, const model::WalkerModel& model);
+  /// The columns for the model's joints, feet and bodies and for the outputs of `law`, the
+  /// run's law (its LawEntry::outputs).  Throws std::invalid_argument for a law output
+  /// named like another column (csv::fileColumns).
+  CsvWriter(std::ostream& out, const model::WalkerModel& model, control::LawId law);
   /// Writes one row (the first with the header line before it); energy_residual is
   /// relative to the first row written.
   void write(const Sample& s);

@@ -90,7 +90,7 @@ struct SimulateCommand : Command {
   apps::SimulateArgs args;
   std::string seed = "0", initial;
   CLI::Option *mode = nullptr, *rate = nullptr, *accuracy = nullptr, *integrator = nullptr,
-              *substeps = nullptr;
+              *substeps = nullptr, *fixed_step = nullptr;
 };
 
 /// walker morphology show|write|validate|export-urdf (apps/cli_model.cpp).

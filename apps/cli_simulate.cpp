@@ -47,6 +47,9 @@ SimulateCommand::SimulateCommand(CLI::App& app) {
   substeps = cmd->add_option("--substeps", args.run.substeps,
                              "rk-merson-fixed: steps per control period (even)")
                  ->capture_default_str();
+  fixed_step = cmd->add_option("--fixed-step", args.run.fixed_step,
+                               "semi-explicit-euler and semi-explicit-euler2: the fixed step [s]")
+                   ->capture_default_str();
   cmd->add_flag("--fast", args.fast,
                 "preset for gait and gain iteration: " + verify::fastText() +
                     ", the cheapest to 1e-3 m over 1 s of stance (benchmarks/README.md); energy "
@@ -106,7 +109,8 @@ int SimulateCommand::run() {
   if (!initial.empty()) return apps::replayRow(initial, args.out, std::cout);
   if (args.fast) {
     for (const auto& [opt, name] : {std::pair{accuracy, "--accuracy"}, {integrator, "--integrator"},
-                                    {substeps, "--substeps"}, {rate, "--rate"}})
+                                    {substeps, "--substeps"}, {fixed_step, "--fixed-step"},
+                                    {rate, "--rate"}})
       if (opt->count() > 0)
         throw std::invalid_argument(std::string("--fast sets ") + name + " (its preset: " +
                                     verify::fastText() + "): give one or the other");
@@ -115,6 +119,11 @@ int SimulateCommand::run() {
                                   verify::fastText() + "; leave out --mode");
     verify::applyFast(args.run);
   }
+  const bool euler = args.run.integrator == sim::IntegratorKind::semi_explicit_euler ||
+                     args.run.integrator == sim::IntegratorKind::semi_explicit_euler2;
+  if (fixed_step->count() > 0 && !euler)
+    throw std::invalid_argument("--fixed-step: only semi-explicit-euler and semi-explicit-euler2 "
+                                "take a fixed step (give --integrator one of them)");
   if (args.run.tier == verify::Tier::realistic && !*rate) args.run.rate_hz = 1000;
   args.seed = parseSeed("--seed", seed);
   return apps::runSimulate(args, std::cout);

@@ -99,6 +99,7 @@ void checkSimulateArgs(const SimulateArgs& a, bool sampled) {
              "the tolerance of the printed checks is 10 x accuracy x 1 J; above 1e-4 they "
              "report and do not gate");
   if (sampled) checkRange("--rate", a.run.rate_hz, L::kMinRateHz, L::kMaxRateHz, true, "Hz");
+  checkRange("--fixed-step", a.run.fixed_step, L::kMinFixedStep, L::kMaxFixedStep, true, "s");
   checkRange("--max-wall", a.run.max_wall_seconds, 0, L::kMaxWallSeconds, false, "s, a week");
   checkRange("--perturb", a.perturb, 0, 1, true, "rad");
   checkRange("--drop", a.drop, 0, 1, true, "m");
@@ -233,6 +234,11 @@ int runSimulate(const SimulateArgs& a, std::ostream& out) {
   if (so.integrator == sim::IntegratorKind::rk_merson_fixed)
     out << ", " << so.substeps << " steps per sample (h = " << std::setprecision(3)
               << 1e3 / (ho.rate_hz * so.substeps) << " ms), tolerances from step doubling\n";
+  else if (so.integrator == sim::IntegratorKind::semi_explicit_euler ||
+           so.integrator == sim::IntegratorKind::semi_explicit_euler2)
+    out << ", fixed step " << std::setprecision(3) << 1e3 * so.fixed_step
+        << " ms (no error control), tolerances from accuracy " << std::scientific
+        << std::setprecision(1) << a.run.accuracy << std::fixed << std::setprecision(4) << "\n";
   else
     out << ", accuracy " << std::scientific << std::setprecision(1) << a.run.accuracy
               << std::fixed << std::setprecision(4) << "\n";

@@ -230,7 +230,7 @@ void outCase(benchmark::State& st, control::LawId id, Tier tier, sim::Integrator
 //   of 1054); its figure is in benchmarks/figures.json, which benchmarks/compare.py checks
 //   (README, "Issue 22").
 // - fast: `walker simulate --fast --law <id> --duration 1`: verify::kFast (sampled at 1 kHz,
-//   RK-Merson at accuracy 1e-2, chosen from the work-precision study), default gains, from
+//   first-order Euler at a fixed 1/3 ms step, chosen from the work-precision study), default gains, from
 //   the perturbed stance start of the other sim/ cases.
 void commandCase(benchmark::State& st, control::LawId law, bool fast) {
   const model::Morphology morph = model::preset("arachnid");

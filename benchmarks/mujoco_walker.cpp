@@ -119,7 +119,7 @@ std::vector<WpSetting> mjSettings(const WpCase& c) {
   std::vector<WpSetting> s;
   if (c.mode != host::Mode::sampled) return s;
   for (const char* i : {"mujoco-euler", "mujoco-implicit", "mujoco-rk4"})
-    for (double h : {1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5}) {
+    for (double h : bench::fixedSteps()) {
       WpSetting st;
       st.integrator = i;
       st.step = h;
@@ -140,7 +140,7 @@ WpOutcome mjRun(const model::Morphology& morph, const WpCase& c, const WpSetting
   const mjModel* m = w->m;
   mjData* d = mj_makeData(m);
   const int n = morph.jointCount();
-  const bench::WpStart start = bench::wpStart(morph);
+  const bench::WpStart start = bench::wpStart(morph, c);
   // Simbody's base: q = (quaternion, origin), u = [ω; v] in Ground.  MuJoCo's free joint:
   // qpos = (origin, quaternion w x y z), qvel = [v in the world; ω in the body frame].
   for (int k = 0; k < 3; ++k) d->qpos[w->base_qadr + k] = start.p[k];

@@ -58,6 +58,7 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const SimTK::System& sys, cons
   if (k == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(sys);
   if (k == "rk2") return std::make_unique<SimTK::RungeKutta2Integrator>(sys);
   if (k == "semi-explicit-euler2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys);
+  if (k == "semi-explicit-euler") return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(sys, 2.5e-4);
   throw std::invalid_argument("integrator '" + k + "'");
 }
 

@@ -62,7 +62,7 @@ Outcome runProject(const model::Morphology& morph, const Case& c, const Setting&
   setup.sim.replay = false;
   if (st.step > 0) setup.sim.fixed_step = st.step;
   sim::Simulation simulation(morph, setup.host, setup.sim, setup.mechanics);
-  perturbStance(simulation.model(), simulation.initialState(), 1, 0.02, 0.2);
+  perturbStance(simulation.model(), simulation.initialState(), c.seed, 0.02, 0.2);
   Outcome o;
   o.physics = 0;
   double e0 = 0;
@@ -103,6 +103,16 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+}  // namespace
+
+const std::vector<double>& fixedSteps() {
+  static const std::vector<double> h = {1e-3, 1e-3 / 2, 1e-3 / 3, 1e-3 / 4, 1e-3 / 5,
+                                        1e-3 / 8, 1e-3 / 10, 1e-3 / 20, 1e-3 / 40};
+  return h;
+}
+
+namespace {
+
 const std::vector<Case>& allCases() {
   using control::LawId;
   static const std::vector<Case> cases = {
@@ -124,6 +134,9 @@ std::vector<Setting> settingsFor(const Case& c) {
   // SemiExplicitEuler2 (its fixed 0.25 ms step).
   for (double a : {1e-2, 1e-3, 1e-4}) s.push_back({"rk3", a});
   if (c.mode == host::Mode::sampled) s.push_back({"semi-explicit-euler2", 1e-6, 4, 2.5e-4});
+  // First-order Euler at fixed steps that end on the samples, MuJoCo's default's kind.
+  if (c.mode == host::Mode::sampled)
+    for (double h : fixedSteps()) s.push_back({"semi-explicit-euler", 1e-6, 4, h});
   // CPodes restarts at every sample (benchmarks/README.md): three settings in sampled mode.
   if (c.mode == host::Mode::sampled)
     for (double a : {1e-2, 1e-4, 1e-6}) s.push_back({"cpodes", a});
@@ -147,12 +160,13 @@ std::vector<std::string> split(const std::string& s) {
 
 void usage(std::ostream& os) {
   os << "walker-bench --work-precision [--cases C1,C2,...] [--reps N] [--max-wall S]\n"
-        "              [--reference-accuracy A] [--data FILE.tsv]\n"
+        "              [--reference-accuracy A] [--seed N] [--data FILE.tsv]\n"
         "cases:";
   for (const Case& c : allCases()) os << " " << c.name;
   os << "\n--reps: timing rounds (default 3; median, min, max); --max-wall: each run's wall\n"
         "budget (default 10 s; a run that hits it is reported as stopped); --reference-accuracy:\n"
         "the finest run's (default 1e-10; the run at 10x it gives the floor of the error);\n"
+        "--seed: the start perturbation's seed (default 1; every case, both simulators);\n"
         "--data: the rows as tab-separated values (benchmarks/work_precision_plot.py).\n";
 }
 
@@ -185,17 +199,17 @@ std::string WpSetting::label() const {
   if (integrator == "rk-merson-fixed")
     os << "S=" << substeps;
   else if (step > 0)
-    os << "h=" << step * 1e3 << "ms";
+    os << "h=" << std::setprecision(3) << step * 1e3 << "ms";
   else
     os << std::scientific << std::setprecision(0) << accuracy;
   return os.str();
 }
 
-WpStart wpStart(const model::Morphology& m) {
+WpStart wpStart(const model::Morphology& m, const WpCase& c) {
   model::WalkerModel wm(m);
   wm.finalize();
   SimTK::State s = wm.standingState();
-  perturbStance(wm, s, 1, 0.02, 0.2);
+  perturbStance(wm, s, c.seed, 0.02, 0.2);
   wm.system().realize(s, SimTK::Stage::Velocity);
   WpStart out;
   for (const auto& j : wm.joints()) {
@@ -291,6 +305,7 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
   std::vector<Case> cases = allCases();
   int reps = 3;
   double max_wall = 10, ref_acc = 1e-10;
+  std::uint64_t seed = 1;
   std::string data;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -316,6 +331,8 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
         max_wall = parseNumber(a, v, 0.1, 3600);
       } else if (a == "--reference-accuracy") {
         ref_acc = parseNumber(a, v, 1e-14, 1e-8);
+      } else if (a == "--seed") {
+        seed = static_cast<std::uint64_t>(parseNumber(a, v, 0, 1e9));
       } else if (a == "--data") {
         data = v;
       } else {
@@ -338,9 +355,12 @@ int workPrecisionMain(int argc, char** argv, const WpSimulator* extra) {
     tsv << "simulator\tcase\tintegrator\tsetting\tcpu_median_s\tcpu_min_s\tcpu_max_s\twall_median_s\tsteps"
            "\ttrunk_error_m\tjoint_error_rad\tphysics_J\tfinished\n";
   }
-  std::printf("work-precision: arachnid, default gains, walker-bench's perturbed stance start, %d rounds, "
-              "wall budget %.3g s per run, the project's finest run at accuracy %.0e%s\n",
-              reps, max_wall, ref_acc, extra ? (", with " + extra->name).c_str() : "");
+  for (Case& c : cases) c.seed = seed;
+  std::printf("work-precision: arachnid, default gains, walker-bench's perturbed stance start "
+              "(seed %llu), %d rounds, wall budget %.3g s per run, the project's finest run at "
+              "accuracy %.0e%s\n",
+              static_cast<unsigned long long>(seed), reps, max_wall, ref_acc,
+              extra ? (", with " + extra->name).c_str() : "");
   for (const Case& c : cases) {
     std::printf("\n### %s\n\n", c.name.c_str());
     // The finest runs, and the distance of the next finest from them: the floor.

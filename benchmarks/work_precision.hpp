@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,14 @@ struct WpCase {
   host::Mode mode;
   double duration;
   double interval;
+  std::uint64_t seed = 1;  ///< the start perturbation's (bench::perturbStance), --seed
 };
+
+/// The fixed steps [s] every fixed-step integrator of the study is run at, the project's
+/// and the other simulator's alike: whole fractions of the 1 ms control period (the torque
+/// is held over it), 1 ms to 1/40 ms, so that neither simulator's cheapest setting is an
+/// artefact of a coarser grid than the other's.
+const std::vector<double>& fixedSteps();
 
 /// An integrator and its setting: an accuracy (error-controlled), a number of steps per
 /// control period (rk-merson-fixed) or a fixed step [s] (another simulator's).
@@ -57,7 +65,7 @@ struct WpSimulator {
 };
 
 /// The start of every case, walker-bench's perturbed stance (bench::perturbStance: ±0.02
-/// rad, ±0.2 rad/s, seed 1; not walker simulate's generator): joint angles
+/// rad, ±0.2 rad/s, the case's seed; not walker simulate's generator): joint angles
 /// and rates (the robot's order) and the base's pose and velocity ([ω; v] in Ground).
 struct WpStart {
   std::vector<double> q, u;
@@ -65,7 +73,7 @@ struct WpStart {
   std::array<double, 4> quat;  ///< base orientation (w, x, y, z)
   std::array<double, 6> base_u;
 };
-WpStart wpStart(const model::Morphology& m);
+WpStart wpStart(const model::Morphology& m, const WpCase& c);
 
 /// The process's CPU time [s] (CLOCK_PROCESS_CPUTIME_ID; every run is single-threaded).
 double cpuSeconds();

@@ -54,7 +54,8 @@ BOOST_AUTO_TEST_CASE(fast_applies_its_preset_and_stays_plausible) {
   for (const char* law : {"pd", "eq22"}) {
     const Run r = runWalker({"simulate", "--fast", "--law", law, "--duration", "0.3", "--perturb",
                              "0.02", "--seed", "1", "--quiet"});
-    CHECK_RUN(r, 0, "preset --fast: sampled at 1000 Hz, rk-merson at accuracy 1e-02");
+    CHECK_RUN(r, 0, "preset --fast: sampled at 1000 Hz, semi-explicit-euler at a fixed 0.333 ms step");
+    BOOST_TEST(contains(r, "real time, 900 steps)"), r.output);  // 0.3 s at 1/3 ms
     BOOST_TEST(contains(r, "sampled at 1000 Hz, ideal tier"), r.output);  // the header: the run's mode
     BOOST_TEST(contains(r, "--fast: "), r.output);                   // speed and residual
     BOOST_TEST(contains(r, "x real time at an energy residual of"), r.output);
@@ -68,8 +69,26 @@ BOOST_AUTO_TEST_CASE(fast_refuses_the_options_it_sets) {
             "error: --fast sets --integrator");
   CHECK_RUN(runWalker({"simulate", "--fast", "--accuracy", "1e-6"}), 2, "error: --fast sets --accuracy");
   CHECK_RUN(runWalker({"simulate", "--fast", "--rate", "4000"}), 2, "error: --fast sets --rate");
+  CHECK_RUN(runWalker({"simulate", "--fast", "--fixed-step", "1e-4"}), 2, "error: --fast sets --fixed-step");
   CHECK_RUN(runWalker({"simulate", "--fast", "--mode", "continuous"}), 2,
             "error: --fast with --mode continuous");
+}
+
+// First-order Euler at a fixed step (the loose end of the work-precision study): the step is
+// the run's (--fixed-step), printed in the header; a step out of range is refused, named.
+BOOST_AUTO_TEST_CASE(euler_runs_at_the_step_it_is_given) {
+  const Run r = runWalker({"simulate", "--law", "eq22", "--mode", "sampled", "--rate", "1000",
+                           "--integrator", "semi-explicit-euler", "--fixed-step", "2.5e-4",
+                           "--accuracy", "1e-2", "--duration", "0.2", "--quiet"});
+  CHECK_RUN(r, 0, "integrator semi-explicit-euler, fixed step 0.250 ms (no error control)");
+  BOOST_TEST(contains(r, "real time, 800 steps)"), r.output);  // 0.2 s at 0.25 ms: one evaluation each
+  BOOST_TEST(contains(r, "): yes"), r.output);      // plausible
+  CHECK_RUN(runWalker({"simulate", "--integrator", "semi-explicit-euler", "--fixed-step", "0"}), 2,
+            "error: --fixed-step 0: expected a number in [1e-06, 0.01]");
+  CHECK_RUN(runWalker({"simulate", "--integrator", "semi-explicit-euler", "--fixed-step", "nan"}), 2,
+            "--fixed-step");
+  CHECK_RUN(runWalker({"simulate", "--integrator", "rk-merson", "--fixed-step", "1e-4"}), 2,
+            "error: --fixed-step: only semi-explicit-euler and semi-explicit-euler2");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -136,7 +136,25 @@ BOOST_AUTO_TEST_CASE(the_integrators_table_agrees_with_its_functions) {
     BOOST_TEST(sim::toString(k) == name);
     BOOST_TEST((sim::parseIntegrator(name) == k));
   }
-  BOOST_TEST(enumNameList<sim::IntegratorKind>().size() == 5u);
+  BOOST_TEST(enumNameList<sim::IntegratorKind>().size() == 6u);
+}
+
+// The fixed step reaches the integrator's options, and --fast's preset sets it with the rest.
+BOOST_AUTO_TEST_CASE(the_fixed_step_and_the_fast_preset_reach_the_run) {
+  verify::RunSpec spec;
+  spec.integrator = sim::IntegratorKind::semi_explicit_euler;
+  spec.fixed_step = 1e-4;
+  BOOST_TEST(verify::runSetup(spec, 14).sim.fixed_step == 1e-4);
+  verify::applyFast(spec);
+  const verify::RunSetup fast = verify::runSetup(spec, 14);
+  BOOST_TEST((fast.host.mode == host::Mode::sampled));
+  BOOST_TEST(fast.host.rate_hz == verify::kFast.rate_hz);
+  BOOST_TEST((fast.sim.integrator == verify::kFast.integrator));
+  BOOST_TEST(fast.sim.fixed_step == verify::kFast.fixed_step);
+  BOOST_TEST(fast.sim.accuracy == verify::kFast.accuracy);
+  // Its step ends on the samples: a whole number of steps per control period.
+  const double per_sample = 1 / (verify::kFast.rate_hz * verify::kFast.fixed_step);
+  BOOST_TEST(std::abs(per_sample - std::round(per_sample)) < 1e-9);
 }
 
 BOOST_AUTO_TEST_CASE(enum_names_parse_and_refuse_naming_field_and_value) {
@@ -156,8 +174,8 @@ BOOST_AUTO_TEST_CASE(enum_names_parse_and_refuse_naming_field_and_value) {
   BOOST_TEST(message(control::parseGafSource, "y") ==
              "GAF source 'y': expected exact, pads or encoder");
   BOOST_TEST(message(sim::parseIntegrator, "euler") ==
-             "integrator 'euler': expected cpodes, rk-merson, rk3, semi-explicit-euler2 or "
-             "rk-merson-fixed");
+             "integrator 'euler': expected cpodes, rk-merson, rk3, semi-explicit-euler2, "
+             "rk-merson-fixed or semi-explicit-euler");
   BOOST_TEST(message(control::parsePssForm, "z") ==
              "PSS form 'z': expected paper, min-norm or regularized");
   BOOST_TEST(std::string(enumToString(static_cast<host::Mode>(7))) == "?");

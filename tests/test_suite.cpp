@@ -148,6 +148,10 @@ BOOST_AUTO_TEST_CASE(absurd_values_are_refused) {
        "/convergence/rate_integrator: found \"semi-explicit-euler2\", expected an "
        "error-controlled integrator (cpodes, rk-merson or rk3): a suite's checks gate, and a "
        "fixed-step integrator's error has no bound"},
+      {"first-order Euler in a suite", [](Json& j) { j["run"]["integrator"] = "semi-explicit-euler"; },
+       "/run/integrator: found \"semi-explicit-euler\", expected an error-controlled integrator "
+       "(cpodes, rk-merson or rk3): a suite's checks gate, and a fixed-step integrator's error "
+       "has no bound"},
       {"a comma in a family name", [](Json& j) { j["families"][2]["name"] = "t,ip"; },
        "/families/2/name: found \"t,ip\", expected a name of 1 to 64 characters from A-Z a-z "
        "0-9 _ . - starting with a letter or a digit"},

@@ -9,24 +9,31 @@
 namespace walker::sim {
 
 /// cpodes, rk_merson, rk3: error-controlled at SimOptions::accuracy.  semi_explicit_euler2:
-/// fixed step SimOptions::fixed_step.  rk_merson_fixed (sampled mode only): RK-Merson with
+/// fixed step SimOptions::fixed_step (each step checked by two half steps).
+/// semi_explicit_euler: Simbody's first-order semi-explicit (symplectic, gaming-style) Euler
+/// at the fixed step SimOptions::fixed_step, one evaluation per step and no error estimate:
+/// the loose end of the work-precision study, as MuJoCo's default Euler is.  rk_merson_fixed (sampled mode only): RK-Merson with
 /// the fixed step h = 1 / (rate · substeps), synchronised with the samples, every hold
 /// interval integrated a second time from the same start with steps 2h; the difference is
 /// the run's own estimate of its integration error (Sample::step_error), which the energy
 /// checks report against without gating (docs/theory.md section 5.3): an estimate, not a
 /// bound (it can fall short at touchdowns).  The suites refuse it.
-enum class IntegratorKind { cpodes, rk_merson, rk3, semi_explicit_euler2, rk_merson_fixed };
+enum class IntegratorKind {
+  cpodes, rk_merson, rk3, semi_explicit_euler2, rk_merson_fixed, semi_explicit_euler
+};
 // Their names as the command line, suite files and trial rows spell them: the one table.
-constexpr EnumNames<IntegratorKind, 5> enumNames(IntegratorKind) {
+constexpr EnumNames<IntegratorKind, 6> enumNames(IntegratorKind) {
   return {"integrator",
           {{{IntegratorKind::cpodes, "cpodes"},
             {IntegratorKind::rk_merson, "rk-merson"},
             {IntegratorKind::rk3, "rk3"},
             {IntegratorKind::semi_explicit_euler2, "semi-explicit-euler2"},
-            {IntegratorKind::rk_merson_fixed, "rk-merson-fixed"}}}};
+            {IntegratorKind::rk_merson_fixed, "rk-merson-fixed"},
+            {IntegratorKind::semi_explicit_euler, "semi-explicit-euler"}}}};
 }
 inline const char* toString(IntegratorKind k) { return enumToString(k); }
-/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed";
+/// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed",
+/// "semi-explicit-euler";
 /// std::invalid_argument otherwise ("integrator 'x': expected ...").
 inline IntegratorKind parseIntegrator(const std::string& s) { return enumParse<IntegratorKind>(s); }
 

@@ -28,6 +28,11 @@ constexpr double kMaxAccuracy = 1e-4;
 constexpr double kMaxExploratoryAccuracy = 1e-2;
 /// Tighter than this is below what double precision can deliver over a run.
 constexpr double kMinAccuracy = 1e-14;
+/// The fixed step of semi-explicit-euler and semi-explicit-euler2 [s]: from 1 µs (a million
+/// evaluations per simulated second) to 10 ms.  Whether a step is stable is the run's to
+/// show: an unstable one ends non-finite or fails the plausibility check.
+constexpr double kMinFixedStep = 1e-6;
+constexpr double kMaxFixedStep = 1e-2;
 /// A step budget larger than this is no budget (and would not fit the counters' range).
 constexpr double kMaxSteps = 1e12;
 /// The longest wall-time budget of one trial [s] (a week).

@@ -49,6 +49,7 @@ RunSetup runSetup(const RunSpec& spec, int joint_count) {
   so.accuracy = spec.accuracy;
   so.integrator = effectiveIntegrator(spec);
   so.substeps = spec.substeps;
+  so.fixed_step = spec.fixed_step;
   so.max_steps = spec.max_steps;
   so.max_wall_seconds = spec.max_wall_seconds;
   return r;
@@ -60,6 +61,7 @@ void applyFast(RunSpec& spec) {
   spec.integrator = kFast.integrator;
   spec.accuracy = kFast.accuracy;
   spec.substeps = kFast.substeps;
+  spec.fixed_step = kFast.fixed_step;
 }
 
 std::string fastText() {
@@ -67,6 +69,9 @@ std::string fastText() {
   os << "sampled at " << kFast.rate_hz << " Hz, " << sim::toString(kFast.integrator);
   if (kFast.integrator == sim::IntegratorKind::rk_merson_fixed)
     os << " with " << kFast.substeps << " steps per sample";
+  else if (kFast.integrator == sim::IntegratorKind::semi_explicit_euler ||
+           kFast.integrator == sim::IntegratorKind::semi_explicit_euler2)
+    os << " at a fixed " << std::setprecision(3) << 1e3 * kFast.fixed_step << " ms step";
   else
     os << " at accuracy " << std::scientific << std::setprecision(0) << kFast.accuracy;
   return os.str();

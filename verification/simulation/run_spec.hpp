@@ -61,6 +61,8 @@ struct RunSpec {
   std::optional<sim::IntegratorKind> integrator;
   double accuracy = 1e-6;
   int substeps = 4;  ///< rk-merson-fixed: steps per control period
+  /// semi-explicit-euler and semi-explicit-euler2: the fixed step [s]
+  double fixed_step = 2.5e-4;
   double duration = 2.0;          ///< [s]
   double output_interval = 0.01;  ///< [s]
   long max_steps = std::numeric_limits<long>::max();
@@ -89,12 +91,15 @@ RunSetup runSetup(const RunSpec& spec, int joint_count);
 /// checks report and do not gate (an accuracy above the gating range).
 struct FastPreset {
   sim::IntegratorKind integrator;
-  double accuracy;
+  double accuracy;  ///< the printed energy checks' tolerance (10 · accuracy · 1 J): not gated
   int substeps;
   double rate_hz;
+  double fixed_step;  ///< [s]
 };
-inline constexpr FastPreset kFast{sim::IntegratorKind::rk_merson, 1e-2, 4, 1000};
-/// `spec` in sampled mode with the preset's rate, integrator, accuracy and substeps.
+/// First-order Euler at a fixed 1/3 ms, three steps per sample: the cheapest setting of the
+/// study to reach 1e-3 m on both laws from each of three starts (0.5 ms misses on one).
+inline constexpr FastPreset kFast{sim::IntegratorKind::semi_explicit_euler, 1e-2, 4, 1000, 1e-3 / 3};
+/// `spec` in sampled mode with the preset's rate, integrator, accuracy, substeps and step.
 void applyFast(RunSpec& spec);
 /// "sampled at 1000 Hz, rk-merson at accuracy 1e-02": the preset, for help and summaries.
 std::string fastText();

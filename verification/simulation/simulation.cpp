@@ -36,6 +36,9 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const SimTK::System& sys,
       integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys);
       integ->setFixedStepSize(o.fixed_step);
       break;
+    case IntegratorKind::semi_explicit_euler:
+      integ = std::make_unique<SimTK::SemiExplicitEulerIntegrator>(sys, o.fixed_step);
+      break;
     case IntegratorKind::rk_merson_fixed:
       throw std::logic_error("makeIntegrator: rk-merson-fixed is driven by runFixed");
   }

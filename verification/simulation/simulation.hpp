@@ -29,7 +29,7 @@ struct SimOptions {
   double output_interval = 0.01;  ///< output sample spacing [s]
   double accuracy = 1e-6;         ///< integrator relative accuracy
   IntegratorKind integrator = IntegratorKind::cpodes;
-  double fixed_step = 2.5e-4;     ///< step of semi-explicit-euler2 [s]
+  double fixed_step = 2.5e-4;     ///< step of semi-explicit-euler and -euler2 [s]
   /// rk-merson-fixed: steps per control period (even, 2..1000): h = 1 / (rate · substeps).
   int substeps = 4;
   double max_wall_seconds = std::numeric_limits<double>::infinity();

@@ -124,6 +124,9 @@ int SimulateCommand::run() {
   if (fixed_step->count() > 0 && !euler)
     throw std::invalid_argument("--fixed-step: only semi-explicit-euler and semi-explicit-euler2 "
                                 "take a fixed step (give --integrator one of them)");
+  if (substeps->count() > 0 && args.run.integrator != sim::IntegratorKind::rk_merson_fixed)
+    throw std::invalid_argument("--substeps: only rk-merson-fixed takes steps per control period "
+                                "(give --integrator rk-merson-fixed)");
   if (args.run.tier == verify::Tier::realistic && !*rate) args.run.rate_hz = 1000;
   args.seed = parseSeed("--seed", seed);
   return apps::runSimulate(args, std::cout);

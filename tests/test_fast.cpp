@@ -89,6 +89,9 @@ BOOST_AUTO_TEST_CASE(euler_runs_at_the_step_it_is_given) {
             "--fixed-step");
   CHECK_RUN(runWalker({"simulate", "--integrator", "rk-merson", "--fixed-step", "1e-4"}), 2,
             "error: --fixed-step: only semi-explicit-euler and semi-explicit-euler2");
+  // Likewise a step count per sample that no other integrator takes.
+  CHECK_RUN(runWalker({"simulate", "--substeps", "6"}), 2,
+            "error: --substeps: only rk-merson-fixed takes steps per control period");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

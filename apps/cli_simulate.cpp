@@ -119,9 +119,8 @@ int SimulateCommand::run() {
                                   verify::fastText() + "; leave out --mode");
     verify::applyFast(args.run);
   }
-  const bool euler = args.run.integrator == sim::IntegratorKind::semi_explicit_euler ||
-                     args.run.integrator == sim::IntegratorKind::semi_explicit_euler2;
-  if (fixed_step->count() > 0 && !euler)
+  const bool stepped = args.run.integrator && sim::takesFixedStep(*args.run.integrator);
+  if (fixed_step->count() > 0 && !stepped)
     throw std::invalid_argument("--fixed-step: only semi-explicit-euler and semi-explicit-euler2 "
                                 "take a fixed step (give --integrator one of them)");
   if (substeps->count() > 0 && args.run.integrator != sim::IntegratorKind::rk_merson_fixed)

@@ -138,7 +138,7 @@ void printLaws(std::ostream& out) {
   struct Row {
     std::string id, eq, kind, literal, accounted, torque, help, outputs;
   };
-  std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", "", ""}};
+  std::vector<Row> rows = {{"id", "eq", "kind", "claim (literal)", "claim (accounted)", "", "", ""}};
   for (control::LawId id : control::lawIds()) {
     const control::LawEntry& entry = control::lawEntry(id);
     const control::LawInfo& L = entry.info;

@@ -399,10 +399,10 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
                                  "(law pd) or it never acted"});
   }
 
+  namespace out36 = control::law36_output;  // (36)'s columns, where the run is of (36)
   // Fig. 10: f_v - p_s (the applied σ of law (36)), and its two parts in panels of their
   // own, so that curves which coincide where the budget does not bind stay apart.
   {
-    namespace out36 = control::law36_output;
     const bool has_sigma = !allEqual(tab.col(csv::sigma.name()), 0.0);
     const bool has_fv = tab.has(out36::f_v) && tab.has(out36::p_s) &&
                         (!allEqual(tab.col(out36::f_v), 0.0) || !allEqual(tab.col(out36::p_s), 0.0));
@@ -433,7 +433,6 @@ int plotRun(const std::string& csv_path, const std::string& out_dir, std::ostrea
 
   // Fig. 11: stiffness modulation (and the effective gain it gives, in its own panel).
   {
-    namespace out36 = control::law36_output;
     Figure f{"fig11_kappa", "Proportional gain modulation", {}};
     const bool has_kappa = tab.has(out36::kappa);
     if (has_kappa) {

@@ -234,8 +234,7 @@ int runSimulate(const SimulateArgs& a, std::ostream& out) {
   if (so.integrator == sim::IntegratorKind::rk_merson_fixed)
     out << ", " << so.substeps << " steps per sample (h = " << std::setprecision(3)
               << 1e3 / (ho.rate_hz * so.substeps) << " ms), tolerances from step doubling\n";
-  else if (so.integrator == sim::IntegratorKind::semi_explicit_euler ||
-           so.integrator == sim::IntegratorKind::semi_explicit_euler2)
+  else if (sim::takesFixedStep(so.integrator))
     out << ", fixed step " << std::setprecision(3) << 1e3 * so.fixed_step
         << " ms (no error control), tolerances from accuracy " << std::scientific
         << std::setprecision(1) << a.run.accuracy << std::fixed << std::setprecision(4) << "\n";

@@ -137,6 +137,13 @@ BOOST_AUTO_TEST_CASE(the_integrators_table_agrees_with_its_functions) {
     BOOST_TEST((sim::parseIntegrator(name) == k));
   }
   BOOST_TEST(enumNameList<sim::IntegratorKind>().size() == 6u);
+  // Each is error-controlled, steps at the fixed step, or is rk-merson-fixed: one of the three.
+  for (const std::string& name : enumNameList<sim::IntegratorKind>()) {
+    const sim::IntegratorKind k = sim::parseIntegrator(name);
+    const int kinds = int(sim::isErrorControlled(k)) + int(sim::takesFixedStep(k)) +
+                      int(k == sim::IntegratorKind::rk_merson_fixed);
+    BOOST_TEST(kinds == 1, name);
+  }
 }
 
 // The fixed step reaches the integrator's options, and --fast's preset sets it with the rest.

@@ -175,9 +175,9 @@ std::vector<FileColumn> fileColumns(const Entities& e) {
   std::set<std::string> names;
   for (const FileColumn& c : out)
     if (!names.insert(c.name).second)
-      throw std::invalid_argument("CSV column '" + c.name + "' twice: " +
-                                  (c.column->per == Per::law ? "the law's output of that name is another column's"
-                                                             : "two entities share a name"));
+      throw std::invalid_argument("CSV column '" + c.name +
+                                  "' twice: a law's output, a joint, a leg or a body is named "
+                                  "so that its column has another column's name");
   return out;
 }
 

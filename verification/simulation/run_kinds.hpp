@@ -32,6 +32,15 @@ constexpr EnumNames<IntegratorKind, 6> enumNames(IntegratorKind) {
             {IntegratorKind::semi_explicit_euler, "semi-explicit-euler"}}}};
 }
 inline const char* toString(IntegratorKind k) { return enumToString(k); }
+/// Controls its error at SimOptions::accuracy: cpodes, rk-merson, rk3 (a suite's checks gate
+/// only on these).
+constexpr bool isErrorControlled(IntegratorKind k) {
+  return k == IntegratorKind::cpodes || k == IntegratorKind::rk_merson || k == IntegratorKind::rk3;
+}
+/// Steps at SimOptions::fixed_step: semi-explicit-euler and semi-explicit-euler2.
+constexpr bool takesFixedStep(IntegratorKind k) {
+  return k == IntegratorKind::semi_explicit_euler || k == IntegratorKind::semi_explicit_euler2;
+}
 /// "cpodes", "rk-merson", "rk3", "semi-explicit-euler2", "rk-merson-fixed",
 /// "semi-explicit-euler";
 /// std::invalid_argument otherwise ("integrator 'x': expected ...").

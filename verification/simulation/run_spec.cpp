@@ -69,8 +69,7 @@ std::string fastText() {
   os << "sampled at " << kFast.rate_hz << " Hz, " << sim::toString(kFast.integrator);
   if (kFast.integrator == sim::IntegratorKind::rk_merson_fixed)
     os << " with " << kFast.substeps << " steps per sample";
-  else if (kFast.integrator == sim::IntegratorKind::semi_explicit_euler ||
-           kFast.integrator == sim::IntegratorKind::semi_explicit_euler2)
+  else if (sim::takesFixedStep(kFast.integrator))
     os << " at a fixed " << std::setprecision(3) << 1e3 * kFast.fixed_step << " ms step";
   else
     os << " at accuracy " << std::scientific << std::setprecision(0) << kFast.accuracy;

@@ -239,9 +239,7 @@ void range(ObjectReader& r, const std::string& key, double& lo, double& hi, doub
 /// have no estimate at all).
 sim::IntegratorKind integrator(ObjectReader& r, const std::string& key) {
   const sim::IntegratorKind k = readEnum(r, key, sim::IntegratorKind::cpodes);
-  if (k != sim::IntegratorKind::rk_merson_fixed && k != sim::IntegratorKind::semi_explicit_euler2 &&
-      k != sim::IntegratorKind::semi_explicit_euler)
-    return k;
+  if (sim::isErrorControlled(k)) return k;
   r.log().report(r.path(key), json::text(sim::toString(k)),
                  "an error-controlled integrator (cpodes, rk-merson or rk3): a suite's checks "
                  "gate, and a fixed-step integrator's error has no bound");
